@@ -1,0 +1,31 @@
+//! The header line of a FAP stream.
+
+/// The header `VERSION NAME FPS NFRAMES`, plus any `#` lines before it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Header {
+    /// The version as written (`2.1`; VREng also writes `2.0`). Always a decimal number.
+    pub version: String,
+    /// The stream name. Xface writes one token (often a Windows path); Greta's names may
+    /// contain spaces. Never empty.
+    pub name: String,
+    /// Frames per second, finite and positive.
+    pub fps: f64,
+    /// The frame count the header declares. It is data, not a promise: readers never
+    /// allocate from it.
+    pub declared_frames: u64,
+    /// `#` comment lines before the header, without the `#`.
+    pub comments: Vec<String>,
+}
+
+impl Header {
+    /// A header with version `2.1`, no comments.
+    pub fn new(name: impl Into<String>, fps: f64, declared_frames: u64) -> Header {
+        Header {
+            version: "2.1".to_owned(),
+            name: name.into(),
+            fps,
+            declared_frames,
+            comments: Vec::new(),
+        }
+    }
+}

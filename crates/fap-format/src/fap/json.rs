@@ -1,0 +1,397 @@
+//! JSON export and import of FAP streams.
+//!
+//! The shape is stable (scripts depend on it):
+//!
+//! ```json
+//! {"header":{"version":"2.1","name":"demo","fps":25,"frames":2},
+//!  "frames":[{"frame":0,"faps":{"3":10,"4":-154.8}},
+//!            {"frame":1,"faps":{},"viseme":[1,0,63,0],"expression":[1,40,0,0,0,0]}]}
+//! ```
+//!
+//! - `faps` holds exactly the present low-level FAPs, keyed by FAP number; values are JSON
+//!   numbers (whole values without a decimal point, others in the shortest form that reads
+//!   back as the same 32-bit float).
+//! - `viseme` is `[select1, select2, blend, def]` and `expression` is
+//!   `[select1, intensity1, select2, intensity2, init_face, def]`, present only when FAP 1 /
+//!   FAP 2 are. In the dialects that write FAP 1/2 as one number (older Xface, Greta) they
+//!   are that number instead of an array.
+//! - `comments` (on the header and on frames) and `trailing_comments` appear only when the
+//!   input had `#` lines.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::io::{self, Read, Write};
+
+use serde::de::{self, Deserializer, SeqAccess, Visitor};
+use serde::ser::{SerializeMap, Serializer};
+use serde::{Deserialize, Serialize};
+
+use super::frame::{Expression, Fap1, Fap2, Frame, Viseme};
+use super::header::Header;
+use super::reader::Stream;
+use crate::tables::faps::FapId;
+
+/// A JSON number for a FAP value: an integer when the value is whole.
+struct Num(f32);
+
+impl Serialize for Num {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let v = self.0 + 0.0;
+        if v.fract() == 0.0 && v.abs() < 9.0e15 {
+            s.serialize_i64(v as i64)
+        } else {
+            s.serialize_f32(v)
+        }
+    }
+}
+
+struct Fps(f64);
+
+impl Serialize for Fps {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        if self.0.fract() == 0.0 && self.0.abs() < 9.0e15 {
+            s.serialize_i64(self.0 as i64)
+        } else {
+            s.serialize_f64(self.0)
+        }
+    }
+}
+
+struct HeaderJson<'a>(&'a Header);
+
+impl Serialize for HeaderJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let h = self.0;
+        let mut m = s.serialize_map(None)?;
+        m.serialize_entry("version", &h.version)?;
+        m.serialize_entry("name", &h.name)?;
+        m.serialize_entry("fps", &Fps(h.fps))?;
+        m.serialize_entry("frames", &h.declared_frames)?;
+        if !h.comments.is_empty() {
+            m.serialize_entry("comments", &h.comments)?;
+        }
+        m.end()
+    }
+}
+
+struct Faps<'a>(&'a Frame);
+
+impl Serialize for Faps<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(Some(self.0.low_level_mask().len()))?;
+        for (fap, v) in self.0.low_level() {
+            m.serialize_entry(&fap.number().to_string(), &Num(v))?;
+        }
+        m.end()
+    }
+}
+
+/// Serializes one frame in the documented JSON shape.
+pub struct FrameJson<'a>(pub &'a Frame);
+
+impl Serialize for FrameJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let f = self.0;
+        let mut m = s.serialize_map(None)?;
+        m.serialize_entry("frame", &f.number)?;
+        m.serialize_entry("faps", &Faps(f))?;
+        match f.viseme {
+            Some(Fap1::Viseme(v)) => m.serialize_entry("viseme", &[v.select1, v.select2, v.blend, u8::from(v.def)])?,
+            Some(Fap1::Single(v)) => m.serialize_entry("viseme", &Num(v))?,
+            None => {}
+        }
+        match f.expression {
+            Some(Fap2::Expression(e)) => m.serialize_entry(
+                "expression",
+                &[e.select1, e.intensity1, e.select2, e.intensity2, u8::from(e.init_face), u8::from(e.def)],
+            )?,
+            Some(Fap2::Single(v)) => m.serialize_entry("expression", &Num(v))?,
+            None => {}
+        }
+        if !f.comments.is_empty() {
+            m.serialize_entry("comments", &f.comments)?;
+        }
+        m.end()
+    }
+}
+
+/// Writes a stream as JSON frame by frame, in constant memory.
+pub struct JsonWriter<W: Write> {
+    out: W,
+    first: bool,
+}
+
+impl<W: Write> JsonWriter<W> {
+    /// Writes the opening and the header.
+    ///
+    /// # Errors
+    /// I/O errors.
+    pub fn new(mut out: W, header: &Header) -> io::Result<JsonWriter<W>> {
+        out.write_all(b"{\"header\":")?;
+        serde_json::to_writer(&mut out, &HeaderJson(header))?;
+        out.write_all(b",\"frames\":[")?;
+        Ok(JsonWriter { out, first: true })
+    }
+
+    /// Writes one frame, on a line of its own.
+    ///
+    /// # Errors
+    /// I/O errors.
+    pub fn write_frame(&mut self, frame: &Frame) -> io::Result<()> {
+        self.out.write_all(if self.first { b"\n" } else { b",\n" })?;
+        self.first = false;
+        serde_json::to_writer(&mut self.out, &FrameJson(frame))?;
+        Ok(())
+    }
+
+    /// Writes the trailing comments (if any) and the closing, flushes, and gives the output
+    /// back.
+    ///
+    /// # Errors
+    /// I/O errors.
+    pub fn finish(mut self, trailing_comments: &[String]) -> io::Result<W> {
+        self.out.write_all(b"]")?;
+        if !trailing_comments.is_empty() {
+            self.out.write_all(b",\"trailing_comments\":")?;
+            serde_json::to_writer(&mut self.out, trailing_comments)?;
+        }
+        self.out.write_all(b"}\n")?;
+        self.out.flush()?;
+        Ok(self.out)
+    }
+}
+
+/// Writes a whole stream as JSON.
+///
+/// # Errors
+/// I/O errors.
+pub fn to_writer<W: Write>(out: W, stream: &Stream) -> io::Result<W> {
+    let mut w = JsonWriter::new(out, &stream.header)?;
+    for f in &stream.frames {
+        w.write_frame(f)?;
+    }
+    w.finish(&stream.trailing_comments)
+}
+
+/// Reading JSON failed: a syntax or shape error at a line and column.
+#[derive(Debug, thiserror::Error)]
+#[error("{line}:{column}: {message}")]
+pub struct JsonError {
+    /// 1-based line (0 for I/O errors).
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
+/// Reads a stream from JSON in the documented shape.
+///
+/// # Errors
+/// [`JsonError`] with the position of the first problem: bad JSON, an unknown field, a key
+/// that is not a low-level FAP number, a value that is not a finite number, or FAP 1/2
+/// fields out of range.
+pub fn from_reader<R: Read>(input: R) -> Result<Stream, JsonError> {
+    let doc: StreamDoc = serde_json::from_reader(input)
+        .map_err(|e| JsonError { line: e.line(), column: e.column(), message: strip_position(&e) })?;
+    let header = Header {
+        version: doc.header.version,
+        name: doc.header.name,
+        fps: doc.header.fps,
+        declared_frames: doc.header.frames,
+        comments: doc.header.comments,
+    };
+    let frames = doc
+        .frames
+        .into_iter()
+        .map(|f| {
+            let mut frame = Frame::new(f.frame);
+            for (FapKey(fap), Finite(v)) in f.faps {
+                frame.set(fap, v);
+            }
+            frame.viseme = f.viseme.map(|v| v.0);
+            frame.expression = f.expression.map(|e| e.0);
+            frame.comments = f.comments;
+            frame
+        })
+        .collect();
+    Ok(Stream { header, frames, trailing_comments: doc.trailing_comments })
+}
+
+fn strip_position(e: &serde_json::Error) -> String {
+    let text = e.to_string();
+    match text.rfind(" at line ") {
+        Some(i) => text[..i].to_owned(),
+        None => text,
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StreamDoc {
+    header: HeaderDoc,
+    frames: Vec<FrameDoc>,
+    #[serde(default)]
+    trailing_comments: Vec<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct HeaderDoc {
+    version: String,
+    name: String,
+    fps: f64,
+    frames: u64,
+    #[serde(default)]
+    comments: Vec<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FrameDoc {
+    frame: u32,
+    #[serde(default)]
+    faps: BTreeMap<FapKey, Finite>,
+    #[serde(default)]
+    viseme: Option<VisemeDoc>,
+    #[serde(default)]
+    expression: Option<ExpressionDoc>,
+    #[serde(default)]
+    comments: Vec<String>,
+}
+
+#[derive(PartialEq, Eq, PartialOrd, Ord)]
+struct FapKey(FapId);
+
+impl<'de> Deserialize<'de> for FapKey {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        s.parse::<u8>()
+            .ok()
+            .and_then(FapId::new)
+            .filter(|f| !f.is_high_level())
+            .map(FapKey)
+            .ok_or_else(|| de::Error::custom(format!("`{s}` is not a low-level FAP number (3 to 68)")))
+    }
+}
+
+struct Finite(f32);
+
+impl<'de> Deserialize<'de> for Finite {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = f32::deserialize(d)?;
+        if v.is_finite() {
+            Ok(Finite(v))
+        } else {
+            Err(de::Error::custom("a FAP value must be a finite 32-bit number"))
+        }
+    }
+}
+
+/// FAP 1 or 2 as JSON: a number, or an array of integer fields with maxima.
+fn high_level<'de, D: Deserializer<'de>>(d: D, what: &'static str, max: &'static [u8]) -> Result<Result<Vec<u8>, f32>, D::Error> {
+    struct V {
+        what: &'static str,
+        max: &'static [u8],
+    }
+    impl<'de> Visitor<'de> for V {
+        type Value = Result<Vec<u8>, f32>;
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            write!(f, "the {} fields as an array of {} integers, or one number", self.what, self.max.len())
+        }
+        fn visit_f64<E: de::Error>(self, v: f64) -> Result<Self::Value, E> {
+            let f = v as f32;
+            if f.is_finite() { Ok(Err(f)) } else { Err(E::custom("a FAP value must be a finite 32-bit number")) }
+        }
+        fn visit_i64<E: de::Error>(self, v: i64) -> Result<Self::Value, E> {
+            self.visit_f64(v as f64)
+        }
+        fn visit_u64<E: de::Error>(self, v: u64) -> Result<Self::Value, E> {
+            self.visit_f64(v as f64)
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+            let mut out = Vec::with_capacity(self.max.len());
+            while let Some(v) = seq.next_element::<u64>()? {
+                let i = out.len();
+                let Some(&max) = self.max.get(i) else {
+                    return Err(de::Error::custom(format!("{} takes {} fields", self.what, self.max.len())));
+                };
+                match u8::try_from(v) {
+                    Ok(v) if v <= max => out.push(v),
+                    _ => return Err(de::Error::custom(format!("{} field {} is {v}; the largest is {max}", self.what, i + 1))),
+                }
+            }
+            if out.len() != self.max.len() {
+                return Err(de::Error::custom(format!("{} takes {} fields, found {}", self.what, self.max.len(), out.len())));
+            }
+            Ok(Ok(out))
+        }
+    }
+    d.deserialize_any(V { what, max })
+}
+
+struct VisemeDoc(Fap1);
+
+impl<'de> Deserialize<'de> for VisemeDoc {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        Ok(VisemeDoc(match high_level(d, "viseme", &[14, 14, 63, 1])? {
+            Ok(f) => Fap1::Viseme(Viseme { select1: f[0], select2: f[1], blend: f[2], def: f[3] == 1 }),
+            Err(v) => Fap1::Single(v),
+        }))
+    }
+}
+
+struct ExpressionDoc(Fap2);
+
+impl<'de> Deserialize<'de> for ExpressionDoc {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        Ok(ExpressionDoc(match high_level(d, "expression", &[6, 63, 6, 63, 1, 1])? {
+            Ok(f) => Fap2::Expression(Expression {
+                select1: f[0],
+                intensity1: f[1],
+                select2: f[2],
+                intensity2: f[3],
+                init_face: f[4] == 1,
+                def: f[5] == 1,
+            }),
+            Err(v) => Fap2::Single(v),
+        }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> Stream {
+        let mut a = Frame::new(0);
+        a.set(FapId::new(3).expect("valid"), 10.0);
+        a.set(FapId::new(4).expect("valid"), -154.8);
+        let mut b = Frame::new(1);
+        b.viseme = Some(Fap1::Viseme(Viseme { select1: 1, select2: 0, blend: 63, def: false }));
+        b.expression = Some(Fap2::Expression(Expression { select1: 1, intensity1: 40, ..Expression::default() }));
+        b.comments = vec![" joy".into()];
+        Stream { header: Header::new("demo", 25.0, 2), frames: vec![a, b], trailing_comments: vec![] }
+    }
+
+    #[test]
+    fn documented_shape() {
+        let text = String::from_utf8(to_writer(Vec::new(), &sample()).expect("in memory")).expect("utf8");
+        insta::assert_snapshot!(text, @r###"
+        {"header":{"version":"2.1","name":"demo","fps":25,"frames":2},"frames":[
+        {"frame":0,"faps":{"3":10,"4":-154.8}},
+        {"frame":1,"faps":{},"viseme":[1,0,63,0],"expression":[1,40,0,0,0,0],"comments":[" joy"]}]}
+        "###);
+        assert_eq!(from_reader(text.as_bytes()).expect("reads back"), sample());
+    }
+
+    #[test]
+    fn errors_carry_positions() {
+        let bad = "{\"header\":{\"version\":\"2.1\",\"name\":\"x\",\"fps\":25,\"frames\":1},\n\"frames\":[{\"frame\":0,\"faps\":{\"70\":1}}]}";
+        let e = from_reader(bad.as_bytes()).expect_err("70 is no FAP");
+        assert_eq!((e.line, e.message.as_str()), (2, "`70` is not a low-level FAP number (3 to 68)"));
+        let bad = "{\"header\":{\"version\":\"2.1\",\"name\":\"x\",\"fps\":25,\"frames\":1},\"frames\":[{\"frame\":0,\"viseme\":[15,0,0,0]}]}";
+        let e = from_reader(bad.as_bytes()).expect_err("15 is out of range");
+        assert!(e.message.contains("viseme field 1 is 15; the largest is 14"), "{}", e.message);
+    }
+}

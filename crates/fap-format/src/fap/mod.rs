@@ -1,0 +1,30 @@
+//! The `.fap` text format: model, dialects, streaming reader, writer, exports and the
+//! explicit post-processing steps.
+//!
+//! See `docs/formats.md` for the dialects and how each old reader treats them.
+
+mod dialect;
+mod error;
+mod frame;
+mod frame_set;
+mod header;
+mod limits;
+mod lines;
+mod number;
+mod reader;
+mod writer;
+
+pub mod csv;
+pub mod fill;
+#[cfg(feature = "serde")]
+pub mod json;
+pub mod resample;
+pub mod scale;
+
+pub use dialect::{Dialect, ParseDialectError};
+pub use error::{Diagnostic, Error, FormatError, HighLevelField, LimitError, Severity, UsageError, Warning};
+pub use frame::{Expression, Fap1, Fap2, FapMask, Frame, Viseme};
+pub use header::Header;
+pub use limits::Limits;
+pub use reader::{Loaded, Mode, ReadOptions, Reader, Stream, read, read_with};
+pub use writer::{LineEnding, ValueFormat, WriteOptions, Writer, write};

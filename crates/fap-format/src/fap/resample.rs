@@ -1,0 +1,94 @@
+//! Changing a stream's frame rate.
+
+use super::frame::Frame;
+use super::reader::Stream;
+
+/// Resamples `stream` to `fps` frames per second.
+///
+/// Frame `n` of the input is taken to be shown at time `n / input fps`; the output has
+/// `round(duration × fps)` frames (at least one), numbered from 0, frame `k` at `k / fps`.
+/// Each low-level FAP present in both input frames around that time is interpolated
+/// linearly; a FAP present in only one of them takes the value of the nearer frame if that
+/// frame has it, and is absent otherwise. FAP 1 and FAP 2 come from the nearer frame
+/// (they are selections, not quantities). Comments are not carried over.
+///
+/// Returns `None` if `fps` is not a positive finite number or the stream has no frames.
+pub fn resample(stream: &Stream, fps: f64) -> Option<Stream> {
+    if !(fps.is_finite() && fps > 0.0) || stream.frames.is_empty() {
+        return None;
+    }
+    let mut frames: Vec<&Frame> = stream.frames.iter().collect();
+    frames.sort_by_key(|f| f.number);
+    let in_fps = stream.header.fps;
+    let last = frames[frames.len() - 1].number;
+    let duration_s = (f64::from(last) + 1.0) / in_fps;
+    let count = ((duration_s * fps).round() as u64).max(1);
+    let mut out = Vec::new();
+    for k in 0..count {
+        let Ok(k32) = u32::try_from(k) else { break };
+        let s = (k as f64 / fps) * in_fps; // position in input frame numbers
+        let hi = frames.partition_point(|f| f64::from(f.number) < s);
+        let (a, b) = match (hi.checked_sub(1).map(|i| frames[i]), frames.get(hi).copied()) {
+            (Some(a), Some(b)) => (a, b),
+            (Some(a), None) => (a, a),
+            (None, Some(b)) => (b, b),
+            (None, None) => return None,
+        };
+        let span = f64::from(b.number) - f64::from(a.number);
+        let w = if span > 0.0 { ((s - f64::from(a.number)) / span).clamp(0.0, 1.0) } else { 0.0 };
+        let nearest = if w <= 0.5 { a } else { b };
+        let mut frame = Frame::new(k32);
+        for (fap, v) in nearest.low_level() {
+            let value = match (a.get(fap), b.get(fap)) {
+                (Some(va), Some(vb)) => (f64::from(va) + (f64::from(vb) - f64::from(va)) * w) as f32,
+                _ => v,
+            };
+            frame.set(fap, value);
+        }
+        frame.viseme = nearest.viseme;
+        frame.expression = nearest.expression;
+        out.push(frame);
+    }
+    let mut header = stream.header.clone();
+    header.fps = fps;
+    header.declared_frames = out.len() as u64;
+    Some(Stream { header, frames: out, trailing_comments: Vec::new() })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fap::Header;
+    use crate::tables::faps::FapId;
+
+    fn ramp(n: u32, fps: f64) -> Stream {
+        let jaw = FapId::new(3).expect("valid");
+        let frames = (0..n)
+            .map(|i| {
+                let mut f = Frame::new(i);
+                f.set(jaw, (i * 10) as f32);
+                f
+            })
+            .collect();
+        Stream { header: Header::new("ramp", fps, u64::from(n)), frames, trailing_comments: vec![] }
+    }
+
+    #[test]
+    fn doubling_the_rate_interpolates_between_frames() {
+        let out = resample(&ramp(5, 25.0), 50.0).expect("valid");
+        assert_eq!(out.frames.len(), 10);
+        assert_eq!(out.header.declared_frames, 10);
+        let jaw = FapId::new(3).expect("valid");
+        let values: Vec<f32> = out.frames.iter().filter_map(|f| f.get(jaw)).collect();
+        assert_eq!(values, [0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 40.0]);
+    }
+
+    #[test]
+    fn halving_the_rate_keeps_every_other_frame() {
+        let out = resample(&ramp(10, 50.0), 25.0).expect("valid");
+        let jaw = FapId::new(3).expect("valid");
+        let values: Vec<f32> = out.frames.iter().filter_map(|f| f.get(jaw)).collect();
+        assert_eq!(values, [0.0, 20.0, 40.0, 60.0, 80.0]);
+        assert!(resample(&ramp(3, 25.0), 0.0).is_none());
+    }
+}

@@ -1,0 +1,319 @@
+//! The `.fap` writer.
+
+use std::io::Write;
+
+use super::dialect::Dialect;
+use super::error::{Error, UsageError};
+use super::frame::{Fap1, Fap2, Frame};
+use super::header::Header;
+use super::reader::Stream;
+use crate::tables::faps::FapId;
+
+/// The line end written after each line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum LineEnding {
+    /// `\n`. Default.
+    #[default]
+    Lf,
+    /// `\r\n`, as in Xface's Windows-written sample files.
+    CrLf,
+}
+
+/// How values are written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ValueFormat {
+    /// Rounded to the nearest integer (halves away from zero). Every known reader loads
+    /// integers, and Greta loads nothing else. Default.
+    #[default]
+    Integer,
+    /// The shortest decimal that reads back as the same 32-bit float (`10`, `-154.8`).
+    Shortest,
+}
+
+/// How to write a stream.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct WriteOptions {
+    /// The dialect. Default: [`Dialect::Xface`] (68-entry masks; FAP 1/2 as 4 and 6 tokens).
+    pub dialect: Dialect,
+    /// Line ends. Default: [`LineEnding::Lf`].
+    pub line_ending: LineEnding,
+    /// A space after every mask entry and value, as Xface's sample files have. Default: false.
+    pub trailing_space: bool,
+    /// Value formatting. Default: [`ValueFormat::Integer`].
+    pub values: ValueFormat,
+    /// Write `#` comment lines kept from the input. Xface 1.0 rejects comments anywhere but
+    /// at the top, so frame comments make a file it cannot open. Default: false.
+    pub comments: bool,
+    /// Leave FAP 1 and FAP 2 out. Greta and VREng cannot read Xface's compound FAP 1/2.
+    /// Default: false.
+    pub drop_high_level: bool,
+}
+
+impl Default for WriteOptions {
+    fn default() -> Self {
+        WriteOptions {
+            dialect: Dialect::Xface,
+            line_ending: LineEnding::Lf,
+            trailing_space: false,
+            values: ValueFormat::Integer,
+            comments: false,
+            drop_high_level: false,
+        }
+    }
+}
+
+impl WriteOptions {
+    /// The defaults: output that Xface, Greta and VREng all load (for streams without FAP
+    /// 1/2): 68-entry masks, integers, LF.
+    pub fn new() -> WriteOptions {
+        WriteOptions::default()
+    }
+
+    /// The layout of Xface's own sample files: CRLF, a space after every token, integers.
+    /// Reading one of them and writing it with these options reproduces it byte for byte.
+    pub fn xface_exact() -> WriteOptions {
+        WriteOptions { line_ending: LineEnding::CrLf, trailing_space: true, ..WriteOptions::default() }
+    }
+
+    /// Sets the dialect.
+    pub fn dialect(mut self, dialect: Dialect) -> WriteOptions {
+        self.dialect = dialect;
+        self
+    }
+
+    /// Sets the value format.
+    pub fn values(mut self, values: ValueFormat) -> WriteOptions {
+        self.values = values;
+        self
+    }
+
+    /// Sets the line ending.
+    pub fn line_ending(mut self, line_ending: LineEnding) -> WriteOptions {
+        self.line_ending = line_ending;
+        self
+    }
+
+    /// Sets whether every token is followed by a space.
+    pub fn trailing_space(mut self, on: bool) -> WriteOptions {
+        self.trailing_space = on;
+        self
+    }
+
+    /// Sets whether comments are written.
+    pub fn comments(mut self, on: bool) -> WriteOptions {
+        self.comments = on;
+        self
+    }
+
+    /// Sets whether FAP 1/2 are left out.
+    pub fn drop_high_level(mut self, on: bool) -> WriteOptions {
+        self.drop_high_level = on;
+        self
+    }
+}
+
+/// Writes a FAP stream frame by frame: [`Writer::new`] writes the header, then
+/// [`Writer::write_frame`] each frame, then [`Writer::finish`] checks the count and flushes.
+pub struct Writer<W: Write> {
+    out: W,
+    opts: WriteOptions,
+    declared: u64,
+    written: u64,
+    line: Vec<u8>,
+}
+
+impl<W: Write> Writer<W> {
+    /// Writes the header (and its comments, if enabled).
+    ///
+    /// # Errors
+    /// [`Error::Usage`] for a header the format cannot hold (empty name, a name with spaces
+    /// outside Greta, a line break, a frame rate that is not positive); I/O errors.
+    pub fn new(out: W, header: &Header, opts: WriteOptions) -> Result<Writer<W>, Error> {
+        let bad = |what: &str| Err(Error::Usage(UsageError::Header(what.to_owned())));
+        let has_space = |s: &str| s.bytes().any(|b| b.is_ascii_whitespace());
+        if header.name.is_empty() || header.name.trim() != header.name {
+            return bad("name must not be empty or start or end with white space");
+        }
+        if header.name.contains(['\n', '\r']) {
+            return bad("name must not contain a line break");
+        }
+        if has_space(&header.name) && opts.dialect != Dialect::Greta {
+            return bad("name contains spaces, which only the Greta dialect allows");
+        }
+        if header.version.is_empty() || has_space(&header.version) || !header.version.parse::<f64>().is_ok_and(f64::is_finite) {
+            return bad("version must be a number such as 2.1");
+        }
+        if !(header.fps.is_finite() && header.fps > 0.0) {
+            return bad("frame rate must be a positive number");
+        }
+        let mut w = Writer { out, opts, declared: header.declared_frames, written: 0, line: Vec::with_capacity(512) };
+        if opts.comments {
+            for c in &header.comments {
+                w.comment(c)?;
+            }
+        }
+        let line = format!("{} {} {} {}", header.version, header.name, header.fps, header.declared_frames);
+        w.line.extend_from_slice(line.as_bytes());
+        w.end_line(false)?;
+        Ok(w)
+    }
+
+    /// Writes a `#` comment line.
+    ///
+    /// # Errors
+    /// [`UsageError::CommentLineBreak`] if `text` has a line break; I/O errors.
+    pub fn comment(&mut self, text: &str) -> Result<(), Error> {
+        if text.contains(['\n', '\r']) {
+            return Err(Error::Usage(UsageError::CommentLineBreak));
+        }
+        self.line.push(b'#');
+        self.line.extend_from_slice(text.as_bytes());
+        self.end_line(false)
+    }
+
+    fn end_line(&mut self, trailing: bool) -> Result<(), Error> {
+        if trailing && !self.opts.trailing_space && self.line.last() == Some(&b' ') {
+            self.line.pop();
+        }
+        match self.opts.line_ending {
+            LineEnding::Lf => self.line.push(b'\n'),
+            LineEnding::CrLf => self.line.extend_from_slice(b"\r\n"),
+        }
+        self.out.write_all(&self.line)?;
+        self.line.clear();
+        Ok(())
+    }
+
+    fn push_value(&mut self, v: f32) {
+        match self.opts.values {
+            ValueFormat::Integer => {
+                // Adding 0.0 turns -0 into 0.
+                let r = v.round() + 0.0;
+                let _ = write!(self.line, "{r:.0} ");
+            }
+            ValueFormat::Shortest => {
+                let _ = write!(self.line, "{} ", v + 0.0);
+            }
+        }
+    }
+
+    /// Writes one frame: its comments (if enabled), mask line and value line.
+    ///
+    /// # Errors
+    /// [`Error::Usage`] for a frame number outside the declared range, a value that is not
+    /// finite, or FAP 1/2 in a form the dialect cannot write; I/O errors.
+    pub fn write_frame(&mut self, frame: &Frame) -> Result<(), Error> {
+        let dialect = self.opts.dialect;
+        let max = if dialect.allows_one_based_frames() { self.declared } else { self.declared.saturating_sub(1) };
+        if u64::from(frame.number) > max || self.declared == 0 {
+            return Err(Error::Usage(UsageError::FrameOutOfRange { frame: frame.number, declared: self.declared }));
+        }
+        if let Some((fap, _)) = frame.low_level().find(|(_, v)| !v.is_finite()) {
+            return Err(Error::Usage(UsageError::NonFinite { frame: frame.number, fap }));
+        }
+        let (viseme, expression) =
+            if self.opts.drop_high_level { (None, None) } else { (frame.viseme, frame.expression) };
+        let compound = dialect.compound_high_level();
+        let form_error = |fap: u8, form: &'static str| {
+            let other = if compound { "xface-old" } else { "xface" };
+            Error::Usage(UsageError::HighLevelForm { frame: frame.number, fap, form, dialect: dialect.name(), other })
+        };
+        match viseme {
+            Some(Fap1::Single(_)) if compound => return Err(form_error(1, "a single number")),
+            Some(Fap1::Viseme(_)) if !compound => return Err(form_error(1, "the four viseme fields")),
+            Some(Fap1::Single(v)) if !v.is_finite() => {
+                return Err(Error::Usage(UsageError::NonFinite { frame: frame.number, fap: FapId::VISEME }));
+            }
+            _ => {}
+        }
+        match expression {
+            Some(Fap2::Single(_)) if compound => return Err(form_error(2, "a single number")),
+            Some(Fap2::Expression(_)) if !compound => return Err(form_error(2, "the six expression fields")),
+            Some(Fap2::Single(v)) if !v.is_finite() => {
+                return Err(Error::Usage(UsageError::NonFinite { frame: frame.number, fap: FapId::EXPRESSION }));
+            }
+            _ => {}
+        }
+
+        if self.opts.comments {
+            for c in &frame.comments {
+                self.comment(c)?;
+            }
+        }
+        let low = frame.low_level_mask();
+        self.line.push(if viseme.is_some() { b'1' } else { b'0' });
+        self.line.push(b' ');
+        self.line.push(if expression.is_some() { b'1' } else { b'0' });
+        self.line.push(b' ');
+        for fap in FapId::low_level() {
+            self.line.push(if low.contains(fap) { b'1' } else { b'0' });
+            self.line.push(b' ');
+        }
+        if dialect.mask_len() == 69 {
+            self.line.extend_from_slice(b"0 ");
+        }
+        self.end_line(true)?;
+
+        let _ = write!(self.line, "{} ", frame.number);
+        match viseme {
+            Some(Fap1::Viseme(v)) => {
+                let _ = write!(self.line, "{} {} {} {} ", v.select1, v.select2, v.blend, u8::from(v.def));
+            }
+            Some(Fap1::Single(v)) => self.push_value(v),
+            None => {}
+        }
+        match expression {
+            Some(Fap2::Expression(e)) => {
+                let _ = write!(
+                    self.line,
+                    "{} {} {} {} {} {} ",
+                    e.select1,
+                    e.intensity1,
+                    e.select2,
+                    e.intensity2,
+                    u8::from(e.init_face),
+                    u8::from(e.def)
+                );
+            }
+            Some(Fap2::Single(v)) => self.push_value(v),
+            None => {}
+        }
+        for (_, v) in frame.low_level() {
+            self.push_value(v);
+        }
+        self.end_line(true)?;
+        self.written += 1;
+        Ok(())
+    }
+
+    /// Checks that as many frames were written as the header declares, flushes, and gives
+    /// the output back.
+    ///
+    /// # Errors
+    /// [`UsageError::FrameCount`] when the count differs; I/O errors.
+    pub fn finish(mut self) -> Result<W, Error> {
+        if self.written != self.declared {
+            return Err(Error::Usage(UsageError::FrameCount { declared: self.declared, written: self.written }));
+        }
+        self.out.flush()?;
+        Ok(self.out)
+    }
+}
+
+/// Writes a whole stream (trailing comments too, if enabled).
+///
+/// # Errors
+/// As [`Writer::new`], [`Writer::write_frame`] and [`Writer::finish`].
+pub fn write<W: Write>(out: W, stream: &Stream, opts: &WriteOptions) -> Result<W, Error> {
+    let mut w = Writer::new(out, &stream.header, *opts)?;
+    for frame in &stream.frames {
+        w.write_frame(frame)?;
+    }
+    if opts.comments {
+        for c in &stream.trailing_comments {
+            w.comment(c)?;
+        }
+    }
+    w.finish()
+}

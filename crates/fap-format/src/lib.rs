@@ -1,0 +1,36 @@
+//! MPEG-4 facial animation: the standard's tables and the Xface-compatible `.fap` text format.
+//!
+//! - [`tables`]: the 68 FAPs ([`FapId`], [`tables::faps::FapInfo`]), the 84 feature points,
+//!   FAPU ([`Fapu`]), the 14 visemes, the 6 expressions, groups and symmetric pairs.
+//! - [`fap`]: the `.fap` stream model ([`fap::Header`], [`fap::Frame`], [`fap::Stream`]), a
+//!   streaming [`fap::Reader`] for the Xface, old Xface/Crystal, Greta and VREng dialects, a
+//!   [`fap::Writer`], JSON and CSV export, and the Xface post-processing steps as explicit
+//!   functions ([`fap::scale`], [`fap::fill`], [`fap::resample`]).
+//!
+//! ```
+//! use fap_format::fap;
+//!
+//! let text = "2.1 demo 25 1\n\
+//!             0 0 1 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 \
+//!             0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n\
+//!             0 120\n";
+//! let stream = fap::read(text.as_bytes())?;
+//! let open_jaw = fap_format::FapId::from_name("open_jaw").unwrap();
+//! assert_eq!(stream.frames[0].get(open_jaw), Some(120.0));
+//!
+//! let mut out = Vec::new();
+//! fap::write(&mut out, &stream, &fap::WriteOptions::default())?;
+//! assert_eq!(fap::read(&out[..])?, stream);
+//! # Ok::<(), fap::Error>(())
+//! ```
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+pub mod fap;
+pub mod pos;
+pub mod tables;
+
+pub use pos::Pos;
+pub use tables::fapu::{Fapu, FapuKind};
+pub use tables::faps::FapId;
+pub use tables::feature_points::FeaturePointId;
