@@ -138,7 +138,7 @@ impl HighLevelField {
 #[non_exhaustive]
 pub enum FormatError {
     /// There is no header line.
-    #[error("the input is empty; expected a header line `VERSION NAME FPS NFRAMES`")]
+    #[error("the input has no header line; expected `VERSION NAME FPS NFRAMES`")]
     Empty,
     /// The bytes are not text.
     #[error("{0}; a FAP file is ASCII or UTF-8 text (is this a binary file?)")]
@@ -189,7 +189,7 @@ pub enum FormatError {
     #[error("mask entry 69 (Greta's spare slot) is `{0}`; it stands for no FAP and must be 0")]
     SpareMaskSlot(String),
     /// A mask line ends the file.
-    #[error("the file ends after a mask line; expected a value line `FRAME VALUE...`")]
+    #[error("this mask line ends the file; expected a value line `FRAME VALUE...` after it")]
     MissingValueLine,
     /// The frame number is not an integer.
     #[error("the frame number `{0}` is not a whole number")]

@@ -430,12 +430,14 @@ impl<R: BufRead> Reader<R> {
                 }
             }
             frame.clear();
+            let mask_pos = self.pos_at(0);
             let mask_ok = self.parse_mask(frame)?;
             // The value line.
             loop {
                 if self.next_line()?.is_none() {
-                    let at = 0;
-                    self.fail(at, FormatError::MissingValueLine)?;
+                    if mask_ok.is_some() {
+                        self.fail_at(mask_pos, FormatError::MissingValueLine)?;
+                    }
                     self.finish_stream();
                     return Ok(false);
                 }
@@ -619,9 +621,6 @@ impl<R: BufRead> Reader<R> {
                 return Ok(false);
             }
         };
-        if number > self.opts.limits.max_frames {
-            return Err(self.limit_in(line, num_at, LimitError::TooManyFrames { what: "frame number", value: lossy(num_tok), max: self.opts.limits.max_frames }));
-        }
         let declared = self.header.declared_frames;
         let one_based_ok = self.dialect.allows_one_based_frames() && number == declared;
         if number >= declared && !one_based_ok {
@@ -633,8 +632,7 @@ impl<R: BufRead> Reader<R> {
             self.fail_in(line, num_at, FormatError::FrameOutOfRange { number, declared, hint })?;
             return Ok(false);
         }
-        // number <= max_frames <= u64 and <= declared; frames beyond u32 are refused by the
-        // limit check in practice, but convert without truncating anyway.
+        // number <= declared <= max_frames; with limits above u32::MAX it may still not fit.
         let Ok(number) = u32::try_from(number) else {
             return Err(self.limit_in(line, num_at, LimitError::TooManyFrames { what: "frame number", value: lossy(num_tok), max: u64::from(u32::MAX) }));
         };
