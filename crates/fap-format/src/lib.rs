@@ -31,6 +31,6 @@ pub mod pos;
 pub mod tables;
 
 pub use pos::Pos;
-pub use tables::fapu::{Fapu, FapuKind};
 pub use tables::faps::FapId;
+pub use tables::fapu::{Fapu, FapuKind};
 pub use tables::feature_points::FeaturePointId;

@@ -18,7 +18,11 @@ pub struct Pos {
 impl Pos {
     /// A position from its parts.
     pub const fn new(line: u32, column: u32, offset: u64) -> Pos {
-        Pos { line, column, offset }
+        Pos {
+            line,
+            column,
+            offset,
+        }
     }
 }
 

@@ -12,14 +12,18 @@ fn every_bad_fixture_fails_where_expected() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/bad");
     let mut checked = 0;
     let mut mismatches = Vec::new();
-    let mut entries: Vec<_> = std::fs::read_dir(&dir).expect("fixtures/bad").map(|e| e.expect("entry").path()).collect();
+    let mut entries: Vec<_> = std::fs::read_dir(&dir)
+        .expect("fixtures/bad")
+        .map(|e| e.expect("entry").path())
+        .collect();
     entries.sort();
     for path in entries {
         if path.extension().is_none_or(|e| e != "fap") {
             continue;
         }
         let expected_path = path.with_extension("expected");
-        let expected = std::fs::read_to_string(&expected_path).unwrap_or_else(|_| panic!("{} is missing", expected_path.display()));
+        let expected = std::fs::read_to_string(&expected_path)
+            .unwrap_or_else(|_| panic!("{} is missing", expected_path.display()));
         let expected = expected.trim();
         let bytes = std::fs::read(&path).expect("fixture");
 
@@ -30,16 +34,28 @@ fn every_bad_fixture_fails_where_expected() {
         let pos = err.pos().expect("format and limit errors have a position");
         let got = format!("{}:{} {}", pos.line, pos.column, err.code());
         if got != expected {
-            mismatches.push(format!("{}: expected {expected}, got {got}: {err}", path.display()));
+            mismatches.push(format!(
+                "{}: expected {expected}, got {got}: {err}",
+                path.display()
+            ));
             continue;
         }
 
         match fap::read_with(&bytes[..], ReadOptions::default().mode(Mode::Lenient)) {
             Err(e) => assert_eq!(e.code(), err.code(), "{}", path.display()),
             Ok(loaded) => {
-                let first = loaded.diagnostics.iter().find(|d| d.severity == Severity::Error);
-                let first = first.unwrap_or_else(|| panic!("{}: lenient mode found no error", path.display()));
-                assert_eq!(format!("{}:{} {}", first.pos.line, first.pos.column, first.code), expected, "{}", path.display());
+                let first = loaded
+                    .diagnostics
+                    .iter()
+                    .find(|d| d.severity == Severity::Error);
+                let first = first
+                    .unwrap_or_else(|| panic!("{}: lenient mode found no error", path.display()));
+                assert_eq!(
+                    format!("{}:{} {}", first.pos.line, first.pos.column, first.code),
+                    expected,
+                    "{}",
+                    path.display()
+                );
             }
         }
         checked += 1;

@@ -1,7 +1,10 @@
 //! Property tests: read(write(x)) == x for arbitrary streams, in every dialect and in JSON.
 
-use fap_format::fap::{self, Dialect, Expression, Fap1, Fap2, Frame, Header, ReadOptions, Stream, ValueFormat, Viseme, WriteOptions};
 use fap_format::FapId;
+use fap_format::fap::{
+    self, Dialect, Expression, Fap1, Fap2, Frame, Header, ReadOptions, Stream, ValueFormat, Viseme,
+    WriteOptions,
+};
 use proptest::prelude::*;
 
 fn value(integral: bool) -> BoxedStrategy<f32> {
@@ -18,18 +21,33 @@ fn value(integral: bool) -> BoxedStrategy<f32> {
 }
 
 fn viseme() -> impl Strategy<Value = Viseme> {
-    (0u8..=14, 0u8..=14, 0u8..=63, any::<bool>()).prop_map(|(select1, select2, blend, def)| Viseme { select1, select2, blend, def })
+    (0u8..=14, 0u8..=14, 0u8..=63, any::<bool>()).prop_map(|(select1, select2, blend, def)| {
+        Viseme {
+            select1,
+            select2,
+            blend,
+            def,
+        }
+    })
 }
 
 fn expression() -> impl Strategy<Value = Expression> {
-    (0u8..=6, 0u8..=63, 0u8..=6, 0u8..=63, any::<bool>(), any::<bool>()).prop_map(|(s1, i1, s2, i2, init, def)| Expression {
-        select1: s1,
-        intensity1: i1,
-        select2: s2,
-        intensity2: i2,
-        init_face: init,
-        def,
-    })
+    (
+        0u8..=6,
+        0u8..=63,
+        0u8..=6,
+        0u8..=63,
+        any::<bool>(),
+        any::<bool>(),
+    )
+        .prop_map(|(s1, i1, s2, i2, init, def)| Expression {
+            select1: s1,
+            intensity1: i1,
+            select2: s2,
+            intensity2: i2,
+            init_face: init,
+            def,
+        })
 }
 
 fn comments() -> impl Strategy<Value = Vec<String>> {
@@ -38,7 +56,11 @@ fn comments() -> impl Strategy<Value = Vec<String>> {
 
 /// A stream in `dialect`, with frames 0..n-1.
 fn stream(dialect: Dialect, integral: bool, with_comments: bool) -> impl Strategy<Value = Stream> {
-    let name = if dialect == Dialect::Greta { "[A-Za-z0-9_.:\\\\-]{1,12}( [A-Za-z0-9_]{1,8}){0,2}" } else { "[A-Za-z0-9_.:\\\\/-]{1,40}" };
+    let name = if dialect == Dialect::Greta {
+        "[A-Za-z0-9_.:\\\\-]{1,12}( [A-Za-z0-9_]{1,8}){0,2}"
+    } else {
+        "[A-Za-z0-9_.:\\\\/-]{1,40}"
+    };
     let frame = (
         prop::collection::vec((3u8..=68, value(integral)), 0..20),
         prop::option::of(viseme()),
@@ -47,45 +69,66 @@ fn stream(dialect: Dialect, integral: bool, with_comments: bool) -> impl Strateg
         prop::option::of(value(integral)),
         comments(),
     );
-    let version = if dialect == Dialect::Vreng { prop_oneof![Just("2.0"), Just("2.1")].boxed() } else { Just("2.1").boxed() };
-    (name, version, prop_oneof![Just(25.0), Just(10.0), Just(12.5), 1.0f64..100.0], prop::collection::vec(frame, 0..12), comments(), comments())
-        .prop_map(move |(name, version, fps, frames, head_comments, trailing)| {
-            let compound = dialect.compound_high_level();
-            let frames: Vec<Frame> = frames
-                .into_iter()
-                .enumerate()
-                .map(|(i, (values, v, e, sv, se, c))| {
-                    let mut f = Frame::new(i as u32);
-                    for (n, x) in values {
-                        f.set(FapId::new(n).expect("3..=68"), x);
-                    }
-                    if compound {
-                        f.viseme = v.map(Fap1::Viseme);
-                        f.expression = e.map(Fap2::Expression);
-                    } else {
-                        f.viseme = sv.map(Fap1::Single);
-                        f.expression = se.map(Fap2::Single);
-                    }
-                    if with_comments {
-                        f.comments = c;
-                    }
-                    f
-                })
-                .collect();
-            let mut header = Header::new(name, fps, frames.len() as u64);
-            header.version = version.to_owned();
-            if with_comments {
-                header.comments = head_comments;
-            }
-            Stream { header, frames, trailing_comments: if with_comments { trailing } else { vec![] } }
-        })
+    let version = if dialect == Dialect::Vreng {
+        prop_oneof![Just("2.0"), Just("2.1")].boxed()
+    } else {
+        Just("2.1").boxed()
+    };
+    (
+        name,
+        version,
+        prop_oneof![Just(25.0), Just(10.0), Just(12.5), 1.0f64..100.0],
+        prop::collection::vec(frame, 0..12),
+        comments(),
+        comments(),
+    )
+        .prop_map(
+            move |(name, version, fps, frames, head_comments, trailing)| {
+                let compound = dialect.compound_high_level();
+                let frames: Vec<Frame> = frames
+                    .into_iter()
+                    .enumerate()
+                    .map(|(i, (values, v, e, sv, se, c))| {
+                        let mut f = Frame::new(i as u32);
+                        for (n, x) in values {
+                            f.set(FapId::new(n).expect("3..=68"), x);
+                        }
+                        if compound {
+                            f.viseme = v.map(Fap1::Viseme);
+                            f.expression = e.map(Fap2::Expression);
+                        } else {
+                            f.viseme = sv.map(Fap1::Single);
+                            f.expression = se.map(Fap2::Single);
+                        }
+                        if with_comments {
+                            f.comments = c;
+                        }
+                        f
+                    })
+                    .collect();
+                let mut header = Header::new(name, fps, frames.len() as u64);
+                header.version = version.to_owned();
+                if with_comments {
+                    header.comments = head_comments;
+                }
+                Stream {
+                    header,
+                    frames,
+                    trailing_comments: if with_comments { trailing } else { vec![] },
+                }
+            },
+        )
 }
 
 fn round_trip(s: &Stream, opts: WriteOptions, dialect: Dialect) -> Stream {
     let bytes = fap::write(Vec::new(), s, &opts).expect("writes");
-    let loaded = fap::read_with(&bytes[..], ReadOptions::default().dialect(Some(dialect))).unwrap_or_else(|e| {
-        panic!("reading back failed: {e}\n{}", String::from_utf8_lossy(&bytes))
-    });
+    let loaded = fap::read_with(&bytes[..], ReadOptions::default().dialect(Some(dialect)))
+        .unwrap_or_else(|e| {
+            panic!(
+                "reading back failed: {e}\n{}",
+                String::from_utf8_lossy(&bytes)
+            )
+        });
     loaded.stream
 }
 

@@ -3,15 +3,18 @@
 
 use std::path::{Path, PathBuf};
 
-use fap_format::fap::{self, Dialect, Mode, ReadOptions, Severity, WriteOptions};
 use fap_format::FapId;
+use fap_format::fap::{self, Dialect, Mode, ReadOptions, Severity, WriteOptions};
 
 fn third_party() -> Option<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/third_party");
     if dir.is_dir() {
         Some(dir)
     } else {
-        eprintln!("note: {} is absent; skipping the third-party compatibility test", dir.display());
+        eprintln!(
+            "note: {} is absent; skipping the third-party compatibility test",
+            dir.display()
+        );
         None
     }
 }
@@ -52,11 +55,22 @@ fn xface_samples_round_trip_byte_for_byte() {
         let bytes = std::fs::read(&path).expect("sample present");
         let loaded = fap::read_with(&bytes[..], ReadOptions::default()).expect("valid sample");
         assert_eq!(loaded.dialect, Dialect::Xface, "{name}");
-        assert!(loaded.diagnostics.is_empty(), "{name}: {:?}", loaded.diagnostics);
+        assert!(
+            loaded.diagnostics.is_empty(),
+            "{name}: {:?}",
+            loaded.diagnostics
+        );
         assert_eq!(loaded.stream.frames.len(), frames, "{name}");
-        assert_eq!(loaded.stream.header.name, r"C:\Users\balci\Work\FACE\exml2fap\files\TempFile");
-        let out = fap::write(Vec::new(), &loaded.stream, &WriteOptions::xface_exact()).expect("writes");
-        assert!(out == bytes, "{name}: xface-exact output differs from the sample");
+        assert_eq!(
+            loaded.stream.header.name,
+            r"C:\Users\balci\Work\FACE\exml2fap\files\TempFile"
+        );
+        let out =
+            fap::write(Vec::new(), &loaded.stream, &WriteOptions::xface_exact()).expect("writes");
+        assert!(
+            out == bytes,
+            "{name}: xface-exact output differs from the sample"
+        );
     }
 }
 
@@ -73,9 +87,18 @@ fn xface_sample_values_match_the_documented_facts() {
     }
     assert_eq!(f0.get(jaw), Some(0.0));
     // FAP 3 stays within the documented range -7..713 across the file.
-    let max_jaw = stream.frames.iter().filter_map(|f| f.get(jaw)).fold(f32::MIN, f32::max);
+    let max_jaw = stream
+        .frames
+        .iter()
+        .filter_map(|f| f.get(jaw))
+        .fold(f32::MIN, f32::max);
     assert!((0.0..=713.0).contains(&max_jaw), "{max_jaw}");
-    assert!(stream.frames.iter().all(|f| f.viseme.is_none() && f.expression.is_none()));
+    assert!(
+        stream
+            .frames
+            .iter()
+            .all(|f| f.viseme.is_none() && f.expression.is_none())
+    );
     assert!(stream.frames.iter().any(|f| f.get(lip) != Some(10.0)));
 }
 
@@ -83,23 +106,34 @@ fn xface_sample_values_match_the_documented_facts() {
 fn every_third_party_fap_converts_to_json_and_back_losslessly() {
     let Some(dir) = third_party() else { return };
     let files = fap_files(&dir);
-    assert!(files.len() >= 12, "expected the 8 Xface and 4 Crystal files, found {}", files.len());
+    assert!(
+        files.len() >= 12,
+        "expected the 8 Xface and 4 Crystal files, found {}",
+        files.len()
+    );
     for path in files {
         let loaded = fap::read_with(
             std::io::BufReader::new(std::fs::File::open(&path).expect("open")),
             ReadOptions::default().mode(Mode::Lenient),
         )
         .expect("readable");
-        let errors: Vec<_> = loaded.diagnostics.iter().filter(|d| d.severity == Severity::Error).collect();
+        let errors: Vec<_> = loaded
+            .diagnostics
+            .iter()
+            .filter(|d| d.severity == Severity::Error)
+            .collect();
         assert!(errors.is_empty(), "{}: {errors:?}", path.display());
         let stream = loaded.stream;
         assert!(!stream.frames.is_empty(), "{}", path.display());
         let json = fap::json::to_writer(Vec::new(), &stream).expect("in memory");
         let back = fap::json::from_reader(&json[..]).expect("reads its own JSON");
         assert_eq!(back, stream, "{}: JSON round trip", path.display());
-        let opts = WriteOptions::default().values(fap::ValueFormat::Shortest).comments(true);
+        let opts = WriteOptions::default()
+            .values(fap::ValueFormat::Shortest)
+            .comments(true);
         let text = fap::write(Vec::new(), &stream, &opts).expect("writes");
-        let again = fap::read_with(&text[..], ReadOptions::default().mode(Mode::Lenient)).expect("reads");
+        let again =
+            fap::read_with(&text[..], ReadOptions::default().mode(Mode::Lenient)).expect("reads");
         assert_eq!(again.stream, stream, "{}: .fap round trip", path.display());
     }
 }
@@ -118,8 +152,15 @@ fn crystal_files_keep_floats_and_comment_separators() {
     let names: Vec<&str> = stream.frames.iter().map(|f| f.comments[0].trim()).collect();
     assert_eq!(names[0], "anger");
     assert_eq!(names.len(), 7);
-    assert_eq!(stream.frames[0].get(FapId::new(4).expect("valid")), Some(-154.8));
+    assert_eq!(
+        stream.frames[0].get(FapId::new(4).expect("valid")),
+        Some(-154.8)
+    );
     // Xface 1.0 rejects `#` lines between blocks: each one is reported as a warning.
-    let warnings = loaded.diagnostics.iter().filter(|d| d.code == "comment-not-at-top").count();
+    let warnings = loaded
+        .diagnostics
+        .iter()
+        .filter(|d| d.code == "comment-not-at-top")
+        .count();
     assert_eq!(warnings, 7, "{:?}", loaded.diagnostics);
 }

@@ -47,7 +47,14 @@ impl<W: Write> CsvWriter<W> {
         let _ = write!(l, "{},{}", frame.number, f64::from(frame.number) / self.fps);
         match frame.viseme {
             Some(Fap1::Viseme(v)) => {
-                let _ = write!(l, ",{},{},{},{}", v.select1, v.select2, v.blend, u8::from(v.def));
+                let _ = write!(
+                    l,
+                    ",{},{},{},{}",
+                    v.select1,
+                    v.select2,
+                    v.blend,
+                    u8::from(v.def)
+                );
             }
             _ => l.push_str(",,,,"),
         }

@@ -26,7 +26,12 @@ pub enum Dialect {
 
 impl Dialect {
     /// All dialects.
-    pub const ALL: [Dialect; 4] = [Dialect::Xface, Dialect::XfaceOld, Dialect::Greta, Dialect::Vreng];
+    pub const ALL: [Dialect; 4] = [
+        Dialect::Xface,
+        Dialect::XfaceOld,
+        Dialect::Greta,
+        Dialect::Vreng,
+    ];
 
     /// The name used on command lines and in reports (`xface`, `xface-old`, `greta`, `vreng`).
     pub const fn name(self) -> &'static str {

@@ -128,7 +128,9 @@ impl HighLevelField {
             | HighLevelField::ExpressionIntensity1
             | HighLevelField::ExpressionIntensity2 => 63,
             HighLevelField::ExpressionSelect1 | HighLevelField::ExpressionSelect2 => 6,
-            HighLevelField::VisemeDef | HighLevelField::InitFace | HighLevelField::ExpressionDef => 1,
+            HighLevelField::VisemeDef
+            | HighLevelField::InitFace
+            | HighLevelField::ExpressionDef => 1,
         }
     }
 }
@@ -165,7 +167,9 @@ pub enum FormatError {
     #[error("the declared frame count `{0}` is negative")]
     NegativeFrameCount(String),
     /// The header name has spaces, which the dialect's readers split into fields.
-    #[error("the name `{0}` contains spaces; Xface and VREng read it as several header fields (only Greta allows this)")]
+    #[error(
+        "the name `{0}` contains spaces; Xface and VREng read it as several header fields (only Greta allows this)"
+    )]
     NameHasSpaces(String),
     /// A mask entry is not an integer.
     #[error("mask entry {slot} (FAP {fap}) is `{token}`; expected 0 or 1")]
@@ -198,7 +202,9 @@ pub enum FormatError {
     #[error("the frame number {0} is negative")]
     NegativeFrameNumber(String),
     /// The frame number is outside the declared range.
-    #[error("frame number {number} is outside 0..{declared} (the header declares {declared} frames){hint}")]
+    #[error(
+        "frame number {number} is outside 0..{declared} (the header declares {declared} frames){hint}"
+    )]
     FrameOutOfRange {
         /// The frame number.
         number: u64,
@@ -214,7 +220,9 @@ pub enum FormatError {
         number: u32,
     },
     /// The value line does not hold as many values as the mask promises.
-    #[error("the value line has {found} value(s) after the frame number; the mask needs {expected}{detail}")]
+    #[error(
+        "the value line has {found} value(s) after the frame number; the mask needs {expected}{detail}"
+    )]
     ValueCount {
         /// Values the mask needs.
         expected: usize,
@@ -289,7 +297,9 @@ pub enum LimitError {
         max: usize,
     },
     /// The header name is longer than `max_name_len`.
-    #[error("the name is {len} bytes long; the limit is {max} (Xface overflows its 255-byte buffer)")]
+    #[error(
+        "the name is {len} bytes long; the limit is {max} (Xface overflows its 255-byte buffer)"
+    )]
     NameTooLong {
         /// Its length.
         len: usize,
@@ -331,7 +341,9 @@ impl LimitError {
 #[non_exhaustive]
 pub enum UsageError {
     /// FAP 1/2 is in a form the target dialect cannot write.
-    #[error("frame {frame}: FAP {fap} is {form}, which the {dialect} dialect cannot write; drop FAP 1/2 or choose {other}")]
+    #[error(
+        "frame {frame}: FAP {fap} is {form}, which the {dialect} dialect cannot write; drop FAP 1/2 or choose {other}"
+    )]
     HighLevelForm {
         /// The frame number.
         frame: u32,
@@ -421,10 +433,14 @@ impl fmt::Display for Diagnostic {
 #[non_exhaustive]
 pub enum Warning {
     /// A `#` line that Xface 1.0 would reject.
-    #[error("comment line after the start of the file; Xface 1.0 only skips `#` lines at the very top and fails to open this file")]
+    #[error(
+        "comment line after the start of the file; Xface 1.0 only skips `#` lines at the very top and fails to open this file"
+    )]
     CommentNotAtTop,
     /// A mask entry other than 0 and 1.
-    #[error("mask entry for FAP {fap} is {value}; read as present (Xface treats any non-zero value so), but writers use 0 and 1")]
+    #[error(
+        "mask entry for FAP {fap} is {value}; read as present (Xface treats any non-zero value so), but writers use 0 and 1"
+    )]
     MaskNotBinary {
         /// The FAP.
         fap: FapId,
@@ -440,7 +456,9 @@ pub enum Warning {
         previous: u32,
     },
     /// Fewer frames than declared.
-    #[error("the header declares {declared} frames but the file has {found}; Xface plays the missing ones as the neutral face")]
+    #[error(
+        "the header declares {declared} frames but the file has {found}; Xface plays the missing ones as the neutral face"
+    )]
     FewerFrames {
         /// Declared.
         declared: u64,
@@ -462,7 +480,9 @@ pub enum Warning {
     #[error("version {0} is unusual: VREng reads only 2.0 and 2.1 (Xface does not check)")]
     UnusualVersion(String),
     /// The frames are numbered from 1.
-    #[error("frame {0} equals the declared count: the file numbers its frames from 1 (VREng style); Xface writes past its frame table here")]
+    #[error(
+        "frame {0} equals the declared count: the file numbers its frames from 1 (VREng style); Xface writes past its frame table here"
+    )]
     OneBasedFrames(u64),
 }
 
@@ -483,6 +503,11 @@ impl Warning {
 
     /// This warning at `pos` as a diagnostic.
     pub fn at(&self, pos: Pos) -> Diagnostic {
-        Diagnostic { severity: Severity::Warning, pos, code: self.code(), message: self.to_string() }
+        Diagnostic {
+            severity: Severity::Warning,
+            pos,
+            code: self.code(),
+            message: self.to_string(),
+        }
     }
 }

@@ -50,7 +50,10 @@ pub fn inner_outer(frame: &mut Frame, rules: FillRules) -> usize {
 /// Copies a present left/right FAP to its missing other side (standard decoder rule; Xface
 /// does not do this). Returns how many values were filled in.
 pub fn left_right(frame: &mut Frame) -> usize {
-    LEFT_RIGHT_PAIRS.iter().map(|&(l, r)| copy_missing(frame, id(l), id(r))).sum()
+    LEFT_RIGHT_PAIRS
+        .iter()
+        .map(|&(l, r)| copy_missing(frame, id(l), id(r)))
+        .sum()
 }
 
 fn copy_missing(frame: &mut Frame, a: FapId, b: FapId) -> usize {
@@ -96,8 +99,16 @@ mod tests {
         assert_eq!(inner_outer(&mut f, FillRules::Xface), 3);
         assert_eq!(f.get(id(52)), Some(-46.0));
         assert_eq!(f.get(id(57)), Some(-48.0));
-        assert_eq!(f.get(id(4)), Some(2.0), "a present zero counts as missing in Xface");
-        assert_eq!(f.get(id(13)), None, "outer to inner corner copies are off in Xface");
+        assert_eq!(
+            f.get(id(4)),
+            Some(2.0),
+            "a present zero counts as missing in Xface"
+        );
+        assert_eq!(
+            f.get(id(13)),
+            None,
+            "outer to inner corner copies are off in Xface"
+        );
     }
 
     #[test]

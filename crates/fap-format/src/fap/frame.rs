@@ -10,6 +10,11 @@ impl FapMask {
     /// No FAP.
     pub const EMPTY: FapMask = FapMask(0);
 
+    /// The mask with these bits (bit `index` for `FapId::index`); bits above 67 are dropped.
+    pub(crate) const fn from_bits(bits: u128) -> FapMask {
+        FapMask(bits & ((1u128 << FapId::COUNT) - 1))
+    }
+
     /// True if `fap` is in the mask.
     pub const fn contains(self, fap: FapId) -> bool {
         self.0 & (1u128 << fap.index()) != 0
@@ -44,14 +49,17 @@ impl FapMask {
             }
             let index = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            Some(FapId::from_index(index))
+            // The mask only ever holds bits 0..68.
+            FapId::new(index as u8 + 1)
         })
     }
 }
 
 impl std::fmt::Debug for FapMask {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_set().entries(self.iter().map(|id| id.number())).finish()
+        f.debug_set()
+            .entries(self.iter().map(|id| id.number()))
+            .finish()
     }
 }
 
@@ -152,13 +160,27 @@ impl Frame {
         self.values[fap.index()]
     }
 
+    /// Sets the low-level FAPs of `mask` (which holds no FAP 1/2) to `values`, in order.
+    #[inline]
+    pub(crate) fn set_all(&mut self, mask: FapMask, values: &[i32]) {
+        self.mask = mask;
+        for (fap, v) in mask.iter().zip(values) {
+            // |v| < 10^9: the conversion rounds exactly like parsing the digits.
+            self.values[fap.index()] = *v as f32;
+        }
+    }
+
     /// Sets a low-level FAP and marks it present.
     ///
     /// # Panics
     /// If `fap` is FAP 1 or FAP 2, which are not numbers; set [`Frame::viseme`] or
     /// [`Frame::expression`] instead.
+    #[inline]
     pub fn set(&mut self, fap: FapId, value: f32) {
-        assert!(!fap.is_high_level(), "FAP 1 and 2 are set through Frame::viseme/expression");
+        assert!(
+            !fap.is_high_level(),
+            "FAP 1 and 2 are set through Frame::viseme/expression"
+        );
         self.values[fap.index()] = value;
         self.mask.insert(fap);
     }
@@ -241,7 +263,10 @@ mod tests {
         for n in [68, 3, 1, 40] {
             m.insert(id(n));
         }
-        assert_eq!(m.iter().map(FapId::number).collect::<Vec<_>>(), [1, 3, 40, 68]);
+        assert_eq!(
+            m.iter().map(FapId::number).collect::<Vec<_>>(),
+            [1, 3, 40, 68]
+        );
         assert_eq!(m.len(), 4);
         m.remove(id(40));
         assert!(!m.contains(id(40)) && m.contains(id(68)));
@@ -259,7 +284,10 @@ mod tests {
         f.remove(id(68));
         assert!(f.is_integral());
         assert_eq!(f.value_or_zero(id(68)), 0.0);
-        f.viseme = Some(Fap1::Viseme(Viseme { select1: 1, ..Viseme::default() }));
+        f.viseme = Some(Fap1::Viseme(Viseme {
+            select1: 1,
+            ..Viseme::default()
+        }));
         assert!(f.contains(FapId::VISEME) && f.mask().contains(FapId::VISEME));
         assert_eq!(f.xface_slots()[0], 1.0);
     }

@@ -96,14 +96,23 @@ impl Serialize for FrameJson<'_> {
         m.serialize_entry("frame", &f.number)?;
         m.serialize_entry("faps", &Faps(f))?;
         match f.viseme {
-            Some(Fap1::Viseme(v)) => m.serialize_entry("viseme", &[v.select1, v.select2, v.blend, u8::from(v.def)])?,
+            Some(Fap1::Viseme(v)) => {
+                m.serialize_entry("viseme", &[v.select1, v.select2, v.blend, u8::from(v.def)])?
+            }
             Some(Fap1::Single(v)) => m.serialize_entry("viseme", &Num(v))?,
             None => {}
         }
         match f.expression {
             Some(Fap2::Expression(e)) => m.serialize_entry(
                 "expression",
-                &[e.select1, e.intensity1, e.select2, e.intensity2, u8::from(e.init_face), u8::from(e.def)],
+                &[
+                    e.select1,
+                    e.intensity1,
+                    e.select2,
+                    e.intensity2,
+                    u8::from(e.init_face),
+                    u8::from(e.def),
+                ],
             )?,
             Some(Fap2::Single(v)) => m.serialize_entry("expression", &Num(v))?,
             None => {}
@@ -138,7 +147,8 @@ impl<W: Write> JsonWriter<W> {
     /// # Errors
     /// I/O errors.
     pub fn write_frame(&mut self, frame: &Frame) -> io::Result<()> {
-        self.out.write_all(if self.first { b"\n" } else { b",\n" })?;
+        self.out
+            .write_all(if self.first { b"\n" } else { b",\n" })?;
         self.first = false;
         serde_json::to_writer(&mut self.out, &FrameJson(frame))?;
         Ok(())
@@ -192,8 +202,11 @@ pub struct JsonError {
 /// that is not a low-level FAP number, a value that is not a finite number, or FAP 1/2
 /// fields out of range.
 pub fn from_reader<R: Read>(input: R) -> Result<Stream, JsonError> {
-    let doc: StreamDoc = serde_json::from_reader(input)
-        .map_err(|e| JsonError { line: e.line(), column: e.column(), message: strip_position(&e) })?;
+    let doc: StreamDoc = serde_json::from_reader(input).map_err(|e| JsonError {
+        line: e.line(),
+        column: e.column(),
+        message: strip_position(&e),
+    })?;
     let header = Header {
         version: doc.header.version,
         name: doc.header.name,
@@ -215,7 +228,11 @@ pub fn from_reader<R: Read>(input: R) -> Result<Stream, JsonError> {
             frame
         })
         .collect();
-    Ok(Stream { header, frames, trailing_comments: doc.trailing_comments })
+    Ok(Stream {
+        header,
+        frames,
+        trailing_comments: doc.trailing_comments,
+    })
 }
 
 fn strip_position(e: &serde_json::Error) -> String {
@@ -271,7 +288,9 @@ impl<'de> Deserialize<'de> for FapKey {
             .and_then(FapId::new)
             .filter(|f| !f.is_high_level())
             .map(FapKey)
-            .ok_or_else(|| de::Error::custom(format!("`{s}` is not a low-level FAP number (3 to 68)")))
+            .ok_or_else(|| {
+                de::Error::custom(format!("`{s}` is not a low-level FAP number (3 to 68)"))
+            })
     }
 }
 
@@ -283,13 +302,19 @@ impl<'de> Deserialize<'de> for Finite {
         if v.is_finite() {
             Ok(Finite(v))
         } else {
-            Err(de::Error::custom("a FAP value must be a finite 32-bit number"))
+            Err(de::Error::custom(
+                "a FAP value must be a finite 32-bit number",
+            ))
         }
     }
 }
 
 /// FAP 1 or 2 as JSON: a number, or an array of integer fields with maxima.
-fn high_level<'de, D: Deserializer<'de>>(d: D, what: &'static str, max: &'static [u8]) -> Result<Result<Vec<u8>, f32>, D::Error> {
+fn high_level<'de, D: Deserializer<'de>>(
+    d: D,
+    what: &'static str,
+    max: &'static [u8],
+) -> Result<Result<Vec<u8>, f32>, D::Error> {
     struct V {
         what: &'static str,
         max: &'static [u8],
@@ -297,11 +322,20 @@ fn high_level<'de, D: Deserializer<'de>>(d: D, what: &'static str, max: &'static
     impl<'de> Visitor<'de> for V {
         type Value = Result<Vec<u8>, f32>;
         fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-            write!(f, "the {} fields as an array of {} integers, or one number", self.what, self.max.len())
+            write!(
+                f,
+                "the {} fields as an array of {} integers, or one number",
+                self.what,
+                self.max.len()
+            )
         }
         fn visit_f64<E: de::Error>(self, v: f64) -> Result<Self::Value, E> {
             let f = v as f32;
-            if f.is_finite() { Ok(Err(f)) } else { Err(E::custom("a FAP value must be a finite 32-bit number")) }
+            if f.is_finite() {
+                Ok(Err(f))
+            } else {
+                Err(E::custom("a FAP value must be a finite 32-bit number"))
+            }
         }
         fn visit_i64<E: de::Error>(self, v: i64) -> Result<Self::Value, E> {
             self.visit_f64(v as f64)
@@ -314,15 +348,30 @@ fn high_level<'de, D: Deserializer<'de>>(d: D, what: &'static str, max: &'static
             while let Some(v) = seq.next_element::<u64>()? {
                 let i = out.len();
                 let Some(&max) = self.max.get(i) else {
-                    return Err(de::Error::custom(format!("{} takes {} fields", self.what, self.max.len())));
+                    return Err(de::Error::custom(format!(
+                        "{} takes {} fields",
+                        self.what,
+                        self.max.len()
+                    )));
                 };
                 match u8::try_from(v) {
                     Ok(v) if v <= max => out.push(v),
-                    _ => return Err(de::Error::custom(format!("{} field {} is {v}; the largest is {max}", self.what, i + 1))),
+                    _ => {
+                        return Err(de::Error::custom(format!(
+                            "{} field {} is {v}; the largest is {max}",
+                            self.what,
+                            i + 1
+                        )));
+                    }
                 }
             }
             if out.len() != self.max.len() {
-                return Err(de::Error::custom(format!("{} takes {} fields, found {}", self.what, self.max.len(), out.len())));
+                return Err(de::Error::custom(format!(
+                    "{} takes {} fields, found {}",
+                    self.what,
+                    self.max.len(),
+                    out.len()
+                )));
             }
             Ok(Ok(out))
         }
@@ -334,10 +383,17 @@ struct VisemeDoc(Fap1);
 
 impl<'de> Deserialize<'de> for VisemeDoc {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        Ok(VisemeDoc(match high_level(d, "viseme", &[14, 14, 63, 1])? {
-            Ok(f) => Fap1::Viseme(Viseme { select1: f[0], select2: f[1], blend: f[2], def: f[3] == 1 }),
-            Err(v) => Fap1::Single(v),
-        }))
+        Ok(VisemeDoc(
+            match high_level(d, "viseme", &[14, 14, 63, 1])? {
+                Ok(f) => Fap1::Viseme(Viseme {
+                    select1: f[0],
+                    select2: f[1],
+                    blend: f[2],
+                    def: f[3] == 1,
+                }),
+                Err(v) => Fap1::Single(v),
+            },
+        ))
     }
 }
 
@@ -345,17 +401,19 @@ struct ExpressionDoc(Fap2);
 
 impl<'de> Deserialize<'de> for ExpressionDoc {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        Ok(ExpressionDoc(match high_level(d, "expression", &[6, 63, 6, 63, 1, 1])? {
-            Ok(f) => Fap2::Expression(Expression {
-                select1: f[0],
-                intensity1: f[1],
-                select2: f[2],
-                intensity2: f[3],
-                init_face: f[4] == 1,
-                def: f[5] == 1,
-            }),
-            Err(v) => Fap2::Single(v),
-        }))
+        Ok(ExpressionDoc(
+            match high_level(d, "expression", &[6, 63, 6, 63, 1, 1])? {
+                Ok(f) => Fap2::Expression(Expression {
+                    select1: f[0],
+                    intensity1: f[1],
+                    select2: f[2],
+                    intensity2: f[3],
+                    init_face: f[4] == 1,
+                    def: f[5] == 1,
+                }),
+                Err(v) => Fap2::Single(v),
+            },
+        ))
     }
 }
 
@@ -368,15 +426,29 @@ mod tests {
         a.set(FapId::new(3).expect("valid"), 10.0);
         a.set(FapId::new(4).expect("valid"), -154.8);
         let mut b = Frame::new(1);
-        b.viseme = Some(Fap1::Viseme(Viseme { select1: 1, select2: 0, blend: 63, def: false }));
-        b.expression = Some(Fap2::Expression(Expression { select1: 1, intensity1: 40, ..Expression::default() }));
+        b.viseme = Some(Fap1::Viseme(Viseme {
+            select1: 1,
+            select2: 0,
+            blend: 63,
+            def: false,
+        }));
+        b.expression = Some(Fap2::Expression(Expression {
+            select1: 1,
+            intensity1: 40,
+            ..Expression::default()
+        }));
         b.comments = vec![" joy".into()];
-        Stream { header: Header::new("demo", 25.0, 2), frames: vec![a, b], trailing_comments: vec![] }
+        Stream {
+            header: Header::new("demo", 25.0, 2),
+            frames: vec![a, b],
+            trailing_comments: vec![],
+        }
     }
 
     #[test]
     fn documented_shape() {
-        let text = String::from_utf8(to_writer(Vec::new(), &sample()).expect("in memory")).expect("utf8");
+        let text =
+            String::from_utf8(to_writer(Vec::new(), &sample()).expect("in memory")).expect("utf8");
         insta::assert_snapshot!(text, @r###"
         {"header":{"version":"2.1","name":"demo","fps":25,"frames":2},"frames":[
         {"frame":0,"faps":{"3":10,"4":-154.8}},
@@ -389,9 +461,17 @@ mod tests {
     fn errors_carry_positions() {
         let bad = "{\"header\":{\"version\":\"2.1\",\"name\":\"x\",\"fps\":25,\"frames\":1},\n\"frames\":[{\"frame\":0,\"faps\":{\"70\":1}}]}";
         let e = from_reader(bad.as_bytes()).expect_err("70 is no FAP");
-        assert_eq!((e.line, e.message.as_str()), (2, "`70` is not a low-level FAP number (3 to 68)"));
+        assert_eq!(
+            (e.line, e.message.as_str()),
+            (2, "`70` is not a low-level FAP number (3 to 68)")
+        );
         let bad = "{\"header\":{\"version\":\"2.1\",\"name\":\"x\",\"fps\":25,\"frames\":1},\"frames\":[{\"frame\":0,\"viseme\":[15,0,0,0]}]}";
         let e = from_reader(bad.as_bytes()).expect_err("15 is out of range");
-        assert!(e.message.contains("viseme field 1 is 15; the largest is 14"), "{}", e.message);
+        assert!(
+            e.message
+                .contains("viseme field 1 is 15; the largest is 14"),
+            "{}",
+            e.message
+        );
     }
 }

@@ -21,7 +21,12 @@ pub struct Limits {
 
 impl Default for Limits {
     fn default() -> Self {
-        Limits { max_line_len: 65_536, max_name_len: 254, max_frames: 10_000_000, max_comments: 10_000 }
+        Limits {
+            max_line_len: 65_536,
+            max_name_len: 254,
+            max_frames: 10_000_000,
+            max_comments: 10_000,
+        }
     }
 }
 

@@ -27,7 +27,14 @@ pub(crate) struct LineSource<R> {
 
 impl<R: BufRead> LineSource<R> {
     pub(crate) fn new(inner: R, max_len: usize) -> Self {
-        LineSource { inner, buf: Vec::with_capacity(256), max_len, line: 0, offset: 0, next_offset: 0 }
+        LineSource {
+            inner,
+            buf: Vec::with_capacity(256),
+            max_len,
+            line: 0,
+            offset: 0,
+            next_offset: 0,
+        }
     }
 
     /// The current line without its line end (`\n` or `\r\n`).
@@ -111,14 +118,19 @@ impl<R: BufRead> LineSource<R> {
 mod tests {
     use super::*;
 
-    fn lines(input: &[u8], max: usize) -> Vec<Result<(u32, u64, Vec<u8>), ()>> {
+    /// A line read: its number, offset and bytes; `None` for a line over the limit.
+    type Read = Option<(u32, u64, Vec<u8>)>;
+
+    fn lines(input: &[u8], max: usize) -> Vec<Read> {
         let mut src = LineSource::new(io::BufReader::with_capacity(3, input), max);
         let mut out = Vec::new();
         loop {
             match src.next_line().expect("in-memory read") {
                 Next::Eof => break,
-                Next::TooLong => out.push(Err(())),
-                Next::Line => out.push(Ok((src.line_number(), src.offset(), src.line().to_vec()))),
+                Next::TooLong => out.push(None),
+                Next::Line => {
+                    out.push(Some((src.line_number(), src.offset(), src.line().to_vec())))
+                }
             }
         }
         out
@@ -130,10 +142,10 @@ mod tests {
         assert_eq!(
             got,
             vec![
-                Ok((1, 0, b"ab".to_vec())),
-                Ok((2, 4, b"cd".to_vec())),
-                Ok((3, 7, b"".to_vec())),
-                Ok((4, 8, b"last".to_vec()))
+                Some((1, 0, b"ab".to_vec())),
+                Some((2, 4, b"cd".to_vec())),
+                Some((3, 7, b"".to_vec())),
+                Some((4, 8, b"last".to_vec()))
             ]
         );
     }
@@ -141,6 +153,6 @@ mod tests {
     #[test]
     fn long_lines_are_skipped_not_buffered() {
         let got = lines(b"0123456789abc\nok\n", 5);
-        assert_eq!(got, vec![Err(()), Ok((2, 14, b"ok".to_vec()))]);
+        assert_eq!(got, vec![None, Some((2, 14, b"ok".to_vec()))]);
     }
 }

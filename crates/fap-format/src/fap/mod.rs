@@ -22,7 +22,9 @@ pub mod resample;
 pub mod scale;
 
 pub use dialect::{Dialect, ParseDialectError};
-pub use error::{Diagnostic, Error, FormatError, HighLevelField, LimitError, Severity, UsageError, Warning};
+pub use error::{
+    Diagnostic, Error, FormatError, HighLevelField, LimitError, Severity, UsageError, Warning,
+};
 pub use frame::{Expression, Fap1, Fap2, FapMask, Frame, Viseme};
 pub use header::Header;
 pub use limits::Limits;

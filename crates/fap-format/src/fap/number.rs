@@ -63,7 +63,7 @@ pub(crate) enum Int {
     /// Digits, but too many for 64 bits.
     Overflow { negative: bool },
     /// Not an integer.
-    NotInt,
+    NotAnInteger,
 }
 
 /// Reads `[+-]digits` as an integer.
@@ -75,13 +75,13 @@ pub(crate) fn parse_int(tok: &[u8]) -> Int {
         _ => (false, tok),
     };
     if digits.is_empty() {
-        return Int::NotInt;
+        return Int::NotAnInteger;
     }
     let mut v: i64 = 0;
     for &b in digits {
         let d = b.wrapping_sub(b'0');
         if d > 9 {
-            return Int::NotInt;
+            return Int::NotAnInteger;
         }
         v = match v.checked_mul(10).and_then(|v| v.checked_add(i64::from(d))) {
             Some(v) => v,
@@ -89,7 +89,7 @@ pub(crate) fn parse_int(tok: &[u8]) -> Int {
                 if digits.iter().all(u8::is_ascii_digit) {
                     return Int::Overflow { negative };
                 }
-                return Int::NotInt;
+                return Int::NotAnInteger;
             }
         };
     }
@@ -115,7 +115,9 @@ pub(crate) fn parse_value(tok: &[u8]) -> Result<f32, BadValue> {
         // |v| < 10^8 here, so i32 holds it and the conversion rounds like a decimal parse.
         return Ok(v as i32 as f32);
     }
-    let numeric = tok.iter().all(|b| b.is_ascii_digit() || matches!(b, b'+' | b'-' | b'.' | b'e' | b'E'));
+    let numeric = tok
+        .iter()
+        .all(|b| b.is_ascii_digit() || matches!(b, b'+' | b'-' | b'.' | b'e' | b'E'));
     let text = std::str::from_utf8(tok).map_err(|_| BadValue::NotNumber)?;
     if !numeric {
         let lower = text.trim_start_matches(['+', '-']).to_ascii_lowercase();
@@ -126,7 +128,11 @@ pub(crate) fn parse_value(tok: &[u8]) -> Result<f32, BadValue> {
         });
     }
     let v: f32 = text.parse().map_err(|_| BadValue::NotNumber)?;
-    if v.is_finite() { Ok(v) } else { Err(BadValue::NonFinite) }
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(BadValue::NonFinite)
+    }
 }
 
 #[cfg(test)]
@@ -135,8 +141,13 @@ mod tests {
 
     #[test]
     fn tokens_with_offsets() {
-        let got: Vec<_> = Tokens::new(b" 0\t1  -2\r").map(|(i, t)| (i, t.to_vec())).collect();
-        assert_eq!(got, vec![(1, b"0".to_vec()), (3, b"1".to_vec()), (6, b"-2".to_vec())]);
+        let got: Vec<_> = Tokens::new(b" 0\t1  -2\r")
+            .map(|(i, t)| (i, t.to_vec()))
+            .collect();
+        assert_eq!(
+            got,
+            vec![(1, b"0".to_vec()), (3, b"1".to_vec()), (6, b"-2".to_vec())]
+        );
         assert_eq!(count_tokens(b" 0\t1  -2\r"), 3);
         assert_eq!(count_tokens(b""), 0);
     }
@@ -146,10 +157,16 @@ mod tests {
         assert_eq!(parse_int(b"0"), Int::Value(0));
         assert_eq!(parse_int(b"-17"), Int::Value(-17));
         assert_eq!(parse_int(b"+5"), Int::Value(5));
-        assert_eq!(parse_int(b"99999999999999999999"), Int::Overflow { negative: false });
-        assert_eq!(parse_int(b"-99999999999999999999"), Int::Overflow { negative: true });
+        assert_eq!(
+            parse_int(b"99999999999999999999"),
+            Int::Overflow { negative: false }
+        );
+        assert_eq!(
+            parse_int(b"-99999999999999999999"),
+            Int::Overflow { negative: true }
+        );
         for bad in [&b""[..], b"-", b"1.0", b"abc", b"1e3", b"0x10"] {
-            assert_eq!(parse_int(bad), Int::NotInt, "{bad:?}");
+            assert_eq!(parse_int(bad), Int::NotAnInteger, "{bad:?}");
         }
     }
 
@@ -166,5 +183,319 @@ mod tests {
         assert_eq!(parse_value(b"1,5"), Err(BadValue::NotNumber));
         assert_eq!(parse_value(b"abc"), Err(BadValue::NotNumber));
         assert_eq!(parse_value(b"1.2.3"), Err(BadValue::NotNumber));
+    }
+}
+
+/// Decodes a mask in the canonical layout (one `0`/`1` per entry, single spaces, optional
+/// trailing white space). Returns the bits of the `n` entries, or `None` when the line has
+/// any other layout (the general parser handles it).
+///
+/// Four entries are checked and gathered per 64-bit word: the entry bytes sit at even
+/// offsets, and one multiply moves their low bits next to each other.
+#[inline]
+pub(crate) fn canonical_mask(line: &[u8], n: usize) -> Option<u128> {
+    const CAP: usize = 144;
+    let mut end = line.len();
+    while end > 0 && is_space(line[end - 1]) {
+        end -= 1;
+    }
+    if n == 0 || 2 * n > CAP || end != 2 * n - 1 {
+        return None;
+    }
+    // The line, padded with "0 " pairs, so every word has the same shape.
+    let mut buf = [0u8; CAP];
+    for pair in buf.chunks_exact_mut(2) {
+        pair.copy_from_slice(b"0 ");
+    }
+    buf[..end].copy_from_slice(&line[..end]);
+    const ENTRY_LOW_BITS: u64 = 0x0001_0001_0001_0001;
+    const ENTRY_BYTES: u64 = 0x00FF_00FF_00FF_00FF;
+    const ZEROS: u64 = 0x0030_0030_0030_0030; // "0" in every entry byte
+    const SPACES: u64 = 0x2000_2000_2000_2000; // " " in every separator byte
+    const GATHER: u64 = 1 | (1 << 15) | (1 << 30) | (1 << 45);
+    let mut bits = 0u128;
+    let mut bad = 0u64;
+    for (j, chunk) in buf[..2 * n].chunks(8).enumerate() {
+        let mut word = [b' '; 8];
+        word[..chunk.len()].copy_from_slice(chunk);
+        if chunk.len() < 8 {
+            // The last, partial word: pad its missing entries with "0".
+            for k in (chunk.len()..8).step_by(2) {
+                word[k] = b'0';
+            }
+        }
+        let w = u64::from_le_bytes(word);
+        let entries = w & ENTRY_BYTES;
+        bad |= (entries ^ ZEROS) & !ENTRY_LOW_BITS;
+        bad |= (w & !ENTRY_BYTES) ^ SPACES;
+        let four = ((w & ENTRY_LOW_BITS).wrapping_mul(GATHER) >> 45) & 0xF;
+        bits |= u128::from(four) << (4 * j);
+    }
+    (bad == 0).then_some(bits & ((1u128 << n) - 1))
+}
+
+/// The longest line [`plain_integers`] takes; longer lines go the general way.
+const PLAIN_MAX: usize = 512;
+
+const ONES: u64 = 0x0101_0101_0101_0101;
+const HIGH: u64 = 0x8080_8080_8080_8080;
+
+/// The high bit of each byte of `w` that equals `c`, exactly (no carries between bytes).
+#[inline(always)]
+fn bytes_equal(w: u64, c: u8) -> u64 {
+    let t = w ^ (ONES * u64::from(c));
+    !(((t & !HIGH).wrapping_add(!HIGH)) | t) & HIGH
+}
+
+/// One bit per byte from the high bits of `flags` (byte k to bit k).
+#[inline(always)]
+fn gather_high_bits(flags: u64) -> u64 {
+    // Bit 8k moves to bit 56 + k; the other products land on distinct lower bits.
+    ((flags >> 7).wrapping_mul(0x0102_0408_1020_4080)) >> 56
+}
+
+/// Reads a line made only of plain integers (optional `-`, then 1 to 8 digits, 7 after a
+/// `-`) into `out`. Returns how many there are, or `None` if any token is anything else,
+/// there are more than `out` holds, or the line is longer than 512 bytes (the general
+/// parser handles those lines).
+///
+/// Two passes, both free of dependencies between tokens: first the separators (space, tab,
+/// CR) are found eight bytes at a time into a bitmask; then each token is located with bit
+/// operations on that mask and parsed from one 8-byte load (SWAR: the digits are checked
+/// with one add-and-mask and combined with three multiplies).
+///
+/// Not inlined: on its own the loops keep their state in registers.
+#[inline(never)]
+pub(crate) fn plain_integers(line: &[u8], out: &mut [i32]) -> Option<usize> {
+    let len = line.len();
+    if len > PLAIN_MAX {
+        return None;
+    }
+    // The words of the line, the last one padded with spaces, then one word of spaces to
+    // end the last token.
+    let full = len / 8;
+    let mut tail = [b' '; 16];
+    tail[..len - 8 * full].copy_from_slice(&line[8 * full..]);
+    let words = full + 2;
+    let word_at = |j: usize| -> u64 {
+        let mut b = [0u8; 8];
+        if j < full {
+            b.copy_from_slice(&line[8 * j..8 * j + 8]);
+        } else {
+            b.copy_from_slice(&tail[8 * (j - full)..8 * (j - full) + 8]);
+        }
+        u64::from_le_bytes(b)
+    };
+    let mut sep = [0u64; PLAIN_MAX / 64 + 1];
+    for j in 0..words {
+        let w = word_at(j);
+        let flags = bytes_equal(w, b' ') | bytes_equal(w, b'\t') | bytes_equal(w, b'\r');
+        sep[j / 8] |= gather_high_bits(flags) << (8 * (j % 8));
+    }
+    // The 8 bytes from `at`, padded with spaces past the end of the line.
+    let bytes_at = |at: usize| -> u64 {
+        if at + 8 <= len {
+            let mut b = [0u8; 8];
+            b.copy_from_slice(&line[at..at + 8]);
+            u64::from_le_bytes(b)
+        } else {
+            let mut b = [b' '; 8];
+            for (slot, byte) in b.iter_mut().zip(&line[at.min(len)..]) {
+                *slot = *byte;
+            }
+            u64::from_le_bytes(b)
+        }
+    };
+    let blocks = words.div_ceil(8);
+    let mut n = 0;
+    let mut carry_sep = 1u64; // the byte before the line counts as a separator
+    let mut pending_start: Option<usize> = None;
+    for (k, &s) in sep[..blocks].iter().enumerate() {
+        let prev = (s << 1) | carry_sep;
+        carry_sep = s >> 63;
+        let mut starts = !s & prev; // a token byte after a separator
+        let mut ends = s & !prev; // a separator after a token byte
+        let base = 64 * k;
+        while ends != 0 {
+            let end = base + ends.trailing_zeros() as usize;
+            ends &= ends - 1;
+            let start = match pending_start.take() {
+                Some(st) => st,
+                None => {
+                    let st = base + starts.trailing_zeros() as usize;
+                    starts &= starts.wrapping_sub(1);
+                    st
+                }
+            };
+            *out.get_mut(n)? = parse_token(bytes_at(start), end - start)?;
+            n += 1;
+        }
+        if starts != 0 {
+            // A token that continues into the next block.
+            pending_start = Some(base + starts.trailing_zeros() as usize);
+        }
+    }
+    Some(n)
+}
+
+/// Parses the token of `token_len` bytes at the start of `word` (first byte lowest) as
+/// `[-]digits`.
+#[inline(always)]
+fn parse_token(word: u64, token_len: usize) -> Option<i32> {
+    let neg = (word & 0xFF) as u8 == b'-';
+    let sign_len = usize::from(neg);
+    let digits = token_len.wrapping_sub(sign_len);
+    if digits == 0 || digits > 8 - sign_len {
+        return None;
+    }
+    let x = (word >> (8 * sign_len)) ^ (ONES * u64::from(b'0'));
+    // A byte is a digit iff it is 0..=9 now. Adding 0x76 sets the high bit of any byte
+    // >= 10; bytes >= 0x80 already have it. Carries only start at a flagged byte, so the
+    // bytes before the first flagged one are exact.
+    let flags = (x | x.wrapping_add(ONES * 0x76)) & HIGH;
+    let keep = if digits == 8 {
+        u64::MAX
+    } else {
+        (1u64 << (8 * digits)) - 1
+    };
+    if flags & keep != 0 {
+        return None;
+    }
+    // Move the digits to the top bytes (zeros in front are leading zeros), then combine
+    // pairs and quads (and octets for more than four digits).
+    let v = if digits <= 4 {
+        let mut d = (x as u32) << (8 * (4 - digits));
+        d = (d & 0x0F0F_0F0F).wrapping_mul(2561) >> 8;
+        d = (d & 0x00FF_00FF).wrapping_mul(6_553_601) >> 16;
+        d as i32
+    } else {
+        let mut d = x << (8 * (8 - digits));
+        d = (d & 0x0F0F_0F0F_0F0F_0F0F).wrapping_mul(2561) >> 8;
+        d = (d & 0x00FF_00FF_00FF_00FF).wrapping_mul(6_553_601) >> 16;
+        d = (d & 0x0000_FFFF_0000_FFFF).wrapping_mul(42_949_672_960_001) >> 32;
+        d as i32
+    };
+    Some(if neg { -v } else { v })
+}
+
+/// Appends the decimal form of `v` to `out`, without going through `fmt`.
+#[inline]
+pub(crate) fn push_int(out: &mut Vec<u8>, v: i64) {
+    let mut buf = [0u8; 20];
+    let mut i = buf.len();
+    let mut u = v.unsigned_abs();
+    loop {
+        i -= 1;
+        buf[i] = b'0' + (u % 10) as u8;
+        u /= 10;
+        if u == 0 {
+            break;
+        }
+    }
+    if v < 0 {
+        out.push(b'-');
+    }
+    out.extend_from_slice(&buf[i..]);
+}
+
+#[cfg(test)]
+mod fast_path_tests {
+    use super::*;
+
+    #[test]
+    fn canonical_masks() {
+        let line = "0 1 ".repeat(34);
+        let bits = canonical_mask(line.as_bytes(), 68).expect("canonical");
+        assert_eq!(bits.count_ones(), 34);
+        assert_eq!(bits & 0b11, 0b10);
+        assert_eq!(canonical_mask(line.trim_end().as_bytes(), 68), Some(bits));
+        assert_eq!(canonical_mask(b"0  1", 2), None);
+        assert_eq!(canonical_mask(b"0 2", 2), None);
+        assert_eq!(canonical_mask(b"0\t1", 2), None);
+        assert_eq!(canonical_mask(b"0 1 0", 2), None);
+    }
+
+    #[test]
+    fn plain_integer_lines() {
+        let mut out = [0i32; 4];
+        assert_eq!(plain_integers(b"0 10 -7 3 ", &mut out), Some(4));
+        assert_eq!(out, [0, 10, -7, 3]);
+        assert_eq!(plain_integers(b"0 1 2 3 4", &mut out), None, "too many");
+        assert_eq!(plain_integers(b"0 1.5", &mut out), None);
+        assert_eq!(plain_integers(b"0 -", &mut out), None);
+        assert_eq!(plain_integers(b"0 1234567890", &mut out), None);
+        assert_eq!(
+            plain_integers(b"0 123456789", &mut out),
+            None,
+            "nine digits go the general way"
+        );
+        assert_eq!(plain_integers(b"12345678 -8765432 7", &mut out), Some(3));
+        assert_eq!(out[..3], [12345678, -8765432, 7]);
+        assert_eq!(
+            plain_integers(b"1 -87654321", &mut out),
+            None,
+            "eight digits after a sign go the general way"
+        );
+        assert_eq!(
+            plain_integers(b"12345678", &mut out),
+            Some(1),
+            "eight digits filling the word at the end"
+        );
+        assert_eq!(plain_integers(b"12345678 1", &mut out), Some(2));
+        assert_eq!(out[..2], [12345678, 1]);
+        assert_eq!(plain_integers(b"-5 10000000 0 99 ", &mut out), Some(4));
+        assert_eq!(out, [-5, 10000000, 0, 99]);
+        assert_eq!(plain_integers(b"1 2 3e5 4", &mut out), None);
+        assert_eq!(plain_integers(b"1 2 3\xff4 4", &mut out), None);
+        assert_eq!(plain_integers(b"1 --2", &mut out), None);
+        assert_eq!(plain_integers(b"1 +2", &mut out), None);
+        assert_eq!(plain_integers(b"", &mut out), Some(0));
+        assert_eq!(plain_integers(b"  \t ", &mut out), Some(0));
+        assert_eq!(plain_integers(b"\t5\t-6\r", &mut out), Some(2));
+        assert_eq!(out[..2], [5, -6]);
+        assert_eq!(
+            plain_integers(b"1\x0b2", &mut out),
+            None,
+            "other white space goes the general way"
+        );
+        // Tokens across the 64-byte blocks of the separator mask.
+        let long: String = (0..4).map(|k| format!("{}{k}", " ".repeat(60))).collect();
+        assert_eq!(plain_integers(long.as_bytes(), &mut out), Some(4));
+        assert_eq!(out, [0, 1, 2, 3]);
+        let straddle = format!("{}12345678 7", " ".repeat(60));
+        assert_eq!(plain_integers(straddle.as_bytes(), &mut out), Some(2));
+        assert_eq!(out[..2], [12345678, 7]);
+        assert_eq!(
+            plain_integers(" 1".repeat(300).as_bytes(), &mut out),
+            None,
+            "longer than 512 bytes"
+        );
+    }
+
+    /// The SWAR path agrees with the plain parser on every token shape it accepts.
+    #[test]
+    fn swar_matches_scalar_parsing() {
+        let mut seed = 7u64;
+        for _ in 0..20_000 {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let negative = seed & 1 == 1;
+            let digits = 1 + (seed >> 60) as u32 % if negative { 7 } else { 8 };
+            let v = ((seed >> 8) % 10u64.pow(digits)) as i64 * if negative { -1 } else { 1 };
+            let line = format!("{v} {v}      ");
+            let mut out = [0i32; 2];
+            assert_eq!(plain_integers(line.as_bytes(), &mut out), Some(2), "{line}");
+            assert_eq!(out, [v as i32, v as i32], "{line}");
+        }
+    }
+
+    #[test]
+    fn integers_print_like_display() {
+        for v in [0i64, 7, -7, 10, 1234567, -9_000_000_000, i64::MIN, i64::MAX] {
+            let mut out = Vec::new();
+            push_int(&mut out, v);
+            assert_eq!(String::from_utf8(out).expect("ascii"), v.to_string());
+        }
     }
 }

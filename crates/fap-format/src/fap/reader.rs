@@ -101,6 +101,10 @@ pub struct Reader<R> {
     done: bool,
     errors: usize,
     warned_not_binary: bool,
+    /// The last mask line in the canonical layout and its mask: consecutive frames usually
+    /// repeat it, and a byte comparison is cheaper than decoding.
+    last_mask_line: Vec<u8>,
+    last_mask: FapMask,
 }
 
 impl<R: BufRead> Reader<R> {
@@ -125,7 +129,11 @@ impl<R: BufRead> Reader<R> {
             dialect: opts.dialect.unwrap_or_default(),
             detecting: opts.dialect.is_none(),
             high_level: opts.dialect.map(|d| {
-                if d.compound_high_level() { HighLevelForm::Compound } else { HighLevelForm::Single }
+                if d.compound_high_level() {
+                    HighLevelForm::Compound
+                } else {
+                    HighLevelForm::Single
+                }
             }),
             diagnostics: Vec::new(),
             seen: FrameSet::default(),
@@ -135,6 +143,8 @@ impl<R: BufRead> Reader<R> {
             done: false,
             errors: 0,
             warned_not_binary: false,
+            last_mask_line: Vec::new(),
+            last_mask: FapMask::EMPTY,
         };
         reader.read_header()?;
         Ok(reader)
@@ -213,7 +223,11 @@ impl<R: BufRead> Reader<R> {
         } else {
             String::from_utf8_lossy(prefix).chars().count()
         };
-        Pos::new(self.src.line_number(), u32::try_from(column).unwrap_or(u32::MAX).saturating_add(1), self.src.offset() + byte as u64)
+        Pos::new(
+            self.src.line_number(),
+            u32::try_from(column).unwrap_or(u32::MAX).saturating_add(1),
+            self.src.offset() + byte as u64,
+        )
     }
 
     fn warn(&mut self, byte: usize, warning: Warning) {
@@ -250,11 +264,17 @@ impl<R: BufRead> Reader<R> {
     }
 
     fn limit(&self, byte: usize, kind: LimitError) -> Error {
-        Error::Limit { pos: self.pos_at(byte), kind }
+        Error::Limit {
+            pos: self.pos_at(byte),
+            kind,
+        }
     }
 
     fn limit_in(&self, line: &[u8], byte: usize, kind: LimitError) -> Error {
-        Error::Limit { pos: self.pos_in(line, byte), kind }
+        Error::Limit {
+            pos: self.pos_in(line, byte),
+            kind,
+        }
     }
 
     /// Reads the next line; `Ok(None)` at the end of input.
@@ -264,7 +284,12 @@ impl<R: BufRead> Reader<R> {
             Next::Eof => Ok(None),
             Next::TooLong => {
                 let pos = Pos::new(self.src.line_number(), 1, self.src.offset());
-                Err(Error::Limit { pos, kind: LimitError::LineTooLong { max: self.opts.limits.max_line_len } })
+                Err(Error::Limit {
+                    pos,
+                    kind: LimitError::LineTooLong {
+                        max: self.opts.limits.max_line_len,
+                    },
+                })
             }
         }
     }
@@ -297,9 +322,18 @@ impl<R: BufRead> Reader<R> {
 
     fn push_comment(&mut self, into_trailing: bool) -> Result<(), Error> {
         let text = self.comment_text()?;
-        let list = if into_trailing { &mut self.pending_comments } else { &mut self.header.comments };
+        let list = if into_trailing {
+            &mut self.pending_comments
+        } else {
+            &mut self.header.comments
+        };
         if list.len() >= self.opts.limits.max_comments {
-            return Err(self.limit(0, LimitError::TooManyComments { max: self.opts.limits.max_comments }));
+            return Err(self.limit(
+                0,
+                LimitError::TooManyComments {
+                    max: self.opts.limits.max_comments,
+                },
+            ));
         }
         list.push(text);
         Ok(())
@@ -316,7 +350,10 @@ impl<R: BufRead> Reader<R> {
             }
             if self.src.line().contains(&0) {
                 let at = self.src.line().iter().position(|&b| b == 0).unwrap_or(0);
-                return Err(Error::Format { pos: self.pos_at(at), kind: FormatError::NotText("the input contains NUL bytes") });
+                return Err(Error::Format {
+                    pos: self.pos_at(at),
+                    kind: FormatError::NotText("the input contains NUL bytes"),
+                });
             }
             match self.classify() {
                 LineKind::Blank => seen_blank = true,
@@ -342,15 +379,27 @@ impl<R: BufRead> Reader<R> {
             Ok(t) => t,
             Err(e) => {
                 let at = e.valid_up_to();
-                return Err(Error::Format { pos: self.pos_at(at), kind: FormatError::NotText("the header is not valid UTF-8") });
+                return Err(Error::Format {
+                    pos: self.pos_at(at),
+                    kind: FormatError::NotText("the header is not valid UTF-8"),
+                });
             }
         };
         let fields: Vec<(usize, &str)> = Tokens::new(line)
             .map(|(i, t)| (i, std::str::from_utf8(t).unwrap_or("")))
             .collect();
-        let header_err = |this: &Self, at: usize, kind| Error::Format { pos: this.pos_at(at), kind };
+        let header_err = |this: &Self, at: usize, kind| Error::Format {
+            pos: this.pos_at(at),
+            kind,
+        };
         if fields.len() < 4 {
-            return Err(header_err(self, 0, FormatError::HeaderFields { found: fields.len() }));
+            return Err(header_err(
+                self,
+                0,
+                FormatError::HeaderFields {
+                    found: fields.len(),
+                },
+            ));
         }
         let (v_at, version) = fields[0];
         let (fps_at, fps_text) = fields[fields.len() - 2];
@@ -362,18 +411,30 @@ impl<R: BufRead> Reader<R> {
         let count_text = count_text.to_owned();
         let version = version.to_owned();
 
-        if !version.parse::<f64>().is_ok_and(f64::is_finite) || version.bytes().any(|b| b.is_ascii_alphabetic()) {
+        if !version.parse::<f64>().is_ok_and(f64::is_finite)
+            || version.bytes().any(|b| b.is_ascii_alphabetic())
+        {
             return Err(header_err(self, v_at, FormatError::Version(version)));
         }
         if name.len() > self.opts.limits.max_name_len {
-            return Err(self.limit(name_start, LimitError::NameTooLong { len: name.len(), max: self.opts.limits.max_name_len }));
+            return Err(self.limit(
+                name_start,
+                LimitError::NameTooLong {
+                    len: name.len(),
+                    max: self.opts.limits.max_name_len,
+                },
+            ));
         }
         if name.bytes().any(number::is_space) {
             if self.detecting {
                 self.dialect = Dialect::Greta;
                 self.high_level = Some(HighLevelForm::Single);
             } else if self.dialect != Dialect::Greta {
-                return Err(header_err(self, name_start, FormatError::NameHasSpaces(name)));
+                return Err(header_err(
+                    self,
+                    name_start,
+                    FormatError::NameHasSpaces(name),
+                ));
             }
         }
         if self.detecting && version == "2.0" && self.dialect == Dialect::Xface {
@@ -381,21 +442,53 @@ impl<R: BufRead> Reader<R> {
             self.high_level = Some(HighLevelForm::Single);
         }
         let fps = match fps_text.parse::<f64>() {
-            Ok(v) if fps_text.bytes().any(|b| b.is_ascii_digit()) && !fps_text.bytes().any(|b| b.is_ascii_alphabetic() && b != b'e' && b != b'E') => v,
+            Ok(v)
+                if fps_text.bytes().any(|b| b.is_ascii_digit())
+                    && !fps_text
+                        .bytes()
+                        .any(|b| b.is_ascii_alphabetic() && b != b'e' && b != b'E') =>
+            {
+                v
+            }
             _ => return Err(header_err(self, fps_at, FormatError::Fps(fps_text))),
         };
         if !(fps.is_finite() && fps > 0.0) {
-            return Err(header_err(self, fps_at, FormatError::FpsNotPositive(fps_text)));
+            return Err(header_err(
+                self,
+                fps_at,
+                FormatError::FpsNotPositive(fps_text),
+            ));
         }
         let declared = match number::parse_int(count_text.as_bytes()) {
-            Int::Value(v) if v < 0 => return Err(header_err(self, n_at, FormatError::NegativeFrameCount(count_text))),
+            Int::Value(v) if v < 0 => {
+                return Err(header_err(
+                    self,
+                    n_at,
+                    FormatError::NegativeFrameCount(count_text),
+                ));
+            }
             Int::Value(v) => v.unsigned_abs(),
-            Int::Overflow { negative: true } => return Err(header_err(self, n_at, FormatError::NegativeFrameCount(count_text))),
+            Int::Overflow { negative: true } => {
+                return Err(header_err(
+                    self,
+                    n_at,
+                    FormatError::NegativeFrameCount(count_text),
+                ));
+            }
             Int::Overflow { negative: false } => u64::MAX,
-            Int::NotInt => return Err(header_err(self, n_at, FormatError::FrameCount(count_text))),
+            Int::NotAnInteger => {
+                return Err(header_err(self, n_at, FormatError::FrameCount(count_text)));
+            }
         };
         if declared > self.opts.limits.max_frames {
-            return Err(self.limit(n_at, LimitError::TooManyFrames { what: "the declared frame count", value: count_text, max: self.opts.limits.max_frames }));
+            return Err(self.limit(
+                n_at,
+                LimitError::TooManyFrames {
+                    what: "the declared frame count",
+                    value: count_text,
+                    max: self.opts.limits.max_frames,
+                },
+            ));
         }
         if fps.fract() != 0.0 && self.xface_family() {
             self.warn(fps_at, Warning::FractionalFps(fps, fps.trunc() as i64));
@@ -468,12 +561,36 @@ impl<R: BufRead> Reader<R> {
         let found = self.seen.len();
         if found < self.header.declared_frames && self.errors == 0 {
             let pos = Pos::new(self.src.line_number(), 1, self.src.offset());
-            self.diagnostics.push(Warning::FewerFrames { declared: self.header.declared_frames, found }.at(pos));
+            self.diagnostics.push(
+                Warning::FewerFrames {
+                    declared: self.header.declared_frames,
+                    found,
+                }
+                .at(pos),
+            );
         }
     }
 
     /// Parses the current line as a mask. `Ok(None)` when it is invalid (lenient mode).
     fn parse_mask(&mut self, frame: &mut Frame) -> Result<Option<FapMask>, Error> {
+        frame.viseme = None;
+        frame.expression = None;
+        // Fast paths: the same line as the last canonical mask, or the canonical layout
+        // every known writer produces.
+        let line = self.src.line();
+        if !self.last_mask_line.is_empty() && line == &self.last_mask_line[..] {
+            return Ok(Some(self.last_mask));
+        }
+        let n = self.dialect.mask_len();
+        if let Some(bits) = number::canonical_mask(line, n)
+            && bits >> FapId::COUNT == 0
+        {
+            let mask = FapMask::from_bits(bits);
+            self.last_mask_line.clear();
+            self.last_mask_line.extend_from_slice(line);
+            self.last_mask = mask;
+            return Ok(Some(mask));
+        }
         let line = self.src.line();
         let mut mask = FapMask::EMPTY;
         let mut count = 0usize;
@@ -490,8 +607,16 @@ impl<R: BufRead> Reader<R> {
                     Int::Value(v) => v,
                     _ => {
                         if bad.is_none() {
-                            let fap = FapId::new(u8::try_from(count).unwrap_or(u8::MAX)).unwrap_or(FapId::from_index(FapId::COUNT - 1));
-                            bad = Some((at, FormatError::MaskToken { slot: count, fap, token: lossy(tok) }));
+                            let fap = FapId::new(u8::try_from(count).unwrap_or(u8::MAX))
+                                .unwrap_or(FapId::from_index(FapId::COUNT - 1));
+                            bad = Some((
+                                at,
+                                FormatError::MaskToken {
+                                    slot: count,
+                                    fap,
+                                    token: lossy(tok),
+                                },
+                            ));
                         }
                         continue;
                     }
@@ -518,6 +643,7 @@ impl<R: BufRead> Reader<R> {
         let expected = self.dialect.mask_len();
         if count != expected {
             if self.detecting && count == 69 && self.seen.len() == 0 {
+                self.last_mask_line.clear();
                 self.dialect = Dialect::Greta;
                 self.high_level = Some(HighLevelForm::Single);
             } else {
@@ -526,7 +652,13 @@ impl<R: BufRead> Reader<R> {
                 } else {
                     format!("{expected} ({} dialect)", self.dialect)
                 };
-                self.fail(0, FormatError::MaskLength { found: count, expected })?;
+                self.fail(
+                    0,
+                    FormatError::MaskLength {
+                        found: count,
+                        expected,
+                    },
+                )?;
                 return Ok(None);
             }
         }
@@ -540,8 +672,6 @@ impl<R: BufRead> Reader<R> {
             self.warned_not_binary = true;
             self.warn(at, Warning::MaskNotBinary { fap, value });
         }
-        frame.viseme = None;
-        frame.expression = None;
         Ok(Some(mask))
     }
 
@@ -554,10 +684,32 @@ impl<R: BufRead> Reader<R> {
         result
     }
 
-    fn parse_values_in(&mut self, line: &[u8], frame: &mut Frame, mask: FapMask) -> Result<bool, Error> {
-        let found = number::count_tokens(line).saturating_sub(1);
+    fn parse_values_in(
+        &mut self,
+        line: &[u8],
+        frame: &mut Frame,
+        mask: FapMask,
+    ) -> Result<bool, Error> {
         let has_v = mask.contains(FapId::VISEME);
         let has_e = mask.contains(FapId::EXPRESSION);
+        // Fast path: a line of plain integers for a mask without FAP 1/2, in range. Anything
+        // else (including every error) goes through the general path below.
+        if !(has_v || has_e) {
+            let mut ints = [0i32; FapId::COUNT + 2];
+            if let Some(count) = number::plain_integers(line, &mut ints)
+                && count == mask.len() + 1
+                && let Ok(number) = u32::try_from(ints[0])
+            {
+                let declared = self.header.declared_frames;
+                let one_based_ok =
+                    self.dialect.allows_one_based_frames() && u64::from(number) == declared;
+                if u64::from(number) < declared || one_based_ok {
+                    frame.set_all(mask, &ints[1..count]);
+                    return self.accept_frame(line, frame, number, one_based_ok);
+                }
+            }
+        }
+        let found = number::count_tokens(line).saturating_sub(1);
         let low = mask.len() - usize::from(has_v) - usize::from(has_e);
         let compound = low + if has_v { 4 } else { 0 } + if has_e { 6 } else { 0 };
         let single = low + usize::from(has_v) + usize::from(has_e);
@@ -575,7 +727,11 @@ impl<R: BufRead> Reader<R> {
                 }
             }
         };
-        let expected = if form == HighLevelForm::Compound { compound } else { single };
+        let expected = if form == HighLevelForm::Compound {
+            compound
+        } else {
+            single
+        };
         if found != expected {
             let detail = if (has_v || has_e) && found == single && form == HighLevelForm::Compound {
                 " (it fits FAP 1/2 written as one number each: try --dialect xface-old)".to_owned()
@@ -586,8 +742,20 @@ impl<R: BufRead> Reader<R> {
             } else {
                 " (a long line: Xface would read the extra values as the next mask)".to_owned()
             };
-            let at = if found > expected { nth_token_start(line, expected + 1) } else { line.len() };
-            self.fail_in(line, at, FormatError::ValueCount { expected, found, detail })?;
+            let at = if found > expected {
+                nth_token_start(line, expected + 1)
+            } else {
+                line.len()
+            };
+            self.fail_in(
+                line,
+                at,
+                FormatError::ValueCount {
+                    expected,
+                    found,
+                    detail,
+                },
+            )?;
             return Ok(false);
         }
         if (has_v || has_e) && self.detecting {
@@ -615,7 +783,7 @@ impl<R: BufRead> Reader<R> {
                 self.fail_in(line, num_at, kind)?;
                 return Ok(false);
             }
-            Int::NotInt => {
+            Int::NotAnInteger => {
                 let kind = FormatError::FrameNumber(lossy(num_tok));
                 self.fail_in(line, num_at, kind)?;
                 return Ok(false);
@@ -629,15 +797,30 @@ impl<R: BufRead> Reader<R> {
             } else {
                 ""
             };
-            self.fail_in(line, num_at, FormatError::FrameOutOfRange { number, declared, hint })?;
+            self.fail_in(
+                line,
+                num_at,
+                FormatError::FrameOutOfRange {
+                    number,
+                    declared,
+                    hint,
+                },
+            )?;
             return Ok(false);
         }
         // number <= declared <= max_frames; with limits above u32::MAX it may still not fit.
         let Ok(number) = u32::try_from(number) else {
-            return Err(self.limit_in(line, num_at, LimitError::TooManyFrames { what: "frame number", value: lossy(num_tok), max: u64::from(u32::MAX) }));
+            return Err(self.limit_in(
+                line,
+                num_at,
+                LimitError::TooManyFrames {
+                    what: "frame number",
+                    value: lossy(num_tok),
+                    max: u64::from(u32::MAX),
+                },
+            ));
         };
 
-        let mut toks = toks.peekable();
         let mut values_ok = true;
         for fap in mask.iter() {
             match fap.number() {
@@ -649,7 +832,12 @@ impl<R: BufRead> Reader<R> {
                         let def = self.field(line, &mut toks, HighLevelField::VisemeDef)?;
                         match (s1, s2, blend, def) {
                             (Some(select1), Some(select2), Some(blend), Some(def)) => {
-                                frame.viseme = Some(Fap1::Viseme(Viseme { select1, select2, blend, def: def == 1 }));
+                                frame.viseme = Some(Fap1::Viseme(Viseme {
+                                    select1,
+                                    select2,
+                                    blend,
+                                    def: def == 1,
+                                }));
                             }
                             _ => values_ok = false,
                         }
@@ -705,26 +893,49 @@ impl<R: BufRead> Reader<R> {
             return Ok(false);
         }
 
+        self.accept_frame(line, frame, number, one_based_ok)
+    }
+
+    /// The checks that involve earlier frames, then the frame is read.
+    fn accept_frame(
+        &mut self,
+        line: &[u8],
+        frame: &mut Frame,
+        number: u32,
+        one_based_ok: bool,
+    ) -> Result<bool, Error> {
+        let num_at = || nth_token_start(line, 0);
         if !self.seen.insert(number) {
-            self.fail_in(line, num_at, FormatError::RepeatedFrame { number })?;
+            self.fail_in(line, num_at(), FormatError::RepeatedFrame { number })?;
             return Ok(false);
         }
         if let Some(prev) = self.last_number
             && number < prev
         {
-            self.warn_in(line, num_at, Warning::OutOfOrder { number, previous: prev });
+            self.warn_in(
+                line,
+                num_at(),
+                Warning::OutOfOrder {
+                    number,
+                    previous: prev,
+                },
+            );
         }
         if one_based_ok && self.dialect != Dialect::Vreng {
-            self.warn_in(line, num_at, Warning::OneBasedFrames(u64::from(number)));
+            self.warn_in(line, num_at(), Warning::OneBasedFrames(u64::from(number)));
         }
         self.last_number = Some(number);
         frame.number = number;
         Ok(true)
     }
 
-
     /// Reads one low-level (or single-token FAP 1/2) value. `Ok(None)` if invalid (lenient).
-    fn value<'a>(&mut self, line: &[u8], toks: &mut impl Iterator<Item = (usize, &'a [u8])>, fap: FapId) -> Result<Option<f32>, Error> {
+    fn value<'a>(
+        &mut self,
+        line: &[u8],
+        toks: &mut impl Iterator<Item = (usize, &'a [u8])>,
+        fap: FapId,
+    ) -> Result<Option<f32>, Error> {
         let Some((at, tok)) = toks.next() else {
             return Ok(None);
         };
@@ -736,25 +947,51 @@ impl<R: BufRead> Reader<R> {
                 Ok(Some(v))
             }
             Err(BadValue::NotNumber) => {
-                self.fail_in(line, at, FormatError::Value { fap, token: lossy(tok) })?;
+                self.fail_in(
+                    line,
+                    at,
+                    FormatError::Value {
+                        fap,
+                        token: lossy(tok),
+                    },
+                )?;
                 Ok(None)
             }
             Err(BadValue::NonFinite) => {
-                self.fail_in(line, at, FormatError::NonFinite { fap, token: lossy(tok) })?;
+                self.fail_in(
+                    line,
+                    at,
+                    FormatError::NonFinite {
+                        fap,
+                        token: lossy(tok),
+                    },
+                )?;
                 Ok(None)
             }
         }
     }
 
     /// Reads one FAP 1/2 field. `Ok(None)` if invalid (lenient).
-    fn field<'a>(&mut self, line: &[u8], toks: &mut impl Iterator<Item = (usize, &'a [u8])>, field: HighLevelField) -> Result<Option<u8>, Error> {
+    fn field<'a>(
+        &mut self,
+        line: &[u8],
+        toks: &mut impl Iterator<Item = (usize, &'a [u8])>,
+        field: HighLevelField,
+    ) -> Result<Option<u8>, Error> {
         let Some((at, tok)) = toks.next() else {
             return Ok(None);
         };
         match number::parse_int(tok) {
             Int::Value(v) if (0..=i64::from(field.max())).contains(&v) => Ok(u8::try_from(v).ok()),
             _ => {
-                self.fail_in(line, at, FormatError::HighLevel { field, token: lossy(tok) })?;
+                self.fail_in(
+                    line,
+                    at,
+                    FormatError::HighLevel {
+                        field,
+                        token: lossy(tok),
+                    },
+                )?;
                 Ok(None)
             }
         }
@@ -837,7 +1074,9 @@ pub struct Loaded {
 impl Loaded {
     /// True if any diagnostic is an error.
     pub fn has_errors(&self) -> bool {
-        self.diagnostics.iter().any(|d| d.severity == Severity::Error)
+        self.diagnostics
+            .iter()
+            .any(|d| d.severity == Severity::Error)
     }
 }
 
@@ -863,7 +1102,11 @@ pub fn read_with<R: BufRead>(input: R, opts: ReadOptions) -> Result<Loaded, Erro
     }
     let diagnostics = reader.take_diagnostics();
     Ok(Loaded {
-        stream: Stream { header: reader.header.clone(), frames, trailing_comments: reader.trailing_comments.clone() },
+        stream: Stream {
+            header: reader.header.clone(),
+            frames,
+            trailing_comments: reader.trailing_comments.clone(),
+        },
         dialect: reader.dialect,
         diagnostics,
     })

@@ -28,19 +28,28 @@ pub fn resample(stream: &Stream, fps: f64) -> Option<Stream> {
         let Ok(k32) = u32::try_from(k) else { break };
         let s = (k as f64 / fps) * in_fps; // position in input frame numbers
         let hi = frames.partition_point(|f| f64::from(f.number) < s);
-        let (a, b) = match (hi.checked_sub(1).map(|i| frames[i]), frames.get(hi).copied()) {
+        let (a, b) = match (
+            hi.checked_sub(1).map(|i| frames[i]),
+            frames.get(hi).copied(),
+        ) {
             (Some(a), Some(b)) => (a, b),
             (Some(a), None) => (a, a),
             (None, Some(b)) => (b, b),
             (None, None) => return None,
         };
         let span = f64::from(b.number) - f64::from(a.number);
-        let w = if span > 0.0 { ((s - f64::from(a.number)) / span).clamp(0.0, 1.0) } else { 0.0 };
+        let w = if span > 0.0 {
+            ((s - f64::from(a.number)) / span).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         let nearest = if w <= 0.5 { a } else { b };
         let mut frame = Frame::new(k32);
         for (fap, v) in nearest.low_level() {
             let value = match (a.get(fap), b.get(fap)) {
-                (Some(va), Some(vb)) => (f64::from(va) + (f64::from(vb) - f64::from(va)) * w) as f32,
+                (Some(va), Some(vb)) => {
+                    (f64::from(va) + (f64::from(vb) - f64::from(va)) * w) as f32
+                }
                 _ => v,
             };
             frame.set(fap, value);
@@ -52,7 +61,11 @@ pub fn resample(stream: &Stream, fps: f64) -> Option<Stream> {
     let mut header = stream.header.clone();
     header.fps = fps;
     header.declared_frames = out.len() as u64;
-    Some(Stream { header, frames: out, trailing_comments: Vec::new() })
+    Some(Stream {
+        header,
+        frames: out,
+        trailing_comments: Vec::new(),
+    })
 }
 
 #[cfg(test)]
@@ -70,7 +83,11 @@ mod tests {
                 f
             })
             .collect();
-        Stream { header: Header::new("ramp", fps, u64::from(n)), frames, trailing_comments: vec![] }
+        Stream {
+            header: Header::new("ramp", fps, u64::from(n)),
+            frames,
+            trailing_comments: vec![],
+        }
     }
 
     #[test]
@@ -80,7 +97,10 @@ mod tests {
         assert_eq!(out.header.declared_frames, 10);
         let jaw = FapId::new(3).expect("valid");
         let values: Vec<f32> = out.frames.iter().filter_map(|f| f.get(jaw)).collect();
-        assert_eq!(values, [0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 40.0]);
+        assert_eq!(
+            values,
+            [0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 40.0]
+        );
     }
 
     #[test]

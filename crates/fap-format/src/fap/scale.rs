@@ -1,8 +1,8 @@
 //! FAP values to model units and back (Xface's `scaleFAPs` / `unscaleFAPs`).
 
 use super::frame::Frame;
-use crate::tables::fapu::Fapu;
 use crate::tables::faps::FapId;
+use crate::tables::fapu::Fapu;
 
 /// Which unit table to scale by.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -78,7 +78,13 @@ pub fn convert_units(frame: &Frame, from: (&Fapu, UnitTable), to: (&Fapu, UnitTa
 mod tests {
     use super::*;
 
-    const ALICE: Fapu = Fapu { irisd0: 16.0, es0: 69.0, ens0: 51.0, mns0: 30.0, mw0: 50.0 };
+    const ALICE: Fapu = Fapu {
+        irisd0: 16.0,
+        es0: 69.0,
+        ens0: 51.0,
+        mns0: 30.0,
+        mw0: 50.0,
+    };
 
     fn id(n: u8) -> FapId {
         FapId::new(n).expect("valid")
@@ -96,7 +102,13 @@ mod tests {
         assert!((s[47] - 1.0).abs() < 1e-6, "100000 AU = 1 rad");
         let x = to_model_units(&f, &ALICE, UnitTable::Xface);
         assert_eq!(x[18], 30.0, "Xface scales FAP 19 by MNS");
-        let back = from_model_units(0, &s, f.low_level().map(|(i, _)| i), &ALICE, UnitTable::Standard);
+        let back = from_model_units(
+            0,
+            &s,
+            f.low_level().map(|(i, _)| i),
+            &ALICE,
+            UnitTable::Standard,
+        );
         assert_eq!(back.get(id(3)), Some(1024.0));
         assert_eq!(back.get(id(19)), Some(1024.0));
     }
@@ -106,7 +118,11 @@ mod tests {
         let mut f = Frame::new(0);
         f.set(id(19), 100.0);
         f.set(id(3), 100.0);
-        let g = convert_units(&f, (&ALICE, UnitTable::Standard), (&ALICE, UnitTable::Xface));
+        let g = convert_units(
+            &f,
+            (&ALICE, UnitTable::Standard),
+            (&ALICE, UnitTable::Xface),
+        );
         assert_eq!(g.get(id(3)), Some(100.0));
         let want = 100.0 * 16.0 / 30.0;
         assert!((g.get(id(19)).unwrap_or(0.0) - want).abs() < 1e-4);

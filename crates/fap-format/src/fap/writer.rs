@@ -6,6 +6,7 @@ use super::dialect::Dialect;
 use super::error::{Error, UsageError};
 use super::frame::{Fap1, Fap2, Frame};
 use super::header::Header;
+use super::number;
 use super::reader::Stream;
 use crate::tables::faps::FapId;
 
@@ -73,7 +74,11 @@ impl WriteOptions {
     /// The layout of Xface's own sample files: CRLF, a space after every token, integers.
     /// Reading one of them and writing it with these options reproduces it byte for byte.
     pub fn xface_exact() -> WriteOptions {
-        WriteOptions { line_ending: LineEnding::CrLf, trailing_space: true, ..WriteOptions::default() }
+        WriteOptions {
+            line_ending: LineEnding::CrLf,
+            trailing_space: true,
+            ..WriteOptions::default()
+        }
     }
 
     /// Sets the dialect.
@@ -141,19 +146,31 @@ impl<W: Write> Writer<W> {
         if has_space(&header.name) && opts.dialect != Dialect::Greta {
             return bad("name contains spaces, which only the Greta dialect allows");
         }
-        if header.version.is_empty() || has_space(&header.version) || !header.version.parse::<f64>().is_ok_and(f64::is_finite) {
+        if header.version.is_empty()
+            || has_space(&header.version)
+            || !header.version.parse::<f64>().is_ok_and(f64::is_finite)
+        {
             return bad("version must be a number such as 2.1");
         }
         if !(header.fps.is_finite() && header.fps > 0.0) {
             return bad("frame rate must be a positive number");
         }
-        let mut w = Writer { out, opts, declared: header.declared_frames, written: 0, line: Vec::with_capacity(512) };
+        let mut w = Writer {
+            out,
+            opts,
+            declared: header.declared_frames,
+            written: 0,
+            line: Vec::with_capacity(512),
+        };
         if opts.comments {
             for c in &header.comments {
                 w.comment(c)?;
             }
         }
-        let line = format!("{} {} {} {}", header.version, header.name, header.fps, header.declared_frames);
+        let line = format!(
+            "{} {} {} {}",
+            header.version, header.name, header.fps, header.declared_frames
+        );
         w.line.extend_from_slice(line.as_bytes());
         w.end_line(false)?;
         Ok(w)
@@ -186,16 +203,23 @@ impl<W: Write> Writer<W> {
     }
 
     fn push_value(&mut self, v: f32) {
-        match self.opts.values {
-            ValueFormat::Integer => {
-                // Adding 0.0 turns -0 into 0.
-                let r = v.round() + 0.0;
-                let _ = write!(self.line, "{r:.0} ");
+        const EXACT_INT: f32 = 16_777_216.0; // 2^24: every integer below is an f32
+        let r = v.round();
+        let whole = match self.opts.values {
+            ValueFormat::Integer => Some(r),
+            ValueFormat::Shortest => (v == r).then_some(v),
+        };
+        match whole {
+            Some(r) if r.abs() < EXACT_INT => number::push_int(&mut self.line, r as i64),
+            // Adding 0.0 turns -0 into 0. `{:.0}` prints a whole f32 exactly.
+            Some(r) => {
+                let _ = write!(self.line, "{:.0}", r + 0.0);
             }
-            ValueFormat::Shortest => {
-                let _ = write!(self.line, "{} ", v + 0.0);
+            None => {
+                let _ = write!(self.line, "{}", v);
             }
         }
+        self.line.push(b' ');
     }
 
     /// Writes one frame: its comments (if enabled), mask line and value line.
@@ -205,33 +229,62 @@ impl<W: Write> Writer<W> {
     /// finite, or FAP 1/2 in a form the dialect cannot write; I/O errors.
     pub fn write_frame(&mut self, frame: &Frame) -> Result<(), Error> {
         let dialect = self.opts.dialect;
-        let max = if dialect.allows_one_based_frames() { self.declared } else { self.declared.saturating_sub(1) };
+        let max = if dialect.allows_one_based_frames() {
+            self.declared
+        } else {
+            self.declared.saturating_sub(1)
+        };
         if u64::from(frame.number) > max || self.declared == 0 {
-            return Err(Error::Usage(UsageError::FrameOutOfRange { frame: frame.number, declared: self.declared }));
+            return Err(Error::Usage(UsageError::FrameOutOfRange {
+                frame: frame.number,
+                declared: self.declared,
+            }));
         }
         if let Some((fap, _)) = frame.low_level().find(|(_, v)| !v.is_finite()) {
-            return Err(Error::Usage(UsageError::NonFinite { frame: frame.number, fap }));
+            return Err(Error::Usage(UsageError::NonFinite {
+                frame: frame.number,
+                fap,
+            }));
         }
-        let (viseme, expression) =
-            if self.opts.drop_high_level { (None, None) } else { (frame.viseme, frame.expression) };
+        let (viseme, expression) = if self.opts.drop_high_level {
+            (None, None)
+        } else {
+            (frame.viseme, frame.expression)
+        };
         let compound = dialect.compound_high_level();
         let form_error = |fap: u8, form: &'static str| {
             let other = if compound { "xface-old" } else { "xface" };
-            Error::Usage(UsageError::HighLevelForm { frame: frame.number, fap, form, dialect: dialect.name(), other })
+            Error::Usage(UsageError::HighLevelForm {
+                frame: frame.number,
+                fap,
+                form,
+                dialect: dialect.name(),
+                other,
+            })
         };
         match viseme {
             Some(Fap1::Single(_)) if compound => return Err(form_error(1, "a single number")),
-            Some(Fap1::Viseme(_)) if !compound => return Err(form_error(1, "the four viseme fields")),
+            Some(Fap1::Viseme(_)) if !compound => {
+                return Err(form_error(1, "the four viseme fields"));
+            }
             Some(Fap1::Single(v)) if !v.is_finite() => {
-                return Err(Error::Usage(UsageError::NonFinite { frame: frame.number, fap: FapId::VISEME }));
+                return Err(Error::Usage(UsageError::NonFinite {
+                    frame: frame.number,
+                    fap: FapId::VISEME,
+                }));
             }
             _ => {}
         }
         match expression {
             Some(Fap2::Single(_)) if compound => return Err(form_error(2, "a single number")),
-            Some(Fap2::Expression(_)) if !compound => return Err(form_error(2, "the six expression fields")),
+            Some(Fap2::Expression(_)) if !compound => {
+                return Err(form_error(2, "the six expression fields"));
+            }
             Some(Fap2::Single(v)) if !v.is_finite() => {
-                return Err(Error::Usage(UsageError::NonFinite { frame: frame.number, fap: FapId::EXPRESSION }));
+                return Err(Error::Usage(UsageError::NonFinite {
+                    frame: frame.number,
+                    fap: FapId::EXPRESSION,
+                }));
             }
             _ => {}
         }
@@ -244,7 +297,8 @@ impl<W: Write> Writer<W> {
         let low = frame.low_level_mask();
         self.line.push(if viseme.is_some() { b'1' } else { b'0' });
         self.line.push(b' ');
-        self.line.push(if expression.is_some() { b'1' } else { b'0' });
+        self.line
+            .push(if expression.is_some() { b'1' } else { b'0' });
         self.line.push(b' ');
         for fap in FapId::low_level() {
             self.line.push(if low.contains(fap) { b'1' } else { b'0' });
@@ -255,10 +309,18 @@ impl<W: Write> Writer<W> {
         }
         self.end_line(true)?;
 
-        let _ = write!(self.line, "{} ", frame.number);
+        number::push_int(&mut self.line, i64::from(frame.number));
+        self.line.push(b' ');
         match viseme {
             Some(Fap1::Viseme(v)) => {
-                let _ = write!(self.line, "{} {} {} {} ", v.select1, v.select2, v.blend, u8::from(v.def));
+                let _ = write!(
+                    self.line,
+                    "{} {} {} {} ",
+                    v.select1,
+                    v.select2,
+                    v.blend,
+                    u8::from(v.def)
+                );
             }
             Some(Fap1::Single(v)) => self.push_value(v),
             None => {}
@@ -294,7 +356,10 @@ impl<W: Write> Writer<W> {
     /// [`UsageError::FrameCount`] when the count differs; I/O errors.
     pub fn finish(mut self) -> Result<W, Error> {
         if self.written != self.declared {
-            return Err(Error::Usage(UsageError::FrameCount { declared: self.declared, written: self.written }));
+            return Err(Error::Usage(UsageError::FrameCount {
+                declared: self.declared,
+                written: self.written,
+            }));
         }
         self.out.flush()?;
         Ok(self.out)

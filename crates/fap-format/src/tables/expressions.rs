@@ -22,8 +22,18 @@ pub const MAX_EXPRESSION: u8 = 6;
 /// The largest `expression_intensity` value.
 pub const MAX_EXPRESSION_INTENSITY: u8 = 63;
 
-const fn e(value: u8, name: &'static str, description: &'static str, xface_alias: &'static str) -> ExpressionInfo {
-    ExpressionInfo { value, name, description, xface_alias }
+const fn e(
+    value: u8,
+    name: &'static str,
+    description: &'static str,
+    xface_alias: &'static str,
+) -> ExpressionInfo {
+    ExpressionInfo {
+        value,
+        name,
+        description,
+        xface_alias,
+    }
 }
 
 /// The expression table, indexed by `expression_select`. ISO/IEC 14496-2 Annex C.
@@ -49,7 +59,9 @@ pub fn expression_by_name(name: &str) -> Option<&'static ExpressionInfo> {
     if name.eq_ignore_ascii_case("sad") {
         return expression(2);
     }
-    EXPRESSIONS.iter().find(|e| e.name.eq_ignore_ascii_case(name))
+    EXPRESSIONS
+        .iter()
+        .find(|e| e.name.eq_ignore_ascii_case(name))
 }
 
 #[cfg(test)]

@@ -465,22 +465,48 @@ mod tests {
                 assert_eq!(id.info().unit, Some(unit), "FAP {n}");
             }
         };
-        expect(Mns, &[3, 4, 5, 8, 9, 10, 11, 12, 13, 14, 16, 17, 18, 44, 46, 51, 52, 55, 56, 57, 58, 59, 60]);
+        expect(
+            Mns,
+            &[
+                3, 4, 5, 8, 9, 10, 11, 12, 13, 14, 16, 17, 18, 44, 46, 51, 52, 55, 56, 57, 58, 59,
+                60,
+            ],
+        );
         expect(Mw, &[6, 7, 15, 43, 45, 53, 54]);
         expect(Irisd, &[19, 20, 21, 22, 29, 30]);
         expect(Au, &[23, 24, 25, 26, 47, 48, 49, 50]);
         expect(Es, &[27, 28, 37, 38, 39, 40]);
-        expect(Ens, &[31, 32, 33, 34, 35, 36, 41, 42, 61, 62, 63, 64, 65, 66, 67, 68]);
-        assert_eq!(FapId::new(19).map(|f| f.info().xface_unit()), Some(Some(Mns)));
-        assert_eq!(FapId::new(20).map(|f| f.info().xface_unit()), Some(Some(Irisd)));
+        expect(
+            Ens,
+            &[
+                31, 32, 33, 34, 35, 36, 41, 42, 61, 62, 63, 64, 65, 66, 67, 68,
+            ],
+        );
+        assert_eq!(
+            FapId::new(19).map(|f| f.info().xface_unit()),
+            Some(Some(Mns))
+        );
+        assert_eq!(
+            FapId::new(20).map(|f| f.info().xface_unit()),
+            Some(Some(Irisd))
+        );
     }
 
     #[test]
     fn xface_directions_agree_with_the_standard_direction() {
         for info in &FAPS[2..] {
             if let Some(unit) = info.unit_vector() {
-                let dot: f32 = unit.iter().zip(info.xface_direction).map(|(a, b)| a * b).sum();
-                assert!(dot > 0.0, "{}: {unit:?} vs {:?}", info.name, info.xface_direction);
+                let dot: f32 = unit
+                    .iter()
+                    .zip(info.xface_direction)
+                    .map(|(a, b)| a * b)
+                    .sum();
+                assert!(
+                    dot > 0.0,
+                    "{}: {unit:?} vs {:?}",
+                    info.name,
+                    info.xface_direction
+                );
             }
         }
     }

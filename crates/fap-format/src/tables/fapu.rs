@@ -154,7 +154,13 @@ impl Fapu {
             mns0: nose[1] - upper_lip[1],
             mw0: left_corner[0] - right_corner[0],
         };
-        for kind in [FapuKind::Irisd, FapuKind::Es, FapuKind::Ens, FapuKind::Mns, FapuKind::Mw] {
+        for kind in [
+            FapuKind::Irisd,
+            FapuKind::Es,
+            FapuKind::Ens,
+            FapuKind::Mns,
+            FapuKind::Mw,
+        ] {
             let value = fapu.distance(kind).unwrap_or(0.0);
             if !(value.is_finite() && value > 0.0) {
                 return Err(FapuError::NotPositive { unit: kind, value });
@@ -197,8 +203,17 @@ mod tests {
 
     #[test]
     fn reports_missing_and_degenerate_points() {
-        let missing = Fapu::from_feature_points(|id| if id.to_string() == "9.15" { None } else { point(id) });
-        assert_eq!(missing, Err(FapuError::MissingPoint(FeaturePointId::from_parts(9, 15))));
+        let missing = Fapu::from_feature_points(|id| {
+            if id.to_string() == "9.15" {
+                None
+            } else {
+                point(id)
+            }
+        });
+        assert_eq!(
+            missing,
+            Err(FapuError::MissingPoint(FeaturePointId::from_parts(9, 15)))
+        );
         let flipped = Fapu::from_feature_points(|id| {
             let mut p = point(id)?;
             if id.to_string() == "8.3" {
@@ -206,6 +221,12 @@ mod tests {
             }
             Some(p)
         });
-        assert!(matches!(flipped, Err(FapuError::NotPositive { unit: FapuKind::Mw, .. })));
+        assert!(matches!(
+            flipped,
+            Err(FapuError::NotPositive {
+                unit: FapuKind::Mw,
+                ..
+            })
+        ));
     }
 }

@@ -85,7 +85,8 @@ impl FromStr for FeaturePointId {
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let err = || ParseFeaturePointError(s.to_owned());
         let (g, i) = s.split_once('.').ok_or_else(err)?;
-        let all_digits = |t: &str| !t.is_empty() && t.len() <= 2 && t.bytes().all(|b| b.is_ascii_digit());
+        let all_digits =
+            |t: &str| !t.is_empty() && t.len() <= 2 && t.bytes().all(|b| b.is_ascii_digit());
         if !all_digits(g) || !all_digits(i) {
             return Err(err());
         }
@@ -119,8 +120,17 @@ pub struct FeaturePointInfo {
 
 use Confidence::{High as H, Low as L, Medium as M};
 
-const fn p(group: u8, index: u8, description: &'static str, confidence: Confidence) -> FeaturePointInfo {
-    FeaturePointInfo { id: FeaturePointId::from_parts(group, index), description, confidence }
+const fn p(
+    group: u8,
+    index: u8,
+    description: &'static str,
+    confidence: Confidence,
+) -> FeaturePointInfo {
+    FeaturePointInfo {
+        id: FeaturePointId::from_parts(group, index),
+        description,
+        confidence,
+    }
 }
 
 /// The feature-point table in group order. ISO/IEC 14496-2 Annex C.
@@ -240,7 +250,9 @@ mod tests {
             assert_eq!(text.parse::<FeaturePointId>(), Ok(p.id));
             assert_eq!(p.id.info().id, p.id);
         }
-        for bad in ["", "2", "2.", ".1", "1.1", "2.15", "12.1", "2.1.1", "+2.1", "2.01x", "2.0"] {
+        for bad in [
+            "", "2", "2.", ".1", "1.1", "2.15", "12.1", "2.1.1", "+2.1", "2.01x", "2.0",
+        ] {
             assert!(bad.parse::<FeaturePointId>().is_err(), "{bad}");
         }
     }

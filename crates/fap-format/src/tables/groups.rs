@@ -27,7 +27,12 @@ impl FapGroupInfo {
 }
 
 const fn g(number: u8, name: &'static str, first: u8, last: u8) -> FapGroupInfo {
-    FapGroupInfo { number, name, first, last }
+    FapGroupInfo {
+        number,
+        name,
+        first,
+        last,
+    }
 }
 
 /// The ten FAP groups.

@@ -5,8 +5,8 @@
 //! [`expressions`] (FAP 2) and [`groups`] (groups and interpolation pairs).
 
 pub mod expressions;
-pub mod fapu;
 pub mod faps;
+pub mod fapu;
 pub mod feature_points;
 pub mod groups;
 pub mod visemes;

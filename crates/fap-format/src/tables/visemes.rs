@@ -32,7 +32,13 @@ const fn v(
     examples: &'static [&'static str],
     xface_alias: &'static str,
 ) -> VisemeInfo {
-    VisemeInfo { value, name, phonemes, examples, xface_alias }
+    VisemeInfo {
+        value,
+        name,
+        phonemes,
+        examples,
+        xface_alias,
+    }
 }
 
 /// The viseme table, indexed by `viseme_select`. ISO/IEC 14496-2 Annex C.
