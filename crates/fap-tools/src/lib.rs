@@ -1,1 +1,11 @@
+//! Shared glue of the fap command-line programs: exit codes, input and output handling,
+//! and diagnostic printing. The domain logic lives in the libraries.
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
 
+pub mod cli;
+pub mod convert;
+pub mod diag;
+pub mod exit;
+pub mod input;
+pub mod output;

@@ -15,6 +15,7 @@ mod reader;
 mod writer;
 
 pub mod csv;
+pub mod edit;
 pub mod fill;
 #[cfg(feature = "serde")]
 pub mod json;

@@ -5,8 +5,9 @@ use super::reader::Stream;
 
 /// Resamples `stream` to `fps` frames per second.
 ///
-/// Frame `n` of the input is taken to be shown at time `n / input fps`; the output has
-/// `round(duration × fps)` frames (at least one), numbered from 0, frame `k` at `k / fps`.
+/// Frame `n` of the input is shown at time `(n − first) / input fps`, where `first` is the
+/// lowest frame number; the output has `round(duration × fps)` frames (at least one),
+/// numbered from 0, frame `k` at `k / fps`.
 /// Each low-level FAP present in both input frames around that time is interpolated
 /// linearly; a FAP present in only one of them takes the value of the nearer frame if that
 /// frame has it, and is absent otherwise. FAP 1 and FAP 2 come from the nearer frame
@@ -20,13 +21,14 @@ pub fn resample(stream: &Stream, fps: f64) -> Option<Stream> {
     let mut frames: Vec<&Frame> = stream.frames.iter().collect();
     frames.sort_by_key(|f| f.number);
     let in_fps = stream.header.fps;
-    let last = frames[frames.len() - 1].number;
-    let duration_s = (f64::from(last) + 1.0) / in_fps;
+    let first = f64::from(frames[0].number);
+    let last = f64::from(frames[frames.len() - 1].number);
+    let duration_s = (last - first + 1.0) / in_fps;
     let count = ((duration_s * fps).round() as u64).max(1);
     let mut out = Vec::new();
     for k in 0..count {
         let Ok(k32) = u32::try_from(k) else { break };
-        let s = (k as f64 / fps) * in_fps; // position in input frame numbers
+        let s = first + (k as f64 / fps) * in_fps; // position in input frame numbers
         let hi = frames.partition_point(|f| f64::from(f.number) < s);
         let (a, b) = match (
             hi.checked_sub(1).map(|i| frames[i]),
@@ -101,6 +103,16 @@ mod tests {
             values,
             [0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 40.0]
         );
+    }
+
+    #[test]
+    fn a_stream_that_does_not_start_at_frame_zero_starts_at_its_first_frame() {
+        let mut s = ramp(6, 25.0);
+        s.frames.drain(..2); // frames 2..=5, values 20..=50
+        let out = resample(&s, 50.0).expect("valid");
+        let jaw = FapId::new(3).expect("valid");
+        let values: Vec<f32> = out.frames.iter().filter_map(|f| f.get(jaw)).collect();
+        assert_eq!(values, [20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0, 50.0]);
     }
 
     #[test]

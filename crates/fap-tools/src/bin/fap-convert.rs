@@ -1,0 +1,167 @@
+//! `fap-convert`: rewrites a FAP stream in another dialect or format, optionally resampled,
+//! cut to a frame range, or with missing symmetric FAPs filled in.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Parser;
+use fap_tools::cli::{DialectArg, parse_frame_range};
+use fap_tools::convert::{FillArg, Plan, Target, ValuesArg, read_input};
+use fap_tools::output::Output;
+use fap_tools::{exit, input};
+
+/// Convert a FAP stream (.fap in any supported dialect, or this toolchain's JSON) to
+/// another form.
+///
+/// .fap outputs other than xface-exact are normalised so that every reader loads them the
+/// same way: frames sorted and renumbered from 0, gaps filled with empty (neutral) frames.
+/// With -o the output is written to a temporary file and renamed into place only when the
+/// conversion succeeded.
+#[derive(Parser, Debug)]
+#[command(version, after_help = exit::HELP)]
+struct Cli {
+    /// The input: .fap or .json; `-` reads standard input.
+    #[arg(value_name = "INPUT")]
+    input: PathBuf,
+
+    /// Write here instead of standard output.
+    #[arg(short, long, value_name = "FILE")]
+    output: Option<PathBuf>,
+
+    /// Output form (default: from the -o extension: .json, .csv, otherwise xface).
+    #[arg(long, value_enum, value_name = "FORM", help_heading = "Output")]
+    to: Option<Target>,
+
+    /// How .fap values are written.
+    #[arg(long, value_enum, default_value = "auto", value_name = "HOW", help_heading = "Output")]
+    values: ValuesArg,
+
+    /// Leave FAP 1 (viseme) and FAP 2 (expression) out of the output.
+    #[arg(long, help_heading = "Output")]
+    drop_high_level: bool,
+
+    /// Keep `#` comment lines in .fap output (Xface 1.0 rejects them after the header).
+    #[arg(long, help_heading = "Output")]
+    comments: bool,
+
+    /// The input's .fap dialect.
+    #[arg(long, value_enum, default_value = "auto", value_name = "DIALECT", help_heading = "Input")]
+    dialect: DialectArg,
+
+    /// Keep only input frames A..B (both included; A.. and ..B are open).
+    #[arg(long, value_parser = parse_frame_range, value_name = "A..B", help_heading = "Editing")]
+    frames: Option<std::ops::RangeInclusive<u32>>,
+
+    /// Resample to this frame rate (linear for FAP values, nearest frame for FAP 1/2).
+    #[arg(long, value_parser = parse_fps, value_name = "FPS", help_heading = "Editing")]
+    fps: Option<f64>,
+
+    /// Fill in missing left/right and inner/outer FAPs from their counterparts.
+    #[arg(long, value_enum, num_args = 0..=1, default_missing_value = "standard", value_name = "RULES", help_heading = "Editing")]
+    fill: Option<FillArg>,
+}
+
+fn parse_fps(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 && v <= 1000.0 => Ok(v),
+        _ => Err(format!("`{text}` is not a frame rate (a number above 0, at most 1000)")),
+    }
+}
+
+/// The largest input read into memory.
+const MAX_INPUT_BYTES: u64 = 1 << 30;
+
+enum Failure {
+    Invalid(anyhow::Error),
+    Io(anyhow::Error),
+}
+
+fn run(cli: &Cli) -> Result<(), Failure> {
+    let target = cli.to.or_else(|| cli.output.as_deref().and_then(Target::from_extension)).unwrap_or(Target::Xface);
+    let plan = Plan {
+        dialect: cli.dialect.dialect(),
+        target,
+        frames: cli.frames.clone(),
+        fps: cli.fps,
+        fill: cli.fill,
+        values: cli.values,
+        drop_high_level: cli.drop_high_level,
+        comments: cli.comments,
+    };
+    let mut opened = input::open(&cli.input).map_err(|e| Failure::Io(anyhow::anyhow!("{}: cannot read: {e}", cli.input.display())))?;
+    let bytes = input::read_limited(&mut opened, MAX_INPUT_BYTES).map_err(|e| Failure::Io(anyhow::anyhow!("{}: cannot read: {e}", opened.name)))?;
+    let mut stream = read_input(&bytes, plan.dialect).map_err(|e| {
+        if e.downcast_ref::<fap_format::fap::Error>().is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_))) {
+            Failure::Io(anyhow::anyhow!("{}: {e}", opened.name))
+        } else {
+            Failure::Invalid(anyhow::anyhow!("{}:{e}", opened.name))
+        }
+    })?;
+    let mut report = plan.edit(&mut stream);
+    let mut out = Output::create(cli.output.as_deref()).map_err(Failure::Io)?;
+    plan.write(&stream, &mut out, &mut report).map_err(|e| {
+        if e.chain().any(|c| c.downcast_ref::<std::io::Error>().is_some())
+            || e.downcast_ref::<fap_format::fap::Error>().is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_)))
+        {
+            Failure::Io(e.context("cannot write the output"))
+        } else {
+            Failure::Invalid(e.context("cannot convert"))
+        }
+    })?;
+    out.commit().map_err(Failure::Io)?;
+    if report.wrote_fractions {
+        eprintln!("fap-convert: note: some values are not whole numbers and were written exactly; Greta reads integers only (use --values int to round)");
+    }
+    if report.gap_frames > 0 {
+        eprintln!("fap-convert: note: {} empty frames were inserted where frame numbers had gaps", report.gap_frames);
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(&cli) {
+        Ok(()) => exit::code(exit::OK),
+        Err(Failure::Io(e)) | Err(Failure::Invalid(e)) if exit::is_broken_pipe(&e) => exit::code(exit::OK),
+        Err(Failure::Invalid(e)) => {
+            eprintln!("fap-convert: {e:#}");
+            exit::code(exit::INVALID)
+        }
+        Err(Failure::Io(e)) => {
+            eprintln!("fap-convert: {e:#}");
+            exit::code(exit::USAGE_OR_IO)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn arguments_are_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn parses_flags() {
+        let cli = Cli::try_parse_from(["fap-convert", "in.fap", "-o", "out.json", "--fps", "50", "--fill", "--frames", "3..9"]).expect("valid");
+        assert_eq!(cli.fps, Some(50.0));
+        assert_eq!(cli.fill, Some(FillArg::Standard));
+        assert_eq!(cli.frames, Some(3..=9));
+        let cli = Cli::try_parse_from(["fap-convert", "in.fap", "--fill", "xface", "--to", "greta"]).expect("valid");
+        assert_eq!((cli.fill, cli.to), (Some(FillArg::Xface), Some(Target::Greta)));
+        for bad in [["fap-convert", "in.fap", "--fps", "0"], ["fap-convert", "in.fap", "--fps", "nan"], ["fap-convert", "in.fap", "--to", "mp4"]] {
+            assert!(Cli::try_parse_from(bad).is_err(), "{bad:?}");
+        }
+    }
+
+    #[test]
+    fn target_from_extension() {
+        assert_eq!(Target::from_extension("a.JSON".as_ref()), Some(Target::Json));
+        assert_eq!(Target::from_extension("a.csv".as_ref()), Some(Target::Csv));
+        assert_eq!(Target::from_extension("a.fap".as_ref()), Some(Target::Xface));
+        assert_eq!(Target::from_extension("a".as_ref()), None);
+    }
+}

@@ -1,0 +1,203 @@
+//! What `fap-convert` does, as a plan built from its arguments: read one stream, edit it,
+//! write it in another form.
+
+use std::io::Write;
+use std::ops::RangeInclusive;
+use std::path::Path;
+
+use clap::ValueEnum;
+use fap_format::fap::{self, Dialect, LineEnding, ReadOptions, Stream, ValueFormat, WriteOptions};
+
+/// The output form.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Target {
+    /// Xface 1.0 .fap that Xface, Greta and VREng all load (68-entry masks, LF).
+    Xface,
+    /// Xface's own sample layout (CRLF, trailing spaces), frames as they are.
+    XfaceExact,
+    /// The older Xface / Crystal TTVS form (FAP 1/2 as one number).
+    XfaceOld,
+    /// Greta (69-entry masks).
+    Greta,
+    /// VREng.
+    Vreng,
+    /// JSON (lossless; the shape is documented in the README).
+    Json,
+    /// CSV, one row per frame.
+    Csv,
+}
+
+impl Target {
+    /// The target implied by an output file name, if its extension names one.
+    pub fn from_extension(path: &Path) -> Option<Target> {
+        match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
+            "json" => Some(Target::Json),
+            "csv" => Some(Target::Csv),
+            "fap" => Some(Target::Xface),
+            _ => None,
+        }
+    }
+
+    /// The .fap dialect written, for .fap targets.
+    pub fn dialect(self) -> Option<Dialect> {
+        match self {
+            Target::Xface | Target::XfaceExact => Some(Dialect::Xface),
+            Target::XfaceOld => Some(Dialect::XfaceOld),
+            Target::Greta => Some(Dialect::Greta),
+            Target::Vreng => Some(Dialect::Vreng),
+            Target::Json | Target::Csv => None,
+        }
+    }
+}
+
+/// How values are written to .fap targets.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ValuesArg {
+    /// Integers if every value is whole, else exact.
+    Auto,
+    /// Rounded to integers.
+    Int,
+    /// The shortest decimals that read back as the same values.
+    Exact,
+}
+
+/// Which fill-in rules `--fill` uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FillArg {
+    /// The standard decoder's: by mask, inner/outer both ways, left/right too.
+    Standard,
+    /// Xface 1.0's `adjustFAPs`: by value, inner/outer only.
+    Xface,
+}
+
+/// Everything a conversion needs, already validated.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    /// The input dialect (`None` detects it).
+    pub dialect: Option<Dialect>,
+    /// The output form.
+    pub target: Target,
+    /// Input frames to keep.
+    pub frames: Option<RangeInclusive<u32>>,
+    /// A new frame rate.
+    pub fps: Option<f64>,
+    /// Fill in missing symmetric FAPs.
+    pub fill: Option<FillArg>,
+    /// Value formatting for .fap targets.
+    pub values: ValuesArg,
+    /// Leave FAP 1/2 out.
+    pub drop_high_level: bool,
+    /// Keep `#` comments in .fap output.
+    pub comments: bool,
+}
+
+/// What the conversion did, for notes on standard error.
+#[derive(Debug, Default)]
+pub struct Report {
+    /// Frames written.
+    pub frames: usize,
+    /// Empty frames inserted to close gaps between frame numbers.
+    pub gap_frames: usize,
+    /// Values filled in by `--fill`.
+    pub filled: usize,
+    /// Values were not all whole numbers and were written exactly (auto mode).
+    pub wrote_fractions: bool,
+}
+
+/// The largest gap between frame numbers that normalisation fills with empty frames.
+pub const MAX_GAP_FILL: u32 = 100_000;
+
+/// True if `bytes` look like JSON rather than .fap text.
+pub fn looks_like_json(bytes: &[u8]) -> bool {
+    bytes.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{')
+}
+
+/// Reads the input: JSON when it looks like JSON, .fap otherwise (strict).
+///
+/// # Errors
+/// The input is not a valid stream; the message starts with `line:col:`.
+pub fn read_input(bytes: &[u8], dialect: Option<Dialect>) -> anyhow::Result<Stream> {
+    if looks_like_json(bytes) {
+        Ok(fap::json::from_reader(bytes)?)
+    } else {
+        Ok(fap::read_with(bytes, ReadOptions::default().dialect(dialect))?.stream)
+    }
+}
+
+impl Plan {
+    /// Applies the edits (frames, fps, fill, renumbering) to `stream`.
+    pub fn edit(&self, stream: &mut Stream) -> Report {
+        let mut report = Report::default();
+        if let Some(range) = &self.frames {
+            fap::edit::select(stream, range.clone());
+        }
+        if let Some(fps) = self.fps
+            && let Some(resampled) = fap::resample::resample(stream, fps)
+        {
+            *stream = resampled;
+        }
+        if let Some(rules) = self.fill {
+            for frame in &mut stream.frames {
+                report.filled += match rules {
+                    FillArg::Standard => {
+                        fap::fill::inner_outer(frame, fap::fill::FillRules::Standard) + fap::fill::left_right(frame)
+                    }
+                    FillArg::Xface => fap::fill::inner_outer(frame, fap::fill::FillRules::Xface),
+                };
+            }
+        }
+        let normalize = !matches!(self.target, Target::XfaceExact | Target::Json | Target::Csv)
+            || self.frames.is_some()
+            || self.fps.is_some();
+        if normalize {
+            report.gap_frames = fap::edit::normalize(stream, MAX_GAP_FILL);
+        }
+        report.frames = stream.frames.len();
+        report
+    }
+
+    /// Writes `stream` in the target form.
+    ///
+    /// # Errors
+    /// The stream cannot be written in this form (e.g. FAP 1/2 in a form the dialect does
+    /// not have), or writing fails.
+    pub fn write(&self, stream: &Stream, out: &mut impl Write, report: &mut Report) -> anyhow::Result<()> {
+        match self.target {
+            Target::Json => {
+                fap::json::to_writer(out, stream)?;
+            }
+            Target::Csv => {
+                let mut w = fap::csv::CsvWriter::new(out, stream.header.fps)?;
+                for f in &stream.frames {
+                    w.write_frame(f)?;
+                }
+                w.finish()?;
+            }
+            fap_target => {
+                let dialect = fap_target.dialect().unwrap_or_default();
+                let values = match self.values {
+                    ValuesArg::Int => ValueFormat::Integer,
+                    ValuesArg::Exact => ValueFormat::Shortest,
+                    ValuesArg::Auto if stream.is_integral() => ValueFormat::Integer,
+                    ValuesArg::Auto => {
+                        report.wrote_fractions = true;
+                        ValueFormat::Shortest
+                    }
+                };
+                let mut opts = WriteOptions::default()
+                    .dialect(dialect)
+                    .values(values)
+                    .comments(self.comments)
+                    .drop_high_level(self.drop_high_level);
+                if fap_target == Target::XfaceExact {
+                    opts = opts.line_ending(LineEnding::CrLf).trailing_space(true);
+                }
+                if fap_target == Target::Greta {
+                    opts = opts.trailing_space(true);
+                }
+                fap::write(out, stream, &opts)?;
+            }
+        }
+        Ok(())
+    }
+}

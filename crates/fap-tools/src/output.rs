@@ -1,0 +1,88 @@
+//! Writing outputs, all or nothing: to standard output (held in memory and written when
+//! complete), or to a file (a temporary file in the same folder, renamed over the target
+//! only when everything was written), so that an error never leaves partial output behind
+//! or clobbers an existing file.
+
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+
+/// Where output goes.
+pub enum Output {
+    /// Standard output, written on [`Output::commit`].
+    Stdout(Vec<u8>),
+    /// A temporary file that becomes `target` on [`Output::commit`].
+    File {
+        /// The temporary file.
+        temp: BufWriter<tempfile::NamedTempFile>,
+        /// The final path.
+        target: PathBuf,
+    },
+}
+
+impl Output {
+    /// Standard output for `None` or `-`, otherwise a temporary file beside `path`.
+    ///
+    /// # Errors
+    /// The temporary file cannot be created (e.g. the folder does not exist).
+    pub fn create(path: Option<&Path>) -> anyhow::Result<Output> {
+        match path {
+            None => Ok(Output::Stdout(Vec::new())),
+            Some(p) if p.as_os_str() == "-" => Ok(Output::Stdout(Vec::new())),
+            Some(p) => {
+                let dir = match p.parent() {
+                    Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+                    _ => PathBuf::from("."),
+                };
+                let temp = tempfile::Builder::new()
+                    .prefix(".fap-partial-")
+                    .tempfile_in(&dir)
+                    .with_context(|| format!("cannot create a file in {}", dir.display()))?;
+                Ok(Output::File { temp: BufWriter::with_capacity(64 * 1024, temp), target: p.to_path_buf() })
+            }
+        }
+    }
+
+    /// Flushes, and for a file renames the temporary file over the target.
+    ///
+    /// # Errors
+    /// Flushing or renaming fails.
+    pub fn commit(self) -> anyhow::Result<()> {
+        match self {
+            Output::Stdout(bytes) => {
+                let mut out = io::stdout().lock();
+                out.write_all(&bytes).and_then(|()| out.flush()).context("cannot write to standard output")
+            }
+            Output::File { temp, target } => {
+                let temp = temp.into_inner().map_err(|e| e.into_error()).with_context(|| format!("cannot write {}", target.display()))?;
+                temp.as_file().sync_all().with_context(|| format!("cannot write {}", target.display()))?;
+                temp.persist(&target).map_err(|e| e.error).with_context(|| format!("cannot write {}", target.display()))?;
+                Ok(())
+            }
+        }
+    }
+}
+
+impl Write for Output {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        match self {
+            Output::Stdout(w) => w.write(buf),
+            Output::File { temp, .. } => temp.write(buf),
+        }
+    }
+
+    fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
+        match self {
+            Output::Stdout(w) => w.write_all(buf),
+            Output::File { temp, .. } => temp.write_all(buf),
+        }
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        match self {
+            Output::Stdout(_) => Ok(()),
+            Output::File { temp, .. } => temp.flush(),
+        }
+    }
+}
