@@ -39,7 +39,9 @@ impl DialectArg {
 /// A message for clap when the text is not such a range.
 pub fn parse_frame_range(text: &str) -> Result<RangeInclusive<u32>, String> {
     let number = |t: &str, what: &str| -> Result<u32, String> {
-        t.trim().parse::<u32>().map_err(|_| format!("`{t}` is not a frame number ({what} of the range)"))
+        t.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("`{t}` is not a frame number ({what} of the range)"))
     };
     let range = match text.split_once("..") {
         None => {
@@ -47,13 +49,23 @@ pub fn parse_frame_range(text: &str) -> Result<RangeInclusive<u32>, String> {
             n..=n
         }
         Some((a, b)) => {
-            let start = if a.trim().is_empty() { 0 } else { number(a, "the start")? };
-            let end = if b.trim().is_empty() { u32::MAX } else { number(b.trim_start_matches('='), "the end")? };
+            let start = if a.trim().is_empty() {
+                0
+            } else {
+                number(a, "the start")?
+            };
+            let end = if b.trim().is_empty() {
+                u32::MAX
+            } else {
+                number(b.trim_start_matches('='), "the end")?
+            };
             start..=end
         }
     };
     if range.start() > range.end() {
-        return Err(format!("the range {text} is empty: its start is after its end"));
+        return Err(format!(
+            "the range {text} is empty: its start is after its end"
+        ));
     }
     Ok(range)
 }

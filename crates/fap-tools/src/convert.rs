@@ -140,7 +140,8 @@ impl Plan {
             for frame in &mut stream.frames {
                 report.filled += match rules {
                     FillArg::Standard => {
-                        fap::fill::inner_outer(frame, fap::fill::FillRules::Standard) + fap::fill::left_right(frame)
+                        fap::fill::inner_outer(frame, fap::fill::FillRules::Standard)
+                            + fap::fill::left_right(frame)
                     }
                     FillArg::Xface => fap::fill::inner_outer(frame, fap::fill::FillRules::Xface),
                 };
@@ -161,7 +162,12 @@ impl Plan {
     /// # Errors
     /// The stream cannot be written in this form (e.g. FAP 1/2 in a form the dialect does
     /// not have), or writing fails.
-    pub fn write(&self, stream: &Stream, out: &mut impl Write, report: &mut Report) -> anyhow::Result<()> {
+    pub fn write(
+        &self,
+        stream: &Stream,
+        out: &mut impl Write,
+        report: &mut Report,
+    ) -> anyhow::Result<()> {
         match self.target {
             Target::Json => {
                 fap::json::to_writer(out, stream)?;

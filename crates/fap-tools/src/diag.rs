@@ -12,11 +12,19 @@ pub fn print(out: &mut impl Write, name: &str, d: &Diagnostic) -> std::io::Resul
     if d.pos.line == 0 {
         writeln!(out, "{name}: {}: {}", d.severity, d.message)
     } else {
-        writeln!(out, "{name}:{}:{}: {}: {}", d.pos.line, d.pos.column, d.severity, d.message)
+        writeln!(
+            out,
+            "{name}:{}:{}: {}: {}",
+            d.pos.line, d.pos.column, d.severity, d.message
+        )
     }
 }
 
 /// "1 error", "2 warnings".
 pub fn count(n: usize, what: &str) -> String {
-    if n == 1 { format!("1 {what}") } else { format!("{n} {what}s") }
+    if n == 1 {
+        format!("1 {what}")
+    } else {
+        format!("{n} {what}s")
+    }
 }

@@ -10,7 +10,8 @@ pub const INVALID: u8 = 1;
 pub const USAGE_OR_IO: u8 = 2;
 
 /// The help text's paragraph about exit codes.
-pub const HELP: &str = "Exit status: 0 success (warnings allowed), 1 invalid content, 2 usage or I/O error.";
+pub const HELP: &str =
+    "Exit status: 0 success (warnings allowed), 1 invalid content, 2 usage or I/O error.";
 
 /// Turns a code into an `ExitCode`.
 pub fn code(c: u8) -> ExitCode {

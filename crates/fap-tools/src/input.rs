@@ -18,13 +18,22 @@ pub struct Input {
 /// The file cannot be opened.
 pub fn open(path: &Path) -> io::Result<Input> {
     if path.as_os_str() == "-" {
-        return Ok(Input { name: "<stdin>".to_owned(), reader: Box::new(BufReader::with_capacity(64 * 1024, io::stdin())) });
+        return Ok(Input {
+            name: "<stdin>".to_owned(),
+            reader: Box::new(BufReader::with_capacity(64 * 1024, io::stdin())),
+        });
     }
     let file = File::open(path)?;
     if file.metadata()?.is_dir() {
-        return Err(io::Error::new(io::ErrorKind::InvalidInput, "is a directory"));
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "is a directory",
+        ));
     }
-    Ok(Input { name: path.display().to_string(), reader: Box::new(BufReader::with_capacity(64 * 1024, file)) })
+    Ok(Input {
+        name: path.display().to_string(),
+        reader: Box::new(BufReader::with_capacity(64 * 1024, file)),
+    })
 }
 
 /// Reads all of an input into memory, up to `max` bytes.
@@ -35,7 +44,10 @@ pub fn read_limited(input: &mut Input, max: u64) -> io::Result<Vec<u8>> {
     let mut buf = Vec::new();
     (&mut input.reader).take(max + 1).read_to_end(&mut buf)?;
     if buf.len() as u64 > max {
-        return Err(io::Error::new(io::ErrorKind::InvalidData, format!("larger than the {max}-byte limit for this input")));
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidData,
+            format!("larger than the {max}-byte limit for this input"),
+        ));
     }
     Ok(buf)
 }

@@ -39,7 +39,10 @@ impl Output {
                     .prefix(".fap-partial-")
                     .tempfile_in(&dir)
                     .with_context(|| format!("cannot create a file in {}", dir.display()))?;
-                Ok(Output::File { temp: BufWriter::with_capacity(64 * 1024, temp), target: p.to_path_buf() })
+                Ok(Output::File {
+                    temp: BufWriter::with_capacity(64 * 1024, temp),
+                    target: p.to_path_buf(),
+                })
             }
         }
     }
@@ -52,12 +55,21 @@ impl Output {
         match self {
             Output::Stdout(bytes) => {
                 let mut out = io::stdout().lock();
-                out.write_all(&bytes).and_then(|()| out.flush()).context("cannot write to standard output")
+                out.write_all(&bytes)
+                    .and_then(|()| out.flush())
+                    .context("cannot write to standard output")
             }
             Output::File { temp, target } => {
-                let temp = temp.into_inner().map_err(|e| e.into_error()).with_context(|| format!("cannot write {}", target.display()))?;
-                temp.as_file().sync_all().with_context(|| format!("cannot write {}", target.display()))?;
-                temp.persist(&target).map_err(|e| e.error).with_context(|| format!("cannot write {}", target.display()))?;
+                let temp = temp
+                    .into_inner()
+                    .map_err(|e| e.into_error())
+                    .with_context(|| format!("cannot write {}", target.display()))?;
+                temp.as_file()
+                    .sync_all()
+                    .with_context(|| format!("cannot write {}", target.display()))?;
+                temp.persist(&target)
+                    .map_err(|e| e.error)
+                    .with_context(|| format!("cannot write {}", target.display()))?;
                 Ok(())
             }
         }

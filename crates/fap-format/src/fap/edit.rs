@@ -67,7 +67,11 @@ mod tests {
                 f
             })
             .collect();
-        Stream { header: Header::new("s", 25.0, 99), frames, trailing_comments: vec![] }
+        Stream {
+            header: Header::new("s", 25.0, 99),
+            frames,
+            trailing_comments: vec![],
+        }
     }
 
     #[test]
@@ -78,7 +82,10 @@ mod tests {
         assert_eq!(numbers, [0, 1, 2, 3, 4, 5]);
         let jaw = FapId::new(3).expect("valid");
         let values: Vec<Option<f32>> = s.frames.iter().map(|f| f.get(jaw)).collect();
-        assert_eq!(values, [Some(1.0), Some(2.0), Some(3.0), None, None, Some(6.0)]);
+        assert_eq!(
+            values,
+            [Some(1.0), Some(2.0), Some(3.0), None, None, Some(6.0)]
+        );
         assert_eq!(s.header.declared_frames, 6);
     }
 
@@ -93,7 +100,10 @@ mod tests {
     fn select_is_inclusive() {
         let mut s = stream(&[0, 1, 2, 3, 4]);
         select(&mut s, 1..=3);
-        assert_eq!(s.frames.iter().map(|f| f.number).collect::<Vec<_>>(), [1, 2, 3]);
+        assert_eq!(
+            s.frames.iter().map(|f| f.number).collect::<Vec<_>>(),
+            [1, 2, 3]
+        );
         assert_eq!(s.header.declared_frames, 3);
     }
 }

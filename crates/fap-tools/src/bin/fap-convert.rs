@@ -33,7 +33,13 @@ struct Cli {
     to: Option<Target>,
 
     /// How .fap values are written.
-    #[arg(long, value_enum, default_value = "auto", value_name = "HOW", help_heading = "Output")]
+    #[arg(
+        long,
+        value_enum,
+        default_value = "auto",
+        value_name = "HOW",
+        help_heading = "Output"
+    )]
     values: ValuesArg,
 
     /// Leave FAP 1 (viseme) and FAP 2 (expression) out of the output.
@@ -45,7 +51,13 @@ struct Cli {
     comments: bool,
 
     /// The input's .fap dialect.
-    #[arg(long, value_enum, default_value = "auto", value_name = "DIALECT", help_heading = "Input")]
+    #[arg(
+        long,
+        value_enum,
+        default_value = "auto",
+        value_name = "DIALECT",
+        help_heading = "Input"
+    )]
     dialect: DialectArg,
 
     /// Keep only input frames A..B (both included; A.. and ..B are open).
@@ -64,7 +76,9 @@ struct Cli {
 fn parse_fps(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(v) if v.is_finite() && v > 0.0 && v <= 1000.0 => Ok(v),
-        _ => Err(format!("`{text}` is not a frame rate (a number above 0, at most 1000)")),
+        _ => Err(format!(
+            "`{text}` is not a frame rate (a number above 0, at most 1000)"
+        )),
     }
 }
 
@@ -77,7 +91,10 @@ enum Failure {
 }
 
 fn run(cli: &Cli) -> Result<(), Failure> {
-    let target = cli.to.or_else(|| cli.output.as_deref().and_then(Target::from_extension)).unwrap_or(Target::Xface);
+    let target = cli
+        .to
+        .or_else(|| cli.output.as_deref().and_then(Target::from_extension))
+        .unwrap_or(Target::Xface);
     let plan = Plan {
         dialect: cli.dialect.dialect(),
         target,
@@ -88,10 +105,14 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         drop_high_level: cli.drop_high_level,
         comments: cli.comments,
     };
-    let mut opened = input::open(&cli.input).map_err(|e| Failure::Io(anyhow::anyhow!("{}: cannot read: {e}", cli.input.display())))?;
-    let bytes = input::read_limited(&mut opened, MAX_INPUT_BYTES).map_err(|e| Failure::Io(anyhow::anyhow!("{}: cannot read: {e}", opened.name)))?;
+    let mut opened = input::open(&cli.input)
+        .map_err(|e| Failure::Io(anyhow::anyhow!("{}: cannot read: {e}", cli.input.display())))?;
+    let bytes = input::read_limited(&mut opened, MAX_INPUT_BYTES)
+        .map_err(|e| Failure::Io(anyhow::anyhow!("{}: cannot read: {e}", opened.name)))?;
     let mut stream = read_input(&bytes, plan.dialect).map_err(|e| {
-        if e.downcast_ref::<fap_format::fap::Error>().is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_))) {
+        if e.downcast_ref::<fap_format::fap::Error>()
+            .is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_)))
+        {
             Failure::Io(anyhow::anyhow!("{}: {e}", opened.name))
         } else {
             Failure::Invalid(anyhow::anyhow!("{}:{e}", opened.name))
@@ -100,8 +121,10 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     let mut report = plan.edit(&mut stream);
     let mut out = Output::create(cli.output.as_deref()).map_err(Failure::Io)?;
     plan.write(&stream, &mut out, &mut report).map_err(|e| {
-        if e.chain().any(|c| c.downcast_ref::<std::io::Error>().is_some())
-            || e.downcast_ref::<fap_format::fap::Error>().is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_)))
+        if e.chain()
+            .any(|c| c.downcast_ref::<std::io::Error>().is_some())
+            || e.downcast_ref::<fap_format::fap::Error>()
+                .is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_)))
         {
             Failure::Io(e.context("cannot write the output"))
         } else {
@@ -110,10 +133,15 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     })?;
     out.commit().map_err(Failure::Io)?;
     if report.wrote_fractions {
-        eprintln!("fap-convert: note: some values are not whole numbers and were written exactly; Greta reads integers only (use --values int to round)");
+        eprintln!(
+            "fap-convert: note: some values are not whole numbers and were written exactly; Greta reads integers only (use --values int to round)"
+        );
     }
     if report.gap_frames > 0 {
-        eprintln!("fap-convert: note: {} empty frames were inserted where frame numbers had gaps", report.gap_frames);
+        eprintln!(
+            "fap-convert: note: {} empty frames were inserted where frame numbers had gaps",
+            report.gap_frames
+        );
     }
     Ok(())
 }
@@ -122,7 +150,9 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(&cli) {
         Ok(()) => exit::code(exit::OK),
-        Err(Failure::Io(e)) | Err(Failure::Invalid(e)) if exit::is_broken_pipe(&e) => exit::code(exit::OK),
+        Err(Failure::Io(e)) | Err(Failure::Invalid(e)) if exit::is_broken_pipe(&e) => {
+            exit::code(exit::OK)
+        }
         Err(Failure::Invalid(e)) => {
             eprintln!("fap-convert: {e:#}");
             exit::code(exit::INVALID)
@@ -146,22 +176,48 @@ mod tests {
 
     #[test]
     fn parses_flags() {
-        let cli = Cli::try_parse_from(["fap-convert", "in.fap", "-o", "out.json", "--fps", "50", "--fill", "--frames", "3..9"]).expect("valid");
+        let cli = Cli::try_parse_from([
+            "fap-convert",
+            "in.fap",
+            "-o",
+            "out.json",
+            "--fps",
+            "50",
+            "--fill",
+            "--frames",
+            "3..9",
+        ])
+        .expect("valid");
         assert_eq!(cli.fps, Some(50.0));
         assert_eq!(cli.fill, Some(FillArg::Standard));
         assert_eq!(cli.frames, Some(3..=9));
-        let cli = Cli::try_parse_from(["fap-convert", "in.fap", "--fill", "xface", "--to", "greta"]).expect("valid");
-        assert_eq!((cli.fill, cli.to), (Some(FillArg::Xface), Some(Target::Greta)));
-        for bad in [["fap-convert", "in.fap", "--fps", "0"], ["fap-convert", "in.fap", "--fps", "nan"], ["fap-convert", "in.fap", "--to", "mp4"]] {
+        let cli =
+            Cli::try_parse_from(["fap-convert", "in.fap", "--fill", "xface", "--to", "greta"])
+                .expect("valid");
+        assert_eq!(
+            (cli.fill, cli.to),
+            (Some(FillArg::Xface), Some(Target::Greta))
+        );
+        for bad in [
+            ["fap-convert", "in.fap", "--fps", "0"],
+            ["fap-convert", "in.fap", "--fps", "nan"],
+            ["fap-convert", "in.fap", "--to", "mp4"],
+        ] {
             assert!(Cli::try_parse_from(bad).is_err(), "{bad:?}");
         }
     }
 
     #[test]
     fn target_from_extension() {
-        assert_eq!(Target::from_extension("a.JSON".as_ref()), Some(Target::Json));
+        assert_eq!(
+            Target::from_extension("a.JSON".as_ref()),
+            Some(Target::Json)
+        );
         assert_eq!(Target::from_extension("a.csv".as_ref()), Some(Target::Csv));
-        assert_eq!(Target::from_extension("a.fap".as_ref()), Some(Target::Xface));
+        assert_eq!(
+            Target::from_extension("a.fap".as_ref()),
+            Some(Target::Xface)
+        );
         assert_eq!(Target::from_extension("a".as_ref()), None);
     }
 }

@@ -70,7 +70,13 @@ struct DiagJson {
 
 impl From<&Diagnostic> for DiagJson {
     fn from(d: &Diagnostic) -> Self {
-        DiagJson { severity: d.severity, line: d.pos.line, column: d.pos.column, code: d.code, message: d.message.clone() }
+        DiagJson {
+            severity: d.severity,
+            line: d.pos.line,
+            column: d.pos.column,
+            code: d.code,
+            message: d.message.clone(),
+        }
     }
 }
 
@@ -92,15 +98,30 @@ fn check(path: &std::path::Path, cli: &Cli) -> (FileReport, Vec<Diagnostic>) {
         Ok(i) => i,
         Err(e) => {
             report.status = "unreadable";
-            diags.push(Diagnostic { severity: Severity::Error, pos: Default::default(), code: "io", message: format!("cannot read: {e}") });
+            diags.push(Diagnostic {
+                severity: Severity::Error,
+                pos: Default::default(),
+                code: "io",
+                message: format!("cannot read: {e}"),
+            });
             return (report, diags);
         }
     };
-    let mode = if cli.strict { Mode::Strict } else { Mode::Lenient };
-    let opts = ReadOptions::default().dialect(cli.dialect.dialect()).mode(mode);
+    let mode = if cli.strict {
+        Mode::Strict
+    } else {
+        Mode::Lenient
+    };
+    let opts = ReadOptions::default()
+        .dialect(cli.dialect.dialect())
+        .mode(mode);
     match fap::Reader::with_options(opened.reader, opts) {
         Err(e) => {
-            report.status = if matches!(e, fap::Error::Io(_)) { "unreadable" } else { "invalid" };
+            report.status = if matches!(e, fap::Error::Io(_)) {
+                "unreadable"
+            } else {
+                "invalid"
+            };
             diags.push(e.to_diagnostic());
         }
         Ok(mut reader) => {
@@ -124,7 +145,10 @@ fn check(path: &std::path::Path, cli: &Cli) -> (FileReport, Vec<Diagnostic>) {
         }
     }
     diags.sort_by_key(|d| (d.pos.line, d.pos.column));
-    report.errors = diags.iter().filter(|d| d.severity == Severity::Error).count();
+    report.errors = diags
+        .iter()
+        .filter(|d| d.severity == Severity::Error)
+        .count();
     report.warnings = diags.len() - report.errors;
     if report.errors > 0 && report.status == "valid" {
         report.status = "invalid";
@@ -146,7 +170,10 @@ fn run(cli: &Cli) -> anyhow::Result<u8> {
         });
         match cli.format {
             Format::Text => {
-                for d in diags.iter().filter(|d| !(cli.quiet && d.severity == Severity::Warning)) {
+                for d in diags
+                    .iter()
+                    .filter(|d| !(cli.quiet && d.severity == Severity::Warning))
+                {
                     diag::print(&mut out, &report.path, d)?;
                 }
                 let summary = match report.status {
@@ -209,12 +236,25 @@ mod tests {
 
     #[test]
     fn parses_flags() {
-        let cli = Cli::try_parse_from(["fap-validate", "--strict", "--dialect", "greta", "--format", "json", "a.fap", "-"]).expect("valid");
+        let cli = Cli::try_parse_from([
+            "fap-validate",
+            "--strict",
+            "--dialect",
+            "greta",
+            "--format",
+            "json",
+            "a.fap",
+            "-",
+        ])
+        .expect("valid");
         assert!(cli.strict);
         assert_eq!(cli.dialect, DialectArg::Greta);
         assert_eq!(cli.format, Format::Json);
         assert_eq!(cli.files.len(), 2);
-        assert!(Cli::try_parse_from(["fap-validate"]).is_err(), "a file is required");
+        assert!(
+            Cli::try_parse_from(["fap-validate"]).is_err(),
+            "a file is required"
+        );
         assert!(Cli::try_parse_from(["fap-validate", "--dialect", "mpeg", "a.fap"]).is_err());
     }
 }

@@ -1,0 +1,378 @@
+//! `fap-convert`.
+
+use std::io::Read;
+use std::process::{Command, Stdio};
+
+use crate::util::{bin, fixtures, rel, run, third_party};
+
+#[test]
+fn json_output_has_the_documented_shape() {
+    let r = run(
+        "fap-convert",
+        &["fixtures/fap/xface_002.fap", "--to", "json"],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    insta::assert_snapshot!(r.stdout, @r#"
+    {"header":{"version":"2.1","name":"high_level","fps":25,"frames":3},"frames":[
+    {"frame":0,"faps":{"3":120},"viseme":[1,10,63,0]},
+    {"frame":1,"faps":{},"expression":[1,40,6,20,0,0]},
+    {"frame":2,"faps":{"3":200,"31":40,"32":40},"viseme":[10,0,32,1],"expression":[6,63,0,0,1,0]}]}
+    "#);
+}
+
+#[test]
+fn fixtures_survive_fap_json_fap() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    for path in fixtures("fap") {
+        let p = rel(&path);
+        let json = dir.path().join("x.json");
+        let back = dir.path().join("x.fap");
+        let j = json.display().to_string();
+        let b = back.display().to_string();
+        let r = run("fap-convert", &[&p, "-o", &j], None);
+        assert_eq!(r.code, 0, "{p}: {}", r.stderr);
+        // JSON keeps the dialect's FAP 1/2 form, so write back in the same dialect.
+        let dialect = p
+            .rsplit('/')
+            .next()
+            .and_then(|n| n.rsplit_once('_'))
+            .map(|(d, _)| d.replace('_', "-"))
+            .expect("dialect prefix");
+        let r = run(
+            "fap-convert",
+            &[&j, "-o", &b, "--to", &dialect, "--comments"],
+            None,
+        );
+        assert_eq!(r.code, 0, "{p}: {}", r.stderr);
+        let again = run("fap-convert", &[&b, "--to", "json"], None);
+        let first = std::fs::read_to_string(&json).expect("json written");
+        // .fap output renumbers frames from 0 (VREng's start at 1); everything else is kept.
+        assert_eq!(
+            without_frame_numbers(&again.stdout),
+            without_frame_numbers(&first),
+            "{p}"
+        );
+    }
+}
+
+fn without_frame_numbers(json: &str) -> serde_json::Value {
+    let mut doc: serde_json::Value = serde_json::from_str(json).expect("JSON");
+    for frame in doc["frames"].as_array_mut().expect("frames") {
+        frame.as_object_mut().expect("object").remove("frame");
+    }
+    doc
+}
+
+#[test]
+fn vreng_frames_are_renumbered_from_zero_for_xface() {
+    let r = run("fap-convert", &["fixtures/fap/vreng_001.fap"], None);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let lines: Vec<&str> = r.stdout.lines().collect();
+    assert_eq!(lines[0], "2.0 eyes.fap 2 2");
+    assert!(
+        lines[2].starts_with("0 ") && lines[4].starts_with("1 "),
+        "{}",
+        r.stdout
+    );
+    let v = run(
+        "fap-validate",
+        &["--dialect", "xface", "-"],
+        Some(r.stdout.as_bytes()),
+    );
+    assert_eq!(v.code, 0, "{}", v.stdout);
+}
+
+#[test]
+fn resampling_and_frame_ranges() {
+    let r = run(
+        "fap-convert",
+        &["fixtures/fap/xface_001.fap", "--fps", "50", "--to", "json"],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let doc: serde_json::Value = serde_json::from_str(&r.stdout).expect("json");
+    assert_eq!(doc["header"]["fps"], 50);
+    assert_eq!(doc["frames"].as_array().map(Vec::len), Some(20));
+    assert_eq!(
+        doc["frames"][1]["faps"]["3"], 30,
+        "halfway between 0 and 60"
+    );
+    let r = run(
+        "fap-convert",
+        &["fixtures/fap/xface_001.fap", "--frames", "3..5"],
+        None,
+    );
+    assert_eq!(r.code, 0);
+    assert!(
+        r.stdout.starts_with("2.1 jaw_open_close 25 3\n"),
+        "{}",
+        r.stdout
+    );
+    assert!(
+        r.stdout
+            .lines()
+            .nth(2)
+            .is_some_and(|l| l.starts_with("0 260 ")),
+        "{}",
+        r.stdout
+    );
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
+}
+
+#[test]
+fn fill_copies_missing_counterparts() {
+    let mask = (1..=68)
+        .map(|i| if i == 5 || i == 31 { "1" } else { "0" })
+        .collect::<Vec<_>>()
+        .join(" ");
+    let text = format!("2.1 fill 25 1\n{mask}\n0 -46 40\n");
+    let r = run(
+        "fap-convert",
+        &["-", "--fill", "--to", "json"],
+        Some(text.as_bytes()),
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stdout
+            .contains(r#""faps":{"5":-46,"31":40,"32":40,"52":-46}"#),
+        "{}",
+        r.stdout
+    );
+    let r = run(
+        "fap-convert",
+        &["-", "--fill", "xface", "--to", "json"],
+        Some(text.as_bytes()),
+    );
+    assert!(
+        r.stdout.contains(r#""faps":{"5":-46,"31":40,"52":-46}"#),
+        "Xface fills no sides: {}",
+        r.stdout
+    );
+}
+
+#[test]
+fn fractional_values_are_kept_with_a_note() {
+    let r = run(
+        "fap-convert",
+        &["fixtures/fap/xface_old_001.fap", "--to", "xface-old"],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("-154.8"), "{}", r.stdout);
+    assert!(r.stderr.contains("not whole numbers"), "{}", r.stderr);
+    let r = run(
+        "fap-convert",
+        &[
+            "fixtures/fap/xface_old_001.fap",
+            "--to",
+            "xface-old",
+            "--values",
+            "int",
+        ],
+        None,
+    );
+    assert!(
+        r.stdout.contains("-155") && r.stderr.is_empty(),
+        "{}{}",
+        r.stdout,
+        r.stderr
+    );
+}
+
+#[test]
+fn invalid_input_exits_1_and_writes_nothing() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("out.fap");
+    std::fs::write(&out, "keep me").expect("write");
+    let o = out.display().to_string();
+    let r = run(
+        "fap-convert",
+        &["fixtures/bad/values_004_err.fap", "-o", &o],
+        None,
+    );
+    assert_eq!(r.code, 1);
+    assert!(
+        r.stderr
+            .starts_with("fap-convert: fixtures/bad/values_004_err.fap:3:3: "),
+        "{}",
+        r.stderr
+    );
+    assert_eq!(
+        std::fs::read_to_string(&out).expect("still there"),
+        "keep me",
+        "an existing file is not clobbered"
+    );
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path()).expect("dir").collect();
+    assert_eq!(leftovers.len(), 1, "no temporary file is left behind");
+    // A stream the target cannot hold: nothing on standard output either.
+    let r = run(
+        "fap-convert",
+        &["fixtures/fap/xface_002.fap", "--to", "greta"],
+        None,
+    );
+    assert_eq!(r.code, 1);
+    assert!(r.stdout.is_empty(), "{}", r.stdout);
+    assert!(
+        r.stderr.contains("greta dialect cannot write"),
+        "{}",
+        r.stderr
+    );
+    let r = run(
+        "fap-convert",
+        &[
+            "fixtures/fap/xface_002.fap",
+            "--to",
+            "greta",
+            "--drop-high-level",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0);
+}
+
+#[test]
+fn io_and_usage_errors_exit_2() {
+    assert_eq!(run("fap-convert", &["no/such.fap"], None).code, 2);
+    assert_eq!(
+        run(
+            "fap-convert",
+            &["fixtures/fap/xface_001.fap", "-o", "/no/such/dir/x.fap"],
+            None
+        )
+        .code,
+        2
+    );
+    assert_eq!(
+        run(
+            "fap-convert",
+            &["fixtures/fap/xface_001.fap", "--fps", "-3"],
+            None
+        )
+        .code,
+        2
+    );
+    assert_eq!(
+        run(
+            "fap-convert",
+            &["fixtures/fap/xface_001.fap", "--frames", "9..2"],
+            None
+        )
+        .code,
+        2
+    );
+    assert_eq!(run("fap-convert", &[], None).code, 2);
+}
+
+#[test]
+fn a_closed_pipe_is_not_an_error() {
+    // A large output into a reader that stops after a few bytes (`| head -c 100`).
+    let mask = "0 0 ".to_owned() + &"1 ".repeat(65) + "1";
+    let values: String = (3..=68).map(|v| format!(" {v}")).collect();
+    let mut text = String::from("2.1 big 25 20000\n");
+    for i in 0..20000 {
+        text.push_str(&mask);
+        text.push('\n');
+        text.push_str(&i.to_string());
+        text.push_str(&values);
+        text.push('\n');
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let input = dir.path().join("big.fap");
+    std::fs::write(&input, text).expect("write");
+    let mut child = Command::new(bin("fap-convert"))
+        .args([input.to_str().expect("utf8"), "--to", "json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts");
+    let mut head = [0u8; 100];
+    child
+        .stdout
+        .take()
+        .expect("stdout")
+        .read_exact(&mut head)
+        .expect("some output");
+    let out = child.wait_with_output().expect("ends");
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn third_party_files_convert_losslessly() {
+    let Some(dir) = third_party() else { return };
+    let tmp = tempfile::tempdir().expect("temp dir");
+    for name in [
+        "anger",
+        "beg",
+        "disgust",
+        "fear",
+        "happy-for",
+        "hate",
+        "joy",
+        "pride",
+    ] {
+        let src = dir.join(format!("xface/faps/{name}.fap"));
+        let s = src.display().to_string();
+        let json = tmp.path().join(format!("{name}.json"));
+        let back = tmp.path().join(format!("{name}.fap"));
+        assert_eq!(
+            run(
+                "fap-convert",
+                &[&s, "-o", json.to_str().expect("utf8")],
+                None
+            )
+            .code,
+            0
+        );
+        let r = run(
+            "fap-convert",
+            &[
+                json.to_str().expect("utf8"),
+                "--to",
+                "xface-exact",
+                "-o",
+                back.to_str().expect("utf8"),
+            ],
+            None,
+        );
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        assert!(
+            std::fs::read(&src).expect("src") == std::fs::read(&back).expect("back"),
+            "{name}: .fap -> JSON -> xface-exact is not byte-identical"
+        );
+    }
+    for rel in [
+        "crystal-ttvs/Expression/basic_emotion.fap",
+        "crystal-ttvs/Expression/interpolation_emot.fap",
+        "crystal-ttvs/Expression/7_basic_emotion.fap",
+    ] {
+        let src = dir.join(rel).display().to_string();
+        let a = run("fap-convert", &[&src, "--to", "json"], None);
+        assert_eq!(a.code, 0, "{rel}: {}", a.stderr);
+        let fap = run(
+            "fap-convert",
+            &["-", "--comments"],
+            Some(a.stdout.as_bytes()),
+        );
+        assert_eq!(fap.code, 0, "{rel}: {}", fap.stderr);
+        let b = run(
+            "fap-convert",
+            &["-", "--to", "json"],
+            Some(&fap.stdout_bytes),
+        );
+        assert_eq!(
+            a.stdout, b.stdout,
+            "{rel}: JSON -> .fap -> JSON changed the values"
+        );
+    }
+}
