@@ -384,7 +384,7 @@ pub enum UsageError {
         written: u64,
     },
     /// A comment contains a line break, which would end the comment line.
-    #[error("a comment contains a line break")]
+    #[error("a comment contains a line break or a control character")]
     CommentLineBreak,
 }
 

@@ -29,3 +29,18 @@ impl Header {
         }
     }
 }
+
+/// True if `version` is what the reader accepts as a version: a finite decimal number
+/// without letters (so `2.1`, not `2.1e0`, `inf` or `v2`).
+pub(crate) fn is_valid_version(version: &str) -> bool {
+    !version
+        .bytes()
+        .any(|b| b.is_ascii_alphabetic() || super::number::is_space(b))
+        && version.parse::<f64>().is_ok_and(f64::is_finite)
+}
+
+/// True if `c` is a control character the format cannot carry in a name or comment
+/// (everything below U+0020 and DEL, except the tab).
+pub(crate) fn is_forbidden_control(c: char) -> bool {
+    (c.is_ascii_control() && c != '\t') || c == '\u{7f}'
+}

@@ -307,6 +307,12 @@ impl<R: BufRead> Reader<R> {
     fn comment_text(&mut self) -> Result<String, Error> {
         let line = self.src.line();
         let start = line.iter().position(|&b| b == b'#').map_or(0, |i| i + 1);
+        if let Some(at) = line.iter().position(|&b| b == 0) {
+            return Err(Error::Format {
+                pos: self.pos_at(at),
+                kind: FormatError::NotText("the input contains NUL bytes"),
+            });
+        }
         let text = match std::str::from_utf8(&line[start..]) {
             Ok(t) => t.to_owned(),
             Err(e) => {
@@ -411,9 +417,7 @@ impl<R: BufRead> Reader<R> {
         let count_text = count_text.to_owned();
         let version = version.to_owned();
 
-        if !version.parse::<f64>().is_ok_and(f64::is_finite)
-            || version.bytes().any(|b| b.is_ascii_alphabetic())
-        {
+        if !super::header::is_valid_version(&version) {
             return Err(header_err(self, v_at, FormatError::Version(version)));
         }
         if name.len() > self.opts.limits.max_name_len {

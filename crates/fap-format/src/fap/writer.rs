@@ -5,7 +5,7 @@ use std::io::Write;
 use super::dialect::Dialect;
 use super::error::{Error, UsageError};
 use super::frame::{Fap1, Fap2, Frame};
-use super::header::Header;
+use super::header::{Header, is_forbidden_control, is_valid_version};
 use super::number;
 use super::reader::Stream;
 use crate::tables::faps::FapId;
@@ -136,20 +136,21 @@ impl<W: Write> Writer<W> {
     /// outside Greta, a line break, a frame rate that is not positive); I/O errors.
     pub fn new(out: W, header: &Header, opts: WriteOptions) -> Result<Writer<W>, Error> {
         let bad = |what: &str| Err(Error::Usage(UsageError::Header(what.to_owned())));
-        let has_space = |s: &str| s.bytes().any(|b| b.is_ascii_whitespace());
-        if header.name.is_empty() || header.name.trim() != header.name {
+        let name = &header.name;
+        let is_space = number::is_space;
+        if name.is_empty()
+            || name.bytes().next().is_some_and(is_space)
+            || name.bytes().last().is_some_and(is_space)
+        {
             return bad("name must not be empty or start or end with white space");
         }
-        if header.name.contains(['\n', '\r']) {
-            return bad("name must not contain a line break");
+        if name.chars().any(is_forbidden_control) || name.contains(['\n', '\r']) {
+            return bad("name must not contain control characters or line breaks");
         }
-        if has_space(&header.name) && opts.dialect != Dialect::Greta {
+        if name.bytes().any(is_space) && opts.dialect != Dialect::Greta {
             return bad("name contains spaces, which only the Greta dialect allows");
         }
-        if header.version.is_empty()
-            || has_space(&header.version)
-            || !header.version.parse::<f64>().is_ok_and(f64::is_finite)
-        {
+        if !is_valid_version(&header.version) {
             return bad("version must be a number such as 2.1");
         }
         if !(header.fps.is_finite() && header.fps > 0.0) {
@@ -181,7 +182,7 @@ impl<W: Write> Writer<W> {
     /// # Errors
     /// [`UsageError::CommentLineBreak`] if `text` has a line break; I/O errors.
     pub fn comment(&mut self, text: &str) -> Result<(), Error> {
-        if text.contains(['\n', '\r']) {
+        if text.contains(['\n', '\r']) || text.chars().any(is_forbidden_control) {
             return Err(Error::Usage(UsageError::CommentLineBreak));
         }
         self.line.push(b'#');

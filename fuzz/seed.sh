@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Seeds the fuzz corpora from the project's fixtures (and, when present, from the shared
+# third-party files, copied at run time and never committed).
+set -euo pipefail
+cd "$(dirname "$0")"
+for t in fap_read fap_split_reads; do
+  mkdir -p "corpus/$t"
+  for sub in fap warn bad; do
+    for f in ../fixtures/$sub/*.fap; do
+      [ "$(stat -c %s "$f")" -le 8192 ] && cp "$f" "corpus/$t/${sub}_$(basename "$f")"
+    done
+  done
+  if [ -d ../../shared/third_party ]; then
+    find ../../shared/third_party -name '*.fap' -size -40k | while read -r f; do
+      cp "$f" "corpus/$t/shared_$(basename "$f")"
+    done
+  fi
+done
+mkdir -p corpus/fap_json
+for f in ../fixtures/fap/*.fap; do
+  cargo run -q --manifest-path ../Cargo.toml -p fap-tools --bin fap-convert -- "$f" --to json > "corpus/fap_json/$(basename "$f" .fap).json"
+done
