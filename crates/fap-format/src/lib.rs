@@ -26,10 +26,14 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod cfloat;
+pub mod diagnostic;
 pub mod fap;
+pub mod fdp;
 pub mod pos;
 pub mod tables;
 
+pub use diagnostic::{Diagnostic, Severity};
 pub use pos::Pos;
 pub use tables::faps::FapId;
 pub use tables::fapu::{Fapu, FapuKind};

@@ -1,8 +1,8 @@
 //! Errors, warnings and diagnostics of the `.fap` reader and writer.
 
-use std::fmt;
 use std::io;
 
+pub use crate::diagnostic::{Diagnostic, Severity};
 use crate::pos::Pos;
 use crate::tables::faps::FapId;
 
@@ -386,46 +386,6 @@ pub enum UsageError {
     /// A comment contains a line break, which would end the comment line.
     #[error("a comment contains a line break or a control character")]
     CommentLineBreak,
-}
-
-/// How serious a diagnostic is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
-pub enum Severity {
-    /// Valid, but other readers may treat it differently.
-    Warning,
-    /// Invalid.
-    Error,
-}
-
-impl fmt::Display for Severity {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Severity::Warning => "warning",
-            Severity::Error => "error",
-        })
-    }
-}
-
-/// A finding about the input: its severity, position, stable code and message.
-#[derive(Clone, Debug, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
-pub struct Diagnostic {
-    /// Error or warning.
-    pub severity: Severity,
-    /// Where.
-    pub pos: Pos,
-    /// A stable identifier (e.g. `comment-after-header`).
-    pub code: &'static str,
-    /// What, for a person.
-    pub message: String,
-}
-
-impl fmt::Display for Diagnostic {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}: {}", self.pos, self.severity, self.message)
-    }
 }
 
 /// Something valid that another reader may read differently.
