@@ -89,7 +89,7 @@ mod tests {
         assert_eq!(format_g6(-33.8f32), "-33.8");
         assert_eq!(format_exact_g6(0.3), "0.3");
         assert_eq!(format_exact_g6(1e-5), "1e-05");
-        let awkward = 0.123456789f32;
+        let awkward = 0.12345679f32;
         assert_eq!(format_exact_g6(awkward).parse::<f32>(), Ok(awkward));
     }
 }
