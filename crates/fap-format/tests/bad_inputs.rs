@@ -63,3 +63,48 @@ fn every_bad_fixture_fails_where_expected() {
     assert!(mismatches.is_empty(), "{}", mismatches.join("\n"));
     assert!(checked >= 30, "only {checked} bad fixtures");
 }
+
+/// Every `fixtures/bad/*_err.fdp` fails to parse, or parses and fails validation, with the
+/// position and code in its `.expected` file.
+#[test]
+fn every_bad_fdp_fixture_fails_where_expected() {
+    use fap_format::fdp;
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/bad");
+    let mut entries: Vec<_> = std::fs::read_dir(&dir)
+        .expect("fixtures/bad")
+        .map(|e| e.expect("entry").path())
+        .collect();
+    entries.sort();
+    let mut checked = 0;
+    let mut mismatches = Vec::new();
+    for path in entries
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "fdp"))
+    {
+        let expected =
+            std::fs::read_to_string(path.with_extension("expected")).expect("expected file");
+        let got = match fdp::Document::open(path) {
+            Err(e) => {
+                let p = e.pos().expect("a position");
+                format!("{}:{} {}", p.line, p.column, e.code())
+            }
+            Ok(doc) => match fdp::validate(&doc)
+                .into_iter()
+                .find(|d| d.severity == Severity::Error)
+            {
+                Some(d) => format!("{}:{} {}", d.pos.line, d.pos.column, d.code),
+                None => "accepted".to_owned(),
+            },
+        };
+        if got != expected.trim() {
+            mismatches.push(format!(
+                "{}: expected {}, got {got}",
+                path.display(),
+                expected.trim()
+            ));
+        }
+        checked += 1;
+    }
+    assert!(mismatches.is_empty(), "{}", mismatches.join("\n"));
+    assert!(checked >= 20, "only {checked} bad .fdp fixtures");
+}

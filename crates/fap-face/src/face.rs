@@ -1,0 +1,305 @@
+//! A face: an `.fdp` with its Rest meshes (and textures) loaded, and every feature point
+//! bound to a vertex of a named mesh and its zone of influence.
+
+use std::path::{Path, PathBuf};
+
+use fap_format::fdp::{self, Document, InfluenceType, MeshInfo};
+use fap_format::{Diagnostic, FapId, Fapu, FeaturePointId, Pos, Severity};
+
+use crate::error::Error;
+use crate::limits::MeshLimits;
+use crate::mesh::Mesh;
+use crate::texture::{self, Texture};
+
+/// How to load a face.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct LoadOptions {
+    /// Mesh and texture limits. Default: [`MeshLimits::default`].
+    pub limits: MeshLimits,
+    /// Decode the textures the meshes name. Default: true.
+    pub textures: bool,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        LoadOptions {
+            limits: MeshLimits::default(),
+            textures: true,
+        }
+    }
+}
+
+impl LoadOptions {
+    /// Sets whether textures are decoded.
+    pub fn textures(mut self, on: bool) -> LoadOptions {
+        self.textures = on;
+        self
+    }
+}
+
+/// Where the face's FAPU came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FapuSource {
+    /// The `<fapu>` element.
+    File,
+    /// Measured on the bound feature points (the file gave none, or not all five).
+    Derived,
+    /// Neither: FAPs scaled by a missing unit move nothing.
+    Missing,
+}
+
+/// One influence of a bound feature point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoundInfluence {
+    /// The driving FAP.
+    pub fap: FapId,
+    /// The falloff function.
+    pub kind: InfluenceType,
+    /// The weight.
+    pub weight: f32,
+}
+
+/// A feature point of the `.fdp` bound to a mesh: its control vertex and zone exist.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoundPoint {
+    /// The `<fdp>` item it comes from (index in [`fdp::Fdp::items`]).
+    pub item: usize,
+    /// The name as written.
+    pub name: String,
+    /// The MPEG-4 feature point, if the name is one.
+    pub feature_point: Option<FeaturePointId>,
+    /// The mesh (index in [`Face::meshes`]).
+    pub mesh: usize,
+    /// The control vertex.
+    pub vertex: u32,
+    /// The zone of influence: sorted, distinct, all inside the mesh.
+    pub zone: Vec<u32>,
+    /// The influences that are usable (known type, low-level FAP, finite weight).
+    pub influences: Vec<BoundInfluence>,
+}
+
+/// Xface's default eye pivots (left, right) when the `.fdp` binds none.
+pub const DEFAULT_EYE_PIVOTS: [[f32; 3]; 2] = [[-33.8, -33.2, -28.8], [33.8, -33.2, -28.8]];
+
+/// A loaded face.
+#[derive(Debug)]
+pub struct Face {
+    /// The face definition.
+    pub document: Document,
+    /// The Rest meshes, in the order of their files and of the meshes within them.
+    pub meshes: Vec<Mesh>,
+    /// The decoded texture of each mesh, when it names one that could be read.
+    pub textures: Vec<Option<Texture>>,
+    /// The feature points that could be bound.
+    pub points: Vec<BoundPoint>,
+    /// The FAPU.
+    pub fapu: Fapu,
+    /// Where they came from.
+    pub fapu_source: FapuSource,
+    /// `(mesh, item)` bindings of the Rest entity (`Hair`, `LeftEye`, ...).
+    pub bindings: Vec<(usize, String)>,
+    /// Eye pivots (left, right), from the bindings or Xface's defaults.
+    pub eye_pivots: [[f32; 3]; 2],
+    /// Everything noticed while loading: validation of the `.fdp` against the meshes,
+    /// skipped geometry, missing textures. Errors here mean parts were not bound.
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl Face {
+    /// Loads the face defined by the `.fdp` at `path`: parses it, loads the meshes of its
+    /// Rest entity from the same folder (plus each mesh's `path`), decodes their textures,
+    /// checks the definition against the meshes, and binds the feature points.
+    ///
+    /// # Errors
+    /// The `.fdp` cannot be read or parsed, it has no Rest entity, or a mesh file cannot be
+    /// read. Invalid references (an index past a mesh's end, an unknown `affects`) are not
+    /// errors here: they are reported in [`Face::diagnostics`] and left unbound.
+    pub fn load(path: impl AsRef<Path>, opts: LoadOptions) -> Result<Face, Error> {
+        let path = path.as_ref();
+        let document = Document::open(path)?;
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let fdp = document.fdp();
+        let rest = fdp.rest().ok_or_else(|| Error::Invalid {
+            pos: fdp.source_pos,
+            message: "the face definition has no <entity alias=\"Rest\">: there is no face to load"
+                .to_owned(),
+        })?;
+        let mut meshes = Vec::new();
+        let mut mesh_dirs: Vec<PathBuf> = Vec::new();
+        let mut diagnostics = Vec::new();
+        for m in &rest.meshes {
+            let file = dir.join(m.path()).join(m.file());
+            let loaded = crate::load::load(&file, opts.limits).map_err(|e| Error::Mesh {
+                file: m.file().to_owned(),
+                source: Box::new(e),
+            })?;
+            diagnostics.extend(loaded.warnings.into_iter().map(|mut d| {
+                d.message = format!("{}: {}", m.file(), d.message);
+                d.pos = m.attrs.pos;
+                d
+            }));
+            for mesh in loaded.meshes {
+                mesh_dirs.push(file.parent().map(Path::to_path_buf).unwrap_or_default());
+                meshes.push(mesh);
+            }
+        }
+        let textures = meshes
+            .iter()
+            .zip(&mesh_dirs)
+            .map(|(mesh, mdir)| {
+                let name = mesh.texture.as_ref()?;
+                if !opts.textures {
+                    return None;
+                }
+                match texture::load(&mdir.join(name), opts.limits) {
+                    Ok(t) => Some(t),
+                    Err(e) => {
+                        diagnostics.push(Diagnostic {
+                            severity: Severity::Warning,
+                            pos: Pos::default(),
+                            code: "texture",
+                            message: format!("texture {name} of `{}`: {e}", mesh.name()),
+                        });
+                        None
+                    }
+                }
+            })
+            .collect();
+
+        let infos: Vec<MeshInfo> = meshes
+            .iter()
+            .map(|m| MeshInfo {
+                name: m.name().to_owned(),
+                vertices: m.vertex_count(),
+            })
+            .collect();
+        diagnostics.extend(fdp::validate_with_meshes(&document, &infos));
+        let points = bind(fdp, &meshes);
+
+        let bindings = rest
+            .binds
+            .iter()
+            .filter_map(|b| {
+                meshes
+                    .iter()
+                    .position(|m| m.name() == b.submesh())
+                    .map(|i| (i, b.item().to_owned()))
+            })
+            .collect();
+        let mut eye_pivots = DEFAULT_EYE_PIVOTS;
+        // The first bind of a submesh wins, as in Xface.
+        for (k, item) in ["LeftEye", "RightEye"].iter().enumerate() {
+            if let Some(p) = rest
+                .binds
+                .iter()
+                .find(|b| b.item() == *item)
+                .and_then(|b| b.pivot())
+            {
+                eye_pivots[k] = p;
+            }
+        }
+
+        let (fapu, fapu_source) = if fdp.has_fapu() {
+            (fdp.fapu(), FapuSource::File)
+        } else {
+            match Fapu::from_feature_points(|id| point_position(&points, &meshes, id)) {
+                Ok(f) => (f, FapuSource::Derived),
+                Err(e) => {
+                    diagnostics.push(Diagnostic {
+                        severity: Severity::Warning,
+                        pos: fdp.head.pos,
+                        code: "no-fapu",
+                        message: format!("the file gives no FAPU and they cannot be derived: {e}"),
+                    });
+                    (fdp.fapu(), FapuSource::Missing)
+                }
+            }
+        };
+        diagnostics.sort_by_key(|d| (d.pos.line, d.pos.column));
+        Ok(Face {
+            document,
+            meshes,
+            textures,
+            points,
+            fapu,
+            fapu_source,
+            bindings,
+            eye_pivots,
+            diagnostics,
+        })
+    }
+
+    /// The mesh called `name`.
+    pub fn mesh(&self, name: &str) -> Option<(usize, &Mesh)> {
+        self.meshes
+            .iter()
+            .enumerate()
+            .find(|(_, m)| m.name() == name)
+    }
+
+    /// True if loading found errors (parts of the definition are not bound).
+    pub fn has_errors(&self) -> bool {
+        self.diagnostics
+            .iter()
+            .any(|d| d.severity == Severity::Error)
+    }
+
+    /// The rest position of a feature point's control vertex (the first item with that
+    /// point, in file order).
+    pub fn feature_point_position(&self, id: FeaturePointId) -> Option<[f32; 3]> {
+        point_position(&self.points, &self.meshes, id)
+    }
+}
+
+fn point_position(points: &[BoundPoint], meshes: &[Mesh], id: FeaturePointId) -> Option<[f32; 3]> {
+    let p = points.iter().find(|p| p.feature_point == Some(id))?;
+    meshes
+        .get(p.mesh)?
+        .positions()
+        .get(p.vertex as usize)
+        .copied()
+}
+
+/// Binds every item whose mesh and control vertex exist; zone indices past the mesh's end
+/// and unusable influences are left out (validation reports them).
+fn bind(fdp: &fdp::Fdp, meshes: &[Mesh]) -> Vec<BoundPoint> {
+    let mut out = Vec::new();
+    for (k, item) in fdp.items.iter().enumerate() {
+        let Some(mesh) = meshes.iter().position(|m| m.name() == item.affects()) else {
+            continue;
+        };
+        let count = meshes[mesh].vertex_count();
+        let Some(vertex) = item.index().filter(|&i| (i as usize) < count) else {
+            continue;
+        };
+        let zone: Vec<u32> = item
+            .zone()
+            .into_iter()
+            .filter(|&i| (i as usize) < count)
+            .collect();
+        let influences = item
+            .influences
+            .iter()
+            .filter_map(|inf| {
+                let fap = inf.fap().filter(|f| !f.is_high_level())?;
+                let weight = inf.weight().filter(|w| w.is_finite())?;
+                Some(BoundInfluence {
+                    fap,
+                    kind: inf.kind()?,
+                    weight,
+                })
+            })
+            .collect();
+        out.push(BoundPoint {
+            item: k,
+            name: item.name().unwrap_or("").to_owned(),
+            feature_point: item.feature_point(),
+            mesh,
+            vertex,
+            zone,
+            influences,
+        });
+    }
+    out
+}

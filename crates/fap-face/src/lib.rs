@@ -1,0 +1,24 @@
+//! Faces: meshes (VRML97 as Xface and 3ds Max write it, OBJ), textures, and faces bound to
+//! their MPEG-4 face definition (`.fdp`).
+//!
+//! - [`Mesh`]: a triangle mesh with validated indices, per-corner texture coordinates,
+//!   texture name and colour.
+//! - [`load`]: reading `.wrl` (a VRML97 reader with line and column errors) and `.obj`
+//!   (tobj).
+//! - [`texture`]: TGA, BMP and PNG images.
+//! - [`Face`]: an `.fdp` with its Rest meshes loaded and every feature point bound to a
+//!   vertex and an influence zone, with FAPU from the file or derived from the points.
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+pub mod error;
+pub mod face;
+pub mod limits;
+pub mod load;
+pub mod mesh;
+pub mod texture;
+
+pub use error::Error;
+pub use face::{BoundPoint, Face, FapuSource, LoadOptions};
+pub use limits::MeshLimits;
+pub use mesh::Mesh;

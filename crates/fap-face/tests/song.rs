@@ -1,0 +1,74 @@
+//! The Crystal TTVS "Song" head from `../shared/third_party/` (skipped, with a note, when
+//! absent): VRML97 mesh, TinyXML-style .fdp, TGA textures.
+
+use std::path::{Path, PathBuf};
+
+use fap_face::{Face, FapuSource, LoadOptions};
+
+fn song() -> Option<PathBuf> {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/third_party/crystal-ttvs/Song/song.fdp");
+    if p.is_file() {
+        Some(p)
+    } else {
+        eprintln!("note: {} is absent; skipping", p.display());
+        None
+    }
+}
+
+#[test]
+fn the_song_head_loads_and_binds() {
+    let Some(path) = song() else { return };
+    let face = Face::load(&path, LoadOptions::default()).expect("loads");
+    let vertices: usize = face.meshes.iter().map(|m| m.vertex_count()).sum();
+    let triangles: usize = face.meshes.iter().map(|m| m.triangles().len()).sum();
+    println!(
+        "Song: {} meshes, {vertices} vertices, {triangles} triangles, {} feature points bound",
+        face.meshes.len(),
+        face.points.len()
+    );
+    for m in &face.meshes {
+        println!(
+            "  {:28} {:6} vertices {:6} triangles texture {:?}",
+            m.name(),
+            m.vertex_count(),
+            m.triangles().len(),
+            m.texture
+        );
+    }
+    for d in &face.diagnostics {
+        println!("  {}: {}: {} [{}]", d.pos, d.severity, d.message, d.code);
+    }
+    assert_eq!(face.meshes.len(), 10);
+    let names: Vec<&str> = face.meshes.iter().map(|m| m.name()).collect();
+    assert!(
+        names.contains(&"song_head-FACES") && names.contains(&"song_teeth_lower-FACES"),
+        "{names:?}"
+    );
+    assert_eq!(face.points.len(), 53, "every feature point binds");
+    assert!(!face.has_errors(), "{:#?}", face.diagnostics);
+    for p in &face.points {
+        let n = face.meshes[p.mesh].vertex_count();
+        assert!(
+            (p.vertex as usize) < n,
+            "{}: control vertex {} of {n}",
+            p.name,
+            p.vertex
+        );
+        assert!(p.zone.iter().all(|&v| (v as usize) < n), "{}", p.name);
+    }
+    assert_eq!(face.fapu_source, FapuSource::File);
+    assert_eq!(face.fapu.mns0, 13.9485);
+    assert!(
+        face.textures.iter().all(Option::is_some),
+        "all ten textures decode"
+    );
+    let front = face.textures[0].as_ref().expect("front.tga");
+    assert_eq!((front.width, front.height), (512, 512));
+    // The head spans about 120 units; its bounds must be finite and sensible.
+    let (lo, hi) = face.meshes[0].bounds().expect("vertices");
+    assert!(
+        hi[1] - lo[1] > 50.0 && hi[1] - lo[1] < 500.0,
+        "{lo:?} {hi:?}"
+    );
+}
