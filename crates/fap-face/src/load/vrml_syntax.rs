@@ -548,8 +548,10 @@ impl<'t, 'a> Parser<'t, 'a> {
                             }
                         }
                         _ => {
-                            return Err(self
-                                .err(format!("expected a node or `]`, found {}", self.describe())));
+                            return Err(self.err(format!(
+                                "expected a node or `]`, found {}",
+                                self.describe()
+                            )));
                         }
                     }
                 }
