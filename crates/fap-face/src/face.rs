@@ -12,13 +12,16 @@ use crate::mesh::Mesh;
 use crate::texture::{self, Texture};
 
 /// How to load a face.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub struct LoadOptions {
     /// Mesh and texture limits. Default: [`MeshLimits::default`].
     pub limits: MeshLimits,
     /// Decode the textures the meshes name. Default: true.
     pub textures: bool,
+    /// Where the mesh files are; `None` means the `.fdp`'s own folder (where Xface looks).
+    /// Default: `None`.
+    pub mesh_dir: Option<PathBuf>,
 }
 
 impl Default for LoadOptions {
@@ -26,6 +29,7 @@ impl Default for LoadOptions {
         LoadOptions {
             limits: MeshLimits::default(),
             textures: true,
+            mesh_dir: None,
         }
     }
 }
@@ -34,6 +38,12 @@ impl LoadOptions {
     /// Sets whether textures are decoded.
     pub fn textures(mut self, on: bool) -> LoadOptions {
         self.textures = on;
+        self
+    }
+
+    /// Sets the folder the mesh files are read from.
+    pub fn mesh_dir(mut self, dir: Option<PathBuf>) -> LoadOptions {
+        self.mesh_dir = dir;
         self
     }
 }
@@ -118,7 +128,10 @@ impl Face {
     pub fn load(path: impl AsRef<Path>, opts: LoadOptions) -> Result<Face, Error> {
         let path = path.as_ref();
         let document = Document::open(path)?;
-        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let dir = opts
+            .mesh_dir
+            .clone()
+            .unwrap_or_else(|| path.parent().map(Path::to_path_buf).unwrap_or_default());
         let fdp = document.fdp();
         let rest = fdp.rest().ok_or_else(|| Error::Invalid {
             pos: fdp.source_pos,

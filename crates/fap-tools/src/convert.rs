@@ -89,6 +89,8 @@ pub struct Plan {
     pub drop_high_level: bool,
     /// Keep `#` comments in .fap output.
     pub comments: bool,
+    /// Re-express values for another face: `(from, to)` FAPU.
+    pub retarget: Option<(fap_format::Fapu, fap_format::Fapu)>,
 }
 
 /// What the conversion did, for notes on standard error.
@@ -135,6 +137,12 @@ impl Plan {
             && let Some(resampled) = fap::resample::resample(stream, fps)
         {
             *stream = resampled;
+        }
+        if let Some((from, to)) = &self.retarget {
+            let table = fap::scale::UnitTable::Standard;
+            for frame in &mut stream.frames {
+                *frame = fap::scale::convert_units(frame, (from, table), (to, table));
+            }
         }
         if let Some(rules) = self.fill {
             for frame in &mut stream.frames {
@@ -206,4 +214,23 @@ impl Plan {
         }
         Ok(())
     }
+}
+
+/// True if `bytes` look like an `.fdp` (XML) document.
+pub fn looks_like_xml(bytes: &[u8]) -> bool {
+    let start = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
+    start.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'<')
+}
+
+/// Rewrites an `.fdp` document: unchanged (byte for byte) or in the canonical layout.
+///
+/// # Errors
+/// The text is not a loadable `.fdp` document.
+pub fn convert_fdp(text: &str, canonical: bool) -> Result<String, fap_format::fdp::Error> {
+    let doc = fap_format::fdp::Document::parse(text)?;
+    Ok(if canonical {
+        fap_format::fdp::write_canonical(doc.fdp())
+    } else {
+        doc.to_string()
+    })
 }

@@ -9,3 +9,4 @@ pub mod diag;
 pub mod exit;
 pub mod input;
 pub mod output;
+pub mod validate;

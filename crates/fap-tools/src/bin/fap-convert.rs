@@ -8,10 +8,13 @@ use clap::Parser;
 use fap_tools::cli::{DialectArg, parse_frame_range};
 use fap_tools::convert::{FillArg, Plan, Target, ValuesArg, read_input};
 use fap_tools::output::Output;
-use fap_tools::{exit, input};
+use fap_tools::{convert, exit, input};
 
 /// Convert a FAP stream (.fap in any supported dialect, or this toolchain's JSON) to
-/// another form.
+/// another form, or rewrite an .fdp face definition.
+///
+/// An .fdp input is written back unchanged (byte for byte) or, with --canonical, in the
+/// layout of Xface 1.0's XFaceEd.
 ///
 /// .fap outputs other than xface-exact are normalised so that every reader loads them the
 /// same way: frames sorted and renumbered from 0, gaps filled with empty (neutral) frames.
@@ -68,6 +71,29 @@ struct Cli {
     #[arg(long, value_parser = parse_fps, value_name = "FPS", help_heading = "Editing")]
     fps: Option<f64>,
 
+    /// Re-express the values for another face: with --scale-to, each value is scaled by
+    /// the ratio of the two faces' FAPU so the motion keeps its size in model units.
+    #[arg(
+        long,
+        value_name = "FDP",
+        requires = "scale_to",
+        help_heading = "Editing"
+    )]
+    scale_from: Option<PathBuf>,
+
+    /// The face to re-express the values for (see --scale-from).
+    #[arg(
+        long,
+        value_name = "FDP",
+        requires = "scale_from",
+        help_heading = "Editing"
+    )]
+    scale_to: Option<PathBuf>,
+
+    /// For .fdp input: write the canonical (XFaceEd) layout instead of the input's own.
+    #[arg(long, help_heading = "Output")]
+    canonical: bool,
+
     /// Fill in missing left/right and inner/outer FAPs from their counterparts.
     #[arg(long, value_enum, num_args = 0..=1, default_missing_value = "standard", value_name = "RULES", help_heading = "Editing")]
     fill: Option<FillArg>,
@@ -104,11 +130,20 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         values: cli.values,
         drop_high_level: cli.drop_high_level,
         comments: cli.comments,
+        retarget: None,
     };
     let mut opened = input::open(&cli.input)
         .map_err(|e| Failure::Io(anyhow::anyhow!("{}: cannot read: {e}", cli.input.display())))?;
     let bytes = input::read_limited(&mut opened, MAX_INPUT_BYTES)
         .map_err(|e| Failure::Io(anyhow::anyhow!("{}: cannot read: {e}", opened.name)))?;
+    if convert::looks_like_xml(&bytes) {
+        return run_fdp(cli, &opened.name, &bytes);
+    }
+    let retarget = match (&cli.scale_from, &cli.scale_to) {
+        (Some(a), Some(b)) => Some((face_fapu(a)?, face_fapu(b)?)),
+        _ => None,
+    };
+    let plan = Plan { retarget, ..plan };
     let mut stream = read_input(&bytes, plan.dialect).map_err(|e| {
         if e.downcast_ref::<fap_format::fap::Error>()
             .is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_)))
@@ -144,6 +179,39 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         );
     }
     Ok(())
+}
+
+/// The FAPU an .fdp gives.
+fn face_fapu(path: &std::path::Path) -> Result<fap_format::Fapu, Failure> {
+    let doc = fap_format::fdp::Document::open(path).map_err(|e| match e {
+        fap_format::fdp::Error::Io(io) => {
+            Failure::Io(anyhow::anyhow!("{}: cannot read: {io}", path.display()))
+        }
+        other => Failure::Invalid(anyhow::anyhow!("{}:{other}", path.display())),
+    })?;
+    if !doc.fdp().has_fapu() {
+        return Err(Failure::Invalid(anyhow::anyhow!(
+            "{}: the face definition does not give all five FAPU distances",
+            path.display()
+        )));
+    }
+    Ok(doc.fdp().fapu())
+}
+
+/// Rewrites an .fdp document.
+fn run_fdp(cli: &Cli, name: &str, bytes: &[u8]) -> Result<(), Failure> {
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        Failure::Invalid(anyhow::anyhow!(
+            "{name}: the file is not valid UTF-8 (at byte {})",
+            e.valid_up_to()
+        ))
+    })?;
+    let out_text = convert::convert_fdp(text, cli.canonical)
+        .map_err(|e| Failure::Invalid(anyhow::anyhow!("{name}:{e}")))?;
+    let mut out = Output::create(cli.output.as_deref()).map_err(Failure::Io)?;
+    std::io::Write::write_all(&mut out, out_text.as_bytes())
+        .map_err(|e| Failure::Io(anyhow::anyhow!("cannot write the output: {e}")))?;
+    out.commit().map_err(Failure::Io)
 }
 
 fn main() -> ExitCode {

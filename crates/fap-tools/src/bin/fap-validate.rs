@@ -1,31 +1,39 @@
-//! `fap-validate`: checks .fap files and reports every problem with its line and column.
+//! `fap-validate`: checks FAP streams, face definitions and meshes, and reports every
+//! problem with its line and column.
 
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, ValueEnum};
-use fap_format::fap::{self, Diagnostic, Mode, ReadOptions, Severity};
+use fap_format::{Diagnostic, Severity};
 use fap_tools::cli::DialectArg;
-use fap_tools::{diag, exit, input};
+use fap_tools::validate::{CheckOptions, FileReport, check};
+use fap_tools::{diag, exit};
 
-/// Check .fap streams (Xface, older Xface/Crystal, Greta, VREng dialects).
+/// Check .fap streams (Xface, older Xface/Crystal, Greta, VREng dialects), .fdp face
+/// definitions and .wrl/.obj meshes.
 ///
 /// Prints `file:line:col: error|warning: message` for each finding and one summary line
 /// per file. Warnings are valid input that another reader may treat differently (e.g. a
-/// `#` line that Xface 1.0 rejects).
+/// `#` line that Xface 1.0 rejects). Files are recognised by extension: .fdp (and .xml),
+/// .wrl and .obj; anything else is read as a .fap stream.
 #[derive(Parser, Debug)]
 #[command(version, after_help = exit::HELP)]
 struct Cli {
-    /// Files to check; `-` reads standard input.
+    /// Files to check; `-` reads a .fap stream from standard input.
     #[arg(required = true, value_name = "FILE")]
     files: Vec<PathBuf>,
 
-    /// The dialect to check against.
+    /// The .fap dialect to check against.
     #[arg(long, value_enum, default_value = "auto", value_name = "DIALECT")]
     dialect: DialectArg,
 
-    /// Stop at the first error in each file (by default every error is reported).
+    /// Check .fdp files against their meshes, read from DIR (e.g. the .fdp's folder).
+    #[arg(long, value_name = "DIR")]
+    mesh: Option<PathBuf>,
+
+    /// Stop at the first error in each .fap file (by default every error is reported).
     #[arg(long)]
     strict: bool,
 
@@ -46,166 +54,91 @@ enum Format {
     Json,
 }
 
-/// The outcome for one file.
 #[derive(serde::Serialize)]
-struct FileReport {
-    path: String,
-    status: &'static str,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    dialect: Option<&'static str>,
-    frames: usize,
-    errors: usize,
-    warnings: usize,
-    diagnostics: Vec<DiagJson>,
-}
-
-#[derive(serde::Serialize)]
-struct DiagJson {
+struct DiagJson<'a> {
     severity: Severity,
     line: u32,
     column: u32,
     code: &'static str,
-    message: String,
+    message: &'a str,
 }
 
-impl From<&Diagnostic> for DiagJson {
-    fn from(d: &Diagnostic) -> Self {
-        DiagJson {
-            severity: d.severity,
-            line: d.pos.line,
-            column: d.pos.column,
-            code: d.code,
-            message: d.message.clone(),
-        }
-    }
+#[derive(serde::Serialize)]
+struct FileJson<'a> {
+    #[serde(flatten)]
+    report: &'a FileReport,
+    diagnostics: Vec<DiagJson<'a>>,
 }
 
-fn check(path: &std::path::Path, cli: &Cli) -> (FileReport, Vec<Diagnostic>) {
-    let mut report = FileReport {
-        path: path.display().to_string(),
-        status: "valid",
-        dialect: None,
-        frames: 0,
-        errors: 0,
-        warnings: 0,
-        diagnostics: Vec::new(),
-    };
-    if path.as_os_str() == "-" {
-        report.path = "<stdin>".to_owned();
+fn summary(r: &FileReport) -> String {
+    match r.status {
+        "valid" => format!(
+            "{}: valid ({}, {})",
+            r.path,
+            r.content,
+            diag::count(r.warnings, "warning")
+        ),
+        "invalid" => format!(
+            "{}: invalid ({}, {})",
+            r.path,
+            diag::count(r.errors, "error"),
+            diag::count(r.warnings, "warning")
+        ),
+        _ => format!("{}: unreadable", r.path),
     }
-    let mut diags = Vec::new();
-    let opened = match input::open(path) {
-        Ok(i) => i,
-        Err(e) => {
-            report.status = "unreadable";
-            diags.push(Diagnostic {
-                severity: Severity::Error,
-                pos: Default::default(),
-                code: "io",
-                message: format!("cannot read: {e}"),
-            });
-            return (report, diags);
-        }
-    };
-    let mode = if cli.strict {
-        Mode::Strict
-    } else {
-        Mode::Lenient
-    };
-    let opts = ReadOptions::default()
-        .dialect(cli.dialect.dialect())
-        .mode(mode);
-    match fap::Reader::with_options(opened.reader, opts) {
-        Err(e) => {
-            report.status = if matches!(e, fap::Error::Io(_)) {
-                "unreadable"
-            } else {
-                "invalid"
-            };
-            diags.push(e.to_diagnostic());
-        }
-        Ok(mut reader) => {
-            let mut frame = fap::Frame::new(0);
-            loop {
-                match reader.read_frame_into(&mut frame) {
-                    Ok(true) => report.frames += 1,
-                    Ok(false) => break,
-                    Err(e) => {
-                        diags.extend(reader.take_diagnostics());
-                        if matches!(e, fap::Error::Io(_)) {
-                            report.status = "unreadable";
-                        }
-                        diags.push(e.to_diagnostic());
-                        break;
-                    }
-                }
-            }
-            diags.extend(reader.take_diagnostics());
-            report.dialect = Some(reader.dialect().name());
-        }
-    }
-    diags.sort_by_key(|d| (d.pos.line, d.pos.column));
-    report.errors = diags
-        .iter()
-        .filter(|d| d.severity == Severity::Error)
-        .count();
-    report.warnings = diags.len() - report.errors;
-    if report.errors > 0 && report.status == "valid" {
-        report.status = "invalid";
-    }
-    (report, diags)
 }
 
 fn run(cli: &Cli) -> anyhow::Result<u8> {
+    let opts = CheckOptions {
+        dialect: cli.dialect.dialect(),
+        strict: cli.strict,
+        mesh_dir: cli.mesh.clone(),
+    };
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let mut worst = exit::OK;
-    let mut reports = Vec::new();
+    let mut results: Vec<(FileReport, Vec<Diagnostic>)> = Vec::new();
     for path in &cli.files {
-        let (mut report, diags) = check(path, cli);
+        let (report, diags) = check(path, &opts);
         worst = worst.max(match report.status {
             "valid" => exit::OK,
             "invalid" => exit::INVALID,
             _ => exit::USAGE_OR_IO,
         });
-        match cli.format {
-            Format::Text => {
-                for d in diags
-                    .iter()
-                    .filter(|d| !(cli.quiet && d.severity == Severity::Warning))
-                {
-                    diag::print(&mut out, &report.path, d)?;
-                }
-                let summary = match report.status {
-                    "valid" => format!(
-                        "{}: valid ({} dialect, {}, {})",
-                        report.path,
-                        report.dialect.unwrap_or("?"),
-                        diag::count(report.frames, "frame"),
-                        diag::count(report.warnings, "warning")
-                    ),
-                    "invalid" => format!(
-                        "{}: invalid ({}, {})",
-                        report.path,
-                        diag::count(report.errors, "error"),
-                        diag::count(report.warnings, "warning")
-                    ),
-                    _ => format!("{}: unreadable", report.path),
-                };
-                writeln!(out, "{summary}")?;
+        if cli.format == Format::Text {
+            for d in diags
+                .iter()
+                .filter(|d| !(cli.quiet && d.severity == Severity::Warning))
+            {
+                diag::print(&mut out, &report.path, d)?;
             }
-            Format::Json => {
-                report.diagnostics = diags.iter().map(DiagJson::from).collect();
-                reports.push(report);
-            }
+            writeln!(out, "{}", summary(&report))?;
+        } else {
+            results.push((report, diags));
         }
     }
     if cli.format == Format::Json {
         #[derive(serde::Serialize)]
-        struct Doc {
-            files: Vec<FileReport>,
+        struct Doc<'a> {
+            files: Vec<FileJson<'a>>,
         }
-        serde_json::to_writer_pretty(&mut out, &Doc { files: reports })?;
+        let files = results
+            .iter()
+            .map(|(report, diags)| FileJson {
+                report,
+                diagnostics: diags
+                    .iter()
+                    .map(|d| DiagJson {
+                        severity: d.severity,
+                        line: d.pos.line,
+                        column: d.pos.column,
+                        code: d.code,
+                        message: &d.message,
+                    })
+                    .collect(),
+            })
+            .collect();
+        serde_json::to_writer_pretty(&mut out, &Doc { files })?;
         writeln!(out)?;
     }
     out.flush()?;
@@ -251,6 +184,12 @@ mod tests {
         assert_eq!(cli.dialect, DialectArg::Greta);
         assert_eq!(cli.format, Format::Json);
         assert_eq!(cli.files.len(), 2);
+        let cli = Cli::try_parse_from(["fap-validate", "--mesh", "faces/song", "song.fdp"])
+            .expect("valid");
+        assert_eq!(
+            cli.mesh.as_deref(),
+            Some(std::path::Path::new("faces/song"))
+        );
         assert!(
             Cli::try_parse_from(["fap-validate"]).is_err(),
             "a file is required"

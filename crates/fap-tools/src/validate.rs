@@ -1,0 +1,282 @@
+//! What `fap-validate` checks for each kind of file: `.fap` streams, `.fdp` face
+//! definitions (optionally against their meshes), and `.wrl`/`.obj` meshes.
+
+use std::io::BufRead;
+use std::path::{Path, PathBuf};
+
+use fap_format::fap::{self, Dialect, Mode, ReadOptions};
+use fap_format::fdp::{self, Document};
+use fap_format::{Diagnostic, Pos, Severity};
+
+use crate::input;
+
+/// What a file is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// A FAP stream.
+    Fap,
+    /// A face definition.
+    Fdp,
+    /// A mesh.
+    Mesh,
+}
+
+impl Kind {
+    /// The kind by extension (`.fdp`, `.xml`, `.wrl`, `.obj`; anything else is a stream).
+    pub fn of(path: &Path) -> Kind {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
+            Some("fdp" | "xml") => Kind::Fdp,
+            Some("wrl" | "vrml" | "obj") => Kind::Mesh,
+            _ => Kind::Fap,
+        }
+    }
+
+    /// The name shown in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Fap => "fap",
+            Kind::Fdp => "fdp",
+            Kind::Mesh => "mesh",
+        }
+    }
+}
+
+/// How to check.
+#[derive(Clone, Debug, Default)]
+pub struct CheckOptions {
+    /// The `.fap` dialect (`None` detects it).
+    pub dialect: Option<Dialect>,
+    /// Stop at the first error.
+    pub strict: bool,
+    /// Check `.fdp` files against their meshes, read from this folder.
+    pub mesh_dir: Option<PathBuf>,
+}
+
+/// The outcome for one file.
+#[derive(Debug, serde::Serialize)]
+pub struct FileReport {
+    /// The path as given (`<stdin>` for `-`).
+    pub path: String,
+    /// `valid`, `invalid` or `unreadable`.
+    pub status: &'static str,
+    /// `fap`, `fdp` or `mesh`.
+    pub kind: &'static str,
+    /// The `.fap` dialect read.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dialect: Option<&'static str>,
+    /// What the file holds, for the summary line (`108 frames`, `53 feature points`).
+    pub content: String,
+    /// `.fap` frames read.
+    pub frames: usize,
+    /// Errors found.
+    pub errors: usize,
+    /// Warnings found.
+    pub warnings: usize,
+}
+
+fn plural(n: usize, what: &str) -> String {
+    match (n, what) {
+        (1, _) => format!("1 {what}"),
+        (_, "mesh") => format!("{n} meshes"),
+        _ => crate::diag::count(n, what),
+    }
+}
+
+fn io_error(message: String) -> Diagnostic {
+    Diagnostic {
+        severity: Severity::Error,
+        pos: Pos::default(),
+        code: "io",
+        message,
+    }
+}
+
+/// Checks one file; `-` reads a `.fap` stream from standard input.
+pub fn check(path: &Path, opts: &CheckOptions) -> (FileReport, Vec<Diagnostic>) {
+    let name = if path.as_os_str() == "-" {
+        "<stdin>".to_owned()
+    } else {
+        path.display().to_string()
+    };
+    let kind = if path.as_os_str() == "-" {
+        Kind::Fap
+    } else {
+        Kind::of(path)
+    };
+    let mut report = FileReport {
+        path: name,
+        status: "valid",
+        kind: kind.name(),
+        dialect: None,
+        content: String::new(),
+        frames: 0,
+        errors: 0,
+        warnings: 0,
+    };
+    let mut diags = match kind {
+        Kind::Fap => check_fap(path, opts, &mut report),
+        Kind::Fdp => check_fdp(path, opts, &mut report),
+        Kind::Mesh => check_mesh(path, &mut report),
+    };
+    diags.sort_by_key(|d| (d.pos.line, d.pos.column));
+    report.errors = diags
+        .iter()
+        .filter(|d| d.severity == Severity::Error)
+        .count();
+    report.warnings = diags.len() - report.errors;
+    if report.errors > 0 && report.status == "valid" {
+        report.status = "invalid";
+    }
+    (report, diags)
+}
+
+fn check_fap(path: &Path, opts: &CheckOptions, report: &mut FileReport) -> Vec<Diagnostic> {
+    let mut diags = Vec::new();
+    let opened = match input::open(path) {
+        Ok(i) => i,
+        Err(e) => {
+            report.status = "unreadable";
+            return vec![io_error(format!("cannot read: {e}"))];
+        }
+    };
+    let mode = if opts.strict {
+        Mode::Strict
+    } else {
+        Mode::Lenient
+    };
+    let reader: Box<dyn BufRead> = opened.reader;
+    match fap::Reader::with_options(
+        reader,
+        ReadOptions::default().dialect(opts.dialect).mode(mode),
+    ) {
+        Err(e) => {
+            report.status = if matches!(e, fap::Error::Io(_)) {
+                "unreadable"
+            } else {
+                "invalid"
+            };
+            diags.push(e.to_diagnostic());
+        }
+        Ok(mut reader) => {
+            let mut frame = fap::Frame::new(0);
+            loop {
+                match reader.read_frame_into(&mut frame) {
+                    Ok(true) => report.frames += 1,
+                    Ok(false) => break,
+                    Err(e) => {
+                        if matches!(e, fap::Error::Io(_)) {
+                            report.status = "unreadable";
+                        }
+                        diags.push(e.to_diagnostic());
+                        break;
+                    }
+                }
+            }
+            diags.extend(reader.take_diagnostics());
+            report.dialect = Some(reader.dialect().name());
+            report.content = format!(
+                "{} dialect, {}",
+                reader.dialect().name(),
+                plural(report.frames, "frame")
+            );
+        }
+    }
+    diags
+}
+
+fn check_fdp(path: &Path, opts: &CheckOptions, report: &mut FileReport) -> Vec<Diagnostic> {
+    let doc = match Document::open(path) {
+        Ok(d) => d,
+        Err(fdp::Error::Io(e)) => {
+            report.status = "unreadable";
+            return vec![io_error(format!("cannot read: {e}"))];
+        }
+        Err(e) => {
+            report.status = "invalid";
+            return vec![Diagnostic {
+                severity: Severity::Error,
+                pos: e.pos().unwrap_or_default(),
+                code: e.code(),
+                message: e.message(),
+            }];
+        }
+    };
+    let f = doc.fdp();
+    let influences: usize = f.items.iter().map(|i| i.influences.len()).sum();
+    report.content = format!(
+        "face definition, {}, {}",
+        plural(f.items.len(), "feature point"),
+        plural(influences, "influence")
+    );
+    let Some(dir) = &opts.mesh_dir else {
+        return fdp::validate(&doc);
+    };
+    let load = fap_face::LoadOptions::default()
+        .textures(false)
+        .mesh_dir(Some(dir.clone()));
+    match fap_face::Face::load(path, load) {
+        Ok(face) => {
+            let vertices: usize = face.meshes.iter().map(|m| m.vertex_count()).sum();
+            report.content.push_str(&format!(
+                ", checked against {} ({vertices} vertices)",
+                plural(face.meshes.len(), "mesh")
+            ));
+            face.diagnostics
+        }
+        Err(e) => {
+            let io = matches!(&e, fap_face::Error::Io(_))
+                || matches!(&e, fap_face::Error::Mesh { source, .. } if matches!(**source, fap_face::Error::Io(_)));
+            if io {
+                report.status = "unreadable";
+            }
+            let mut d = fdp::validate(&doc);
+            d.push(Diagnostic {
+                severity: Severity::Error,
+                pos: e.pos().unwrap_or(f.source_pos),
+                code: if io { "io" } else { "mesh" },
+                message: format!("cannot check against the meshes: {e}"),
+            });
+            d
+        }
+    }
+}
+
+fn check_mesh(path: &Path, report: &mut FileReport) -> Vec<Diagnostic> {
+    match fap_face::load::load(path, fap_face::MeshLimits::default()) {
+        Ok(loaded) => {
+            let vertices: usize = loaded.meshes.iter().map(|m| m.vertex_count()).sum();
+            let triangles: usize = loaded.meshes.iter().map(|m| m.triangles().len()).sum();
+            report.content = format!(
+                "{}, {vertices} vertices, {}",
+                plural(loaded.meshes.len(), "mesh"),
+                plural(triangles, "triangle")
+            );
+            loaded.warnings
+        }
+        Err(fap_face::Error::Io(e)) => {
+            report.status = "unreadable";
+            vec![io_error(format!("cannot read: {e}"))]
+        }
+        Err(e) => {
+            report.status = "invalid";
+            let message = match &e {
+                fap_face::Error::Syntax { message, .. }
+                | fap_face::Error::Invalid { message, .. }
+                | fap_face::Error::Unsupported { message, .. }
+                | fap_face::Error::Limit { message, .. } => message.clone(),
+                other => other.to_string(),
+            };
+            vec![Diagnostic {
+                severity: Severity::Error,
+                pos: e.pos().unwrap_or_default(),
+                code: "mesh",
+                message,
+            }]
+        }
+    }
+}
