@@ -376,3 +376,96 @@ fn third_party_files_convert_losslessly() {
         );
     }
 }
+
+#[test]
+fn fdp_files_are_rewritten_losslessly_or_canonically() {
+    let r = run("fap-convert", &["fixtures/face/grid.fdp"], None);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(
+        r.stdout,
+        std::fs::read_to_string(crate::util::root().join("fixtures/face/grid.fdp"))
+            .expect("fixture")
+    );
+    let r = run("fap-convert", &["fixtures/bad/fdp_fdp_missing.fdp"], None);
+    assert_eq!(r.code, 2);
+    let r = run(
+        "fap-convert",
+        &["fixtures/bad/fdp_version_001_err.fdp", "-o", "/dev/null"],
+        None,
+    );
+    assert_eq!(r.code, 1);
+    assert!(
+        r.stderr
+            .contains("fixtures/bad/fdp_version_001_err.fdp:4:20: the file version is `0.3`"),
+        "{}",
+        r.stderr
+    );
+    let Some(dir) = third_party() else { return };
+    for rel in ["xface/alice/alice.fdp", "crystal-ttvs/Song/song.fdp"] {
+        let src = dir.join(rel);
+        let s = src.to_str().expect("utf8");
+        let same = run("fap-convert", &[s], None);
+        assert!(
+            same.stdout_bytes == std::fs::read(&src).expect("read"),
+            "{rel}: not byte-identical"
+        );
+        let canonical = run("fap-convert", &[s, "--canonical"], None);
+        assert_eq!(canonical.code, 0);
+        let again = run(
+            "fap-convert",
+            &["-", "--canonical"],
+            Some(&canonical.stdout_bytes),
+        );
+        assert_eq!(
+            again.stdout, canonical.stdout,
+            "{rel}: the canonical form is a fixed point"
+        );
+    }
+    let alice = dir.join("xface/alice/alice.fdp");
+    let canonical = run(
+        "fap-convert",
+        &[alice.to_str().expect("utf8"), "--canonical"],
+        None,
+    );
+    assert!(
+        canonical.stdout_bytes == std::fs::read(&alice).expect("read"),
+        "XFaceEd's own file is already canonical"
+    );
+}
+
+#[test]
+fn retargeting_between_faces_scales_by_the_fapu_ratio() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let big = dir.path().join("big.fdp");
+    let fdp = std::fs::read_to_string(crate::util::root().join("fixtures/face/grid.fdp"))
+        .expect("fixture")
+        .replace("MNS0=\"10\"", "MNS0=\"20\"");
+    std::fs::write(&big, fdp).expect("write");
+    let r = run(
+        "fap-convert",
+        &[
+            "fixtures/fap/xface_001.fap",
+            "--scale-from",
+            "fixtures/face/grid.fdp",
+            "--scale-to",
+            big.to_str().expect("utf8"),
+            "--to",
+            "json",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let doc: serde_json::Value = serde_json::from_str(&r.stdout).expect("json");
+    // FAP 3 is in MNS: 60 on a face with MNS0 10 is 30 on one with MNS0 20.
+    assert_eq!(doc["frames"][1]["faps"]["3"], 30);
+    let r = run(
+        "fap-convert",
+        &[
+            "fixtures/fap/xface_001.fap",
+            "--scale-from",
+            "fixtures/face/grid.fdp",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 2, "--scale-from needs --scale-to");
+}

@@ -197,3 +197,136 @@ fn third_party_files_are_valid() {
     assert_eq!(r.code, 0, "{}", r.stdout);
     assert_eq!(r.stdout.matches(": valid (").count(), 12, "{}", r.stdout);
 }
+
+#[test]
+fn face_definitions_and_meshes() {
+    let r = run(
+        "fap-validate",
+        &[
+            "fixtures/face/grid.fdp",
+            "fixtures/face/grid.wrl",
+            "fixtures/mesh/quad.obj",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stdout);
+    insta::assert_snapshot!(r.stdout, @r"
+    fixtures/face/grid.fdp: valid (face definition, 3 feature points, 3 influences, 0 warnings)
+    fixtures/face/grid.wrl: valid (2 meshes, 28 vertices, 33 triangles, 0 warnings)
+    fixtures/mesh/quad.obj: valid (1 mesh, 4 vertices, 2 triangles, 0 warnings)
+    ");
+    let r = run(
+        "fap-validate",
+        &["--mesh", "fixtures/face", "fixtures/face/grid.fdp"],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stdout);
+    assert!(
+        r.stdout.contains("checked against 2 meshes (28 vertices)"),
+        "{}",
+        r.stdout
+    );
+    // Against meshes it does not match: every bad reference is reported.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let fdp = std::fs::read_to_string(crate::util::root().join("fixtures/face/grid.fdp"))
+        .expect("fixture")
+        .replace("index=\"17\"", "index=\"99\"")
+        .replace("grid.wrl_0", "nothing");
+    let p = dir.path().join("grid.fdp");
+    std::fs::write(&p, fdp).expect("write");
+    std::fs::copy(
+        crate::util::root().join("fixtures/face/grid.wrl"),
+        dir.path().join("grid.wrl"),
+    )
+    .expect("copy");
+    let r = run(
+        "fap-validate",
+        &[
+            "--mesh",
+            dir.path().to_str().expect("utf8"),
+            p.to_str().expect("utf8"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 1, "{}", r.stdout);
+    assert!(
+        r.stdout
+            .contains(":28:36: error: vertex 99 does not exist: `grid-FACES` has 25 vertices"),
+        "{}",
+        r.stdout
+    );
+    assert!(
+        r.stdout
+            .contains("error: `affects` names `nothing`, which is no mesh of this face"),
+        "{}",
+        r.stdout
+    );
+    // Meshes that are not there: an I/O error.
+    let r = run(
+        "fap-validate",
+        &["--mesh", "fixtures/mesh", "fixtures/face/grid.fdp"],
+        None,
+    );
+    assert_eq!(r.code, 2, "{}", r.stdout);
+}
+
+#[test]
+fn every_bad_fdp_and_wrl_fixture_is_rejected_at_its_position() {
+    let dir = crate::util::root().join("fixtures/bad");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).expect("fixtures/bad") {
+        let path = entry.expect("entry").path();
+        if !path.extension().is_some_and(|e| e == "fdp" || e == "wrl") {
+            continue;
+        }
+        let p = rel(&path);
+        let expected =
+            std::fs::read_to_string(path.with_extension("expected")).expect("expected file");
+        let (pos, _) = expected.trim().split_once(' ').expect("`line:col kind`");
+        let r = run("fap-validate", &[&p], None);
+        assert_eq!(r.code, 1, "{p}: {}", r.stdout);
+        let first_error = r
+            .stdout
+            .lines()
+            .find(|l| l.contains(": error: "))
+            .unwrap_or_default();
+        assert!(
+            first_error.starts_with(&format!("{p}:{pos}: error: ")),
+            "{p}: {}",
+            r.stdout
+        );
+        n += 1;
+    }
+    assert!(n >= 35, "{n}");
+}
+
+#[test]
+fn the_song_head_validates_against_its_meshes() {
+    let Some(dir) = third_party() else { return };
+    let song = dir.join("crystal-ttvs/Song");
+    let fdp = song.join("song.fdp").display().to_string();
+    let r = run(
+        "fap-validate",
+        &[
+            "--mesh",
+            song.to_str().expect("utf8"),
+            &fdp,
+            song.join("song.WRL").to_str().expect("utf8"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stdout);
+    assert!(
+        r.stdout.contains(
+            "53 feature points, 76 influences, checked against 10 meshes (6379 vertices)"
+        ),
+        "{}",
+        r.stdout
+    );
+    assert!(
+        r.stdout
+            .contains("10 meshes, 6379 vertices, 11996 triangles"),
+        "{}",
+        r.stdout
+    );
+}

@@ -1,1 +1,61 @@
-fn main() {}
+//! `load`: loading a face (parse the VRML mesh and the .fdp, bind the feature points).
+//! Measures the Crystal TTVS "Song" head from ../shared/third_party when it is there, and
+//! the project's small grid face always.
+
+use std::path::Path;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use fap_face::{Face, LoadOptions, MeshLimits, load};
+
+fn bench(c: &mut Criterion) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut group = c.benchmark_group("load");
+    group.sample_size(20);
+    let grid = root.join("fixtures/face/grid.fdp");
+    group.bench_function("grid_face", |b| {
+        b.iter(|| {
+            Face::load(&grid, LoadOptions::default())
+                .expect("loads")
+                .points
+                .len()
+        })
+    });
+    let song = root.join("../shared/third_party/crystal-ttvs/Song");
+    if song.is_dir() {
+        let fdp = song.join("song.fdp");
+        group.bench_function("song_face_without_textures", |b| {
+            b.iter(|| {
+                Face::load(&fdp, LoadOptions::default().textures(false))
+                    .expect("loads")
+                    .points
+                    .len()
+            })
+        });
+        group.bench_function("song_face_with_textures", |b| {
+            b.iter(|| {
+                Face::load(&fdp, LoadOptions::default())
+                    .expect("loads")
+                    .points
+                    .len()
+            })
+        });
+        let wrl = song.join("song.WRL");
+        group.bench_function("song_wrl_only", |b| {
+            b.iter(|| {
+                load::load(&wrl, MeshLimits::default())
+                    .expect("loads")
+                    .meshes
+                    .len()
+            })
+        });
+    } else {
+        eprintln!(
+            "note: {} is absent; measuring the grid face only",
+            song.display()
+        );
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
