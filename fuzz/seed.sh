@@ -20,3 +20,9 @@ mkdir -p corpus/fap_json
 for f in ../fixtures/fap/*.fap; do
   cargo run -q --manifest-path ../Cargo.toml -p fap-tools --bin fap-convert -- "$f" --to json > "corpus/fap_json/$(basename "$f" .fap).json"
 done
+mkdir -p corpus/fdp_parse corpus/vrml_parse
+cp ../fixtures/face/grid.fdp ../fixtures/fdp_001.fdp ../fixtures/bad/*.fdp corpus/fdp_parse/
+cp ../fixtures/face/grid.wrl ../fixtures/bad/*.wrl corpus/vrml_parse/
+if [ -d ../../shared/third_party ]; then
+  cp ../../shared/third_party/xface/alice/alice.fdp ../../shared/third_party/crystal-ttvs/Song/song.fdp corpus/fdp_parse/
+fi
