@@ -1,19 +1,13 @@
-//! Reads .fap files with the streaming reader and prints frame counts and throughput;
-//! useful for profiling (`perf record`) and for checking a file quickly.
+//! Streams .fap files from disk with the reader and prints frame counts and throughput;
+//! useful for profiling (`perf record`) and for checking that memory stays flat.
 use std::time::Instant;
 
 fn main() {
     for path in std::env::args().skip(1) {
-        let bytes = match std::fs::read(&path) {
-            Ok(b) => b,
-            Err(e) => {
-                eprintln!("{path}: {e}");
-                continue;
-            }
-        };
+        let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
         let start = Instant::now();
         let mut frames = 0u64;
-        let result = fap_format::fap::Reader::new(&bytes[..]).and_then(|mut r| {
+        let result = fap_format::fap::Reader::open(&path, Default::default()).and_then(|mut r| {
             let mut frame = fap_format::fap::Frame::new(0);
             while r.read_frame_into(&mut frame)? {
                 frames += 1;
@@ -24,7 +18,7 @@ fn main() {
         match result {
             Ok(()) => println!(
                 "{path}: {frames} frames, {:.1} MB/s",
-                bytes.len() as f64 / secs / 1e6
+                size as f64 / secs / 1e6
             ),
             Err(e) => println!("{path}:{e}"),
         }
