@@ -17,6 +17,9 @@
 //!   are that number instead of an array.
 //! - `comments` (on the header and on frames) and `trailing_comments` appear only when the
 //!   input had `#` lines.
+//!
+//! [`Stream`], [`Header`] and [`Frame`] implement serde's `Serialize` (and `Stream`
+//! `Deserialize`) in this shape, so the model also goes to and from any other serde format.
 
 use std::collections::BTreeMap;
 use std::fmt;
@@ -124,6 +127,36 @@ impl Serialize for FrameJson<'_> {
     }
 }
 
+impl Serialize for Frame {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        FrameJson(self).serialize(s)
+    }
+}
+
+impl Serialize for Header {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        HeaderJson(self).serialize(s)
+    }
+}
+
+impl Serialize for Stream {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(None)?;
+        m.serialize_entry("header", &self.header)?;
+        m.serialize_entry("frames", &self.frames)?;
+        if !self.trailing_comments.is_empty() {
+            m.serialize_entry("trailing_comments", &self.trailing_comments)?;
+        }
+        m.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Stream {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        StreamDoc::deserialize(d).map(StreamDoc::into_stream)
+    }
+}
+
 /// Writes a stream as JSON frame by frame, in constant memory.
 pub struct JsonWriter<W: Write> {
     out: W,
@@ -207,32 +240,7 @@ pub fn from_reader<R: Read>(input: R) -> Result<Stream, JsonError> {
         column: e.column(),
         message: strip_position(&e),
     })?;
-    let header = Header {
-        version: doc.header.version,
-        name: doc.header.name,
-        fps: doc.header.fps,
-        declared_frames: doc.header.frames,
-        comments: doc.header.comments,
-    };
-    let frames = doc
-        .frames
-        .into_iter()
-        .map(|f| {
-            let mut frame = Frame::new(f.frame);
-            for (FapKey(fap), Finite(v)) in f.faps {
-                frame.set(fap, v);
-            }
-            frame.viseme = f.viseme.map(|v| v.0);
-            frame.expression = f.expression.map(|e| e.0);
-            frame.comments = f.comments;
-            frame
-        })
-        .collect();
-    Ok(Stream {
-        header,
-        frames,
-        trailing_comments: doc.trailing_comments,
-    })
+    Ok(doc.into_stream())
 }
 
 fn strip_position(e: &serde_json::Error) -> String {
@@ -250,6 +258,37 @@ struct StreamDoc {
     frames: Vec<FrameDoc>,
     #[serde(default)]
     trailing_comments: Vec<String>,
+}
+
+impl StreamDoc {
+    fn into_stream(self) -> Stream {
+        let header = Header {
+            version: self.header.version,
+            name: self.header.name,
+            fps: self.header.fps,
+            declared_frames: self.header.frames,
+            comments: self.header.comments,
+        };
+        let frames = self
+            .frames
+            .into_iter()
+            .map(|f| {
+                let mut frame = Frame::new(f.frame);
+                for (FapKey(fap), Finite(v)) in f.faps {
+                    frame.set(fap, v);
+                }
+                frame.viseme = f.viseme.map(|v| v.0);
+                frame.expression = f.expression.map(|e| e.0);
+                frame.comments = f.comments;
+                frame
+            })
+            .collect();
+        Stream {
+            header,
+            frames,
+            trailing_comments: self.trailing_comments,
+        }
+    }
 }
 
 #[derive(Deserialize)]
@@ -455,6 +494,16 @@ mod tests {
         {"frame":1,"faps":{},"viseme":[1,0,63,0],"expression":[1,40,0,0,0,0],"comments":[" joy"]}]}
         "###);
         assert_eq!(from_reader(text.as_bytes()).expect("reads back"), sample());
+        // The model's own serde impls give the same document.
+        let via_serde = serde_json::to_string(&sample()).expect("serializes");
+        assert_eq!(
+            serde_json::from_str::<serde_json::Value>(&via_serde).expect("json"),
+            serde_json::from_str::<serde_json::Value>(&text).expect("json")
+        );
+        assert_eq!(
+            serde_json::from_str::<Stream>(&via_serde).expect("deserializes"),
+            sample()
+        );
     }
 
     #[test]
