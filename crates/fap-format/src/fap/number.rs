@@ -234,148 +234,86 @@ pub(crate) fn canonical_mask(line: &[u8], n: usize) -> Option<u128> {
     (bad == 0).then_some(bits & ((1u128 << n) - 1))
 }
 
-/// The longest line [`plain_integers`] takes; longer lines go the general way.
-const PLAIN_MAX: usize = 512;
-
-const ONES: u64 = 0x0101_0101_0101_0101;
-const HIGH: u64 = 0x8080_8080_8080_8080;
-
-/// The high bit of each byte of `w` that equals `c`, exactly (no carries between bytes).
-#[inline(always)]
-fn bytes_equal(w: u64, c: u8) -> u64 {
-    let t = w ^ (ONES * u64::from(c));
-    !(((t & !HIGH).wrapping_add(!HIGH)) | t) & HIGH
-}
-
-/// One bit per byte from the high bits of `flags` (byte k to bit k).
-#[inline(always)]
-fn gather_high_bits(flags: u64) -> u64 {
-    // Bit 8k moves to bit 56 + k; the other products land on distinct lower bits.
-    ((flags >> 7).wrapping_mul(0x0102_0408_1020_4080)) >> 56
-}
-
-/// Reads a line made only of plain integers (optional `-`, then 1 to 8 digits, 7 after a
-/// `-`) into `out`. Returns how many there are, or `None` if any token is anything else,
-/// there are more than `out` holds, or the line is longer than 512 bytes (the general
-/// parser handles those lines).
+/// Reads a line made only of plain integers separated by spaces (optional `-`, then 1 to
+/// 8 digits, 7 after a `-`) into `out` in one pass. Returns how many there are, or `None`
+/// if any token is anything else, another separator (a tab) is used, or there are more than
+/// `out` holds (the general parser handles those lines).
 ///
-/// Two passes, both free of dependencies between tokens: first the separators (space, tab,
-/// CR) are found eight bytes at a time into a bitmask; then each token is located with bit
-/// operations on that mask and parsed from one 8-byte load (SWAR: the digits are checked
-/// with one add-and-mask and combined with three multiplies).
+/// Each token costs one 8-byte load (SWAR). Its length comes from the position of the
+/// next space in that word, so the next token's load depends only on that; the sign, the
+/// digit check and the multiplies that combine the digits are off that path.
 ///
-/// Not inlined: on its own the loops keep their state in registers.
+/// Not inlined: on its own the loop keeps its state in registers.
 #[inline(never)]
 pub(crate) fn plain_integers(line: &[u8], out: &mut [i32]) -> Option<usize> {
+    const ONES: u64 = 0x0101_0101_0101_0101;
+    const HIGH: u64 = 0x8080_8080_8080_8080;
     let len = line.len();
-    if len > PLAIN_MAX {
-        return None;
-    }
-    // The words of the line, the last one padded with spaces, then one word of spaces to
-    // end the last token.
-    let full = len / 8;
-    let mut tail = [b' '; 16];
-    tail[..len - 8 * full].copy_from_slice(&line[8 * full..]);
-    let words = full + 2;
-    let word_at = |j: usize| -> u64 {
-        let mut b = [0u8; 8];
-        if j < full {
-            b.copy_from_slice(&line[8 * j..8 * j + 8]);
-        } else {
-            b.copy_from_slice(&tail[8 * (j - full)..8 * (j - full) + 8]);
-        }
-        u64::from_le_bytes(b)
-    };
-    let mut sep = [0u64; PLAIN_MAX / 64 + 1];
-    for j in 0..words {
-        let w = word_at(j);
-        let flags = bytes_equal(w, b' ') | bytes_equal(w, b'\t') | bytes_equal(w, b'\r');
-        sep[j / 8] |= gather_high_bits(flags) << (8 * (j % 8));
-    }
-    // The 8 bytes from `at`, padded with spaces past the end of the line.
-    let bytes_at = |at: usize| -> u64 {
-        if at + 8 <= len {
-            let mut b = [0u8; 8];
-            b.copy_from_slice(&line[at..at + 8]);
-            u64::from_le_bytes(b)
-        } else {
-            let mut b = [b' '; 8];
-            for (slot, byte) in b.iter_mut().zip(&line[at.min(len)..]) {
-                *slot = *byte;
-            }
-            u64::from_le_bytes(b)
-        }
-    };
-    let blocks = words.div_ceil(8);
+    let mut i = 0;
     let mut n = 0;
-    let mut carry_sep = 1u64; // the byte before the line counts as a separator
-    let mut pending_start: Option<usize> = None;
-    for (k, &s) in sep[..blocks].iter().enumerate() {
-        let prev = (s << 1) | carry_sep;
-        carry_sep = s >> 63;
-        let mut starts = !s & prev; // a token byte after a separator
-        let mut ends = s & !prev; // a separator after a token byte
-        let base = 64 * k;
-        while ends != 0 {
-            let end = base + ends.trailing_zeros() as usize;
-            ends &= ends - 1;
-            let start = match pending_start.take() {
-                Some(st) => st,
-                None => {
-                    let st = base + starts.trailing_zeros() as usize;
-                    starts &= starts.wrapping_sub(1);
-                    st
+    while i < len {
+        let word = match line.get(i..i + 8) {
+            Some(bytes) => {
+                let mut w = [0u8; 8];
+                w.copy_from_slice(bytes);
+                u64::from_le_bytes(w)
+            }
+            None => {
+                // The last few bytes of the line, padded with spaces.
+                let mut w = [b' '; 8];
+                for (slot, b) in w.iter_mut().zip(&line[i..]) {
+                    *slot = *b;
                 }
-            };
-            *out.get_mut(n)? = parse_token(bytes_at(start), end - start)?;
-            n += 1;
+                u64::from_le_bytes(w)
+            }
+        };
+        // The high bit of every space byte, exactly (no carries between bytes).
+        let t = word ^ (ONES * u64::from(b' '));
+        let spaces = !((t & !HIGH).wrapping_add(!HIGH) | t) & HIGH;
+        let token_len = (spaces.trailing_zeros() / 8) as usize; // 8 when the word has no space
+        if token_len == 0 {
+            i += 1;
+            continue;
         }
-        if starts != 0 {
-            // A token that continues into the next block.
-            pending_start = Some(base + starts.trailing_zeros() as usize);
+        if token_len == 8 && line.get(i + 8).is_some_and(|b| *b != b' ') {
+            return None; // longer than a word
         }
+        let neg = (word & 0xFF) as u8 == b'-';
+        let sign_len = usize::from(neg);
+        let digits = token_len - sign_len;
+        // Without the sign; the byte shifted in at the top is 0, which is no digit.
+        let x = (word >> (8 * sign_len)) ^ (ONES * u64::from(b'0'));
+        // A byte is a digit iff it is 0..=9 now. Adding 0x76 sets the high bit of any byte
+        // >= 10; bytes >= 0x80 already have it. Carries only start at a flagged byte, so the
+        // bytes before the first flagged one are exact.
+        let flags = (x | x.wrapping_add(ONES * 0x76)) & HIGH;
+        let keep = if digits >= 8 {
+            u64::MAX
+        } else {
+            (1u64 << (8 * digits)) - 1
+        };
+        if digits == 0 || flags & keep != 0 {
+            return None;
+        }
+        // Move the digits to the top bytes (zeros in front are leading zeros), then combine
+        // pairs and quads (and octets for more than four digits).
+        let v = if digits <= 4 {
+            let mut d = (x as u32) << (8 * (4 - digits));
+            d = (d & 0x0F0F_0F0F).wrapping_mul(2561) >> 8;
+            d = (d & 0x00FF_00FF).wrapping_mul(6_553_601) >> 16;
+            d as i32
+        } else {
+            let mut d = x << (8 * (8 - digits));
+            d = (d & 0x0F0F_0F0F_0F0F_0F0F).wrapping_mul(2561) >> 8;
+            d = (d & 0x00FF_00FF_00FF_00FF).wrapping_mul(6_553_601) >> 16;
+            d = (d & 0x0000_FFFF_0000_FFFF).wrapping_mul(42_949_672_960_001) >> 32;
+            d as i32
+        };
+        *out.get_mut(n)? = if neg { -v } else { v };
+        n += 1;
+        i += token_len + 1;
     }
     Some(n)
-}
-
-/// Parses the token of `token_len` bytes at the start of `word` (first byte lowest) as
-/// `[-]digits`.
-#[inline(always)]
-fn parse_token(word: u64, token_len: usize) -> Option<i32> {
-    let neg = (word & 0xFF) as u8 == b'-';
-    let sign_len = usize::from(neg);
-    let digits = token_len.wrapping_sub(sign_len);
-    if digits == 0 || digits > 8 - sign_len {
-        return None;
-    }
-    let x = (word >> (8 * sign_len)) ^ (ONES * u64::from(b'0'));
-    // A byte is a digit iff it is 0..=9 now. Adding 0x76 sets the high bit of any byte
-    // >= 10; bytes >= 0x80 already have it. Carries only start at a flagged byte, so the
-    // bytes before the first flagged one are exact.
-    let flags = (x | x.wrapping_add(ONES * 0x76)) & HIGH;
-    let keep = if digits == 8 {
-        u64::MAX
-    } else {
-        (1u64 << (8 * digits)) - 1
-    };
-    if flags & keep != 0 {
-        return None;
-    }
-    // Move the digits to the top bytes (zeros in front are leading zeros), then combine
-    // pairs and quads (and octets for more than four digits).
-    let v = if digits <= 4 {
-        let mut d = (x as u32) << (8 * (4 - digits));
-        d = (d & 0x0F0F_0F0F).wrapping_mul(2561) >> 8;
-        d = (d & 0x00FF_00FF).wrapping_mul(6_553_601) >> 16;
-        d as i32
-    } else {
-        let mut d = x << (8 * (8 - digits));
-        d = (d & 0x0F0F_0F0F_0F0F_0F0F).wrapping_mul(2561) >> 8;
-        d = (d & 0x00FF_00FF_00FF_00FF).wrapping_mul(6_553_601) >> 16;
-        d = (d & 0x0000_FFFF_0000_FFFF).wrapping_mul(42_949_672_960_001) >> 32;
-        d as i32
-    };
-    Some(if neg { -v } else { v })
 }
 
 /// Appends the decimal form of `v` to `out`, without going through `fmt`.
@@ -450,15 +388,20 @@ mod fast_path_tests {
         assert_eq!(plain_integers(b"1 --2", &mut out), None);
         assert_eq!(plain_integers(b"1 +2", &mut out), None);
         assert_eq!(plain_integers(b"", &mut out), Some(0));
-        assert_eq!(plain_integers(b"  \t ", &mut out), Some(0));
-        assert_eq!(plain_integers(b"\t5\t-6\r", &mut out), Some(2));
+        assert_eq!(plain_integers(b"   ", &mut out), Some(0));
+        assert_eq!(plain_integers(b"  5   -6 ", &mut out), Some(2));
         assert_eq!(out[..2], [5, -6]);
+        assert_eq!(
+            plain_integers(b"\t5\t-6", &mut out),
+            None,
+            "tabs go the general way"
+        );
         assert_eq!(
             plain_integers(b"1\x0b2", &mut out),
             None,
             "other white space goes the general way"
         );
-        // Tokens across the 64-byte blocks of the separator mask.
+        // Long runs of spaces, and tokens that fill a whole word.
         let long: String = (0..4).map(|k| format!("{}{k}", " ".repeat(60))).collect();
         assert_eq!(plain_integers(long.as_bytes(), &mut out), Some(4));
         assert_eq!(out, [0, 1, 2, 3]);
@@ -468,7 +411,7 @@ mod fast_path_tests {
         assert_eq!(
             plain_integers(" 1".repeat(300).as_bytes(), &mut out),
             None,
-            "longer than 512 bytes"
+            "more tokens than `out` holds"
         );
     }
 
