@@ -444,10 +444,8 @@ impl<'t, 'a> Parser<'t, 'a> {
                 Ok(Value::Bools(vec![v]))
             }
             Some(Tok::Ident(_)) => Ok(Value::Node(self.node(depth + 1)?.map(Box::new))),
-            Some(Tok::Str(_)) => {
-                let Some(Tok::Str(s)) = self.peek().cloned() else {
-                    unreachable!()
-                };
+            Some(Tok::Str(s)) => {
+                let s = s.clone();
                 self.at += 1;
                 Ok(Value::Strings(vec![s]))
             }

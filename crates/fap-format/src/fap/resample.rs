@@ -3,6 +3,9 @@
 use super::frame::Frame;
 use super::reader::Stream;
 
+/// The most frames [`resample`] produces (the reader's default `max_frames`).
+pub const MAX_FRAMES: u64 = 10_000_000;
+
 /// Resamples `stream` to `fps` frames per second.
 ///
 /// Frame `n` of the input is shown at time `(n − first) / input fps`, where `first` is the
@@ -13,7 +16,8 @@ use super::reader::Stream;
 /// frame has it, and is absent otherwise. FAP 1 and FAP 2 come from the nearer frame
 /// (they are selections, not quantities). Comments are not carried over.
 ///
-/// Returns `None` if `fps` is not a positive finite number or the stream has no frames.
+/// Returns `None` if `fps` is not a positive finite number, the stream has no frames, or
+/// the result would have more than [`MAX_FRAMES`] frames.
 pub fn resample(stream: &Stream, fps: f64) -> Option<Stream> {
     if !(fps.is_finite() && fps > 0.0) || stream.frames.is_empty() {
         return None;
@@ -24,7 +28,11 @@ pub fn resample(stream: &Stream, fps: f64) -> Option<Stream> {
     let first = f64::from(frames[0].number);
     let last = f64::from(frames[frames.len() - 1].number);
     let duration_s = (last - first + 1.0) / in_fps;
-    let count = ((duration_s * fps).round() as u64).max(1);
+    let count = (duration_s * fps).round().max(1.0);
+    if !count.is_finite() || count > MAX_FRAMES as f64 {
+        return None;
+    }
+    let count = count as u64;
     let mut out = Vec::new();
     for k in 0..count {
         let Ok(k32) = u32::try_from(k) else { break };
@@ -122,5 +130,9 @@ mod tests {
         let values: Vec<f32> = out.frames.iter().filter_map(|f| f.get(jaw)).collect();
         assert_eq!(values, [0.0, 20.0, 40.0, 60.0, 80.0]);
         assert!(resample(&ramp(3, 25.0), 0.0).is_none());
+        assert!(
+            resample(&ramp(3, 25.0), 1e12).is_none(),
+            "no unbounded output"
+        );
     }
 }
