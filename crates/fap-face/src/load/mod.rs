@@ -43,6 +43,20 @@ pub struct Loaded {
     pub warnings: Vec<Diagnostic>,
 }
 
+/// Fails if the file at `path` is larger than `limits.max_bytes`, before reading it.
+pub(crate) fn check_size(path: &Path, limits: MeshLimits) -> Result<(), Error> {
+    if std::fs::metadata(path)?.len() > limits.max_bytes as u64 {
+        return Err(Error::Limit {
+            pos: fap_format::Pos::new(1, 1, 0),
+            message: format!(
+                "the file is larger than {} bytes (limit max_bytes)",
+                limits.max_bytes
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// Reads the meshes of a file by its extension.
 ///
 /// # Errors
@@ -55,16 +69,7 @@ pub fn load(path: &Path, limits: MeshLimits) -> Result<Loaded, Error> {
         .to_owned();
     match Format::from_path(path) {
         Some(Format::Vrml) => {
-            let meta = std::fs::metadata(path)?;
-            if meta.len() > limits.max_bytes as u64 {
-                return Err(Error::Limit {
-                    pos: fap_format::Pos::new(1, 1, 0),
-                    message: format!(
-                        "the file is larger than {} bytes (limit max_bytes)",
-                        limits.max_bytes
-                    ),
-                });
-            }
+            check_size(path, limits)?;
             let bytes = std::fs::read(path)?;
             let text = String::from_utf8_lossy(&bytes);
             let scene = vrml::parse(&text, &name, limits)?;

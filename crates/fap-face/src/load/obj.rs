@@ -12,16 +12,7 @@ use crate::mesh::Mesh;
 /// # Errors
 /// I/O errors, a file over the size limit, and tobj's errors (which carry no position).
 pub fn load(path: &Path, limits: MeshLimits) -> Result<Vec<Mesh>, Error> {
-    let meta = std::fs::metadata(path)?;
-    if meta.len() > limits.max_bytes as u64 {
-        return Err(Error::Limit {
-            pos: fap_format::Pos::new(1, 1, 0),
-            message: format!(
-                "the file is larger than {} bytes (limit max_bytes)",
-                limits.max_bytes
-            ),
-        });
-    }
+    super::check_size(path, limits)?;
     let options = tobj::LoadOptions {
         triangulate: true,
         single_index: false,

@@ -47,29 +47,17 @@ impl<W: Write> CsvWriter<W> {
         let _ = write!(l, "{},{}", frame.number, f64::from(frame.number) / self.fps);
         match frame.viseme {
             Some(Fap1::Viseme(v)) => {
-                let _ = write!(
-                    l,
-                    ",{},{},{},{}",
-                    v.select1,
-                    v.select2,
-                    v.blend,
-                    u8::from(v.def)
-                );
+                for f in v.fields() {
+                    let _ = write!(l, ",{f}");
+                }
             }
             _ => l.push_str(",,,,"),
         }
         match frame.expression {
             Some(Fap2::Expression(e)) => {
-                let _ = write!(
-                    l,
-                    ",{},{},{},{},{},{}",
-                    e.select1,
-                    e.intensity1,
-                    e.select2,
-                    e.intensity2,
-                    u8::from(e.init_face),
-                    u8::from(e.def)
-                );
+                for f in e.fields() {
+                    let _ = write!(l, ",{f}");
+                }
             }
             _ => l.push_str(",,,,,,"),
         }

@@ -76,6 +76,23 @@ pub struct Viseme {
     pub def: bool,
 }
 
+impl Viseme {
+    /// From the four fields in file order: select1, select2, blend, def (non-zero = set).
+    pub const fn from_fields(f: [u8; 4]) -> Viseme {
+        Viseme {
+            select1: f[0],
+            select2: f[1],
+            blend: f[2],
+            def: f[3] != 0,
+        }
+    }
+
+    /// The four fields in file order.
+    pub const fn fields(self) -> [u8; 4] {
+        [self.select1, self.select2, self.blend, self.def as u8]
+    }
+}
+
 /// The compound fields of FAP 2 (Xface 1.0 writes them as six tokens).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub struct Expression {
@@ -91,6 +108,33 @@ pub struct Expression {
     pub init_face: bool,
     /// `expression_def`, the definition flag.
     pub def: bool,
+}
+
+impl Expression {
+    /// From the six fields in file order: select1, intensity1, select2, intensity2,
+    /// init_face, def (non-zero = set).
+    pub const fn from_fields(f: [u8; 6]) -> Expression {
+        Expression {
+            select1: f[0],
+            intensity1: f[1],
+            select2: f[2],
+            intensity2: f[3],
+            init_face: f[4] != 0,
+            def: f[5] != 0,
+        }
+    }
+
+    /// The six fields in file order.
+    pub const fn fields(self) -> [u8; 6] {
+        [
+            self.select1,
+            self.intensity1,
+            self.select2,
+            self.intensity2,
+            self.init_face as u8,
+            self.def as u8,
+        ]
+    }
 }
 
 /// FAP 1 as a file holds it.

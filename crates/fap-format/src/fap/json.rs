@@ -99,24 +99,12 @@ impl Serialize for FrameJson<'_> {
         m.serialize_entry("frame", &f.number)?;
         m.serialize_entry("faps", &Faps(f))?;
         match f.viseme {
-            Some(Fap1::Viseme(v)) => {
-                m.serialize_entry("viseme", &[v.select1, v.select2, v.blend, u8::from(v.def)])?
-            }
+            Some(Fap1::Viseme(v)) => m.serialize_entry("viseme", &v.fields())?,
             Some(Fap1::Single(v)) => m.serialize_entry("viseme", &Num(v))?,
             None => {}
         }
         match f.expression {
-            Some(Fap2::Expression(e)) => m.serialize_entry(
-                "expression",
-                &[
-                    e.select1,
-                    e.intensity1,
-                    e.select2,
-                    e.intensity2,
-                    u8::from(e.init_face),
-                    u8::from(e.def),
-                ],
-            )?,
+            Some(Fap2::Expression(e)) => m.serialize_entry("expression", &e.fields())?,
             Some(Fap2::Single(v)) => m.serialize_entry("expression", &Num(v))?,
             None => {}
         }
@@ -424,12 +412,7 @@ impl<'de> Deserialize<'de> for VisemeDoc {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         Ok(VisemeDoc(
             match high_level(d, "viseme", &[14, 14, 63, 1])? {
-                Ok(f) => Fap1::Viseme(Viseme {
-                    select1: f[0],
-                    select2: f[1],
-                    blend: f[2],
-                    def: f[3] == 1,
-                }),
+                Ok(f) => Fap1::Viseme(Viseme::from_fields([f[0], f[1], f[2], f[3]])),
                 Err(v) => Fap1::Single(v),
             },
         ))
@@ -442,14 +425,9 @@ impl<'de> Deserialize<'de> for ExpressionDoc {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         Ok(ExpressionDoc(
             match high_level(d, "expression", &[6, 63, 6, 63, 1, 1])? {
-                Ok(f) => Fap2::Expression(Expression {
-                    select1: f[0],
-                    intensity1: f[1],
-                    select2: f[2],
-                    intensity2: f[3],
-                    init_face: f[4] == 1,
-                    def: f[5] == 1,
-                }),
+                Ok(f) => Fap2::Expression(Expression::from_fields([
+                    f[0], f[1], f[2], f[3], f[4], f[5],
+                ])),
                 Err(v) => Fap2::Single(v),
             },
         ))

@@ -836,12 +836,9 @@ impl<R: BufRead> Reader<R> {
                         let def = self.field(line, &mut toks, HighLevelField::VisemeDef)?;
                         match (s1, s2, blend, def) {
                             (Some(select1), Some(select2), Some(blend), Some(def)) => {
-                                frame.viseme = Some(Fap1::Viseme(Viseme {
-                                    select1,
-                                    select2,
-                                    blend,
-                                    def: def == 1,
-                                }));
+                                frame.viseme = Some(Fap1::Viseme(Viseme::from_fields([
+                                    select1, select2, blend, def,
+                                ])));
                             }
                             _ => values_ok = false,
                         }
@@ -870,14 +867,7 @@ impl<R: BufRead> Reader<R> {
                             }
                         }
                         if all {
-                            frame.expression = Some(Fap2::Expression(Expression {
-                                select1: f[0],
-                                intensity1: f[1],
-                                select2: f[2],
-                                intensity2: f[3],
-                                init_face: f[4] == 1,
-                                def: f[5] == 1,
-                            }));
+                            frame.expression = Some(Fap2::Expression(Expression::from_fields(f)));
                         } else {
                             values_ok = false;
                         }

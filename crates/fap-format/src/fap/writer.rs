@@ -314,30 +314,20 @@ impl<W: Write> Writer<W> {
         self.line.push(b' ');
         match viseme {
             Some(Fap1::Viseme(v)) => {
-                let _ = write!(
-                    self.line,
-                    "{} {} {} {} ",
-                    v.select1,
-                    v.select2,
-                    v.blend,
-                    u8::from(v.def)
-                );
+                for f in v.fields() {
+                    number::push_int(&mut self.line, i64::from(f));
+                    self.line.push(b' ');
+                }
             }
             Some(Fap1::Single(v)) => self.push_value(v),
             None => {}
         }
         match expression {
             Some(Fap2::Expression(e)) => {
-                let _ = write!(
-                    self.line,
-                    "{} {} {} {} {} {} ",
-                    e.select1,
-                    e.intensity1,
-                    e.select2,
-                    e.intensity2,
-                    u8::from(e.init_face),
-                    u8::from(e.def)
-                );
+                for f in e.fields() {
+                    number::push_int(&mut self.line, i64::from(f));
+                    self.line.push(b' ');
+                }
             }
             Some(Fap2::Single(v)) => self.push_value(v),
             None => {}

@@ -129,6 +129,27 @@ impl Document {
         Ok(())
     }
 
+    fn set_influence_attr(
+        &mut self,
+        item: usize,
+        influence: usize,
+        name: &str,
+        value: String,
+    ) -> Result<(), EditError> {
+        self.set_attr(
+            |f| {
+                f.items
+                    .get_mut(item)?
+                    .influences
+                    .get_mut(influence)?
+                    .attrs
+                    .get_mut(name)
+            },
+            format!("influence {influence} of item {item}"),
+            value,
+        )
+    }
+
     /// Sets the weight of influence `influence` of item `item` (0-based, document order).
     ///
     /// # Errors
@@ -139,18 +160,7 @@ impl Document {
         influence: usize,
         weight: f32,
     ) -> Result<(), EditError> {
-        self.set_attr(
-            |f| {
-                f.items
-                    .get_mut(item)?
-                    .influences
-                    .get_mut(influence)?
-                    .attrs
-                    .get_mut("weight")
-            },
-            format!("influence {influence} of item {item}"),
-            format_g6(weight),
-        )
+        self.set_influence_attr(item, influence, "weight", format_g6(weight))
     }
 
     /// Sets the FAP of an influence, by MPEG-4 number (written as the 0-based slot).
@@ -163,18 +173,7 @@ impl Document {
         influence: usize,
         fap: crate::FapId,
     ) -> Result<(), EditError> {
-        self.set_attr(
-            |f| {
-                f.items
-                    .get_mut(item)?
-                    .influences
-                    .get_mut(influence)?
-                    .attrs
-                    .get_mut("fap")
-            },
-            format!("influence {influence} of item {item}"),
-            fap.index().to_string(),
-        )
+        self.set_influence_attr(item, influence, "fap", fap.index().to_string())
     }
 
     /// Sets one FAPU distance (`<fapu>` must have that attribute already).
