@@ -23,7 +23,7 @@ use fap_tools::{convert, exit, input};
 #[derive(Parser, Debug)]
 #[command(version, after_help = exit::HELP)]
 struct Cli {
-    /// The input: .fap or .json; `-` reads standard input.
+    /// The input: .fap, .json or .fdp; `-` reads standard input.
     #[arg(value_name = "INPUT")]
     input: PathBuf,
 
