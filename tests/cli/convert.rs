@@ -472,12 +472,39 @@ fn retargeting_between_faces_scales_by_the_fapu_ratio() {
 
 #[test]
 fn vreng_output_and_exact_values() {
-    let r = run("fap-convert", &["fixtures/fap/xface_old_001.fap", "--to", "vreng", "--values", "exact"], None);
+    let r = run(
+        "fap-convert",
+        &[
+            "fixtures/fap/xface_old_001.fap",
+            "--to",
+            "vreng",
+            "--values",
+            "exact",
+        ],
+        None,
+    );
     assert_eq!(r.code, 0, "{}", r.stderr);
-    assert!(r.stdout.contains("-154.8") && r.stderr.is_empty(), "{}{}", r.stdout, r.stderr);
-    let back = run("fap-validate", &["--dialect", "vreng", "-"], Some(r.stdout.as_bytes()));
+    assert!(
+        r.stdout.contains("-154.8") && r.stderr.is_empty(),
+        "{}{}",
+        r.stdout,
+        r.stderr
+    );
+    let back = run(
+        "fap-validate",
+        &["--dialect", "vreng", "-"],
+        Some(r.stdout.as_bytes()),
+    );
     assert_eq!(back.code, 0, "{}", back.stdout);
-    let r = run("fap-convert", &["fixtures/fap/xface_001.fap", "--to", "csv", "--frames", "2"], None);
+    let r = run(
+        "fap-convert",
+        &["fixtures/fap/xface_001.fap", "--to", "csv", "--frames", "2"],
+        None,
+    );
     assert_eq!(r.code, 0);
-    assert_eq!(r.stdout.lines().count(), 2, "a header and the one selected frame");
+    assert_eq!(
+        r.stdout.lines().count(),
+        2,
+        "a header and the one selected frame"
+    );
 }

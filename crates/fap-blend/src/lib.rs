@@ -5,6 +5,7 @@
 //! - [`viseme`]: the paper's 20 visemes (Table 1).
 //! - [`pinyin`]: tone-numbered pinyin syllables, parsed into initial, final and tone, and
 //!   decomposed into viseme segments.
+//! - [`timing`]: syllable timing files (Crystal TTVS, TSV) and the viseme events they place.
 //! - [`dominance`]: the dominance function of the paper's Eq. 2 with the magnitude and
 //!   plateau extensions, and the blend of Eq. 3.
 #![forbid(unsafe_code)]
@@ -12,4 +13,5 @@
 
 pub mod dominance;
 pub mod pinyin;
+pub mod timing;
 pub mod viseme;

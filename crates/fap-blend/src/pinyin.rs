@@ -63,18 +63,15 @@ pub struct Syllable {
     pub tone: Tone,
     /// Ends in an erhua `r`.
     pub erhua: bool,
+    /// The spelling as written, lower case, with `v` and `u:` as `ü` and tone marks removed
+    /// (`yi`, `lü`, `huar`).
+    pub spelling: String,
 }
 
+/// The spelling and the tone number: `yi1`, `lü4`, `le5`.
 impl fmt::Display for Syllable {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{}{}{}{}",
-            self.initial.unwrap_or(""),
-            self.final_,
-            if self.erhua { "r" } else { "" },
-            self.tone.0
-        )
+        write!(f, "{}{}", self.spelling, self.tone.0)
     }
 }
 
@@ -265,6 +262,7 @@ pub fn parse(text: &str) -> Result<Syllable, PinyinError> {
                 final_,
                 tone,
                 erhua,
+                spelling: letters.clone(),
             })
         }
         _ => Err(PinyinError::UnknownFinal {
@@ -443,6 +441,12 @@ mod tests {
         assert_eq!(parse("le5").map(|s| s.tone), Ok(Tone::NEUTRAL));
         assert_eq!(parse("hǎo").map(|s| s.to_string()), Ok("hao3".to_owned()));
         assert_eq!(parse("er4").map(|s| s.to_string()), Ok("er4".to_owned()));
+        assert_eq!(
+            parse("yi1").map(|s| s.to_string()),
+            Ok("yi1".to_owned()),
+            "the spelling, not the underlying final"
+        );
+        assert_eq!(parse("lv4").map(|s| s.to_string()), Ok("lü4".to_owned()));
     }
 
     #[test]

@@ -1,0 +1,326 @@
+//! Syllable timing from a TTS, and the viseme events it places.
+//!
+//! Two input formats:
+//! - **Crystal TTVS** syllable files: one syllable per line, whitespace-separated columns
+//!   `pinyin pause_before_s duration_s word_boundary tone stressed P A D`; `#` lines are
+//!   comments. Syllable k starts after the pauses and durations of those before it plus its
+//!   own pause.
+//! - **TSV**: `start_s end_s syllable` per line (tone-numbered pinyin), `#` comments.
+//!
+//! [`viseme_events`] places each syllable's visemes inside its span: an initial takes the
+//! first [`INITIAL_SHARE`] of the syllable, the final the rest (split among its parts by
+//! their shares), and each viseme's target time t_c is the middle of its part. A silence
+//! event is placed in every pause of at least [`MIN_PAUSE_S`], and before the first and
+//! after the last syllable (the paper's left and right silences).
+
+use crate::pinyin::{self, Decomposition, Syllable};
+use crate::viseme::Viseme;
+
+/// The share of a syllable taken by its initial, when it has one.
+pub const INITIAL_SHARE: f64 = 0.3;
+
+/// The shortest pause that gets a silence of its own, in seconds.
+pub const MIN_PAUSE_S: f64 = 0.15;
+
+/// How far before the first and after the last syllable the outer silences sit, seconds.
+pub const EDGE_SILENCE_S: f64 = 0.15;
+
+/// A syllable with its time span.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimedSyllable {
+    /// The syllable.
+    pub syllable: Syllable,
+    /// Start, seconds.
+    pub start_s: f64,
+    /// End, seconds.
+    pub end_s: f64,
+    /// The line it came from (1-based).
+    pub line: u32,
+}
+
+/// A timing file that could not be read.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{line}:{column}: {message}")]
+pub struct TimingError {
+    /// 1-based line.
+    pub line: u32,
+    /// 1-based column.
+    pub column: u32,
+    /// What is wrong.
+    pub message: String,
+}
+
+fn columns(line: &str) -> Vec<(u32, &str)> {
+    let mut out = Vec::new();
+    let mut start = None;
+    for (i, c) in line
+        .char_indices()
+        .chain(std::iter::once((line.len(), ' ')))
+    {
+        match (c.is_whitespace(), start) {
+            (false, None) => start = Some(i),
+            (true, Some(s)) => {
+                let column = line[..s].chars().count() as u32 + 1;
+                out.push((column, &line[s..i]));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+fn seconds(line: u32, (column, text): (u32, &str), what: &str) -> Result<f64, TimingError> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err(TimingError {
+            line,
+            column,
+            message: format!("{what} `{text}` is not a non-negative number of seconds"),
+        }),
+    }
+}
+
+fn syllable(line: u32, column: u32, text: &str) -> Result<Syllable, TimingError> {
+    pinyin::parse(text).map_err(|e| TimingError {
+        line,
+        column,
+        message: e.to_string(),
+    })
+}
+
+/// The content lines: `(line number, text)`, without comments and blank lines.
+fn lines(text: &str) -> impl Iterator<Item = (u32, &str)> {
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| (i as u32 + 1, l))
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+}
+
+/// Reads a Crystal TTVS syllable file.
+///
+/// # Errors
+/// A line with fewer than 5 columns, a time or tone that is not a number, or a syllable
+/// that is not pinyin, with its line and column.
+pub fn parse_crystal(text: &str) -> Result<Vec<TimedSyllable>, TimingError> {
+    let mut out = Vec::new();
+    let mut t = 0.0;
+    for (line, l) in lines(text) {
+        let cols = columns(l);
+        if cols.len() < 5 {
+            return Err(TimingError {
+                line,
+                column: 1,
+                message: format!(
+                    "{} column(s); expected at least 5: pinyin pause duration boundary tone",
+                    cols.len()
+                ),
+            });
+        }
+        let pause = seconds(line, cols[1], "the pause")?;
+        let duration = seconds(line, cols[2], "the duration")?;
+        let (tone_col, tone) = cols[4];
+        if !matches!(tone, "0" | "1" | "2" | "3" | "4" | "5") {
+            return Err(TimingError {
+                line,
+                column: tone_col,
+                message: format!("the tone `{tone}` is not 0 to 5"),
+            });
+        }
+        let s = syllable(line, cols[0].0, &format!("{}{tone}", cols[0].1))?;
+        let start_s = t + pause;
+        t = start_s + duration;
+        out.push(TimedSyllable {
+            syllable: s,
+            start_s,
+            end_s: t,
+            line,
+        });
+    }
+    Ok(out)
+}
+
+/// Reads a `start end syllable` TSV (seconds, tone-numbered pinyin).
+///
+/// # Errors
+/// A line without three columns, times that are not numbers, an end before its start or a
+/// start before the previous end, or a syllable that is not pinyin.
+pub fn parse_tsv(text: &str) -> Result<Vec<TimedSyllable>, TimingError> {
+    let mut out: Vec<TimedSyllable> = Vec::new();
+    for (line, l) in lines(text) {
+        let cols = columns(l);
+        if cols.len() != 3 {
+            return Err(TimingError {
+                line,
+                column: 1,
+                message: format!("{} column(s); expected 3: start end syllable", cols.len()),
+            });
+        }
+        let start_s = seconds(line, cols[0], "the start")?;
+        let end_s = seconds(line, cols[1], "the end")?;
+        if end_s <= start_s {
+            return Err(TimingError {
+                line,
+                column: cols[1].0,
+                message: format!("the end {end_s} is not after the start {start_s}"),
+            });
+        }
+        if let Some(prev) = out.last()
+            && start_s < prev.end_s
+        {
+            return Err(TimingError {
+                line,
+                column: cols[0].0,
+                message: format!(
+                    "the start {start_s} is before the previous syllable's end {}",
+                    prev.end_s
+                ),
+            });
+        }
+        let s = syllable(line, cols[2].0, cols[2].1)?;
+        out.push(TimedSyllable {
+            syllable: s,
+            start_s,
+            end_s,
+            line,
+        });
+    }
+    Ok(out)
+}
+
+/// A viseme placed in time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VisemeEvent {
+    /// The viseme.
+    pub viseme: Viseme,
+    /// Its target time t_c, seconds.
+    pub t_c: f64,
+    /// The syllable it belongs to (index in the input), `None` for silences.
+    pub syllable: Option<usize>,
+}
+
+/// Places the visemes of timed syllables (see the module documentation).
+pub fn viseme_events(syllables: &[TimedSyllable]) -> Vec<VisemeEvent> {
+    let mut out = Vec::new();
+    let Some(first) = syllables.first() else {
+        return out;
+    };
+    out.push(VisemeEvent {
+        viseme: Viseme::Sil,
+        t_c: (first.start_s - EDGE_SILENCE_S).max(0.0),
+        syllable: None,
+    });
+    for (k, s) in syllables.iter().enumerate() {
+        if k > 0 {
+            let gap = s.start_s - syllables[k - 1].end_s;
+            if gap >= MIN_PAUSE_S {
+                out.push(VisemeEvent {
+                    viseme: Viseme::Sil,
+                    t_c: syllables[k - 1].end_s + gap / 2.0,
+                    syllable: None,
+                });
+            }
+        }
+        let Decomposition {
+            initial,
+            final_parts,
+        } = pinyin::decompose(&s.syllable);
+        let len = s.end_s - s.start_s;
+        let mut t = s.start_s;
+        let final_len = match initial {
+            Some(v) => {
+                let d = len * INITIAL_SHARE;
+                out.push(VisemeEvent {
+                    viseme: v,
+                    t_c: t + d / 2.0,
+                    syllable: Some(k),
+                });
+                t += d;
+                len - d
+            }
+            None => len,
+        };
+        for (v, share) in final_parts {
+            let d = final_len * f64::from(share);
+            out.push(VisemeEvent {
+                viseme: v,
+                t_c: t + d / 2.0,
+                syllable: Some(k),
+            });
+            t += d;
+        }
+    }
+    if let Some(last) = syllables.last() {
+        out.push(VisemeEvent {
+            viseme: Viseme::Sil,
+            t_c: last.end_s + EDGE_SILENCE_S,
+            syllable: None,
+        });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const CRYSTAL: &str = "# Pinyin Bef_Pause_Duration Syllable_Duration Prosodic_Word_Boundary_Flag Tone Stressed_Flag P A D\n#\n\
+        er 0.000000 0.250000 1 4 1 0.0 0.0 0.0\n\
+        ba 0.300000 0.200000 1 2 1 0.0 0.0 0.0\n";
+
+    #[test]
+    fn crystal_file_timing() {
+        let s = parse_crystal(CRYSTAL).expect("valid");
+        assert_eq!(s.len(), 2);
+        assert_eq!(s[0].syllable.to_string(), "er4");
+        assert_eq!((s[0].start_s, s[0].end_s), (0.0, 0.25));
+        assert!((s[1].start_s - 0.55).abs() < 1e-12 && (s[1].end_s - 0.75).abs() < 1e-12);
+        assert_eq!(s[1].line, 4);
+    }
+
+    #[test]
+    fn events_fall_inside_their_syllables() {
+        let s = parse_crystal(CRYSTAL).expect("valid");
+        let e = viseme_events(&s);
+        let labels: Vec<&str> = e.iter().map(|v| v.viseme.label()).collect();
+        assert_eq!(labels, ["sil", "er", "sil", "b", "a", "sil"]);
+        for ev in &e {
+            if let Some(k) = ev.syllable {
+                assert!(ev.t_c > s[k].start_s && ev.t_c < s[k].end_s, "{ev:?}");
+            }
+        }
+        // b takes the first 30 % of ba (0.55..0.75): t_c at 0.58; a the rest: t_c at 0.68.
+        assert!(
+            (e[3].t_c - 0.58).abs() < 1e-9 && (e[4].t_c - 0.68).abs() < 1e-9,
+            "{e:?}"
+        );
+    }
+
+    #[test]
+    fn tsv_timing_and_its_errors() {
+        let s =
+            parse_tsv("# start end syllable\n0.10\t0.35\tni3\n0.35 0.60 hao3\n").expect("valid");
+        assert_eq!(
+            s.iter().map(|t| t.syllable.to_string()).collect::<Vec<_>>(),
+            ["ni3", "hao3"]
+        );
+        let e = parse_tsv("0.1 0.3 ni3\n0.2 0.5 hao3\n").expect_err("overlap");
+        assert_eq!((e.line, e.column), (2, 1));
+        let e = parse_tsv("0.1 0.05 ni3\n").expect_err("end before start");
+        assert_eq!((e.line, e.column), (1, 5));
+        let e = parse_tsv("0.1 0.3 nx3\n").expect_err("not pinyin");
+        assert_eq!((e.line, e.column), (1, 9));
+        assert!(parse_tsv("0.1 0.3\n").is_err());
+        let e = parse_crystal("ba 0.0 abc 1 2 1 0 0 0\n").expect_err("duration");
+        assert_eq!(
+            (e.line, e.column, e.message.as_str()),
+            (
+                1,
+                8,
+                "the duration `abc` is not a non-negative number of seconds"
+            )
+        );
+        let e = parse_crystal("ba 0.0 0.2 1 7 1 0 0 0\n").expect_err("tone");
+        assert_eq!(e.column, 14);
+    }
+}
