@@ -8,6 +8,7 @@
 //! - [`texture`]: TGA, BMP and PNG images.
 //! - [`Face`]: an `.fdp` with its Rest meshes loaded and every feature point bound to a
 //!   vertex and an influence zone, with FAPU from the file or derived from the points.
+//! - [`render`] (feature `render`): a CPU software renderer on tiny-skia.
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
@@ -16,6 +17,8 @@ pub mod face;
 pub mod limits;
 pub mod load;
 pub mod mesh;
+#[cfg(feature = "render")]
+pub mod render;
 pub mod texture;
 
 pub use error::Error;

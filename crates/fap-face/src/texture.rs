@@ -18,13 +18,16 @@ pub struct Texture {
 }
 
 impl Texture {
-    /// The colour at texture coordinates (s, t), VRML convention: (0, 0) is the lower-left
-    /// corner. Coordinates wrap (VRML `repeatS`/`repeatT` default); nearest pixel.
+    /// The colour at texture coordinates (s, t) as Xface maps them: (0, 0) is the
+    /// top-left corner of the image (Xface hands the rows to OpenGL top row first). This is
+    /// the opposite of the VRML97 specification's lower-left origin, and it is what faces
+    /// made for Xface are authored for: the Song head's lips and eyes land on its lips and
+    /// eyes this way only. Coordinates wrap; nearest pixel.
     pub fn sample(&self, s: f32, t: f32) -> [u8; 4] {
         let (w, h) = (self.width.max(1), self.height.max(1));
         let wrap = |v: f32| if v.is_finite() { v - v.floor() } else { 0.0 };
         let x = ((wrap(s) * w as f32) as u32).min(w - 1);
-        let y = (((1.0 - wrap(t)) * h as f32) as u32).min(h - 1);
+        let y = ((wrap(t) * h as f32) as u32).min(h - 1);
         let i = ((y * w + x) * 4) as usize;
         match self.rgba.get(i..i + 4) {
             Some(p) => [p[0], p[1], p[2], p[3]],

@@ -26,7 +26,7 @@ fn obj_with_material_and_texture() {
 }
 
 #[test]
-fn tga_origin_is_honoured_and_textures_sample_with_vrml_coordinates() {
+fn tga_origin_is_honoured_and_textures_sample_as_xface_does() {
     // Both files hold the same picture: bottom row red, green; top row blue, white.
     for name in ["texture/bottom_up.tga", "texture/top_down.tga"] {
         let t = texture::load(&fixture(name), MeshLimits::default()).expect("tga");
@@ -37,13 +37,14 @@ fn tga_origin_is_honoured_and_textures_sample_with_vrml_coordinates() {
             &[0, 0, 255, 255, 255, 255, 255, 255],
             "{name}"
         );
-        // VRML (0, 0) is the lower-left corner.
-        assert_eq!(t.sample(0.1, 0.1), [255, 0, 0, 255], "{name}");
-        assert_eq!(t.sample(0.9, 0.9), [255, 255, 255, 255], "{name}");
+        // As in Xface, (0, 0) is the top-left corner.
+        assert_eq!(t.sample(0.1, 0.1), [0, 0, 255, 255], "{name}");
+        assert_eq!(t.sample(0.9, 0.1), [255, 255, 255, 255], "{name}");
+        assert_eq!(t.sample(0.1, 0.9), [255, 0, 0, 255], "{name}");
     }
     let bmp = texture::load(&fixture("face/skin.bmp"), MeshLimits::default()).expect("bmp");
-    assert_eq!(bmp.sample(0.1, 0.1), [255, 0, 0, 255]);
-    assert_eq!(bmp.sample(0.1, 0.9), [0, 0, 255, 255]);
+    assert_eq!(bmp.sample(0.1, 0.9), [255, 0, 0, 255]);
+    assert_eq!(bmp.sample(0.1, 0.1), [0, 0, 255, 255]);
 }
 
 #[test]

@@ -72,3 +72,49 @@ fn the_song_head_loads_and_binds() {
         "{lo:?} {hi:?}"
     );
 }
+
+/// Rendered from the front, the pixel at the upper lip (8.1) is lip red and the one at the
+/// nose tip (9.3) is skin: the textures are oriented as Xface maps them.
+#[cfg(feature = "render")]
+#[test]
+fn the_song_head_renders_with_its_textures_the_right_way_up() {
+    use fap_face::render::{Projection, Renderer, View};
+    let Some(path) = song() else { return };
+    let face = Face::load(&path, LoadOptions::default()).expect("loads");
+    let bounds = face
+        .meshes
+        .iter()
+        .filter_map(|m| m.bounds())
+        .reduce(|(a, b), (c, d)| {
+            (
+                [a[0].min(c[0]), a[1].min(c[1]), a[2].min(c[2])],
+                [b[0].max(d[0]), b[1].max(d[1]), b[2].max(d[2])],
+            )
+        })
+        .expect("vertices");
+    let mut r = Renderer::new(256, 256).expect("size");
+    r.clear([0, 0, 0]);
+    let proj = Projection::fit(bounds, View::FRONT, 256, 256, 0.05);
+    for (m, t) in face.meshes.iter().zip(&face.textures) {
+        r.draw(m, m.positions(), m.normals(), t.as_ref(), &proj);
+    }
+    let pixel = |fp: (u8, u8)| {
+        let id = fap_format::FeaturePointId::new(fp.0, fp.1).expect("feature point");
+        let p = proj.project(face.feature_point_position(id).expect("bound"));
+        let (x, y) = (p[0] as usize, p[1].round() as usize + 1);
+        let i = (y * 256 + x) * 4;
+        let d = r.pixmap().data();
+        [d[i], d[i + 1], d[i + 2]]
+    };
+    let lip = pixel((8, 1));
+    let nose = pixel((9, 3));
+    assert!(
+        i32::from(lip[0]) - i32::from(lip[1]) > 60,
+        "upper lip {lip:?} is not red"
+    );
+    assert!(
+        i32::from(nose[0]) - i32::from(nose[1]) < 60,
+        "nose tip {nose:?} should be skin"
+    );
+    assert!(r.stats.drawn > 5000, "{:?}", r.stats);
+}
