@@ -219,7 +219,7 @@ impl Renderer {
         let tex = texture.filter(|_| {
             mesh.tex_triangles().len() == mesh.triangles().len() && !mesh.texcoords().is_empty()
         });
-        let base = mesh.diffuse.map(|c| (c.clamp(0.0, 1.0) * 255.0) as f32);
+        let base = mesh.diffuse.map(|c| c.clamp(0.0, 1.0) * 255.0);
         for (t, tri) in mesh.triangles().iter().enumerate() {
             let idx = tri.map(|i| i as usize);
             let (Some(a), Some(b), Some(c)) =
