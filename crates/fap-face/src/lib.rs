@@ -8,10 +8,13 @@
 //! - [`texture`]: TGA, BMP and PNG images.
 //! - [`Face`]: an `.fdp` with its Rest meshes loaded and every feature point bound to a
 //!   vertex and an influence zone, with FAPU from the file or derived from the points.
+//! - [`deform`]: FAP-driven deformation (Xface raised cosine, the paper's lip RBF, eye and
+//!   head rotations).
 //! - [`render`] (feature `render`): a CPU software renderer on tiny-skia.
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod deform;
 pub mod error;
 pub mod face;
 pub mod limits;

@@ -118,3 +118,46 @@ fn the_song_head_renders_with_its_textures_the_right_way_up() {
     );
     assert!(r.stats.drawn > 5000, "{:?}", r.stats);
 }
+
+/// Open jaw on the Song head: the chin's control vertex (2.1, vertex 23 of the head) moves
+/// straight down by FAP3 × MNS × 2 × 0.3 (its own raised-cosine influence at distance 0),
+/// and a vertex outside every zone stays where it is.
+#[test]
+fn open_jaw_moves_the_chin_down_by_the_xface_amount() {
+    use fap_face::deform::{DeformOptions, Deformer};
+    let Some(path) = song() else { return };
+    let face = Face::load(&path, LoadOptions::default().textures(false)).expect("loads");
+    let deformer = Deformer::new(&face, DeformOptions::default());
+    assert_eq!(deformer.dropped, 0);
+    let (head, mesh) = face.mesh("song_head-FACES").expect("head");
+    let mut frame = fap_format::fap::Frame::new(0);
+    frame.set(fap_format::FapId::new(3).expect("open_jaw"), 713.0);
+    let mut out = Vec::new();
+    deformer.apply(&frame, head, mesh.positions(), &mut out);
+    let rest = mesh.positions()[23];
+    let moved = out[23];
+    let expected = 713.0 * (13.9485 / 1024.0) * 2.0 * 0.3;
+    assert!(
+        (rest[1] - moved[1] - expected).abs() < 1e-3,
+        "moved {} (expected {expected})",
+        rest[1] - moved[1]
+    );
+    assert_eq!(
+        (moved[0], moved[2]),
+        (rest[0], rest[2]),
+        "open_jaw moves along −y only"
+    );
+    let still = (0..mesh.vertex_count())
+        .find(|&v| {
+            !face
+                .points
+                .iter()
+                .any(|p| p.mesh == head && p.zone.contains(&(v as u32)))
+        })
+        .expect("a vertex outside every zone");
+    assert_eq!(out[still], mesh.positions()[still]);
+    // Not-finite values never reach the vertices.
+    frame.set(fap_format::FapId::new(3).expect("open_jaw"), f32::NAN);
+    deformer.apply(&frame, head, mesh.positions(), &mut out);
+    assert!(out.iter().flatten().all(|v| v.is_finite()));
+}

@@ -1,0 +1,269 @@
+//! FAP-driven deformation of a bound face.
+//!
+//! For every feature point and influence, each vertex of the point's zone gets a weight
+//! from its distance d to the control vertex P:
+//! - Xface's raised cosine: `w = (cos(π·d/D) + 1) · c`, with d the 3-D distance (`Sph`) or
+//!   |Δx|, |Δy|, |Δz| (`WaveX/Y/Z`), D the largest d in the zone and c the influence weight
+//!   (so the control vertex gets 2c and the farthest vertex 0). When D = 0, every vertex
+//!   gets 2c (Xface divides by zero there).
+//! - The paper's Gaussian RBF for the lip points 2.2, 2.3, 8.1 and 8.2:
+//!   `w = 2c · exp(−d² / (2σ²))`, d the 3-D distance and σ the distance to the farthest
+//!   zone vertex; the factor 2 makes the control vertex move exactly as under Xface's
+//!   function, so only the falloff changes.
+//!
+//! Weights go into Xface's 8 slots per vertex (the first slot whose weight is exactly 0;
+//! a vertex whose slots are full drops the influence). A frame moves each vertex by
+//! `Σ_slots dir(fap) · (F(fap) · w)`, with F the FAP value times its FAPU and dir Xface's
+//! direction vector. Eyeball (FAP 23-26) and head (FAP 48-50) rotations are applied after,
+//! about the eye-mesh centres and the head pivot, in the standard's angle unit (1e-5 rad).
+
+use fap_format::fap::Frame;
+use fap_format::fap::scale::{UnitTable, factor};
+use fap_format::fdp::InfluenceType;
+use fap_format::{FapId, FeaturePointId};
+
+use crate::face::Face;
+
+/// Xface's number of influence slots per vertex.
+pub const SLOTS: usize = 8;
+
+/// Which falloff the lip points use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Falloff {
+    /// The paper's Gaussian RBF for 2.2, 2.3, 8.1, 8.2; raised cosine elsewhere. Default.
+    #[default]
+    Paper,
+    /// Xface's raised cosine everywhere.
+    Xface,
+}
+
+/// Deformation options.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub struct DeformOptions {
+    /// The lip falloff. Default: [`Falloff::Paper`].
+    pub falloff: Falloff,
+    /// The FAPU table. Default: the standard's ([`UnitTable::Standard`]).
+    pub units: UnitTable,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Slot {
+    weight: f32,
+    /// 0-based FAP slot (Xface's idx); 0 means empty.
+    fap: u8,
+}
+
+/// The weights of one mesh.
+#[derive(Clone, Debug)]
+struct MeshWeights {
+    slots: Vec<[Slot; SLOTS]>,
+}
+
+/// Computes the per-vertex weights of a face once; then deforms it frame by frame.
+#[derive(Clone, Debug)]
+pub struct Deformer {
+    weights: Vec<MeshWeights>,
+    factors: [f32; FapId::COUNT],
+    /// (mesh, centre) of the left and right eyes.
+    eyes: [Option<(usize, [f32; 3])>; 2],
+    head_pivot: [f32; 3],
+    /// Influences dropped because all 8 slots of a vertex were taken.
+    pub dropped: usize,
+}
+
+fn lip_point(id: Option<FeaturePointId>) -> bool {
+    id.is_some_and(|p| matches!((p.group(), p.index()), (2, 2) | (2, 3) | (8, 1) | (8, 2)))
+}
+
+fn rotate(p: [f32; 3], pivot: [f32; 3], axis: usize, angle: f32) -> [f32; 3] {
+    let (s, c) = angle.sin_cos();
+    let v = [p[0] - pivot[0], p[1] - pivot[1], p[2] - pivot[2]];
+    let r = match axis {
+        0 => [v[0], v[1] * c - v[2] * s, v[1] * s + v[2] * c],
+        1 => [v[0] * c + v[2] * s, v[1], -v[0] * s + v[2] * c],
+        _ => [v[0] * c - v[1] * s, v[0] * s + v[1] * c, v[2]],
+    };
+    [r[0] + pivot[0], r[1] + pivot[1], r[2] + pivot[2]]
+}
+
+impl Deformer {
+    /// Computes the weights of every bound feature point of `face`.
+    pub fn new(face: &Face, opts: DeformOptions) -> Deformer {
+        let mut weights: Vec<MeshWeights> = face
+            .meshes
+            .iter()
+            .map(|m| MeshWeights {
+                slots: vec![[Slot::default(); SLOTS]; m.vertex_count()],
+            })
+            .collect();
+        let mut dropped = 0;
+        for point in &face.points {
+            let positions = face.meshes[point.mesh].positions();
+            let p = positions[point.vertex as usize];
+            for inf in &point.influences {
+                let rbf = opts.falloff == Falloff::Paper && lip_point(point.feature_point);
+                let dist = |v: [f32; 3]| -> f32 {
+                    let d = [v[0] - p[0], v[1] - p[1], v[2] - p[2]];
+                    match (rbf, inf.kind) {
+                        (true, _) | (false, InfluenceType::Sph) => {
+                            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+                        }
+                        (false, InfluenceType::WaveX) => d[0].abs(),
+                        (false, InfluenceType::WaveY) => d[1].abs(),
+                        (false, InfluenceType::WaveZ) => d[2].abs(),
+                    }
+                };
+                let far = point
+                    .zone
+                    .iter()
+                    .map(|&v| dist(positions[v as usize]))
+                    .fold(0.0f32, f32::max);
+                for &v in &point.zone {
+                    let d = dist(positions[v as usize]);
+                    let w = if far == 0.0 || !far.is_finite() {
+                        2.0 * inf.weight
+                    } else if rbf {
+                        2.0 * inf.weight * (-(d * d) / (2.0 * far * far)).exp()
+                    } else {
+                        ((std::f64::consts::PI * f64::from(d) / f64::from(far)).cos() + 1.0) as f32
+                            * inf.weight
+                    };
+                    let slots = &mut weights[point.mesh].slots[v as usize];
+                    match slots.iter_mut().find(|s| s.weight == 0.0) {
+                        Some(s) => {
+                            *s = Slot {
+                                weight: w,
+                                fap: inf.fap.index() as u8,
+                            }
+                        }
+                        None => dropped += 1,
+                    }
+                }
+            }
+        }
+        let factors = std::array::from_fn(|i| factor(FapId::from_index(i), &face.fapu, opts.units));
+        let centre = |mesh: usize| {
+            face.meshes[mesh].bounds().map(|(lo, hi)| {
+                [
+                    (lo[0] + hi[0]) / 2.0,
+                    (lo[1] + hi[1]) / 2.0,
+                    (lo[2] + hi[2]) / 2.0,
+                ]
+            })
+        };
+        let eye = |item: &str| {
+            face.bindings
+                .iter()
+                .find(|(_, i)| i == item)
+                .and_then(|(m, _)| centre(*m).map(|c| (*m, c)))
+        };
+        // Eyes bound by name, or meshes whose names say so (the Song head has no binds).
+        let named = |word: &str| {
+            face.meshes
+                .iter()
+                .position(|m| m.name().to_ascii_lowercase().contains(word))
+                .and_then(|m| centre(m).map(|c| (m, c)))
+        };
+        let eyes = [
+            eye("LeftEye").or_else(|| named("eyeball_left")),
+            eye("RightEye").or_else(|| named("eyeball_right")),
+        ];
+        let head_pivot = FeaturePointId::new(7, 1)
+            .and_then(|id| face.feature_point_position(id))
+            .or_else(|| {
+                face.meshes
+                    .first()
+                    .and_then(|m| m.bounds())
+                    .map(|(lo, hi)| [(lo[0] + hi[0]) / 2.0, lo[1], (lo[2] + hi[2]) / 2.0])
+            })
+            .unwrap_or([0.0; 3]);
+        Deformer {
+            weights,
+            factors,
+            eyes,
+            head_pivot,
+            dropped,
+        }
+    }
+
+    /// The value of a FAP in model units (radians for angles), 0 when absent or not
+    /// finite (bad values never reach the vertices).
+    fn scaled(&self, frame: &Frame, fap: FapId) -> f32 {
+        let v = frame.value_or_zero(fap) * self.factors[fap.index()];
+        if v.is_finite() { v } else { 0.0 }
+    }
+
+    /// Deforms mesh `mesh` of the face for `frame`: writes `rest` moved by the frame into
+    /// `out` (resized to fit). `rest` is the mesh's rest positions.
+    pub fn apply(&self, frame: &Frame, mesh: usize, rest: &[[f32; 3]], out: &mut Vec<[f32; 3]>) {
+        out.clear();
+        out.extend_from_slice(rest);
+        if let Some(w) = self.weights.get(mesh) {
+            for (p, slots) in out.iter_mut().zip(&w.slots) {
+                for s in slots.iter().filter(|s| s.fap != 0) {
+                    let fap = FapId::from_index(usize::from(s.fap));
+                    let f = self.scaled(frame, fap);
+                    if f == 0.0 {
+                        continue;
+                    }
+                    let dir = fap.info().xface_direction;
+                    let m = f * s.weight;
+                    p[0] += dir[0] * m;
+                    p[1] += dir[1] * m;
+                    p[2] += dir[2] * m;
+                }
+            }
+        }
+        let angle = |n: u8| FapId::new(n).map_or(0.0, |f| self.scaled(frame, f));
+        for (k, eye) in self.eyes.iter().enumerate() {
+            if let Some((m, c)) = eye
+                && *m == mesh
+            {
+                let (yaw, pitch) = if k == 0 {
+                    (angle(23), angle(25))
+                } else {
+                    (angle(24), angle(26))
+                };
+                for p in out.iter_mut() {
+                    *p = rotate(rotate(*p, *c, 0, pitch), *c, 1, yaw);
+                }
+            }
+        }
+        let (pitch, yaw, roll) = (angle(48), angle(49), angle(50));
+        if pitch != 0.0 || yaw != 0.0 || roll != 0.0 {
+            for p in out.iter_mut() {
+                *p = rotate(
+                    rotate(
+                        rotate(*p, self.head_pivot, 2, roll),
+                        self.head_pivot,
+                        0,
+                        pitch,
+                    ),
+                    self.head_pivot,
+                    1,
+                    yaw,
+                );
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotations_follow_the_standard_directions() {
+        let eye = [0.0, 0.0, 0.0];
+        // yaw left: the gaze (+z) turns toward +x (the face's left).
+        let g = rotate([0.0, 0.0, 1.0], eye, 1, 0.1);
+        assert!(g[0] > 0.0);
+        // pitch down: the gaze turns toward -y.
+        let g = rotate([0.0, 0.0, 1.0], eye, 0, 0.1);
+        assert!(g[1] < 0.0);
+        // roll right: the top of the head (+y) moves toward -x (the face's right).
+        let g = rotate([0.0, 1.0, 0.0], eye, 2, 0.1);
+        assert!(g[0] < 0.0);
+    }
+}
