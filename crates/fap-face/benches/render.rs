@@ -1,0 +1,59 @@
+//! `render`: one frame of the Song head at 512×512 on one core — deform every mesh for a
+//! FAP frame, recompute normals, rasterise with textures. Needs ../shared/third_party.
+
+use std::path::Path;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use fap_face::deform::{DeformOptions, Deformer};
+use fap_face::mesh::vertex_normals;
+use fap_face::render::{Projection, Renderer, View};
+use fap_face::{Face, LoadOptions};
+
+fn bench(c: &mut Criterion) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/third_party");
+    let (Ok(face), Ok(stream)) = (
+        Face::load(
+            root.join("crystal-ttvs/Song/song.fdp"),
+            LoadOptions::default(),
+        ),
+        fap_format::fap::Stream::open(root.join("xface/faps/anger.fap")),
+    ) else {
+        eprintln!("note: {} is absent; nothing to measure", root.display());
+        return;
+    };
+    let deformer = Deformer::new(&face, DeformOptions::default());
+    let bounds = face
+        .meshes
+        .iter()
+        .filter_map(|m| m.bounds())
+        .reduce(|(a, b), (c, d)| {
+            (
+                [a[0].min(c[0]), a[1].min(c[1]), a[2].min(c[2])],
+                [b[0].max(d[0]), b[1].max(d[1]), b[2].max(d[2])],
+            )
+        })
+        .expect("vertices");
+    let mut renderer = Renderer::new(512, 512).expect("size");
+    let proj = Projection::fit(bounds, View::FRONT, 512, 512, 0.05);
+    let mut positions = Vec::new();
+    let mut k = 0;
+    let mut group = c.benchmark_group("render");
+    group.sample_size(20);
+    group.bench_function("song_512x512_frame", |b| {
+        b.iter(|| {
+            let frame = &stream.frames[k % stream.frames.len()];
+            k += 1;
+            renderer.clear([40, 44, 52]);
+            for (i, (m, t)) in face.meshes.iter().zip(&face.textures).enumerate() {
+                deformer.apply(frame, i, m.positions(), &mut positions);
+                let normals = vertex_normals(&positions, m.triangles());
+                renderer.draw(m, &positions, &normals, t.as_ref(), &proj);
+            }
+            renderer.stats.drawn
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
