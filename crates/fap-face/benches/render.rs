@@ -22,17 +22,7 @@ fn bench(c: &mut Criterion) {
         return;
     };
     let deformer = Deformer::new(&face, DeformOptions::default());
-    let bounds = face
-        .meshes
-        .iter()
-        .filter_map(|m| m.bounds())
-        .reduce(|(a, b), (c, d)| {
-            (
-                [a[0].min(c[0]), a[1].min(c[1]), a[2].min(c[2])],
-                [b[0].max(d[0]), b[1].max(d[1]), b[2].max(d[2])],
-            )
-        })
-        .expect("vertices");
+    let bounds = face.bounds().expect("vertices");
     let mut renderer = Renderer::new(512, 512).expect("size");
     let proj = Projection::fit(bounds, View::FRONT, 512, 512, 0.05);
     let mut positions = Vec::new();

@@ -251,6 +251,20 @@ impl Face {
             .find(|(_, m)| m.name() == name)
     }
 
+    /// The axis-aligned bounds `(min, max)` of all the face's meshes at rest, or `None`
+    /// when they have no vertices.
+    pub fn bounds(&self) -> Option<([f32; 3], [f32; 3])> {
+        self.meshes
+            .iter()
+            .filter_map(Mesh::bounds)
+            .reduce(|(a, b), (c, d)| {
+                (
+                    [a[0].min(c[0]), a[1].min(c[1]), a[2].min(c[2])],
+                    [b[0].max(d[0]), b[1].max(d[1]), b[2].max(d[2])],
+                )
+            })
+    }
+
     /// True if loading found errors (parts of the definition are not bound).
     pub fn has_errors(&self) -> bool {
         self.diagnostics

@@ -81,17 +81,7 @@ fn the_song_head_renders_with_its_textures_the_right_way_up() {
     use fap_face::render::{Projection, Renderer, View};
     let Some(path) = song() else { return };
     let face = Face::load(&path, LoadOptions::default()).expect("loads");
-    let bounds = face
-        .meshes
-        .iter()
-        .filter_map(|m| m.bounds())
-        .reduce(|(a, b), (c, d)| {
-            (
-                [a[0].min(c[0]), a[1].min(c[1]), a[2].min(c[2])],
-                [b[0].max(d[0]), b[1].max(d[1]), b[2].max(d[2])],
-            )
-        })
-        .expect("vertices");
+    let bounds = face.bounds().expect("vertices");
     let mut r = Renderer::new(256, 256).expect("size");
     r.clear([0, 0, 0]);
     let proj = Projection::fit(bounds, View::FRONT, 256, 256, 0.05);
