@@ -1,4 +1,5 @@
-//! MPEG-4 facial animation: the standard's tables and the Xface-compatible `.fap` text format.
+//! MPEG-4 facial animation: the standard's tables, the Xface-compatible `.fap` text format,
+//! and Xface's `.fdp` face-definition XML.
 //!
 //! - [`tables`]: the 68 FAPs ([`FapId`], [`tables::faps::FapInfo`]), the 84 feature points,
 //!   FAPU ([`Fapu`]), the 14 visemes, the 6 expressions, groups and symmetric pairs.
@@ -6,6 +7,10 @@
 //!   streaming [`fap::Reader`] for the Xface, old Xface/Crystal, Greta and VREng dialects, a
 //!   [`fap::Writer`], JSON and CSV export, and the Xface post-processing steps as explicit
 //!   functions ([`fap::scale`], [`fap::fill`], [`fap::resample`]).
+//! - [`fdp`]: `.fdp` documents ([`fdp::Document`]): lossless reading and value editing,
+//!   a canonical writer, and validation.
+//! - [`Diagnostic`]: findings with severity, position ([`Pos`]) and a stable code, shared by
+//!   both formats; [`cfloat`]: numbers printed as Xface's C++ writers print them.
 //!
 //! ```
 //! use fap_format::fap;
@@ -15,7 +20,7 @@
 //!             0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n\
 //!             0 120\n";
 //! let stream = fap::read(text.as_bytes())?;
-//! let open_jaw = fap_format::FapId::from_name("open_jaw").unwrap();
+//! let open_jaw = fap_format::FapId::from_name("open_jaw").expect("a standard name");
 //! assert_eq!(stream.frames[0].get(open_jaw), Some(120.0));
 //!
 //! let mut out = Vec::new();
