@@ -48,3 +48,46 @@ fn nul_bytes_in_comments_are_rejected_everywhere() {
         ("not-text", Some((2, 3)))
     );
 }
+
+/// fuzz target `fap_roundtrip`, crash-055c4f7b (found by the CI smoke run on a fresh
+/// corpus): the writer wrote a 259-byte header name that the reader refuses (limit 254).
+#[test]
+fn writer_refuses_names_longer_than_readers_take() {
+    let long = "/".repeat(259);
+    let s = Stream {
+        header: Header::new(long, 25.0, 0),
+        frames: vec![],
+        trailing_comments: vec![],
+    };
+    let err = fap::write(Vec::new(), &s, &WriteOptions::default()).expect_err("too long");
+    assert_eq!(err.code(), "usage");
+    let ok = Stream {
+        header: Header::new("n".repeat(254), 25.0, 0),
+        frames: vec![],
+        trailing_comments: vec![],
+    };
+    let bytes = fap::write(Vec::new(), &ok, &WriteOptions::default()).expect("254 bytes is fine");
+    assert_eq!(fap::read(&bytes[..]).expect("reads back"), ok);
+}
+
+/// The writer refuses every other input limit the reader enforces, for the same reason.
+#[test]
+fn writer_refuses_counts_the_reader_would_refuse() {
+    let s = Stream {
+        header: Header::new("n", 25.0, 10_000_001),
+        frames: vec![],
+        trailing_comments: vec![],
+    };
+    assert!(fap::write(Vec::new(), &s, &WriteOptions::default()).is_err());
+    let mut s = Stream {
+        header: Header::new("n", 25.0, 1),
+        frames: vec![Frame::new(0)],
+        trailing_comments: vec![],
+    };
+    s.frames[0].comments = vec![String::new(); 10_001];
+    assert!(fap::write(Vec::new(), &s, &WriteOptions::default().comments(true)).is_err());
+    assert!(
+        fap::write(Vec::new(), &s, &WriteOptions::default()).is_ok(),
+        "comments are not written by default"
+    );
+}

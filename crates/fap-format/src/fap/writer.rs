@@ -147,6 +147,27 @@ impl<W: Write> Writer<W> {
         if name.chars().any(is_forbidden_control) || name.contains(['\n', '\r']) {
             return bad("name must not contain control characters or line breaks");
         }
+        let limits = super::limits::Limits::default();
+        if header.declared_frames > limits.max_frames {
+            return bad(&format!(
+                "declares {} frames; readers take at most {}",
+                header.declared_frames, limits.max_frames
+            ));
+        }
+        if header.comments.len() > limits.max_comments {
+            return bad(&format!(
+                "has {} comment lines; readers take at most {} in a row",
+                header.comments.len(),
+                limits.max_comments
+            ));
+        }
+        let max_name = limits.max_name_len;
+        if name.len() > max_name {
+            return bad(&format!(
+                "name is {} bytes long; readers take at most {max_name} (Xface's buffer holds 255 with its terminator)",
+                name.len()
+            ));
+        }
         if name.bytes().any(is_space) && opts.dialect != Dialect::Greta {
             return bad("name contains spaces, which only the Greta dialect allows");
         }
@@ -291,6 +312,14 @@ impl<W: Write> Writer<W> {
         }
 
         if self.opts.comments {
+            let max = super::limits::Limits::default().max_comments;
+            if frame.comments.len() > max {
+                return Err(Error::Usage(UsageError::Header(format!(
+                    "frame {} has {} comment lines; readers take at most {max} in a row",
+                    frame.number,
+                    frame.comments.len()
+                ))));
+            }
             for c in &frame.comments {
                 self.comment(c)?;
             }
