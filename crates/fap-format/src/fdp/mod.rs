@@ -73,7 +73,29 @@ impl Document {
     /// # Errors
     /// I/O errors, invalid UTF-8 (as a syntax error), and as [`Document::parse`].
     pub fn open(path: impl AsRef<std::path::Path>) -> Result<Document, Error> {
-        let bytes = std::fs::read(path)?;
+        Document::open_with(path, FdpLimits::default())
+    }
+
+    /// Reads and parses a file with these limits. The file is read only up to
+    /// `limits.max_bytes`: a larger one is refused before it is held in memory.
+    ///
+    /// # Errors
+    /// As [`Document::open`].
+    pub fn open_with(
+        path: impl AsRef<std::path::Path>,
+        limits: FdpLimits,
+    ) -> Result<Document, Error> {
+        use std::io::Read;
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)?
+            .take(limits.max_bytes as u64 + 1)
+            .read_to_end(&mut bytes)?;
+        if bytes.len() > limits.max_bytes {
+            return Err(Error::Limit {
+                pos: Pos::new(1, 1, 0),
+                kind: LimitKind::Bytes(limits.max_bytes),
+            });
+        }
         let text = String::from_utf8(bytes).map_err(|e| {
             let at = e.utf8_error().valid_up_to();
             let prefix = String::from_utf8_lossy(&e.as_bytes()[..at]).into_owned();
@@ -83,7 +105,7 @@ impl Document {
                 message: "the file is not valid UTF-8".to_owned(),
             }
         })?;
-        Document::parse(&text)
+        Document::parse_with(&text, limits)
     }
 
     /// The typed view (reflecting edits).
