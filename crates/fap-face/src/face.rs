@@ -128,10 +128,24 @@ impl Face {
     pub fn load(path: impl AsRef<Path>, opts: LoadOptions) -> Result<Face, Error> {
         let path = path.as_ref();
         let document = Document::open(path)?;
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Face::from_document(document, &dir, opts)
+    }
+
+    /// Loads the face an already parsed `.fdp` defines, reading its meshes from
+    /// `opts.mesh_dir`, or from `fdp_dir` (the `.fdp`'s folder) when that is `None`.
+    ///
+    /// # Errors
+    /// As [`Face::load`], without the parsing.
+    pub fn from_document(
+        document: Document,
+        fdp_dir: &Path,
+        opts: LoadOptions,
+    ) -> Result<Face, Error> {
         let dir = opts
             .mesh_dir
             .clone()
-            .unwrap_or_else(|| path.parent().map(Path::to_path_buf).unwrap_or_default());
+            .unwrap_or_else(|| fdp_dir.to_path_buf());
         let fdp = document.fdp();
         let rest = fdp.rest().ok_or_else(|| Error::Invalid {
             pos: fdp.source_pos,

@@ -219,7 +219,8 @@ fn check_fdp(path: &Path, opts: &CheckOptions, report: &mut FileReport) -> Vec<D
     let load = fap_face::LoadOptions::default()
         .textures(false)
         .mesh_dir(Some(dir.clone()));
-    match fap_face::Face::load(path, load) {
+    let fdp_dir = path.parent().unwrap_or(Path::new(""));
+    match fap_face::Face::from_document(doc.clone(), fdp_dir, load) {
         Ok(face) => {
             let vertices: usize = face.meshes.iter().map(|m| m.vertex_count()).sum();
             report.content.push_str(&format!(
