@@ -508,3 +508,29 @@ fn vreng_output_and_exact_values() {
         "a header and the one selected frame"
     );
 }
+
+#[test]
+fn flags_that_do_not_apply_to_the_input_are_usage_errors() {
+    for (args, says) in [
+        (
+            vec!["fixtures/face/grid.fdp", "--to", "json"],
+            "--to applies to FAP streams",
+        ),
+        (
+            vec!["fixtures/face/grid.fdp", "--fps", "50"],
+            "--fps applies to FAP streams",
+        ),
+        (
+            vec!["fixtures/fap/xface_001.fap", "--canonical"],
+            "--canonical applies to face definitions",
+        ),
+    ] {
+        let r = run("fap-convert", &args, None);
+        assert_eq!(r.code, 2, "{args:?}");
+        assert!(
+            r.stderr.contains(says) && r.stdout.is_empty(),
+            "{args:?}: {}",
+            r.stderr
+        );
+    }
+}

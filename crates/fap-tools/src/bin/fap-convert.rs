@@ -113,7 +113,28 @@ const MAX_INPUT_BYTES: u64 = 1 << 30;
 
 enum Failure {
     Invalid(anyhow::Error),
+    /// I/O errors and flags that do not apply to the input: exit 2.
     Io(anyhow::Error),
+}
+
+/// The stream-only flags given on the command line, by name.
+fn stream_flags(cli: &Cli) -> Vec<&'static str> {
+    let given = [
+        ("--to", cli.to.is_some()),
+        ("--values", cli.values != ValuesArg::Auto),
+        ("--drop-high-level", cli.drop_high_level),
+        ("--comments", cli.comments),
+        ("--dialect", cli.dialect != DialectArg::Auto),
+        ("--frames", cli.frames.is_some()),
+        ("--fps", cli.fps.is_some()),
+        ("--scale-from", cli.scale_from.is_some()),
+        ("--fill", cli.fill.is_some()),
+    ];
+    given
+        .iter()
+        .filter(|(_, on)| *on)
+        .map(|(name, _)| *name)
+        .collect()
 }
 
 fn run(cli: &Cli) -> Result<(), Failure> {
@@ -137,7 +158,19 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     let bytes = input::read_limited(&mut opened, MAX_INPUT_BYTES)
         .map_err(|e| Failure::Io(anyhow::anyhow!("{}: cannot read: {e}", opened.name)))?;
     if convert::looks_like_xml(&bytes) {
+        if let [first, ..] = stream_flags(cli).as_slice() {
+            return Err(Failure::Io(anyhow::anyhow!(
+                "{first} applies to FAP streams, but {} is a face definition (.fdp)",
+                opened.name
+            )));
+        }
         return run_fdp(cli, &opened.name, &bytes);
+    }
+    if cli.canonical {
+        return Err(Failure::Io(anyhow::anyhow!(
+            "--canonical applies to face definitions (.fdp), but {} is a FAP stream",
+            opened.name
+        )));
     }
     let retarget = match (&cli.scale_from, &cli.scale_to) {
         (Some(a), Some(b)) => Some((face_fapu(a)?, face_fapu(b)?)),
