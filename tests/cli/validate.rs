@@ -19,42 +19,48 @@ fn good_fixtures_are_valid() {
     }
 }
 
+/// Runs `fap-validate` (with `extra` flags) on a bad fixture and checks that it exits 1 and
+/// that its first error is at the position the `.expected` file gives; returns the output.
+fn assert_rejected_at_expected_position(path: &std::path::Path, extra: &[&str]) -> String {
+    let p = rel(path);
+    let expected = std::fs::read_to_string(path.with_extension("expected")).expect("expected file");
+    let (pos, _code) = expected.trim().split_once(' ').expect("`line:col code`");
+    let mut args = vec![p.as_str()];
+    args.extend_from_slice(extra);
+    let r = run("fap-validate", &args, None);
+    assert_eq!(r.code, 1, "{p} {extra:?}: {}{}", r.stdout, r.stderr);
+    let first_error = r
+        .stdout
+        .lines()
+        .find(|l| l.contains(": error: "))
+        .unwrap_or_default();
+    assert!(
+        first_error.starts_with(&format!("{p}:{pos}: error: ")),
+        "{p}: {}",
+        r.stdout
+    );
+    r.stdout
+}
+
 #[test]
 fn every_bad_fixture_is_rejected_at_its_position() {
     let bad = fixtures("bad");
     assert!(bad.len() >= 30);
     for path in bad {
         let p = rel(&path);
-        let expected =
-            std::fs::read_to_string(path.with_extension("expected")).expect("expected file");
-        let (pos, _code) = expected.trim().split_once(' ').expect("`line:col code`");
         for strict in [false, true] {
-            let mut args = vec![p.as_str()];
-            if strict {
-                args.push("--strict");
-            }
-            let r = run("fap-validate", &args, None);
-            assert_eq!(r.code, 1, "{p} strict={strict}: {}{}", r.stdout, r.stderr);
-            let first_error = r
-                .stdout
-                .lines()
-                .find(|l| l.contains(": error: "))
-                .unwrap_or_default();
-            assert!(
-                first_error.starts_with(&format!("{p}:{pos}: error: ")),
-                "{p}: {}",
-                r.stdout
+            let out = assert_rejected_at_expected_position(
+                &path,
+                if strict { &["--strict"] } else { &[] },
             );
             assert!(
-                r.stdout
-                    .lines()
+                out.lines()
                     .last()
                     .is_some_and(|l| l.starts_with(&format!("{p}: invalid ("))),
-                "{}",
-                r.stdout
+                "{out}"
             );
             if strict {
-                assert_eq!(r.stdout.matches(": error: ").count(), 1, "{}", r.stdout);
+                assert_eq!(out.matches(": error: ").count(), 1, "{out}");
             }
         }
     }
@@ -276,26 +282,10 @@ fn every_bad_fdp_and_wrl_fixture_is_rejected_at_its_position() {
     let mut n = 0;
     for entry in std::fs::read_dir(&dir).expect("fixtures/bad") {
         let path = entry.expect("entry").path();
-        if !path.extension().is_some_and(|e| e == "fdp" || e == "wrl") {
-            continue;
+        if path.extension().is_some_and(|e| e == "fdp" || e == "wrl") {
+            assert_rejected_at_expected_position(&path, &[]);
+            n += 1;
         }
-        let p = rel(&path);
-        let expected =
-            std::fs::read_to_string(path.with_extension("expected")).expect("expected file");
-        let (pos, _) = expected.trim().split_once(' ').expect("`line:col kind`");
-        let r = run("fap-validate", &[&p], None);
-        assert_eq!(r.code, 1, "{p}: {}", r.stdout);
-        let first_error = r
-            .stdout
-            .lines()
-            .find(|l| l.contains(": error: "))
-            .unwrap_or_default();
-        assert!(
-            first_error.starts_with(&format!("{p}:{pos}: error: ")),
-            "{p}: {}",
-            r.stdout
-        );
-        n += 1;
     }
     assert!(n >= 35, "{n}");
 }
