@@ -1,17 +1,42 @@
 //! Chinese visual speech after Wu, Zhang, Cai and Meng, "Real-time Synthesis of Chinese
 //! Visual Speech and Facial Expressions using MPEG-4 FAP Features in a Three-dimensional
-//! Avatar" (Interspeech 2006).
+//! Avatar" (Interspeech 2006): annotated text in, a FAP stream out.
 //!
+//! - [`ssml`]: plain text or SSML with the paper's `<expression>` extension, read into a
+//!   [`ssml::Script`] of syllables and pauses ([`markup`] tokenizes, [`reading`] turns hanzi
+//!   and numbers into pinyin, [`text_encoding`] decodes bytes).
 //! - [`viseme`]: the paper's 20 visemes (Table 1).
 //! - [`pinyin`]: tone-numbered pinyin syllables, parsed into initial, final and tone, and
 //!   decomposed into viseme segments.
-//! - [`timing`]: syllable timing files (Crystal TTVS, TSV) and the viseme events they place.
+//! - [`timing`]: syllable timing files (Crystal TTVS, TSV) and the viseme events they place;
+//!   [`duration`]: the duration model when there is no timing.
 //! - [`dominance`]: the dominance function of the paper's Eq. 2 with the magnitude and
 //!   plateau extensions, and the blend of Eq. 3.
+//! - [`model`]: targets and rates of the 28 segment kinds (the default is embedded).
+//! - [`generate`]: the incremental generator, blinks, head motion, and the trace.
+//!
+//! ```
+//! use fap_blend::{generate, model::Model, ssml};
+//! let script = ssml::parse("<expression type=\"joy\">你好</expression>", Default::default())?;
+//! let out = generate::generate(&script, &Model::default_model(), Default::default())?;
+//! assert!(out.stream.frames.len() > 10);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
 pub mod dominance;
+pub mod duration;
+pub mod error;
+pub mod generate;
+pub mod markup;
+pub mod model;
 pub mod pinyin;
+pub mod reading;
+pub mod ssml;
+pub mod text_encoding;
 pub mod timing;
 pub mod viseme;
+
+pub use error::{TextError, TextWarning};
+pub use generate::{GenOptions, Generator, Mode, Output, Trace, generate};

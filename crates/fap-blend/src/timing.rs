@@ -199,6 +199,45 @@ pub struct VisemeEvent {
     pub syllable: Option<usize>,
 }
 
+/// Places the visemes of one syllable spanning `start_s..end_s` (see the module
+/// documentation), appending them to `out`.
+pub fn syllable_events(
+    syllable: &Syllable,
+    start_s: f64,
+    end_s: f64,
+    index: Option<usize>,
+    out: &mut Vec<VisemeEvent>,
+) {
+    let Decomposition {
+        initial,
+        final_parts,
+    } = pinyin::decompose(syllable);
+    let len = end_s - start_s;
+    let mut t = start_s;
+    let final_len = match initial {
+        Some(v) => {
+            let d = len * INITIAL_SHARE;
+            out.push(VisemeEvent {
+                viseme: v,
+                t_c: t + d / 2.0,
+                syllable: index,
+            });
+            t += d;
+            len - d
+        }
+        None => len,
+    };
+    for (v, share) in final_parts {
+        let d = final_len * f64::from(share);
+        out.push(VisemeEvent {
+            viseme: v,
+            t_c: t + d / 2.0,
+            syllable: index,
+        });
+        t += d;
+    }
+}
+
 /// Places the visemes of timed syllables (see the module documentation).
 pub fn viseme_events(syllables: &[TimedSyllable]) -> Vec<VisemeEvent> {
     let mut out = Vec::new();
@@ -221,34 +260,7 @@ pub fn viseme_events(syllables: &[TimedSyllable]) -> Vec<VisemeEvent> {
                 });
             }
         }
-        let Decomposition {
-            initial,
-            final_parts,
-        } = pinyin::decompose(&s.syllable);
-        let len = s.end_s - s.start_s;
-        let mut t = s.start_s;
-        let final_len = match initial {
-            Some(v) => {
-                let d = len * INITIAL_SHARE;
-                out.push(VisemeEvent {
-                    viseme: v,
-                    t_c: t + d / 2.0,
-                    syllable: Some(k),
-                });
-                t += d;
-                len - d
-            }
-            None => len,
-        };
-        for (v, share) in final_parts {
-            let d = final_len * f64::from(share);
-            out.push(VisemeEvent {
-                viseme: v,
-                t_c: t + d / 2.0,
-                syllable: Some(k),
-            });
-            t += d;
-        }
+        syllable_events(&s.syllable, s.start_s, s.end_s, Some(k), &mut out);
     }
     if let Some(last) = syllables.last() {
         out.push(VisemeEvent {

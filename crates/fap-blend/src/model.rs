@@ -1,0 +1,499 @@
+//! The blending model: targets and dominance parameters for the 28 segment kinds (19
+//! non-silence visemes, left and right silence, the neutral face, 6 expressions), plus
+//! blink and head-motion settings. The default is `data/model.toml`, embedded.
+
+use std::collections::BTreeMap;
+
+use fap_format::FapId;
+use serde::Deserialize;
+
+use crate::dominance::{Dominance, FapTarget};
+use crate::viseme::Viseme;
+
+/// The model file shipped with the crate.
+pub const DEFAULT_MODEL: &str = include_str!("../data/model.toml");
+
+/// The largest model file accepted, bytes.
+pub const MAX_MODEL_BYTES: usize = 1 << 20;
+
+/// A model that cannot be used.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{message}")]
+pub struct ModelError {
+    /// Line of the problem, when known (1-based).
+    pub line: Option<u32>,
+    /// Column, when known (1-based).
+    pub column: Option<u32>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl ModelError {
+    fn plain(message: impl Into<String>) -> ModelError {
+        ModelError {
+            line: None,
+            column: None,
+            message: message.into(),
+        }
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RateFile {
+    alpha: Option<f64>,
+    theta_minus: Option<f64>,
+    theta_plus: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CategoryFile {
+    alpha: f64,
+    theta_minus: f64,
+    theta_plus: f64,
+    targets: BTreeMap<String, f64>,
+    #[serde(default)]
+    rates: BTreeMap<String, RateFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BlinkFile {
+    close_s: f64,
+    hold_s: f64,
+    open_s: f64,
+    interval_min_s: f64,
+    interval_max_s: f64,
+    upper: f64,
+    lower: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct HeadFile {
+    pitch: f64,
+    yaw: f64,
+    roll: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ModelFile {
+    version: u32,
+    left_silence: CategoryFile,
+    right_silence: CategoryFile,
+    neutral: CategoryFile,
+    viseme: BTreeMap<String, CategoryFile>,
+    expression: BTreeMap<String, CategoryFile>,
+    blink: BlinkFile,
+    head: HeadFile,
+}
+
+/// The targets of one segment kind: FAP, target, dominance.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Category {
+    /// Per-FAP targets in FAP order.
+    pub targets: Vec<FapTarget>,
+}
+
+impl Category {
+    /// The targets scaled by `k` (expression intensity).
+    pub fn scaled(&self, k: f64) -> Vec<FapTarget> {
+        self.targets
+            .iter()
+            .map(|t| FapTarget {
+                target: t.target * k,
+                ..*t
+            })
+            .collect()
+    }
+}
+
+/// Blink settings (see `data/model.toml`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Blink {
+    /// Closing time, s.
+    pub close_s: f64,
+    /// Time held closed, s.
+    pub hold_s: f64,
+    /// Opening time, s.
+    pub open_s: f64,
+    /// Shortest interval between blinks, s.
+    pub interval_min_s: f64,
+    /// Longest interval, s.
+    pub interval_max_s: f64,
+    /// FAP 19/20 at full closure (IRISD).
+    pub upper: f64,
+    /// FAP 21/22 at full closure (IRISD).
+    pub lower: f64,
+}
+
+/// Head-motion amplitudes, AU.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Head {
+    /// FAP 48.
+    pub pitch: f64,
+    /// FAP 49.
+    pub yaw: f64,
+    /// FAP 50.
+    pub roll: f64,
+}
+
+/// A complete model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    /// The 19 non-silence visemes, in [`Viseme::ALL`] order (silence excluded).
+    pub visemes: Vec<(Viseme, Category)>,
+    /// Leading silence.
+    pub left_silence: Category,
+    /// Trailing silence, and pauses inside an utterance.
+    pub right_silence: Category,
+    /// The neutral face.
+    pub neutral: Category,
+    /// The six expressions, indexed by `expression_select` − 1.
+    pub expressions: [Category; 6],
+    /// Blinks.
+    pub blink: Blink,
+    /// Head motion.
+    pub head: Head,
+}
+
+const EXPRESSION_NAMES: [&str; 6] = ["joy", "sadness", "anger", "fear", "disgust", "surprise"];
+
+fn category(name: &str, c: &CategoryFile) -> Result<Category, ModelError> {
+    let rate = |what: &str, v: f64, min: f64| -> Result<f64, ModelError> {
+        if v.is_finite() && v >= min && v <= 1e6 {
+            Ok(v)
+        } else {
+            Err(ModelError::plain(format!(
+                "{name}: {what} = {v} is out of range (a finite number >= {min})"
+            )))
+        }
+    };
+    let fap = |key: &str| -> Result<FapId, ModelError> {
+        key.parse::<u8>()
+            .ok()
+            .and_then(FapId::new)
+            .filter(|f| f.number() >= 3)
+            .ok_or_else(|| {
+                ModelError::plain(format!(
+                    "{name}: `{key}` is not a low-level FAP number (3 to 68)"
+                ))
+            })
+    };
+    let base = Dominance {
+        alpha: rate("alpha", c.alpha, 0.0)?,
+        theta_minus: rate("theta_minus", c.theta_minus, 0.01)?,
+        theta_plus: rate("theta_plus", c.theta_plus, 0.01)?,
+    };
+    for key in c.rates.keys() {
+        let f = fap(key)?;
+        if !c.targets.keys().any(|k| fap(k).ok() == Some(f)) {
+            return Err(ModelError::plain(format!(
+                "{name}: rates.{key} is given for a FAP without a target"
+            )));
+        }
+    }
+    let mut targets = Vec::with_capacity(c.targets.len());
+    for (key, &target) in &c.targets {
+        let f = fap(key)?;
+        if !target.is_finite() || target.abs() > 100_000.0 {
+            return Err(ModelError::plain(format!(
+                "{name}: target {key} = {target} is not a finite FAP value"
+            )));
+        }
+        let mut d = base;
+        if let Some(r) = c.rates.get(key) {
+            if let Some(a) = r.alpha {
+                d.alpha = rate("alpha", a, 0.0)?;
+            }
+            if let Some(t) = r.theta_minus {
+                d.theta_minus = rate("theta_minus", t, 0.01)?;
+            }
+            if let Some(t) = r.theta_plus {
+                d.theta_plus = rate("theta_plus", t, 0.01)?;
+            }
+        }
+        targets.push(FapTarget {
+            fap: f,
+            target,
+            dominance: d,
+        });
+    }
+    targets.sort_by_key(|t| t.fap.number());
+    Ok(Category { targets })
+}
+
+impl Model {
+    /// The embedded default model.
+    pub fn default_model() -> Model {
+        // The embedded file is tested to parse; the fallback is never used.
+        Model::parse(DEFAULT_MODEL).unwrap_or_else(|_| Model::empty())
+    }
+
+    fn empty() -> Model {
+        Model {
+            visemes: Viseme::ALL
+                .iter()
+                .filter(|v| **v != Viseme::Sil)
+                .map(|v| (*v, Category::default()))
+                .collect(),
+            left_silence: Category::default(),
+            right_silence: Category::default(),
+            neutral: Category::default(),
+            expressions: Default::default(),
+            blink: Blink {
+                close_s: 0.08,
+                hold_s: 0.04,
+                open_s: 0.16,
+                interval_min_s: 2.0,
+                interval_max_s: 5.0,
+                upper: 0.0,
+                lower: 0.0,
+            },
+            head: Head {
+                pitch: 0.0,
+                yaw: 0.0,
+                roll: 0.0,
+            },
+        }
+    }
+
+    /// Parses a model file (TOML, the shape of `data/model.toml`).
+    ///
+    /// # Errors
+    /// Not TOML, an unknown or missing key, a viseme or expression missing or unknown, a
+    /// FAP that is not low-level, a rate that is not positive and finite.
+    pub fn parse(text: &str) -> Result<Model, ModelError> {
+        if text.len() > MAX_MODEL_BYTES {
+            return Err(ModelError::plain(format!(
+                "the model is {} bytes; at most {MAX_MODEL_BYTES} are read",
+                text.len()
+            )));
+        }
+        let file: ModelFile = toml::from_str(text).map_err(|e| {
+            let (line, column) = e
+                .span()
+                .map(|s| {
+                    let before = &text[..s.start.min(text.len())];
+                    let line = before.matches('\n').count() as u32 + 1;
+                    let col =
+                        before.rsplit('\n').next().map_or(0, |l| l.chars().count()) as u32 + 1;
+                    (Some(line), Some(col))
+                })
+                .unwrap_or((None, None));
+            ModelError {
+                line,
+                column,
+                message: e.message().to_owned(),
+            }
+        })?;
+        if file.version != 1 {
+            return Err(ModelError::plain(format!(
+                "model version {} is not supported (expected 1)",
+                file.version
+            )));
+        }
+        let mut visemes = Vec::new();
+        for v in Viseme::ALL.iter().filter(|v| **v != Viseme::Sil) {
+            let c = file
+                .viseme
+                .get(v.label())
+                .ok_or_else(|| ModelError::plain(format!("viseme.{} is missing", v.label())))?;
+            visemes.push((*v, category(&format!("viseme.{}", v.label()), c)?));
+        }
+        if let Some(k) = file
+            .viseme
+            .keys()
+            .find(|k| Viseme::from_label(k).is_none_or(|v| v == Viseme::Sil))
+        {
+            return Err(ModelError::plain(format!(
+                "viseme.{k} is not one of the 19 non-silence visemes"
+            )));
+        }
+        if let Some(k) = file
+            .expression
+            .keys()
+            .find(|k| !EXPRESSION_NAMES.contains(&k.as_str()))
+        {
+            return Err(ModelError::plain(format!(
+                "expression.{k} is not one of {}",
+                EXPRESSION_NAMES.join(", ")
+            )));
+        }
+        let mut expressions: [Category; 6] = Default::default();
+        for (k, name) in EXPRESSION_NAMES.iter().enumerate() {
+            let c = file
+                .expression
+                .get(*name)
+                .ok_or_else(|| ModelError::plain(format!("expression.{name} is missing")))?;
+            expressions[k] = category(&format!("expression.{name}"), c)?;
+        }
+        let b = &file.blink;
+        let times = [
+            b.close_s,
+            b.hold_s,
+            b.open_s,
+            b.interval_min_s,
+            b.interval_max_s,
+        ];
+        if times
+            .iter()
+            .any(|t| !t.is_finite() || *t < 0.0 || *t > 60.0)
+            || b.interval_min_s <= 0.0
+            || b.interval_max_s < b.interval_min_s
+            || !(b.upper.is_finite() && b.lower.is_finite())
+        {
+            return Err(ModelError::plain(
+                "blink: times must be 0..60 s with 0 < interval_min_s <= interval_max_s",
+            ));
+        }
+        let h = &file.head;
+        if ![h.pitch, h.yaw, h.roll]
+            .iter()
+            .all(|v| v.is_finite() && v.abs() < 1e6)
+        {
+            return Err(ModelError::plain("head: amplitudes must be finite"));
+        }
+        Ok(Model {
+            visemes,
+            left_silence: category("left_silence", &file.left_silence)?,
+            right_silence: category("right_silence", &file.right_silence)?,
+            neutral: category("neutral", &file.neutral)?,
+            expressions,
+            blink: Blink {
+                close_s: b.close_s,
+                hold_s: b.hold_s,
+                open_s: b.open_s,
+                interval_min_s: b.interval_min_s,
+                interval_max_s: b.interval_max_s,
+                upper: b.upper,
+                lower: b.lower,
+            },
+            head: Head {
+                pitch: h.pitch,
+                yaw: h.yaw,
+                roll: h.roll,
+            },
+        })
+    }
+
+    /// The category of a viseme (`Sil` gives the right silence).
+    pub fn viseme(&self, v: Viseme) -> &Category {
+        if v == Viseme::Sil {
+            return &self.right_silence;
+        }
+        self.visemes
+            .iter()
+            .find(|(w, _)| *w == v)
+            .map_or(&self.right_silence, |(_, c)| c)
+    }
+
+    /// The category of an expression (`0` is the neutral face).
+    pub fn expression(&self, select: u8) -> &Category {
+        match select {
+            1..=6 => &self.expressions[usize::from(select) - 1],
+            _ => &self.neutral,
+        }
+    }
+
+    /// All 28 categories with their labels.
+    pub fn categories(&self) -> impl Iterator<Item = (String, &Category)> {
+        self.visemes
+            .iter()
+            .map(|(v, c)| (format!("viseme.{}", v.label()), c))
+            .chain([
+                ("left_silence".to_owned(), &self.left_silence),
+                ("right_silence".to_owned(), &self.right_silence),
+                ("neutral".to_owned(), &self.neutral),
+            ])
+            .chain(
+                EXPRESSION_NAMES
+                    .iter()
+                    .zip(&self.expressions)
+                    .map(|(n, c)| (format!("expression.{n}"), c)),
+            )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn f(n: u8) -> FapId {
+        FapId::new(n).expect("fap")
+    }
+
+    fn target(c: &Category, n: u8) -> Option<f64> {
+        c.targets.iter().find(|t| t.fap == f(n)).map(|t| t.target)
+    }
+
+    #[test]
+    fn the_default_model_has_28_categories() {
+        let m = Model::parse(DEFAULT_MODEL).expect("the embedded model parses");
+        assert_eq!(m.categories().count(), 28);
+        assert!(m.categories().all(|(_, c)| !c.targets.is_empty()));
+    }
+
+    #[test]
+    fn the_default_model_keeps_its_conventions() {
+        let m = Model::default_model();
+        let gap = |c: &Category| {
+            target(c, 3).unwrap_or(0.0) - target(c, 4).unwrap_or(0.0) - target(c, 5).unwrap_or(0.0)
+        };
+        // b/p/m close the lips; every vowel opens them; a is the widest.
+        assert!(gap(m.viseme(Viseme::B)) < 0.0);
+        for v in [
+            Viseme::A,
+            Viseme::Ai,
+            Viseme::Ao,
+            Viseme::O,
+            Viseme::E,
+            Viseme::I,
+            Viseme::U,
+        ] {
+            assert!(gap(m.viseme(v)) > 100.0, "{v:?}");
+        }
+        assert!(
+            m.visemes
+                .iter()
+                .all(|(_, c)| gap(c) <= gap(m.viseme(Viseme::A)))
+        );
+        // Rounded vowels round (negative stretch) and protrude; i spreads.
+        for v in [Viseme::O, Viseme::U, Viseme::V] {
+            let c = m.viseme(v);
+            assert!(
+                target(c, 6) < Some(0.0) && target(c, 16) > Some(100.0),
+                "{v:?}"
+            );
+        }
+        assert!(target(m.viseme(Viseme::I), 6) > Some(100.0));
+        // The standard's descriptions: joy raises the corners; sadness the inner brows;
+        // anger lowers them; surprise raises the brows, widens the lids, drops the jaw.
+        assert!(target(&m.expressions[0], 12) > Some(100.0));
+        assert!(target(&m.expressions[1], 31) > Some(100.0));
+        assert!(target(&m.expressions[2], 31) < Some(-100.0));
+        let s = &m.expressions[5];
+        assert!(
+            target(s, 33) > Some(200.0) && target(s, 19) < Some(-100.0) && target(s, 3) > Some(0.0)
+        );
+        // The neutral face defines 0 for what it defines.
+        assert!(m.neutral.targets.iter().all(|t| t.target == 0.0));
+    }
+
+    #[test]
+    fn bad_models_are_refused_with_reasons() {
+        let e = Model::parse("version = 1\nfoo = [").expect_err("not toml");
+        assert_eq!(e.line, Some(2));
+        let e = Model::parse(&DEFAULT_MODEL.replace("[viseme.ou]", "[viseme.oo]"))
+            .expect_err("unknown viseme");
+        assert!(e.message.contains("viseme.ou is missing"), "{e}");
+        let e = Model::parse(&DEFAULT_MODEL.replacen("theta_minus = 24.0", "theta_minus = -1", 1))
+            .expect_err("bad rate");
+        assert!(e.message.contains("viseme.b: theta_minus"), "{e}");
+        let e = Model::parse(&DEFAULT_MODEL.replacen("3 = 40, 4 = 120", "1 = 40, 4 = 120", 1))
+            .expect_err("high-level FAP");
+        assert!(e.message.contains("not a low-level FAP"), "{e}");
+    }
+}

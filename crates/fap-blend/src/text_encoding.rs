@@ -1,0 +1,115 @@
+//! Decoding input bytes: UTF-8 (with or without BOM), UTF-16 LE/BE with BOM, and GB18030
+//! (which covers GBK and GB2312), detected or named.
+
+use encoding_rs::{Encoding, GB18030, UTF_8, UTF_16BE, UTF_16LE};
+
+/// Text encodings the front end reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum TextEncoding {
+    /// A BOM decides; else UTF-8 if the bytes are valid UTF-8; else GB18030.
+    #[default]
+    Auto,
+    /// UTF-8.
+    Utf8,
+    /// UTF-16, little-endian unless a BOM says otherwise.
+    Utf16Le,
+    /// UTF-16, big-endian unless a BOM says otherwise.
+    Utf16Be,
+    /// GB18030 (a superset of GBK and GB2312).
+    Gb18030,
+}
+
+impl TextEncoding {
+    /// Parses an encoding name: `auto`, `utf-8`, `utf-16le`, `utf-16be`, `utf-16` (LE),
+    /// `gb18030`, `gbk`, `gb2312`. Case-insensitive.
+    pub fn from_name(name: &str) -> Option<TextEncoding> {
+        Some(match name.to_ascii_lowercase().replace('_', "-").as_str() {
+            "auto" => TextEncoding::Auto,
+            "utf-8" | "utf8" => TextEncoding::Utf8,
+            "utf-16" | "utf-16le" | "utf16" | "utf16le" => TextEncoding::Utf16Le,
+            "utf-16be" | "utf16be" => TextEncoding::Utf16Be,
+            "gb18030" | "gbk" | "gb2312" | "cp936" => TextEncoding::Gb18030,
+            _ => return None,
+        })
+    }
+}
+
+/// Bytes that are not text in the chosen encoding.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("the input is not valid {encoding} (first bad byte at offset {offset}); give --encoding")]
+pub struct DecodeError {
+    /// The encoding tried.
+    pub encoding: &'static str,
+    /// Byte offset of the first undecodable sequence (approximate for UTF-16).
+    pub offset: usize,
+}
+
+fn strict(bytes: &[u8], enc: &'static Encoding) -> Result<String, DecodeError> {
+    let (text, had_errors) = enc.decode_without_bom_handling(bytes);
+    if had_errors {
+        let offset = text.find('\u{FFFD}').map_or(0, |i| {
+            // Approximate: the decoded prefix length in the source encoding.
+            enc.encode(&text[..i]).0.len()
+        });
+        return Err(DecodeError {
+            encoding: enc.name(),
+            offset,
+        });
+    }
+    Ok(text.into_owned())
+}
+
+/// Decodes `bytes` (a BOM, when present, always wins and is removed).
+///
+/// # Errors
+/// The bytes are not valid in the encoding (no replacement characters are invented).
+pub fn decode(bytes: &[u8], encoding: TextEncoding) -> Result<String, DecodeError> {
+    if let Some((enc, bom)) = Encoding::for_bom(bytes) {
+        return strict(&bytes[bom..], enc);
+    }
+    match encoding {
+        TextEncoding::Utf8 => strict(bytes, UTF_8),
+        TextEncoding::Utf16Le => strict(bytes, UTF_16LE),
+        TextEncoding::Utf16Be => strict(bytes, UTF_16BE),
+        TextEncoding::Gb18030 => strict(bytes, GB18030),
+        TextEncoding::Auto => match std::str::from_utf8(bytes) {
+            Ok(s) => Ok(s.to_owned()),
+            Err(_) => strict(bytes, GB18030).map_err(|_| DecodeError {
+                encoding: "UTF-8 or GB18030",
+                offset: std::str::from_utf8(bytes)
+                    .err()
+                    .map_or(0, |e| e.valid_up_to()),
+            }),
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn boms_utf8_and_gb18030() {
+        let text = "你好，世界";
+        assert_eq!(
+            decode(text.as_bytes(), TextEncoding::Auto).as_deref(),
+            Ok(text)
+        );
+        let mut bom8 = vec![0xEF, 0xBB, 0xBF];
+        bom8.extend_from_slice(text.as_bytes());
+        assert_eq!(decode(&bom8, TextEncoding::Auto).as_deref(), Ok(text));
+        let mut le = vec![0xFF, 0xFE];
+        le.extend(text.encode_utf16().flat_map(u16::to_le_bytes));
+        assert_eq!(decode(&le, TextEncoding::Auto).as_deref(), Ok(text));
+        let mut be = vec![0xFE, 0xFF];
+        be.extend(text.encode_utf16().flat_map(u16::to_be_bytes));
+        assert_eq!(decode(&be, TextEncoding::Auto).as_deref(), Ok(text));
+        let (gb, _, _) = GB18030.encode(text);
+        assert!(std::str::from_utf8(&gb).is_err());
+        assert_eq!(decode(&gb, TextEncoding::Auto).as_deref(), Ok(text));
+        assert_eq!(decode(&gb, TextEncoding::Gb18030).as_deref(), Ok(text));
+        assert!(decode(&gb, TextEncoding::Utf8).is_err());
+        assert!(decode(&[0xFF, 0xFF, 0xFF], TextEncoding::Auto).is_err());
+        assert_eq!(TextEncoding::from_name("GBK"), Some(TextEncoding::Gb18030));
+    }
+}
