@@ -41,3 +41,49 @@ fn the_crystal_demo_timing_places_every_viseme_inside_its_syllable() {
         8 + 2
     );
 }
+
+#[test]
+fn the_crystal_demo_timing_drives_a_stream_whose_targets_fall_on_it() {
+    use fap_blend::generate::{GenOptions, SegmentKind, generate_timed};
+    use fap_blend::model::Model;
+    use fap_blend::ssml::Style;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/third_party/crystal-ttvs/Demo/demoPutonghua.txt");
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        eprintln!("note: {} is absent; skipping", path.display());
+        return;
+    };
+    let syllables = parse_crystal(&text).expect("valid timing file");
+    let model = Model::default_model();
+    let out = generate_timed(
+        &syllables,
+        &|_| Style::default(),
+        &model,
+        GenOptions::default(),
+    )
+    .expect("generates");
+    let visemes: Vec<_> = out
+        .trace
+        .segments
+        .iter()
+        .filter(|s| s.kind == SegmentKind::Viseme)
+        .collect();
+    // Each syllable's visemes, in order, sit inside its span from the file.
+    let mut k = 0;
+    for s in &syllables {
+        let name = s.syllable.to_string();
+        let mine: Vec<_> = visemes[k..]
+            .iter()
+            .take_while(|v| v.syllable.as_deref() == Some(name.as_str()))
+            .collect();
+        assert!(!mine.is_empty(), "{name}");
+        for v in &mine {
+            assert!(v.t_c > s.start_s && v.t_c < s.end_s, "{name}: {}", v.t_c);
+        }
+        k += mine.len();
+    }
+    assert_eq!(k, visemes.len());
+    // The stream covers the file's 5.192 s and a short tail.
+    let dur = out.stream.frames.len() as f64 / 25.0;
+    assert!((5.2..6.0).contains(&dur), "{dur}");
+}
