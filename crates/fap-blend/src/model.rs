@@ -492,7 +492,7 @@ mod tests {
         let e = Model::parse(&DEFAULT_MODEL.replacen("theta_minus = 24.0", "theta_minus = -1", 1))
             .expect_err("bad rate");
         assert!(e.message.contains("viseme.b: theta_minus"), "{e}");
-        let e = Model::parse(&DEFAULT_MODEL.replacen("3 = 40, 4 = 120", "1 = 40, 4 = 120", 1))
+        let e = Model::parse(&DEFAULT_MODEL.replacen("3 = 170, 4 = -20", "1 = 170, 4 = -20", 1))
             .expect_err("high-level FAP");
         assert!(e.message.contains("not a low-level FAP"), "{e}");
     }

@@ -19,7 +19,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         eprintln!("usage: render_frame FACE.fdp OUT.png [STREAM.fap FRAME] [--yaw DEG]");
         std::process::exit(2);
     }
-    let face = Face::load(&args[0], LoadOptions::default())?;
+    let face = if args[0] == "builtin" {
+        fap_face::builtin::face()?
+    } else {
+        Face::load(&args[0], LoadOptions::default())?
+    };
+    for d in &face.diagnostics {
+        eprintln!("{}: {}", d.pos, d.message);
+    }
     let frame = match args.get(2) {
         Some(path) => {
             let stream = fap_format::fap::Stream::open(path)?;
@@ -28,6 +35,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         None => fap_format::fap::Frame::new(0),
     };
+    let mut frame = frame;
+    if let Ok(spec) = std::env::var("FAPS") {
+        for kv in spec.split(',') {
+            if let Some((k, v)) = kv.split_once('=') {
+                if let (Ok(k), Ok(v)) = (k.parse::<u8>(), v.parse::<f32>())
+                    && let Some(f) = fap_format::FapId::new(k)
+                {
+                    frame.set(f, v);
+                }
+            }
+        }
+    }
     let deformer = Deformer::new(&face, DeformOptions::default());
     let bounds = face.bounds().ok_or("the face has no vertices")?;
     let (w, h) = (512, 512);

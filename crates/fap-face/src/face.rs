@@ -193,7 +193,30 @@ impl Face {
                 }
             })
             .collect();
+        Face::from_parts(document, meshes, textures, diagnostics)
+    }
 
+    /// Builds a face from a parsed `.fdp` and meshes already in memory (in the order of
+    /// the Rest entity's meshes), with their textures: checks the definition against the
+    /// meshes and binds the feature points. `diagnostics` are kept in front of those found
+    /// here.
+    ///
+    /// # Errors
+    /// The `.fdp` has no Rest entity.
+    pub fn from_parts(
+        document: Document,
+        meshes: Vec<Mesh>,
+        textures: Vec<Option<Texture>>,
+        mut diagnostics: Vec<Diagnostic>,
+    ) -> Result<Face, Error> {
+        let fdp = document.fdp();
+        let rest = fdp.rest().ok_or_else(|| Error::Invalid {
+            pos: fdp.source_pos,
+            message: "the face definition has no <entity alias=\"Rest\">: there is no face to load"
+                .to_owned(),
+        })?;
+        let mut textures = textures;
+        textures.resize_with(meshes.len(), || None);
         let infos: Vec<MeshInfo> = meshes
             .iter()
             .map(|m| MeshInfo {

@@ -119,15 +119,27 @@ impl Mesh {
         self.positions.len()
     }
 
-    /// The axis-aligned bounds `(min, max)`, or `None` for an empty mesh.
+    /// The axis-aligned bounds `(min, max)` of the vertices that some triangle with three
+    /// distinct corners uses (what can be drawn), or of all vertices when no triangle
+    /// qualifies; `None` for an empty mesh.
     pub fn bounds(&self) -> Option<([f32; 3], [f32; 3])> {
-        let first = *self.positions.first()?;
-        Some(self.positions.iter().fold((first, first), |(lo, hi), p| {
-            (
-                [lo[0].min(p[0]), lo[1].min(p[1]), lo[2].min(p[2])],
-                [hi[0].max(p[0]), hi[1].max(p[1]), hi[2].max(p[2])],
-            )
-        }))
+        let grow = |acc: Option<([f32; 3], [f32; 3])>, p: &[f32; 3]| {
+            Some(match acc {
+                None => (*p, *p),
+                Some((lo, hi)) => (
+                    [lo[0].min(p[0]), lo[1].min(p[1]), lo[2].min(p[2])],
+                    [hi[0].max(p[0]), hi[1].max(p[1]), hi[2].max(p[2])],
+                ),
+            })
+        };
+        let drawn = self
+            .triangles
+            .iter()
+            .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
+            .flatten()
+            .filter_map(|&v| self.positions.get(v as usize))
+            .fold(None, grow);
+        drawn.or_else(|| self.positions.iter().fold(None, grow))
     }
 }
 

@@ -1,0 +1,993 @@
+//! The built-in face, made by code at run time: a head (lathed profile with nose, brows,
+//! eye sockets, cheeks, lips and chin shaped on), eyeballs with iris and pupil, four eyelid
+//! sheets, upper and lower teeth, tongue and a dark mouth cavity; colours per region come
+//! from textures painted by code. Every feature point a FAP moves (except the ears and the
+//! pupils, which it does not have) is placed by construction, with its zone of influence,
+//! and the FAPU are measured on it. See `docs/builtin-face.md`.
+//!
+//! Units are millimetre-like: the head is about 250 units tall, y up, the gaze along +z,
+//! the face's left at +x.
+
+use std::fmt::Write as _;
+
+use fap_format::fdp::Document;
+
+use crate::error::Error;
+use crate::face::Face;
+use crate::mesh::Mesh;
+use crate::texture::Texture;
+
+/// Mouth line (the lips' contact), y.
+pub const MOUTH_Y: f32 = -50.0;
+/// Half the mouth width (inner corners), x.
+pub const MOUTH_HALF_WIDTH: f32 = 22.0;
+/// Eye centres (left, right).
+pub const EYE_CENTRES: [[f32; 2]; 2] = [[30.0, 22.0], [-30.0, 22.0]];
+/// Eyeball radius.
+pub const EYE_RADIUS: f32 = 12.0;
+/// Half the lid opening at rest: the lids are tangent to the iris.
+pub const IRIS_RADIUS: f32 = 5.5;
+
+const YC: f32 = 8.0;
+const RX: f32 = 76.0;
+const RY_UP: f32 = 120.0;
+const RY_LOW: f32 = 138.0;
+const RZ: f32 = 90.0;
+const COLUMNS: usize = 80;
+
+fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
+    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+fn gauss(d: f32, sigma: f32) -> f32 {
+    (-(d * d) / (2.0 * sigma * sigma)).exp()
+}
+
+/// Column parameter u in 0..1 to the angle about the vertical axis (0 = front), denser at
+/// the front where the features are.
+fn phi(u: f32) -> f32 {
+    let s = 2.0 * u - 1.0;
+    std::f32::consts::PI * (0.5 * s + 0.5 * s * s * s)
+}
+
+/// The rows of the head grid, top to bottom: finer around the mouth.
+fn rows() -> Vec<f32> {
+    let mut out = vec![YC + RY_UP];
+    let mut y = 125.0;
+    while y > -29.0 {
+        out.push(y);
+        y -= 5.0;
+    }
+    let mut y = -30.0;
+    while y > -71.0 {
+        out.push(y);
+        y -= 2.0;
+    }
+    let mut y = -75.0;
+    while y > -171.0 {
+        out.push(y);
+        y -= 5.0;
+    }
+    out
+}
+
+/// The shape on the front of the face: a depth offset at (x, y).
+fn relief(x: f32, y: f32) -> f32 {
+    let ax = x.abs();
+    // Nose: a ridge growing toward the tip, wings beside it, ending at the base (y = -28).
+    let along = if y > -16.0 {
+        smoothstep(32.0, -16.0, y)
+    } else {
+        gauss(y + 16.0, 5.0)
+    };
+    let width = 4.0 + 6.0 * smoothstep(30.0, -18.0, y);
+    let nose = 22.0 * along * gauss(x, width);
+    let wings = 6.0 * gauss(ax - 9.0, 3.5) * gauss(y + 21.0, 4.0);
+    // Eye sockets and the brow ridge above them.
+    let sockets = -9.0 * gauss(ax - 30.0, 11.0) * gauss(y - 22.0, 8.0);
+    let brow = 4.0 * gauss(y - 36.0, 5.0) * smoothstep(55.0, 40.0, ax);
+    let cheeks = 5.0 * gauss(ax - 38.0, 12.0) * gauss(y + 12.0, 12.0);
+    // Lips: upper and lower bulges meeting on the mouth line; the philtrum above.
+    let upper = 6.0 * gauss(y - (MOUTH_Y + 4.0), 3.5) * (-(x / 24.0).powi(4)).exp();
+    let lower = 6.0 * gauss(y - (MOUTH_Y - 5.0), 4.0) * (-(x / 22.0).powi(4)).exp();
+    let chin = 8.0 * gauss(x, 16.0) * gauss(y + 92.0, 9.0);
+    nose + wings + sockets + brow + cheeks + upper + lower + chin
+}
+
+/// The head surface at column parameter u and height y.
+fn head_point(u: f32, y: f32) -> [f32; 3] {
+    let a = phi(u);
+    let (s, c) = a.sin_cos();
+    let ry = if y >= YC { RY_UP } else { RY_LOW };
+    let k = (1.0 - ((y - YC) / ry).powi(2)).max(0.0).sqrt();
+    let rh = k / ((s / RX).powi(2) + (c / RZ).powi(2)).sqrt();
+    // The neck: a column, narrower at the front.
+    let rn = 44.0 - 6.0 * c;
+    let neck = smoothstep(-60.0, -120.0, y);
+    let r = if rh > 0.0 {
+        (rh.powi(6) + (rn * neck).powi(6)).powf(1.0 / 6.0)
+    } else {
+        rn * neck
+    };
+    let mut p = [r * s, y, r * c];
+    let front = c.max(0.0).powi(2);
+    p[2] += relief(p[0], y) * front;
+    p
+}
+
+fn rgb(r: u8, g: u8, b: u8) -> [u8; 4] {
+    [r, g, b, 255]
+}
+
+/// The colour of the skin at a surface point (u, y).
+fn skin_colour(u: f32, y: f32) -> [u8; 4] {
+    let p = head_point(u, y);
+    let (x, z) = (p[0], p[2]);
+    let ax = x.abs();
+    let front = phi(u).cos();
+    // Hair: above a hairline that is high on the forehead and drops toward the nape.
+    let hairline = if front > 0.3 {
+        66.0 - 26.0 * smoothstep(1.0, 0.3, front) - 10.0 * smoothstep(20.0, 50.0, ax)
+    } else {
+        30.0 - 75.0 * smoothstep(0.3, -1.0, front)
+    };
+    if y > hairline {
+        return rgb(58, 40, 30);
+    }
+    // Brows.
+    let brow_y = 36.0 + 4.0 * (std::f32::consts::PI * ((ax - 12.0) / 34.0).clamp(0.0, 1.0)).sin();
+    if front > 0.5 && (12.0..=47.0).contains(&ax) && (y - brow_y).abs() < 2.6 - 0.04 * (ax - 12.0) {
+        return rgb(70, 48, 36);
+    }
+    // Lips: upper 7 and lower 8 units thick in the middle, thinning to the corners.
+    let lw = MOUTH_HALF_WIDTH + 2.0;
+    if front > 0.5 && ax < lw {
+        let k = (1.0 - (ax / lw).powi(2)).max(0.0).sqrt();
+        let dy = y - MOUTH_Y;
+        if (dy >= 0.0 && dy < 1.5 + 5.5 * k) || (dy < 0.0 && -dy < 1.5 + 6.5 * k) {
+            return rgb(178, 82, 86);
+        }
+    }
+    // Nostrils.
+    if front > 0.8 && gauss(ax - 6.0, 2.2) * gauss(y + 26.0, 1.5) > 0.5 {
+        return rgb(110, 60, 55);
+    }
+    let base = [232.0, 188.0, 160.0];
+    let blush = 0.35 * gauss(ax - 40.0, 12.0) * gauss(y + 10.0, 10.0) * front.max(0.0);
+    let shade = 1.0 - 0.08 * smoothstep(0.0, -1.0, z / 90.0);
+    let c = |i: usize, target: f32| {
+        ((base[i] * (1.0 - blush) + target * blush) * shade).clamp(0.0, 255.0) as u8
+    };
+    rgb(c(0, 225.0), c(1, 120.0), c(2, 120.0))
+}
+
+fn paint(width: u32, height: u32, f: impl Fn(f32, f32) -> [u8; 4]) -> Texture {
+    let mut rgba = Vec::with_capacity((width * height * 4) as usize);
+    for py in 0..height {
+        for px in 0..width {
+            let s = (px as f32 + 0.5) / width as f32;
+            let t = (py as f32 + 0.5) / height as f32;
+            rgba.extend_from_slice(&f(s, t));
+        }
+    }
+    Texture {
+        width,
+        height,
+        rgba,
+    }
+}
+
+/// Builder of one mesh: positions with one texture coordinate each.
+#[derive(Default)]
+struct Part {
+    positions: Vec<[f32; 3]>,
+    uv: Vec<[f32; 2]>,
+    triangles: Vec<[u32; 3]>,
+}
+
+impl Part {
+    fn vertex(&mut self, p: [f32; 3], uv: [f32; 2]) -> u32 {
+        self.positions.push(p);
+        self.uv.push(uv);
+        (self.positions.len() - 1) as u32
+    }
+
+    /// A quad a-b-c-d, counter-clockwise seen from outside.
+    fn quad(&mut self, a: u32, b: u32, c: u32, d: u32) {
+        self.triangles.push([a, b, c]);
+        self.triangles.push([a, c, d]);
+    }
+
+    /// An extra vertex far from the part, in a degenerate triangle (never drawn): in a
+    /// zone it makes the raised-cosine falloff nearly flat, so the zone moves rigidly.
+    fn anchor(&mut self, p: [f32; 3]) -> u32 {
+        let a = self.vertex(p, [0.0, 0.0]);
+        self.triangles.push([a, a, a]);
+        a
+    }
+
+    /// Renumbers the vertices in the order the triangles first use them (what OBJ readers
+    /// do), so that indices survive an export.
+    fn into_mesh(
+        self,
+        name: &str,
+        texture: Option<&str>,
+        diffuse: [f32; 3],
+    ) -> Result<(Mesh, Vec<u32>), crate::mesh::IndexError> {
+        let mut map = vec![u32::MAX; self.positions.len()];
+        let mut order = Vec::new();
+        for t in &self.triangles {
+            for &v in t {
+                if map[v as usize] == u32::MAX {
+                    map[v as usize] = order.len() as u32;
+                    order.push(v);
+                }
+            }
+        }
+        let positions = order.iter().map(|&v| self.positions[v as usize]).collect();
+        let uv = order.iter().map(|&v| self.uv[v as usize]).collect();
+        let triangles: Vec<[u32; 3]> = self
+            .triangles
+            .iter()
+            .map(|t| t.map(|v| map[v as usize]))
+            .collect();
+        let tex = if texture.is_some() {
+            triangles.clone()
+        } else {
+            Vec::new()
+        };
+        let uv = if texture.is_some() { uv } else { Vec::new() };
+        let mut mesh = Mesh::new(name, positions, triangles, uv, tex)?;
+        mesh.texture = texture.map(str::to_owned);
+        mesh.diffuse = diffuse;
+        Ok((mesh, map))
+    }
+}
+
+/// One `<fdp>` item being built.
+struct Item {
+    name: &'static str,
+    mesh: &'static str,
+    vertex: u32,
+    zone: Vec<u32>,
+    influences: Vec<(u8, &'static str, f32)>,
+}
+
+/// The parts of the built-in face, before they become a [`Face`].
+pub struct BuiltinParts {
+    /// The `.fdp` text (Xface's format, naming `builtin.obj`).
+    pub fdp: String,
+    /// The meshes, in the order of the `.fdp`'s Rest entity.
+    pub meshes: Vec<Mesh>,
+    /// Their textures (`skin.png`, `eye.png`), by mesh.
+    pub textures: Vec<Option<Texture>>,
+}
+
+/// Nearest vertex of `part` to `p`.
+fn nearest(part: &Part, p: [f32; 3]) -> u32 {
+    let d = |q: [f32; 3]| (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) + (q[2] - p[2]).powi(2);
+    (0..part.positions.len() as u32)
+        .min_by(|&a, &b| d(part.positions[a as usize]).total_cmp(&d(part.positions[b as usize])))
+        .unwrap_or(0)
+}
+
+fn select(part: &Part, f: impl Fn(u32, [f32; 3]) -> bool) -> Vec<u32> {
+    (0..part.positions.len() as u32)
+        .filter(|&v| f(v, part.positions[v as usize]))
+        .collect()
+}
+
+fn dist(a: [f32; 3], b: [f32; 3]) -> f32 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+struct Skin {
+    part: Part,
+    /// Lower-lip duplicates of the slit vertices.
+    lower: Vec<u32>,
+    /// (column, upper vertex, lower vertex) along the slit.
+    slit: Vec<(usize, u32, u32)>,
+    pivot: u32,
+}
+
+fn build_skin() -> Skin {
+    let ys = rows();
+    let (y_top, y_bot) = (ys[0], ys[ys.len() - 1]);
+    let mut part = Part::default();
+    let cols = COLUMNS + 1;
+    for &y in &ys {
+        for i in 0..cols {
+            let u = i as f32 / COLUMNS as f32;
+            part.vertex(head_point(u, y), [u, (y_top - y) / (y_top - y_bot)]);
+        }
+    }
+    let at = |r: usize, i: usize| (r * cols + i) as u32;
+    let mouth_row = ys
+        .iter()
+        .position(|&y| (y - MOUTH_Y).abs() < 1e-3)
+        .unwrap_or(0);
+    let mut slit = Vec::new();
+    let mut lower = Vec::new();
+    for i in 0..cols {
+        let v = at(mouth_row, i);
+        let p = part.positions[v as usize];
+        if p[2] > 0.0 && p[0].abs() < MOUTH_HALF_WIDTH - 0.5 {
+            let uv = part.uv[v as usize];
+            let d = part.vertex(p, uv);
+            slit.push((i, v, d));
+            lower.push(d);
+        }
+    }
+    let below = |r: usize, i: usize| -> u32 {
+        if r == mouth_row
+            && let Some(&(_, _, d)) = slit.iter().find(|(c, _, _)| *c == i)
+        {
+            return d;
+        }
+        at(r, i)
+    };
+    for r in 0..ys.len() - 1 {
+        for i in 0..COLUMNS {
+            // Rows go down, columns go from the back through the left... to the back:
+            // (r, i) -> (r+1, i) -> (r+1, i+1) -> (r, i+1) is counter-clockwise outside.
+            let (a, b) = (below(r, i), below(r, i + 1));
+            part.quad(a, at(r + 1, i), at(r + 1, i + 1), b);
+        }
+    }
+    let pivot = part.anchor([0.0, -125.0, -12.0]);
+    Skin {
+        part,
+        lower,
+        slit,
+        pivot,
+    }
+}
+
+fn sphere(part: &mut Part, centre: [f32; 3], radius: f32, stacks: usize, slices: usize) {
+    let first = part.positions.len() as u32;
+    for j in 0..=stacks {
+        let theta = std::f32::consts::PI * j as f32 / stacks as f32;
+        for i in 0..=slices {
+            let psi = std::f32::consts::TAU * i as f32 / slices as f32;
+            // Pole at +z (the gaze).
+            let d = [
+                theta.sin() * psi.cos(),
+                theta.sin() * psi.sin(),
+                theta.cos(),
+            ];
+            part.vertex(
+                [
+                    centre[0] + radius * d[0],
+                    centre[1] + radius * d[1],
+                    centre[2] + radius * d[2],
+                ],
+                [i as f32 / slices as f32, j as f32 / stacks as f32],
+            );
+        }
+    }
+    let at = |j: usize, i: usize| first + (j * (slices + 1) + i) as u32;
+    for j in 0..stacks {
+        for i in 0..slices {
+            part.quad(at(j, i), at(j + 1, i), at(j + 1, i + 1), at(j, i + 1));
+        }
+    }
+}
+
+/// A box with corners `lo`..`hi`, faces outward.
+fn cuboid(part: &mut Part, lo: [f32; 3], hi: [f32; 3]) {
+    let c = |x: bool, y: bool, z: bool| {
+        [
+            if x { hi[0] } else { lo[0] },
+            if y { hi[1] } else { lo[1] },
+            if z { hi[2] } else { lo[2] },
+        ]
+    };
+    // Each face has its own vertices (flat shading at the edges).
+    let faces: [[(bool, bool, bool); 4]; 6] = [
+        [
+            (false, false, true),
+            (true, false, true),
+            (true, true, true),
+            (false, true, true),
+        ],
+        [
+            (true, false, false),
+            (false, false, false),
+            (false, true, false),
+            (true, true, false),
+        ],
+        [
+            (false, true, true),
+            (true, true, true),
+            (true, true, false),
+            (false, true, false),
+        ],
+        [
+            (false, false, false),
+            (true, false, false),
+            (true, false, true),
+            (false, false, true),
+        ],
+        [
+            (true, false, true),
+            (true, false, false),
+            (true, true, false),
+            (true, true, true),
+        ],
+        [
+            (false, false, false),
+            (false, false, true),
+            (false, true, true),
+            (false, true, false),
+        ],
+    ];
+    for f in faces {
+        let v: Vec<u32> = f
+            .iter()
+            .map(|&(x, y, z)| part.vertex(c(x, y, z), [0.0, 0.0]))
+            .collect();
+        part.quad(v[0], v[1], v[2], v[3]);
+    }
+}
+
+/// A lid sheet in front of an eyeball: `up` for the upper lid. Row 0 is the free edge.
+fn lid(part: &mut Part, eye: [f32; 3], up: bool) -> Vec<u32> {
+    let (nx, ny) = (11, 7);
+    let height = if up { 11.0 } else { 8.0 };
+    let first = part.positions.len() as u32;
+    for j in 0..ny {
+        let dy = height * j as f32 / (ny - 1) as f32;
+        for i in 0..nx {
+            let x = -14.0 + 28.0 * i as f32 / (nx - 1) as f32;
+            let y = if up {
+                IRIS_RADIUS + dy
+            } else {
+                -IRIS_RADIUS - dy
+            };
+            let r = 13.2f32;
+            let z = (r * r - x * x).max(0.0).sqrt() - 0.25 * dy;
+            part.vertex([eye[0] + x, eye[1] + y, eye[2] + z], [0.0, 0.0]);
+        }
+    }
+    let at = |j: usize, i: usize| first + (j * nx + i) as u32;
+    for j in 0..ny - 1 {
+        for i in 0..nx - 1 {
+            if up {
+                part.quad(at(j, i), at(j, i + 1), at(j + 1, i + 1), at(j + 1, i));
+            } else {
+                part.quad(at(j, i), at(j + 1, i), at(j + 1, i + 1), at(j, i + 1));
+            }
+        }
+    }
+    (first..first + (nx * ny) as u32).collect()
+}
+
+/// The parts of the built-in face.
+///
+/// # Errors
+/// None in practice (the construction is tested); a defect in it would show as an index
+/// error here rather than a panic.
+pub fn parts() -> Result<BuiltinParts, Error> {
+    let Skin {
+        part: skin,
+        lower,
+        slit,
+        pivot,
+    } = build_skin();
+    let mut items: Vec<Item> = Vec::new();
+    let sp = |v: u32| skin.positions[v as usize];
+    let lip_front = slit
+        .iter()
+        .map(|&(_, v, _)| sp(v)[2])
+        .fold(f32::MIN, f32::max);
+    let slit_at = |x: f32| -> (u32, u32) {
+        slit.iter()
+            .min_by(|a, b| (sp(a.1)[0] - x).abs().total_cmp(&(sp(b.1)[0] - x).abs()))
+            .map_or((0, 0), |&(_, u, l)| (u, l))
+    };
+    let is_lower = |v: u32| lower.contains(&v);
+    let front = |p: [f32; 3]| p[2] > 20.0;
+    let ym = MOUTH_Y;
+    let w = MOUTH_HALF_WIDTH;
+    // Upper inner lip points: the slit's upper vertices; zones are the upper lip's inner
+    // half, split along x so that the raised cosines add up to one.
+    for (name, x0, fap) in [("2.2", 0.0, 4u8), ("2.6", w / 2.0, 8), ("2.7", -w / 2.0, 9)] {
+        let (u, _) = slit_at(x0);
+        let zone = select(&skin, |v, p| {
+            front(p)
+                && !is_lower(v)
+                && p[1] >= ym - 0.1
+                && p[1] <= ym + 8.1
+                && (p[0] - x0).abs() <= w / 2.0 + 0.1
+        });
+        let mut infl = vec![(fap, "RaisedCosInfluenceWaveX", 0.5)];
+        if name == "2.2" {
+            infl.push((17, "RaisedCosInfluenceSph", 0.5));
+        }
+        items.push(Item {
+            name,
+            mesh: "skin",
+            vertex: u,
+            zone,
+            influences: infl,
+        });
+    }
+    for (name, x0, fap) in [
+        ("2.3", 0.0, 5u8),
+        ("2.8", w / 2.0, 10),
+        ("2.9", -w / 2.0, 11),
+    ] {
+        let (_, l) = slit_at(x0);
+        let zone = select(&skin, |v, p| {
+            front(p)
+                && (is_lower(v) || p[1] < ym - 0.1)
+                && p[1] >= ym - 10.1
+                && (p[0] - x0).abs() <= w / 2.0 + 0.1
+                && !(p[1] > ym - 0.1 && !is_lower(v))
+        });
+        let mut infl = vec![(fap, "RaisedCosInfluenceWaveX", 0.5)];
+        if name == "2.3" {
+            infl.push((16, "RaisedCosInfluenceSph", 0.5));
+        }
+        items.push(Item {
+            name,
+            mesh: "skin",
+            vertex: l,
+            zone,
+            influences: infl,
+        });
+    }
+    // Corners: stretch (6/7) and raise (12/13).
+    for (name, sx, fx, fy) in [("2.4", 1.0f32, 6u8, 12u8), ("2.5", -1.0, 7, 13)] {
+        let c = nearest(&skin, [sx * w, ym, lip_front - 6.0]);
+        let cp = sp(c);
+        let zone = select(&skin, |_, p| front(p) && dist(p, cp) <= 14.0);
+        items.push(Item {
+            name,
+            mesh: "skin",
+            vertex: c,
+            zone,
+            influences: vec![
+                (fx, "RaisedCosInfluenceSph", 0.5),
+                (fy, "RaisedCosInfluenceSph", 0.5),
+            ],
+        });
+    }
+    // The jaw: everything below the mouth line on the front, tapering sideways (WaveX).
+    let chin = nearest(&skin, [0.0, -100.0, 80.0]);
+    let zone = select(&skin, |v, p| {
+        (is_lower(v) || p[1] < ym - 0.1 || (p[1] <= ym + 0.1 && p[0].abs() >= w - 0.5))
+            && p[1] >= -125.0
+            && p[0].abs() <= 60.0
+            && p[2] > 0.0
+    });
+    items.push(Item {
+        name: "2.1",
+        mesh: "skin",
+        vertex: chin,
+        zone: zone.clone(),
+        influences: vec![
+            (3, "RaisedCosInfluenceWaveX", 0.5),
+            (14, "RaisedCosInfluenceWaveX", 0.5),
+            (15, "RaisedCosInfluenceWaveX", 0.5),
+        ],
+    });
+    let boss = nearest(&skin, [0.0, -88.0, 90.0]);
+    let bp = sp(boss);
+    items.push(Item {
+        name: "2.10",
+        mesh: "skin",
+        vertex: boss,
+        zone: select(&skin, |_, p| dist(p, bp) <= 12.0),
+        influences: vec![(18, "RaisedCosInfluenceSph", 0.5)],
+    });
+    // Outer lip points: placed (they give the mouth width), moved through the inner ones.
+    for (name, x, dy) in [
+        ("8.1", 0.0, 7.0),
+        ("8.2", 0.0, -8.0),
+        ("8.3", w + 2.0, 0.0),
+        ("8.4", -(w + 2.0), 0.0),
+        ("8.5", w / 2.0, 6.0),
+        ("8.6", -w / 2.0, 6.0),
+        ("8.7", w / 2.0, -7.0),
+        ("8.8", -w / 2.0, -7.0),
+    ] {
+        let v = nearest(&skin, [x, ym + dy, lip_front]);
+        items.push(Item {
+            name,
+            mesh: "skin",
+            vertex: v,
+            zone: vec![v],
+            influences: Vec::new(),
+        });
+    }
+    // Brows.
+    for (k, sx) in [(0usize, 1.0f32), (1, -1.0)] {
+        for (j, bx) in [14.0f32, 29.0, 44.0].iter().enumerate() {
+            let names = [["4.1", "4.3", "4.5"], ["4.2", "4.4", "4.6"]];
+            let y =
+                36.0 + 4.0 * (std::f32::consts::PI * ((bx - 12.0) / 34.0).clamp(0.0, 1.0)).sin();
+            let v = nearest(&skin, [sx * bx, y, 90.0]);
+            let vp = sp(v);
+            let zone = select(&skin, |_, p| front(p) && dist(p, vp) <= 22.0);
+            let fap = 31 + 2 * j as u8 + k as u8;
+            let mut infl = vec![(fap, "RaisedCosInfluenceSph", 0.5)];
+            if j == 0 {
+                infl.push((37 + k as u8, "RaisedCosInfluenceSph", 0.5));
+            }
+            items.push(Item {
+                name: names[k][j],
+                mesh: "skin",
+                vertex: v,
+                zone,
+                influences: infl,
+            });
+        }
+    }
+    // Cheeks, nose.
+    for (name, x, y, r, fap, kind) in [
+        (
+            "5.1",
+            52.0f32,
+            -30.0f32,
+            16.0f32,
+            39u8,
+            "RaisedCosInfluenceSph",
+        ),
+        ("5.2", -52.0, -30.0, 16.0, 40, "RaisedCosInfluenceSph"),
+        ("5.3", 38.0, -8.0, 18.0, 41, "RaisedCosInfluenceSph"),
+        ("5.4", -38.0, -8.0, 18.0, 42, "RaisedCosInfluenceSph"),
+        ("9.1", 10.0, -22.0, 7.0, 61, "RaisedCosInfluenceSph"),
+        ("9.2", -10.0, -22.0, 7.0, 62, "RaisedCosInfluenceSph"),
+    ] {
+        let v = nearest(&skin, [x, y, 100.0]);
+        let vp = sp(v);
+        let zone = select(&skin, |_, p| front(p) && dist(p, vp) <= r);
+        items.push(Item {
+            name,
+            mesh: "skin",
+            vertex: v,
+            zone,
+            influences: vec![(fap, kind, 0.5)],
+        });
+    }
+    let tip = nearest(&skin, [0.0, -16.0, 120.0]);
+    let tp = sp(tip);
+    items.push(Item {
+        name: "9.3",
+        mesh: "skin",
+        vertex: tip,
+        zone: select(&skin, |_, p| front(p) && dist(p, tp) <= 10.0),
+        influences: vec![
+            (63, "RaisedCosInfluenceSph", 0.5),
+            (64, "RaisedCosInfluenceSph", 0.5),
+        ],
+    });
+    let base = nearest(&skin, [0.0, -28.0, 110.0]);
+    items.push(Item {
+        name: "9.15",
+        mesh: "skin",
+        vertex: base,
+        zone: vec![base],
+        influences: Vec::new(),
+    });
+    items.push(Item {
+        name: "7.1",
+        mesh: "skin",
+        vertex: pivot,
+        zone: vec![pivot],
+        influences: Vec::new(),
+    });
+
+    // Eyes and lids.
+    let mut meshes = Vec::new();
+    let mut textures = Vec::new();
+    let mut eye_items = Vec::new();
+    let mut eye_meshes = Vec::new();
+    for (k, c) in EYE_CENTRES.iter().enumerate() {
+        let side = if k == 0 { "left" } else { "right" };
+        let socket = head_point(0.5 + c[0].signum() * 0.001, c[1]);
+        let _ = socket;
+        let u = (0..=400)
+            .map(|i| i as f32 / 400.0)
+            .min_by(|a, b| {
+                (head_point(*a, c[1])[0] - c[0])
+                    .abs()
+                    .total_cmp(&(head_point(*b, c[1])[0] - c[0]).abs())
+            })
+            .unwrap_or(0.5);
+        let skin_z = head_point(u, c[1])[2];
+        let centre = [c[0], c[1], skin_z + 4.0 - EYE_RADIUS];
+        let mut ball = Part::default();
+        sphere(&mut ball, centre, EYE_RADIUS, 16, 24);
+        let pupil = nearest(&ball, [centre[0], centre[1], centre[2] + EYE_RADIUS]);
+        let ball_name: &'static str = if k == 0 {
+            "eyeball_left"
+        } else {
+            "eyeball_right"
+        };
+        eye_items.push(Item {
+            name: if k == 0 { "3.5" } else { "3.6" },
+            mesh: ball_name,
+            vertex: pupil,
+            zone: vec![pupil],
+            influences: Vec::new(),
+        });
+        eye_meshes.push((ball_name, ball, Some("eye.png"), [1.0, 1.0, 1.0]));
+        for up in [true, false] {
+            let mut sheet = Part::default();
+            let zone = lid(&mut sheet, centre, up);
+            let edge = nearest(
+                &sheet,
+                [
+                    centre[0],
+                    centre[1] + if up { IRIS_RADIUS } else { -IRIS_RADIUS },
+                    centre[2] + 13.2,
+                ],
+            );
+            let (name, fap): (&'static str, u8) = match (up, k) {
+                (true, 0) => ("3.1", 19),
+                (true, _) => ("3.2", 20),
+                (false, 0) => ("3.3", 21),
+                (false, _) => ("3.4", 22),
+            };
+            let mesh_name: &'static str = match (up, k) {
+                (true, 0) => "lid_upper_left",
+                (true, _) => "lid_upper_right",
+                (false, 0) => "lid_lower_left",
+                (false, _) => "lid_lower_right",
+            };
+            let _ = side;
+            eye_items.push(Item {
+                name,
+                mesh: mesh_name,
+                vertex: edge,
+                zone,
+                influences: vec![(fap, "RaisedCosInfluenceWaveY", 0.5)],
+            });
+            eye_meshes.push((mesh_name, sheet, None, [0.90, 0.72, 0.62]));
+        }
+    }
+
+    // Mouth: cavity, teeth, tongue.
+    let z0 = lip_front - 5.0;
+    let mut cavity = Part::default();
+    {
+        let z = z0 - 16.0;
+        let a = cavity.vertex([-24.0, ym - 22.0, z], [0.0, 0.0]);
+        let b = cavity.vertex([24.0, ym - 22.0, z], [0.0, 0.0]);
+        let c = cavity.vertex([24.0, ym + 9.0, z], [0.0, 0.0]);
+        let d = cavity.vertex([-24.0, ym + 9.0, z], [0.0, 0.0]);
+        cavity.quad(a, b, c, d);
+    }
+    let mut upper_teeth = Part::default();
+    cuboid(
+        &mut upper_teeth,
+        [-15.0, ym - 1.5, z0 - 8.0],
+        [15.0, ym + 6.0, z0 - 2.0],
+    );
+    let ut = nearest(&upper_teeth, [0.0, ym - 1.5, z0 - 2.0]);
+    let mut lower_teeth = Part::default();
+    cuboid(
+        &mut lower_teeth,
+        [-14.0, ym - 8.0, z0 - 9.0],
+        [14.0, ym - 1.5, z0 - 3.0],
+    );
+    let lt = nearest(&lower_teeth, [0.0, ym - 1.5, z0 - 3.0]);
+    let lt_anchor = lower_teeth.anchor([0.0, ym - 1.5 - 4000.0, z0]);
+    let lt_zone: Vec<u32> = (0..lower_teeth.positions.len() as u32).collect();
+    let mut tongue = Part::default();
+    cuboid(
+        &mut tongue,
+        [-11.0, ym - 10.0, z0 - 18.0],
+        [11.0, ym - 5.0, z0 - 6.0],
+    );
+    let tip_v = nearest(&tongue, [0.0, ym - 5.0, z0 - 6.0]);
+    let body_v = nearest(&tongue, [0.0, ym - 5.0, z0 - 18.0]);
+    tongue.anchor([0.0, ym - 4000.0, z0]);
+    let tongue_all: Vec<u32> = (0..tongue.positions.len() as u32).collect();
+    let _ = lt_anchor;
+    let mouth_items = vec![
+        Item {
+            name: "9.10",
+            mesh: "teeth_upper",
+            vertex: ut,
+            zone: vec![ut],
+            influences: Vec::new(),
+        },
+        Item {
+            name: "9.11",
+            mesh: "teeth_lower",
+            vertex: lt,
+            zone: lt_zone,
+            influences: vec![(3, "RaisedCosInfluenceSph", 0.5)],
+        },
+        Item {
+            name: "6.1",
+            mesh: "tongue",
+            vertex: tip_v,
+            zone: tongue_all.clone(),
+            influences: vec![
+                (43, "RaisedCosInfluenceSph", 0.5),
+                (44, "RaisedCosInfluenceSph", 0.5),
+                (45, "RaisedCosInfluenceSph", 0.5),
+            ],
+        },
+        Item {
+            name: "6.2",
+            mesh: "tongue",
+            vertex: body_v,
+            zone: tongue_all,
+            influences: vec![
+                (46, "RaisedCosInfluenceSph", 0.5),
+                (3, "RaisedCosInfluenceSph", 0.5),
+            ],
+        },
+    ];
+
+    // Assemble meshes (renumbered as an OBJ reader would) and remap the items.
+    let mut all: Vec<(&'static str, Part, Option<&'static str>, [f32; 3])> =
+        vec![("skin", skin, Some("skin.png"), [1.0, 1.0, 1.0])];
+    all.extend(eye_meshes);
+    all.push(("mouth", cavity, None, [0.22, 0.07, 0.08]));
+    all.push(("teeth_upper", upper_teeth, None, [0.96, 0.95, 0.90]));
+    all.push(("teeth_lower", lower_teeth, None, [0.96, 0.95, 0.90]));
+    all.push(("tongue", tongue, None, [0.78, 0.36, 0.38]));
+    items.extend(eye_items);
+    items.extend(mouth_items);
+    let skin_tex = paint(512, 256, |s, t| {
+        let ys = rows();
+        let (y_top, y_bot) = (ys[0], ys[ys.len() - 1]);
+        skin_colour(s, y_top - t * (y_top - y_bot))
+    });
+    let eye_tex = paint(96, 64, |_, t| {
+        let theta = t * std::f32::consts::PI;
+        let iris = (IRIS_RADIUS / EYE_RADIUS).asin();
+        if theta < iris * 0.42 {
+            rgb(15, 12, 12)
+        } else if theta < iris {
+            let k = theta / iris;
+            rgb(
+                (70.0 + 40.0 * k) as u8,
+                (50.0 + 30.0 * k) as u8,
+                (35.0 + 15.0 * k) as u8,
+            )
+        } else {
+            rgb(242, 240, 236)
+        }
+    });
+    let mut maps = Vec::new();
+    for (name, part, tex, diffuse) in all {
+        let (mesh, map) = part
+            .into_mesh(name, tex, diffuse)
+            .map_err(|e| Error::Invalid {
+                pos: fap_format::Pos::default(),
+                message: format!("built-in face, mesh {name}: {e}"),
+            })?;
+        textures.push(match tex {
+            Some("skin.png") => Some(skin_tex.clone()),
+            Some(_) => Some(eye_tex.clone()),
+            None => None,
+        });
+        meshes.push(mesh);
+        maps.push((name, map));
+    }
+    let remap = |mesh: &str, v: u32| -> u32 {
+        maps.iter()
+            .find(|(n, _)| *n == mesh)
+            .and_then(|(_, m)| m.get(v as usize).copied())
+            .unwrap_or(u32::MAX)
+    };
+
+    // FAPU measured on the face.
+    let pos = |name: &str| -> [f32; 3] {
+        items
+            .iter()
+            .find(|i| i.name == name)
+            .and_then(|i| {
+                let m = meshes.iter().find(|m| m.name() == i.mesh)?;
+                m.positions().get(remap(i.mesh, i.vertex) as usize).copied()
+            })
+            .unwrap_or([0.0; 3])
+    };
+    let es0 = pos("3.5")[0] - pos("3.6")[0];
+    let irisd0 = pos("3.1")[1] - pos("3.3")[1];
+    let ens0 = pos("3.5")[1] - pos("9.15")[1];
+    let mns0 = pos("9.15")[1] - pos("2.2")[1];
+    let mw0 = pos("8.3")[0] - pos("8.4")[0];
+
+    let mut fdp = String::new();
+    let _ = writeln!(
+        fdp,
+        "<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"no\" ?>"
+    );
+    let _ = writeln!(fdp, "<xfdp>");
+    let _ = writeln!(
+        fdp,
+        "  <!--The fap-face built-in face (made by code; see docs/builtin-face.md)-->"
+    );
+    let _ = writeln!(fdp, "  <head>");
+    let _ = writeln!(fdp, "    <file version=\"0.2\"/>");
+    let _ = writeln!(
+        fdp,
+        "    <fapu ENS0=\"{}\" ES0=\"{}\" IRISD0=\"{}\" MNS0=\"{}\" MW0=\"{}\"/>",
+        fmt(ens0),
+        fmt(es0),
+        fmt(irisd0),
+        fmt(mns0),
+        fmt(mw0)
+    );
+    let _ = writeln!(fdp, "    <translation x=\"0\" y=\"0\" z=\"-600\"/>");
+    let _ = writeln!(
+        fdp,
+        "    <rotation axis_angle=\"0\" axis_x=\"0\" axis_y=\"0\" axis_z=\"0\"/>"
+    );
+    let _ = writeln!(fdp, "  </head>");
+    let _ = writeln!(fdp, "  <source>");
+    let _ = writeln!(fdp, "    <entity alias=\"Rest\" category=\"Expression\">");
+    let _ = writeln!(fdp, "      <mesh file=\"builtin.obj\" format=\"obj\"/>");
+    for (k, item) in [(0, "LeftEye"), (1, "RightEye")] {
+        let c = pos(if k == 0 { "3.5" } else { "3.6" });
+        let r = EYE_RADIUS;
+        let _ = writeln!(
+            fdp,
+            "      <bind item=\"{item}\" pivotX=\"{}\" pivotY=\"{}\" pivotZ=\"{}\" submesh=\"{}\"/>",
+            fmt(c[0]),
+            fmt(c[1]),
+            fmt(c[2] - r),
+            if k == 0 {
+                "eyeball_left"
+            } else {
+                "eyeball_right"
+            }
+        );
+    }
+    let _ = writeln!(fdp, "    </entity>");
+    let _ = writeln!(fdp, "  </source>");
+    for item in &items {
+        let mut zone: Vec<u32> = item.zone.iter().map(|&v| remap(item.mesh, v)).collect();
+        zone.sort_unstable();
+        zone.dedup();
+        let _ = write!(
+            fdp,
+            "  <fdp affects=\"{}\" index=\"{}\" name=\"{}\">\n    <indices>",
+            item.mesh,
+            remap(item.mesh, item.vertex),
+            item.name
+        );
+        for v in zone {
+            let _ = write!(fdp, "{v} ");
+        }
+        let _ = writeln!(fdp, "</indices>");
+        for (fap, kind, weight) in &item.influences {
+            let _ = writeln!(
+                fdp,
+                "    <influence fap=\"{}\" type=\"{kind}\" weight=\"{weight}\"/>",
+                fap - 1
+            );
+        }
+        let _ = writeln!(fdp, "  </fdp>");
+    }
+    let _ = writeln!(fdp, "</xfdp>");
+    Ok(BuiltinParts {
+        fdp,
+        meshes,
+        textures,
+    })
+}
+
+fn fmt(v: f32) -> String {
+    let r = (v * 1000.0).round() / 1000.0;
+    format!("{r}")
+}
+
+/// The built-in face, ready to deform and render.
+///
+/// # Errors
+/// As [`parts`]; and the generated `.fdp` failing to parse (tested never to happen).
+pub fn face() -> Result<Face, Error> {
+    let parts = parts()?;
+    let document = Document::parse(&parts.fdp)?;
+    Face::from_parts(document, parts.meshes, parts.textures, Vec::new())
+}
