@@ -118,6 +118,13 @@ pub struct ReadOptions {
     pub pinyin: bool,
 }
 
+impl ReadOptions {
+    /// Options for tone-numbered pinyin text (`true`) or hanzi (`false`).
+    pub fn pinyin(pinyin: bool) -> ReadOptions {
+        ReadOptions { pinyin }
+    }
+}
+
 /// A read text: its units and what was read with a fallback.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Script {

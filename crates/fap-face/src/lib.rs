@@ -17,6 +17,7 @@
 pub mod builtin;
 pub mod deform;
 pub mod error;
+pub mod export;
 pub mod face;
 pub mod limits;
 pub mod load;

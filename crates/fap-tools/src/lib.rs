@@ -6,7 +6,11 @@
 pub mod cli;
 pub mod convert;
 pub mod diag;
+pub mod encode;
 pub mod exit;
+pub mod font;
 pub mod input;
 pub mod output;
+pub mod signals;
 pub mod validate;
+pub mod view;

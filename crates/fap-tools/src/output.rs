@@ -39,6 +39,7 @@ impl Output {
                     .prefix(".fap-partial-")
                     .tempfile_in(&dir)
                     .with_context(|| format!("cannot create a file in {}", dir.display()))?;
+                crate::signals::register(temp.path());
                 Ok(Output::File {
                     temp: BufWriter::with_capacity(64 * 1024, temp),
                     target: p.to_path_buf(),
@@ -67,10 +68,21 @@ impl Output {
                 temp.as_file()
                     .sync_all()
                     .with_context(|| format!("cannot write {}", target.display()))?;
-                temp.persist(&target)
+                let path = temp.path().to_path_buf();
+                // Temporary files are private (0600); outputs get the usual 0644.
+                #[cfg(unix)]
+                {
+                    use std::os::unix::fs::PermissionsExt as _;
+                    let _ = temp
+                        .as_file()
+                        .set_permissions(std::fs::Permissions::from_mode(0o644));
+                }
+                let done = temp
+                    .persist(&target)
                     .map_err(|e| e.error)
-                    .with_context(|| format!("cannot write {}", target.display()))?;
-                Ok(())
+                    .with_context(|| format!("cannot write {}", target.display()));
+                crate::signals::unregister(&path);
+                done.map(|_| ())
             }
         }
     }
@@ -97,4 +109,15 @@ impl Write for Output {
             Output::File { temp, .. } => temp.flush(),
         }
     }
+}
+
+/// Writes `bytes` to `path` all at once: a temporary file beside it, renamed into place.
+///
+/// # Errors
+/// The file cannot be created, written or renamed.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let mut out = Output::create(Some(path))?;
+    out.write_all(bytes)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    out.commit()
 }

@@ -1,0 +1,154 @@
+//! The built-in face: it binds every feature point it places, measures its FAPU, looks
+//! like a face (rendered properties), opens its mouth under FAP 3 and closes its lids
+//! under FAP 19/20, and survives an export to .fdp + .obj and a reload.
+
+use fap_face::builtin;
+use fap_face::deform::{DeformOptions, Deformer};
+use fap_face::mesh::vertex_normals;
+use fap_face::render::{Projection, Renderer, View};
+use fap_face::{Face, FapuSource, LoadOptions};
+use fap_format::fap::Frame;
+use fap_format::{FapId, FeaturePointId, Severity};
+
+fn render(face: &Face, frame: &Frame, view: View) -> Vec<u8> {
+    let d = Deformer::new(face, DeformOptions::default());
+    let mut r = Renderer::new(128, 128).expect("size");
+    r.clear([0, 0, 0]);
+    let proj = Projection::fit(face.bounds().expect("bounds"), view, 128, 128, 0.05);
+    let mut pos = Vec::new();
+    for (k, (m, t)) in face.meshes.iter().zip(&face.textures).enumerate() {
+        d.apply(frame, k, m.positions(), &mut pos);
+        let n = vertex_normals(&pos, m.triangles());
+        r.draw(m, &pos, &n, t.as_ref(), &proj);
+    }
+    r.pixmap().data().to_vec()
+}
+
+fn frame(values: &[(u8, f32)]) -> Frame {
+    let mut f = Frame::new(0);
+    for &(n, v) in values {
+        f.set(FapId::new(n).expect("fap"), v);
+    }
+    f
+}
+
+/// Pixels that differ between two renders inside a box (x0..x1, y0..y1) of 128x128.
+fn changed(a: &[u8], b: &[u8], x0: usize, x1: usize, y0: usize, y1: usize) -> usize {
+    let mut n = 0;
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let i = (y * 128 + x) * 4;
+            if a[i..i + 3] != b[i..i + 3] {
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+#[test]
+fn every_point_binds_and_the_fapu_are_measured() {
+    let face = builtin::face().expect("the built-in face builds");
+    let errors: Vec<_> = face
+        .diagnostics
+        .iter()
+        .filter(|d| d.severity == Severity::Error)
+        .collect();
+    assert!(errors.is_empty(), "{errors:?}");
+    let parsed =
+        fap_format::fdp::Document::parse(&builtin::parts().expect("parts").fdp).expect("fdp");
+    assert_eq!(face.points.len(), parsed.fdp().items.len());
+    // The points every FAP of groups 2-5, 8 and 9 moves are there.
+    for n in (3..=42).chain(51..=64) {
+        let fap = FapId::new(n).expect("fap");
+        if (23..=30).contains(&n) {
+            continue; // eyeballs rotate as meshes; pupils are not modelled
+        }
+        if (51..=60).contains(&n) {
+            continue; // outer lip FAPs act through the inner ones (fill rule)
+        }
+        assert!(
+            face.points
+                .iter()
+                .any(|p| p.influences.iter().any(|i| i.fap == fap)),
+            "FAP {n} moves nothing"
+        );
+    }
+    for (g, i) in [(8, 1), (8, 3), (8, 4), (3, 5), (3, 6), (9, 15), (7, 1)] {
+        assert!(
+            face.feature_point_position(FeaturePointId::new(g, i).expect("fp"))
+                .is_some()
+        );
+    }
+    assert_eq!(face.fapu_source, FapuSource::File);
+    let f = face.fapu;
+    assert!(
+        f.es0 > 50.0 && f.mns0 > 10.0 && f.mw0 > 30.0 && f.irisd0 > 8.0 && f.ens0 > 30.0,
+        "{f:?}"
+    );
+}
+
+#[test]
+fn it_looks_like_a_face_and_moves_like_one() {
+    let face = builtin::face().expect("builds");
+    let rest = render(&face, &Frame::new(0), View::FRONT);
+    let lit = rest.chunks(4).filter(|p| p[..3] != [0, 0, 0]).count();
+    // The head fills a good part of the frame, and is inside it (black border).
+    assert!(lit > 128 * 128 / 4, "{lit}");
+    for x in 0..128 {
+        assert_eq!(&rest[x * 4..x * 4 + 3], &[0, 0, 0], "top row");
+    }
+    let side = render(&face, &Frame::new(0), View::SIDE);
+    assert!(side.chunks(4).filter(|p| p[..3] != [0, 0, 0]).count() > 128 * 128 / 5);
+    // FAP 3 changes the mouth region, not the brows.
+    let open = render(
+        &face,
+        &frame(&[(3, 600.0), (4, -60.0), (5, -40.0)]),
+        View::FRONT,
+    );
+    let mouth = changed(&rest, &open, 44, 84, 70, 100);
+    let brows = changed(&rest, &open, 30, 98, 20, 45);
+    assert!(mouth > 100 && brows == 0, "mouth {mouth}, brows {brows}");
+    // Brows move under 31-36, lids close under 19/20.
+    let up = render(
+        &face,
+        &frame(&[(31, 250.0), (32, 250.0), (33, 250.0), (34, 250.0)]),
+        View::FRONT,
+    );
+    assert!(changed(&rest, &up, 30, 98, 20, 50) > 40);
+    let shut = render(&face, &frame(&[(19, 1150.0), (20, 1150.0)]), View::FRONT);
+    assert!(changed(&rest, &shut, 30, 98, 35, 60) > 20);
+}
+
+#[test]
+fn the_export_reloads_with_the_same_bindings() {
+    let parts = builtin::parts().expect("parts");
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::write(dir.path().join("builtin.fdp"), &parts.fdp).expect("write");
+    std::fs::write(
+        dir.path().join("builtin.obj"),
+        fap_face::export::obj(&parts.meshes, "builtin.mtl"),
+    )
+    .expect("write");
+    std::fs::write(
+        dir.path().join("builtin.mtl"),
+        fap_face::export::mtl(&parts.meshes),
+    )
+    .expect("write");
+    for (m, t) in parts.meshes.iter().zip(&parts.textures) {
+        if let (Some(n), Some(t)) = (&m.texture, t) {
+            std::fs::write(dir.path().join(n), fap_face::export::png(t).expect("png"))
+                .expect("write");
+        }
+    }
+    let loaded = Face::load(dir.path().join("builtin.fdp"), LoadOptions::default()).expect("loads");
+    let built = builtin::face().expect("builds");
+    assert_eq!(loaded.points.len(), built.points.len());
+    for (a, b) in loaded.points.iter().zip(&built.points) {
+        assert_eq!((a.vertex, &a.zone), (b.vertex, &b.zone), "{}", a.name);
+        let pa = loaded.meshes[a.mesh].positions()[a.vertex as usize];
+        let pb = built.meshes[b.mesh].positions()[b.vertex as usize];
+        assert!((0..3).all(|i| (pa[i] - pb[i]).abs() < 1e-3), "{}", a.name);
+    }
+    assert!(loaded.textures.iter().filter(|t| t.is_some()).count() >= 3);
+}

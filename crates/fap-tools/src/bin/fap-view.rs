@@ -1,0 +1,408 @@
+//! `fap-view`: shows what a FAP stream does to a face — a still, a sheet, an animation,
+//! a video with sound, or a plot of FAP curves — on the CPU, without a GPU.
+
+use std::io::IsTerminal as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::Parser;
+use fap_face::deform::Falloff;
+use fap_face::{Face, LoadOptions};
+use fap_format::FapId;
+use fap_format::fap::{Frame, Stream};
+use fap_tools::cli::parse_frame_range;
+use fap_tools::encode::{self, Animation, Kind};
+use fap_tools::output::write_atomic;
+use fap_tools::view::{self, Look, OverlayArg, Scene, ViewArg};
+use fap_tools::{convert, exit, input};
+
+/// Render a FAP stream on a face (the built-in one unless --face is given).
+///
+/// OUT by extension: .png (one frame, or a sheet with --sheet), .gif and .apng (animation
+/// at the stream's frame rate), .y4m, .mp4 (through ffmpeg, with --audio muxed in), or a
+/// folder (numbered PNGs). With --plot, OUT is a PNG of the chosen FAPs over time.
+#[derive(Parser, Debug)]
+#[command(version, after_help = exit::HELP)]
+struct Cli {
+    /// The FAP stream (.fap in any dialect, or JSON); `-` reads standard input. Optional
+    /// with --export-face.
+    #[arg(value_name = "IN")]
+    input: Option<PathBuf>,
+
+    /// The output file or folder.
+    #[arg(short, long, value_name = "OUT")]
+    output: Option<PathBuf>,
+
+    /// A face definition (.fdp) with its meshes; default: the built-in face.
+    #[arg(long, value_name = "FDP")]
+    face: Option<PathBuf>,
+
+    /// Write the built-in face as builtin.fdp + builtin.obj (+ .mtl, textures) into DIR.
+    #[arg(long, value_name = "DIR")]
+    export_face: Option<PathBuf>,
+
+    /// Render this frame (index in the stream, from 0).
+    #[arg(long, value_name = "N", conflicts_with = "frames")]
+    frame: Option<u32>,
+
+    /// Render frames A..B (indices, both included).
+    #[arg(long, value_parser = parse_frame_range, value_name = "A..B")]
+    frames: Option<std::ops::RangeInclusive<u32>>,
+
+    /// Image size.
+    #[arg(long, default_value = "512x512", value_parser = parse_size, value_name = "WxH")]
+    size: (u32, u32),
+
+    /// Camera.
+    #[arg(long, value_enum, default_value = "front")]
+    view: ViewArg,
+
+    /// A sheet of COLSxROWS frames spread evenly over the chosen range, in one PNG.
+    #[arg(long, value_parser = parse_size, value_name = "COLSxROWS")]
+    sheet: Option<(u32, u32)>,
+
+    /// Draw over the face (repeatable, or comma-separated).
+    #[arg(long, value_enum, value_delimiter = ',')]
+    overlay: Vec<OverlayArg>,
+
+    /// Plot these FAPs (numbers, comma-separated) over time instead of rendering.
+    #[arg(long, value_delimiter = ',', value_name = "FAP,FAP,...")]
+    plot: Vec<u8>,
+
+    /// A WAV file muxed into .mp4 output.
+    #[arg(long, value_name = "WAV")]
+    audio: Option<PathBuf>,
+
+    /// Background colour, as RRGGBB hex.
+    #[arg(long, default_value = "282c34", value_parser = parse_colour, value_name = "RRGGBB")]
+    background: [u8; 3],
+
+    /// Do not fill missing left/right and inner/outer FAPs before deforming.
+    #[arg(long)]
+    no_fill: bool,
+
+    /// Use Xface's raised cosine for the lip points too (instead of the paper's RBF).
+    #[arg(long)]
+    xface_falloff: bool,
+
+    /// No progress on standard error.
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("`{s}` is not a size such as 512x512 (each side 1 to 8192)");
+    let (a, b) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let (w, h): (u32, u32) = (a.parse().map_err(|_| bad())?, b.parse().map_err(|_| bad())?);
+    if !(1..=8192).contains(&w) || !(1..=8192).contains(&h) {
+        return Err(bad());
+    }
+    Ok((w, h))
+}
+
+fn parse_colour(s: &str) -> Result<[u8; 3], String> {
+    let t = s.trim_start_matches('#');
+    let v = u32::from_str_radix(t, 16).ok().filter(|_| t.len() == 6);
+    v.map(|v| [(v >> 16) as u8, (v >> 8) as u8, v as u8])
+        .ok_or_else(|| format!("`{s}` is not a colour such as 282c34"))
+}
+
+enum Failure {
+    Invalid(anyhow::Error),
+    Io(anyhow::Error),
+}
+
+fn io(e: anyhow::Error) -> Failure {
+    Failure::Io(e)
+}
+
+const MAX_INPUT_BYTES: u64 = 1 << 30;
+/// The most frames rendered in one run.
+const MAX_RENDERED_FRAMES: usize = 200_000;
+
+fn load_face(cli: &Cli) -> Result<Face, Failure> {
+    match &cli.face {
+        None => fap_face::builtin::face()
+            .map_err(|e| Failure::Invalid(anyhow::anyhow!("the built-in face: {e}"))),
+        Some(p) => {
+            let face = Face::load(p, LoadOptions::default()).map_err(|e| match e {
+                fap_face::Error::Io(io) => {
+                    Failure::Io(anyhow::anyhow!("{}: cannot read: {io}", p.display()))
+                }
+                other => Failure::Invalid(anyhow::anyhow!("{}: {other}", p.display())),
+            })?;
+            if !cli.quiet {
+                for d in face
+                    .diagnostics
+                    .iter()
+                    .filter(|d| d.severity == fap_format::Severity::Error)
+                {
+                    eprintln!("fap-view: {}:{}: {}", p.display(), d.pos, d.message);
+                }
+            }
+            Ok(face)
+        }
+    }
+}
+
+fn export(dir: &Path) -> Result<(), Failure> {
+    let parts = fap_face::builtin::parts()
+        .map_err(|e| Failure::Invalid(anyhow::anyhow!("the built-in face: {e}")))?;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| io(anyhow::anyhow!("cannot create {}: {e}", dir.display())))?;
+    let obj = fap_face::export::obj(&parts.meshes, "builtin.mtl");
+    let mtl = fap_face::export::mtl(&parts.meshes);
+    write_atomic(&dir.join("builtin.obj"), obj.as_bytes()).map_err(io)?;
+    write_atomic(&dir.join("builtin.mtl"), mtl.as_bytes()).map_err(io)?;
+    write_atomic(&dir.join("builtin.fdp"), parts.fdp.as_bytes()).map_err(io)?;
+    for (m, t) in parts.meshes.iter().zip(&parts.textures) {
+        if let (Some(name), Some(t)) = (&m.texture, t) {
+            let png = fap_face::export::png(t)
+                .map_err(|e| io(anyhow::anyhow!("cannot encode {name}: {e}")))?;
+            write_atomic(&dir.join(name), &png).map_err(io)?;
+        }
+    }
+    Ok(())
+}
+
+fn progress(done: usize, total: usize, on: bool) {
+    if on && total > 1 {
+        eprint!("\rfap-view: frame {done}/{total}");
+        if done == total {
+            eprintln!();
+        }
+    }
+}
+
+fn run(cli: &Cli) -> Result<(), Failure> {
+    if let Some(dir) = &cli.export_face {
+        export(dir)?;
+        if cli.input.is_none() {
+            return Ok(());
+        }
+    }
+    let Some(input_path) = &cli.input else {
+        return Err(io(anyhow::anyhow!(
+            "give a FAP stream to render (or --export-face DIR)"
+        )));
+    };
+    let Some(out) = &cli.output else {
+        return Err(io(anyhow::anyhow!(
+            "give -o OUT (.png, .gif, .apng, .y4m, .mp4 or a folder)"
+        )));
+    };
+    let mut opened = input::open(input_path).map_err(|e| {
+        io(anyhow::anyhow!(
+            "{}: cannot read: {e}",
+            input_path.display()
+        ))
+    })?;
+    let bytes = input::read_limited(&mut opened, MAX_INPUT_BYTES)
+        .map_err(|e| io(anyhow::anyhow!("{}: cannot read: {e}", opened.name)))?;
+    let stream: Stream = convert::read_input(&bytes, None)
+        .map_err(|e| Failure::Invalid(anyhow::anyhow!("{}:{e}", opened.name)))?;
+    if stream.frames.is_empty() {
+        return Err(Failure::Invalid(anyhow::anyhow!(
+            "{}: the stream has no frames",
+            opened.name
+        )));
+    }
+    let fps = stream.header.fps;
+    let last = stream.frames.len() as u32 - 1;
+    let range = match (&cli.frame, &cli.frames) {
+        (Some(n), _) => *n..=*n,
+        (None, Some(r)) => *r.start()..=(*r.end()).min(last),
+        (None, None) => 0..=last,
+    };
+    if *range.start() > last {
+        return Err(Failure::Invalid(anyhow::anyhow!(
+            "{}: frame {} is past the end (the stream has {} frames)",
+            opened.name,
+            range.start(),
+            last + 1
+        )));
+    }
+    let chosen: Vec<&Frame> = stream.frames[*range.start() as usize..=*range.end() as usize]
+        .iter()
+        .collect();
+
+    if !cli.plot.is_empty() {
+        let faps: Vec<FapId> = cli
+            .plot
+            .iter()
+            .map(|&n| {
+                FapId::new(n).filter(|f| f.number() >= 3).ok_or_else(|| {
+                    io(anyhow::anyhow!(
+                        "--plot {n}: not a low-level FAP number (3 to 68)"
+                    ))
+                })
+            })
+            .collect::<Result<_, _>>()?;
+        let frames: Vec<Frame> = chosen.iter().map(|f| (*f).clone()).collect();
+        let (w, h) = if cli.size == (512, 512) {
+            (900, 360)
+        } else {
+            cli.size
+        };
+        let pm = view::plot(&frames, fps, &faps, w, h).map_err(io)?;
+        let png = encode::png(&pm).map_err(io)?;
+        return write_atomic(out, &png).map_err(io);
+    }
+
+    let kind = Kind::of(out).ok_or_else(|| {
+        io(anyhow::anyhow!(
+            "{}: unknown output kind (use .png, .gif, .apng, .y4m, .mp4 or a folder)",
+            out.display()
+        ))
+    })?;
+    let face = load_face(cli)?;
+    let falloff = if cli.xface_falloff {
+        Falloff::Xface
+    } else {
+        Falloff::Paper
+    };
+    let mut scene = Scene::new(face, falloff).map_err(|e| Failure::Invalid(e))?;
+    let look = Look {
+        width: cli.size.0,
+        height: cli.size.1,
+        view: cli.view,
+        overlays: cli.overlay.clone(),
+        background: cli.background,
+        fill: !cli.no_fill,
+        falloff,
+    };
+    let show = !cli.quiet && std::io::stderr().is_terminal();
+    let time = |f: &Frame, k: usize| {
+        let _ = f;
+        (f64::from(*range.start()) + k as f64) / fps
+    };
+    if kind == Kind::Png {
+        let pm = match cli.sheet {
+            Some((cols, rows)) => {
+                let n = (cols * rows) as usize;
+                let picks: Vec<usize> = (0..n)
+                    .map(|i| {
+                        if n == 1 {
+                            0
+                        } else {
+                            i * (chosen.len() - 1) / (n - 1)
+                        }
+                    })
+                    .collect();
+                let mut tiles = Vec::with_capacity(n);
+                for (k, &i) in picks.iter().enumerate() {
+                    tiles.push(
+                        scene
+                            .render(chosen[i], time(chosen[i], i), &look)
+                            .map_err(io)?,
+                    );
+                    progress(k + 1, n, show);
+                }
+                view::sheet(&tiles, cols, rows, cli.background).map_err(io)?
+            }
+            None => {
+                if chosen.len() > 1 && cli.frame.is_none() && cli.frames.is_none() {
+                    // One frame: the first, unless asked.
+                }
+                scene
+                    .render(chosen[0], time(chosen[0], 0), &look)
+                    .map_err(io)?
+            }
+        };
+        let png = encode::png(&pm).map_err(io)?;
+        return write_atomic(out, &png).map_err(io);
+    }
+    if cli.sheet.is_some() {
+        return Err(io(anyhow::anyhow!(
+            "--sheet makes one image: use a .png output"
+        )));
+    }
+    if cli.audio.is_some() && kind != Kind::Mp4 {
+        return Err(io(anyhow::anyhow!("--audio needs .mp4 output")));
+    }
+    if let Some(a) = &cli.audio
+        && !a.is_file()
+    {
+        return Err(io(anyhow::anyhow!(
+            "{}: cannot read the audio file",
+            a.display()
+        )));
+    }
+    if chosen.len() > MAX_RENDERED_FRAMES {
+        return Err(io(anyhow::anyhow!(
+            "{} frames is more than one run renders ({MAX_RENDERED_FRAMES}); use --frames",
+            chosen.len()
+        )));
+    }
+    let mut anim = Animation::start(
+        kind,
+        look.width,
+        look.height,
+        fps,
+        out,
+        cli.audio.as_deref(),
+    )
+    .map_err(io)?;
+    for (k, f) in chosen.iter().enumerate() {
+        let pm = match scene.render(f, time(f, k), &look) {
+            Ok(p) => p,
+            Err(e) => {
+                anim.abort();
+                return Err(io(e));
+            }
+        };
+        if let Err(e) = anim.push(&pm) {
+            anim.abort();
+            return Err(io(e));
+        }
+        progress(k + 1, chosen.len(), show);
+    }
+    if let Some(bytes) = anim.finish(out).map_err(io)? {
+        write_atomic(out, &bytes).map_err(io)?;
+    }
+    if scene.bad_vertices > 0 && !cli.quiet {
+        eprintln!(
+            "fap-view: note: {} vertex positions were not finite (huge FAP values) and were drawn at rest",
+            scene.bad_vertices
+        );
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    fap_tools::signals::install();
+    let cli = Cli::parse();
+    match run(&cli) {
+        Ok(()) => exit::code(exit::OK),
+        Err(Failure::Io(e)) | Err(Failure::Invalid(e)) if exit::is_broken_pipe(&e) => {
+            exit::code(exit::OK)
+        }
+        Err(Failure::Invalid(e)) => {
+            eprintln!("fap-view: {e:#}");
+            exit::code(exit::INVALID)
+        }
+        Err(Failure::Io(e)) => {
+            eprintln!("fap-view: {e:#}");
+            exit::code(exit::USAGE_OR_IO)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn arguments_are_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn sizes_and_colours() {
+        assert_eq!(parse_size("640x480"), Ok((640, 480)));
+        assert!(parse_size("0x10").is_err());
+        assert_eq!(parse_colour("ff8000"), Ok([255, 128, 0]));
+        assert!(parse_colour("fff").is_err());
+    }
+}
