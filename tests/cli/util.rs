@@ -16,6 +16,8 @@ pub fn bin(name: &str) -> PathBuf {
     match name {
         "fap-validate" => PathBuf::from(env!("CARGO_BIN_EXE_fap-validate")),
         "fap-convert" => PathBuf::from(env!("CARGO_BIN_EXE_fap-convert")),
+        "fap-gen" => PathBuf::from(env!("CARGO_BIN_EXE_fap-gen")),
+        "fap-view" => PathBuf::from(env!("CARGO_BIN_EXE_fap-view")),
         other => panic!("unknown program {other}"),
     }
 }
@@ -73,6 +75,18 @@ pub fn fixtures(sub: &str) -> Vec<PathBuf> {
 }
 
 /// A path relative to the workspace root, as the tests pass it to the programs.
+/// Every file in `fixtures/SUB` with extension `ext`, sorted.
+pub fn fixtures_ext(sub: &str, ext: &str) -> Vec<PathBuf> {
+    let dir = root().join("fixtures").join(sub);
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("fixture folder")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == ext))
+        .collect();
+    files.sort();
+    files
+}
+
 pub fn rel(path: &Path) -> String {
     path.strip_prefix(root())
         .unwrap_or(path)

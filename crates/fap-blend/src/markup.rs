@@ -157,10 +157,7 @@ impl<'a> Tokenizer<'a> {
                 "this attribute value is never closed (a `<` comes before its quote)",
             ));
         }
-        let value = resolve(raw, body_pos).map_err(|e| {
-            self.failed = true;
-            e
-        })?;
+        let value = resolve(raw, body_pos).inspect_err(|_| self.failed = true)?;
         self.advance(end + 1);
         Ok(value.into_owned())
     }

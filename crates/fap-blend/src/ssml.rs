@@ -502,11 +502,7 @@ impl Builder<'_> {
     }
 
     fn boundary(&mut self, seconds: f64, pos: Pos, style: Style) {
-        if matches!(self.script.units.last(), Some(Unit::Syllable { .. })) {
-            self.pause(seconds, PauseKind::Boundary, pos, style, true);
-        } else {
-            self.pause(seconds, PauseKind::Boundary, pos, style, true);
-        }
+        self.pause(seconds, PauseKind::Boundary, pos, style, true);
     }
 
     fn syllable(&mut self, syllable: Syllable, text: String, pos: Pos, style: Style) {

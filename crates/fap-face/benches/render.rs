@@ -1,5 +1,6 @@
-//! `render`: one frame of the Song head at 512×512 on one core — deform every mesh for a
-//! FAP frame, recompute normals, rasterise with textures. Needs ../shared/third_party.
+//! `render`: one frame at 512×512 on one core — deform every mesh for a FAP frame,
+//! recompute normals, rasterise with textures — for the built-in face and (when
+//! ../shared/third_party is present) the Song head.
 
 use std::path::Path;
 
@@ -8,6 +9,51 @@ use fap_face::deform::{DeformOptions, Deformer};
 use fap_face::mesh::vertex_normals;
 use fap_face::render::{Projection, Renderer, View};
 use fap_face::{Face, LoadOptions};
+
+fn frame_loop(c: &mut Criterion, name: &str, face: &Face, frames: &[fap_format::fap::Frame]) {
+    let deformer = Deformer::new(face, DeformOptions::default());
+    let bounds = face.bounds().expect("vertices");
+    let mut renderer = Renderer::new(512, 512).expect("size");
+    let proj = Projection::fit(bounds, View::FRONT, 512, 512, 0.05);
+    let mut positions = Vec::new();
+    let mut k = 0;
+    let mut group = c.benchmark_group("render");
+    group.sample_size(20);
+    group.bench_function(name, |b| {
+        b.iter(|| {
+            let frame = &frames[k % frames.len()];
+            k += 1;
+            renderer.clear([40, 44, 52]);
+            for (i, (m, t)) in face.meshes.iter().zip(&face.textures).enumerate() {
+                deformer.apply(frame, i, m.positions(), &mut positions);
+                let normals = vertex_normals(&positions, m.triangles());
+                renderer.draw(m, &positions, &normals, t.as_ref(), &proj);
+            }
+            renderer.stats.drawn
+        })
+    });
+    group.finish();
+}
+
+fn builtin(c: &mut Criterion) {
+    let face = fap_face::builtin::face().expect("the built-in face");
+    let mut frames = Vec::new();
+    for k in 0..50u32 {
+        let mut f = fap_format::fap::Frame::new(k);
+        let s = (k as f32 * 0.4).sin();
+        for (n, v) in [
+            (3u8, 300.0 + 300.0 * s),
+            (12, 150.0 * s),
+            (13, 150.0 * s),
+            (31, 200.0 * s),
+            (32, 200.0 * s),
+        ] {
+            f.set(fap_format::FapId::new(n).expect("fap"), v);
+        }
+        frames.push(f);
+    }
+    frame_loop(c, "builtin_512x512_frame", &face, &frames);
+}
 
 fn bench(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/third_party");
@@ -45,5 +91,5 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group!(benches, builtin, bench);
 criterion_main!(benches);

@@ -38,12 +38,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut frame = frame;
     if let Ok(spec) = std::env::var("FAPS") {
         for kv in spec.split(',') {
-            if let Some((k, v)) = kv.split_once('=') {
-                if let (Ok(k), Ok(v)) = (k.parse::<u8>(), v.parse::<f32>())
-                    && let Some(f) = fap_format::FapId::new(k)
-                {
-                    frame.set(f, v);
-                }
+            if let Some((k, v)) = kv.split_once('=')
+                && let (Ok(k), Ok(v)) = (k.parse::<u8>(), v.parse::<f32>())
+                && let Some(f) = fap_format::FapId::new(k)
+            {
+                frame.set(f, v);
             }
         }
     }

@@ -524,7 +524,6 @@ pub fn parts() -> Result<BuiltinParts, Error> {
                 && (is_lower(v) || p[1] < ym - 0.1)
                 && p[1] >= ym - 10.1
                 && (p[0] - x0).abs() <= w / 2.0 + 0.1
-                && !(p[1] > ym - 0.1 && !is_lower(v))
         });
         let mut infl = vec![(fap, "RaisedCosInfluenceWaveX", 0.5)];
         if name == "2.3" {

@@ -208,8 +208,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
 
     let mut g = Generator::new(&model, opts).map_err(|e| io(anyhow::anyhow!("{e}")))?;
     let mut frames = Vec::new();
-    let syllable_count;
-    match &cli.timing {
+    let syllable_count = match &cli.timing {
         Some(p) => {
             let (name, bytes) = read(p)?;
             let t = String::from_utf8(bytes).map_err(|_| {
@@ -252,7 +251,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 g.push_timed(&s.syllable, s.start_s, s.end_s, style)
                     .map_err(|e| Failure::Invalid(anyhow::anyhow!("{name}:{}:1: {e}", s.line)))?;
             }
-            syllable_count = timed.len();
+            timed.len()
         }
         None => {
             let (name, s) = script
@@ -262,9 +261,9 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 g.push(u)
                     .map_err(|e| Failure::Invalid(anyhow::anyhow!("{name}:{}: {e}", u.pos())))?;
             }
-            syllable_count = s.syllables().count();
+            s.syllables().count()
         }
-    }
+    };
     let trace = g.finish(&mut frames);
     let out = GenOutput {
         stream: {

@@ -261,7 +261,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     } else {
         Falloff::Paper
     };
-    let mut scene = Scene::new(face, falloff).map_err(|e| Failure::Invalid(e))?;
+    let mut scene = Scene::new(face, falloff).map_err(Failure::Invalid)?;
     let look = Look {
         width: cli.size.0,
         height: cli.size.1,
@@ -272,10 +272,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         falloff,
     };
     let show = !cli.quiet && std::io::stderr().is_terminal();
-    let time = |f: &Frame, k: usize| {
-        let _ = f;
-        (f64::from(*range.start()) + k as f64) / fps
-    };
+    let time = |_: &Frame, k: usize| (f64::from(*range.start()) + k as f64) / fps;
     if kind == Kind::Png {
         let pm = match cli.sheet {
             Some((cols, rows)) => {

@@ -1,0 +1,141 @@
+//! fap-gen end to end.
+
+use crate::util::{fixtures_ext, rel, root, run, third_party};
+
+#[test]
+fn the_paper_sentences_give_streams_fap_validate_accepts() {
+    let dir = tempfile::tempdir().expect("temp");
+    for f in fixtures_ext("paper", "ssml") {
+        let out = dir.path().join("out.fap");
+        let trace = dir.path().join("trace.json");
+        let p = rel(&f);
+        let r = run(
+            "fap-gen",
+            &[
+                &p,
+                "-o",
+                out.to_str().expect("utf-8"),
+                "--trace",
+                trace.to_str().expect("utf-8"),
+            ],
+            None,
+        );
+        assert_eq!(r.code, 0, "{p}: {}", r.stderr);
+        assert!(r.stderr.contains(" syllables, "), "{}", r.stderr);
+        let v = run(
+            "fap-validate",
+            &[out.to_str().expect("utf-8"), "--strict"],
+            None,
+        );
+        assert_eq!(v.code, 0, "{p}: {}", v.stdout);
+        let t: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(&trace).expect("trace")).expect("json");
+        assert_eq!(t["fps"], 25.0);
+        assert_eq!(t["mode"], "paper");
+        assert!(t["segments"].as_array().is_some_and(|s| s.len() > 4));
+        assert!(
+            t["segments"][1]["fap"]["3"]["theta_minus"].is_number(),
+            "{}",
+            t["segments"][1]
+        );
+    }
+}
+
+#[test]
+fn stdout_text_pinyin_formats_and_encodings() {
+    let a = run("fap-gen", &["--text", "你好", "-q"], None);
+    assert_eq!(a.code, 0, "{}", a.stderr);
+    assert!(a.stdout.starts_with("2.1 fap-gen 25 "), "{}", a.stdout);
+    assert!(a.stderr.is_empty());
+    let b = run("fap-gen", &["--text", "ni3 hao3", "--pinyin", "-q"], None);
+    assert_eq!(a.stdout, b.stdout, "hanzi and pinyin give the same stream");
+    let c = run(
+        "fap-gen",
+        &["-", "-q", "--format", "json"],
+        Some("你好".as_bytes()),
+    );
+    assert_eq!(c.code, 0);
+    assert!(c.stdout.trim_start().starts_with('{'));
+    let (gb, _, _) = encoding_rs::GB18030.encode("你好");
+    let d = run("fap-gen", &["-", "-q"], Some(&gb));
+    assert_eq!(d.stdout, a.stdout, "GB18030 input is detected");
+    let long =
+        "好久没有见到的老朋友又碰上了，真是太高兴了。听到一个老朋友生病过世了，真是太伤心了。";
+    let e1 = run("fap-gen", &["--text", long, "-q", "--seed", "1"], None);
+    let e2 = run("fap-gen", &["--text", long, "-q", "--seed", "2"], None);
+    assert_ne!(e1.stdout, e2.stdout, "the seed changes the blinks");
+    let f = run(
+        "fap-gen",
+        &["--text", "你好", "-q", "--mode", "layered", "--no-blink"],
+        None,
+    );
+    assert_eq!(f.code, 0);
+    let m = run("fap-gen", &["--print-model"], None);
+    assert!(m.stdout.contains("[viseme.b]"));
+}
+
+#[test]
+fn timing_files_drive_the_stream() {
+    let dir = tempfile::tempdir().expect("temp");
+    let tsv = dir.path().join("t.tsv");
+    std::fs::write(&tsv, "0.50\t0.75\ter4\n0.75\t1.00\tba2\n").expect("write");
+    let r = run(
+        "fap-gen",
+        &["--timing", tsv.to_str().expect("utf-8"), "-q"],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    // With text, the counts must match.
+    let bad = run(
+        "fap-gen",
+        &["--timing", tsv.to_str().expect("utf-8"), "--text", "你好吗"],
+        None,
+    );
+    assert_eq!(bad.code, 1, "{}", bad.stderr);
+    assert!(bad.stderr.contains("must match"), "{}", bad.stderr);
+    if let Some(tp) = third_party() {
+        let demo = tp.join("crystal-ttvs/Demo/demoPutonghua.txt");
+        let r = run(
+            "fap-gen",
+            &["--timing", demo.to_str().expect("utf-8")],
+            None,
+        );
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        assert!(r.stderr.contains("9 syllables"), "{}", r.stderr);
+    } else {
+        eprintln!("note: ../shared/third_party is absent; skipping the Crystal demo timing");
+    }
+}
+
+#[test]
+fn bad_text_is_rejected_at_its_line_and_column() {
+    let mut n = 0;
+    for ext in ["ssml", "tsv"] {
+        for f in fixtures_ext("bad-text", ext) {
+            let p = rel(&f);
+            let expected = std::fs::read_to_string(f.with_extension("expected")).expect("expected");
+            let args: Vec<&str> = if ext == "tsv" {
+                vec!["--timing", &p]
+            } else {
+                vec![&p]
+            };
+            let r = run("fap-gen", &args, None);
+            assert_eq!(r.code, 1, "{p}: {}", r.stderr);
+            assert!(
+                r.stderr
+                    .starts_with(&format!("fap-gen: {p}:{}: ", expected.trim())),
+                "{p}: {}",
+                r.stderr
+            );
+            assert!(r.stdout.is_empty());
+            n += 1;
+        }
+    }
+    assert!(n >= 10);
+    let r = run("fap-gen", &[], None);
+    assert_eq!(r.code, 2);
+    let r = run("fap-gen", &["no/such/file.ssml"], None);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("no/such/file.ssml"), "{}", r.stderr);
+    let _ = root();
+}

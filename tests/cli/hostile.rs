@@ -1,0 +1,99 @@
+//! All four programs over the malformed fixtures: no panic (exit 101 never happens; the
+//! runner checks), the documented exit code, a message naming the file, and nothing
+//! written to the output path.
+
+use crate::util::{fixtures_ext, rel, run};
+
+#[test]
+fn every_program_rejects_every_bad_fixture_cleanly() {
+    let dir = tempfile::tempdir().expect("temp");
+    let out = dir.path().join("out");
+    let o = out.to_str().expect("utf-8");
+    let mut n = 0;
+    let mut check = |prog: &str, args: &[&str], file: &str| {
+        let r = run(prog, args, None);
+        assert_eq!(r.code, 1, "{prog} {args:?}: {}{}", r.stdout, r.stderr);
+        assert!(
+            r.stderr.contains(file) || r.stdout.contains(file),
+            "{prog} {args:?} does not name {file}: {}{}",
+            r.stdout,
+            r.stderr
+        );
+        assert!(
+            std::fs::read_dir(dir.path()).expect("dir").next().is_none(),
+            "{prog} {args:?} left output behind"
+        );
+        n += 1;
+    };
+    for f in fixtures_ext("bad", "fap") {
+        let p = rel(&f);
+        check("fap-validate", &[&p], &p);
+        check("fap-convert", &[&p, "-o", &format!("{o}.fap")], &p);
+        check("fap-view", &[&p, "-o", &format!("{o}.png")], &p);
+    }
+    for f in fixtures_ext("bad", "fdp") {
+        let p = rel(&f);
+        // fap-convert rewrites an .fdp losslessly whatever it says (only fap-validate
+        // judges its content), so the face-definition fixtures go to fap-validate.
+        check("fap-validate", &[&p], &p);
+    }
+    for f in fixtures_ext("bad", "wrl") {
+        let p = rel(&f);
+        check("fap-validate", &[&p], &p);
+    }
+    for f in fixtures_ext("bad-text", "ssml") {
+        let p = rel(&f);
+        check(
+            "fap-gen",
+            &[
+                &p,
+                "-o",
+                &format!("{o}.fap"),
+                "--trace",
+                &format!("{o}.json"),
+            ],
+            &p,
+        );
+    }
+    assert!(n > 150, "{n}");
+}
+
+#[test]
+fn a_closed_pipe_is_not_an_error() {
+    // Reading only the first bytes of the output closes the pipe early.
+    use std::io::Read as _;
+    use std::process::{Command, Stdio};
+    for (prog, args) in [
+        (
+            "fap-gen",
+            vec![
+                "--text",
+                "好久没有见到的老朋友又碰上了真是太高兴了好久没有见到的老朋友又碰上了真是太高兴了",
+                "-q",
+            ],
+        ),
+        (
+            "fap-convert",
+            vec!["fixtures/fap/xface_001.fap", "--to", "json"],
+        ),
+    ] {
+        let mut child = Command::new(crate::util::bin(prog))
+            .args(&args)
+            .current_dir(crate::util::root())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("starts");
+        let mut first = [0u8; 16];
+        let mut stdout = child.stdout.take().expect("stdout");
+        let _ = stdout.read(&mut first);
+        drop(stdout);
+        let out = child.wait_with_output().expect("ends");
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{prog}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}

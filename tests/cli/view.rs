@@ -1,0 +1,314 @@
+//! fap-view end to end: the eight Xface samples on the built-in face (when
+//! ../shared/third_party is present), generated streams in every output kind, plots,
+//! the face export, and the snapshots in fixtures/snapshots.
+
+use std::path::Path;
+
+use crate::util::{rel, root, run, third_party};
+
+fn decode(png: &Path) -> (u32, u32, Vec<u8>) {
+    let dec = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(png).expect("png"),
+    ));
+    let mut reader = dec.read_info().expect("png header");
+    let mut buf = vec![0; reader.output_buffer_size().expect("size")];
+    let info = reader.next_frame(&mut buf).expect("png data");
+    let ch = info.color_type.samples();
+    let px = buf[..info.buffer_size()]
+        .chunks(ch)
+        .flat_map(|c| [c[0], c[1], c[2]])
+        .collect();
+    (info.width, info.height, px)
+}
+
+fn region_diff(a: &[u8], b: &[u8], w: u32, x0: u32, x1: u32, y0: u32, y1: u32) -> usize {
+    let mut n = 0;
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let i = ((y * w + x) * 3) as usize;
+            if a[i..i + 3] != b[i..i + 3] {
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+fn render(stream: &str, frame: usize, out: &Path) -> (u32, u32, Vec<u8>) {
+    let r = run(
+        "fap-view",
+        &[
+            stream,
+            "-o",
+            out.to_str().expect("utf-8"),
+            "--frame",
+            &frame.to_string(),
+            "--size",
+            "128x128",
+            "--background",
+            "000000",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{stream} {frame}: {}", r.stderr);
+    decode(out)
+}
+
+/// Index of the frame where `f` is largest (or smallest with `min`).
+fn extreme(frames: &[fap_format::fap::Frame], faps: &[u8], min: bool) -> usize {
+    let score = |fr: &fap_format::fap::Frame| -> f32 {
+        faps.iter()
+            .map(|&n| fr.value_or_zero(fap_format::FapId::new(n).expect("fap")))
+            .sum()
+    };
+    let mut best = 0;
+    for (i, fr) in frames.iter().enumerate() {
+        let (s, b) = (score(fr), score(&frames[best]));
+        if (min && s < b) || (!min && s > b) {
+            best = i;
+        }
+    }
+    best
+}
+
+#[test]
+fn the_xface_samples_render_on_the_built_in_face() {
+    let Some(tp) = third_party() else {
+        eprintln!("note: ../shared/third_party is absent; skipping the Xface samples");
+        return;
+    };
+    let dir = tempfile::tempdir().expect("temp");
+    let mut samples: Vec<_> = std::fs::read_dir(tp.join("xface/faps"))
+        .expect("samples")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "fap"))
+        .collect();
+    samples.sort();
+    assert_eq!(samples.len(), 8);
+    for s in &samples {
+        let name = s.to_str().expect("utf-8");
+        let stream = fap_format::fap::Stream::open(s).expect("sample reads");
+        let jaw = [3u8, 5];
+        let brows = [31u8, 32, 33, 34, 35, 36];
+        let (a, b) = (
+            extreme(&stream.frames, &jaw, true),
+            extreme(&stream.frames, &jaw, false),
+        );
+        let (w, h, closed) = render(name, a, &dir.path().join("a.png"));
+        let (_, _, open) = render(name, b, &dir.path().join("b.png"));
+        // The face is inside the frame: the border is background, the centre is not.
+        for x in 0..w {
+            let top = (x * 3) as usize;
+            assert_eq!(&closed[top..top + 3], &[0, 0, 0], "{name}: top row");
+        }
+        let lit = closed.chunks(3).filter(|p| *p != [0, 0, 0]).count();
+        assert!(
+            lit as u32 > w * h / 4,
+            "{name}: the face fills too little ({lit})"
+        );
+        let jaw_range = stream.frames[b].value_or_zero(fap_format::FapId::new(3).expect("fap"))
+            - stream.frames[a].value_or_zero(fap_format::FapId::new(3).expect("fap"));
+        if jaw_range > 100.0 {
+            assert!(
+                region_diff(&closed, &open, w, 44, 84, 70, 104) > 20,
+                "{name}: the mouth does not change"
+            );
+        }
+        let (lo, hi) = (
+            extreme(&stream.frames, &brows, true),
+            extreme(&stream.frames, &brows, false),
+        );
+        let brow_range: f32 = brows
+            .iter()
+            .map(|&n| {
+                let f = fap_format::FapId::new(n).expect("fap");
+                stream.frames[hi].value_or_zero(f) - stream.frames[lo].value_or_zero(f)
+            })
+            .sum();
+        if brow_range > 300.0 {
+            let (_, _, x) = render(name, lo, &dir.path().join("lo.png"));
+            let (_, _, y) = render(name, hi, &dir.path().join("hi.png"));
+            assert!(
+                region_diff(&x, &y, w, 28, 100, 18, 50) > 10,
+                "{name}: the brows do not move"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_generated_stream_in_every_output_kind() {
+    let dir = tempfile::tempdir().expect("temp");
+    let fap = dir.path().join("g.fap");
+    let r = run(
+        "fap-gen",
+        &["--text", "你好", "-q", "-o", fap.to_str().expect("utf-8")],
+        None,
+    );
+    assert_eq!(r.code, 0);
+    let frames = fap_format::fap::Stream::open(&fap)
+        .expect("reads")
+        .frames
+        .len();
+    let f = fap.to_str().expect("utf-8");
+    let out = |n: &str| dir.path().join(n);
+    let go = |o: &Path, extra: &[&str]| {
+        let mut args = vec![f, "-o", o.to_str().expect("utf-8"), "--size", "64x64"];
+        args.extend_from_slice(extra);
+        let r = run("fap-view", &args, None);
+        assert_eq!(r.code, 0, "{}: {}", o.display(), r.stderr);
+    };
+    go(
+        &out("one.png"),
+        &["--frame", "5", "--overlay", "points,zones,counter"],
+    );
+    assert_eq!(decode(&out("one.png")).0, 64);
+    go(
+        &out("sheet.png"),
+        &["--sheet", "3x2", "--view", "three-quarter"],
+    );
+    assert_eq!(decode(&out("sheet.png")).0, 192);
+    go(&out("a.gif"), &[]);
+    let gif_bytes = std::fs::read(out("a.gif")).expect("gif");
+    assert!(gif_bytes.starts_with(b"GIF89a"));
+    go(&out("a.apng"), &["--view", "orbit"]);
+    let apng = std::fs::read(out("a.apng")).expect("apng");
+    let actl = apng
+        .windows(4)
+        .position(|w| w == b"acTL")
+        .expect("animated");
+    let n = u32::from_be_bytes(apng[actl + 4..actl + 8].try_into().expect("4 bytes"));
+    assert_eq!(n as usize, frames);
+    go(&out("a.y4m"), &["--view", "side"]);
+    let y4m = std::fs::read(out("a.y4m")).expect("y4m");
+    assert!(y4m.starts_with(b"YUV4MPEG2 W64 H64 F25:1"));
+    assert_eq!(y4m.windows(6).filter(|w| w == b"FRAME\n").count(), frames);
+    go(&out("pngs"), &["--frames", "0..4"]);
+    assert_eq!(std::fs::read_dir(out("pngs")).expect("dir").count(), 5);
+    let r = run(
+        "fap-view",
+        &[
+            f,
+            "-o",
+            out("plot.png").to_str().expect("utf-8"),
+            "--plot",
+            "3,4,5,19",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let mp4 = out("a.mp4");
+    let r = run(
+        "fap-view",
+        &[f, "-o", mp4.to_str().expect("utf-8"), "--size", "64x64"],
+        None,
+    );
+    if fap_tools::encode::have_ffmpeg() {
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        assert!(std::fs::metadata(&mp4).expect("mp4").len() > 100);
+    } else {
+        assert_eq!(r.code, 2);
+        assert!(r.stderr.contains("needs ffmpeg"), "{}", r.stderr);
+        assert!(!mp4.exists());
+    }
+    // Usage errors.
+    assert_eq!(
+        run(
+            "fap-view",
+            &[f, "-o", out("x.bmp").to_str().expect("utf-8")],
+            None
+        )
+        .code,
+        2
+    );
+    assert_eq!(
+        run(
+            "fap-view",
+            &[
+                f,
+                "-o",
+                out("x.gif").to_str().expect("utf-8"),
+                "--sheet",
+                "2x2"
+            ],
+            None
+        )
+        .code,
+        2
+    );
+    assert_eq!(
+        run(
+            "fap-view",
+            &[
+                f,
+                "-o",
+                out("x.png").to_str().expect("utf-8"),
+                "--frame",
+                "99999"
+            ],
+            None
+        )
+        .code,
+        1
+    );
+}
+
+#[test]
+fn the_export_validates_and_the_snapshots_hold() {
+    let dir = tempfile::tempdir().expect("temp");
+    let face = dir.path().join("face");
+    let r = run(
+        "fap-view",
+        &["--export-face", face.to_str().expect("utf-8")],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v = run(
+        "fap-validate",
+        &[
+            face.join("builtin.fdp").to_str().expect("utf-8"),
+            "--mesh",
+            face.to_str().expect("utf-8"),
+        ],
+        None,
+    );
+    assert_eq!(v.code, 0, "{}", v.stdout);
+    // One snapshot per view, 96x96, of the neutral face: the renders still match.
+    let neutral = root().join("fixtures/fap/xface_001.fap");
+    for view in ["front", "side", "three-quarter"] {
+        let snap = root().join(format!("fixtures/snapshots/builtin_{view}.png"));
+        let out = dir.path().join(format!("{view}.png"));
+        let r = run(
+            "fap-view",
+            &[
+                &rel(&neutral),
+                "-o",
+                out.to_str().expect("utf-8"),
+                "--frame",
+                "0",
+                "--no-fill",
+                "--size",
+                "96x96",
+                "--view",
+                view,
+            ],
+            None,
+        );
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
+            std::fs::copy(&out, &snap).expect("update the snapshot");
+        }
+        let (_, _, a) = decode(&out);
+        let (_, _, b) = decode(&snap);
+        let off = a
+            .chunks(3)
+            .zip(b.chunks(3))
+            .filter(|(p, q)| p.iter().zip(*q).any(|(x, y)| x.abs_diff(*y) > 8))
+            .count();
+        assert!(
+            off < 96 * 96 / 100,
+            "{view}: {off} pixels differ from {}",
+            rel(&snap)
+        );
+    }
+}
