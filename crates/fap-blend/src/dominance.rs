@@ -14,8 +14,24 @@
 //! The paper's form is α = 1 and t_on = t_off = t_c. The magnitude α (Cohen and Massaro's
 //! original) lets b/p/m dominate their neighbours so that the lips close; the plateau lets
 //! an expression hold its target between attainment and release.
+//!
+//! [`Dominance::at`] is that function exactly. The generator uses [`Dominance::cut_at`],
+//! the same function set to exactly 0 where θ·Δt exceeds [`LN_INV_EPSILON`] (where it has
+//! fallen below [`EPSILON`] of its magnitude), so that every segment has a bounded support
+//! ([`Dominance::support`]): that bounds the lookahead of incremental generation and the
+//! cost of a frame.
 
 use fap_format::FapId;
+
+/// Dominance below this fraction of its magnitude is taken as 0 by [`Dominance::cut_at`].
+pub const EPSILON: f64 = 1e-4;
+
+/// `ln(1 / EPSILON)`: [`Dominance::cut_at`] is 0 where θ·Δt is larger.
+pub const LN_INV_EPSILON: f64 = 9.210_340_371_976_184;
+
+/// Added to [`Dominance::support`] so that float rounding can never make a window narrower
+/// than the set where [`Dominance::cut_at`] is not 0, seconds.
+const SUPPORT_MARGIN_S: f64 = 1e-6;
 
 /// The dominance parameters of one segment for one FAP.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,6 +54,34 @@ impl Dominance {
         } else {
             self.alpha * (-self.theta_plus * (t - t_off)).exp()
         }
+    }
+
+    /// [`Dominance::at`] with the cut-off: exactly 0 where θ·Δt > [`LN_INV_EPSILON`].
+    pub fn cut_at(&self, t_on: f64, t_off: f64, t: f64) -> f64 {
+        let x = if t < t_on {
+            self.theta_minus * (t_on - t)
+        } else if t <= t_off {
+            return self.alpha;
+        } else {
+            self.theta_plus * (t - t_off)
+        };
+        if x > LN_INV_EPSILON {
+            0.0
+        } else {
+            self.alpha * (-x).exp()
+        }
+    }
+
+    /// How far before t_on and after t_off [`Dominance::cut_at`] can be non-zero, seconds
+    /// (with a small safety margin; 0 for a magnitude of 0).
+    pub fn support(&self) -> (f64, f64) {
+        if self.alpha <= 0.0 {
+            return (0.0, 0.0);
+        }
+        (
+            LN_INV_EPSILON / self.theta_minus + SUPPORT_MARGIN_S,
+            LN_INV_EPSILON / self.theta_plus + SUPPORT_MARGIN_S,
+        )
     }
 
     /// How long before t_on and after t_off the dominance stays above `epsilon` (in
@@ -146,6 +190,23 @@ mod tests {
         let (before, after) = d.reach(1e-6);
         assert!((d.at(1.0, 2.0, 1.0 - before) - 1e-6).abs() < 1e-12);
         assert!((d.at(1.0, 2.0, 2.0 + after) - 1e-6).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_cut_off_is_exact_and_inside_the_support() {
+        assert_eq!(LN_INV_EPSILON, (1.0 / EPSILON).ln());
+        let d = Dominance {
+            alpha: 3.0,
+            theta_minus: 8.0,
+            theta_plus: 20.0,
+        };
+        let (before, after) = d.support();
+        // Inside the support the cut function is Eq. 2; just outside it is 0.
+        assert_eq!(d.cut_at(1.0, 1.0, 0.95), d.at(1.0, 1.0, 0.95));
+        assert!(d.cut_at(1.0, 1.0, 1.0 - before + 2e-6) > 0.0);
+        assert_eq!(d.cut_at(1.0, 1.0, 1.0 - before - 1e-9), 0.0);
+        assert_eq!(d.cut_at(1.0, 1.0, 1.0 + after + 1e-9), 0.0);
+        assert!(d.cut_at(1.0, 1.0, 1.0 + after - 2e-6) >= 3.0 * EPSILON * 0.99);
     }
 
     #[test]

@@ -33,6 +33,7 @@
 //! After blending, blinks (FAP 19-22) and optional head motion (FAP 48-50) are added; the
 //! trace lists them per frame. Output values are rounded to integers.
 
+use std::borrow::Cow;
 use std::cmp::Reverse;
 use std::collections::{BTreeMap, BinaryHeap};
 
@@ -40,16 +41,13 @@ use fap_format::FapId;
 use fap_format::fap::{Frame, Header, Stream};
 use serde::{Deserialize, Serialize};
 
+pub use crate::dominance::EPSILON;
 use crate::dominance::{Dominance, FapTarget};
 use crate::duration::{self, LEAD_S, TAIL_S};
 use crate::model::Model;
 use crate::pinyin::Syllable;
 use crate::ssml::{Script, Style, Unit};
-use crate::timing::{self, EDGE_SILENCE_S, MIN_PAUSE_S, VisemeEvent};
-use crate::viseme::Viseme;
-
-/// Dominance below this fraction of its magnitude is taken as 0.
-pub const EPSILON: f64 = 1e-4;
+use crate::timing::{self, VisemeEvent};
 
 /// The longest stream generated, seconds (24 hours).
 pub const MAX_DURATION_S: f64 = 86_400.0;
@@ -147,6 +145,9 @@ pub enum GenError {
     /// The stream would be longer than [`MAX_DURATION_S`].
     #[error("the stream would last more than {MAX_DURATION_S} s")]
     TooLong,
+    /// Input arrived after [`Generator::end_input`].
+    #[error("the input was already ended")]
+    Ended,
 }
 
 /// What a segment is.
@@ -234,44 +235,30 @@ pub struct Trace {
 
 impl Trace {
     /// Recomputes the blended (pre-rounding) value of every FAP at frame `n` from the trace
-    /// alone, by the formulas of the module documentation.
+    /// alone, by the formulas of the module documentation: every segment is visited (no
+    /// windows), so this checks the generator's bookkeeping as well as its arithmetic.
     pub fn recompute(&self, n: u32) -> BTreeMap<u8, f64> {
         let t = f64::from(n) / self.fps;
-        let mut sums: BTreeMap<u8, [f64; 5]> = BTreeMap::new();
+        let mut sums: BTreeMap<u8, Sums> = BTreeMap::new();
         for s in &self.segments {
-            let speech = matches!(s.kind, SegmentKind::Viseme | SegmentKind::Silence);
+            let speech = s.kind.is_speech();
             let bpm = s.kind == SegmentKind::Viseme && s.label == "b";
             for (k, p) in &s.fap {
                 let Ok(fap) = k.parse::<u8>() else { continue };
-                let d = dominance(
-                    &Dominance {
-                        alpha: p.alpha,
-                        theta_minus: p.theta_minus,
-                        theta_plus: p.theta_plus,
-                    },
-                    s.t_on,
-                    s.t_off,
-                    t,
-                );
-                if d == 0.0 {
-                    continue;
+                let d = Dominance {
+                    alpha: p.alpha,
+                    theta_minus: p.theta_minus,
+                    theta_plus: p.theta_plus,
                 }
-                let e = sums.entry(fap).or_default();
-                if speech || self.mode == Mode::Paper {
-                    e[0] += d * p.target;
-                    e[1] += d;
-                    if bpm {
-                        e[4] += d;
-                    }
-                } else {
-                    e[2] += d * p.target;
-                    e[3] += d;
-                }
+                .cut_at(s.t_on, s.t_off, t);
+                sums.entry(fap)
+                    .or_default()
+                    .add(self.mode, speech, bpm, d, p.target);
             }
         }
         let mut out: BTreeMap<u8, f64> = sums
             .into_iter()
-            .map(|(f, s)| (f, combine(self.mode, f, &s)))
+            .map(|(f, s)| (f, s.combine(self.mode, f)))
             .collect();
         for (k, list) in &self.additive {
             if let (Ok(f), Ok(i)) = (k.parse::<u8>(), list.binary_search_by_key(&n, |e| e.0)) {
@@ -282,57 +269,106 @@ impl Trace {
     }
 }
 
-/// `ln(1/EPSILON)`: the cut-off of θ·Δt.
-fn cutoff() -> f64 {
-    (1.0 / EPSILON).ln()
-}
-
-/// Eq. 2 with magnitude, plateau and the cut-off.
-fn dominance(d: &Dominance, t_on: f64, t_off: f64, t: f64) -> f64 {
-    let x = if t < t_on {
-        d.theta_minus * (t_on - t)
-    } else if t <= t_off {
-        return d.alpha;
-    } else {
-        d.theta_plus * (t - t_off)
-    };
-    if x > cutoff() {
-        0.0
-    } else {
-        d.alpha * (-x).exp()
+impl SegmentKind {
+    /// Visemes and silences (the speech layer), as opposed to the face layer.
+    pub fn is_speech(self) -> bool {
+        matches!(self, SegmentKind::Viseme | SegmentKind::Silence)
     }
 }
 
-/// Combines the sums `[speech num, speech den, face num, face den, b/p/m den]` of one FAP.
-fn combine(mode: Mode, fap: u8, s: &[f64; 5]) -> f64 {
-    let v = (s[1] > 0.0).then(|| s[0] / s[1]);
-    let e = (s[3] > 0.0).then(|| s[2] / s[3]);
-    match (mode, v, e) {
-        (_, None, None) => 0.0,
-        (Mode::Paper, Some(v), _) => v,
-        (_, Some(v), None) => v,
-        (_, None, Some(e)) => e,
-        (Mode::Layered, Some(v), Some(e)) => {
-            if CLOSURE_FAPS.contains(&fap) {
-                let c = (s[4] / s[1]).clamp(0.0, 1.0);
-                v + e * (1.0 - c)
-            } else {
-                v + e
+/// The Eq. 3 sums of one FAP at one time: speech numerator and denominator, face numerator
+/// and denominator (in paper mode everything goes to the first pair), and the b/p/m part of
+/// the speech denominator.
+#[derive(Clone, Copy, Debug, Default)]
+struct Sums {
+    speech_num: f64,
+    speech_den: f64,
+    face_num: f64,
+    face_den: f64,
+    bpm_den: f64,
+}
+
+impl Sums {
+    fn add(&mut self, mode: Mode, speech: bool, bpm: bool, d: f64, target: f64) {
+        if d == 0.0 {
+            return;
+        }
+        if speech || mode == Mode::Paper {
+            self.speech_num += d * target;
+            self.speech_den += d;
+            if bpm {
+                self.bpm_den += d;
+            }
+        } else {
+            self.face_num += d * target;
+            self.face_den += d;
+        }
+    }
+
+    fn combine(&self, mode: Mode, fap: u8) -> f64 {
+        let v = (self.speech_den > 0.0).then(|| self.speech_num / self.speech_den);
+        let e = (self.face_den > 0.0).then(|| self.face_num / self.face_den);
+        match (mode, v, e) {
+            (_, None, None) => 0.0,
+            (Mode::Paper, Some(v), _) | (_, Some(v), None) => v,
+            (_, None, Some(e)) => e,
+            (Mode::Layered, Some(v), Some(e)) => {
+                if CLOSURE_FAPS.contains(&fap) {
+                    let c = (self.bpm_den / self.speech_den).clamp(0.0, 1.0);
+                    v + e * (1.0 - c)
+                } else {
+                    v + e
+                }
             }
         }
     }
 }
 
+/// One segment while generating; its trace entry is made from it at the end.
 #[derive(Clone, Debug)]
-struct Seg {
+struct Seg<'m> {
+    kind: SegmentKind,
+    label: &'static str,
+    /// Index into [`Generator::syllable_names`] for visemes.
+    syllable: Option<usize>,
     t_on: f64,
+    t_c: f64,
     t_off: f64,
-    speech: bool,
+    intensity: Option<f64>,
+    /// The model's targets (borrowed), or scaled copies for expressions.
+    targets: Cow<'m, [FapTarget]>,
     bpm: bool,
-    targets: Vec<FapTarget>,
-    /// Largest reach after t_off over the targets, seconds.
+    /// Largest support after t_off over the targets, seconds.
     reach_plus: f64,
-    trace: TraceSegment,
+}
+
+impl Seg<'_> {
+    fn trace(&self, names: &[String]) -> TraceSegment {
+        TraceSegment {
+            kind: self.kind,
+            label: self.label.to_owned(),
+            syllable: self.syllable.and_then(|k| names.get(k).cloned()),
+            t_on: self.t_on,
+            t_c: self.t_c,
+            t_off: self.t_off,
+            intensity: self.intensity,
+            fap: self
+                .targets
+                .iter()
+                .map(|t| {
+                    (
+                        t.fap.number().to_string(),
+                        TraceTarget {
+                            target: t.target,
+                            alpha: t.dominance.alpha,
+                            theta_minus: t.dominance.theta_minus,
+                            theta_plus: t.dominance.theta_plus,
+                        },
+                    )
+                })
+                .collect(),
+        }
+    }
 }
 
 /// A small deterministic generator (SplitMix64), so that the same seed gives the same
@@ -405,39 +441,6 @@ impl Blinks {
     }
 }
 
-/// The incremental generator. Feed it [`Unit`]s ([`Generator::push`]) or timed syllables
-/// ([`Generator::push_timed`]); take the frames that are final with
-/// [`Generator::poll`]; end with [`Generator::finish`].
-#[derive(Clone, Debug)]
-pub struct Generator<'m> {
-    model: &'m Model,
-    opts: GenOptions,
-    /// Everything before this time is placed; later input starts here or after.
-    cursor: f64,
-    /// End of the last placed syllable.
-    last_end: Option<f64>,
-    syllables: usize,
-    /// A syllable waiting to learn whether it ends a phrase (duration model only).
-    held: Option<(Syllable, String, Style)>,
-    held_marks: Vec<String>,
-    /// The open expression span: (expression, intensity, segment index).
-    span: Option<(u8, f64, usize)>,
-    segs: Vec<Seg>,
-    /// Segments not yet reaching the next frame, by activation time.
-    pending: BinaryHeap<Reverse<(OrdF64, usize)>>,
-    /// Segments that may reach the next frame, in push order.
-    active: Vec<usize>,
-    next_frame: u32,
-    /// The largest reach before t_on of any category: the lookahead.
-    lookahead: f64,
-    defined: Vec<FapId>,
-    blinks: Blinks,
-    head_phase: [f64; 6],
-    marks: Vec<TraceMark>,
-    additive: BTreeMap<String, Vec<(u32, f64)>>,
-    timed_input: bool,
-}
-
 /// An f64 with a total order, for the heap (times are always finite).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct OrdF64(f64);
@@ -453,12 +456,43 @@ impl Ord for OrdF64 {
     }
 }
 
-fn reach(d: &Dominance, theta: f64) -> f64 {
-    if d.alpha <= 0.0 {
-        0.0
-    } else {
-        cutoff() / theta
-    }
+/// The incremental generator. Feed it [`Unit`]s ([`Generator::push`]) or timed syllables
+/// ([`Generator::push_timed`]); take the frames that are final with [`Generator::poll`];
+/// end the input with [`Generator::end_input`] (then [`Generator::frame_count`] is known and
+/// `poll` drains the rest) and take the trace with [`Generator::into_trace`], or do all of
+/// that at once with [`Generator::finish`].
+#[derive(Clone, Debug)]
+pub struct Generator<'m> {
+    model: &'m Model,
+    opts: GenOptions,
+    /// Everything before this time is placed; later input starts here or after.
+    cursor: f64,
+    /// End of the last placed syllable.
+    last_end: Option<f64>,
+    /// The placed syllables, tone-numbered (for the trace).
+    syllable_names: Vec<String>,
+    /// A syllable waiting to learn whether it ends a phrase (duration model only), with
+    /// its style.
+    held: Option<(Syllable, Style)>,
+    held_marks: Vec<String>,
+    /// The open expression span: (expression, intensity, segment index).
+    span: Option<(u8, f64, usize)>,
+    segs: Vec<Seg<'m>>,
+    /// Segments not yet reaching the next frame, by activation time.
+    pending: BinaryHeap<Reverse<(OrdF64, usize)>>,
+    /// Segments that may reach the next frame, in push order.
+    active: Vec<usize>,
+    next_frame: u32,
+    /// The number of frames, once the input has ended.
+    total: Option<u32>,
+    /// The largest support before t_on of any category: the lookahead.
+    lookahead: f64,
+    defined: Vec<FapId>,
+    blinks: Blinks,
+    head_phase: [f64; 6],
+    marks: Vec<TraceMark>,
+    additive: BTreeMap<u8, Vec<(u32, f64)>>,
+    timed_input: bool,
 }
 
 impl<'m> Generator<'m> {
@@ -474,24 +508,17 @@ impl<'m> Generator<'m> {
         let mut defined = [false; FapId::COUNT];
         for (_, c) in model.categories() {
             for t in &c.targets {
-                lookahead = lookahead.max(reach(&t.dominance, t.dominance.theta_minus));
+                lookahead = lookahead.max(t.dominance.support().0);
                 defined[t.fap.index()] = true;
             }
         }
-        if opts.blinks {
-            for n in 19..=22 {
-                if let Some(f) = FapId::new(n) {
-                    defined[f.index()] = true;
-                }
+        let extra = |on: bool, faps: std::ops::RangeInclusive<u8>, defined: &mut [bool]| {
+            for f in faps.filter(|_| on).filter_map(FapId::new) {
+                defined[f.index()] = true;
             }
-        }
-        if opts.head_motion {
-            for n in 48..=50 {
-                if let Some(f) = FapId::new(n) {
-                    defined[f.index()] = true;
-                }
-            }
-        }
+        };
+        extra(opts.blinks, 19..=22, &mut defined);
+        extra(opts.head_motion, 48..=50, &mut defined);
         let mut rng = SplitMix(opts.seed ^ 0x4EAD_0000);
         let head_phase = std::array::from_fn(|_| rng.unit() * std::f64::consts::TAU);
         Ok(Generator {
@@ -499,7 +526,7 @@ impl<'m> Generator<'m> {
             opts,
             cursor: 0.0,
             last_end: None,
-            syllables: 0,
+            syllable_names: Vec::new(),
             held: None,
             held_marks: Vec::new(),
             span: None,
@@ -507,6 +534,7 @@ impl<'m> Generator<'m> {
             pending: BinaryHeap::new(),
             active: Vec::new(),
             next_frame: 0,
+            total: None,
             lookahead,
             defined: (0..FapId::COUNT)
                 .filter(|&i| defined[i])
@@ -530,153 +558,120 @@ impl<'m> Generator<'m> {
         &self.defined
     }
 
-    fn add_seg(&mut self, seg: Seg) {
-        let idx = self.segs.len();
-        let act = seg
-            .targets
-            .iter()
-            .map(|t| seg.t_on - reach(&t.dominance, t.dominance.theta_minus))
-            .fold(seg.t_on, f64::min);
-        self.segs.push(seg);
-        self.pending.push(Reverse((OrdF64(act), idx)));
+    /// The number of frames, known once the input has ended.
+    pub fn frame_count(&self) -> Option<u32> {
+        self.total
     }
 
-    fn segment(
-        &self,
+    fn add_seg(
+        &mut self,
         kind: SegmentKind,
-        label: &str,
-        syllable: Option<String>,
+        label: &'static str,
         (t_on, t_c, t_off): (f64, f64, f64),
-        targets: Vec<FapTarget>,
+        targets: Cow<'m, [FapTarget]>,
         intensity: Option<f64>,
-    ) -> Seg {
-        let reach_plus = targets
-            .iter()
-            .map(|t| reach(&t.dominance, t.dominance.theta_plus))
-            .fold(0.0, f64::max);
-        let fap = targets
-            .iter()
-            .map(|t| {
-                (
-                    t.fap.number().to_string(),
-                    TraceTarget {
-                        target: t.target,
-                        alpha: t.dominance.alpha,
-                        theta_minus: t.dominance.theta_minus,
-                        theta_plus: t.dominance.theta_plus,
-                    },
-                )
-            })
-            .collect();
-        Seg {
-            t_on,
-            t_off,
-            speech: matches!(kind, SegmentKind::Viseme | SegmentKind::Silence),
-            bpm: kind == SegmentKind::Viseme && label == "b",
-            targets,
-            reach_plus,
-            trace: TraceSegment {
-                kind,
-                label: label.to_owned(),
-                syllable,
-                t_on,
-                t_c,
-                t_off,
-                intensity,
-                fap,
-            },
+    ) -> usize {
+        let (mut before, mut after) = (0.0f64, 0.0f64);
+        for t in targets.iter() {
+            let (b, a) = t.dominance.support();
+            before = before.max(b);
+            after = after.max(a);
         }
+        let idx = self.segs.len();
+        self.segs.push(Seg {
+            kind,
+            label,
+            syllable: (kind == SegmentKind::Viseme).then(|| self.syllable_names.len() - 1),
+            t_on,
+            t_c,
+            t_off,
+            intensity,
+            targets,
+            bpm: kind == SegmentKind::Viseme && label == "b",
+            reach_plus: after,
+        });
+        self.pending.push(Reverse((OrdF64(t_on - before), idx)));
+        idx
+    }
+
+    fn silence(&mut self, label: &'static str, span: timing::SilenceSpan) {
+        let set = if label == "left" {
+            &self.model.left_silence
+        } else {
+            &self.model.right_silence
+        };
+        self.add_seg(
+            SegmentKind::Silence,
+            label,
+            span,
+            Cow::Borrowed(&set.targets),
+            None,
+        );
     }
 
     /// Switches the expression span at time `t` if `style` differs from the open one.
     fn style_at(&mut self, style: Style, t: f64) {
         let key = (style.expression, style.intensity);
-        if let Some((e, i, idx)) = self.span {
-            if (e, i) == key {
-                return;
+        let start = match self.span {
+            Some((e, i, _)) if (e, i) == key => return,
+            Some((_, _, idx)) => {
+                self.segs[idx].t_off = t;
+                t
             }
-            self.segs[idx].t_off = t;
-            self.segs[idx].trace.t_off = t;
-        }
-        let start = if self.span.is_none() { 0.0 } else { t };
-        let (kind, label) = match style.expression {
-            0 => (SegmentKind::Neutral, "neutral"),
+            None => 0.0,
+        };
+        let (kind, label, intensity) = match style.expression {
+            0 => (SegmentKind::Neutral, "neutral", None),
             n => (
                 SegmentKind::Expression,
                 fap_format::tables::expressions::expression(n).map_or("neutral", |e| e.name),
+                Some(style.intensity),
             ),
         };
-        let intensity = if style.expression == 0 {
-            1.0
-        } else {
-            style.intensity
+        let category = self.model.expression(style.expression);
+        let targets = match intensity {
+            None => Cow::Borrowed(category.targets.as_slice()),
+            Some(k) => Cow::Owned(category.scaled(k)),
         };
-        let targets = self.model.expression(style.expression).scaled(intensity);
-        let seg = self.segment(
+        let idx = self.add_seg(
             kind,
             label,
-            None,
             (start, start, f64::INFINITY),
             targets,
-            (style.expression != 0).then_some(intensity),
+            intensity,
         );
-        let idx = self.segs.len();
-        self.add_seg(seg);
         self.span = Some((key.0, key.1, idx));
     }
 
     fn place_syllable(&mut self, s: &Syllable, start: f64, end: f64, style: Style) {
         self.style_at(style, start);
         match self.last_end {
-            None => {
-                let t_c = (start - EDGE_SILENCE_S).max(0.0);
-                let seg = self.segment(
-                    SegmentKind::Silence,
-                    "left",
-                    None,
-                    (0.0, t_c, t_c),
-                    self.model.left_silence.targets.clone(),
-                    None,
-                );
-                self.add_seg(seg);
+            None => self.silence("left", timing::left_silence(start)),
+            Some(a) => {
+                if let Some(span) = timing::pause_silence(a, start) {
+                    self.silence("right", span);
+                }
             }
-            Some(a) if start - a >= MIN_PAUSE_S => {
-                let t_c = a + (start - a) / 2.0;
-                let on = (a + EDGE_SILENCE_S).min(t_c);
-                let off = (start - EDGE_SILENCE_S).max(t_c);
-                let seg = self.segment(
-                    SegmentKind::Silence,
-                    "right",
-                    None,
-                    (on, t_c, off),
-                    self.model.right_silence.targets.clone(),
-                    None,
-                );
-                self.add_seg(seg);
-            }
-            Some(_) => {}
         }
+        self.syllable_names.push(s.to_string());
         let mut events: Vec<VisemeEvent> = Vec::new();
-        timing::syllable_events(s, start, end, Some(self.syllables), &mut events);
-        let name = s.to_string();
+        timing::syllable_events(s, start, end, None, &mut events);
         for ev in events {
-            let seg = self.segment(
+            let targets = Cow::Borrowed(self.model.viseme(ev.viseme).targets.as_slice());
+            self.add_seg(
                 SegmentKind::Viseme,
                 ev.viseme.label(),
-                Some(name.clone()),
                 (ev.t_c, ev.t_c, ev.t_c),
-                self.model.viseme(ev.viseme).targets.clone(),
+                targets,
                 None,
             );
-            self.add_seg(seg);
         }
-        self.syllables += 1;
         self.last_end = Some(end);
         self.cursor = end;
     }
 
     fn release_held(&mut self, phrase_final: bool) {
-        if let Some((s, _text, style)) = self.held.take() {
+        if let Some((s, style)) = self.held.take() {
             let d = duration::syllable_seconds(&s, phrase_final, style.rate);
             let start = self.cursor;
             self.place_syllable(&s, start, start + d, style);
@@ -692,20 +687,20 @@ impl<'m> Generator<'m> {
     /// Adds one unit of a script, timed by the duration model.
     ///
     /// # Errors
-    /// The stream would exceed [`MAX_DURATION_S`].
+    /// The stream would exceed [`MAX_DURATION_S`], or the input was ended.
     pub fn push(&mut self, unit: &Unit) -> Result<(), GenError> {
+        if self.total.is_some() {
+            return Err(GenError::Ended);
+        }
         if self.segs.is_empty() && !self.timed_input && self.cursor == 0.0 {
             self.cursor = LEAD_S;
         }
         match unit {
             Unit::Syllable {
-                syllable,
-                text,
-                style,
-                ..
+                syllable, style, ..
             } => {
                 self.release_held(false);
-                self.held = Some((syllable.clone(), text.clone(), *style));
+                self.held = Some((syllable.clone(), *style));
             }
             Unit::Pause { seconds, style, .. } => {
                 self.release_held(true);
@@ -732,8 +727,8 @@ impl<'m> Generator<'m> {
     /// Adds a syllable with its own timing (from a TTS). Times must not go backwards.
     ///
     /// # Errors
-    /// The syllable starts before the previous input ended, ends before it starts, or the
-    /// stream would exceed [`MAX_DURATION_S`].
+    /// The syllable starts before the previous input ended, ends before it starts, the
+    /// stream would exceed [`MAX_DURATION_S`], or the input was ended.
     pub fn push_timed(
         &mut self,
         syllable: &Syllable,
@@ -741,6 +736,9 @@ impl<'m> Generator<'m> {
         end_s: f64,
         style: Style,
     ) -> Result<(), GenError> {
+        if self.total.is_some() {
+            return Err(GenError::Ended);
+        }
         self.timed_input = true;
         self.release_held(false);
         if !(start_s.is_finite() && end_s.is_finite()) || start_s < self.cursor || end_s < start_s {
@@ -780,40 +778,24 @@ impl<'m> Generator<'m> {
         let segs = &self.segs;
         self.active
             .retain(|&i| !(segs[i].t_off.is_finite() && t > segs[i].t_off + segs[i].reach_plus));
-        let mut sums = [[0.0f64; 5]; FapId::COUNT];
+        let mut sums = [Sums::default(); FapId::COUNT];
         for &i in &self.active {
             let s = &self.segs[i];
-            for ft in &s.targets {
-                let d = dominance(&ft.dominance, s.t_on, s.t_off, t);
-                if d == 0.0 {
-                    continue;
-                }
-                let e = &mut sums[ft.fap.index()];
-                if s.speech || self.opts.mode == Mode::Paper {
-                    e[0] += d * ft.target;
-                    e[1] += d;
-                    if s.bpm {
-                        e[4] += d;
-                    }
-                } else {
-                    e[2] += d * ft.target;
-                    e[3] += d;
-                }
+            for ft in s.targets.iter() {
+                let d = ft.dominance.cut_at(s.t_on, s.t_off, t);
+                sums[ft.fap.index()].add(self.opts.mode, s.kind.is_speech(), s.bpm, d, ft.target);
             }
         }
         let mut values = [0.0f64; FapId::COUNT];
         for f in &self.defined {
-            values[f.index()] = combine(self.opts.mode, f.number(), &sums[f.index()]);
+            values[f.index()] = sums[f.index()].combine(self.opts.mode, f.number());
         }
         let mut add = |fap: u8, v: f64, values: &mut [f64; FapId::COUNT]| {
             if v != 0.0
                 && let Some(f) = FapId::new(fap)
             {
                 values[f.index()] += v;
-                self.additive
-                    .entry(fap.to_string())
-                    .or_default()
-                    .push((n, v));
+                self.additive.entry(fap).or_default().push((n, v));
             }
         };
         if self.opts.blinks {
@@ -842,21 +824,40 @@ impl<'m> Generator<'m> {
         frame
     }
 
-    /// Appends to `out` every frame that no later input can change.
+    /// Appends to `out` every frame that no later input can change (after
+    /// [`Generator::end_input`]: every frame left).
     pub fn poll(&mut self, out: &mut Vec<Frame>) {
-        // Later input starts at or after the cursor (or the held syllable's start).
-        let horizon = self.cursor - self.lookahead;
-        while self.frame_time(self.next_frame) < horizon {
-            let n = self.next_frame;
-            let f = self.compute(n);
+        self.poll_max(out, usize::MAX);
+    }
+
+    /// [`Generator::poll`], at most `max` frames; returns how many were appended.
+    pub fn poll_max(&mut self, out: &mut Vec<Frame>, max: usize) -> usize {
+        let mut n = 0;
+        while n < max && self.ready(self.next_frame) {
+            let f = self.compute(self.next_frame);
             out.push(f);
             self.next_frame += 1;
+            n += 1;
+        }
+        n
+    }
+
+    /// Whether frame `n` is final.
+    fn ready(&self, n: u32) -> bool {
+        match self.total {
+            Some(total) => n < total,
+            // Later input starts at or after the cursor (or the held syllable's start).
+            None => self.frame_time(n) < self.cursor - self.lookahead,
         }
     }
 
-    /// Ends the input: places the trailing silence, closes the expression span, appends the
-    /// remaining frames to `out`, and returns the trace.
-    pub fn finish(mut self, out: &mut Vec<Frame>) -> Trace {
+    /// Ends the input: places the held syllable and the trailing silence, closes the
+    /// expression span, and fixes the frame count. Later `push` calls fail; `poll` then
+    /// returns every remaining frame. Calling it again does nothing.
+    pub fn end_input(&mut self) {
+        if self.total.is_some() {
+            return;
+        }
         self.release_held(true);
         let end = self
             .last_end
@@ -867,51 +868,63 @@ impl<'m> Generator<'m> {
             self.style_at(Style::default(), 0.0);
         }
         match self.last_end {
-            Some(last) => {
-                let t_c = last + EDGE_SILENCE_S;
-                let seg = self.segment(
-                    SegmentKind::Silence,
-                    "right",
-                    None,
-                    (t_c, t_c, end_t.max(t_c)),
-                    self.model.right_silence.targets.clone(),
-                    None,
-                );
-                self.add_seg(seg);
-            }
-            None => {
-                let seg = self.segment(
-                    SegmentKind::Silence,
-                    "left",
-                    None,
-                    (0.0, 0.0, end_t),
-                    self.model.left_silence.targets.clone(),
-                    None,
-                );
-                self.add_seg(seg);
-            }
+            Some(last) => self.silence("right", timing::right_silence(last, end_t)),
+            None => self.silence("left", (0.0, 0.0, end_t)),
         }
         if let Some((_, _, idx)) = self.span {
-            let t_off = end_t.max(self.segs[idx].t_on);
-            self.segs[idx].t_off = t_off;
-            self.segs[idx].trace.t_off = t_off;
+            let seg = &mut self.segs[idx];
+            seg.t_off = end_t.max(seg.t_on);
         }
-        while self.next_frame < frames {
-            let n = self.next_frame;
-            let f = self.compute(n);
-            out.push(f);
-            self.next_frame += 1;
-        }
+        self.total = Some(frames);
+    }
+
+    /// The trace (ends the input first if that was not done). Frames not polled yet are
+    /// computed, so that the additive part is complete, and dropped.
+    pub fn into_trace(mut self) -> Trace {
+        self.end_input();
+        let mut rest = Vec::new();
+        self.poll(&mut rest);
+        let frames = self.total.unwrap_or(0);
         Trace {
             fps: self.opts.fps,
             mode: self.opts.mode,
             epsilon: EPSILON,
             seed: self.opts.seed,
             frames,
-            duration_s: end_t,
-            segments: self.segs.into_iter().map(|s| s.trace).collect(),
+            duration_s: self.frame_time(frames.saturating_sub(1)),
+            segments: self
+                .segs
+                .iter()
+                .map(|s| s.trace(&self.syllable_names))
+                .collect(),
             marks: self.marks,
-            additive: self.additive,
+            additive: self
+                .additive
+                .into_iter()
+                .map(|(k, v)| (k.to_string(), v))
+                .collect(),
+        }
+    }
+
+    /// Ends the input, appends the remaining frames to `out`, and returns the trace.
+    pub fn finish(mut self, out: &mut Vec<Frame>) -> Trace {
+        self.end_input();
+        self.poll(out);
+        self.into_trace()
+    }
+
+    /// [`Generator::finish`] into a stream named `name`, with the trace.
+    pub fn finish_output(self, name: &str) -> Output {
+        let mut frames = Vec::new();
+        let trace = self.finish(&mut frames);
+        let header = Header::new(name, trace.fps, frames.len() as u64);
+        Output {
+            stream: Stream {
+                header,
+                frames,
+                trailing_comments: Vec::new(),
+            },
+            trace,
         }
     }
 }
@@ -925,27 +938,8 @@ pub struct Output {
     pub trace: Trace,
 }
 
-fn output(frames: Vec<Frame>, trace: Trace, name: &str) -> Output {
-    let mut header = Header::new(name, trace.fps, frames.len() as u64);
-    header.comments.push(format!(
-        " fap-gen {}: mode {}, {} segments, {:.2} s",
-        env!("CARGO_PKG_VERSION"),
-        match trace.mode {
-            Mode::Paper => "paper",
-            Mode::Layered => "layered",
-        },
-        trace.segments.len(),
-        trace.duration_s
-    ));
-    Output {
-        stream: Stream {
-            header,
-            frames,
-            trailing_comments: Vec::new(),
-        },
-        trace,
-    }
-}
+/// The stream name [`generate`] and [`generate_timed`] give.
+pub const STREAM_NAME: &str = "fap-gen";
 
 /// Generates a stream from a script, timed by the duration model.
 ///
@@ -956,12 +950,10 @@ pub fn generate(script: &Script, model: &Model, opts: GenOptions) -> Result<Outp
     for u in &script.units {
         g.push(u)?;
     }
-    let mut frames = Vec::new();
-    let trace = g.finish(&mut frames);
-    Ok(output(frames, trace, "fap-gen"))
+    Ok(g.finish_output(STREAM_NAME))
 }
 
-/// Generates a stream from externally timed syllables, all with style `style`.
+/// Generates a stream from externally timed syllables, syllable k with style `styles(k)`.
 ///
 /// # Errors
 /// As [`Generator::push_timed`].
@@ -975,20 +967,5 @@ pub fn generate_timed(
     for (k, s) in syllables.iter().enumerate() {
         g.push_timed(&s.syllable, s.start_s, s.end_s, styles(k))?;
     }
-    let mut frames = Vec::new();
-    let trace = g.finish(&mut frames);
-    Ok(output(frames, trace, "fap-gen"))
-}
-
-/// The visemes of a trace, as `(label, t_c)` (silences included as `sil`).
-pub fn viseme_times(trace: &Trace) -> Vec<(Viseme, f64)> {
-    trace
-        .segments
-        .iter()
-        .filter_map(|s| match s.kind {
-            SegmentKind::Viseme => Viseme::from_label(&s.label).map(|v| (v, s.t_c)),
-            SegmentKind::Silence => Some((Viseme::Sil, s.t_c)),
-            _ => None,
-        })
-        .collect()
+    Ok(g.finish_output(STREAM_NAME))
 }

@@ -49,18 +49,27 @@ pub enum Token<'a> {
     },
 }
 
-/// Tracks line and column while scanning.
-#[derive(Clone, Copy, Debug)]
-struct Cursor {
-    offset: usize,
-    line: u32,
-    column: u32,
+/// The position after `c`, which is at `pos`.
+pub fn step(mut pos: Pos, c: char) -> Pos {
+    pos.offset += c.len_utf8() as u64;
+    if c == '\n' {
+        pos.line += 1;
+        pos.column = 1;
+    } else {
+        pos.column += 1;
+    }
+    pos
+}
+
+/// The position after `text`, which starts at `pos`.
+pub fn advance(pos: Pos, text: &str) -> Pos {
+    text.chars().fold(pos, step)
 }
 
 /// The tokenizer: an iterator of tokens or one error (after which it stops).
 pub struct Tokenizer<'a> {
     src: &'a str,
-    at: Cursor,
+    at: Pos,
     failed: bool,
 }
 
@@ -69,35 +78,27 @@ impl<'a> Tokenizer<'a> {
     pub fn new(src: &'a str) -> Tokenizer<'a> {
         Tokenizer {
             src,
-            at: Cursor {
-                offset: 0,
-                line: 1,
-                column: 1,
-            },
+            at: Pos::new(1, 1, 0),
             failed: false,
         }
     }
 
+    fn offset(&self) -> usize {
+        self.at.offset as usize
+    }
+
     fn pos(&self) -> Pos {
-        Pos::new(self.at.line, self.at.column, self.at.offset as u64)
+        self.at
     }
 
     fn rest(&self) -> &'a str {
-        &self.src[self.at.offset..]
+        &self.src[self.offset()..]
     }
 
     /// Moves over `n` bytes (a char boundary), counting lines and columns.
     fn advance(&mut self, n: usize) {
-        let chunk = &self.src[self.at.offset..self.at.offset + n];
-        for c in chunk.chars() {
-            if c == '\n' {
-                self.at.line += 1;
-                self.at.column = 1;
-            } else {
-                self.at.column += 1;
-            }
-        }
-        self.at.offset += n;
+        let start = self.offset();
+        self.at = advance(self.at, &self.src[start..start + n]);
     }
 
     fn error(&mut self, pos: Pos, message: impl Into<String>) -> TextError {
@@ -227,7 +228,7 @@ impl<'a> Tokenizer<'a> {
             attrs.push((BARE_VALUE, self.quoted()?));
         }
         loop {
-            let before = self.at.offset;
+            let before = self.offset();
             self.skip_space();
             let pos = self.pos();
             let rest = self.rest();
@@ -255,7 +256,7 @@ impl<'a> Tokenizer<'a> {
                     format!("the tag `<{name}` is never closed (expected `>`)"),
                 ));
             }
-            if self.at.offset == before {
+            if self.offset() == before {
                 let found = describe(rest);
                 return Err(self.error(
                     pos,
@@ -287,7 +288,7 @@ impl<'a> Iterator for Tokenizer<'a> {
     type Item = Result<Token<'a>, TextError>;
 
     fn next(&mut self) -> Option<Self::Item> {
-        while !self.failed && self.at.offset < self.src.len() {
+        while !self.failed && self.offset() < self.src.len() {
             let rest = self.rest();
             if rest.starts_with('<') {
                 match self.tag() {
@@ -331,20 +332,7 @@ fn resolve(raw: &str, pos: Pos) -> Result<Cow<'_, str>, TextError> {
     let mut rest = raw;
     while let Some(i) = rest.find('&') {
         out.push_str(&rest[..i]);
-        let here = {
-            let done = raw.len() - rest.len() + i;
-            let mut p = pos;
-            p.offset += done as u64;
-            for c in raw[..done].chars() {
-                if c == '\n' {
-                    p.line += 1;
-                    p.column = 1;
-                } else {
-                    p.column += 1;
-                }
-            }
-            p
-        };
+        let here = advance(pos, &raw[..raw.len() - rest.len() + i]);
         let after = &rest[i + 1..];
         let Some(end) = after.find(';').filter(|&e| e <= 10) else {
             return Err(TextError::new(

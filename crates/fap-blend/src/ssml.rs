@@ -135,6 +135,14 @@ pub struct Script {
 }
 
 impl Script {
+    /// The style of each syllable, in order.
+    pub fn syllable_styles(&self) -> impl Iterator<Item = Style> + '_ {
+        self.units.iter().filter_map(|u| match u {
+            Unit::Syllable { style, .. } => Some(*style),
+            _ => None,
+        })
+    }
+
     /// The syllables only.
     pub fn syllables(&self) -> impl Iterator<Item = &Syllable> {
         self.units.iter().filter_map(|u| match u {
@@ -211,8 +219,8 @@ pub fn parse_with(text: &str, opts: ReadOptions, lexicon: &Lexicon) -> Result<Sc
                 Some(open) if open.name == name => {
                     let (style, _, _) = top(&stack);
                     match name {
-                        "s" => b.boundary(SENTENCE_PAUSE_S, pos, style),
-                        "p" => b.boundary(PARAGRAPH_PAUSE_S, pos, style),
+                        "s" => b.pause(SENTENCE_PAUSE_S, PauseKind::Boundary, pos, style, true),
+                        "p" => b.pause(PARAGRAPH_PAUSE_S, PauseKind::Boundary, pos, style, true),
                         _ => {}
                     }
                 }
@@ -246,10 +254,7 @@ pub fn parse_with(text: &str, opts: ReadOptions, lexicon: &Lexicon) -> Result<Sc
                         format!("elements nest deeper than {MAX_DEPTH} levels"),
                     ));
                 }
-                if let Some((k, _)) = attrs.first().filter(|(k, _)| *k == BARE_VALUE)
-                    && name != "expression"
-                {
-                    let _ = k;
+                if attrs.first().is_some_and(|(k, _)| *k == BARE_VALUE) && name != "expression" {
                     return Err(TextError::new(
                         pos,
                         format!("`<{name}=...>` is only accepted for `<expression=\"joy\">`"),
@@ -460,18 +465,13 @@ struct Builder<'l> {
 /// Characters of a text with their positions.
 fn positioned(text: &str, start: Pos) -> Vec<(char, Pos)> {
     let mut p = start;
-    let mut out = Vec::with_capacity(text.len());
-    for c in text.chars() {
-        out.push((c, p));
-        p.offset += c.len_utf8() as u64;
-        if c == '\n' {
-            p.line += 1;
-            p.column = 1;
-        } else {
-            p.column += 1;
-        }
-    }
-    out
+    text.chars()
+        .map(|c| {
+            let here = p;
+            p = crate::markup::step(p, c);
+            (c, here)
+        })
+        .collect()
 }
 
 impl Builder<'_> {
@@ -499,10 +499,6 @@ impl Builder<'_> {
             pos,
             style,
         });
-    }
-
-    fn boundary(&mut self, seconds: f64, pos: Pos, style: Style) {
-        self.pause(seconds, PauseKind::Boundary, pos, style, true);
     }
 
     fn syllable(&mut self, syllable: Syllable, text: String, pos: Pos, style: Style) {
@@ -688,13 +684,7 @@ mod tests {
     }
 
     fn expressions(s: &Script) -> Vec<u8> {
-        s.units
-            .iter()
-            .filter_map(|u| match u {
-                Unit::Syllable { style, .. } => Some(style.expression),
-                _ => None,
-            })
-            .collect()
+        s.syllable_styles().map(|st| st.expression).collect()
     }
 
     #[test]

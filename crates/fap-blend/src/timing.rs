@@ -238,36 +238,60 @@ pub fn syllable_events(
     }
 }
 
+/// A silence segment: plateau start, target time, plateau end (seconds).
+pub type SilenceSpan = (f64, f64, f64);
+
+/// The left silence before a first syllable starting at `start_s`: t_c is
+/// [`EDGE_SILENCE_S`] before it (not before 0), its plateau runs from 0 to t_c.
+pub fn left_silence(start_s: f64) -> SilenceSpan {
+    let t_c = (start_s - EDGE_SILENCE_S).max(0.0);
+    (0.0, t_c, t_c)
+}
+
+/// The silence in a pause from `prev_end_s` to `next_start_s`, if it lasts at least
+/// [`MIN_PAUSE_S`]: t_c in its middle, plateau from [`EDGE_SILENCE_S`] after the pause starts
+/// to as much before it ends.
+pub fn pause_silence(prev_end_s: f64, next_start_s: f64) -> Option<SilenceSpan> {
+    let gap = next_start_s - prev_end_s;
+    (gap >= MIN_PAUSE_S).then(|| {
+        let t_c = prev_end_s + gap / 2.0;
+        (
+            (prev_end_s + EDGE_SILENCE_S).min(t_c),
+            t_c,
+            (next_start_s - EDGE_SILENCE_S).max(t_c),
+        )
+    })
+}
+
+/// The right silence after a last syllable ending at `end_s`: t_c [`EDGE_SILENCE_S`] after
+/// it, plateau to `stream_end_s`.
+pub fn right_silence(end_s: f64, stream_end_s: f64) -> SilenceSpan {
+    let t_c = end_s + EDGE_SILENCE_S;
+    (t_c, t_c, stream_end_s.max(t_c))
+}
+
 /// Places the visemes of timed syllables (see the module documentation).
 pub fn viseme_events(syllables: &[TimedSyllable]) -> Vec<VisemeEvent> {
     let mut out = Vec::new();
     let Some(first) = syllables.first() else {
         return out;
     };
-    out.push(VisemeEvent {
+    let silence = |t_c: f64| VisemeEvent {
         viseme: Viseme::Sil,
-        t_c: (first.start_s - EDGE_SILENCE_S).max(0.0),
+        t_c,
         syllable: None,
-    });
+    };
+    out.push(silence(left_silence(first.start_s).1));
     for (k, s) in syllables.iter().enumerate() {
-        if k > 0 {
-            let gap = s.start_s - syllables[k - 1].end_s;
-            if gap >= MIN_PAUSE_S {
-                out.push(VisemeEvent {
-                    viseme: Viseme::Sil,
-                    t_c: syllables[k - 1].end_s + gap / 2.0,
-                    syllable: None,
-                });
-            }
+        if k > 0
+            && let Some((_, t_c, _)) = pause_silence(syllables[k - 1].end_s, s.start_s)
+        {
+            out.push(silence(t_c));
         }
         syllable_events(&s.syllable, s.start_s, s.end_s, Some(k), &mut out);
     }
     if let Some(last) = syllables.last() {
-        out.push(VisemeEvent {
-            viseme: Viseme::Sil,
-            t_c: last.end_s + EDGE_SILENCE_S,
-            syllable: None,
-        });
+        out.push(silence(right_silence(last.end_s, last.end_s).1));
     }
     out
 }

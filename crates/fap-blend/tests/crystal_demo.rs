@@ -5,14 +5,20 @@ use std::path::Path;
 
 use fap_blend::timing::{parse_crystal, viseme_events};
 
-#[test]
-fn the_crystal_demo_timing_places_every_viseme_inside_its_syllable() {
+/// The demo timing file's text, or `None` (with a note) when ../shared is absent.
+fn demo_timing() -> Option<String> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../../shared/third_party/crystal-ttvs/Demo/demoPutonghua.txt");
-    let Ok(text) = std::fs::read_to_string(&path) else {
+    let text = std::fs::read_to_string(&path).ok();
+    if text.is_none() {
         eprintln!("note: {} is absent; skipping", path.display());
-        return;
-    };
+    }
+    text
+}
+
+#[test]
+fn the_crystal_demo_timing_places_every_viseme_inside_its_syllable() {
+    let Some(text) = demo_timing() else { return };
     let syllables = parse_crystal(&text).expect("valid timing file");
     let spelled: Vec<String> = syllables.iter().map(|s| s.syllable.to_string()).collect();
     assert_eq!(
@@ -47,12 +53,7 @@ fn the_crystal_demo_timing_drives_a_stream_whose_targets_fall_on_it() {
     use fap_blend::generate::{GenOptions, SegmentKind, generate_timed};
     use fap_blend::model::Model;
     use fap_blend::ssml::Style;
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/third_party/crystal-ttvs/Demo/demoPutonghua.txt");
-    let Ok(text) = std::fs::read_to_string(&path) else {
-        eprintln!("note: {} is absent; skipping", path.display());
-        return;
-    };
+    let Some(text) = demo_timing() else { return };
     let syllables = parse_crystal(&text).expect("valid timing file");
     let model = Model::default_model();
     let out = generate_timed(
