@@ -176,43 +176,102 @@ impl Plan {
         out: &mut impl Write,
         report: &mut Report,
     ) -> anyhow::Result<()> {
-        match self.target {
-            Target::Json => {
-                fap::json::to_writer(out, stream)?;
-            }
-            Target::Csv => {
-                let mut w = fap::csv::CsvWriter::new(out, stream.header.fps)?;
-                for f in &stream.frames {
-                    w.write_frame(f)?;
+        let values = match self.values {
+            ValuesArg::Int => ValueFormat::Integer,
+            ValuesArg::Exact => ValueFormat::Shortest,
+            ValuesArg::Auto if stream.is_integral() => ValueFormat::Integer,
+            ValuesArg::Auto => {
+                if self.target.dialect().is_some() {
+                    report.wrote_fractions = true;
                 }
-                w.finish()?;
+                ValueFormat::Shortest
             }
-            fap_target => {
-                let dialect = fap_target.dialect().unwrap_or_default();
-                let values = match self.values {
-                    ValuesArg::Int => ValueFormat::Integer,
-                    ValuesArg::Exact => ValueFormat::Shortest,
-                    ValuesArg::Auto if stream.is_integral() => ValueFormat::Integer,
-                    ValuesArg::Auto => {
-                        report.wrote_fractions = true;
-                        ValueFormat::Shortest
-                    }
-                };
-                let mut opts = WriteOptions::default()
-                    .dialect(dialect)
-                    .values(values)
-                    .comments(self.comments)
-                    .drop_high_level(self.drop_high_level);
-                if fap_target == Target::XfaceExact {
-                    opts = opts.line_ending(LineEnding::CrLf).trailing_space(true);
-                }
-                if fap_target == Target::Greta {
-                    opts = opts.trailing_space(true);
-                }
-                fap::write(out, stream, &opts)?;
-            }
+        };
+        let opts = fap_write_options(self.target)
+            .values(values)
+            .comments(self.comments)
+            .drop_high_level(self.drop_high_level);
+        let mut sink = FrameSink::new(self.target, out, &stream.header, opts)?;
+        for f in &stream.frames {
+            sink.write_frame(f)?;
+        }
+        sink.finish(&stream.trailing_comments)?;
+        Ok(())
+    }
+}
+
+/// The .fap writer options for a target: its dialect, and the line layout of
+/// `xface-exact` (CRLF, trailing spaces) and Greta (trailing spaces).
+pub fn fap_write_options(target: Target) -> WriteOptions {
+    let mut opts = WriteOptions::default().dialect(target.dialect().unwrap_or_default());
+    if target == Target::XfaceExact {
+        opts = opts.line_ending(LineEnding::CrLf).trailing_space(true);
+    }
+    if target == Target::Greta {
+        opts = opts.trailing_space(true);
+    }
+    opts
+}
+
+/// Writes frames one at a time in any target form, so that a stream never has to be held
+/// whole in memory.
+pub enum FrameSink<W: Write> {
+    /// A .fap dialect; `bool`: write trailing comments.
+    Fap(fap::Writer<W>, bool),
+    /// JSON.
+    Json(fap::json::JsonWriter<W>),
+    /// CSV.
+    Csv(fap::csv::CsvWriter<W>),
+}
+
+impl<W: Write> FrameSink<W> {
+    /// Starts writing a stream with `header` in `target` form; `opts` apply to .fap targets.
+    ///
+    /// # Errors
+    /// The header cannot be written.
+    pub fn new(
+        target: Target,
+        out: W,
+        header: &fap::Header,
+        opts: WriteOptions,
+    ) -> anyhow::Result<Self> {
+        Ok(match target {
+            Target::Json => FrameSink::Json(fap::json::JsonWriter::new(out, header)?),
+            Target::Csv => FrameSink::Csv(fap::csv::CsvWriter::new(out, header.fps)?),
+            _ => FrameSink::Fap(fap::Writer::new(out, header, opts)?, opts.comments),
+        })
+    }
+
+    /// Writes one frame.
+    ///
+    /// # Errors
+    /// The frame cannot be written in this form, or writing fails.
+    pub fn write_frame(&mut self, frame: &fap::Frame) -> anyhow::Result<()> {
+        match self {
+            FrameSink::Fap(w, _) => w.write_frame(frame)?,
+            FrameSink::Json(w) => w.write_frame(frame)?,
+            FrameSink::Csv(w) => w.write_frame(frame)?,
         }
         Ok(())
+    }
+
+    /// Ends the stream (with `trailing_comments` where the form keeps them).
+    ///
+    /// # Errors
+    /// Writing fails.
+    pub fn finish(self, trailing_comments: &[String]) -> anyhow::Result<W> {
+        Ok(match self {
+            FrameSink::Fap(mut w, comments) => {
+                if comments {
+                    for c in trailing_comments {
+                        w.comment(c)?;
+                    }
+                }
+                w.finish()?
+            }
+            FrameSink::Json(w) => w.finish(trailing_comments)?,
+            FrameSink::Csv(w) => w.finish()?,
+        })
     }
 }
 

@@ -8,6 +8,8 @@ use std::process::{Command, Stdio};
 use anyhow::Context;
 use tiny_skia::Pixmap;
 
+use crate::output::Output;
+
 /// Output kinds, by extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
@@ -70,18 +72,21 @@ pub fn png(p: &Pixmap) -> anyhow::Result<Vec<u8>> {
     p.encode_png().context("cannot encode the PNG")
 }
 
-/// Streams frames into an animated file.
-pub enum Animation {
-    /// GIF encoder.
-    Gif(Box<gif::Encoder<Vec<u8>>>, u16),
-    /// APNG: frames kept until the count is known.
-    Apng(Vec<Vec<u8>>, u32, u32, f64),
-    /// Y4M bytes.
-    Y4m(Vec<u8>),
-    /// ffmpeg reading raw RGB on its standard input.
-    Mp4(std::process::Child, PathBuf),
-    /// A folder and the next frame number.
-    Dir(PathBuf, u32),
+/// Streams frames into an animated output. In-file kinds (GIF, APNG, Y4M) write into the
+/// caller's [`Output`] (a temporary file, renamed into place on commit); MP4 goes through
+/// ffmpeg into a registered temporary file; a folder is filled as a temporary folder and
+/// renamed into place at the end. Nothing half-written is ever left under the target name.
+pub enum Animation<'a> {
+    /// GIF encoder and frame delay (1/100 s).
+    Gif(Box<gif::Encoder<&'a mut Output>>, u16),
+    /// APNG writer (the frame count is declared up front).
+    Apng(png::Writer<&'a mut Output>),
+    /// Y4M.
+    Y4m(&'a mut Output),
+    /// ffmpeg reading raw RGB on its standard input, its temporary output, the target.
+    Mp4(std::process::Child, PathBuf, PathBuf),
+    /// The temporary folder, the target folder, the next frame number.
+    Dir(tempfile::TempDir, PathBuf, u32),
 }
 
 /// Whether `ffmpeg` can be run.
@@ -94,35 +99,66 @@ pub fn have_ffmpeg() -> bool {
         .is_ok_and(|s| s.success())
 }
 
-impl Animation {
-    /// Starts an animation of `width × height` frames at `fps`. For MP4, `out` is the
-    /// final file (ffmpeg writes a temporary beside it) and `audio` is muxed in.
+/// The folder a path's temporary siblings go in.
+fn parent_of(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+impl<'a> Animation<'a> {
+    /// Starts an animation of `frames` frames of `width × height` at `fps` into `target`.
+    /// `out` is where the in-file kinds write (required for them); `audio` is muxed into MP4.
     ///
     /// # Errors
-    /// ffmpeg is missing (MP4), the folder cannot be created (Dir).
+    /// ffmpeg is missing (MP4); the target folder exists and is not empty, or a temporary
+    /// folder cannot be made (Dir); a size the format cannot hold; `out` missing.
     pub fn start(
         kind: Kind,
-        width: u32,
-        height: u32,
+        (width, height): (u32, u32),
         fps: f64,
-        out: &Path,
+        frames: u32,
+        target: &Path,
+        out: Option<&'a mut Output>,
         audio: Option<&Path>,
-    ) -> anyhow::Result<Animation> {
+    ) -> anyhow::Result<Animation<'a>> {
+        let need_out = |out: Option<&'a mut Output>| {
+            out.ok_or_else(|| anyhow::anyhow!("internal: no output for {}", target.display()))
+        };
         Ok(match kind {
-            Kind::Gif | Kind::Png => {
+            Kind::Png => anyhow::bail!("a .png holds one image, not an animation"),
+            Kind::Gif => {
                 let w = u16::try_from(width).context("GIF frames are at most 65535 pixels wide")?;
                 let h =
                     u16::try_from(height).context("GIF frames are at most 65535 pixels high")?;
-                let mut enc = gif::Encoder::new(Vec::new(), w, h, &[]).context("GIF")?;
+                let mut enc = gif::Encoder::new(need_out(out)?, w, h, &[]).context("GIF")?;
                 enc.set_repeat(gif::Repeat::Infinite).context("GIF")?;
                 let delay = (100.0 / fps).round().clamp(1.0, 65535.0) as u16;
                 Animation::Gif(Box::new(enc), delay)
             }
-            Kind::Apng => Animation::Apng(Vec::new(), width, height, fps),
-            Kind::Y4m => {
+            Kind::Apng => {
+                let mut enc = png::Encoder::new(need_out(out)?, width, height);
+                enc.set_color(png::ColorType::Rgb);
+                enc.set_depth(png::BitDepth::Eight);
+                enc.set_animated(frames.max(1), 0).context("APNG")?;
                 let (num, den) = fps_fraction(fps);
-                let head = format!("YUV4MPEG2 W{width} H{height} F{num}:{den} Ip A1:1 C444\n");
-                Animation::Y4m(head.into_bytes())
+                enc.set_frame_delay(
+                    den.min(u32::from(u16::MAX)) as u16,
+                    num.min(u32::from(u16::MAX)) as u16,
+                )
+                .context("APNG")?;
+                Animation::Apng(enc.write_header().context("APNG")?)
+            }
+            Kind::Y4m => {
+                let out = need_out(out)?;
+                let (num, den) = fps_fraction(fps);
+                writeln!(
+                    out,
+                    "YUV4MPEG2 W{width} H{height} F{num}:{den} Ip A1:1 C444"
+                )
+                .context("Y4M")?;
+                Animation::Y4m(out)
             }
             Kind::Mp4 => {
                 if !have_ffmpeg() {
@@ -130,7 +166,15 @@ impl Animation {
                         "MP4 output needs ffmpeg, which is not installed (Debian: apt-get install ffmpeg); .gif, .apng, .y4m and PNG folders need nothing"
                     );
                 }
-                let temp = out.with_extension("partial.mp4");
+                let temp = tempfile::Builder::new()
+                    .prefix(".fap-partial-")
+                    .suffix(".mp4")
+                    .tempfile_in(parent_of(target))
+                    .context("cannot create a temporary file beside the output")?
+                    .into_temp_path()
+                    .keep()
+                    .context("cannot keep the temporary file")?;
+                crate::signals::register(&temp);
                 let mut cmd = Command::new("ffmpeg");
                 cmd.args([
                     "-loglevel",
@@ -152,18 +196,42 @@ impl Animation {
                     cmd.args(["-c:a", "aac", "-shortest"]);
                 }
                 cmd.args(["-f", "mp4"]).arg(&temp);
-                let child = cmd
+                let child = match cmd
                     .stdin(Stdio::piped())
                     .stdout(Stdio::null())
                     .stderr(Stdio::inherit())
                     .spawn()
-                    .context("cannot start ffmpeg")?;
-                Animation::Mp4(child, temp)
+                {
+                    Ok(c) => c,
+                    Err(e) => {
+                        let _ = std::fs::remove_file(&temp);
+                        crate::signals::unregister(&temp);
+                        return Err(anyhow::Error::from(e).context("cannot start ffmpeg"));
+                    }
+                };
+                Animation::Mp4(child, temp, target.to_path_buf())
             }
             Kind::Dir => {
-                std::fs::create_dir_all(out)
-                    .with_context(|| format!("cannot create the folder {}", out.display()))?;
-                Animation::Dir(out.to_path_buf(), 0)
+                if target.exists()
+                    && (!target.is_dir()
+                        || std::fs::read_dir(target)
+                            .with_context(|| format!("cannot read {}", target.display()))?
+                            .next()
+                            .is_some())
+                {
+                    anyhow::bail!(
+                        "{} exists and is not an empty folder; frames go into a new or empty folder",
+                        target.display()
+                    );
+                }
+                let dir = tempfile::Builder::new()
+                    .prefix(".fap-partial-")
+                    .tempdir_in(parent_of(target))
+                    .with_context(|| {
+                        format!("cannot create a folder beside {}", target.display())
+                    })?;
+                crate::signals::register(dir.path());
+                Animation::Dir(dir, target.to_path_buf(), 0)
             }
         })
     }
@@ -189,18 +257,13 @@ impl Animation {
                 enc.write_frame(&frame)
                     .context("cannot encode a GIF frame")?;
             }
-            Animation::Apng(frames, ..) => frames.push(rgb(p)),
+            Animation::Apng(w) => w.write_image_data(&rgb(p)).context("APNG frame")?,
             Animation::Y4m(out) => {
-                out.extend_from_slice(b"FRAME\n");
                 let px = rgb(p);
                 let n = px.len() / 3;
                 let mut planes = vec![0u8; n * 3];
-                for i in 0..n {
-                    let (r, g, b) = (
-                        f32::from(px[3 * i]),
-                        f32::from(px[3 * i + 1]),
-                        f32::from(px[3 * i + 2]),
-                    );
+                for (i, c) in px.chunks_exact(3).enumerate() {
+                    let (r, g, b) = (f32::from(c[0]), f32::from(c[1]), f32::from(c[2]));
                     // BT.601 limited range.
                     let y = 16.0 + 0.257 * r + 0.504 * g + 0.098 * b;
                     let u = 128.0 - 0.148 * r - 0.291 * g + 0.439 * b;
@@ -209,9 +272,10 @@ impl Animation {
                     planes[n + i] = u.round().clamp(0.0, 255.0) as u8;
                     planes[2 * n + i] = v.round().clamp(0.0, 255.0) as u8;
                 }
-                out.extend_from_slice(&planes);
+                out.write_all(b"FRAME\n").context("Y4M")?;
+                out.write_all(&planes).context("Y4M")?;
             }
-            Animation::Mp4(child, _) => {
+            Animation::Mp4(child, ..) => {
                 let stdin = child
                     .stdin
                     .as_mut()
@@ -220,67 +284,72 @@ impl Animation {
                     .write_all(&rgb(p))
                     .context("ffmpeg stopped reading frames")?;
             }
-            Animation::Dir(dir, n) => {
-                let path = dir.join(format!("frame_{n:05}.png"));
-                crate::output::write_atomic(&path, &png(p)?)?;
+            Animation::Dir(dir, _, n) => {
+                let path = dir.path().join(format!("frame_{n:05}.png"));
+                std::fs::write(&path, png(p)?)
+                    .with_context(|| format!("cannot write {}", path.display()))?;
                 *n += 1;
             }
         }
         Ok(())
     }
 
-    /// Finishes the file; returns its bytes for in-memory kinds (written atomically by
-    /// the caller), `None` for MP4 and folders (already in place).
+    /// Finishes: ends the in-file formats (the caller then commits its [`Output`]), waits
+    /// for ffmpeg and renames its file into place, or renames the folder into place.
     ///
     /// # Errors
-    /// Encoding fails or ffmpeg fails.
-    pub fn finish(self, target: &Path) -> anyhow::Result<Option<Vec<u8>>> {
+    /// Encoding fails, ffmpeg fails, or the rename fails.
+    pub fn finish(self) -> anyhow::Result<()> {
         match self {
-            Animation::Gif(enc, _) => Ok(Some(enc.into_inner().context("GIF")?)),
-            Animation::Apng(frames, w, h, fps) => {
-                let mut out = Vec::new();
-                {
-                    let mut enc = png::Encoder::new(&mut out, w, h);
-                    enc.set_color(png::ColorType::Rgb);
-                    enc.set_depth(png::BitDepth::Eight);
-                    enc.set_animated(frames.len().max(1) as u32, 0)
-                        .context("APNG")?;
-                    let (num, den) = fps_fraction(fps);
-                    enc.set_frame_delay(
-                        den.min(u16::MAX as u32) as u16,
-                        num.min(u16::MAX as u32) as u16,
-                    )
-                    .context("APNG")?;
-                    let mut writer = enc.write_header().context("APNG")?;
-                    for f in &frames {
-                        writer.write_image_data(f).context("APNG frame")?;
-                    }
-                    writer.finish().context("APNG")?;
-                }
-                Ok(Some(out))
+            Animation::Gif(enc, _) => {
+                enc.into_inner().context("GIF")?;
             }
-            Animation::Y4m(bytes) => Ok(Some(bytes)),
-            Animation::Mp4(mut child, temp) => {
+            Animation::Apng(w) => w.finish().context("APNG")?,
+            Animation::Y4m(_) => {}
+            Animation::Mp4(mut child, temp, target) => {
                 drop(child.stdin.take());
-                let status = child.wait().context("ffmpeg")?;
-                if !status.success() {
+                let done = match child.wait() {
+                    Ok(s) if s.success() => std::fs::rename(&temp, &target)
+                        .with_context(|| format!("cannot write {}", target.display())),
+                    Ok(s) => Err(anyhow::anyhow!("ffmpeg failed ({s})")),
+                    Err(e) => Err(anyhow::Error::from(e).context("ffmpeg")),
+                };
+                if done.is_err() {
                     let _ = std::fs::remove_file(&temp);
-                    anyhow::bail!("ffmpeg failed ({status})");
                 }
-                std::fs::rename(&temp, target)
-                    .with_context(|| format!("cannot write {}", target.display()))?;
-                Ok(None)
+                crate::signals::unregister(&temp);
+                done?;
             }
-            Animation::Dir(..) => Ok(None),
+            Animation::Dir(dir, target, _) => {
+                crate::signals::unregister(dir.path());
+                if target.is_dir() {
+                    // Checked empty at the start.
+                    std::fs::remove_dir(&target)
+                        .with_context(|| format!("cannot replace {}", target.display()))?;
+                }
+                let path = dir.keep();
+                if let Err(e) = std::fs::rename(&path, &target) {
+                    let _ = std::fs::remove_dir_all(&path);
+                    return Err(anyhow::Error::from(e)
+                        .context(format!("cannot write {}", target.display())));
+                }
+            }
         }
+        Ok(())
     }
 
-    /// Abandons the animation, removing anything half-written.
+    /// Abandons the animation, removing anything half-written (the caller drops its
+    /// [`Output`], which removes the in-file kinds' temporary file).
     pub fn abort(self) {
-        if let Animation::Mp4(mut child, temp) = self {
-            let _ = child.kill();
-            let _ = child.wait();
-            let _ = std::fs::remove_file(temp);
+        match self {
+            Animation::Mp4(mut child, temp, _) => {
+                let _ = child.kill();
+                let _ = child.wait();
+                let _ = std::fs::remove_file(&temp);
+                crate::signals::unregister(&temp);
+            }
+            Animation::Dir(dir, ..) => crate::signals::unregister(dir.path()),
+            _ => {}
         }
     }
 }

@@ -28,3 +28,43 @@ pub fn is_broken_pipe(err: &anyhow::Error) -> bool {
                 .is_some_and(|e| matches!(e, fap_format::fap::Error::Io(io) if io.kind() == std::io::ErrorKind::BrokenPipe))
     })
 }
+
+/// Why a program failed: the content (exit 1) or usage and I/O (exit 2).
+#[derive(Debug)]
+pub enum Failure {
+    /// Invalid content: exit 1.
+    Invalid(anyhow::Error),
+    /// A usage or I/O error: exit 2.
+    Io(anyhow::Error),
+}
+
+impl Failure {
+    /// A usage or I/O failure with `message`.
+    pub fn io(message: impl std::fmt::Display) -> Failure {
+        Failure::Io(anyhow::anyhow!("{message}"))
+    }
+
+    /// An invalid-content failure with `message`.
+    pub fn invalid(message: impl std::fmt::Display) -> Failure {
+        Failure::Invalid(anyhow::anyhow!("{message}"))
+    }
+}
+
+/// The body of every program's `main`: installs the interrupt handler
+/// ([`crate::signals::install`]), runs `run`, prints a failure as `program: message`, and
+/// turns the outcome into the documented exit status (a closed output pipe is success).
+pub fn run_main(program: &str, run: impl FnOnce() -> Result<u8, Failure>) -> ExitCode {
+    crate::signals::install();
+    match run() {
+        Ok(c) => code(c),
+        Err(Failure::Io(e) | Failure::Invalid(e)) if is_broken_pipe(&e) => code(OK),
+        Err(Failure::Invalid(e)) => {
+            eprintln!("{program}: {e:#}");
+            code(INVALID)
+        }
+        Err(Failure::Io(e)) => {
+            eprintln!("{program}: {e:#}");
+            code(USAGE_OR_IO)
+        }
+    }
+}

@@ -51,3 +51,16 @@ pub fn read_limited(input: &mut Input, max: u64) -> io::Result<Vec<u8>> {
     }
     Ok(buf)
 }
+
+/// Opens `path` (or standard input for `-`) and reads it whole, up to `max` bytes: its
+/// display name and bytes.
+///
+/// # Errors
+/// Opening or reading fails, or the input is larger than `max`; the message names the input.
+pub fn read_all(path: &Path, max: u64) -> anyhow::Result<(String, Vec<u8>)> {
+    let mut input =
+        open(path).map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", path.display()))?;
+    let bytes = read_limited(&mut input, max)
+        .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", input.name))?;
+    Ok((input.name, bytes))
+}

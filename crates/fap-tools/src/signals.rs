@@ -27,11 +27,15 @@ pub fn clean_up() {
         Err(p) => std::mem::take(&mut *p.into_inner()),
     };
     for f in files {
-        let _ = std::fs::remove_file(f);
+        if f.is_dir() {
+            let _ = std::fs::remove_dir_all(f);
+        } else {
+            let _ = std::fs::remove_file(f);
+        }
     }
 }
 
-/// Registers a temporary file to remove on interrupt.
+/// Registers a temporary file (or folder) to remove on interrupt.
 pub fn register(path: &Path) {
     if let Ok(mut g) = PENDING.lock() {
         g.push(path.to_path_buf());

@@ -52,8 +52,6 @@ pub struct Look {
     pub background: [u8; 3],
     /// Apply the standard's fill rules before deforming.
     pub fill: bool,
-    /// Lip falloff.
-    pub falloff: Falloff,
 }
 
 /// A face ready to render frames.
@@ -63,7 +61,9 @@ pub struct Scene {
     /// Bounds used to frame every view the same way.
     bounds: ([f32; 3], [f32; 3]),
     positions: Vec<[f32; 3]>,
-    /// Frames whose deformed positions had a non-finite value (replaced by rest).
+    /// Kept between frames (its depth buffer and image are reused).
+    renderer: Option<Renderer>,
+    /// Vertex positions that came out non-finite (huge FAP values) and were drawn at rest.
     pub bad_vertices: usize,
 }
 
@@ -95,6 +95,7 @@ impl Scene {
             deformer,
             bounds,
             positions: Vec::new(),
+            renderer: None,
             bad_vertices: 0,
         })
     }
@@ -126,7 +127,14 @@ impl Scene {
             fill::left_right(&mut frame);
             fill::inner_outer(&mut frame, FillRules::Standard);
         }
-        let mut r = Renderer::new(look.width, look.height)?;
+        let reuse = self
+            .renderer
+            .take()
+            .filter(|r| r.pixmap().width() == look.width && r.pixmap().height() == look.height);
+        let mut r = match reuse {
+            Some(r) => r,
+            None => Renderer::new(look.width, look.height)?,
+        };
         r.clear(look.background);
         let view = Self::view(look, t);
         // The image is a little taller than the face cube when it is not square.
@@ -148,6 +156,7 @@ impl Scene {
             }
         }
         let mut pixmap = r.pixmap().clone();
+        self.renderer = Some(r);
         for o in &look.overlays {
             match o {
                 OverlayArg::Zones => self.draw_zones(&mut pixmap, &drawn, &proj),

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::Parser;
 use fap_tools::cli::{DialectArg, parse_frame_range};
 use fap_tools::convert::{FillArg, Plan, Target, ValuesArg, read_input};
+use fap_tools::exit::Failure;
 use fap_tools::output::Output;
 use fap_tools::{convert, exit, input};
 
@@ -111,12 +112,6 @@ fn parse_fps(text: &str) -> Result<f64, String> {
 /// The largest input read into memory.
 const MAX_INPUT_BYTES: u64 = 1 << 30;
 
-enum Failure {
-    Invalid(anyhow::Error),
-    /// I/O errors and flags that do not apply to the input: exit 2.
-    Io(anyhow::Error),
-}
-
 /// The stream-only flags given on the command line, by name.
 fn stream_flags(cli: &Cli) -> Vec<&'static str> {
     let given = [
@@ -153,23 +148,20 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         comments: cli.comments,
         retarget: None,
     };
-    let mut opened = input::open(&cli.input)
-        .map_err(|e| Failure::Io(anyhow::anyhow!("{}: cannot read: {e}", cli.input.display())))?;
-    let bytes = input::read_limited(&mut opened, MAX_INPUT_BYTES)
-        .map_err(|e| Failure::Io(anyhow::anyhow!("{}: cannot read: {e}", opened.name)))?;
+    let (name, bytes) = input::read_all(&cli.input, MAX_INPUT_BYTES).map_err(Failure::Io)?;
     if convert::looks_like_xml(&bytes) {
         if let [first, ..] = stream_flags(cli).as_slice() {
             return Err(Failure::Io(anyhow::anyhow!(
                 "{first} applies to FAP streams, but {} is a face definition (.fdp)",
-                opened.name
+                name
             )));
         }
-        return run_fdp(cli, &opened.name, &bytes);
+        return run_fdp(cli, &name, &bytes);
     }
     if cli.canonical {
         return Err(Failure::Io(anyhow::anyhow!(
             "--canonical applies to face definitions (.fdp), but {} is a FAP stream",
-            opened.name
+            name
         )));
     }
     let retarget = match (&cli.scale_from, &cli.scale_to) {
@@ -181,9 +173,9 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         if e.downcast_ref::<fap_format::fap::Error>()
             .is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_)))
         {
-            Failure::Io(anyhow::anyhow!("{}: {e}", opened.name))
+            Failure::Io(anyhow::anyhow!("{}: {e}", name))
         } else {
-            Failure::Invalid(anyhow::anyhow!("{}:{e}", opened.name))
+            Failure::Invalid(anyhow::anyhow!("{}:{e}", name))
         }
     })?;
     let mut report = plan.edit(&mut stream);
@@ -249,20 +241,7 @@ fn run_fdp(cli: &Cli, name: &str, bytes: &[u8]) -> Result<(), Failure> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match run(&cli) {
-        Ok(()) => exit::code(exit::OK),
-        Err(Failure::Io(e)) | Err(Failure::Invalid(e)) if exit::is_broken_pipe(&e) => {
-            exit::code(exit::OK)
-        }
-        Err(Failure::Invalid(e)) => {
-            eprintln!("fap-convert: {e:#}");
-            exit::code(exit::INVALID)
-        }
-        Err(Failure::Io(e)) => {
-            eprintln!("fap-convert: {e:#}");
-            exit::code(exit::USAGE_OR_IO)
-        }
-    }
+    exit::run_main("fap-convert", || run(&cli).map(|()| exit::OK))
 }
 
 #[cfg(test)]

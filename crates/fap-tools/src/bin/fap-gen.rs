@@ -6,11 +6,13 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, ValueEnum};
-use fap_blend::generate::{GenOptions, Generator, Mode, Output as GenOutput};
+use fap_blend::generate::{GenOptions, Generator, Mode, STREAM_NAME};
 use fap_blend::model::Model;
-use fap_blend::ssml::{self, ReadOptions, Style, Unit};
+use fap_blend::ssml::{self, ReadOptions, Script, Style};
 use fap_blend::text_encoding::{self, TextEncoding};
 use fap_blend::timing;
+use fap_tools::convert::{FrameSink, Target, fap_write_options};
+use fap_tools::exit::Failure;
 use fap_tools::output::{Output, write_atomic};
 use fap_tools::{exit, input};
 
@@ -118,24 +120,83 @@ fn parse_encoding(s: &str) -> Result<TextEncoding, String> {
         .ok_or_else(|| format!("`{s}` is not one of auto, utf-8, utf-16le, utf-16be, gb18030, gbk"))
 }
 
-enum Failure {
-    Invalid(anyhow::Error),
-    Io(anyhow::Error),
-}
-
-fn io(e: anyhow::Error) -> Failure {
-    Failure::Io(e)
-}
-
 /// Longest text or timing input read, bytes.
 const MAX_INPUT_BYTES: u64 = 16 << 20;
 
-fn read(path: &Path) -> Result<(String, Vec<u8>), Failure> {
-    let mut opened = input::open(path)
-        .map_err(|e| io(anyhow::anyhow!("{}: cannot read: {e}", path.display())))?;
-    let bytes = input::read_limited(&mut opened, MAX_INPUT_BYTES)
-        .map_err(|e| io(anyhow::anyhow!("{}: cannot read: {e}", opened.name)))?;
-    Ok((opened.name, bytes))
+/// Frames computed and written at a time: the stream is never held whole in memory.
+const CHUNK_FRAMES: usize = 256;
+
+fn read_utf8(path: &Path, what: &str) -> Result<(String, String), Failure> {
+    let (name, bytes) = input::read_all(path, MAX_INPUT_BYTES).map_err(Failure::Io)?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        Failure::invalid(format!(
+            "{name}: the {what} is not UTF-8 (at byte {})",
+            e.utf8_error().valid_up_to()
+        ))
+    })?;
+    Ok((name, text))
+}
+
+fn load_model(path: Option<&Path>) -> Result<Model, Failure> {
+    let Some(p) = path else {
+        return Ok(Model::default_model());
+    };
+    let (name, text) = read_utf8(p, "model")?;
+    Model::parse(&text).map_err(|e| {
+        let at = match (e.line, e.column) {
+            (Some(l), Some(c)) => format!("{l}:{c}: "),
+            _ => String::new(),
+        };
+        Failure::invalid(format!("{name}:{at}{e}"))
+    })
+}
+
+/// Feeds the generator: the timing file's syllables (with the text's styles, when there
+/// is a text), or the text's units. Returns the number of syllables.
+fn feed(
+    cli: &Cli,
+    g: &mut Generator<'_>,
+    script: Option<&(String, Script)>,
+) -> Result<usize, Failure> {
+    let Some(p) = &cli.timing else {
+        let (name, s) = script.ok_or_else(|| Failure::io("no text"))?;
+        for u in &s.units {
+            g.push(u)
+                .map_err(|e| Failure::invalid(format!("{name}:{}: {e}", u.pos())))?;
+        }
+        return Ok(s.syllables().count());
+    };
+    let (name, text) = read_utf8(p, "timing file")?;
+    let tsv = match cli.timing_format {
+        Some(TimingFormat::Tsv) => true,
+        Some(TimingFormat::Crystal) => false,
+        None => p.extension().is_some_and(|e| e.eq_ignore_ascii_case("tsv")),
+    };
+    let timed = if tsv {
+        timing::parse_tsv(&text)
+    } else {
+        timing::parse_crystal(&text)
+    }
+    .map_err(|e| Failure::invalid(format!("{name}:{e}")))?;
+    let styles: Vec<Style> = match script {
+        Some((tname, s)) => {
+            let st: Vec<Style> = s.syllable_styles().collect();
+            if st.len() != timed.len() {
+                return Err(Failure::invalid(format!(
+                    "{tname} has {} syllables but {name} times {}; they must match",
+                    st.len(),
+                    timed.len()
+                )));
+            }
+            st
+        }
+        None => vec![Style::default(); timed.len()],
+    };
+    for (s, style) in timed.iter().zip(styles) {
+        g.push_timed(&s.syllable, s.start_s, s.end_s, style)
+            .map_err(|e| Failure::invalid(format!("{name}:{}:1: {e}", s.line)))?;
+    }
+    Ok(timed.len())
 }
 
 fn run(cli: &Cli) -> Result<(), Failure> {
@@ -143,29 +204,17 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         let mut out = std::io::stdout().lock();
         return out
             .write_all(fap_blend::model::DEFAULT_MODEL.as_bytes())
-            .map_err(|e| io(anyhow::anyhow!("cannot write to standard output: {e}")));
+            .map_err(|e| {
+                Failure::Io(anyhow::Error::from(e).context("cannot write to standard output"))
+            });
     }
     if !(cli.fps.is_finite() && (1.0..=1000.0).contains(&cli.fps)) {
-        return Err(io(anyhow::anyhow!(
+        return Err(Failure::io(format!(
             "--fps {} is not a number from 1 to 1000",
             cli.fps
         )));
     }
-    let model = match &cli.model {
-        None => Model::default_model(),
-        Some(p) => {
-            let (name, bytes) = read(p)?;
-            let text = String::from_utf8(bytes)
-                .map_err(|_| Failure::Invalid(anyhow::anyhow!("{name}: the model is not UTF-8")))?;
-            Model::parse(&text).map_err(|e| {
-                let at = match (e.line, e.column) {
-                    (Some(l), Some(c)) => format!("{l}:{c}: "),
-                    _ => String::new(),
-                };
-                Failure::Invalid(anyhow::anyhow!("{name}:{at}{e}"))
-            })?
-        }
-    };
+    let model = load_model(cli.model.as_deref())?;
     let opts = GenOptions::default()
         .fps(cli.fps)
         .mode(match cli.mode {
@@ -176,141 +225,67 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         .blinks(!cli.no_blink)
         .head_motion(cli.head_motion);
 
-    // The text, if any.
     let text = match (&cli.text, &cli.input) {
         (Some(t), _) => Some(("--text".to_owned(), t.clone())),
         (None, Some(p)) => {
-            let (name, bytes) = read(p)?;
+            let (name, bytes) = input::read_all(p, MAX_INPUT_BYTES).map_err(Failure::Io)?;
             let t = text_encoding::decode(&bytes, cli.encoding)
-                .map_err(|e| Failure::Invalid(anyhow::anyhow!("{name}: {e}")))?;
+                .map_err(|e| Failure::invalid(format!("{name}: {e}")))?;
             Some((name, t))
         }
         (None, None) => None,
     };
     if text.is_none() && cli.timing.is_none() {
-        return Err(io(anyhow::anyhow!(
-            "give a text file (or - for standard input), --text, or --timing"
-        )));
+        return Err(Failure::io(
+            "give a text file (or - for standard input), --text, or --timing",
+        ));
     }
-    let script = match &text {
+    let script = match text {
         Some((name, t)) => {
-            let s = ssml::parse(t, ReadOptions::pinyin(cli.pinyin))
-                .map_err(|e| Failure::Invalid(anyhow::anyhow!("{name}:{e}")))?;
+            let s = ssml::parse(&t, ReadOptions::pinyin(cli.pinyin))
+                .map_err(|e| Failure::invalid(format!("{name}:{e}")))?;
             if !cli.quiet {
                 for w in &s.warnings {
                     eprintln!("fap-gen: {name}:{}: warning: {}", w.pos, w.message);
                 }
             }
-            Some((name.clone(), s))
+            Some((name, s))
         }
         None => None,
     };
 
-    let mut g = Generator::new(&model, opts).map_err(|e| io(anyhow::anyhow!("{e}")))?;
-    let mut frames = Vec::new();
-    let syllable_count = match &cli.timing {
-        Some(p) => {
-            let (name, bytes) = read(p)?;
-            let t = String::from_utf8(bytes).map_err(|_| {
-                Failure::Invalid(anyhow::anyhow!("{name}: the timing file is not UTF-8"))
-            })?;
-            let tsv = match cli.timing_format {
-                Some(TimingFormat::Tsv) => true,
-                Some(TimingFormat::Crystal) => false,
-                None => p.extension().is_some_and(|e| e.eq_ignore_ascii_case("tsv")),
-            };
-            let timed = if tsv {
-                timing::parse_tsv(&t)
-            } else {
-                timing::parse_crystal(&t)
-            }
-            .map_err(|e| Failure::Invalid(anyhow::anyhow!("{name}:{e}")))?;
-            // Styles come from the text, syllable by syllable, when there is one.
-            let styles: Vec<Style> = match &script {
-                Some((tname, s)) => {
-                    let st: Vec<Style> = s
-                        .units
-                        .iter()
-                        .filter_map(|u| match u {
-                            Unit::Syllable { style, .. } => Some(*style),
-                            _ => None,
-                        })
-                        .collect();
-                    if st.len() != timed.len() {
-                        return Err(Failure::Invalid(anyhow::anyhow!(
-                            "{tname} has {} syllables but {name} times {}; they must match",
-                            st.len(),
-                            timed.len()
-                        )));
-                    }
-                    st
-                }
-                None => vec![Style::default(); timed.len()],
-            };
-            for (s, style) in timed.iter().zip(styles) {
-                g.push_timed(&s.syllable, s.start_s, s.end_s, style)
-                    .map_err(|e| Failure::Invalid(anyhow::anyhow!("{name}:{}:1: {e}", s.line)))?;
-            }
-            timed.len()
+    let mut g = Generator::new(&model, opts).map_err(Failure::io)?;
+    let syllables = feed(cli, &mut g, script.as_ref())?;
+    g.end_input();
+    let frames = g.frame_count().unwrap_or(0);
+    let header = fap_format::fap::Header::new(STREAM_NAME, cli.fps, u64::from(frames));
+    let target = match cli.format {
+        FormatArg::Fap => Target::Xface,
+        FormatArg::Json => Target::Json,
+        FormatArg::Csv => Target::Csv,
+    };
+    let write_error = |e: anyhow::Error| Failure::Io(e.context("cannot write the stream"));
+    let mut out = Output::create(cli.output.as_deref()).map_err(Failure::Io)?;
+    let mut sink = FrameSink::new(target, &mut out, &header, fap_write_options(target))
+        .map_err(write_error)?;
+    let mut chunk = Vec::with_capacity(CHUNK_FRAMES);
+    while g.poll_max(&mut chunk, CHUNK_FRAMES) > 0 {
+        for f in chunk.drain(..) {
+            sink.write_frame(&f).map_err(write_error)?;
         }
-        None => {
-            let (name, s) = script
-                .as_ref()
-                .ok_or_else(|| io(anyhow::anyhow!("no text")))?;
-            for u in &s.units {
-                g.push(u)
-                    .map_err(|e| Failure::Invalid(anyhow::anyhow!("{name}:{}: {e}", u.pos())))?;
-            }
-            s.syllables().count()
-        }
-    };
-    let trace = g.finish(&mut frames);
-    let out = GenOutput {
-        stream: {
-            let mut header = fap_format::fap::Header::new("fap-gen", cli.fps, frames.len() as u64);
-            header.comments.clear();
-            fap_format::fap::Stream {
-                header,
-                frames,
-                trailing_comments: Vec::new(),
-            }
-        },
-        trace,
-    };
-    let mut sink = Output::create(cli.output.as_deref()).map_err(io)?;
-    let written = match cli.format {
-        FormatArg::Fap => fap_format::fap::write(
-            &mut sink,
-            &out.stream,
-            &fap_format::fap::WriteOptions::new(),
-        )
-        .map(|_| ())
-        .map_err(anyhow::Error::from),
-        FormatArg::Json => fap_format::fap::json::to_writer(&mut sink, &out.stream)
-            .map(|_| ())
-            .map_err(anyhow::Error::from),
-        FormatArg::Csv => (|| -> anyhow::Result<()> {
-            let mut w = fap_format::fap::csv::CsvWriter::new(&mut sink, cli.fps)?;
-            for f in &out.stream.frames {
-                w.write_frame(f)?;
-            }
-            w.finish()?;
-            Ok(())
-        })(),
-    };
-    written.map_err(|e| io(e.context("cannot write the stream")))?;
-    if let Some(p) = &cli.trace {
-        let json = serde_json::to_vec_pretty(&out.trace)
-            .map_err(|e| io(anyhow::anyhow!("cannot write the trace: {e}")))?;
-        write_atomic(p, &json).map_err(io)?;
     }
-    sink.commit().map_err(io)?;
+    sink.finish(&[]).map_err(write_error)?;
+    let trace = g.into_trace();
+    if let Some(p) = &cli.trace {
+        let json = serde_json::to_vec_pretty(&trace)
+            .map_err(|e| Failure::io(format!("cannot write the trace: {e}")))?;
+        write_atomic(p, &json).map_err(Failure::Io)?;
+    }
+    out.commit().map_err(Failure::Io)?;
     if !cli.quiet {
         eprintln!(
-            "fap-gen: {} syllables, {:.2} s, {} frames at {} fps{}",
-            syllable_count,
-            out.trace.duration_s,
-            out.stream.frames.len(),
+            "fap-gen: {syllables} syllables, {:.2} s, {frames} frames at {} fps{}",
+            trace.duration_s,
             cli.fps,
             cli.output
                 .as_ref()
@@ -321,22 +296,8 @@ fn run(cli: &Cli) -> Result<(), Failure> {
 }
 
 fn main() -> ExitCode {
-    fap_tools::signals::install();
     let cli = Cli::parse();
-    match run(&cli) {
-        Ok(()) => exit::code(exit::OK),
-        Err(Failure::Io(e)) | Err(Failure::Invalid(e)) if exit::is_broken_pipe(&e) => {
-            exit::code(exit::OK)
-        }
-        Err(Failure::Invalid(e)) => {
-            eprintln!("fap-gen: {e:#}");
-            exit::code(exit::INVALID)
-        }
-        Err(Failure::Io(e)) => {
-            eprintln!("fap-gen: {e:#}");
-            exit::code(exit::USAGE_OR_IO)
-        }
-    }
+    exit::run_main("fap-gen", || run(&cli).map(|()| exit::OK))
 }
 
 #[cfg(test)]

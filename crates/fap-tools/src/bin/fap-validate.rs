@@ -147,14 +147,8 @@ fn run(cli: &Cli) -> anyhow::Result<u8> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match run(&cli) {
-        Ok(code) => exit::code(code),
-        Err(e) if exit::is_broken_pipe(&e) => exit::code(exit::OK),
-        Err(e) => {
-            eprintln!("fap-validate: {e:#}");
-            exit::code(exit::USAGE_OR_IO)
-        }
-    }
+    // Every failure left at this level is I/O (unreadable files are reported per file).
+    exit::run_main("fap-validate", || run(&cli).map_err(exit::Failure::Io))
 }
 
 #[cfg(test)]

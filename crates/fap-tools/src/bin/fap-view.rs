@@ -9,10 +9,11 @@ use clap::Parser;
 use fap_face::deform::Falloff;
 use fap_face::{Face, LoadOptions};
 use fap_format::FapId;
-use fap_format::fap::{Frame, Stream};
+use fap_format::fap::Stream;
 use fap_tools::cli::parse_frame_range;
 use fap_tools::encode::{self, Animation, Kind};
-use fap_tools::output::write_atomic;
+use fap_tools::exit::Failure;
+use fap_tools::output::{Output, write_atomic};
 use fap_tools::view::{self, Look, OverlayArg, Scene, ViewArg};
 use fap_tools::{convert, exit, input};
 
@@ -49,16 +50,17 @@ struct Cli {
     #[arg(long, value_parser = parse_frame_range, value_name = "A..B")]
     frames: Option<std::ops::RangeInclusive<u32>>,
 
-    /// Image size.
-    #[arg(long, default_value = "512x512", value_parser = parse_size, value_name = "WxH")]
-    size: (u32, u32),
+    /// Image size (default 512x512; 900x360 for --plot).
+    #[arg(long, value_parser = parse_size, value_name = "WxH")]
+    size: Option<(u32, u32)>,
 
     /// Camera.
     #[arg(long, value_enum, default_value = "front")]
     view: ViewArg,
 
-    /// A sheet of COLSxROWS frames spread evenly over the chosen range, in one PNG.
-    #[arg(long, value_parser = parse_size, value_name = "COLSxROWS")]
+    /// A sheet of COLSxROWS frames (each at most 20) spread evenly over the chosen range,
+    /// in one PNG.
+    #[arg(long, value_parser = parse_grid, value_name = "COLSxROWS")]
     sheet: Option<(u32, u32)>,
 
     /// Draw over the face (repeatable, or comma-separated).
@@ -100,6 +102,16 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((w, h))
 }
 
+fn parse_grid(s: &str) -> Result<(u32, u32), String> {
+    let (c, r) = parse_size(s)?;
+    if c > MAX_SHEET_SIDE || r > MAX_SHEET_SIDE {
+        return Err(format!(
+            "`{s}`: a sheet has at most {MAX_SHEET_SIDE} columns and {MAX_SHEET_SIDE} rows"
+        ));
+    }
+    Ok((c, r))
+}
+
 fn parse_colour(s: &str) -> Result<[u8; 3], String> {
     let t = s.trim_start_matches('#');
     let v = u32::from_str_radix(t, 16).ok().filter(|_| t.len() == 6);
@@ -107,59 +119,50 @@ fn parse_colour(s: &str) -> Result<[u8; 3], String> {
         .ok_or_else(|| format!("`{s}` is not a colour such as 282c34"))
 }
 
-enum Failure {
-    Invalid(anyhow::Error),
-    Io(anyhow::Error),
-}
-
-fn io(e: anyhow::Error) -> Failure {
-    Failure::Io(e)
-}
-
 const MAX_INPUT_BYTES: u64 = 1 << 30;
 /// The most frames rendered in one run.
 const MAX_RENDERED_FRAMES: usize = 200_000;
+/// The most columns (or rows) of a sheet.
+const MAX_SHEET_SIDE: u32 = 20;
+/// The largest sheet image, pixels per side.
+const MAX_SHEET_PIXELS: u32 = 16_384;
 
 fn load_face(cli: &Cli) -> Result<Face, Failure> {
-    match &cli.face {
-        None => fap_face::builtin::face()
-            .map_err(|e| Failure::Invalid(anyhow::anyhow!("the built-in face: {e}"))),
-        Some(p) => {
-            let face = Face::load(p, LoadOptions::default()).map_err(|e| match e {
-                fap_face::Error::Io(io) => {
-                    Failure::Io(anyhow::anyhow!("{}: cannot read: {io}", p.display()))
-                }
-                other => Failure::Invalid(anyhow::anyhow!("{}: {other}", p.display())),
-            })?;
-            if !cli.quiet {
-                for d in face
-                    .diagnostics
-                    .iter()
-                    .filter(|d| d.severity == fap_format::Severity::Error)
-                {
-                    eprintln!("fap-view: {}:{}: {}", p.display(), d.pos, d.message);
-                }
-            }
-            Ok(face)
+    let Some(p) = &cli.face else {
+        return fap_face::builtin::face()
+            .map_err(|e| Failure::invalid(format!("the built-in face: {e}")));
+    };
+    let face = Face::load(p, LoadOptions::default()).map_err(|e| match e {
+        fap_face::Error::Io(io) => Failure::io(format!("{}: cannot read: {io}", p.display())),
+        other => Failure::invalid(format!("{}: {other}", p.display())),
+    })?;
+    if !cli.quiet {
+        for d in face
+            .diagnostics
+            .iter()
+            .filter(|d| d.severity == fap_format::Severity::Error)
+        {
+            eprintln!("fap-view: {}:{}: {}", p.display(), d.pos, d.message);
         }
     }
+    Ok(face)
 }
 
 fn export(dir: &Path) -> Result<(), Failure> {
     let parts = fap_face::builtin::parts()
-        .map_err(|e| Failure::Invalid(anyhow::anyhow!("the built-in face: {e}")))?;
+        .map_err(|e| Failure::invalid(format!("the built-in face: {e}")))?;
     std::fs::create_dir_all(dir)
-        .map_err(|e| io(anyhow::anyhow!("cannot create {}: {e}", dir.display())))?;
+        .map_err(|e| Failure::io(format!("cannot create {}: {e}", dir.display())))?;
     let obj = fap_face::export::obj(&parts.meshes, "builtin.mtl");
     let mtl = fap_face::export::mtl(&parts.meshes);
-    write_atomic(&dir.join("builtin.obj"), obj.as_bytes()).map_err(io)?;
-    write_atomic(&dir.join("builtin.mtl"), mtl.as_bytes()).map_err(io)?;
-    write_atomic(&dir.join("builtin.fdp"), parts.fdp.as_bytes()).map_err(io)?;
+    write_atomic(&dir.join("builtin.obj"), obj.as_bytes()).map_err(Failure::Io)?;
+    write_atomic(&dir.join("builtin.mtl"), mtl.as_bytes()).map_err(Failure::Io)?;
+    write_atomic(&dir.join("builtin.fdp"), parts.fdp.as_bytes()).map_err(Failure::Io)?;
     for (m, t) in parts.meshes.iter().zip(&parts.textures) {
         if let (Some(name), Some(t)) = (&m.texture, t) {
             let png = fap_face::export::png(t)
-                .map_err(|e| io(anyhow::anyhow!("cannot encode {name}: {e}")))?;
-            write_atomic(&dir.join(name), &png).map_err(io)?;
+                .map_err(|e| Failure::io(format!("cannot encode {name}: {e}")))?;
+            write_atomic(&dir.join(name), &png).map_err(Failure::Io)?;
         }
     }
     Ok(())
@@ -182,29 +185,26 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         }
     }
     let Some(input_path) = &cli.input else {
-        return Err(io(anyhow::anyhow!(
-            "give a FAP stream to render (or --export-face DIR)"
-        )));
+        return Err(Failure::io(
+            "give a FAP stream to render (or --export-face DIR)",
+        ));
     };
     let Some(out) = &cli.output else {
-        return Err(io(anyhow::anyhow!(
-            "give -o OUT (.png, .gif, .apng, .y4m, .mp4 or a folder)"
-        )));
+        return Err(Failure::io(
+            "give -o OUT (.png, .gif, .apng, .y4m, .mp4 or a folder)",
+        ));
     };
-    let mut opened = input::open(input_path).map_err(|e| {
-        io(anyhow::anyhow!(
-            "{}: cannot read: {e}",
-            input_path.display()
-        ))
-    })?;
-    let bytes = input::read_limited(&mut opened, MAX_INPUT_BYTES)
-        .map_err(|e| io(anyhow::anyhow!("{}: cannot read: {e}", opened.name)))?;
-    let stream: Stream = convert::read_input(&bytes, None)
-        .map_err(|e| Failure::Invalid(anyhow::anyhow!("{}:{e}", opened.name)))?;
+    if out.as_os_str() == "-" {
+        return Err(Failure::io(
+            "fap-view writes files: give -o a path, not `-`",
+        ));
+    }
+    let (name, bytes) = input::read_all(input_path, MAX_INPUT_BYTES).map_err(Failure::Io)?;
+    let stream: Stream =
+        convert::read_input(&bytes, None).map_err(|e| Failure::invalid(format!("{name}:{e}")))?;
     if stream.frames.is_empty() {
-        return Err(Failure::Invalid(anyhow::anyhow!(
-            "{}: the stream has no frames",
-            opened.name
+        return Err(Failure::invalid(format!(
+            "{name}: the stream has no frames"
         )));
     }
     let fps = stream.header.fps;
@@ -215,16 +215,15 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         (None, None) => 0..=last,
     };
     if *range.start() > last {
-        return Err(Failure::Invalid(anyhow::anyhow!(
-            "{}: frame {} is past the end (the stream has {} frames)",
-            opened.name,
+        return Err(Failure::invalid(format!(
+            "{name}: frame {} is past the end (the stream has {} frames)",
             range.start(),
             last + 1
         )));
     }
-    let chosen: Vec<&Frame> = stream.frames[*range.start() as usize..=*range.end() as usize]
-        .iter()
-        .collect();
+    let first = *range.start();
+    let chosen = &stream.frames[first as usize..=*range.end() as usize];
+    let time = |k: usize| (f64::from(first) + k as f64) / fps;
 
     if !cli.plot.is_empty() {
         let faps: Vec<FapId> = cli
@@ -232,29 +231,50 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             .iter()
             .map(|&n| {
                 FapId::new(n).filter(|f| f.number() >= 3).ok_or_else(|| {
-                    io(anyhow::anyhow!(
-                        "--plot {n}: not a low-level FAP number (3 to 68)"
-                    ))
+                    Failure::io(format!("--plot {n}: not a low-level FAP number (3 to 68)"))
                 })
             })
             .collect::<Result<_, _>>()?;
-        let frames: Vec<Frame> = chosen.iter().map(|f| (*f).clone()).collect();
-        let (w, h) = if cli.size == (512, 512) {
-            (900, 360)
-        } else {
-            cli.size
-        };
-        let pm = view::plot(&frames, fps, &faps, w, h).map_err(io)?;
-        let png = encode::png(&pm).map_err(io)?;
-        return write_atomic(out, &png).map_err(io);
+        let (w, h) = cli.size.unwrap_or((900, 360));
+        let pm = view::plot(chosen, fps, &faps, w, h).map_err(Failure::Io)?;
+        let png = encode::png(&pm).map_err(Failure::Io)?;
+        return write_atomic(out, &png).map_err(Failure::Io);
     }
 
     let kind = Kind::of(out).ok_or_else(|| {
-        io(anyhow::anyhow!(
+        Failure::io(format!(
             "{}: unknown output kind (use .png, .gif, .apng, .y4m, .mp4 or a folder)",
             out.display()
         ))
     })?;
+    let (width, height) = cli.size.unwrap_or((512, 512));
+    if let Some((cols, rows)) = cli.sheet {
+        if kind != Kind::Png {
+            return Err(Failure::io("--sheet makes one image: use a .png output"));
+        }
+        if width * cols > MAX_SHEET_PIXELS || height * rows > MAX_SHEET_PIXELS {
+            return Err(Failure::io(format!(
+                "a {cols}x{rows} sheet of {width}x{height} images is larger than {MAX_SHEET_PIXELS} pixels a side"
+            )));
+        }
+    }
+    if cli.audio.is_some() && kind != Kind::Mp4 {
+        return Err(Failure::io("--audio needs .mp4 output"));
+    }
+    if let Some(a) = &cli.audio
+        && !a.is_file()
+    {
+        return Err(Failure::io(format!(
+            "{}: cannot read the audio file",
+            a.display()
+        )));
+    }
+    if chosen.len() > MAX_RENDERED_FRAMES {
+        return Err(Failure::io(format!(
+            "{} frames is more than one run renders ({MAX_RENDERED_FRAMES}); use --frames",
+            chosen.len()
+        )));
+    }
     let face = load_face(cli)?;
     let falloff = if cli.xface_falloff {
         Falloff::Xface
@@ -263,99 +283,71 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     };
     let mut scene = Scene::new(face, falloff).map_err(Failure::Invalid)?;
     let look = Look {
-        width: cli.size.0,
-        height: cli.size.1,
+        width,
+        height,
         view: cli.view,
         overlays: cli.overlay.clone(),
         background: cli.background,
         fill: !cli.no_fill,
-        falloff,
     };
     let show = !cli.quiet && std::io::stderr().is_terminal();
-    let time = |_: &Frame, k: usize| (f64::from(*range.start()) + k as f64) / fps;
     if kind == Kind::Png {
         let pm = match cli.sheet {
             Some((cols, rows)) => {
                 let n = (cols * rows) as usize;
-                let picks: Vec<usize> = (0..n)
-                    .map(|i| {
-                        if n == 1 {
-                            0
-                        } else {
-                            i * (chosen.len() - 1) / (n - 1)
-                        }
-                    })
-                    .collect();
                 let mut tiles = Vec::with_capacity(n);
-                for (k, &i) in picks.iter().enumerate() {
+                for k in 0..n {
+                    let i = if n == 1 {
+                        0
+                    } else {
+                        k * (chosen.len() - 1) / (n - 1)
+                    };
                     tiles.push(
                         scene
-                            .render(chosen[i], time(chosen[i], i), &look)
-                            .map_err(io)?,
+                            .render(&chosen[i], time(i), &look)
+                            .map_err(Failure::Io)?,
                     );
                     progress(k + 1, n, show);
                 }
-                view::sheet(&tiles, cols, rows, cli.background).map_err(io)?
+                view::sheet(&tiles, cols, rows, cli.background).map_err(Failure::Io)?
             }
-            None => {
-                if chosen.len() > 1 && cli.frame.is_none() && cli.frames.is_none() {
-                    // One frame: the first, unless asked.
-                }
-                scene
-                    .render(chosen[0], time(chosen[0], 0), &look)
-                    .map_err(io)?
-            }
+            // One image without --sheet: the first chosen frame.
+            None => scene
+                .render(&chosen[0], time(0), &look)
+                .map_err(Failure::Io)?,
         };
-        let png = encode::png(&pm).map_err(io)?;
-        return write_atomic(out, &png).map_err(io);
+        let png = encode::png(&pm).map_err(Failure::Io)?;
+        return write_atomic(out, &png).map_err(Failure::Io);
     }
-    if cli.sheet.is_some() {
-        return Err(io(anyhow::anyhow!(
-            "--sheet makes one image: use a .png output"
-        )));
-    }
-    if cli.audio.is_some() && kind != Kind::Mp4 {
-        return Err(io(anyhow::anyhow!("--audio needs .mp4 output")));
-    }
-    if let Some(a) = &cli.audio
-        && !a.is_file()
-    {
-        return Err(io(anyhow::anyhow!(
-            "{}: cannot read the audio file",
-            a.display()
-        )));
-    }
-    if chosen.len() > MAX_RENDERED_FRAMES {
-        return Err(io(anyhow::anyhow!(
-            "{} frames is more than one run renders ({MAX_RENDERED_FRAMES}); use --frames",
-            chosen.len()
-        )));
-    }
+    let mut file = match kind {
+        Kind::Gif | Kind::Apng | Kind::Y4m => {
+            Some(Output::create(Some(out.as_path())).map_err(Failure::Io)?)
+        }
+        _ => None,
+    };
     let mut anim = Animation::start(
         kind,
-        look.width,
-        look.height,
+        (width, height),
         fps,
+        chosen.len() as u32,
         out,
+        file.as_mut(),
         cli.audio.as_deref(),
     )
-    .map_err(io)?;
+    .map_err(Failure::Io)?;
     for (k, f) in chosen.iter().enumerate() {
-        let pm = match scene.render(f, time(f, k), &look) {
-            Ok(p) => p,
-            Err(e) => {
-                anim.abort();
-                return Err(io(e));
-            }
-        };
-        if let Err(e) = anim.push(&pm) {
+        let step = scene
+            .render(f, time(k), &look)
+            .and_then(|pm| anim.push(&pm));
+        if let Err(e) = step {
             anim.abort();
-            return Err(io(e));
+            return Err(Failure::Io(e));
         }
         progress(k + 1, chosen.len(), show);
     }
-    if let Some(bytes) = anim.finish(out).map_err(io)? {
-        write_atomic(out, &bytes).map_err(io)?;
+    anim.finish().map_err(Failure::Io)?;
+    if let Some(f) = file {
+        f.commit().map_err(Failure::Io)?;
     }
     if scene.bad_vertices > 0 && !cli.quiet {
         eprintln!(
@@ -367,22 +359,8 @@ fn run(cli: &Cli) -> Result<(), Failure> {
 }
 
 fn main() -> ExitCode {
-    fap_tools::signals::install();
     let cli = Cli::parse();
-    match run(&cli) {
-        Ok(()) => exit::code(exit::OK),
-        Err(Failure::Io(e)) | Err(Failure::Invalid(e)) if exit::is_broken_pipe(&e) => {
-            exit::code(exit::OK)
-        }
-        Err(Failure::Invalid(e)) => {
-            eprintln!("fap-view: {e:#}");
-            exit::code(exit::INVALID)
-        }
-        Err(Failure::Io(e)) => {
-            eprintln!("fap-view: {e:#}");
-            exit::code(exit::USAGE_OR_IO)
-        }
-    }
+    exit::run_main("fap-view", || run(&cli).map(|()| exit::OK))
 }
 
 #[cfg(test)]
