@@ -55,7 +55,7 @@ fn builtin(c: &mut Criterion) {
     frame_loop(c, "builtin_512x512_frame", &face, &frames);
 }
 
-fn bench(c: &mut Criterion) {
+fn song(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/third_party");
     let (Ok(face), Ok(stream)) = (
         Face::load(
@@ -64,32 +64,14 @@ fn bench(c: &mut Criterion) {
         ),
         fap_format::fap::Stream::open(root.join("xface/faps/anger.fap")),
     ) else {
-        eprintln!("note: {} is absent; nothing to measure", root.display());
+        eprintln!(
+            "note: {} is absent; the Song head is not measured",
+            root.display()
+        );
         return;
     };
-    let deformer = Deformer::new(&face, DeformOptions::default());
-    let bounds = face.bounds().expect("vertices");
-    let mut renderer = Renderer::new(512, 512).expect("size");
-    let proj = Projection::fit(bounds, View::FRONT, 512, 512, 0.05);
-    let mut positions = Vec::new();
-    let mut k = 0;
-    let mut group = c.benchmark_group("render");
-    group.sample_size(20);
-    group.bench_function("song_512x512_frame", |b| {
-        b.iter(|| {
-            let frame = &stream.frames[k % stream.frames.len()];
-            k += 1;
-            renderer.clear([40, 44, 52]);
-            for (i, (m, t)) in face.meshes.iter().zip(&face.textures).enumerate() {
-                deformer.apply(frame, i, m.positions(), &mut positions);
-                let normals = vertex_normals(&positions, m.triangles());
-                renderer.draw(m, &positions, &normals, t.as_ref(), &proj);
-            }
-            renderer.stats.drawn
-        })
-    });
-    group.finish();
+    frame_loop(c, "song_512x512_frame", &face, &stream.frames);
 }
 
-criterion_group!(benches, builtin, bench);
+criterion_group!(benches, builtin, song);
 criterion_main!(benches);

@@ -284,9 +284,7 @@ fn dist(a: [f32; 3], b: [f32; 3]) -> f32 {
 
 struct Skin {
     part: Part,
-    /// Lower-lip duplicates of the slit vertices.
-    lower: Vec<u32>,
-    /// (column, upper vertex, lower vertex) along the slit.
+    /// (column, upper vertex, lower-lip duplicate) along the slit.
     slit: Vec<(usize, u32, u32)>,
     pivot: u32,
 }
@@ -308,7 +306,6 @@ fn build_skin() -> Skin {
         .position(|&y| (y - MOUTH_Y).abs() < 1e-3)
         .unwrap_or(0);
     let mut slit = Vec::new();
-    let mut lower = Vec::new();
     for i in 0..cols {
         let v = at(mouth_row, i);
         let p = part.positions[v as usize];
@@ -316,7 +313,6 @@ fn build_skin() -> Skin {
             let uv = part.uv[v as usize];
             let d = part.vertex(p, uv);
             slit.push((i, v, d));
-            lower.push(d);
         }
     }
     let below = |r: usize, i: usize| -> u32 {
@@ -336,12 +332,7 @@ fn build_skin() -> Skin {
         }
     }
     let pivot = part.anchor([0.0, -125.0, -12.0]);
-    Skin {
-        part,
-        lower,
-        slit,
-        pivot,
-    }
+    Skin { part, slit, pivot }
 }
 
 fn sphere(part: &mut Part, centre: [f32; 3], radius: f32, stacks: usize, slices: usize) {
@@ -471,7 +462,6 @@ fn lid(part: &mut Part, eye: [f32; 3], up: bool) -> Vec<u32> {
 pub fn parts() -> Result<BuiltinParts, Error> {
     let Skin {
         part: skin,
-        lower,
         slit,
         pivot,
     } = build_skin();
@@ -486,55 +476,43 @@ pub fn parts() -> Result<BuiltinParts, Error> {
             .min_by(|a, b| (sp(a.1)[0] - x).abs().total_cmp(&(sp(b.1)[0] - x).abs()))
             .map_or((0, 0), |&(_, u, l)| (u, l))
     };
-    let is_lower = |v: u32| lower.contains(&v);
+    let mut lower_lip = vec![false; skin.positions.len()];
+    for &(_, _, l) in &slit {
+        lower_lip[l as usize] = true;
+    }
+    let is_lower = |v: u32| lower_lip[v as usize];
     let front = |p: [f32; 3]| p[2] > 20.0;
     let ym = MOUTH_Y;
     let w = MOUTH_HALF_WIDTH;
-    // Upper inner lip points: the slit's upper vertices; zones are the upper lip's inner
-    // half, split along x so that the raised cosines add up to one.
-    for (name, x0, fap) in [("2.2", 0.0, 4u8), ("2.6", w / 2.0, 8), ("2.7", -w / 2.0, 9)] {
-        let (u, _) = slit_at(x0);
-        let zone = select(&skin, |v, p| {
-            front(p)
-                && !is_lower(v)
-                && p[1] >= ym - 0.1
-                && p[1] <= ym + 8.1
-                && (p[0] - x0).abs() <= w / 2.0 + 0.1
-        });
-        let mut infl = vec![(fap, "RaisedCosInfluenceWaveX", 0.5)];
-        if name == "2.2" {
-            infl.push((17, "RaisedCosInfluenceSph", 0.5));
-        }
-        items.push(Item {
-            name,
-            mesh: "skin",
-            vertex: u,
-            zone,
-            influences: infl,
-        });
-    }
-    for (name, x0, fap) in [
-        ("2.3", 0.0, 5u8),
-        ("2.8", w / 2.0, 10),
-        ("2.9", -w / 2.0, 11),
+    // Inner lip points on the slit: upper (2.2, 2.6, 2.7) on its upper vertices, lower
+    // (2.3, 2.8, 2.9) on the lower-lip duplicates. Zones are the lip's inner part, split
+    // along x so that the raised cosines add up to one; the middle points also push the
+    // lip forward (FAP 17 upper, 16 lower).
+    for (name, x0, fap, upper, push) in [
+        ("2.2", 0.0, 4u8, true, Some(17u8)),
+        ("2.6", w / 2.0, 8, true, None),
+        ("2.7", -w / 2.0, 9, true, None),
+        ("2.3", 0.0, 5, false, Some(16)),
+        ("2.8", w / 2.0, 10, false, None),
+        ("2.9", -w / 2.0, 11, false, None),
     ] {
-        let (_, l) = slit_at(x0);
+        let (u, l) = slit_at(x0);
         let zone = select(&skin, |v, p| {
-            front(p)
-                && (is_lower(v) || p[1] < ym - 0.1)
-                && p[1] >= ym - 10.1
-                && (p[0] - x0).abs() <= w / 2.0 + 0.1
+            let side = if upper {
+                !is_lower(v) && p[1] >= ym - 0.1 && p[1] <= ym + 8.1
+            } else {
+                (is_lower(v) || p[1] < ym - 0.1) && p[1] >= ym - 10.1
+            };
+            front(p) && side && (p[0] - x0).abs() <= w / 2.0 + 0.1
         });
-        let mut infl = vec![(fap, "RaisedCosInfluenceWaveX", 0.5)];
-        if name == "2.3" {
-            infl.push((16, "RaisedCosInfluenceSph", 0.5));
-        }
+        let mut influences = vec![(fap, "RaisedCosInfluenceWaveX", 0.5)];
+        influences.extend(push.map(|f| (f, "RaisedCosInfluenceSph", 0.5)));
         items.push(Item {
             name,
             mesh: "skin",
-            vertex: l,
+            vertex: if upper { u } else { l },
             zone,
-            influences: infl,
+            influences,
         });
     }
     // Corners: stretch (6/7) and raise (12/13).
@@ -685,9 +663,6 @@ pub fn parts() -> Result<BuiltinParts, Error> {
     let mut eye_items = Vec::new();
     let mut eye_meshes = Vec::new();
     for (k, c) in EYE_CENTRES.iter().enumerate() {
-        let side = if k == 0 { "left" } else { "right" };
-        let socket = head_point(0.5 + c[0].signum() * 0.001, c[1]);
-        let _ = socket;
         let u = (0..=400)
             .map(|i| i as f32 / 400.0)
             .min_by(|a, b| {
@@ -737,7 +712,6 @@ pub fn parts() -> Result<BuiltinParts, Error> {
                 (false, 0) => "lid_lower_left",
                 (false, _) => "lid_lower_right",
             };
-            let _ = side;
             eye_items.push(Item {
                 name,
                 mesh: mesh_name,
@@ -774,7 +748,7 @@ pub fn parts() -> Result<BuiltinParts, Error> {
         [14.0, ym - 1.5, z0 - 3.0],
     );
     let lt = nearest(&lower_teeth, [0.0, ym - 1.5, z0 - 3.0]);
-    let lt_anchor = lower_teeth.anchor([0.0, ym - 1.5 - 4000.0, z0]);
+    lower_teeth.anchor([0.0, ym - 1.5 - 4000.0, z0]);
     let lt_zone: Vec<u32> = (0..lower_teeth.positions.len() as u32).collect();
     let mut tongue = Part::default();
     cuboid(
@@ -786,7 +760,6 @@ pub fn parts() -> Result<BuiltinParts, Error> {
     let body_v = nearest(&tongue, [0.0, ym - 5.0, z0 - 18.0]);
     tongue.anchor([0.0, ym - 4000.0, z0]);
     let tongue_all: Vec<u32> = (0..tongue.positions.len() as u32).collect();
-    let _ = lt_anchor;
     let mouth_items = vec![
         Item {
             name: "9.10",
@@ -835,11 +808,11 @@ pub fn parts() -> Result<BuiltinParts, Error> {
     all.push(("tongue", tongue, None, [0.78, 0.36, 0.38]));
     items.extend(eye_items);
     items.extend(mouth_items);
-    let skin_tex = paint(512, 256, |s, t| {
+    let (y_top, y_bot) = {
         let ys = rows();
-        let (y_top, y_bot) = (ys[0], ys[ys.len() - 1]);
-        skin_colour(s, y_top - t * (y_top - y_bot))
-    });
+        (ys[0], ys[ys.len() - 1])
+    };
+    let skin_tex = paint(512, 256, |s, t| skin_colour(s, y_top - t * (y_top - y_bot)));
     let eye_tex = paint(96, 64, |_, t| {
         let theta = t * std::f32::consts::PI;
         let iris = (IRIS_RADIUS / EYE_RADIUS).asin();
@@ -976,9 +949,9 @@ pub fn parts() -> Result<BuiltinParts, Error> {
     })
 }
 
+/// Numbers in the `.fdp` as Xface writes them (`%g`, 6 significant digits).
 fn fmt(v: f32) -> String {
-    let r = (v * 1000.0).round() / 1000.0;
-    format!("{r}")
+    fap_format::cfloat::format_g6(v)
 }
 
 /// The built-in face, ready to deform and render.

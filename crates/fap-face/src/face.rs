@@ -116,6 +116,15 @@ pub struct Face {
     pub diagnostics: Vec<Diagnostic>,
 }
 
+/// The Rest entity: the face to load.
+fn rest_entity(fdp: &fdp::Fdp) -> Result<&fdp::Entity, Error> {
+    fdp.rest().ok_or_else(|| Error::Invalid {
+        pos: fdp.source_pos,
+        message: "the face definition has no <entity alias=\"Rest\">: there is no face to load"
+            .to_owned(),
+    })
+}
+
 impl Face {
     /// Loads the face defined by the `.fdp` at `path`: parses it, loads the meshes of its
     /// Rest entity from the same folder (plus each mesh's `path`), decodes their textures,
@@ -147,11 +156,7 @@ impl Face {
             .clone()
             .unwrap_or_else(|| fdp_dir.to_path_buf());
         let fdp = document.fdp();
-        let rest = fdp.rest().ok_or_else(|| Error::Invalid {
-            pos: fdp.source_pos,
-            message: "the face definition has no <entity alias=\"Rest\">: there is no face to load"
-                .to_owned(),
-        })?;
+        let rest = rest_entity(fdp)?;
         let mut meshes = Vec::new();
         let mut mesh_dirs: Vec<PathBuf> = Vec::new();
         let mut diagnostics = Vec::new();
@@ -210,11 +215,7 @@ impl Face {
         mut diagnostics: Vec<Diagnostic>,
     ) -> Result<Face, Error> {
         let fdp = document.fdp();
-        let rest = fdp.rest().ok_or_else(|| Error::Invalid {
-            pos: fdp.source_pos,
-            message: "the face definition has no <entity alias=\"Rest\">: there is no face to load"
-                .to_owned(),
-        })?;
+        let rest = rest_entity(fdp)?;
         let mut textures = textures;
         textures.resize_with(meshes.len(), || None);
         let infos: Vec<MeshInfo> = meshes
