@@ -139,3 +139,83 @@ fn bad_text_is_rejected_at_its_line_and_column() {
     assert!(r.stderr.contains("no/such/file.ssml"), "{}", r.stderr);
     let _ = root();
 }
+
+#[test]
+fn model_encoding_timing_format_and_csv_flags_do_what_they_say() {
+    let dir = tempfile::tempdir().expect("temp");
+    let text = "爸爸妈妈";
+    let plain = run("fap-gen", &["--text", text, "-q", "--no-blink"], None);
+    assert_eq!(plain.code, 0, "{}", plain.stderr);
+    // --model: a model whose b/p/m no longer closes the lips gives another stream.
+    let model = run("fap-gen", &["--print-model"], None).stdout;
+    let changed = model.replacen("4 = 120, 5 = 140", "4 = 0, 5 = 0", 1);
+    assert_ne!(model, changed, "the edit applies");
+    let m = dir.path().join("m.toml");
+    std::fs::write(&m, &changed).expect("write");
+    let r = run(
+        "fap-gen",
+        &[
+            "--text",
+            text,
+            "-q",
+            "--no-blink",
+            "--model",
+            m.to_str().expect("utf-8"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_ne!(r.stdout, plain.stdout);
+    std::fs::write(&m, "version = 1\nleft_silence = [\n").expect("write");
+    let bad = run(
+        "fap-gen",
+        &["--text", text, "--model", m.to_str().expect("utf-8")],
+        None,
+    );
+    assert_eq!(bad.code, 1, "{}", bad.stderr);
+    assert!(
+        bad.stderr
+            .starts_with(&format!("fap-gen: {}:2:", m.display())),
+        "{}",
+        bad.stderr
+    );
+    // --encoding: GB18030 bytes named explicitly, and refused as UTF-8.
+    let (gb, _, _) = encoding_rs::GB18030.encode(text);
+    let g = run(
+        "fap-gen",
+        &["-", "-q", "--no-blink", "--encoding", "gbk"],
+        Some(&gb),
+    );
+    assert_eq!(g.stdout, plain.stdout);
+    let u = run("fap-gen", &["-", "--encoding", "utf-8"], Some(&gb));
+    assert_eq!(u.code, 1, "{}", u.stderr);
+    // --timing-format tsv for a file whose extension says nothing.
+    let t = dir.path().join("t.txt");
+    std::fs::write(&t, "0.50\t0.75\ter4\n0.75\t1.00\tba2\n").expect("write");
+    let as_crystal = run("fap-gen", &["--timing", t.to_str().expect("utf-8")], None);
+    assert_eq!(as_crystal.code, 1, "read as a Crystal file it is not valid");
+    let as_tsv = run(
+        "fap-gen",
+        &[
+            "--timing",
+            t.to_str().expect("utf-8"),
+            "--timing-format",
+            "tsv",
+            "-q",
+        ],
+        None,
+    );
+    assert_eq!(as_tsv.code, 0, "{}", as_tsv.stderr);
+    // --format csv: a header row, then one row per frame.
+    let csv = run("fap-gen", &["--text", text, "-q", "--format", "csv"], None);
+    let n = fap_format::fap::read(plain.stdout_bytes.as_slice())
+        .expect("reads")
+        .frames
+        .len();
+    assert_eq!(
+        csv.stdout.lines().count(),
+        n + 1,
+        "{}",
+        csv.stdout.lines().next().unwrap_or("")
+    );
+}

@@ -97,3 +97,66 @@ fn a_closed_pipe_is_not_an_error() {
         );
     }
 }
+
+/// Sends SIGINT to a running program once its temporary output exists; it must exit 130
+/// and leave nothing behind.
+#[test]
+fn an_interrupt_removes_what_was_being_written() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let work = tempfile::tempdir().expect("temp");
+    let fap = work.path().join("long.fap");
+    let text = "好久没有见到的老朋友又碰上了，真是太高兴了。".repeat(20);
+    let r = run(
+        "fap-gen",
+        &["--text", &text, "-q", "-o", fap.to_str().expect("utf-8")],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    for out_name in ["anim.gif", "frames"] {
+        let outdir = tempfile::tempdir().expect("temp");
+        let out = outdir.path().join(out_name);
+        let mut child = Command::new(crate::util::bin("fap-view"))
+            .args([
+                fap.to_str().expect("utf-8"),
+                "-o",
+                out.to_str().expect("utf-8"),
+                "--size",
+                "256x256",
+                "-q",
+            ])
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("starts");
+        // Wait until the temporary output exists (rendering has begun).
+        let deadline = Instant::now() + Duration::from_secs(60);
+        while std::fs::read_dir(outdir.path())
+            .expect("dir")
+            .next()
+            .is_none()
+        {
+            assert!(Instant::now() < deadline, "no temporary output appeared");
+            assert!(
+                child.try_wait().expect("wait").is_none(),
+                "{out_name}: finished before the interrupt"
+            );
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        std::thread::sleep(Duration::from_millis(200));
+        let kill = Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status()
+            .expect("kill runs");
+        assert!(kill.success());
+        let done = child.wait_with_output().expect("ends");
+        assert_eq!(
+            done.status.code(),
+            Some(130),
+            "{out_name}: {}",
+            String::from_utf8_lossy(&done.stderr)
+        );
+        let left: Vec<_> = std::fs::read_dir(outdir.path()).expect("dir").collect();
+        assert!(left.is_empty(), "{out_name}: {left:?} left behind");
+    }
+}

@@ -312,3 +312,223 @@ fn the_export_validates_and_the_snapshots_hold() {
         );
     }
 }
+
+#[test]
+fn overlays_falloff_and_faces_change_the_picture() {
+    let dir = tempfile::tempdir().expect("temp");
+    let fap = dir.path().join("g.fap");
+    let r = run(
+        "fap-gen",
+        &[
+            "--text",
+            "大",
+            "-q",
+            "--no-blink",
+            "-o",
+            fap.to_str().expect("utf-8"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0);
+    let stream = fap_format::fap::Stream::open(&fap).expect("reads");
+    let open = extreme(&stream.frames, &[3], false);
+    let f = fap.to_str().expect("utf-8");
+    let pic = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name);
+        let n = open.to_string();
+        let mut args = vec![
+            f,
+            "-o",
+            out.to_str().expect("utf-8"),
+            "--frame",
+            &n,
+            "--size",
+            "128x128",
+        ];
+        args.extend_from_slice(extra);
+        let r = run("fap-view", &args, None);
+        assert_eq!(r.code, 0, "{extra:?}: {}", r.stderr);
+        decode(&out).2
+    };
+    let plain = pic("plain.png", &[]);
+    for overlay in ["points", "zones", "counter"] {
+        let o = pic(&format!("{overlay}.png"), &["--overlay", overlay]);
+        assert!(
+            region_diff(&plain, &o, 128, 0, 128, 0, 128) > 20,
+            "--overlay {overlay} draws nothing"
+        );
+    }
+    let xface = pic("xface.png", &["--xface-falloff"]);
+    assert!(
+        region_diff(&plain, &xface, 128, 40, 88, 66, 104) > 0,
+        "--xface-falloff changes the lips"
+    );
+    let nofill = pic("nofill.png", &["--no-fill"]);
+    assert_eq!(nofill.len(), plain.len());
+    if let Some(tp) = third_party() {
+        let song = tp.join("crystal-ttvs/Song/song.fdp");
+        let s = pic("song.png", &["--face", song.to_str().expect("utf-8")]);
+        assert!(
+            region_diff(&plain, &s, 128, 0, 128, 0, 128) > 1000,
+            "the Song head is another face"
+        );
+        let lit = s.chunks(3).filter(|p| *p != [0x28, 0x2c, 0x34]).count();
+        assert!(lit > 128 * 128 / 5, "the Song head is drawn ({lit})");
+    } else {
+        eprintln!("note: ../shared/third_party is absent; skipping the Song head");
+    }
+}
+
+#[test]
+fn output_paths_that_cannot_be_honoured_are_refused_untouched() {
+    let dir = tempfile::tempdir().expect("temp");
+    let f = root().join("fixtures/fap/xface_001.fap");
+    let f = f.to_str().expect("utf-8");
+    let full = dir.path().join("full");
+    std::fs::create_dir(&full).expect("mkdir");
+    std::fs::write(full.join("keep.txt"), "mine").expect("write");
+    let r = run(
+        "fap-view",
+        &[
+            f,
+            "-o",
+            full.to_str().expect("utf-8"),
+            "--frames",
+            "0..2",
+            "--size",
+            "32x32",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("not an empty folder"), "{}", r.stderr);
+    assert_eq!(std::fs::read_dir(&full).expect("dir").count(), 1);
+    assert_eq!(run("fap-view", &[f, "-o", "-"], None).code, 2);
+    let sheet = dir.path().join("s.png");
+    assert_eq!(
+        run(
+            "fap-view",
+            &[f, "-o", sheet.to_str().expect("utf-8"), "--sheet", "30x1"],
+            None
+        )
+        .code,
+        2
+    );
+    assert_eq!(
+        run(
+            "fap-view",
+            &[
+                f,
+                "-o",
+                sheet.to_str().expect("utf-8"),
+                "--sheet",
+                "20x20",
+                "--size",
+                "1000x1000"
+            ],
+            None
+        )
+        .code,
+        2
+    );
+    // Nothing but the folder made above is left in the temporary folder.
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .expect("dir")
+        .map(|e| e.expect("entry").file_name())
+        .collect();
+    assert_eq!(left, ["full"], "{left:?}");
+}
+
+/// A mono 16-bit WAV of `seconds` of a quiet tone.
+fn wav(path: &Path, seconds: f32) {
+    let rate = 8000u32;
+    let n = (rate as f32 * seconds) as u32;
+    let mut b = Vec::new();
+    b.extend_from_slice(b"RIFF");
+    b.extend_from_slice(&(36 + n * 2).to_le_bytes());
+    b.extend_from_slice(b"WAVEfmt ");
+    b.extend_from_slice(&16u32.to_le_bytes());
+    b.extend_from_slice(&1u16.to_le_bytes());
+    b.extend_from_slice(&1u16.to_le_bytes());
+    b.extend_from_slice(&rate.to_le_bytes());
+    b.extend_from_slice(&(rate * 2).to_le_bytes());
+    b.extend_from_slice(&2u16.to_le_bytes());
+    b.extend_from_slice(&16u16.to_le_bytes());
+    b.extend_from_slice(b"data");
+    b.extend_from_slice(&(n * 2).to_le_bytes());
+    for i in 0..n {
+        let s = ((i as f32 * 0.3).sin() * 2000.0) as i16;
+        b.extend_from_slice(&s.to_le_bytes());
+    }
+    std::fs::write(path, b).expect("write wav");
+}
+
+#[test]
+fn mp4_with_audio_and_without_ffmpeg() {
+    let dir = tempfile::tempdir().expect("temp");
+    let fap = dir.path().join("g.fap");
+    assert_eq!(
+        run(
+            "fap-gen",
+            &["--text", "你好", "-q", "-o", fap.to_str().expect("utf-8")],
+            None
+        )
+        .code,
+        0
+    );
+    let mp4 = dir.path().join("a.mp4");
+    let (f, m) = (fap.to_str().expect("utf-8"), mp4.to_str().expect("utf-8"));
+    // Without ffmpeg on the PATH: a clear message, exit 2, nothing written.
+    let empty = tempfile::tempdir().expect("temp");
+    let out = std::process::Command::new(crate::util::bin("fap-view"))
+        .args([f, "-o", m, "--size", "64x64"])
+        .env("PATH", empty.path())
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("needs ffmpeg"));
+    assert!(!mp4.exists());
+    if !fap_tools::encode::have_ffmpeg() {
+        eprintln!("note: ffmpeg is not installed; skipping the MP4 encode with audio");
+        return;
+    }
+    let w = dir.path().join("a.wav");
+    wav(&w, 1.5);
+    let r = run(
+        "fap-view",
+        &[
+            f,
+            "-o",
+            m,
+            "--size",
+            "64x64",
+            "--audio",
+            w.to_str().expect("utf-8"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let probe = std::process::Command::new("ffprobe")
+        .args([
+            "-v",
+            "error",
+            "-show_entries",
+            "stream=codec_type",
+            "-of",
+            "csv=p=0",
+            m,
+        ])
+        .output()
+        .expect("ffprobe runs");
+    let kinds = String::from_utf8_lossy(&probe.stdout);
+    assert!(
+        kinds.contains("video") && kinds.contains("audio"),
+        "{kinds}"
+    );
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .expect("dir")
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with(".fap-partial"))
+        .collect();
+    assert!(left.is_empty());
+}
