@@ -16,6 +16,11 @@
 //! `Σ_slots dir(fap) · (F(fap) · w)`, with F the FAP value times its FAPU and dir Xface's
 //! direction vector. Eyeball (FAP 23-26) and head (FAP 48-50) rotations are applied after,
 //! about the eye-mesh centres and the head pivot, in the standard's angle unit (1e-5 rad).
+//!
+//! Values that are not finite count as 0. A translation is clamped to the size of the face
+//! (the diagonal of its bounds) and an angle to ±π, so that a wild value (a corrupt file,
+//! `1e38`) distorts at most within the face's own scale instead of throwing vertices to
+//! infinity.
 
 use fap_format::fap::Frame;
 use fap_format::fap::scale::{UnitTable, factor};
@@ -68,6 +73,8 @@ pub struct Deformer {
     /// (mesh, centre) of the left and right eyes.
     eyes: [Option<(usize, [f32; 3])>; 2],
     head_pivot: [f32; 3],
+    /// The largest translation a FAP may cause: the face's bounding diagonal.
+    max_shift: f32,
     /// Influences dropped because all 8 slots of a vertex were taken.
     pub dropped: usize,
 }
@@ -178,20 +185,34 @@ impl Deformer {
                     .map(|(lo, hi)| [(lo[0] + hi[0]) / 2.0, lo[1], (lo[2] + hi[2]) / 2.0])
             })
             .unwrap_or([0.0; 3]);
+        let max_shift = face.bounds().map_or(0.0, |(lo, hi)| {
+            let d = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
+            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+        });
         Deformer {
             weights,
             factors,
             eyes,
             head_pivot,
+            max_shift,
             dropped,
         }
     }
 
     /// The value of a FAP in model units (radians for angles), 0 when absent or not
-    /// finite (bad values never reach the vertices).
+    /// finite, clamped to the face's size (±π for angles): bad values never throw vertices
+    /// out of the picture.
     fn scaled(&self, frame: &Frame, fap: FapId) -> f32 {
         let v = frame.value_or_zero(fap) * self.factors[fap.index()];
-        if v.is_finite() { v } else { 0.0 }
+        if !v.is_finite() {
+            return 0.0;
+        }
+        let limit = if fap.info().unit == Some(fap_format::FapuKind::Au) {
+            std::f32::consts::PI
+        } else {
+            self.max_shift
+        };
+        v.clamp(-limit, limit)
     }
 
     /// Deforms mesh `mesh` of the face for `frame`: writes `rest` moved by the frame into
@@ -252,6 +273,41 @@ impl Deformer {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn wild_values_stay_within_the_face() {
+        let face = crate::builtin::face().expect("the built-in face");
+        let d = Deformer::new(&face, DeformOptions::default());
+        let (lo, hi) = face.bounds().expect("bounds");
+        let size = d.max_shift;
+        let mut frame = Frame::new(0);
+        for (n, v) in [
+            (3u8, 1e38f32),
+            (12, -1e38),
+            (48, 1e30),
+            (31, f32::NAN),
+            (19, f32::INFINITY),
+        ] {
+            frame.set(FapId::new(n).expect("fap"), v);
+        }
+        let mut out = Vec::new();
+        for (k, m) in face.meshes.iter().enumerate() {
+            d.apply(&frame, k, m.positions(), &mut out);
+            // The skin: every vertex finite and within three face sizes of the face
+            // (anchor vertices of the other parts are far away by design).
+            for p in &out {
+                for i in 0..3 {
+                    assert!(p[i].is_finite(), "{}: {p:?}", m.name());
+                    if k == 0 {
+                        assert!(
+                            p[i] > lo[i] - 3.0 * size && p[i] < hi[i] + 3.0 * size,
+                            "{p:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn rotations_follow_the_standard_directions() {
