@@ -34,6 +34,11 @@ fn region_diff(a: &[u8], b: &[u8], w: u32, x0: u32, x1: u32, y0: u32, y1: u32) -
     n
 }
 
+/// The exit status of `fap-view ARGS`.
+fn view_code(args: &[&str]) -> i32 {
+    run("fap-view", args, None).code
+}
+
 fn render(stream: &str, frame: usize, out: &Path) -> (u32, u32, Vec<u8>) {
     let r = run(
         "fap-view",
@@ -212,45 +217,10 @@ fn a_generated_stream_in_every_output_kind() {
         assert!(!mp4.exists());
     }
     // Usage errors.
-    assert_eq!(
-        run(
-            "fap-view",
-            &[f, "-o", out("x.bmp").to_str().expect("utf-8")],
-            None
-        )
-        .code,
-        2
-    );
-    assert_eq!(
-        run(
-            "fap-view",
-            &[
-                f,
-                "-o",
-                out("x.gif").to_str().expect("utf-8"),
-                "--sheet",
-                "2x2"
-            ],
-            None
-        )
-        .code,
-        2
-    );
-    assert_eq!(
-        run(
-            "fap-view",
-            &[
-                f,
-                "-o",
-                out("x.png").to_str().expect("utf-8"),
-                "--frame",
-                "99999"
-            ],
-            None
-        )
-        .code,
-        1
-    );
+    let x = |name: &str| out(name).to_str().expect("utf-8").to_owned();
+    assert_eq!(view_code(&[f, "-o", &x("x.bmp")]), 2);
+    assert_eq!(view_code(&[f, "-o", &x("x.gif"), "--sheet", "2x2"]), 2);
+    assert_eq!(view_code(&[f, "-o", &x("x.png"), "--frame", "99999"]), 1);
 }
 
 #[test]
@@ -403,34 +373,12 @@ fn output_paths_that_cannot_be_honoured_are_refused_untouched() {
     assert_eq!(r.code, 2, "{}", r.stderr);
     assert!(r.stderr.contains("not an empty folder"), "{}", r.stderr);
     assert_eq!(std::fs::read_dir(&full).expect("dir").count(), 1);
-    assert_eq!(run("fap-view", &[f, "-o", "-"], None).code, 2);
+    assert_eq!(view_code(&[f, "-o", "-"]), 2);
     let sheet = dir.path().join("s.png");
-    assert_eq!(
-        run(
-            "fap-view",
-            &[f, "-o", sheet.to_str().expect("utf-8"), "--sheet", "30x1"],
-            None
-        )
-        .code,
-        2
-    );
-    assert_eq!(
-        run(
-            "fap-view",
-            &[
-                f,
-                "-o",
-                sheet.to_str().expect("utf-8"),
-                "--sheet",
-                "20x20",
-                "--size",
-                "1000x1000"
-            ],
-            None
-        )
-        .code,
-        2
-    );
+    let sheet = sheet.to_str().expect("utf-8");
+    assert_eq!(view_code(&[f, "-o", sheet, "--sheet", "30x1"]), 2);
+    let too_big = [f, "-o", sheet, "--sheet", "20x20", "--size", "1000x1000"];
+    assert_eq!(view_code(&too_big), 2);
     // Nothing but the folder made above is left in the temporary folder.
     let left: Vec<_> = std::fs::read_dir(dir.path())
         .expect("dir")
