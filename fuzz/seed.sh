@@ -26,3 +26,10 @@ cp ../fixtures/face/grid.wrl ../fixtures/bad/*.wrl corpus/vrml_parse/
 if [ -d ../../shared/third_party ]; then
   cp ../../shared/third_party/xface/alice/alice.fdp ../../shared/third_party/crystal-ttvs/Song/song.fdp corpus/fdp_parse/
 fi
+mkdir -p corpus/ssml_parse corpus/generate
+cp ../fixtures/paper/*.ssml ../fixtures/bad-text/*.ssml corpus/ssml_parse/
+for f in ../fixtures/paper/*.ssml; do
+  # The first byte is the generate target's flags (pinyin, layered, head motion).
+  { printf '\x00'; cat "$f"; } > "corpus/generate/$(basename "$f")"
+done
+printf '\x03er4 ba2, ni3 hao3' > corpus/generate/pinyin_layered.txt

@@ -843,11 +843,18 @@ impl<'m> Generator<'m> {
     }
 
     /// Whether frame `n` is final.
+    ///
+    /// Before the input ends, a segment not placed yet starts (t_on) no earlier than the end
+    /// of the last placed syllable: the next syllable starts at or after it, and the
+    /// silence of a pause between the two — placed only when the next syllable arrives —
+    /// starts at or after it too. (Not at the cursor: a long pause moves the cursor far past
+    /// where that silence begins.) Before the first syllable nothing is final, since the
+    /// left silence it brings starts at 0.
     fn ready(&self, n: u32) -> bool {
-        match self.total {
-            Some(total) => n < total,
-            // Later input starts at or after the cursor (or the held syllable's start).
-            None => self.frame_time(n) < self.cursor - self.lookahead,
+        match (self.total, self.last_end) {
+            (Some(total), _) => n < total,
+            (None, Some(end)) => self.frame_time(n) < end - self.lookahead,
+            (None, None) => false,
         }
     }
 

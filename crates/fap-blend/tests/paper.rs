@@ -270,3 +270,30 @@ fn text_without_syllables_still_gives_a_resting_stream() {
             .all(|f| f.low_level().all(|(_, x)| x == 0.0))
     );
 }
+
+/// Found by the `generate` fuzz target: a pause longer than the lookahead (here two
+/// unread Latin words, 1.6 s) let frames out before the silence placed in it was known, so
+/// incremental and batch frames differed. Also a leading break and a long `<break>`.
+#[test]
+fn incremental_equals_batch_across_long_pauses() {
+    let model = Model::default_model();
+    for text in [
+        "好久没有见到的老gggggggggggggggggggggggggggggggggggg(gggggggggggggggggggggggg是<expression=\"joy\"> 太高兴了.</expression>",
+        "<break time=\"3s\"/>你好<break time=\"5s\"/>再见",
+        "你<break time=\"1.2s\"/>好<break time=\"2s\"/><expression type=\"sad\">好</expression>",
+    ] {
+        let s = ssml::parse(text, ReadOptions::default()).expect("parses");
+        for opts in [GenOptions::default(), GenOptions::default().mode(Mode::Layered)] {
+            let batch = generate(&s, &model, opts).expect("batch");
+            let mut g = Generator::new(&model, opts).expect("generator");
+            let mut frames = Vec::new();
+            for u in &s.units {
+                g.push(u).expect("push");
+                g.poll(&mut frames);
+            }
+            let trace = g.finish(&mut frames);
+            assert_eq!(frames, batch.stream.frames, "{text}");
+            assert_eq!(trace, batch.trace);
+        }
+    }
+}

@@ -3,7 +3,6 @@
 use std::fmt::Write as _;
 
 use crate::mesh::Mesh;
-use crate::texture::Texture;
 
 /// The meshes as one OBJ text, one `o` object per mesh, `vt` per vertex when textured, and
 /// materials from `mtl_name`. Vertex order and indices are kept (an OBJ reader that numbers
@@ -76,7 +75,7 @@ pub fn mtl(meshes: &[Mesh]) -> String {
 /// # Errors
 /// The encoder fails (size 0).
 #[cfg(feature = "textures")]
-pub fn png(t: &Texture) -> Result<Vec<u8>, image::ImageError> {
+pub fn png(t: &crate::texture::Texture) -> Result<Vec<u8>, image::ImageError> {
     let mut out = std::io::Cursor::new(Vec::new());
     image::write_buffer_with_format(
         &mut out,
