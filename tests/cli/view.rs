@@ -480,3 +480,58 @@ fn mp4_with_audio_and_without_ffmpeg() {
         .collect();
     assert!(left.is_empty());
 }
+
+#[test]
+fn a_progress_bar_on_terminals_and_silence_when_piped() {
+    let dir = tempfile::tempdir().expect("temp");
+    let fap = dir.path().join("g.fap");
+    assert_eq!(
+        run(
+            "fap-gen",
+            &[
+                "--text",
+                "你好世界",
+                "-q",
+                "-o",
+                fap.to_str().expect("utf-8")
+            ],
+            None
+        )
+        .code,
+        0
+    );
+    let gif = dir.path().join("a.gif");
+    let cmd = format!(
+        "{} {} -o {} --size 48x48",
+        crate::util::bin("fap-view").display(),
+        fap.display(),
+        gif.display()
+    );
+    let piped = run(
+        "fap-view",
+        &[
+            fap.to_str().expect("utf-8"),
+            "-o",
+            gif.to_str().expect("utf-8"),
+            "--size",
+            "48x48",
+        ],
+        None,
+    );
+    assert_eq!(piped.code, 0);
+    assert!(piped.stderr.is_empty(), "piped: {}", piped.stderr);
+    // `script` (util-linux) gives the program a terminal.
+    let Ok(tty) = std::process::Command::new("script")
+        .args(["-qec", &cmd, "/dev/null"])
+        .output()
+    else {
+        eprintln!("note: `script` is not installed; skipping the terminal case");
+        return;
+    };
+    assert!(tty.status.success());
+    let shown = String::from_utf8_lossy(&tty.stdout);
+    assert!(
+        shown.contains("frames"),
+        "no progress bar on a terminal: {shown:?}"
+    );
+}

@@ -283,7 +283,10 @@ fn incremental_equals_batch_across_long_pauses() {
         "你<break time=\"1.2s\"/>好<break time=\"2s\"/><expression type=\"sad\">好</expression>",
     ] {
         let s = ssml::parse(text, ReadOptions::default()).expect("parses");
-        for opts in [GenOptions::default(), GenOptions::default().mode(Mode::Layered)] {
+        for opts in [
+            GenOptions::default(),
+            GenOptions::default().mode(Mode::Layered),
+        ] {
             let batch = generate(&s, &model, opts).expect("batch");
             let mut g = Generator::new(&model, opts).expect("generator");
             let mut frames = Vec::new();

@@ -168,13 +168,19 @@ fn export(dir: &Path) -> Result<(), Failure> {
     Ok(())
 }
 
-fn progress(done: usize, total: usize, on: bool) {
-    if on && total > 1 {
-        eprint!("\rfap-view: frame {done}/{total}");
-        if done == total {
-            eprintln!();
-        }
+/// A progress bar on standard error when it is a terminal and not `--quiet`; hidden
+/// otherwise (piped, redirected, or one frame).
+fn progress_bar(total: usize, quiet: bool) -> indicatif::ProgressBar {
+    if quiet || total < 2 || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
     }
+    let bar = indicatif::ProgressBar::new(total as u64);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "fap-view {bar:40} {pos}/{len} frames, {per_sec}, {eta} left",
+    ) {
+        bar.set_style(style);
+    }
+    bar
 }
 
 fn run(cli: &Cli) -> Result<(), Failure> {
@@ -290,12 +296,12 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         background: cli.background,
         fill: !cli.no_fill,
     };
-    let show = !cli.quiet && std::io::stderr().is_terminal();
     if kind == Kind::Png {
         let pm = match cli.sheet {
             Some((cols, rows)) => {
                 let n = (cols * rows) as usize;
                 let mut tiles = Vec::with_capacity(n);
+                let bar = progress_bar(n, cli.quiet);
                 for k in 0..n {
                     let i = if n == 1 {
                         0
@@ -307,8 +313,9 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                             .render(&chosen[i], time(i), &look)
                             .map_err(Failure::Io)?,
                     );
-                    progress(k + 1, n, show);
+                    bar.inc(1);
                 }
+                bar.finish_and_clear();
                 view::sheet(&tiles, cols, rows, cli.background).map_err(Failure::Io)?
             }
             // One image without --sheet: the first chosen frame.
@@ -335,6 +342,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         cli.audio.as_deref(),
     )
     .map_err(Failure::Io)?;
+    let bar = progress_bar(chosen.len(), cli.quiet);
     for (k, f) in chosen.iter().enumerate() {
         let step = scene
             .render(f, time(k), &look)
@@ -343,8 +351,9 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             anim.abort();
             return Err(Failure::Io(e));
         }
-        progress(k + 1, chosen.len(), show);
+        bar.inc(1);
     }
+    bar.finish_and_clear();
     anim.finish().map_err(Failure::Io)?;
     if let Some(f) = file {
         f.commit().map_err(Failure::Io)?;
