@@ -258,6 +258,15 @@ pub fn punctuation_pause(c: char) -> Option<f64> {
     }
 }
 
+/// Invisible format characters (zero-width spaces and joiners, the word joiner, a soft
+/// hyphen, a byte-order mark inside the text): read as nothing, like white space.
+pub fn is_invisible(c: char) -> bool {
+    matches!(
+        c,
+        '\u{feff}' | '\u{200b}'..='\u{200d}' | '\u{2060}' | '\u{00ad}'
+    )
+}
+
 /// Marks that are read as nothing at all: quotes, brackets, and similar.
 pub fn is_silent_mark(c: char) -> bool {
     matches!(
@@ -378,6 +387,7 @@ mod tests {
         assert_eq!(punctuation_pause('!'), Some(0.45));
         assert_eq!(punctuation_pause('“'), None);
         assert!(is_silent_mark('“'));
+        assert!(is_invisible('\u{feff}') && is_invisible('\u{200b}') && !is_invisible(' '));
         assert!(is_hanzi('好') && !is_hanzi('a') && !is_hanzi('。'));
     }
 }

@@ -543,7 +543,8 @@ impl Builder<'_> {
             }
             if let Some(sec) = reading::punctuation_pause(c) {
                 self.pause(sec, PauseKind::Punctuation, p, style, true);
-            } else if !(c.is_whitespace() || reading::is_silent_mark(c)) {
+            } else if !(c.is_whitespace() || reading::is_invisible(c) || reading::is_silent_mark(c))
+            {
                 let at = if in_attribute { pos } else { p };
                 return Err(TextError::new(
                     at,
@@ -610,7 +611,11 @@ impl Builder<'_> {
             }
             if let Some(sec) = reading::punctuation_pause(c) {
                 self.pause(sec, PauseKind::Punctuation, p, style, true);
-            } else if !(c.is_whitespace() || reading::is_silent_mark(c) || c.is_control()) {
+            } else if !(c.is_whitespace()
+                || reading::is_invisible(c)
+                || reading::is_silent_mark(c)
+                || c.is_control())
+            {
                 self.warn(
                     p,
                     "unknown-char",
@@ -751,6 +756,22 @@ mod tests {
         assert_eq!(syllables(&s), "er4 ba2 ni3 hao3");
         let e = parse("ni3 hqo3", ReadOptions { pinyin: true }).expect_err("bad");
         assert_eq!((e.pos.line, e.pos.column), (1, 5));
+    }
+
+    /// Found by the `ssml_parse` fuzz target: a second byte-order mark (or any zero-width
+    /// character) made pinyin input an error and hanzi input a warning.
+    #[test]
+    fn invisible_characters_are_read_as_nothing() {
+        for pinyin in [false, true] {
+            let text = if pinyin {
+                "\u{feff}\u{feff}ni3\u{200b}hao3"
+            } else {
+                "\u{feff}\u{feff}你\u{200b}好"
+            };
+            let s = parse(text, ReadOptions { pinyin }).expect("reads");
+            assert_eq!(syllables(&s), "ni3 hao3");
+            assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+        }
     }
 
     #[test]
