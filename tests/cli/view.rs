@@ -535,3 +535,51 @@ fn a_progress_bar_on_terminals_and_silence_when_piped() {
         "no progress bar on a terminal: {shown:?}"
     );
 }
+
+#[test]
+fn the_song_head_at_a_neutral_and_an_expressive_frame_front_and_side() {
+    let Some(tp) = third_party() else {
+        eprintln!("note: ../shared/third_party is absent; skipping the Song head");
+        return;
+    };
+    let dir = tempfile::tempdir().expect("temp");
+    let song = tp.join("crystal-ttvs/Song/song.fdp");
+    let emotions = tp.join("crystal-ttvs/Expression/7_basic_emotion.fap");
+    // Frames of that file: anger, disgust, fear, sadness, surprise, joy, neutral.
+    let pic = |frame: &str, view: &str| {
+        let out = dir.path().join(format!("{frame}_{view}.png"));
+        let r = run(
+            "fap-view",
+            &[
+                emotions.to_str().expect("utf-8"),
+                "--face",
+                song.to_str().expect("utf-8"),
+                "-o",
+                out.to_str().expect("utf-8"),
+                "--frame",
+                frame,
+                "--view",
+                view,
+                "--size",
+                "128x128",
+                "--background",
+                "000000",
+            ],
+            None,
+        );
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        decode(&out).2
+    };
+    for view in ["front", "side"] {
+        let neutral = pic("6", view);
+        let surprise = pic("4", view);
+        for img in [&neutral, &surprise] {
+            let lit = img.chunks(3).filter(|p| *p != [0, 0, 0]).count();
+            assert!(lit > 128 * 128 / 6, "{view}: the head is drawn ({lit})");
+        }
+        assert!(
+            region_diff(&neutral, &surprise, 128, 0, 128, 0, 128) > 50,
+            "{view}: surprise changes the face"
+        );
+    }
+}

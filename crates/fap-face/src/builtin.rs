@@ -485,9 +485,10 @@ pub fn parts() -> Result<BuiltinParts, Error> {
     let ym = MOUTH_Y;
     let w = MOUTH_HALF_WIDTH;
     // Inner lip points on the slit: upper (2.2, 2.6, 2.7) on its upper vertices, lower
-    // (2.3, 2.8, 2.9) on the lower-lip duplicates. Zones are the lip's inner part, split
-    // along x so that the raised cosines add up to one; the middle points also push the
-    // lip forward (FAP 17 upper, 16 lower).
+    // (2.3, 2.8, 2.9) on the lower-lip duplicates. Each zone is the part of its own lip
+    // within reach of the point (Sph, so the motion fades in every direction and the zone
+    // edge never shears); the middle points also push the lip forward (FAP 17 upper, 16
+    // lower).
     for (name, x0, fap, upper, push) in [
         ("2.2", 0.0, 4u8, true, Some(17u8)),
         ("2.6", w / 2.0, 8, true, None),
@@ -497,15 +498,17 @@ pub fn parts() -> Result<BuiltinParts, Error> {
         ("2.9", -w / 2.0, 11, false, None),
     ] {
         let (u, l) = slit_at(x0);
+        let centre = sp(if upper { u } else { l });
+        let reach = if x0 == 0.0 { w * 0.75 } else { w * 0.6 };
         let zone = select(&skin, |v, p| {
             let side = if upper {
-                !is_lower(v) && p[1] >= ym - 0.1 && p[1] <= ym + 8.1
+                !is_lower(v) && p[1] >= ym - 0.1
             } else {
-                (is_lower(v) || p[1] < ym - 0.1) && p[1] >= ym - 10.1
+                is_lower(v) || p[1] < ym - 0.1
             };
-            front(p) && side && (p[0] - x0).abs() <= w / 2.0 + 0.1
+            front(p) && side && dist(p, centre) <= reach
         });
-        let mut influences = vec![(fap, "RaisedCosInfluenceWaveX", 0.5)];
+        let mut influences = vec![(fap, "RaisedCosInfluenceSph", 0.5)];
         influences.extend(push.map(|f| (f, "RaisedCosInfluenceSph", 0.5)));
         items.push(Item {
             name,
