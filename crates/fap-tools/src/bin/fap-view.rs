@@ -9,7 +9,7 @@ use clap::Parser;
 use fap_face::deform::Falloff;
 use fap_face::{Face, LoadOptions};
 use fap_format::FapId;
-use fap_format::fap::Stream;
+use fap_format::fap::{Frame, Stream};
 use fap_tools::cli::parse_frame_range;
 use fap_tools::encode::{self, Animation, Kind};
 use fap_tools::exit::Failure;
@@ -183,6 +183,167 @@ fn progress_bar(total: usize, quiet: bool) -> indicatif::ProgressBar {
     bar
 }
 
+/// The frames `--frame`/`--frames` choose (all by default), and the index of the first.
+fn chosen_frames<'s>(
+    cli: &Cli,
+    stream: &'s Stream,
+    name: &str,
+) -> Result<(u32, &'s [Frame]), Failure> {
+    let Some(last) = (stream.frames.len() as u32).checked_sub(1) else {
+        return Err(Failure::invalid(format!(
+            "{name}: the stream has no frames"
+        )));
+    };
+    let range = match (&cli.frame, &cli.frames) {
+        (Some(n), _) => *n..=*n,
+        (None, Some(r)) => *r.start()..=(*r.end()).min(last),
+        (None, None) => 0..=last,
+    };
+    if *range.start() > last {
+        return Err(Failure::invalid(format!(
+            "{name}: frame {} is past the end (the stream has {} frames)",
+            range.start(),
+            last + 1
+        )));
+    }
+    let first = *range.start();
+    Ok((
+        first,
+        &stream.frames[first as usize..=*range.end() as usize],
+    ))
+}
+
+/// `--plot`: the chosen FAPs over the chosen frames, as a PNG.
+fn plot(cli: &Cli, frames: &[Frame], fps: f64, out: &Path) -> Result<(), Failure> {
+    let faps: Vec<FapId> = cli
+        .plot
+        .iter()
+        .map(|&n| {
+            FapId::new(n).filter(|f| f.number() >= 3).ok_or_else(|| {
+                Failure::io(format!("--plot {n}: not a low-level FAP number (3 to 68)"))
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    let (w, h) = cli.size.unwrap_or((900, 360));
+    let pm = view::plot(frames, fps, &faps, w, h).map_err(Failure::Io)?;
+    let png = encode::png(&pm).map_err(Failure::Io)?;
+    write_atomic(out, &png).map_err(Failure::Io)
+}
+
+/// The flags that only some outputs take, checked before anything is rendered.
+fn check_output(
+    cli: &Cli,
+    kind: Kind,
+    (width, height): (u32, u32),
+    frames: usize,
+) -> Result<(), Failure> {
+    if let Some((cols, rows)) = cli.sheet {
+        if kind != Kind::Png {
+            return Err(Failure::io("--sheet makes one image: use a .png output"));
+        }
+        if width * cols > MAX_SHEET_PIXELS || height * rows > MAX_SHEET_PIXELS {
+            return Err(Failure::io(format!(
+                "a {cols}x{rows} sheet of {width}x{height} images is larger than {MAX_SHEET_PIXELS} pixels a side"
+            )));
+        }
+    }
+    if cli.audio.is_some() && kind != Kind::Mp4 {
+        return Err(Failure::io("--audio needs .mp4 output"));
+    }
+    if let Some(a) = &cli.audio
+        && !a.is_file()
+    {
+        return Err(Failure::io(format!(
+            "{}: cannot read the audio file",
+            a.display()
+        )));
+    }
+    if frames > MAX_RENDERED_FRAMES {
+        return Err(Failure::io(format!(
+            "{frames} frames is more than one run renders ({MAX_RENDERED_FRAMES}); use --frames"
+        )));
+    }
+    Ok(())
+}
+
+/// A `.png`: the first chosen frame, or a `--sheet` of frames spread over them.
+fn still(
+    cli: &Cli,
+    scene: &mut Scene,
+    look: &Look,
+    frames: &[Frame],
+    time: impl Fn(usize) -> f64,
+    out: &Path,
+) -> Result<(), Failure> {
+    let pm = match cli.sheet {
+        Some((cols, rows)) => {
+            let n = (cols * rows) as usize;
+            let mut tiles = Vec::with_capacity(n);
+            let bar = progress_bar(n, cli.quiet);
+            for k in 0..n {
+                let i = if n == 1 {
+                    0
+                } else {
+                    k * (frames.len() - 1) / (n - 1)
+                };
+                tiles.push(
+                    scene
+                        .render(&frames[i], time(i), look)
+                        .map_err(Failure::Io)?,
+                );
+                bar.inc(1);
+            }
+            bar.finish_and_clear();
+            view::sheet(&tiles, cols, rows, cli.background).map_err(Failure::Io)?
+        }
+        None => scene
+            .render(&frames[0], time(0), look)
+            .map_err(Failure::Io)?,
+    };
+    let png = encode::png(&pm).map_err(Failure::Io)?;
+    write_atomic(out, &png).map_err(Failure::Io)
+}
+
+/// An animation (GIF, APNG, Y4M, MP4) or a folder of PNGs, all or nothing.
+fn animate(
+    cli: &Cli,
+    scene: &mut Scene,
+    look: &Look,
+    (kind, fps): (Kind, f64),
+    frames: &[Frame],
+    time: impl Fn(usize) -> f64,
+    out: &Path,
+) -> Result<(), Failure> {
+    let mut file = match kind {
+        Kind::Gif | Kind::Apng | Kind::Y4m => Some(Output::create(Some(out)).map_err(Failure::Io)?),
+        _ => None,
+    };
+    let mut anim = Animation::start(
+        kind,
+        (look.width, look.height),
+        fps,
+        frames.len() as u32,
+        out,
+        file.as_mut(),
+        cli.audio.as_deref(),
+    )
+    .map_err(Failure::Io)?;
+    let bar = progress_bar(frames.len(), cli.quiet);
+    for (k, f) in frames.iter().enumerate() {
+        if let Err(e) = scene.render(f, time(k), look).and_then(|pm| anim.push(&pm)) {
+            anim.abort();
+            return Err(Failure::Io(e));
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    anim.finish().map_err(Failure::Io)?;
+    match file {
+        Some(f) => f.commit().map_err(Failure::Io),
+        None => Ok(()),
+    }
+}
+
 fn run(cli: &Cli) -> Result<(), Failure> {
     if let Some(dir) = &cli.export_face {
         export(dir)?;
@@ -208,45 +369,12 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     let (name, bytes) = input::read_all(input_path, MAX_INPUT_BYTES).map_err(Failure::Io)?;
     let stream: Stream =
         convert::read_input(&bytes, None).map_err(|e| Failure::invalid(format!("{name}:{e}")))?;
-    if stream.frames.is_empty() {
-        return Err(Failure::invalid(format!(
-            "{name}: the stream has no frames"
-        )));
-    }
     let fps = stream.header.fps;
-    let last = stream.frames.len() as u32 - 1;
-    let range = match (&cli.frame, &cli.frames) {
-        (Some(n), _) => *n..=*n,
-        (None, Some(r)) => *r.start()..=(*r.end()).min(last),
-        (None, None) => 0..=last,
-    };
-    if *range.start() > last {
-        return Err(Failure::invalid(format!(
-            "{name}: frame {} is past the end (the stream has {} frames)",
-            range.start(),
-            last + 1
-        )));
-    }
-    let first = *range.start();
-    let chosen = &stream.frames[first as usize..=*range.end() as usize];
+    let (first, frames) = chosen_frames(cli, &stream, &name)?;
     let time = |k: usize| (f64::from(first) + k as f64) / fps;
-
     if !cli.plot.is_empty() {
-        let faps: Vec<FapId> = cli
-            .plot
-            .iter()
-            .map(|&n| {
-                FapId::new(n).filter(|f| f.number() >= 3).ok_or_else(|| {
-                    Failure::io(format!("--plot {n}: not a low-level FAP number (3 to 68)"))
-                })
-            })
-            .collect::<Result<_, _>>()?;
-        let (w, h) = cli.size.unwrap_or((900, 360));
-        let pm = view::plot(chosen, fps, &faps, w, h).map_err(Failure::Io)?;
-        let png = encode::png(&pm).map_err(Failure::Io)?;
-        return write_atomic(out, &png).map_err(Failure::Io);
+        return plot(cli, frames, fps, out);
     }
-
     let kind = Kind::of(out).ok_or_else(|| {
         Failure::io(format!(
             "{}: unknown output kind (use .png, .gif, .apng, .y4m, .mp4 or a folder)",
@@ -254,40 +382,13 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         ))
     })?;
     let (width, height) = cli.size.unwrap_or((512, 512));
-    if let Some((cols, rows)) = cli.sheet {
-        if kind != Kind::Png {
-            return Err(Failure::io("--sheet makes one image: use a .png output"));
-        }
-        if width * cols > MAX_SHEET_PIXELS || height * rows > MAX_SHEET_PIXELS {
-            return Err(Failure::io(format!(
-                "a {cols}x{rows} sheet of {width}x{height} images is larger than {MAX_SHEET_PIXELS} pixels a side"
-            )));
-        }
-    }
-    if cli.audio.is_some() && kind != Kind::Mp4 {
-        return Err(Failure::io("--audio needs .mp4 output"));
-    }
-    if let Some(a) = &cli.audio
-        && !a.is_file()
-    {
-        return Err(Failure::io(format!(
-            "{}: cannot read the audio file",
-            a.display()
-        )));
-    }
-    if chosen.len() > MAX_RENDERED_FRAMES {
-        return Err(Failure::io(format!(
-            "{} frames is more than one run renders ({MAX_RENDERED_FRAMES}); use --frames",
-            chosen.len()
-        )));
-    }
-    let face = load_face(cli)?;
+    check_output(cli, kind, (width, height), frames.len())?;
     let falloff = if cli.xface_falloff {
         Falloff::Xface
     } else {
         Falloff::Paper
     };
-    let mut scene = Scene::new(face, falloff).map_err(Failure::Invalid)?;
+    let mut scene = Scene::new(load_face(cli)?, falloff).map_err(Failure::Invalid)?;
     let look = Look {
         width,
         height,
@@ -297,70 +398,13 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         fill: !cli.no_fill,
     };
     if kind == Kind::Png {
-        let pm = match cli.sheet {
-            Some((cols, rows)) => {
-                let n = (cols * rows) as usize;
-                let mut tiles = Vec::with_capacity(n);
-                let bar = progress_bar(n, cli.quiet);
-                for k in 0..n {
-                    let i = if n == 1 {
-                        0
-                    } else {
-                        k * (chosen.len() - 1) / (n - 1)
-                    };
-                    tiles.push(
-                        scene
-                            .render(&chosen[i], time(i), &look)
-                            .map_err(Failure::Io)?,
-                    );
-                    bar.inc(1);
-                }
-                bar.finish_and_clear();
-                view::sheet(&tiles, cols, rows, cli.background).map_err(Failure::Io)?
-            }
-            // One image without --sheet: the first chosen frame.
-            None => scene
-                .render(&chosen[0], time(0), &look)
-                .map_err(Failure::Io)?,
-        };
-        let png = encode::png(&pm).map_err(Failure::Io)?;
-        return write_atomic(out, &png).map_err(Failure::Io);
-    }
-    let mut file = match kind {
-        Kind::Gif | Kind::Apng | Kind::Y4m => {
-            Some(Output::create(Some(out.as_path())).map_err(Failure::Io)?)
-        }
-        _ => None,
-    };
-    let mut anim = Animation::start(
-        kind,
-        (width, height),
-        fps,
-        chosen.len() as u32,
-        out,
-        file.as_mut(),
-        cli.audio.as_deref(),
-    )
-    .map_err(Failure::Io)?;
-    let bar = progress_bar(chosen.len(), cli.quiet);
-    for (k, f) in chosen.iter().enumerate() {
-        let step = scene
-            .render(f, time(k), &look)
-            .and_then(|pm| anim.push(&pm));
-        if let Err(e) = step {
-            anim.abort();
-            return Err(Failure::Io(e));
-        }
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
-    anim.finish().map_err(Failure::Io)?;
-    if let Some(f) = file {
-        f.commit().map_err(Failure::Io)?;
+        still(cli, &mut scene, &look, frames, time, out)?;
+    } else {
+        animate(cli, &mut scene, &look, (kind, fps), frames, time, out)?;
     }
     if scene.bad_vertices > 0 && !cli.quiet {
         eprintln!(
-            "fap-view: note: {} vertex positions were not finite (huge FAP values) and were drawn at rest",
+            "fap-view: note: {} vertex positions were not finite and were drawn at rest",
             scene.bad_vertices
         );
     }
