@@ -106,11 +106,13 @@ fn the_xface_samples_render_on_the_built_in_face() {
             let top = (x * 3) as usize;
             assert_eq!(&closed[top..top + 3], &[0, 0, 0], "{name}: top row");
         }
-        let lit = closed.chunks(3).filter(|p| *p != [0, 0, 0]).count();
-        assert!(
-            lit as u32 > w * h / 4,
-            "{name}: the face fills too little ({lit})"
-        );
+        for (which, img) in [("closed", &closed), ("open", &open)] {
+            let lit = img.chunks(3).filter(|p| *p != [0, 0, 0]).count();
+            assert!(
+                lit as u32 > w * h / 4,
+                "{name} ({which}): the face fills too little ({lit})"
+            );
+        }
         let jaw_range = stream.frames[b].value_or_zero(fap_format::FapId::new(3).expect("fap"))
             - stream.frames[a].value_or_zero(fap_format::FapId::new(3).expect("fap"));
         if jaw_range > 100.0 {

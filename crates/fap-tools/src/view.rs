@@ -354,9 +354,15 @@ pub fn plot(
         [190, 190, 190],
         1.0,
     );
-    let secs = (frames.len() as f64 / fps).floor() as usize;
-    for s in 0..=secs {
-        let i = (s as f64 * fps) as usize;
+    // Ticks at whole seconds of the stream's own time (frame number / fps), so that a
+    // plot of `--frames 100..200` is labelled from 4 s, not from 0.
+    let first = frames.first().map_or(0.0, |f| f64::from(f.number));
+    let (t0, t1) = (
+        first / fps,
+        (first + frames.len().saturating_sub(1) as f64) / fps,
+    );
+    for s in (t0.ceil() as u64)..=(t1.floor() as u64) {
+        let i = ((s as f64 * fps - first).round().max(0.0)) as usize;
         let x = x_of(i);
         line(
             &mut pm,
