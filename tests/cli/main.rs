@@ -1,8 +1,10 @@
 //! End-to-end tests of the command-line programs: each runs the real binary.
 
+mod batch;
 mod convert;
 mod generate;
 mod hostile;
+mod manual;
 mod util;
 mod validate;
 mod view;

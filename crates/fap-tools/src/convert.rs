@@ -38,6 +38,15 @@ impl Target {
         }
     }
 
+    /// The extension of a file in this form: `json`, `csv` or `fap`.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Target::Json => "json",
+            Target::Csv => "csv",
+            _ => "fap",
+        }
+    }
+
     /// The .fap dialect written, for .fap targets.
     pub fn dialect(self) -> Option<Dialect> {
         match self {
@@ -91,6 +100,8 @@ pub struct Plan {
     pub comments: bool,
     /// Re-express values for another face: `(from, to)` FAPU.
     pub retarget: Option<(fap_format::Fapu, fap_format::Fapu)>,
+    /// The header name to write instead of the input's.
+    pub name: Option<String>,
 }
 
 /// What the conversion did, for notes on standard error.
@@ -104,6 +115,18 @@ pub struct Report {
     pub filled: usize,
     /// Values were not all whole numbers and were written exactly (auto mode).
     pub wrote_fractions: bool,
+    /// The header name had white space the target cannot hold: `(old, new)`.
+    pub renamed: Option<(String, String)>,
+}
+
+/// A header name the .fap forms other than Greta can hold: each white-space character of
+/// `name` replaced by `_`. `None` if `name` has none.
+pub fn name_without_spaces(name: &str) -> Option<String> {
+    name.contains(char::is_whitespace).then(|| {
+        name.chars()
+            .map(|c| if c.is_whitespace() { '_' } else { c })
+            .collect()
+    })
 }
 
 /// The largest gap between frame numbers that normalisation fills with empty frames.
@@ -130,6 +153,14 @@ impl Plan {
     /// Applies the edits (frames, fps, fill, renumbering) to `stream`.
     pub fn edit(&self, stream: &mut Stream) -> Report {
         let mut report = Report::default();
+        if let Some(name) = &self.name {
+            stream.header.name.clone_from(name);
+        } else if self.target.dialect().is_some_and(|d| d != Dialect::Greta)
+            && let Some(new) = name_without_spaces(&stream.header.name)
+        {
+            let old = std::mem::replace(&mut stream.header.name, new.clone());
+            report.renamed = Some((old, new));
+        }
         if let Some(range) = &self.frames {
             fap::edit::select(stream, range.clone());
         }

@@ -3,6 +3,7 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod batch;
 pub mod cli;
 pub mod convert;
 pub mod diag;
@@ -10,6 +11,7 @@ pub mod encode;
 pub mod exit;
 pub mod font;
 pub mod input;
+pub mod manual;
 pub mod output;
 pub mod signals;
 pub mod validate;

@@ -1,15 +1,17 @@
 //! `fap-convert`: rewrites a FAP stream in another dialect or format, optionally resampled,
 //! cut to a frame range, or with missing symmetric FAPs filled in.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::Parser;
+use clap::{CommandFactory as _, Parser};
+use fap_format::fap::Dialect;
 use fap_tools::cli::{DialectArg, parse_frame_range};
 use fap_tools::convert::{FillArg, Plan, Target, ValuesArg, read_input};
 use fap_tools::exit::Failure;
+use fap_tools::manual::DocArgs;
 use fap_tools::output::Output;
-use fap_tools::{convert, exit, input};
+use fap_tools::{batch, convert, exit, input};
 
 /// Convert a FAP stream (.fap in any supported dialect, or this toolchain's JSON) to
 /// another form, or rewrite an .fdp face definition.
@@ -22,15 +24,28 @@ use fap_tools::{convert, exit, input};
 /// With -o the output is written to a temporary file and renamed into place only when the
 /// conversion succeeded.
 #[derive(Parser, Debug)]
-#[command(version, after_help = exit::HELP)]
+#[command(name = "fap-convert", version, after_help = exit::HELP)]
 struct Cli {
-    /// The input: .fap, .json or .fdp; `-` reads standard input.
-    #[arg(value_name = "INPUT")]
-    input: PathBuf,
+    /// The input: .fap, .json or .fdp; `-` reads standard input. Several inputs need
+    /// --out-dir.
+    #[arg(value_name = "INPUT", required = true)]
+    inputs: Vec<PathBuf>,
 
     /// Write here instead of standard output.
     #[arg(short, long, value_name = "FILE")]
     output: Option<PathBuf>,
+
+    /// Convert every input into DIR (created if missing), each to `<input's stem>.<form's
+    /// extension>`: .fap, .json, .csv, or .fdp for .fdp inputs. A bad input is reported and
+    /// the others still converted; the exit status is the worst outcome.
+    #[arg(long, value_name = "DIR", conflicts_with = "output")]
+    out_dir: Option<PathBuf>,
+
+    /// The stream name written in the output's header. By default the input's, with white
+    /// space replaced by `_` (and a warning) for forms other than Greta, whose readers split
+    /// the header at white space.
+    #[arg(long, value_name = "NAME", value_parser = parse_name, help_heading = "Output")]
+    name: Option<String>,
 
     /// Output form (default: from the -o extension: .json, .csv, otherwise xface).
     #[arg(long, value_enum, value_name = "FORM", help_heading = "Output")]
@@ -98,6 +113,25 @@ struct Cli {
     /// Fill in missing left/right and inner/outer FAPs from their counterparts.
     #[arg(long, value_enum, num_args = 0..=1, default_missing_value = "standard", value_name = "RULES", help_heading = "Editing")]
     fill: Option<FillArg>,
+
+    #[command(flatten)]
+    docs: DocArgs,
+}
+
+fn parse_name(text: &str) -> Result<String, String> {
+    if text.is_empty() || text.trim() != text {
+        return Err("a stream name must not be empty or start or end with white space".into());
+    }
+    if text.chars().any(char::is_control) {
+        return Err("a stream name must not contain control characters or line breaks".into());
+    }
+    if text.len() > fap_format::fap::Limits::default().max_name_len {
+        return Err(format!(
+            "a stream name is at most {} bytes (Xface's header buffer)",
+            fap_format::fap::Limits::default().max_name_len
+        ));
+    }
+    Ok(text.to_owned())
 }
 
 fn parse_fps(text: &str) -> Result<f64, String> {
@@ -132,11 +166,56 @@ fn stream_flags(cli: &Cli) -> Vec<&'static str> {
         .collect()
 }
 
-fn run(cli: &Cli) -> Result<(), Failure> {
+fn run(cli: &Cli) -> Result<u8, Failure> {
     let target = cli
         .to
         .or_else(|| cli.output.as_deref().and_then(Target::from_extension))
         .unwrap_or(Target::Xface);
+    if let Some(name) = &cli.name
+        && name.contains(char::is_whitespace)
+        && target.dialect().is_some_and(|d| d != Dialect::Greta)
+    {
+        return Err(Failure::io(format!(
+            "--name `{name}` contains white space, which only the Greta form allows in a header"
+        )));
+    }
+    let Some(dir) = &cli.out_dir else {
+        let [input] = cli.inputs.as_slice() else {
+            return Err(Failure::io(
+                "several inputs need --out-dir DIR (one output each, named after its input)",
+            ));
+        };
+        return convert_one(cli, target, input, cli.output.as_deref()).map(|()| exit::OK);
+    };
+    let extension = |input: &Path| {
+        if input
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("fdp"))
+        {
+            "fdp"
+        } else {
+            target.extension()
+        }
+    };
+    let jobs = batch::plan(&cli.inputs, dir, extension)?;
+    let mut tally = batch::Tally::default();
+    for job in &jobs {
+        tally.record(
+            "fap-convert",
+            convert_one(cli, target, &job.input, Some(&job.output)),
+        );
+    }
+    eprintln!("fap-convert: {}", tally.summary("converted"));
+    Ok(tally.exit_code())
+}
+
+/// Converts `input` to `output` (standard output for `None`).
+fn convert_one(
+    cli: &Cli,
+    target: Target,
+    input: &Path,
+    output: Option<&Path>,
+) -> Result<(), Failure> {
     let plan = Plan {
         dialect: cli.dialect.dialect(),
         target,
@@ -147,8 +226,9 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         drop_high_level: cli.drop_high_level,
         comments: cli.comments,
         retarget: None,
+        name: cli.name.clone(),
     };
-    let (name, bytes) = input::read_all(&cli.input, MAX_INPUT_BYTES).map_err(Failure::Io)?;
+    let (name, bytes) = input::read_all(input, MAX_INPUT_BYTES).map_err(Failure::Io)?;
     if convert::looks_like_xml(&bytes) {
         if let [first, ..] = stream_flags(cli).as_slice() {
             return Err(Failure::Io(anyhow::anyhow!(
@@ -156,7 +236,12 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 name
             )));
         }
-        return run_fdp(cli, &name, &bytes);
+        if cli.name.is_some() {
+            return Err(Failure::io(format!(
+                "--name applies to FAP streams, but {name} is a face definition (.fdp)"
+            )));
+        }
+        return run_fdp(cli, &name, &bytes, output);
     }
     if cli.canonical {
         return Err(Failure::Io(anyhow::anyhow!(
@@ -179,7 +264,13 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         }
     })?;
     let mut report = plan.edit(&mut stream);
-    let mut out = Output::create(cli.output.as_deref()).map_err(Failure::Io)?;
+    if let Some((old, new)) = &report.renamed {
+        eprintln!(
+            "fap-convert: {name}: warning: the stream name `{old}` has white space, which {} readers split; written as `{new}` (choose another with --name)",
+            target_label(target)
+        );
+    }
+    let mut out = Output::create(output).map_err(Failure::Io)?;
     plan.write(&stream, &mut out, &mut report).map_err(|e| {
         if e.chain()
             .any(|c| c.downcast_ref::<std::io::Error>().is_some())
@@ -194,16 +285,25 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     out.commit().map_err(Failure::Io)?;
     if report.wrote_fractions {
         eprintln!(
-            "fap-convert: note: some values are not whole numbers and were written exactly; Greta reads integers only (use --values int to round)"
+            "fap-convert: {name}: note: some values are not whole numbers and were written exactly; Greta reads integers only (use --values int to round)"
         );
     }
     if report.gap_frames > 0 {
         eprintln!(
-            "fap-convert: note: {} empty frames were inserted where frame numbers had gaps",
+            "fap-convert: {name}: note: {} empty frames were inserted where frame numbers had gaps",
             report.gap_frames
         );
     }
     Ok(())
+}
+
+/// The readers a .fap target is meant for, for messages.
+fn target_label(target: Target) -> &'static str {
+    match target {
+        Target::Vreng => "VREng's",
+        Target::XfaceOld => "older Xface and Crystal TTVS",
+        _ => "Xface's and VREng's",
+    }
 }
 
 /// The FAPU an .fdp gives.
@@ -224,7 +324,7 @@ fn face_fapu(path: &std::path::Path) -> Result<fap_format::Fapu, Failure> {
 }
 
 /// Rewrites an .fdp document.
-fn run_fdp(cli: &Cli, name: &str, bytes: &[u8]) -> Result<(), Failure> {
+fn run_fdp(cli: &Cli, name: &str, bytes: &[u8], output: Option<&Path>) -> Result<(), Failure> {
     let text = std::str::from_utf8(bytes).map_err(|e| {
         Failure::Invalid(anyhow::anyhow!(
             "{name}: the file is not valid UTF-8 (at byte {})",
@@ -233,7 +333,7 @@ fn run_fdp(cli: &Cli, name: &str, bytes: &[u8]) -> Result<(), Failure> {
     })?;
     let out_text = convert::convert_fdp(text, cli.canonical)
         .map_err(|e| Failure::Invalid(anyhow::anyhow!("{name}:{e}")))?;
-    let mut out = Output::create(cli.output.as_deref()).map_err(Failure::Io)?;
+    let mut out = Output::create(output).map_err(Failure::Io)?;
     std::io::Write::write_all(&mut out, out_text.as_bytes())
         .map_err(|e| Failure::Io(anyhow::anyhow!("cannot write the output: {e}")))?;
     out.commit().map_err(Failure::Io)
@@ -241,7 +341,12 @@ fn run_fdp(cli: &Cli, name: &str, bytes: &[u8]) -> Result<(), Failure> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    exit::run_main("fap-convert", || run(&cli).map(|()| exit::OK))
+    exit::run_main("fap-convert", || {
+        if cli.docs.handle(Cli::command)? {
+            return Ok(exit::OK);
+        }
+        run(&cli)
+    })
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::{Parser, ValueEnum};
+use clap::{CommandFactory as _, Parser, ValueEnum};
 use fap_blend::generate::{GenOptions, Generator, Mode, STREAM_NAME};
 use fap_blend::model::Model;
 use fap_blend::ssml::{self, ReadOptions, Script, Style};
@@ -13,6 +13,7 @@ use fap_blend::text_encoding::{self, TextEncoding};
 use fap_blend::timing;
 use fap_tools::convert::{FrameSink, Target, fap_write_options};
 use fap_tools::exit::Failure;
+use fap_tools::manual::DocArgs;
 use fap_tools::output::{Output, write_atomic};
 use fap_tools::{exit, input};
 
@@ -24,19 +25,29 @@ use fap_tools::{exit, input};
 /// `<expression="joy">…</expression>`. Without --timing, a duration model times the
 /// syllables; with --timing, the stream follows the TTS timing exactly.
 #[derive(Parser, Debug)]
-#[command(version, after_help = exit::HELP)]
+#[command(name = "fap-gen", version, after_help = exit::HELP)]
 struct Cli {
-    /// The text or SSML file; `-` reads standard input.
+    /// The text or SSML file; `-` reads standard input. Several files need --out-dir.
     #[arg(value_name = "INPUT")]
-    input: Option<PathBuf>,
+    inputs: Vec<PathBuf>,
 
     /// The text itself, instead of a file.
-    #[arg(long, value_name = "TEXT", conflicts_with = "input")]
+    #[arg(long, value_name = "TEXT", conflicts_with = "inputs")]
     text: Option<String>,
 
     /// Write the stream here instead of standard output.
     #[arg(short, long, value_name = "FILE")]
     output: Option<PathBuf>,
+
+    /// Generate a stream for every input into DIR (created if missing), each named
+    /// `<input's stem>.<format's extension>`. A bad input is reported and the others still
+    /// generated; the exit status is the worst outcome.
+    #[arg(
+        long,
+        value_name = "DIR",
+        conflicts_with_all = ["output", "text", "timing", "trace"]
+    )]
+    out_dir: Option<PathBuf>,
 
     /// Frames per second.
     #[arg(long, default_value_t = 25.0, value_name = "FPS")]
@@ -92,9 +103,12 @@ struct Cli {
     #[arg(long, value_name = "FILE")]
     trace: Option<PathBuf>,
 
-    /// No summary on standard error.
+    /// No summary on standard error (a batch still ends with one if an input failed).
     #[arg(short, long)]
     quiet: bool,
+
+    #[command(flatten)]
+    docs: DocArgs,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -200,11 +214,12 @@ fn feed(
     Ok(timed.len())
 }
 
-fn run(cli: &Cli) -> Result<(), Failure> {
+fn run(cli: &Cli) -> Result<u8, Failure> {
     if cli.print_model {
         let mut out = std::io::stdout().lock();
         return out
             .write_all(fap_blend::model::DEFAULT_MODEL.as_bytes())
+            .map(|()| exit::OK)
             .map_err(|e| {
                 Failure::Io(anyhow::Error::from(e).context("cannot write to standard output"))
             });
@@ -216,6 +231,48 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         )));
     }
     let model = load_model(cli.model.as_deref())?;
+    let Some(dir) = &cli.out_dir else {
+        let input = match cli.inputs.as_slice() {
+            [] => None,
+            [one] => Some(one.as_path()),
+            _ => {
+                return Err(Failure::io(
+                    "several inputs need --out-dir DIR (one stream each, named after its input)",
+                ));
+            }
+        };
+        return generate_one(cli, &model, input, cli.output.as_deref()).map(|()| exit::OK);
+    };
+    if cli.inputs.is_empty() {
+        return Err(Failure::io("--out-dir needs input files"));
+    }
+    let extension = match cli.format {
+        FormatArg::Fap => "fap",
+        FormatArg::Json => "json",
+        FormatArg::Csv => "csv",
+    };
+    let jobs = fap_tools::batch::plan(&cli.inputs, dir, |_| extension)?;
+    let mut tally = fap_tools::batch::Tally::default();
+    for job in &jobs {
+        tally.record(
+            "fap-gen",
+            generate_one(cli, &model, Some(&job.input), Some(&job.output)),
+        );
+    }
+    if !cli.quiet || tally.exit_code() != exit::OK {
+        eprintln!("fap-gen: {}", tally.summary("generated"));
+    }
+    Ok(tally.exit_code())
+}
+
+/// Generates the stream of `input` (or `--text`, or `--timing` alone) into `output`
+/// (standard output for `None`).
+fn generate_one(
+    cli: &Cli,
+    model: &Model,
+    input: Option<&Path>,
+    output: Option<&Path>,
+) -> Result<(), Failure> {
     let opts = GenOptions::default()
         .fps(cli.fps)
         .mode(match cli.mode {
@@ -226,7 +283,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         .blinks(!cli.no_blink)
         .head_motion(cli.head_motion);
 
-    let text = match (&cli.text, &cli.input) {
+    let text = match (&cli.text, input) {
         (Some(t), _) => Some(("--text".to_owned(), t.clone())),
         (None, Some(p)) => {
             let (name, bytes) = input::read_all(p, MAX_INPUT_BYTES).map_err(Failure::Io)?;
@@ -255,7 +312,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         None => None,
     };
 
-    let mut g = Generator::new(&model, opts).map_err(Failure::io)?;
+    let mut g = Generator::new(model, opts).map_err(Failure::io)?;
     let syllables = feed(cli, &mut g, script.as_ref())?;
     g.end_input();
     let frames = g.frame_count().unwrap_or(0);
@@ -266,7 +323,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         FormatArg::Csv => Target::Csv,
     };
     let write_error = |e: anyhow::Error| Failure::Io(e.context("cannot write the stream"));
-    let mut out = Output::create(cli.output.as_deref()).map_err(Failure::Io)?;
+    let mut out = Output::create(output).map_err(Failure::Io)?;
     let mut sink = FrameSink::new(target, &mut out, &header, fap_write_options(target))
         .map_err(write_error)?;
     let mut chunk = Vec::with_capacity(CHUNK_FRAMES);
@@ -288,9 +345,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             "fap-gen: {syllables} syllables, {:.2} s, {frames} frames at {} fps{}",
             trace.duration_s,
             cli.fps,
-            cli.output
-                .as_ref()
-                .map_or(String::new(), |p| format!(" -> {}", p.display()))
+            output.map_or(String::new(), |p| format!(" -> {}", p.display()))
         );
     }
     Ok(())
@@ -298,7 +353,12 @@ fn run(cli: &Cli) -> Result<(), Failure> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    exit::run_main("fap-gen", || run(&cli).map(|()| exit::OK))
+    exit::run_main("fap-gen", || {
+        if cli.docs.handle(Cli::command)? {
+            return Ok(exit::OK);
+        }
+        run(&cli)
+    })
 }
 
 #[cfg(test)]

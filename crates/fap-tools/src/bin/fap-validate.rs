@@ -5,9 +5,10 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, ValueEnum};
+use clap::{CommandFactory as _, Parser, ValueEnum};
 use fap_format::{Diagnostic, Severity};
 use fap_tools::cli::DialectArg;
+use fap_tools::manual::DocArgs;
 use fap_tools::validate::{CheckOptions, FileReport, check};
 use fap_tools::{diag, exit};
 
@@ -19,7 +20,7 @@ use fap_tools::{diag, exit};
 /// `#` line that Xface 1.0 rejects). Files are recognised by extension: .fdp (and .xml),
 /// .wrl and .obj; anything else is read as a .fap stream.
 #[derive(Parser, Debug)]
-#[command(version, after_help = exit::HELP)]
+#[command(name = "fap-validate", version, after_help = exit::HELP)]
 struct Cli {
     /// Files to check; `-` reads a .fap stream from standard input.
     #[arg(required = true, value_name = "FILE")]
@@ -44,6 +45,9 @@ struct Cli {
     /// Print only errors and the summary lines, not warnings.
     #[arg(short, long)]
     quiet: bool,
+
+    #[command(flatten)]
+    docs: DocArgs,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -148,7 +152,12 @@ fn run(cli: &Cli) -> anyhow::Result<u8> {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     // Every failure left at this level is I/O (unreadable files are reported per file).
-    exit::run_main("fap-validate", || run(&cli).map_err(exit::Failure::Io))
+    exit::run_main("fap-validate", || {
+        if cli.docs.handle(Cli::command)? {
+            return Ok(exit::OK);
+        }
+        run(&cli).map_err(exit::Failure::Io)
+    })
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@ use std::io::IsTerminal as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::{Parser, ValueEnum};
+use clap::{CommandFactory as _, Parser, ValueEnum};
 use fap_face::deform::{DeformMode, DeformOptions, Falloff};
 use fap_face::{Face, LoadOptions};
 use fap_format::FapId;
@@ -13,6 +13,7 @@ use fap_format::fap::{Frame, Stream};
 use fap_tools::cli::parse_frame_range;
 use fap_tools::encode::{self, Animation, Kind};
 use fap_tools::exit::Failure;
+use fap_tools::manual::DocArgs;
 use fap_tools::output::{Output, write_atomic};
 use fap_tools::view::{self, Look, OverlayArg, Scene, ViewArg};
 use fap_tools::{convert, exit, input};
@@ -23,7 +24,7 @@ use fap_tools::{convert, exit, input};
 /// at the stream's frame rate), .y4m, .mp4 (through ffmpeg, with --audio muxed in), or a
 /// folder (numbered PNGs). With --plot, OUT is a PNG of the chosen FAPs over time.
 #[derive(Parser, Debug)]
-#[command(version, after_help = exit::HELP)]
+#[command(name = "fap-view", version, after_help = exit::HELP)]
 struct Cli {
     /// The FAP stream (.fap in any dialect, or JSON); `-` reads standard input. Optional
     /// with --export-face.
@@ -96,6 +97,9 @@ struct Cli {
     /// No progress on standard error.
     #[arg(short, long)]
     quiet: bool,
+
+    #[command(flatten)]
+    docs: DocArgs,
 }
 
 /// `--deform`.
@@ -516,7 +520,12 @@ fn run(cli: &Cli) -> Result<(), Failure> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    exit::run_main("fap-view", || run(&cli).map(|()| exit::OK))
+    exit::run_main("fap-view", || {
+        if cli.docs.handle(Cli::command)? {
+            return Ok(exit::OK);
+        }
+        run(&cli).map(|()| exit::OK)
+    })
 }
 
 #[cfg(test)]

@@ -1,0 +1,27 @@
+complete -c fap-gen -l text -d 'The text itself, instead of a file' -r
+complete -c fap-gen -s o -l output -d 'Write the stream here instead of standard output' -r -F
+complete -c fap-gen -l out-dir -d 'Generate a stream for every input into DIR (created if missing), each named `<input\'s stem>.<format\'s extension>`. A bad input is reported and the others still generated; the exit status is the worst outcome' -r -F
+complete -c fap-gen -l fps -d 'Frames per second' -r
+complete -c fap-gen -l model -d 'A model file (TOML, the shape of the built-in one: `--print-model`)' -r -F
+complete -c fap-gen -l mode -d 'How visemes and expressions are combined: `layered` adds the expression to the speech (its mouth stays visible; b/p/m still close), `paper` is the paper\'s Eq. 3' -r -f -a "paper\t''
+layered\t''"
+complete -c fap-gen -l seed -d 'Seed of blinks and head motion (same seed, same output)' -r
+complete -c fap-gen -l timing -d 'Syllable timing from a TTS: a Crystal TTVS syllable file or a TSV `start end syllable`' -r -F
+complete -c fap-gen -l timing-format -d 'The timing file\'s format (default: from the extension, .tsv is TSV, else Crystal)' -r -f -a "crystal\t''
+tsv\t''"
+complete -c fap-gen -l encoding -d 'The text\'s encoding: auto (BOM, else UTF-8, else GB18030), utf-8, utf-16le, utf-16be, gb18030 (gbk)' -r
+complete -c fap-gen -l format -d 'Output form' -r -f -a "fap\t''
+json\t''
+csv\t''"
+complete -c fap-gen -l trace -d 'Also write the trace (segments, times, dominance parameters, additions) as JSON' -r -F
+complete -c fap-gen -l print-completions -d 'Print this program\'s completion script for SHELL and exit' -r -f -a "bash\t'GNU Bash (bash-completion)'
+zsh\t'Zsh (a `_program` file for a folder on `$fpath`)'
+fish\t'Fish'"
+complete -c fap-gen -l print-model -d 'Print the built-in model and exit'
+complete -c fap-gen -l no-blink -d 'No random blinks'
+complete -c fap-gen -l head-motion -d 'Add subtle head motion (FAP 48-50)'
+complete -c fap-gen -l pinyin -d 'The text is tone-numbered pinyin (`ni3 hao3`)'
+complete -c fap-gen -s q -l quiet -d 'No summary on standard error (a batch still ends with one if an input failed)'
+complete -c fap-gen -l print-man -d 'Print this program\'s man page (roff) and exit'
+complete -c fap-gen -s h -l help -d 'Print help (see more with \'--help\')'
+complete -c fap-gen -s V -l version -d 'Print version'
