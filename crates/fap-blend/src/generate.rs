@@ -212,6 +212,17 @@ pub struct TraceMark {
     pub t: f64,
 }
 
+/// A syllable and its span.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TraceSyllable {
+    /// Tone-numbered pinyin (`ba1`).
+    pub syllable: String,
+    /// Start, seconds.
+    pub start: f64,
+    /// End, seconds.
+    pub end: f64,
+}
+
 /// Everything needed to recompute a stream: `fap-gen --trace`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Trace {
@@ -231,6 +242,10 @@ pub struct Trace {
     pub segments: Vec<TraceSegment>,
     /// Marks.
     pub marks: Vec<TraceMark>,
+    /// Every syllable with its span: from the duration model, a timing file, or where it
+    /// sounds in the audio ([`Generator::push_sounded`]).
+    #[serde(default)]
+    pub syllables: Vec<TraceSyllable>,
     /// Values added after blending: FAP number -> `[frame, value]` for every frame where
     /// the addition is not 0.
     pub additive: BTreeMap<String, Vec<(u32, f64)>>,
@@ -474,6 +489,8 @@ pub struct Generator<'m> {
     last_end: Option<f64>,
     /// The placed syllables, tone-numbered (for the trace).
     syllable_names: Vec<String>,
+    /// Their spans, seconds.
+    syllable_spans: Vec<(f64, f64)>,
     /// A syllable waiting to learn whether it ends a phrase (duration model only), with
     /// its style.
     held: Option<(Syllable, Style)>,
@@ -530,6 +547,7 @@ impl<'m> Generator<'m> {
             cursor: 0.0,
             last_end: None,
             syllable_names: Vec::new(),
+            syllable_spans: Vec::new(),
             held: None,
             held_marks: Vec::new(),
             span: None,
@@ -647,6 +665,20 @@ impl<'m> Generator<'m> {
     }
 
     fn place_syllable(&mut self, s: &Syllable, start: f64, end: f64, style: Style) {
+        let mut events: Vec<VisemeEvent> = Vec::new();
+        timing::syllable_events(s, start, end, None, &mut events);
+        self.place_events(s, start, end, style, events);
+    }
+
+    /// Places a syllable's viseme events (already timed), with the silences before it.
+    fn place_events(
+        &mut self,
+        s: &Syllable,
+        start: f64,
+        end: f64,
+        style: Style,
+        events: Vec<VisemeEvent>,
+    ) {
         self.style_at(style, start);
         match self.last_end {
             None => self.silence("left", timing::left_silence(start)),
@@ -657,8 +689,7 @@ impl<'m> Generator<'m> {
             }
         }
         self.syllable_names.push(s.to_string());
-        let mut events: Vec<VisemeEvent> = Vec::new();
-        timing::syllable_events(s, start, end, None, &mut events);
+        self.syllable_spans.push((start, end));
         for ev in events {
             let targets = Cow::Borrowed(self.model.viseme(ev.viseme).targets.as_slice());
             self.add_seg(
@@ -760,6 +791,56 @@ impl<'m> Generator<'m> {
             self.style_at(style, 0.0);
         }
         self.place_syllable(syllable, start_s, end_s, style);
+        Ok(())
+    }
+
+    /// Adds a syllable timed by where it sounds in audio (see [`timing::Sounded`]): a
+    /// stop's closure is placed in the silence before `start_s`, a nasal's during its
+    /// murmur. The trace records `start_s..end_s`.
+    ///
+    /// # Errors
+    /// As [`Generator::push_timed`]; the closure may not reach back before the previous
+    /// syllable's end.
+    pub fn push_sounded(
+        &mut self,
+        syllable: &Syllable,
+        times: timing::Sounded,
+        style: Style,
+    ) -> Result<(), GenError> {
+        if self.total.is_some() {
+            return Err(GenError::Ended);
+        }
+        self.timed_input = true;
+        self.release_held(false);
+        let timing::Sounded {
+            start_s,
+            release_s,
+            end_s,
+            closure_s,
+        } = times;
+        let ordered = [start_s, release_s, end_s, closure_s]
+            .iter()
+            .all(|t| t.is_finite())
+            && closure_s >= 0.0
+            && start_s - closure_s >= self.cursor - 1e-9
+            && end_s >= start_s;
+        if !ordered {
+            return Err(GenError::Order {
+                syllable: syllable.to_string(),
+                start_s: start_s - closure_s.max(0.0),
+                end_s,
+                cursor_s: self.cursor,
+            });
+        }
+        if end_s + 1.0 > MAX_DURATION_S {
+            return Err(GenError::TooLong);
+        }
+        if self.last_end.is_none() {
+            self.style_at(style, 0.0);
+        }
+        let mut events: Vec<VisemeEvent> = Vec::new();
+        timing::sounded_events(syllable, times, None, &mut events);
+        self.place_events(syllable, start_s, end_s, style, events);
         Ok(())
     }
 
@@ -915,6 +996,16 @@ impl<'m> Generator<'m> {
                 .map(|s| s.trace(&self.syllable_names))
                 .collect(),
             marks: self.marks,
+            syllables: self
+                .syllable_names
+                .into_iter()
+                .zip(self.syllable_spans)
+                .map(|(syllable, (start, end))| TraceSyllable {
+                    syllable,
+                    start,
+                    end,
+                })
+                .collect(),
             additive: self
                 .additive
                 .into_iter()

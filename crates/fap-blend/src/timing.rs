@@ -238,6 +238,83 @@ pub fn syllable_events(
     }
 }
 
+/// Where one syllable sounds in synthesized or recorded audio, as measured on the samples
+/// (see [`sounded_events`]). Unlike a [`TimedSyllable`], whose span holds all of the
+/// syllable, `start_s` is where its sound begins: after the silent closure of a stop.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sounded {
+    /// The onset of the sound (a stop's burst), seconds.
+    pub start_s: f64,
+    /// Where the vowel's energy rises: the end of a nasal, liquid or fricative initial.
+    pub release_s: f64,
+    /// The end of the sound, seconds.
+    pub end_s: f64,
+    /// The silence before `start_s` that a stop's closure takes, seconds (0: none).
+    pub closure_s: f64,
+}
+
+/// The shortest initial [`sounded_events`] takes from a measured release, seconds; below
+/// it the initial gets [`INITIAL_SHARE`] of the syllable.
+pub const MIN_SOUNDED_INITIAL_S: f64 = 0.02;
+
+/// True for the initials that close the vocal tract in silence before a burst (stops and
+/// affricates): their viseme belongs in the silence before the syllable's sound.
+pub fn closes_before_sound(initial: &str) -> bool {
+    matches!(
+        initial,
+        "b" | "p" | "d" | "t" | "g" | "k" | "j" | "q" | "z" | "c" | "zh" | "ch"
+    )
+}
+
+/// Places the visemes of a syllable from where it sounds: a stop's or affricate's viseme
+/// in the middle of its closure (the `closure_s` of silence before the burst), another
+/// initial's in the middle of `start_s..release_s` (a nasal's murmur, a fricative's noise),
+/// and the final's parts over the rest up to `end_s`, by their shares.
+pub fn sounded_events(
+    syllable: &Syllable,
+    times: Sounded,
+    index: Option<usize>,
+    out: &mut Vec<VisemeEvent>,
+) {
+    let Decomposition {
+        initial,
+        final_parts,
+    } = pinyin::decompose(syllable);
+    let Sounded {
+        start_s,
+        release_s,
+        end_s,
+        closure_s,
+    } = times;
+    let mut t = start_s;
+    if let Some(v) = initial {
+        let stop = syllable.initial.is_some_and(closes_before_sound) && closure_s > 0.0;
+        let (from, to) = if stop {
+            (start_s - closure_s, start_s)
+        } else if release_s >= start_s + MIN_SOUNDED_INITIAL_S && release_s < end_s {
+            (start_s, release_s)
+        } else {
+            (start_s, start_s + (end_s - start_s) * INITIAL_SHARE)
+        };
+        out.push(VisemeEvent {
+            viseme: v,
+            t_c: (from + to) / 2.0,
+            syllable: index,
+        });
+        t = to;
+    }
+    let final_len = end_s - t;
+    for (v, share) in final_parts {
+        let d = final_len * f64::from(share);
+        out.push(VisemeEvent {
+            viseme: v,
+            t_c: t + d / 2.0,
+            syllable: index,
+        });
+        t += d;
+    }
+}
+
 /// A silence segment: plateau start, target time, plateau end (seconds).
 pub type SilenceSpan = (f64, f64, f64);
 
@@ -299,6 +376,63 @@ pub fn viseme_events(syllables: &[TimedSyllable]) -> Vec<VisemeEvent> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn sounded(text: &str, times: Sounded) -> Vec<(&'static str, f64)> {
+        let s = pinyin::parse(text).expect("syllable");
+        let mut out = Vec::new();
+        sounded_events(&s, times, Some(0), &mut out);
+        out.iter().map(|e| (e.viseme.label(), e.t_c)).collect()
+    }
+
+    #[test]
+    fn a_stop_closes_in_the_silence_before_its_burst() {
+        let t = Sounded {
+            start_s: 1.0,
+            release_s: 1.05,
+            end_s: 1.2,
+            closure_s: 0.06,
+        };
+        let e = sounded("ba1", t);
+        assert_eq!(e[0].0, "b");
+        assert!((e[0].1 - 0.97).abs() < 1e-9, "{e:?}");
+        // The final takes all of the sound.
+        assert!((e[1].1 - 1.1).abs() < 1e-9, "{e:?}");
+        // Without a closure, the stop is placed like any initial.
+        let e = sounded(
+            "ba1",
+            Sounded {
+                closure_s: 0.0,
+                ..t
+            },
+        );
+        assert!((e[0].1 - 1.025).abs() < 1e-9, "{e:?}");
+    }
+
+    #[test]
+    fn a_nasal_closes_during_its_murmur() {
+        let t = Sounded {
+            start_s: 2.0,
+            release_s: 2.08,
+            end_s: 2.3,
+            closure_s: 0.06,
+        };
+        let e = sounded("ma1", t);
+        assert!((e[0].1 - 2.04).abs() < 1e-9, "{e:?}");
+        assert!((e[1].1 - 2.19).abs() < 1e-9, "{e:?}");
+        // A release too near the onset (or outside the sound) falls back to the share.
+        let e = sounded(
+            "ma1",
+            Sounded {
+                release_s: 2.005,
+                ..t
+            },
+        );
+        assert!((e[0].1 - (2.0 + 0.3 * 0.3 / 2.0)).abs() < 1e-9, "{e:?}");
+        // A syllable without an initial is all final.
+        let e = sounded("a1", t);
+        assert_eq!(e.len(), 1);
+        assert!((e[0].1 - 2.15).abs() < 1e-9, "{e:?}");
+    }
 
     const CRYSTAL: &str = "# Pinyin Bef_Pause_Duration Syllable_Duration Prosodic_Word_Boundary_Flag Tone Stressed_Flag P A D\n#\n\
         er 0.000000 0.250000 1 4 1 0.0 0.0 0.0\n\

@@ -14,5 +14,6 @@ pub mod input;
 pub mod manual;
 pub mod output;
 pub mod signals;
+pub mod speech;
 pub mod validate;
 pub mod view;

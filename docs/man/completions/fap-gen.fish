@@ -14,6 +14,9 @@ complete -c fap-gen -l format -d 'Output form' -r -f -a "fap\t''
 json\t''
 csv\t''"
 complete -c fap-gen -l trace -d 'Also write the trace (segments, times, dominance parameters, additions) as JSON' -r -F
+complete -c fap-gen -l audio -d 'Also synthesize neutral Mandarin speech for the text with eSpeak NG (voice cmn-latn-pinyin) into this WAV (16-bit mono); the face is timed by the audio' -r -F
+complete -c fap-gen -l espeak -d 'The eSpeak NG program (default: `espeak-ng` on PATH)' -r -F
+complete -c fap-gen -l timing-out -d 'Write each syllable\'s times as TSV `start end syllable` (seconds), as --timing reads' -r -F
 complete -c fap-gen -l print-completions -d 'Print this program\'s completion script for SHELL and exit' -r -f -a "bash\t'GNU Bash (bash-completion)'
 zsh\t'Zsh (a `_program` file for a folder on `$fpath`)'
 fish\t'Fish'"

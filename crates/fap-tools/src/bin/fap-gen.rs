@@ -15,7 +15,7 @@ use fap_tools::convert::{FrameSink, Target, fap_write_options};
 use fap_tools::exit::Failure;
 use fap_tools::manual::DocArgs;
 use fap_tools::output::{Output, write_atomic};
-use fap_tools::{exit, input};
+use fap_tools::{exit, input, speech};
 
 /// Generate a FAP stream from Chinese text with expression tags.
 ///
@@ -45,7 +45,7 @@ struct Cli {
     #[arg(
         long,
         value_name = "DIR",
-        conflicts_with_all = ["output", "text", "timing", "trace"]
+        conflicts_with_all = ["output", "text", "timing", "trace", "audio", "timing_out"]
     )]
     out_dir: Option<PathBuf>,
 
@@ -102,6 +102,24 @@ struct Cli {
     /// Also write the trace (segments, times, dominance parameters, additions) as JSON.
     #[arg(long, value_name = "FILE")]
     trace: Option<PathBuf>,
+
+    /// Also synthesize neutral Mandarin speech for the text with eSpeak NG (voice
+    /// cmn-latn-pinyin) into this WAV (16-bit mono); the face is timed by the audio.
+    #[arg(
+        long,
+        value_name = "WAV",
+        conflicts_with = "timing",
+        help_heading = "Audio"
+    )]
+    audio: Option<PathBuf>,
+
+    /// The eSpeak NG program (default: `espeak-ng` on PATH).
+    #[arg(long, value_name = "PATH", requires = "audio", help_heading = "Audio")]
+    espeak: Option<PathBuf>,
+
+    /// Write each syllable's times as TSV `start end syllable` (seconds), as --timing reads.
+    #[arg(long, value_name = "FILE", help_heading = "Audio")]
+    timing_out: Option<PathBuf>,
 
     /// No summary on standard error (a batch still ends with one if an input failed).
     #[arg(short, long)]
@@ -313,9 +331,30 @@ fn generate_one(
     };
 
     let mut g = Generator::new(model, opts).map_err(Failure::io)?;
-    let syllables = feed(cli, &mut g, script.as_ref())?;
+    let (syllables, speech) = match (&cli.audio, &script) {
+        (Some(_), Some((name, s))) => {
+            let speech = synthesize(cli, name, s)?;
+            (feed_speech(&mut g, name, &speech)?, Some(speech))
+        }
+        (Some(_), None) => return Err(Failure::io("--audio needs a text")),
+        (None, _) => (feed(cli, &mut g, script.as_ref())?, None),
+    };
     g.end_input();
     let frames = g.frame_count().unwrap_or(0);
+    let mut audio = None;
+    if let (Some(path), Some(speech)) = (&cli.audio, speech) {
+        let mut track = speech.track;
+        // As long as the video of the stream: `frames` frames of 1/fps each.
+        track.set_length(f64::from(frames) / cli.fps);
+        track.normalise();
+        let wav = track
+            .to_wav()
+            .map_err(|e| Failure::io(format!("cannot encode the audio: {e}")))?;
+        let mut out = Output::create(Some(path)).map_err(Failure::Io)?;
+        out.write_all(&wav)
+            .map_err(|e| Failure::io(format!("cannot write {}: {e}", path.display())))?;
+        audio = Some((out, speech.engine_s, track.seconds()));
+    }
     let header = fap_format::fap::Header::new(STREAM_NAME, cli.fps, u64::from(frames));
     let target = match cli.format {
         FormatArg::Fap => Target::Xface,
@@ -339,16 +378,91 @@ fn generate_one(
             .map_err(|e| Failure::io(format!("cannot write the trace: {e}")))?;
         write_atomic(p, &json).map_err(Failure::Io)?;
     }
+    if let Some(p) = &cli.timing_out {
+        write_atomic(p, timing_tsv(&trace).as_bytes()).map_err(Failure::Io)?;
+    }
+    let audio_note = match audio {
+        Some((wav, engine_s, seconds)) => {
+            wav.commit().map_err(Failure::Io)?;
+            format!(
+                "; {seconds:.2} s of audio in {} (eSpeak NG {engine_s:.2} s)",
+                cli.audio
+                    .as_deref()
+                    .map_or(String::new(), |p| p.display().to_string())
+            )
+        }
+        None => String::new(),
+    };
     out.commit().map_err(Failure::Io)?;
     if !cli.quiet {
         eprintln!(
-            "fap-gen: {syllables} syllables, {:.2} s, {frames} frames at {} fps{}",
+            "fap-gen: {syllables} syllables, {:.2} s, {frames} frames at {} fps{}{audio_note}",
             trace.duration_s,
             cli.fps,
             output.map_or(String::new(), |p| format!(" -> {}", p.display()))
         );
     }
     Ok(())
+}
+
+/// The trace's syllables as TSV `start end syllable`, as `--timing` reads it.
+fn timing_tsv(trace: &fap_blend::Trace) -> String {
+    let mut text = String::from("# start_s\tend_s\tsyllable (fap-gen --timing-out)\n");
+    for s in &trace.syllables {
+        text.push_str(&format!("{:.4}\t{:.4}\t{}\n", s.start, s.end, s.syllable));
+    }
+    text
+}
+
+/// Says the script with eSpeak NG.
+fn synthesize(cli: &Cli, name: &str, script: &Script) -> Result<speech::Speech, Failure> {
+    let engine = speech::Espeak::find(cli.espeak.as_deref()).map_err(Failure::io)?;
+    let dir = tempfile::Builder::new()
+        .prefix("fap-gen-audio-")
+        .tempdir()
+        .map_err(|e| Failure::io(speech::EspeakError::Temp(e)))?;
+    fap_tools::signals::register(dir.path());
+    let jobs = std::thread::available_parallelism().map_or(2, |n| n.get().clamp(1, 8));
+    let said = speech::speak(script, &engine, dir.path(), jobs);
+    fap_tools::signals::unregister(dir.path());
+    let speech = said.map_err(Failure::io)?;
+    if !cli.quiet {
+        for (pos, w) in &speech.warnings {
+            eprintln!("fap-gen: {name}:{pos}: warning: {w}");
+        }
+    }
+    Ok(speech)
+}
+
+/// Feeds the generator the syllables where they sound, and the marks. Returns the number
+/// of syllables.
+fn feed_speech(
+    g: &mut Generator<'_>,
+    name: &str,
+    speech: &speech::Speech,
+) -> Result<usize, Failure> {
+    let mut n = 0;
+    for item in &speech.items {
+        match item {
+            speech::Item::Syllable {
+                syllable,
+                style,
+                times,
+            } => {
+                g.push_sounded(syllable, *times, *style)
+                    .map_err(|e| Failure::invalid(format!("{name}: {e}")))?;
+                n += 1;
+            }
+            speech::Item::Mark { name: mark, t: _ } => {
+                g.push(&fap_blend::ssml::Unit::Mark {
+                    name: mark.clone(),
+                    pos: fap_format::Pos::default(),
+                })
+                .map_err(|e| Failure::invalid(format!("{name}: {e}")))?;
+            }
+        }
+    }
+    Ok(n)
 }
 
 fn main() -> ExitCode {

@@ -258,6 +258,44 @@ fn plot(cli: &Cli, frames: &[Frame], fps: f64, out: &Path) -> Result<(), Failure
     write_atomic(out, &png).map_err(Failure::Io)
 }
 
+/// Checks the `--audio` file with hound before it is muxed, and warns when its length and
+/// the video's differ by more than a frame (the MP4 ends with the shorter of the two).
+fn check_audio(path: &Path, video_s: f64, fps: f64, quiet: bool) -> Result<(), Failure> {
+    let reader = hound::WavReader::open(path).map_err(|e| match e {
+        hound::Error::IoError(io) => Failure::io(format!(
+            "{}: cannot read the audio file: {io}",
+            path.display()
+        )),
+        other => Failure::invalid(format!(
+            "{}: not a WAV file that can be muxed: {other}",
+            path.display()
+        )),
+    })?;
+    let spec = reader.spec();
+    if spec.sample_rate == 0 || spec.channels == 0 {
+        return Err(Failure::invalid(format!(
+            "{}: the WAV header gives {} channels at {} samples a second",
+            path.display(),
+            spec.channels,
+            spec.sample_rate
+        )));
+    }
+    let audio_s = f64::from(reader.duration()) / f64::from(spec.sample_rate);
+    let gap = audio_s - video_s;
+    if !quiet && gap.abs() > 1.0 / fps {
+        let cut = if gap > 0.0 {
+            format!("the audio's last {gap:.2} s is cut")
+        } else {
+            format!("the video's last {:.2} s is cut", -gap)
+        };
+        eprintln!(
+            "fap-view: warning: {} lasts {audio_s:.2} s and the video {video_s:.2} s; {cut}",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
 /// The flags that only some outputs take, checked before anything is rendered.
 fn check_output(
     cli: &Cli,
@@ -282,14 +320,6 @@ fn check_output(
     }
     if cli.audio.is_some() && kind != Kind::Mp4 {
         return Err(Failure::io("--audio needs .mp4 output"));
-    }
-    if let Some(a) = &cli.audio
-        && !a.is_file()
-    {
-        return Err(Failure::io(format!(
-            "{}: cannot read the audio file",
-            a.display()
-        )));
     }
     if frames > MAX_RENDERED_FRAMES {
         return Err(Failure::io(format!(
@@ -484,6 +514,9 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     })?;
     let (width, height) = cli.size.unwrap_or((512, 512));
     check_output(cli, kind, (width, height), frames.len())?;
+    if let Some(a) = &cli.audio {
+        check_audio(a, frames.len() as f64 / fps, fps, cli.quiet)?;
+    }
     // Xface's player uses its raised cosine everywhere: `--deform xface` is that player.
     let falloff = if cli.xface_falloff || cli.deform == DeformArg::Xface {
         Falloff::Xface
