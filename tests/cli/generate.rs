@@ -219,3 +219,35 @@ fn model_encoding_timing_format_and_csv_flags_do_what_they_say() {
         csv.stdout.lines().next().unwrap_or("")
     );
 }
+
+#[test]
+fn one_file_named_twice_is_refused_before_anything_is_written() {
+    let dir = tempfile::tempdir().expect("temp");
+    let text = dir.path().join("t.ssml");
+    std::fs::write(&text, "你好").expect("write");
+    let t = text.display().to_string();
+    let x = dir.path().join("x.fap").display().to_string();
+    let dotted = dir.path().join(".").join("x.fap").display().to_string();
+    for (args, says) in [
+        (
+            vec![t.as_str(), "-o", &x, "--trace", &dotted],
+            "-o and --trace",
+        ),
+        (vec![t.as_str(), "-o", &t], "the input and -o"),
+        (
+            vec![t.as_str(), "-o", &x, "--timing-out", &x],
+            "-o and --timing-out",
+        ),
+        (vec![t.as_str(), "--trace", &t], "the input and --trace"),
+    ] {
+        let r = run("fap-gen", &args, None);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(r.stderr.contains(says), "{args:?}: {}", r.stderr);
+        assert_eq!(
+            std::fs::read_to_string(&text).expect("text"),
+            "你好",
+            "{args:?}"
+        );
+        assert!(!dir.path().join("x.fap").exists(), "{args:?}");
+    }
+}

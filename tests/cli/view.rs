@@ -458,6 +458,26 @@ fn mp4_with_audio_and_without_ffmpeg() {
         None,
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
+    // 1.5 s of audio for a stream of about 1.3 s: said, and which one is cut.
+    assert!(
+        r.stderr.contains("warning:") && r.stderr.contains("the audio's last"),
+        "{}",
+        r.stderr
+    );
+    // Not a WAV: invalid content, checked before anything is rendered.
+    let r = run(
+        "fap-view",
+        &[f, "-o", m, "--size", "64x64", "--audio", f],
+        None,
+    );
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("not a WAV file"), "{}", r.stderr);
+    let r = run(
+        "fap-view",
+        &[f, "-o", m, "--size", "64x64", "--audio", "/nonexistent.wav"],
+        None,
+    );
+    assert_eq!(r.code, 2, "{}", r.stderr);
     let probe = std::process::Command::new("ffprobe")
         .args([
             "-v",

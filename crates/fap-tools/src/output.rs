@@ -121,3 +121,69 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
         .with_context(|| format!("cannot write {}", path.display()))?;
     out.commit()
 }
+
+/// The same file, as far as can be told before writing: both paths made absolute, their
+/// folders resolved (symbolic links followed) where they exist.
+fn same_file(a: &Path, b: &Path) -> bool {
+    let key = |p: &Path| -> Option<PathBuf> {
+        if let Ok(c) = p.canonicalize() {
+            return Some(c);
+        }
+        let name = p.file_name()?;
+        let dir = match p.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.canonicalize().ok()?,
+            _ => std::env::current_dir().ok()?,
+        };
+        Some(dir.join(name))
+    };
+    match (key(a), key(b)) {
+        (Some(x), Some(y)) => x == y,
+        _ => a == b,
+    }
+}
+
+/// Checks that no two of `files` (each with the flag that names it) are the same file,
+/// so that no output silently replaces another, or an input. `-` (standard input or
+/// output) is skipped.
+///
+/// # Errors
+/// A message naming the two flags.
+pub fn check_distinct(files: &[(&str, &Path)]) -> Result<(), String> {
+    for (i, (flag_a, a)) in files.iter().enumerate() {
+        if a.as_os_str() == "-" {
+            continue;
+        }
+        for (flag_b, b) in &files[i + 1..] {
+            if b.as_os_str() != "-" && same_file(a, b) {
+                return Err(format!(
+                    "{flag_a} and {flag_b} name the same file ({}); give each its own",
+                    a.display()
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_same_file_under_two_names_is_refused() {
+        let dir = tempfile::tempdir().expect("temp");
+        let a = dir.path().join("a.fap");
+        std::fs::write(&a, "").expect("write");
+        let dotted = dir.path().join(".").join("a.fap");
+        assert!(check_distinct(&[("-o", &a), ("--trace", &dotted)]).is_err());
+        let new = dir.path().join("new.wav");
+        let new2 = dir.path().join("sub/../new.wav");
+        std::fs::create_dir(dir.path().join("sub")).expect("mkdir");
+        let e = check_distinct(&[("INPUT", &a), ("--audio", &new), ("--timing-out", &new2)])
+            .expect_err("same");
+        assert!(e.contains("--audio and --timing-out"), "{e}");
+        assert!(check_distinct(&[("-o", &a), ("--audio", &new)]).is_ok());
+        let dash = Path::new("-");
+        assert!(check_distinct(&[("INPUT", dash), ("-o", dash)]).is_ok());
+    }
+}

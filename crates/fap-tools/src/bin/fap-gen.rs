@@ -301,6 +301,26 @@ fn generate_one(
         .blinks(!cli.no_blink)
         .head_motion(cli.head_motion);
 
+    let mut files: Vec<(&str, &Path)> = Vec::new();
+    if let Some(p) = input {
+        files.push(("the input", p));
+    }
+    if let Some(p) = &cli.timing {
+        files.push(("--timing", p));
+    }
+    if let Some(p) = output {
+        files.push(("-o", p));
+    }
+    for (flag, p) in [
+        ("--trace", &cli.trace),
+        ("--audio", &cli.audio),
+        ("--timing-out", &cli.timing_out),
+    ] {
+        if let Some(p) = p {
+            files.push((flag, p));
+        }
+    }
+    fap_tools::output::check_distinct(&files).map_err(Failure::io)?;
     let text = match (&cli.text, input) {
         (Some(t), _) => Some(("--text".to_owned(), t.clone())),
         (None, Some(p)) => {
