@@ -34,6 +34,7 @@
 pub mod cfloat;
 pub mod diagnostic;
 pub mod fap;
+pub mod fba;
 pub mod fdp;
 pub mod pos;
 pub mod tables;

@@ -10,6 +10,9 @@ impl FapMask {
     /// No FAP.
     pub const EMPTY: FapMask = FapMask(0);
 
+    /// All 68 FAPs.
+    pub const ALL: FapMask = FapMask((1u128 << FapId::COUNT) - 1);
+
     /// The mask with these bits (bit `index` for `FapId::index`); bits above 67 are dropped.
     pub(crate) const fn from_bits(bits: u128) -> FapMask {
         FapMask(bits & ((1u128 << FapId::COUNT) - 1))
@@ -33,6 +36,11 @@ impl FapMask {
     /// The number of FAPs in the mask.
     pub const fn len(self) -> usize {
         self.0.count_ones() as usize
+    }
+
+    /// The FAPs in both masks.
+    pub const fn intersection(self, other: FapMask) -> FapMask {
+        FapMask(self.0 & other.0)
     }
 
     /// True when no FAP is in the mask.

@@ -1,0 +1,371 @@
+//! The 16-bit adaptive arithmetic coder (integer, with pending bits; Witten, Neal and Cleary's
+//! scheme, the one the public FBA codec uses): `top` 65535, quarter points 16384, 32768 and
+//! 49152. Each parameter has its own adaptive frequency model: counts start at 1 for every
+//! symbol of its range, a count grows by 1 each time its symbol is coded, and every count is
+//! halved (rounding up) when the total reaches [`MAX_TOTAL`].
+//!
+//! A coded segment ends with a flush: the pending bits and two more. The decoder reads 16
+//! bits ahead; at the end of a segment it has consumed exactly the encoder's bits (its
+//! renormalisation steps plus two), so the raw fields after a flush are read from the right
+//! place.
+
+use std::io::Read;
+
+use super::bits::{BitReader, BitWriter};
+use super::error::{DecodeError, Problem};
+
+const TOP: u32 = 65_535;
+const FIRST_QUARTER: u32 = 16_384;
+const HALF: u32 = 32_768;
+const THIRD_QUARTER: u32 = 49_152;
+
+/// The total count at which a model's counts are halved.
+pub const MAX_TOTAL: u32 = 16_383;
+
+/// The most symbols a model may have (a total of 1 per symbol must stay under
+/// [`MAX_TOTAL`]).
+pub const MAX_SYMBOLS: usize = MAX_TOTAL as usize - 1;
+
+/// An adaptive frequency model over `0..n`, with a Fenwick tree for cumulative counts.
+#[derive(Clone, Debug)]
+pub struct Model {
+    counts: Vec<u32>,
+    tree: Vec<u32>,
+    total: u32,
+}
+
+impl Model {
+    /// A uniform model over `n` symbols (1 ≤ n ≤ [`MAX_SYMBOLS`]; clamped).
+    pub fn new(n: usize) -> Model {
+        let n = n.clamp(1, MAX_SYMBOLS);
+        let mut m = Model {
+            counts: vec![1; n],
+            tree: vec![0; n + 1],
+            total: 0,
+        };
+        m.rebuild();
+        m
+    }
+
+    /// The number of symbols.
+    #[allow(clippy::len_without_is_empty)]
+    pub fn len(&self) -> usize {
+        self.counts.len()
+    }
+
+    fn rebuild(&mut self) {
+        self.tree.iter_mut().for_each(|t| *t = 0);
+        for (i, &c) in self.counts.iter().enumerate() {
+            let mut k = i + 1;
+            while k < self.tree.len() {
+                self.tree[k] += c;
+                k += k & k.wrapping_neg();
+            }
+        }
+        self.total = self.counts.iter().sum();
+    }
+
+    /// The sum of the counts of symbols below `s`.
+    fn below(&self, s: usize) -> u32 {
+        let mut k = s;
+        let mut sum = 0;
+        while k > 0 {
+            sum += self.tree[k];
+            k &= k - 1;
+        }
+        sum
+    }
+
+    /// The symbol whose cumulative interval holds `target` (< total).
+    fn find(&self, target: u32) -> usize {
+        let mut pos = 0;
+        let mut rest = target;
+        let mut step = (self.tree.len()).next_power_of_two() >> 1;
+        while step > 0 {
+            let next = pos + step;
+            if next < self.tree.len() && self.tree[next] <= rest {
+                pos = next;
+                rest -= self.tree[next];
+            }
+            step >>= 1;
+        }
+        pos
+    }
+
+    fn update(&mut self, s: usize) {
+        self.counts[s] += 1;
+        self.total += 1;
+        let mut k = s + 1;
+        while k < self.tree.len() {
+            self.tree[k] += 1;
+            k += k & k.wrapping_neg();
+        }
+        if self.total >= MAX_TOTAL {
+            for c in &mut self.counts {
+                *c = c.div_ceil(2);
+            }
+            self.rebuild();
+        }
+    }
+}
+
+/// Encodes symbols into a [`BitWriter`].
+#[derive(Debug)]
+pub struct Encoder {
+    low: u32,
+    high: u32,
+    pending: u32,
+}
+
+impl Default for Encoder {
+    fn default() -> Self {
+        Encoder::new()
+    }
+}
+
+impl Encoder {
+    /// A coder at the start of a segment.
+    pub fn new() -> Encoder {
+        Encoder {
+            low: 0,
+            high: TOP,
+            pending: 0,
+        }
+    }
+
+    fn emit(&mut self, out: &mut BitWriter, bit: bool) {
+        out.bit(bit);
+        for _ in 0..self.pending {
+            out.bit(!bit);
+        }
+        self.pending = 0;
+    }
+
+    /// Codes `symbol` (clamped into the model's range) and updates the model.
+    pub fn encode(&mut self, out: &mut BitWriter, model: &mut Model, symbol: usize) {
+        let s = symbol.min(model.len() - 1);
+        let lo = model.below(s);
+        let hi = lo + model.counts[s];
+        self.narrow(out, lo, hi, model.total);
+        model.update(s);
+    }
+
+    /// Codes `symbol` of a fresh uniform model over `n` symbols (what a new [`Model`] codes
+    /// first), without building one.
+    pub fn encode_uniform(&mut self, out: &mut BitWriter, symbol: usize, n: usize) {
+        let n = n.clamp(1, MAX_SYMBOLS) as u32;
+        let s = (symbol as u32).min(n - 1);
+        self.narrow(out, s, s + 1, n);
+    }
+
+    fn narrow(&mut self, out: &mut BitWriter, lo: u32, hi: u32, total: u32) {
+        let range = self.high - self.low + 1;
+        self.high = self.low + range * hi / total - 1;
+        self.low += range * lo / total;
+        loop {
+            if self.high < HALF {
+                self.emit(out, false);
+            } else if self.low >= HALF {
+                self.emit(out, true);
+                self.low -= HALF;
+                self.high -= HALF;
+            } else if self.low >= FIRST_QUARTER && self.high < THIRD_QUARTER {
+                self.pending += 1;
+                self.low -= FIRST_QUARTER;
+                self.high -= FIRST_QUARTER;
+            } else {
+                break;
+            }
+            self.low <<= 1;
+            self.high = (self.high << 1) | 1;
+        }
+    }
+
+    /// Ends the segment: the pending bits and two more.
+    pub fn flush(mut self, out: &mut BitWriter) {
+        self.pending += 1;
+        let bit = self.low >= FIRST_QUARTER;
+        self.emit(out, bit);
+    }
+}
+
+/// Decodes symbols from a [`BitReader`].
+#[derive(Debug)]
+pub struct Decoder {
+    low: u32,
+    high: u32,
+    value: u32,
+    /// Renormalisation steps so far: the bits consumed before the 16 looked ahead.
+    steps: usize,
+    start: u64,
+}
+
+impl Decoder {
+    /// Starts a segment at the reader's position (looks 16 bits ahead, consumes nothing).
+    ///
+    /// # Errors
+    /// The input cannot be read.
+    pub fn new<R: Read>(src: &mut BitReader<R>) -> Result<Decoder, DecodeError> {
+        let mut value = 0;
+        for k in 0..16 {
+            value = (value << 1) | u32::from(src.peek(k)?);
+        }
+        Ok(Decoder {
+            low: 0,
+            high: TOP,
+            value,
+            steps: 0,
+            start: src.position(),
+        })
+    }
+
+    /// Decodes one symbol of a fresh uniform model over `n` symbols.
+    ///
+    /// # Errors
+    /// [`Problem::Corrupt`] when the bits are not a code of this model.
+    pub fn decode_uniform<R: Read>(
+        &mut self,
+        src: &mut BitReader<R>,
+        n: usize,
+    ) -> Result<usize, DecodeError> {
+        let n = n.clamp(1, MAX_SYMBOLS) as u32;
+        let target = self.target(n)?;
+        self.narrow(src, target, target + 1, n)?;
+        Ok(target as usize)
+    }
+
+    fn target(&self, total: u32) -> Result<u32, DecodeError> {
+        if self.value < self.low || self.value > self.high {
+            return Err(DecodeError::at(self.start, Problem::Corrupt));
+        }
+        let range = self.high - self.low + 1;
+        let target = ((self.value - self.low + 1) * total - 1) / range;
+        if target >= total {
+            return Err(DecodeError::at(self.start, Problem::Corrupt));
+        }
+        Ok(target)
+    }
+
+    fn narrow<R: Read>(
+        &mut self,
+        src: &mut BitReader<R>,
+        lo: u32,
+        hi: u32,
+        total: u32,
+    ) -> Result<(), DecodeError> {
+        let range = self.high - self.low + 1;
+        self.high = self.low + range * hi / total - 1;
+        self.low += range * lo / total;
+        loop {
+            if self.high < HALF {
+            } else if self.low >= HALF {
+                self.value -= HALF;
+                self.low -= HALF;
+                self.high -= HALF;
+            } else if self.low >= FIRST_QUARTER && self.high < THIRD_QUARTER {
+                self.value -= FIRST_QUARTER;
+                self.low -= FIRST_QUARTER;
+                self.high -= FIRST_QUARTER;
+            } else {
+                break;
+            }
+            self.low <<= 1;
+            self.high = (self.high << 1) | 1;
+            self.value = (self.value << 1) | u32::from(src.peek(16 + self.steps)?);
+            self.steps += 1;
+        }
+        Ok(())
+    }
+
+    /// Decodes one symbol of `model` and updates the model.
+    ///
+    /// # Errors
+    /// [`Problem::Corrupt`] when the bits are not a code of this model.
+    pub fn decode<R: Read>(
+        &mut self,
+        src: &mut BitReader<R>,
+        model: &mut Model,
+    ) -> Result<usize, DecodeError> {
+        let target = self.target(model.total)?;
+        let s = model.find(target);
+        let lo = model.below(s);
+        let hi = lo + model.counts[s];
+        self.narrow(src, lo, hi, model.total)?;
+        model.update(s);
+        Ok(s)
+    }
+
+    /// Ends the segment: consumes exactly the bits the encoder wrote for it.
+    ///
+    /// # Errors
+    /// Those bits run past the end of the input or break the stuffing rule.
+    pub fn finish<R: Read>(self, src: &mut BitReader<R>) -> Result<(), DecodeError> {
+        src.skip(self.steps + 2)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fenwick_lookups_match_a_scan() {
+        let mut m = Model::new(37);
+        for s in [3usize, 3, 3, 10, 36, 0, 0, 20] {
+            m.update(s);
+        }
+        let mut cum = 0;
+        for s in 0..m.len() {
+            assert_eq!(m.below(s), cum);
+            for t in cum..cum + m.counts[s] {
+                assert_eq!(m.find(t), s, "target {t}");
+            }
+            cum += m.counts[s];
+        }
+        assert_eq!(cum, m.total);
+    }
+
+    #[test]
+    fn halving_keeps_every_symbol_codable() {
+        let mut m = Model::new(5);
+        for _ in 0..40_000 {
+            m.update(2);
+        }
+        assert!(m.total < MAX_TOTAL);
+        assert!(m.counts.iter().all(|&c| c >= 1));
+    }
+
+    #[test]
+    fn segments_round_trip_and_consume_exactly_their_bits() {
+        let symbols: Vec<usize> = (0..500).map(|k| (k * 7919 % 13) % 9).collect();
+        let mut w = BitWriter::new();
+        let mut enc = Encoder::new();
+        let mut m = Model::new(9);
+        for &s in &symbols {
+            enc.encode(&mut w, &mut m, s);
+        }
+        enc.flush(&mut w);
+        // A raw field right after the flush, then a second segment of one-symbol models.
+        w.bits(0b1011, 4);
+        let mut enc = Encoder::new();
+        let mut single = Model::new(1);
+        enc.encode(&mut w, &mut single, 0);
+        enc.flush(&mut w);
+        w.bits(0b01, 2);
+        let bytes = w.into_bytes();
+
+        let mut r = BitReader::new(&bytes[..]);
+        let mut dec = Decoder::new(&mut r).expect("start");
+        let mut m = Model::new(9);
+        for &s in &symbols {
+            assert_eq!(dec.decode(&mut r, &mut m).expect("decodes"), s);
+        }
+        dec.finish(&mut r).expect("finish");
+        assert_eq!(r.read(4).expect("raw"), 0b1011);
+        let mut dec = Decoder::new(&mut r).expect("start");
+        let mut single = Model::new(1);
+        assert_eq!(dec.decode(&mut r, &mut single).expect("decodes"), 0);
+        dec.finish(&mut r).expect("finish");
+        assert_eq!(r.read(2).expect("raw"), 0b01);
+    }
+}

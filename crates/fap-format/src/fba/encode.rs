@@ -1,0 +1,470 @@
+//! The encoder: frames in, an `.fba` byte stream out.
+//!
+//! Frames are grouped: an intra plane, then predicted planes with the same mask. A new group
+//! starts at the first frame, wherever the mask changes, every `intra_every` frames if asked,
+//! and where a predicted difference would not fit the largest range a group can declare.
+//! Predicted values are coded against the previous *reconstructed* value (closed loop), so the
+//! error never grows past half a step. For each group the encoder writes the ranges two ways
+//! (the defaults where they suffice, or tight ranges for every FAP) and keeps the shorter.
+
+use super::arith::{Encoder, Model};
+use super::bits::BitWriter;
+use super::error::EncodeError;
+use super::syntax::{
+    self, BLEND_MAX, END, EXPRESSION_MAX, MAGIC, PLANE_START, Ranges, VISEME_MAX,
+};
+use crate::FapId;
+use crate::fap::{Fap1, Fap2, FapMask, Frame};
+use crate::tables::groups::FAP_GROUPS;
+
+/// How to encode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EncodeOptions {
+    /// `fap_quant`, 1 to 31: every FAP's step is its QP times this.
+    pub fap_quant: u8,
+    /// An intra plane at least every this many frames (0: only where needed).
+    pub intra_every: u32,
+    /// The FAPs to keep (others are left out of the stream).
+    pub faps: FapMask,
+}
+
+impl Default for EncodeOptions {
+    fn default() -> Self {
+        EncodeOptions {
+            fap_quant: 1,
+            intra_every: 0,
+            faps: FapMask::ALL,
+        }
+    }
+}
+
+impl EncodeOptions {
+    /// Sets [`EncodeOptions::fap_quant`].
+    pub fn fap_quant(mut self, q: u8) -> Self {
+        self.fap_quant = q;
+        self
+    }
+
+    /// Sets [`EncodeOptions::intra_every`].
+    pub fn intra_every(mut self, n: u32) -> Self {
+        self.intra_every = n;
+        self
+    }
+
+    /// Sets [`EncodeOptions::faps`].
+    pub fn faps(mut self, faps: FapMask) -> Self {
+        self.faps = faps;
+        self
+    }
+}
+
+/// An encoded stream and what the encoder decided.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Encoded {
+    /// The `.fba` bytes.
+    pub bytes: Vec<u8>,
+    /// The frame rate the stream carries (the nearest the fields can say).
+    pub fps: f64,
+    /// Frames coded.
+    pub frames: usize,
+    /// Intra planes among them.
+    pub intra_frames: usize,
+}
+
+/// FAP 1 quantised: select1, select2, blend (in steps of `fap_quant`), def.
+type Vis = [u32; 4];
+/// FAP 2 quantised: select1, intensity1, select2, intensity2 (steps), init_face, def.
+type Expr = [u32; 6];
+
+/// One frame as the encoder codes it.
+#[derive(Clone, Debug)]
+struct Coded {
+    skip: u32,
+    /// Intra: quantised values; predicted: quantised differences. By FAP slot.
+    low: [i64; FapId::COUNT],
+    vis: Option<Vis>,
+    expr: Option<Expr>,
+}
+
+/// A group of pictures: an intra frame and the predicted frames after it.
+#[derive(Clone, Debug)]
+struct Group {
+    mask: FapMask,
+    frames: Vec<Coded>,
+    /// Needed `[max, min]` magnitudes of intra values and predicted differences.
+    need_i: [[u32; 2]; FapId::COUNT],
+    need_p: [[u32; 2]; FapId::COUNT],
+}
+
+fn need(bounds: &mut [u32; 2], v: i64) {
+    let m = v.unsigned_abs().min(u64::from(u32::MAX)) as u32;
+    if v > 0 {
+        bounds[0] = bounds[0].max(m);
+    } else {
+        bounds[1] = bounds[1].max(m);
+    }
+}
+
+fn high_level(frame: &Frame, mask: FapMask, quant: u32) -> Result<(Option<Vis>, Option<Expr>), EncodeError> {
+    let check = |fap: u8, field: &'static str, value: u8, max: u32| {
+        if u32::from(value) > max {
+            Err(EncodeError::HighLevelField {
+                frame: frame.number,
+                fap,
+                field,
+                value,
+                max: max as u8,
+            })
+        } else {
+            Ok(u32::from(value))
+        }
+    };
+    let q = |v: u32| syntax::quantize(f64::from(v), f64::from(quant)) as u32;
+    let vis = match (mask.contains(FapId::VISEME), frame.viseme) {
+        (false, _) | (true, None) => None,
+        (true, Some(Fap1::Single(_))) => return Err(EncodeError::SingleHighLevel(frame.number, 1)),
+        (true, Some(Fap1::Viseme(v))) => Some([
+            check(1, "viseme_select1", v.select1, VISEME_MAX)?,
+            check(1, "viseme_select2", v.select2, VISEME_MAX)?,
+            q(check(1, "viseme_blend", v.blend, BLEND_MAX)?),
+            u32::from(v.def),
+        ]),
+    };
+    let expr = match (mask.contains(FapId::EXPRESSION), frame.expression) {
+        (false, _) | (true, None) => None,
+        (true, Some(Fap2::Single(_))) => return Err(EncodeError::SingleHighLevel(frame.number, 2)),
+        (true, Some(Fap2::Expression(e))) => Some([
+            check(2, "expression_select1", e.select1, EXPRESSION_MAX)?,
+            q(check(2, "expression_intensity1", e.intensity1, BLEND_MAX)?),
+            check(2, "expression_select2", e.select2, EXPRESSION_MAX)?,
+            q(check(2, "expression_intensity2", e.intensity2, BLEND_MAX)?),
+            u32::from(e.init_face),
+            u32::from(e.def),
+        ]),
+    };
+    Ok((vis, expr))
+}
+
+/// Splits the frames into groups, quantising in closed loop.
+fn plan(frames: &[Frame], opts: &EncodeOptions) -> Result<Vec<Group>, EncodeError> {
+    let quant = u32::from(opts.fap_quant);
+    let widest = syntax::field_bound(syntax::MAX_RANGE_FIELD, quant);
+    let mut groups: Vec<Group> = Vec::new();
+    // The reconstructed quantised values of the previous frame.
+    let mut recon = [0i64; FapId::COUNT];
+    let mut prev_number: Option<u32> = None;
+    for (index, frame) in frames.iter().enumerate() {
+        let skip = match prev_number {
+            None => frame.number,
+            Some(p) if frame.number > p => frame.number - p - 1,
+            Some(_) => {
+                return Err(EncodeError::Order {
+                    index,
+                    number: frame.number,
+                });
+            }
+        };
+        prev_number = Some(frame.number);
+        let mask = frame.mask().intersection(opts.faps);
+        let (vis, expr) = high_level(frame, mask, quant)?;
+        let mut values = [0f64; FapId::COUNT];
+        for f in mask.iter().filter(|f| !f.is_high_level()) {
+            let v = frame.value_or_zero(f);
+            if !v.is_finite() {
+                return Err(EncodeError::NotFinite {
+                    frame: frame.number,
+                    fap: f.number(),
+                    value: v,
+                });
+            }
+            values[f.index()] = f64::from(v);
+        }
+        // Continue the group with a predicted frame, if it can be.
+        let mut coded = Coded {
+            skip,
+            low: [0; FapId::COUNT],
+            vis,
+            expr,
+        };
+        let predicted = groups.last().is_some_and(|g| {
+            g.mask == mask
+                && (opts.intra_every == 0 || (g.frames.len() as u32) < opts.intra_every)
+                && mask
+                    .iter()
+                    .filter(|f| !f.is_high_level())
+                    .all(|f| {
+                        let s = syntax::step(f, quant);
+                        let d = syntax::quantize(values[f.index()] - recon[f.index()] as f64 * s, s);
+                        d.unsigned_abs() <= u64::from(widest)
+                    })
+        });
+        if predicted {
+            let g = groups.last_mut().expect("a group");
+            for f in mask.iter().filter(|f| !f.is_high_level()) {
+                let s = syntax::step(f, quant);
+                let d = syntax::quantize(values[f.index()] - recon[f.index()] as f64 * s, s);
+                coded.low[f.index()] = d;
+                recon[f.index()] += d;
+                need(&mut g.need_p[f.index()], d);
+            }
+            g.frames.push(coded);
+        } else {
+            let mut g = Group {
+                mask,
+                frames: Vec::new(),
+                need_i: [[0; 2]; FapId::COUNT],
+                need_p: [[0; 2]; FapId::COUNT],
+            };
+            for f in mask.iter().filter(|f| !f.is_high_level()) {
+                let s = syntax::step(f, quant);
+                let q = syntax::quantize(values[f.index()], s);
+                if q.unsigned_abs() > u64::from(widest) {
+                    return Err(EncodeError::OutOfRange {
+                        frame: frame.number,
+                        fap: f.number(),
+                        value: values[f.index()] as f32,
+                        limit: f64::from(widest) * s,
+                    });
+                }
+                coded.low[f.index()] = q;
+                recon[f.index()] = q;
+                need(&mut g.need_i[f.index()], q);
+            }
+            g.frames.push(coded);
+            groups.push(g);
+        }
+    }
+    Ok(groups)
+}
+
+/// The models of one group.
+struct Models {
+    p_low: Vec<Model>,
+    p_vis: [Model; 3],
+    p_expr: [Model; 4],
+}
+
+/// Writes one group with `ranges` (and which of the four new-range flags are set).
+fn write_group(
+    g: &Group,
+    quant: u32,
+    rate: (u32, u32, bool),
+    ranges: &Ranges,
+    flags: [bool; 4],
+    out: &mut BitWriter,
+) {
+    let bq = syntax::blend_max(quant);
+    let low_faps: Vec<FapId> = g.mask.iter().filter(|f| !f.is_high_level()).collect();
+    let mut models = Models {
+        p_low: low_faps
+            .iter()
+            .map(|f| {
+                let [max, min] = ranges.p[f.index()];
+                Model::new((max + min + 1) as usize)
+            })
+            .collect(),
+        p_vis: [
+            Model::new(2 * VISEME_MAX as usize + 1),
+            Model::new(2 * VISEME_MAX as usize + 1),
+            Model::new(2 * bq as usize + 1),
+        ],
+        p_expr: [
+            Model::new(2 * EXPRESSION_MAX as usize + 1),
+            Model::new(2 * bq as usize + 1),
+            Model::new(2 * EXPRESSION_MAX as usize + 1),
+            Model::new(2 * bq as usize + 1),
+        ],
+    };
+    let mut prev_vis: Option<Vis> = None;
+    let mut prev_expr: Option<Expr> = None;
+    for (k, c) in g.frames.iter().enumerate() {
+        let intra = k == 0;
+        if intra {
+            out.start_code(PLANE_START);
+        }
+        out.bit(intra);
+        out.bits(1, 2); // fba_object_mask: FAPs
+        if intra {
+            out.bit(true); // is_frame_rate
+            out.bits(rate.0, 8);
+            out.bits(rate.1, 4);
+            out.bit(rate.2);
+            out.bit(false); // is_time_code
+        }
+        write_skip(out, c.skip);
+        if intra {
+            out.bits(quant, 5);
+            for group in &FAP_GROUPS {
+                out.bit(true); // marker
+                let faps: Vec<FapId> = group.faps().collect();
+                let present = faps.iter().filter(|f| g.mask.contains(**f)).count();
+                if present == 0 {
+                    out.bits(0, 2);
+                } else if present == faps.len() {
+                    out.bits(3, 2);
+                } else {
+                    out.bits(1, 2);
+                    for f in &faps {
+                        out.bit(g.mask.contains(*f));
+                    }
+                }
+            }
+            out.bit(false); // gender
+            out.bit(false); // coding_type: predictive
+            for f in flags {
+                out.bit(f);
+            }
+            for (n, set) in flags.iter().enumerate() {
+                if !set {
+                    continue;
+                }
+                let bounds = if n < 2 { &ranges.i } else { &ranges.p };
+                for (f, marker) in syntax::range_walk() {
+                    if marker {
+                        out.bit(true);
+                    }
+                    if g.mask.contains(f) {
+                        let b = bounds[f.index()][n % 2];
+                        let v = syntax::field_for(b, quant).unwrap_or(syntax::MAX_RANGE_FIELD);
+                        out.bits(v, 5);
+                    }
+                }
+            }
+        }
+        if let Some(v) = c.vis {
+            let mut e = Encoder::new();
+            if intra {
+                e.encode_uniform(out, v[0] as usize, VISEME_MAX as usize + 1);
+                e.encode_uniform(out, v[1] as usize, VISEME_MAX as usize + 1);
+                e.encode_uniform(out, v[2] as usize, bq as usize + 1);
+            } else {
+                let p = prev_vis.unwrap_or(v);
+                let offsets = [VISEME_MAX, VISEME_MAX, bq];
+                for i in 0..3 {
+                    let d = i64::from(v[i]) - i64::from(p[i]) + i64::from(offsets[i]);
+                    e.encode(out, &mut models.p_vis[i], d as usize);
+                }
+            }
+            e.flush(out);
+            out.bit(v[3] == 1);
+            prev_vis = Some(v);
+        }
+        if let Some(x) = c.expr {
+            let mut e = Encoder::new();
+            let limits = [EXPRESSION_MAX, bq, EXPRESSION_MAX, bq];
+            if intra {
+                for i in 0..4 {
+                    e.encode_uniform(out, x[i] as usize, limits[i] as usize + 1);
+                }
+            } else {
+                let p = prev_expr.unwrap_or(x);
+                for i in 0..4 {
+                    let d = i64::from(x[i]) - i64::from(p[i]) + i64::from(limits[i]);
+                    e.encode(out, &mut models.p_expr[i], d as usize);
+                }
+            }
+            e.flush(out);
+            out.bit(x[4] == 1);
+            out.bit(x[5] == 1);
+            prev_expr = Some(x);
+        }
+        if !low_faps.is_empty() {
+            let mut e = Encoder::new();
+            for (j, f) in low_faps.iter().enumerate() {
+                let v = c.low[f.index()];
+                if intra {
+                    let [max, min] = ranges.i[f.index()];
+                    e.encode_uniform(out, (v + i64::from(min)) as usize, (max + min + 1) as usize);
+                } else {
+                    let min = ranges.p[f.index()][1];
+                    e.encode(out, &mut models.p_low[j], (v + i64::from(min)) as usize);
+                }
+            }
+            e.flush(out);
+        }
+    }
+}
+
+fn write_skip(out: &mut BitWriter, skip: u32) {
+    if skip == 0 {
+        out.bit(false);
+        return;
+    }
+    out.bit(true);
+    let mut rest = skip;
+    loop {
+        let chunk = rest.min(15);
+        out.bits(chunk, 4);
+        rest -= chunk;
+        if chunk < 15 {
+            break;
+        }
+    }
+}
+
+/// The ranges and flags for a group: `tight` gives every masked FAP the smallest range its
+/// values need; otherwise the defaults stay where they are wide enough.
+fn ranges_for(g: &Group, quant: u32, tight: bool) -> (Ranges, [bool; 4]) {
+    let defaults = Ranges::defaults(quant);
+    let mut r = defaults;
+    let mut flags = [tight; 4];
+    let low: Vec<FapId> = g.mask.iter().filter(|f| !f.is_high_level()).collect();
+    if !tight {
+        for f in &low {
+            let k = f.index();
+            for side in 0..2 {
+                flags[side] |= g.need_i[k][side] > defaults.i[k][side];
+                flags[2 + side] |= g.need_p[k][side] > defaults.p[k][side];
+            }
+        }
+    }
+    for f in &low {
+        let k = f.index();
+        for side in 0..2 {
+            if flags[side] {
+                let v = syntax::field_for(g.need_i[k][side], quant).unwrap_or(syntax::MAX_RANGE_FIELD);
+                r.i[k][side] = syntax::field_bound(v, quant);
+            }
+            if flags[2 + side] {
+                let v = syntax::field_for(g.need_p[k][side], quant).unwrap_or(syntax::MAX_RANGE_FIELD);
+                r.p[k][side] = syntax::field_bound(v, quant);
+            }
+        }
+    }
+    (r, flags)
+}
+
+/// Encodes `frames` at `fps`.
+///
+/// # Errors
+/// See [`EncodeError`]: bad options, frames out of order, FAP 1/2 in a one-number form, or a
+/// value beyond the widest range a stream can declare.
+pub fn encode(frames: &[Frame], fps: f64, opts: &EncodeOptions) -> Result<Encoded, EncodeError> {
+    if !(1..=31).contains(&opts.fap_quant) {
+        return Err(EncodeError::Quant(u32::from(opts.fap_quant)));
+    }
+    let quant = u32::from(opts.fap_quant);
+    let rate = syntax::rate_fields(fps).ok_or(EncodeError::FrameRate(fps))?;
+    let groups = plan(frames, opts)?;
+    let mut bytes = MAGIC.to_vec();
+    for g in &groups {
+        let mut best: Option<Vec<u8>> = None;
+        for tight in [false, true] {
+            let (ranges, flags) = ranges_for(g, quant, tight);
+            let mut w = BitWriter::new();
+            write_group(g, quant, rate, &ranges, flags, &mut w);
+            let b = w.into_bytes();
+            if best.as_ref().is_none_or(|x| b.len() < x.len()) {
+                best = Some(b);
+            }
+        }
+        bytes.extend(best.unwrap_or_default());
+    }
+    bytes.extend([0, 0, 1, END]);
+    Ok(Encoded {
+        bytes,
+        fps: syntax::rate_of(rate.0, rate.1, rate.2),
+        frames: frames.len(),
+        intra_frames: groups.len(),
+    })
+}
