@@ -33,3 +33,7 @@ for f in ../fixtures/paper/*.ssml; do
   { printf '\x00'; cat "$f"; } > "corpus/generate/$(basename "$f")"
 done
 printf '\x03er4 ba2, ni3 hao3' > corpus/generate/pinyin_layered.txt
+mkdir -p corpus/fba_decode
+for f in ../fixtures/fap/xface_00*.fap; do
+  cargo run -q --manifest-path ../Cargo.toml -p fap-tools --bin fap-convert -- "$f" --to fba > "corpus/fba_decode/$(basename "$f" .fap).fba"
+done

@@ -3,6 +3,7 @@
 mod audio;
 mod batch;
 mod convert;
+mod fba;
 mod generate;
 mod hostile;
 mod manual;

@@ -65,7 +65,14 @@ fn frames() -> impl Strategy<Value = Vec<Frame>> {
         0u32..4,
         prop::collection::vec((3u8..=68, -1500i32..=1500), 0..20),
         prop::option::of((0u8..=14, 0u8..=14, 0u8..=63, any::<bool>())),
-        prop::option::of((0u8..=6, 0u8..=63, 0u8..=6, 0u8..=63, any::<bool>(), any::<bool>())),
+        prop::option::of((
+            0u8..=6,
+            0u8..=63,
+            0u8..=6,
+            0u8..=63,
+            any::<bool>(),
+            any::<bool>(),
+        )),
         any::<bool>(),
     );
     prop::collection::vec(frame, 1..40).prop_map(|spec| {
@@ -79,22 +86,30 @@ fn frames() -> impl Strategy<Value = Vec<Frame>> {
                 (true, Some(prev)) => {
                     // The previous mask, new values: predicted frames.
                     for (fap, _) in prev.low_level() {
-                        f.set(fap, values.first().map_or(0, |v| v.1) as f32 * 0.5 + fap.number() as f32);
+                        f.set(
+                            fap,
+                            values.first().map_or(0, |v| v.1) as f32 * 0.5 + fap.number() as f32,
+                        );
                     }
                     f.viseme = prev.viseme.map(|_| {
-                        Fap1::Viseme(Viseme::from_fields(vis.map_or([1, 2, 3, 0], |v| [v.0, v.1, v.2, u8::from(v.3)])))
+                        Fap1::Viseme(Viseme::from_fields(
+                            vis.map_or([1, 2, 3, 0], |v| [v.0, v.1, v.2, u8::from(v.3)]),
+                        ))
                     });
                     f.expression = prev.expression.map(|_| {
-                        Fap2::Expression(Expression::from_fields(expr.map_or([1, 2, 3, 4, 0, 1], |e| {
-                            [e.0, e.1, e.2, e.3, u8::from(e.4), u8::from(e.5)]
-                        })))
+                        Fap2::Expression(Expression::from_fields(
+                            expr.map_or([1, 2, 3, 4, 0, 1], |e| {
+                                [e.0, e.1, e.2, e.3, u8::from(e.4), u8::from(e.5)]
+                            }),
+                        ))
                     });
                 }
                 _ => {
                     for (fap, v) in values {
                         f.set(id(fap), v as f32);
                     }
-                    f.viseme = vis.map(|v| Fap1::Viseme(Viseme::from_fields([v.0, v.1, v.2, u8::from(v.3)])));
+                    f.viseme = vis
+                        .map(|v| Fap1::Viseme(Viseme::from_fields([v.0, v.1, v.2, u8::from(v.3)])));
                     f.expression = expr.map(|e| {
                         Fap2::Expression(Expression::from_fields([
                             e.0,
@@ -193,17 +208,18 @@ impl Bits {
     }
 
     fn start_code(&mut self, code: u8) {
-        while self.bits.len() % 8 != 0 {
+        while !self.bits.len().is_multiple_of(8) {
             self.bits.push(false);
         }
         for k in (0..32).rev() {
-            self.bits.push(((0x0000_0100u32 | u32::from(code)) >> k) & 1 == 1);
+            self.bits
+                .push(((0x0000_0100u32 | u32::from(code)) >> k) & 1 == 1);
         }
         self.zeros = 0;
     }
 
     fn bytes(mut self) -> Vec<u8> {
-        while self.bits.len() % 8 != 0 {
+        while !self.bits.len().is_multiple_of(8) {
             self.bits.push(false);
         }
         self.bits
@@ -364,7 +380,10 @@ fn a_stream_assembled_from_the_syntax_decodes() {
     assert_eq!(low(&f[0]), (Some(200.0), Some(-36.0)));
     assert_eq!(low(&f[1]), (Some(0.0), Some(100.0)));
     assert_eq!(low(&f[2]), (Some(16.0), Some(92.0)));
-    assert!(f.iter().all(|x| x.expression.is_none() && x.low_level_mask().len() == 2));
+    assert!(
+        f.iter()
+            .all(|x| x.expression.is_none() && x.low_level_mask().len() == 2)
+    );
 }
 
 // ---------------------------------------------------------------------------------------
@@ -376,7 +395,10 @@ fn third_party() -> Option<PathBuf> {
     } else if std::env::var("CI").is_ok_and(|v| v == "true") {
         panic!("{} is absent under CI", dir.display());
     } else {
-        eprintln!("note: {} is absent; skipping the Xface samples", dir.display());
+        eprintln!(
+            "note: {} is absent; skipping the Xface samples",
+            dir.display()
+        );
         None
     }
 }
@@ -393,8 +415,12 @@ fn the_xface_samples_survive_within_half_a_step() {
         let bytes = std::fs::read(&path).expect("read");
         let stream = fap_format::fap::read(&bytes[..]).expect("a sample");
         for quant in [1u8, 2, 4, 8] {
-            let enc = fba::encode(&stream.frames, stream.header.fps, &EncodeOptions::default().fap_quant(quant))
-                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            let enc = fba::encode(
+                &stream.frames,
+                stream.header.fps,
+                &EncodeOptions::default().fap_quant(quant),
+            )
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             let back = decode(&enc.bytes).expect("decodes");
             assert_close(&stream.frames, &back, quant);
         }
@@ -421,7 +447,9 @@ fn sample() -> Vec<u8> {
         f.set(id(31), 50.0 - n as f32);
         frames.push(f);
     }
-    fba::encode(&frames, 25.0, &EncodeOptions::default()).expect("encodes").bytes
+    fba::encode(&frames, 25.0, &EncodeOptions::default())
+        .expect("encodes")
+        .bytes
 }
 
 #[test]
@@ -440,10 +468,18 @@ fn hostile_streams_get_clear_errors() {
     assert_eq!(problem(b"2.1 name 25 3\n"), Problem::NotFba);
     assert_eq!(problem(&[0, 0, 1, 0xB0]), Problem::NotFba);
     // A P plane first.
-    assert_eq!(problem(&[0, 0, 1, 0xBA, 0b0010_0000, 0, 0, 1, 0xB1]), Problem::PBeforeIntra);
+    assert_eq!(
+        problem(&[0, 0, 1, 0xBA, 0b0010_0000, 0, 0, 1, 0xB1]),
+        Problem::PBeforeIntra
+    );
     // Body animation parameters, and the DCT mode.
-    assert_eq!(problem(&[0, 0, 1, 0xBA, 0, 0, 1, 0xBB, 0b1100_0000]), Problem::Baps);
-    let mut dct = fba::encode(&[Frame::new(0)], 25.0, &EncodeOptions::default()).expect("encodes").bytes;
+    assert_eq!(
+        problem(&[0, 0, 1, 0xBA, 0, 0, 1, 0xBB, 0b1100_0000]),
+        Problem::Baps
+    );
+    let mut dct = fba::encode(&[Frame::new(0)], 25.0, &EncodeOptions::default())
+        .expect("encodes")
+        .bytes;
     // The coding_type bit of this empty intra plane: after 8 header bytes, 1+2+1+8+4+1+1+1 = 19
     // header bits, 5 of fap_quant, 10 × 3 of group masks and the gender bit: bit 55.
     let bit = 8 * 8 + 55;
@@ -451,7 +487,19 @@ fn hostile_streams_get_clear_errors() {
     assert_eq!(problem(&dct), Problem::Dct);
     // Endless skip chunks: an intra plane at 25 fps whose skip_frames chunks are all 15.
     // Bits: 1 01 1 00011001 0000 0 0 1, then ones.
-    let mut skips = vec![0, 0, 1, 0xBA, 0, 0, 1, 0xBB, 0b1011_0001, 0b1001_0000, 0b0011_1111];
+    let mut skips = vec![
+        0,
+        0,
+        1,
+        0xBA,
+        0,
+        0,
+        1,
+        0xBB,
+        0b1011_0001,
+        0b1001_0000,
+        0b0011_1111,
+    ];
     skips.extend(std::iter::repeat_n(0xff, 1 << 20));
     assert!(matches!(problem(&skips), Problem::TooManySkipped(_)));
     // 23 zeros inside a plane: the emulation-prevention bit is missing. Every low-level FAP
@@ -460,12 +508,16 @@ fn hostile_streams_get_clear_errors() {
     for n in 3..=68 {
         all.set(id(n), 0.0);
     }
-    let mut zeros = fba::encode(&[all], 25.0, &EncodeOptions::default()).expect("encodes").bytes;
+    let mut zeros = fba::encode(&[all], 25.0, &EncodeOptions::default())
+        .expect("encodes")
+        .bytes;
     let end = zeros.len() - 4;
     zeros[17..end].iter_mut().for_each(|b| *b = 0);
     assert_eq!(problem(&zeros), Problem::Emulation);
     // A marker bit of 0 (the first group's marker, after fap_quant).
-    let mut marker = fba::encode(&[Frame::new(0)], 25.0, &EncodeOptions::default()).expect("encodes").bytes;
+    let mut marker = fba::encode(&[Frame::new(0)], 25.0, &EncodeOptions::default())
+        .expect("encodes")
+        .bytes;
     let bit = 8 * 8 + 19 + 5;
     marker[bit / 8] &= !(0x80 >> (bit % 8));
     assert_eq!(problem(&marker), Problem::Marker);
@@ -507,9 +559,23 @@ fn encoder_refuses_what_it_cannot_code() {
     low.remove(FapId::VISEME);
     assert!(fba::encode(&[f], 25.0, &EncodeOptions::default().faps(low)).is_ok());
     assert!(matches!(
-        fba::encode(&[Frame::new(5), Frame::new(5)], 25.0, &EncodeOptions::default()),
-        Err(fba::EncodeError::Order { index: 1, number: 5 })
+        fba::encode(
+            &[Frame::new(5), Frame::new(5)],
+            25.0,
+            &EncodeOptions::default()
+        ),
+        Err(fba::EncodeError::Order {
+            index: 1,
+            number: 5
+        })
     ));
     assert!(fba::encode(&[Frame::new(0)], 0.0, &EncodeOptions::default()).is_err());
-    assert!(fba::encode(&[Frame::new(0)], 25.0, &EncodeOptions::default().fap_quant(0)).is_err());
+    assert!(
+        fba::encode(
+            &[Frame::new(0)],
+            25.0,
+            &EncodeOptions::default().fap_quant(0)
+        )
+        .is_err()
+    );
 }

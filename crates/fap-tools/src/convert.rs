@@ -25,6 +25,8 @@ pub enum Target {
     Json,
     /// CSV, one row per frame.
     Csv,
+    /// The binary MPEG-4 FBA stream (`.fba`), quantised by `--quant`.
+    Fba,
 }
 
 impl Target {
@@ -34,6 +36,7 @@ impl Target {
             "json" => Some(Target::Json),
             "csv" => Some(Target::Csv),
             "fap" => Some(Target::Xface),
+            "fba" => Some(Target::Fba),
             _ => None,
         }
     }
@@ -43,6 +46,7 @@ impl Target {
         match self {
             Target::Json => "json",
             Target::Csv => "csv",
+            Target::Fba => "fba",
             _ => "fap",
         }
     }
@@ -54,7 +58,7 @@ impl Target {
             Target::XfaceOld => Some(Dialect::XfaceOld),
             Target::Greta => Some(Dialect::Greta),
             Target::Vreng => Some(Dialect::Vreng),
-            Target::Json | Target::Csv => None,
+            Target::Json | Target::Csv | Target::Fba => None,
         }
     }
 }
@@ -102,6 +106,9 @@ pub struct Plan {
     pub retarget: Option<(fap_format::Fapu, fap_format::Fapu)>,
     /// The header name to write instead of the input's.
     pub name: Option<String>,
+    /// For `.fba` output: `fap_quant` (1 to 31) and an intra plane every this many frames
+    /// (0: only where needed).
+    pub fba: (u8, u32),
 }
 
 /// What the conversion did, for notes on standard error.
@@ -117,6 +124,8 @@ pub struct Report {
     pub wrote_fractions: bool,
     /// The header name had white space the target cannot hold: `(old, new)`.
     pub renamed: Option<(String, String)>,
+    /// For `.fba` output: the frame rate the stream carries.
+    pub fba_fps: Option<f64>,
 }
 
 /// A header name the .fap forms other than Greta can hold: each white-space character of
@@ -129,6 +138,9 @@ pub fn name_without_spaces(name: &str) -> Option<String> {
     })
 }
 
+/// The most frames an `.fba` input may decode to (as the text reader's limit).
+pub const MAX_FBA_FRAMES: usize = 10_000_000;
+
 /// The largest gap between frame numbers that normalisation fills with empty frames.
 pub const MAX_GAP_FILL: u32 = 100_000;
 
@@ -137,11 +149,61 @@ pub fn looks_like_json(bytes: &[u8]) -> bool {
     bytes.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{')
 }
 
-/// Reads the input: JSON when it looks like JSON, .fap otherwise (strict).
+/// An `.fba` decoding error, displayed as ` bit N (byte M): …` so that it reads well after
+/// the input's name and a colon.
+#[derive(Debug)]
+pub struct FbaInputError(pub fap_format::fba::DecodeError);
+
+impl std::fmt::Display for FbaInputError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, " {}", self.0)
+    }
+}
+
+impl std::error::Error for FbaInputError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.0)
+    }
+}
+
+impl FbaInputError {
+    /// True if the input could not be read (not invalid content).
+    pub fn is_io(&self) -> bool {
+        matches!(self.0, fap_format::fba::DecodeError::Io(_))
+    }
+}
+
+/// True if the input is an `.fba` stream: it starts with the FBA start code, or its name
+/// ends in `.fba`.
+pub fn is_fba(path: &Path, bytes: &[u8]) -> bool {
+    fap_format::fba::looks_like_fba(bytes)
+        || path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("fba"))
+}
+
+/// Reads the input by its content: an `.fba` stream, JSON, or .fap (strict).
 ///
 /// # Errors
-/// The input is not a valid stream; the message starts with `line:col:`.
+/// The input is not a valid stream; the message starts with `line:col:` (or ` bit N` for
+/// `.fba`).
 pub fn read_input(bytes: &[u8], dialect: Option<Dialect>) -> anyhow::Result<Stream> {
+    read_input_at(Path::new(""), bytes, dialect)
+}
+
+/// [`read_input`], taking a `.fba` extension of `path` into account.
+///
+/// # Errors
+/// As [`read_input`].
+pub fn read_input_at(
+    path: &Path,
+    bytes: &[u8],
+    dialect: Option<Dialect>,
+) -> anyhow::Result<Stream> {
+    if is_fba(path, bytes) {
+        return fap_format::fba::decode_all(bytes, "fba", MAX_FBA_FRAMES)
+            .map_err(|e| anyhow::Error::new(FbaInputError(e)));
+    }
     if looks_like_json(bytes) {
         Ok(fap::json::from_reader(bytes)?)
     } else {
@@ -186,8 +248,10 @@ impl Plan {
                 };
             }
         }
-        let normalize = !matches!(self.target, Target::XfaceExact | Target::Json | Target::Csv)
-            || self.frames.is_some()
+        let normalize = !matches!(
+            self.target,
+            Target::XfaceExact | Target::Json | Target::Csv | Target::Fba
+        ) || self.frames.is_some()
             || self.fps.is_some();
         if normalize {
             report.gap_frames = fap::edit::normalize(stream, MAX_GAP_FILL);
@@ -207,6 +271,22 @@ impl Plan {
         out: &mut impl Write,
         report: &mut Report,
     ) -> anyhow::Result<()> {
+        if self.target == Target::Fba {
+            let mut faps = fap_format::fap::FapMask::ALL;
+            if self.drop_high_level {
+                faps.remove(fap_format::FapId::VISEME);
+                faps.remove(fap_format::FapId::EXPRESSION);
+            }
+            let opts = fap_format::fba::EncodeOptions::default()
+                .fap_quant(self.fba.0)
+                .intra_every(self.fba.1)
+                .faps(faps);
+            let encoded = fap_format::fba::encode(&stream.frames, stream.header.fps, &opts)?;
+            report.frames = encoded.frames;
+            report.fba_fps = Some(encoded.fps);
+            out.write_all(&encoded.bytes)?;
+            return Ok(());
+        }
         let values = match self.values {
             ValuesArg::Int => ValueFormat::Integer,
             ValuesArg::Exact => ValueFormat::Shortest,
@@ -267,6 +347,7 @@ impl<W: Write> FrameSink<W> {
         opts: WriteOptions,
     ) -> anyhow::Result<Self> {
         Ok(match target {
+            Target::Fba => anyhow::bail!("an .fba stream is encoded whole, not frame by frame"),
             Target::Json => FrameSink::Json(fap::json::JsonWriter::new(out, header)?),
             Target::Csv => FrameSink::Csv(fap::csv::CsvWriter::new(out, header.fps)?),
             _ => FrameSink::Fap(fap::Writer::new(out, header, opts)?, opts.comments),

@@ -19,6 +19,8 @@ pub enum Kind {
     Fdp,
     /// A mesh.
     Mesh,
+    /// A binary FBA stream.
+    Fba,
 }
 
 impl Kind {
@@ -32,6 +34,7 @@ impl Kind {
         {
             Some("fdp" | "xml") => Kind::Fdp,
             Some("wrl" | "vrml" | "obj") => Kind::Mesh,
+            Some("fba") => Kind::Fba,
             _ => Kind::Fap,
         }
     }
@@ -42,6 +45,7 @@ impl Kind {
             Kind::Fap => "fap",
             Kind::Fdp => "fdp",
             Kind::Mesh => "mesh",
+            Kind::Fba => "fba",
         }
     }
 }
@@ -64,7 +68,7 @@ pub struct FileReport {
     pub path: String,
     /// `valid`, `invalid` or `unreadable`.
     pub status: &'static str,
-    /// `fap`, `fdp` or `mesh`.
+    /// `fap`, `fdp`, `mesh` or `fba`.
     pub kind: &'static str,
     /// The `.fap` dialect read.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -119,7 +123,7 @@ pub fn check(path: &Path, opts: &CheckOptions) -> (FileReport, Vec<Diagnostic>) 
         warnings: 0,
     };
     let mut diags = match kind {
-        Kind::Fap => check_fap(path, opts, &mut report),
+        Kind::Fap | Kind::Fba => check_stream(path, kind, opts, &mut report),
         Kind::Fdp => check_fdp(path, opts, &mut report),
         Kind::Mesh => check_mesh(path, &mut report),
     };
@@ -135,15 +139,77 @@ pub fn check(path: &Path, opts: &CheckOptions) -> (FileReport, Vec<Diagnostic>) 
     (report, diags)
 }
 
-fn check_fap(path: &Path, opts: &CheckOptions, report: &mut FileReport) -> Vec<Diagnostic> {
-    let mut diags = Vec::new();
-    let opened = match input::open(path) {
+/// A `.fap` or `.fba` stream: `.fba` by extension or by its start code.
+fn check_stream(
+    path: &Path,
+    kind: Kind,
+    opts: &CheckOptions,
+    report: &mut FileReport,
+) -> Vec<Diagnostic> {
+    let mut opened = match input::open(path) {
         Ok(i) => i,
         Err(e) => {
             report.status = "unreadable";
             return vec![io_error(format!("cannot read: {e}"))];
         }
     };
+    let starts_fba = opened
+        .reader
+        .fill_buf()
+        .is_ok_and(|b| b.starts_with(&fap_format::fba::MAGIC));
+    if kind == Kind::Fba || starts_fba {
+        report.kind = Kind::Fba.name();
+        return check_fba(opened, report);
+    }
+    check_fap(opened, opts, report)
+}
+
+/// Decodes an `.fba` stream frame by frame; an error names its bit offset.
+fn check_fba(opened: input::Input, report: &mut FileReport) -> Vec<Diagnostic> {
+    use fap_format::fba::{DecodeError, Decoder};
+    let to_diag = |e: DecodeError, report: &mut FileReport| match e {
+        DecodeError::Io(io) => {
+            report.status = "unreadable";
+            io_error(format!("cannot read: {io}"))
+        }
+        DecodeError::Invalid { bit, problem } => Diagnostic {
+            severity: Severity::Error,
+            pos: Pos::default(),
+            code: problem.code(),
+            message: format!("bit {bit} (byte {}): {problem}", bit / 8),
+        },
+    };
+    let mut decoder = match Decoder::new(opened.reader) {
+        Ok(d) => d,
+        Err(e) => return vec![to_diag(e, report)],
+    };
+    let mut diags = Vec::new();
+    loop {
+        match decoder.next_frame() {
+            Ok(Some(_)) => report.frames += 1,
+            Ok(None) => break,
+            Err(e) => {
+                diags.push(to_diag(e, report));
+                break;
+            }
+        }
+    }
+    report.content = match decoder.fps() {
+        Some(fps) => format!(
+            "FBA stream at {fps} fps, {}",
+            plural(report.frames, "frame")
+        ),
+        None => format!("FBA stream, {}", plural(report.frames, "frame")),
+    };
+    diags
+}
+
+fn check_fap(
+    opened: input::Input,
+    opts: &CheckOptions,
+    report: &mut FileReport,
+) -> Vec<Diagnostic> {
+    let mut diags = Vec::new();
     let mode = if opts.strict {
         Mode::Strict
     } else {

@@ -23,7 +23,7 @@ _fap__convert() {
 
     case "${cmd}" in
         fap__convert)
-            opts="-o -h -V --output --out-dir --name --to --values --drop-high-level --comments --dialect --frames --fps --scale-from --scale-to --canonical --fill --print-man --print-completions --help --version"
+            opts="-o -h -V --output --out-dir --name --to --values --drop-high-level --comments --dialect --frames --fps --scale-from --scale-to --quant --intra-every --canonical --fill --print-man --print-completions --help --version"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 1 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
@@ -46,7 +46,7 @@ _fap__convert() {
                     return 0
                     ;;
                 --to)
-                    COMPREPLY=($(compgen -W "xface xface-exact xface-old greta vreng json csv" -- "${cur}"))
+                    COMPREPLY=($(compgen -W "xface xface-exact xface-old greta vreng json csv fba" -- "${cur}"))
                     return 0
                     ;;
                 --values)
@@ -70,6 +70,14 @@ _fap__convert() {
                     return 0
                     ;;
                 --scale-to)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --quant)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --intra-every)
                     COMPREPLY=($(compgen -f "${cur}"))
                     return 0
                     ;;

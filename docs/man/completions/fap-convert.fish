@@ -1,13 +1,14 @@
 complete -c fap-convert -s o -l output -d 'Write here instead of standard output' -r -F
 complete -c fap-convert -l out-dir -d 'Convert every input into DIR (created if missing), each to `<input\'s stem>.<form\'s extension>`: .fap, .json, .csv, or .fdp for .fdp inputs. A bad input is reported and the others still converted; the exit status is the worst outcome' -r -F
 complete -c fap-convert -l name -d 'The stream name written in the output\'s header. By default the input\'s, with white space replaced by `_` (and a warning) for forms other than Greta, whose readers split the header at white space' -r
-complete -c fap-convert -l to -d 'Output form (default: from the -o extension: .json, .csv, otherwise xface)' -r -f -a "xface\t'Xface 1.0 .fap that Xface, Greta and VREng all load (68-entry masks, LF)'
+complete -c fap-convert -l to -d 'Output form (default: from the -o extension: .json, .csv, .fba, otherwise xface)' -r -f -a "xface\t'Xface 1.0 .fap that Xface, Greta and VREng all load (68-entry masks, LF)'
 xface-exact\t'Xface\'s own sample layout (CRLF, trailing spaces), frames as they are'
 xface-old\t'The older Xface / Crystal TTVS form (FAP 1/2 as one number)'
 greta\t'Greta (69-entry masks)'
 vreng\t'VREng'
 json\t'JSON (lossless; the shape is documented in the README)'
-csv\t'CSV, one row per frame'"
+csv\t'CSV, one row per frame'
+fba\t'The binary MPEG-4 FBA stream (`.fba`), quantised by `--quant`'"
 complete -c fap-convert -l values -d 'How .fap values are written' -r -f -a "auto\t'Integers if every value is whole, else exact'
 int\t'Rounded to integers'
 exact\t'The shortest decimals that read back as the same values'"
@@ -20,6 +21,8 @@ complete -c fap-convert -l frames -d 'Keep only input frames A..B (both included
 complete -c fap-convert -l fps -d 'Resample to this frame rate (linear for FAP values, nearest frame for FAP 1/2)' -r
 complete -c fap-convert -l scale-from -d 'Re-express the values for another face: with --scale-to, each value is scaled by the ratio of the two faces\' FAPU so the motion keeps its size in model units' -r -F
 complete -c fap-convert -l scale-to -d 'The face to re-express the values for (see --scale-from)' -r -F
+complete -c fap-convert -l quant -d 'For .fba output: fap_quant, 1 to 31 (each FAP\'s step is its QP times this)' -r
+complete -c fap-convert -l intra-every -d 'For .fba output: an intra plane at least every N frames (default: only where needed)' -r
 complete -c fap-convert -l fill -d 'Fill in missing left/right and inner/outer FAPs from their counterparts' -r -f -a "standard\t'The standard decoder\'s: by mask, inner/outer both ways, left/right too'
 xface\t'Xface 1.0\'s `adjustFAPs`: by value, inner/outer only'"
 complete -c fap-convert -l print-completions -d 'Print this program\'s completion script for SHELL and exit' -r -f -a "bash\t'GNU Bash (bash-completion)'

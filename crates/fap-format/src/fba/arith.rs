@@ -38,13 +38,12 @@ impl Model {
     /// A uniform model over `n` symbols (1 ≤ n ≤ [`MAX_SYMBOLS`]; clamped).
     pub fn new(n: usize) -> Model {
         let n = n.clamp(1, MAX_SYMBOLS);
-        let mut m = Model {
+        // With every count 1, each tree node holds the size of the range it covers.
+        Model {
             counts: vec![1; n],
-            tree: vec![0; n + 1],
-            total: 0,
-        };
-        m.rebuild();
-        m
+            tree: (0..=n).map(|k| (k & k.wrapping_neg()) as u32).collect(),
+            total: n as u32,
+        }
     }
 
     /// The number of symbols.
@@ -76,22 +75,27 @@ impl Model {
         sum
     }
 
-    /// The symbol whose cumulative interval holds `target` (< total).
-    fn find(&self, target: u32) -> usize {
+    /// The symbol whose cumulative interval holds `target` (< total), and the sum of the
+    /// counts below it, in one descent of the tree.
+    #[inline]
+    fn find(&self, target: u32) -> (usize, u32) {
         let mut pos = 0;
         let mut rest = target;
-        let mut step = (self.tree.len()).next_power_of_two() >> 1;
+        let mut step = self.tree.len().next_power_of_two() >> 1;
         while step > 0 {
             let next = pos + step;
-            if next < self.tree.len() && self.tree[next] <= rest {
+            if let Some(&t) = self.tree.get(next)
+                && t <= rest
+            {
                 pos = next;
-                rest -= self.tree[next];
+                rest -= t;
             }
             step >>= 1;
         }
-        pos
+        (pos, target - rest)
     }
 
+    #[inline]
     fn update(&mut self, s: usize) {
         self.counts[s] += 1;
         self.total += 1;
@@ -234,6 +238,7 @@ impl Decoder {
         Ok(target as usize)
     }
 
+    #[inline]
     fn target(&self, total: u32) -> Result<u32, DecodeError> {
         if self.value < self.low || self.value > self.high {
             return Err(DecodeError::at(self.start, Problem::Corrupt));
@@ -246,6 +251,7 @@ impl Decoder {
         Ok(target)
     }
 
+    #[inline]
     fn narrow<R: Read>(
         &mut self,
         src: &mut BitReader<R>,
@@ -287,8 +293,7 @@ impl Decoder {
         model: &mut Model,
     ) -> Result<usize, DecodeError> {
         let target = self.target(model.total)?;
-        let s = model.find(target);
-        let lo = model.below(s);
+        let (s, lo) = model.find(target);
         let hi = lo + model.counts[s];
         self.narrow(src, lo, hi, model.total)?;
         model.update(s);
@@ -318,11 +323,22 @@ mod tests {
         for s in 0..m.len() {
             assert_eq!(m.below(s), cum);
             for t in cum..cum + m.counts[s] {
-                assert_eq!(m.find(t), s, "target {t}");
+                assert_eq!(m.find(t), (s, cum), "target {t}");
             }
             cum += m.counts[s];
         }
         assert_eq!(cum, m.total);
+    }
+
+    #[test]
+    fn a_new_model_is_a_uniform_tree() {
+        for n in [1usize, 2, 7, 64, 1081] {
+            let fresh = Model::new(n);
+            let mut rebuilt = fresh.clone();
+            rebuilt.rebuild();
+            assert_eq!(fresh.tree, rebuilt.tree, "{n}");
+            assert_eq!(fresh.total, rebuilt.total);
+        }
     }
 
     #[test]

@@ -10,7 +10,6 @@
 //! consumes. A broken stuffing rule or the end of the input found in that look-ahead is an
 //! error only if those bits are consumed.
 
-use std::collections::VecDeque;
 use std::io::Read;
 
 use bitvec::prelude::*;
@@ -60,7 +59,7 @@ impl BitWriter {
     /// Zero bits up to the next byte boundary, then the start code `0x000001xx`, outside the
     /// stuffing rule.
     pub fn start_code(&mut self, code: u8) {
-        while self.bits.len() % 8 != 0 {
+        while !self.bits.len().is_multiple_of(8) {
             self.bits.push(false);
         }
         let word = (START_CODE_PREFIX << 8) | u32::from(code);
@@ -76,31 +75,42 @@ impl BitWriter {
     }
 }
 
-/// One unstuffed payload bit and where it came from: `phys << 8 | run_before << 3 | flags`.
-type Entry = u64;
-const BIT: u64 = 1;
-const BAD_STUFFING: u64 = 2;
-const PAST_END: u64 = 4;
-
-fn entry(phys: u64, run_before: u32, flags: u64) -> Entry {
-    (phys << 8) | (u64::from(run_before) << 3) | flags
-}
-
 /// How many bytes are read from the input at a time.
 const CHUNK: usize = 8 * 1024;
 
+/// Logical bits kept behind the position before the buffer is compacted.
+const KEEP_BITS: u64 = 4096;
+
 /// Reads payload bits and start codes from any `Read`, holding a bounded window.
+///
+/// Payload bits are unstuffed a byte at a time where a byte cannot complete a run of 22
+/// zeros (nearly always), and bit by bit around long runs. They are kept packed in 64-bit
+/// words; where they came from in the input is recovered from anchors (a logical bit and
+/// its physical offset) set at each start code and each removed stuffing bit.
 pub struct BitReader<R> {
     inner: R,
     /// Bytes `base .. base + buf.len()` of the input.
     buf: Vec<u8>,
     base: u64,
     at_end: bool,
-    /// The next physical bit to unstuff, and the run of zeros before it.
+    /// The next physical bit to unstuff, the run of zeros before it, and whether it must
+    /// be a stuffing one.
     phys: u64,
     run: u32,
-    /// Payload bits unstuffed ahead of the position.
-    queue: VecDeque<Entry>,
+    stuff_next: bool,
+    /// Logical bits `lstart .. lend`, packed most significant first.
+    words: Vec<u64>,
+    lstart: u64,
+    lend: u64,
+    /// The next logical bit to consume.
+    cursor: u64,
+    /// `(logical, physical)` pairs, in order: logical bit `l` at or after an anchor's is at
+    /// `physical + (l - logical)`, up to the next anchor.
+    anchors: Vec<(u64, u64)>,
+    /// Logical bits that break the stuffing rule, in order.
+    bad: Vec<u64>,
+    /// The logical bit where the input ended (bits from here on are past the end).
+    end: Option<u64>,
 }
 
 impl<R: Read> BitReader<R> {
@@ -113,21 +123,33 @@ impl<R: Read> BitReader<R> {
             at_end: false,
             phys: 0,
             run: 0,
-            queue: VecDeque::with_capacity(64),
+            stuff_next: false,
+            words: Vec::with_capacity(64),
+            lstart: 0,
+            lend: 0,
+            cursor: 0,
+            anchors: vec![(0, 0)],
+            bad: Vec::new(),
+            end: None,
         }
+    }
+
+    fn phys_of(&self, logical: u64) -> u64 {
+        let k = self.anchors.partition_point(|a| a.0 <= logical);
+        let (l, p) = self.anchors[k.saturating_sub(1)];
+        p + logical.saturating_sub(l)
     }
 
     /// The physical bit offset of the next unconsumed bit.
     pub fn position(&self) -> u64 {
-        self.queue.front().map_or(self.phys, |e| e >> 8)
+        self.phys_of(self.cursor)
     }
 
-    /// The physical bit at `phys`, or `None` past the end of the input.
-    fn phys_bit(&mut self, phys: u64) -> Result<Option<bool>, DecodeError> {
-        let byte = phys / 8;
+    /// Makes sure byte `byte` is in the window; false past the end of the input.
+    fn have_byte(&mut self, byte: u64) -> Result<bool, DecodeError> {
         while byte >= self.base + self.buf.len() as u64 {
             if self.at_end {
-                return Ok(None);
+                return Ok(false);
             }
             // Drop what lies well behind the position before reading more.
             let keep_from = (self.position() / 8).saturating_sub(16).max(self.base);
@@ -153,52 +175,152 @@ impl<R: Read> BitReader<R> {
                 self.at_end = true;
             }
         }
-        let Some(index) = byte.checked_sub(self.base) else {
-            return Ok(None);
-        };
-        let bits = self.buf.view_bits::<Msb0>();
-        Ok(bits.get((index * 8 + phys % 8) as usize).map(|b| *b))
+        Ok(byte >= self.base)
     }
 
-    /// Unstuffs one more payload bit into the queue.
-    fn unstuff_one(&mut self) -> Result<(), DecodeError> {
-        let phys = self.phys;
-        let run_before = self.run;
-        let Some(bit) = self.phys_bit(phys)? else {
-            self.queue.push_back(entry(phys, run_before, PAST_END));
+    /// The physical bit at `phys`, or `None` past the end of the input.
+    fn phys_bit(&mut self, phys: u64) -> Result<Option<bool>, DecodeError> {
+        if !self.have_byte(phys / 8)? {
+            return Ok(None);
+        }
+        let byte = self.buf[(phys / 8 - self.base) as usize];
+        Ok(Some((byte >> (7 - phys % 8)) & 1 == 1))
+    }
+
+    fn push_bits(&mut self, bits: u64, n: u32) {
+        // `bits` holds `n` bits (n ≤ 8) right-aligned.
+        let offset = self.lend - self.lstart;
+        let word = (offset / 64) as usize;
+        let shift = (offset % 64) as u32;
+        if word >= self.words.len() {
+            self.words.push(0);
+        }
+        let aligned = bits << (64 - n);
+        self.words[word] |= aligned >> shift;
+        if shift + n > 64 {
+            self.words.push(aligned << (64 - shift));
+        }
+        self.lend += u64::from(n);
+    }
+
+    fn compact(&mut self) {
+        let behind = self.cursor - self.lstart;
+        if behind > KEEP_BITS {
+            let drop = (behind / 64) as usize;
+            self.words.drain(..drop);
+            self.lstart += drop as u64 * 64;
+            let keep = self.anchors.partition_point(|a| a.0 <= self.lstart);
+            if keep > 1 {
+                self.anchors.drain(..keep - 1);
+            }
+            let stale = self.bad.partition_point(|&b| b < self.lstart);
+            self.bad.drain(..stale);
+        }
+    }
+
+    /// Unstuffs at least one more logical bit.
+    fn fill(&mut self) -> Result<(), DecodeError> {
+        if self.end.is_some() {
+            // Past the end: zeros, flagged by `end`.
+            self.push_bits(0, 1);
             return Ok(());
-        };
+        }
+        let byte_index = self.phys / 8;
+        if !self.have_byte(byte_index)? {
+            self.end = Some(self.lend);
+            self.push_bits(0, 1);
+            return Ok(());
+        }
+        let byte = self.buf[(byte_index - self.base) as usize];
+        if self.phys.is_multiple_of(8) && !self.stuff_next {
+            // A whole byte, when it cannot complete a run of 22 zeros.
+            if byte == 0 && self.run + 8 < MAX_ZERO_RUN {
+                self.push_bits(0, 8);
+                self.run += 8;
+                self.phys += 8;
+                return Ok(());
+            }
+            if byte != 0 && self.run + byte.leading_zeros() < MAX_ZERO_RUN {
+                self.push_bits(u64::from(byte), 8);
+                self.run = byte.trailing_zeros();
+                self.phys += 8;
+                return Ok(());
+            }
+        }
+        // One bit, under the stuffing rule.
+        let bit = (byte >> (7 - self.phys % 8)) & 1 == 1;
         self.phys += 1;
+        if self.stuff_next {
+            self.stuff_next = false;
+            if bit {
+                // The stuffing one: removed.
+                self.anchors.push((self.lend, self.phys));
+                return Ok(());
+            }
+            // It should have been a one.
+            self.bad.push(self.lend);
+            self.push_bits(0, 1);
+            self.run = 1;
+            return Ok(());
+        }
+        self.push_bits(u64::from(bit), 1);
         if bit {
             self.run = 0;
-            self.queue.push_back(entry(phys, run_before, BIT));
-            return Ok(());
-        }
-        self.run += 1;
-        let mut flags = 0;
-        if self.run > MAX_ZERO_RUN {
-            // This zero should have been a stuffing one.
-            flags |= BAD_STUFFING;
-            self.run = 0;
-        }
-        self.queue.push_back(entry(phys, run_before, flags));
-        if self.run == MAX_ZERO_RUN {
-            // The stuffing one, if it is there; if not, the next bit is marked.
-            if self.phys_bit(self.phys)? == Some(true) {
-                self.phys += 1;
+        } else {
+            self.run += 1;
+            if self.run == MAX_ZERO_RUN {
+                self.stuff_next = true;
                 self.run = 0;
             }
         }
         Ok(())
     }
 
+    fn ensure(&mut self, upto: u64) -> Result<(), DecodeError> {
+        while self.lend < upto {
+            self.fill()?;
+        }
+        Ok(())
+    }
+
+    #[inline]
+    fn bit_at(&self, logical: u64) -> bool {
+        let offset = logical - self.lstart;
+        (self.words[(offset / 64) as usize] >> (63 - offset % 64)) & 1 == 1
+    }
+
     /// The payload bit `ahead` bits after the position (0 = the next one), without
     /// consuming it. Past the end of the input it reads 0.
+    ///
+    /// # Errors
+    /// The input cannot be read.
+    #[inline]
     pub fn peek(&mut self, ahead: usize) -> Result<bool, DecodeError> {
-        while self.queue.len() <= ahead {
-            self.unstuff_one()?;
+        let at = self.cursor + ahead as u64;
+        if at >= self.lend {
+            self.ensure(at + 1)?;
         }
-        Ok(self.queue[ahead] & BIT != 0)
+        Ok(self.bit_at(at))
+    }
+
+    /// Consumes `n` payload bits after checking them.
+    fn consume(&mut self, n: u64) -> Result<(), DecodeError> {
+        let upto = self.cursor + n;
+        self.ensure(upto)?;
+        if let Some(&b) = self.bad.iter().find(|&&b| b >= self.cursor && b < upto) {
+            return Err(DecodeError::at(self.phys_of(b), Problem::Emulation));
+        }
+        if let Some(end) = self.end
+            && upto > end
+        {
+            return Err(DecodeError::at(
+                self.phys_of(end.max(self.cursor)),
+                Problem::Truncated,
+            ));
+        }
+        self.cursor = upto;
+        self.compact();
+        Ok(())
     }
 
     /// Consumes `n` payload bits (n ≤ 32) and returns them, most significant first.
@@ -206,10 +328,13 @@ impl<R: Read> BitReader<R> {
     /// # Errors
     /// The input ends inside them, or one breaks the stuffing rule.
     pub fn read(&mut self, n: u32) -> Result<u32, DecodeError> {
+        let from = self.cursor;
+        self.ensure(from + u64::from(n))?;
         let mut v = 0u32;
-        for _ in 0..n {
-            v = (v << 1) | u32::from(self.take_bit()?);
+        for k in 0..u64::from(n) {
+            v = (v << 1) | u32::from(self.bit_at(from + k));
         }
+        self.consume(u64::from(n))?;
         Ok(v)
     }
 
@@ -217,19 +342,9 @@ impl<R: Read> BitReader<R> {
     ///
     /// # Errors
     /// As [`BitReader::read`].
+    #[inline]
     pub fn take_bit(&mut self) -> Result<bool, DecodeError> {
-        if self.queue.is_empty() {
-            self.unstuff_one()?;
-        }
-        let e = self.queue.pop_front().unwrap_or(PAST_END);
-        let at = e >> 8;
-        if e & PAST_END != 0 {
-            return Err(DecodeError::at(at, Problem::Truncated));
-        }
-        if e & BAD_STUFFING != 0 {
-            return Err(DecodeError::at(at, Problem::Emulation));
-        }
-        Ok(e & BIT != 0)
+        Ok(self.read(1)? == 1)
     }
 
     /// Consumes `n` payload bits without looking at them (they were peeked).
@@ -237,10 +352,7 @@ impl<R: Read> BitReader<R> {
     /// # Errors
     /// As [`BitReader::read`].
     pub fn skip(&mut self, n: usize) -> Result<(), DecodeError> {
-        for _ in 0..n {
-            self.take_bit()?;
-        }
-        Ok(())
+        self.consume(n as u64)
     }
 
     /// At a plane boundary: if zero bits up to the next byte boundary and a start code
@@ -267,9 +379,18 @@ impl<R: Read> BitReader<R> {
         if word >> 8 != START_CODE_PREFIX {
             return Ok(None);
         }
-        self.queue.clear();
+        // The payload starts afresh after the code.
         self.phys = aligned + 32;
         self.run = 0;
+        self.stuff_next = false;
+        self.words.clear();
+        self.lstart = 0;
+        self.lend = 0;
+        self.cursor = 0;
+        self.anchors.clear();
+        self.anchors.push((0, self.phys));
+        self.bad.clear();
+        self.end = None;
         Ok(Some((word & 0xff) as u8))
     }
 
@@ -286,13 +407,6 @@ impl<R: Read> BitReader<R> {
             }
         }
         Ok(self.phys_bit(aligned)?.is_none())
-    }
-
-    /// Restores the stuffing state after the queue: used when the payload continues at a
-    /// plane boundary without a start code (nothing to do: the queue carries it).
-    #[cfg(test)]
-    fn run_before_front(&self) -> u32 {
-        self.queue.front().map_or(self.run, |e| ((e >> 3) & 0x1f) as u32)
     }
 }
 
@@ -334,8 +448,16 @@ mod tests {
             assert!(!r.take_bit().expect("bit"));
         }
         let e = r.take_bit().expect_err("the 23rd zero");
-        assert!(matches!(e, DecodeError::Invalid { bit: 22, problem: Problem::Emulation }), "{e:?}");
-        assert_eq!(r.run_before_front(), 0);
+        assert!(
+            matches!(
+                e,
+                DecodeError::Invalid {
+                    bit: 22,
+                    problem: Problem::Emulation
+                }
+            ),
+            "{e:?}"
+        );
     }
 
     #[test]
@@ -345,7 +467,16 @@ mod tests {
         assert_eq!(r.read(8).expect("8 bits"), 0xff);
         assert!(!r.peek(3).expect("peek past the end reads 0"));
         let e = r.read(1).expect_err("past the end");
-        assert!(matches!(e, DecodeError::Invalid { bit: 8, problem: Problem::Truncated }), "{e:?}");
+        assert!(
+            matches!(
+                e,
+                DecodeError::Invalid {
+                    bit: 8,
+                    problem: Problem::Truncated
+                }
+            ),
+            "{e:?}"
+        );
     }
 
     #[test]
@@ -360,5 +491,10 @@ mod tests {
             assert_eq!(r.read(8).expect("byte"), k & 0xff);
         }
         assert!(r.buf.len() < 4 * CHUNK, "{}", r.buf.len());
+        assert!(
+            r.words.len() < 4 * KEEP_BITS as usize / 64,
+            "{}",
+            r.words.len()
+        );
     }
 }

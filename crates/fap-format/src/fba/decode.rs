@@ -255,15 +255,15 @@ impl<R: Read> Decoder<R> {
         if g.mask.contains(FapId::VISEME) {
             let mut ac = Ac::new(src)?;
             let limits = [VISEME_MAX, VISEME_MAX, bq];
-            for i in 0..3 {
+            for (i, &limit) in limits.iter().enumerate() {
                 let v = if intra {
-                    ac.decode_uniform(src, limits[i] as usize + 1)? as i64
+                    ac.decode_uniform(src, limit as usize + 1)? as i64
                 } else {
-                    let d = ac.decode(src, &mut g.p_vis[i])? as i64 - i64::from(limits[i]);
+                    let d = ac.decode(src, &mut g.p_vis[i])? as i64 - i64::from(limit);
                     i64::from(self.vis[i]) + d
                 };
-                if !(0..=i64::from(limits[i])).contains(&v) {
-                    return Err(range_error(src, 1, v, i64::from(limits[i])));
+                if !(0..=i64::from(limit)).contains(&v) {
+                    return Err(range_error(src, 1, v, i64::from(limit)));
                 }
                 self.vis[i] = v as u32;
             }
@@ -279,15 +279,15 @@ impl<R: Read> Decoder<R> {
         if g.mask.contains(FapId::EXPRESSION) {
             let mut ac = Ac::new(src)?;
             let limits = [EXPRESSION_MAX, bq, EXPRESSION_MAX, bq];
-            for i in 0..4 {
+            for (i, &limit) in limits.iter().enumerate() {
                 let v = if intra {
-                    ac.decode_uniform(src, limits[i] as usize + 1)? as i64
+                    ac.decode_uniform(src, limit as usize + 1)? as i64
                 } else {
-                    let d = ac.decode(src, &mut g.p_expr[i])? as i64 - i64::from(limits[i]);
+                    let d = ac.decode(src, &mut g.p_expr[i])? as i64 - i64::from(limit);
                     i64::from(self.expr[i]) + d
                 };
-                if !(0..=i64::from(limits[i])).contains(&v) {
-                    return Err(range_error(src, 2, v, i64::from(limits[i])));
+                if !(0..=i64::from(limit)).contains(&v) {
+                    return Err(range_error(src, 2, v, i64::from(limit)));
                 }
                 self.expr[i] = v as u32;
             }

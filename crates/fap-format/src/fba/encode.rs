@@ -10,9 +10,7 @@
 use super::arith::{Encoder, Model};
 use super::bits::BitWriter;
 use super::error::EncodeError;
-use super::syntax::{
-    self, BLEND_MAX, END, EXPRESSION_MAX, MAGIC, PLANE_START, Ranges, VISEME_MAX,
-};
+use super::syntax::{self, BLEND_MAX, END, EXPRESSION_MAX, MAGIC, PLANE_START, Ranges, VISEME_MAX};
 use crate::FapId;
 use crate::fap::{Fap1, Fap2, FapMask, Frame};
 use crate::tables::groups::FAP_GROUPS;
@@ -105,7 +103,11 @@ fn need(bounds: &mut [u32; 2], v: i64) {
     }
 }
 
-fn high_level(frame: &Frame, mask: FapMask, quant: u32) -> Result<(Option<Vis>, Option<Expr>), EncodeError> {
+fn high_level(
+    frame: &Frame,
+    mask: FapMask,
+    quant: u32,
+) -> Result<(Option<Vis>, Option<Expr>), EncodeError> {
     let check = |fap: u8, field: &'static str, value: u8, max: u32| {
         if u32::from(value) > max {
             Err(EncodeError::HighLevelField {
@@ -189,14 +191,11 @@ fn plan(frames: &[Frame], opts: &EncodeOptions) -> Result<Vec<Group>, EncodeErro
         let predicted = groups.last().is_some_and(|g| {
             g.mask == mask
                 && (opts.intra_every == 0 || (g.frames.len() as u32) < opts.intra_every)
-                && mask
-                    .iter()
-                    .filter(|f| !f.is_high_level())
-                    .all(|f| {
-                        let s = syntax::step(f, quant);
-                        let d = syntax::quantize(values[f.index()] - recon[f.index()] as f64 * s, s);
-                        d.unsigned_abs() <= u64::from(widest)
-                    })
+                && mask.iter().filter(|f| !f.is_high_level()).all(|f| {
+                    let s = syntax::step(f, quant);
+                    let d = syntax::quantize(values[f.index()] - recon[f.index()] as f64 * s, s);
+                    d.unsigned_abs() <= u64::from(widest)
+                })
         });
         if predicted {
             let g = groups.last_mut().expect("a group");
@@ -422,11 +421,13 @@ fn ranges_for(g: &Group, quant: u32, tight: bool) -> (Ranges, [bool; 4]) {
         let k = f.index();
         for side in 0..2 {
             if flags[side] {
-                let v = syntax::field_for(g.need_i[k][side], quant).unwrap_or(syntax::MAX_RANGE_FIELD);
+                let v =
+                    syntax::field_for(g.need_i[k][side], quant).unwrap_or(syntax::MAX_RANGE_FIELD);
                 r.i[k][side] = syntax::field_bound(v, quant);
             }
             if flags[2 + side] {
-                let v = syntax::field_for(g.need_p[k][side], quant).unwrap_or(syntax::MAX_RANGE_FIELD);
+                let v =
+                    syntax::field_for(g.need_p[k][side], quant).unwrap_or(syntax::MAX_RANGE_FIELD);
                 r.p[k][side] = syntax::field_bound(v, quant);
             }
         }

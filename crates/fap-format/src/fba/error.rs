@@ -11,7 +11,9 @@ pub enum Problem {
     #[error("the stream ends inside a field (truncated)")]
     Truncated,
     /// 23 zero bits in a row inside a plane: the stuffing bit is missing.
-    #[error("23 zero bits in a row inside a plane: a start-code emulation-prevention bit is missing")]
+    #[error(
+        "23 zero bits in a row inside a plane: a start-code emulation-prevention bit is missing"
+    )]
     Emulation,
     /// A start code that has no place here.
     #[error("unexpected start code 0x000001{0:02X}")]
@@ -26,7 +28,9 @@ pub enum Problem {
     #[error("the plane's fba_object_mask is 0: it carries nothing")]
     EmptyPlane,
     /// The DCT (segment) coding mode, which has no public description.
-    #[error("the plane uses the DCT (segment) coding mode, which has no public description and is not supported")]
+    #[error(
+        "the plane uses the DCT (segment) coding mode, which has no public description and is not supported"
+    )]
     Dct,
     /// A predicted plane before any intra plane.
     #[error("a predicted (P) plane comes before any intra plane")]
@@ -125,7 +129,9 @@ pub enum EncodeError {
     #[error("the frame rate {0} is not one an FBA stream can carry (above 0, below 256)")]
     FrameRate(f64),
     /// Frames must be numbered in increasing order.
-    #[error("frame {number} (the {index}th) is not after the frame before it; frames must be in increasing order")]
+    #[error(
+        "frame {number} (the {index}th) is not after the frame before it; frames must be in increasing order"
+    )]
     Order {
         /// The frame's position in the input.
         index: usize,
@@ -133,7 +139,9 @@ pub enum EncodeError {
         number: u32,
     },
     /// FAP 1 or 2 as one number (the older dialects), which the binary stream has no field for.
-    #[error("frame {0}: FAP {1} is one number (an older dialect's form); the binary stream codes only Xface 1.0's compound fields (drop it with --drop-high-level)")]
+    #[error(
+        "frame {0}: FAP {1} is one number (an older dialect's form); the binary stream codes only Xface 1.0's compound fields (drop it with --drop-high-level)"
+    )]
     SingleHighLevel(u32, u8),
     /// A compound FAP 1/2 field beyond its range.
     #[error("frame {frame}: FAP {fap} field {field} is {value}, beyond its maximum {max}")]
@@ -160,7 +168,9 @@ pub enum EncodeError {
         value: f32,
     },
     /// A value beyond the largest range the stream can declare.
-    #[error("frame {frame}: FAP {fap} is {value}, beyond ±{limit} (the largest range an FBA stream declares at this fap_quant)")]
+    #[error(
+        "frame {frame}: FAP {fap} is {value}, beyond ±{limit} (the largest range an FBA stream declares at this fap_quant)"
+    )]
     OutOfRange {
         /// The frame number.
         frame: u32,

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use clap::{CommandFactory as _, Parser};
 use fap_format::fap::Dialect;
 use fap_tools::cli::{DialectArg, parse_frame_range};
-use fap_tools::convert::{FillArg, Plan, Target, ValuesArg, read_input};
+use fap_tools::convert::{FillArg, Plan, Target, ValuesArg, read_input_at};
 use fap_tools::exit::Failure;
 use fap_tools::manual::DocArgs;
 use fap_tools::output::Output;
@@ -47,7 +47,7 @@ struct Cli {
     #[arg(long, value_name = "NAME", value_parser = parse_name, help_heading = "Output")]
     name: Option<String>,
 
-    /// Output form (default: from the -o extension: .json, .csv, otherwise xface).
+    /// Output form (default: from the -o extension: .json, .csv, .fba, otherwise xface).
     #[arg(long, value_enum, value_name = "FORM", help_heading = "Output")]
     to: Option<Target>,
 
@@ -106,6 +106,14 @@ struct Cli {
     )]
     scale_to: Option<PathBuf>,
 
+    /// For .fba output: fap_quant, 1 to 31 (each FAP's step is its QP times this).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u8).range(1..=31), help_heading = "Output")]
+    quant: Option<u8>,
+
+    /// For .fba output: an intra plane at least every N frames (default: only where needed).
+    #[arg(long, value_name = "N", help_heading = "Output")]
+    intra_every: Option<u32>,
+
     /// For .fdp input: write the canonical (XFaceEd) layout instead of the input's own.
     #[arg(long, help_heading = "Output")]
     canonical: bool,
@@ -158,6 +166,8 @@ fn stream_flags(cli: &Cli) -> Vec<&'static str> {
         ("--fps", cli.fps.is_some()),
         ("--scale-from", cli.scale_from.is_some()),
         ("--fill", cli.fill.is_some()),
+        ("--quant", cli.quant.is_some()),
+        ("--intra-every", cli.intra_every.is_some()),
     ];
     given
         .iter()
@@ -178,6 +188,27 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         return Err(Failure::io(format!(
             "--name `{name}` contains white space, which only the Greta form allows in a header"
         )));
+    }
+    let fba_flags = [
+        ("--quant", cli.quant.is_some()),
+        ("--intra-every", cli.intra_every.is_some()),
+    ];
+    let text_flags = [
+        ("--values", cli.values != ValuesArg::Auto),
+        ("--comments", cli.comments),
+        ("--name", cli.name.is_some()),
+    ];
+    let misplaced = if target == Target::Fba {
+        text_flags.iter().find(|(_, on)| *on)
+    } else {
+        fba_flags.iter().find(|(_, on)| *on)
+    };
+    if let Some((flag, _)) = misplaced {
+        return Err(Failure::io(if target == Target::Fba {
+            format!("{flag} applies to text output, not to .fba")
+        } else {
+            format!("{flag} applies to .fba output (--to fba or -o X.fba)")
+        }));
     }
     let Some(dir) = &cli.out_dir else {
         let [input] = cli.inputs.as_slice() else {
@@ -227,6 +258,7 @@ fn convert_one(
         comments: cli.comments,
         retarget: None,
         name: cli.name.clone(),
+        fba: (cli.quant.unwrap_or(1), cli.intra_every.unwrap_or(0)),
     };
     let (name, bytes) = input::read_all(input, MAX_INPUT_BYTES).map_err(Failure::Io)?;
     if convert::looks_like_xml(&bytes) {
@@ -254,9 +286,11 @@ fn convert_one(
         _ => None,
     };
     let plan = Plan { retarget, ..plan };
-    let mut stream = read_input(&bytes, plan.dialect).map_err(|e| {
+    let mut stream = read_input_at(input, &bytes, plan.dialect).map_err(|e| {
         if e.downcast_ref::<fap_format::fap::Error>()
             .is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_)))
+            || e.downcast_ref::<convert::FbaInputError>()
+                .is_some_and(convert::FbaInputError::is_io)
         {
             Failure::Io(anyhow::anyhow!("{}: {e}", name))
         } else {
@@ -286,6 +320,14 @@ fn convert_one(
     if report.wrote_fractions {
         eprintln!(
             "fap-convert: {name}: note: some values are not whole numbers and were written exactly; Greta reads integers only (use --values int to round)"
+        );
+    }
+    if let Some(fps) = report.fba_fps
+        && (fps - stream.header.fps).abs() > 1e-9
+    {
+        eprintln!(
+            "fap-convert: {name}: note: the frame rate {} is written as {fps:.4}, the nearest an .fba stream carries",
+            stream.header.fps
         );
     }
     if report.gap_frames > 0 {

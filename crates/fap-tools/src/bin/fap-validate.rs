@@ -12,13 +12,14 @@ use fap_tools::manual::DocArgs;
 use fap_tools::validate::{CheckOptions, FileReport, check};
 use fap_tools::{diag, exit};
 
-/// Check .fap streams (Xface, older Xface/Crystal, Greta, VREng dialects), .fdp face
-/// definitions and .wrl/.obj meshes.
+/// Check .fap streams (Xface, older Xface/Crystal, Greta, VREng dialects), binary .fba
+/// streams, .fdp face definitions and .wrl/.obj meshes.
 ///
 /// Prints `file:line:col: error|warning: message` for each finding and one summary line
 /// per file. Warnings are valid input that another reader may treat differently (e.g. a
-/// `#` line that Xface 1.0 rejects). Files are recognised by extension: .fdp (and .xml),
-/// .wrl and .obj; anything else is read as a .fap stream.
+/// `#` line that Xface 1.0 rejects); .fba errors give their bit offset. Files are recognised
+/// by extension: .fdp (and .xml), .wrl, .obj and .fba; anything else is read as a .fap
+/// stream, or as .fba when it starts with the FBA start code.
 #[derive(Parser, Debug)]
 #[command(name = "fap-validate", version, after_help = exit::HELP)]
 struct Cli {

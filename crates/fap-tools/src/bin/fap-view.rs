@@ -26,7 +26,7 @@ use fap_tools::{convert, exit, input};
 #[derive(Parser, Debug)]
 #[command(name = "fap-view", version, after_help = exit::HELP)]
 struct Cli {
-    /// The FAP stream (.fap in any dialect, or JSON); `-` reads standard input. Optional
+    /// The FAP stream (.fap in any dialect, JSON, or .fba); `-` reads standard input. Optional
     /// with --export-face.
     #[arg(value_name = "IN")]
     input: Option<PathBuf>,
@@ -498,8 +498,16 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         ));
     }
     let (name, bytes) = input::read_all(input_path, MAX_INPUT_BYTES).map_err(Failure::Io)?;
-    let stream: Stream =
-        convert::read_input(&bytes, None).map_err(|e| Failure::invalid(format!("{name}:{e}")))?;
+    let stream: Stream = convert::read_input_at(input_path, &bytes, None).map_err(|e| {
+        let io = e
+            .downcast_ref::<convert::FbaInputError>()
+            .is_some_and(convert::FbaInputError::is_io);
+        if io {
+            Failure::io(format!("{name}:{e}"))
+        } else {
+            Failure::invalid(format!("{name}:{e}"))
+        }
+    })?;
     let fps = stream.header.fps;
     let (first, frames) = chosen_frames(cli, &stream, &name)?;
     let time = |k: usize| (f64::from(first) + k as f64) / fps;
