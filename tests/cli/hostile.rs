@@ -98,8 +98,8 @@ fn a_closed_pipe_is_not_an_error() {
     }
 }
 
-/// Sends SIGINT to a running program once its temporary output exists; it must exit 130
-/// and leave nothing behind.
+/// Sends SIGINT, SIGTERM or SIGHUP to a running program once its temporary output exists;
+/// it must exit 128 + the signal and leave nothing behind.
 #[test]
 fn an_interrupt_removes_what_was_being_written() {
     use std::process::{Command, Stdio};
@@ -113,7 +113,12 @@ fn an_interrupt_removes_what_was_being_written() {
         None,
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
-    for out_name in ["anim.gif", "frames"] {
+    for (out_name, signal, status) in [
+        ("anim.gif", "INT", 130),
+        ("frames", "INT", 130),
+        ("term.gif", "TERM", 143),
+        ("hup.y4m", "HUP", 129),
+    ] {
         let outdir = tempfile::tempdir().expect("temp");
         let out = outdir.path().join(out_name);
         let mut child = Command::new(crate::util::bin("fap-view"))
@@ -145,18 +150,141 @@ fn an_interrupt_removes_what_was_being_written() {
         }
         std::thread::sleep(Duration::from_millis(200));
         let kill = Command::new("kill")
-            .args(["-INT", &child.id().to_string()])
+            .args([&format!("-{signal}"), &child.id().to_string()])
             .status()
             .expect("kill runs");
         assert!(kill.success());
         let done = child.wait_with_output().expect("ends");
         assert_eq!(
             done.status.code(),
-            Some(130),
+            Some(status),
             "{out_name}: {}",
             String::from_utf8_lossy(&done.stderr)
         );
         let left: Vec<_> = std::fs::read_dir(outdir.path()).expect("dir").collect();
         assert!(left.is_empty(), "{out_name}: {left:?} left behind");
     }
+}
+
+/// Options that used to be skipped silently or said the wrong thing (issue #14, round 2).
+#[test]
+fn options_either_work_or_say_why_not() {
+    let dir = tempfile::tempdir().expect("temp");
+    let d = |n: &str| dir.path().join(n).display().to_string();
+    // A frame rate near zero: resampling and animating refuse it, clearly.
+    let mask = "0 0 1".to_owned() + &" 0".repeat(65);
+    let slow = format!("2.1 slow 0.000004 2\n{mask}\n0 10\n{mask}\n1 20\n");
+    std::fs::write(d("slow.fap"), slow).expect("write");
+    let r = run("fap-convert", &[&d("slow.fap"), "--fps", "25"], None);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("--fps 25") && r.stdout.is_empty(),
+        "{}",
+        r.stderr
+    );
+    for out in ["a.gif", "a.y4m", "a.apng"] {
+        let r = run(
+            "fap-view",
+            &[&d("slow.fap"), "-o", &d(out), "--size", "16x16"],
+            None,
+        );
+        assert_eq!(r.code, 1, "{out}: {}", r.stderr);
+        assert!(r.stderr.contains("frame rate 0.000004"), "{}", r.stderr);
+        assert!(!dir.path().join(out).exists());
+    }
+    // --plot draws a PNG, each FAP once however often it is named.
+    let r = run(
+        "fap-view",
+        &[
+            "fixtures/fap/xface_001.fap",
+            "--plot",
+            "3,4",
+            "-o",
+            &d("p.gif"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains(".png"), "{}", r.stderr);
+    let many = vec!["3"; 60_000].join(",");
+    let r = run(
+        "fap-view",
+        &[
+            "fixtures/fap/xface_001.fap",
+            "--plot",
+            &many,
+            "-o",
+            &d("p.png"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let once = run(
+        "fap-view",
+        &[
+            "fixtures/fap/xface_001.fap",
+            "--plot",
+            "3",
+            "-o",
+            &d("q.png"),
+        ],
+        None,
+    );
+    assert_eq!(once.code, 0);
+    assert_eq!(
+        std::fs::read(d("p.png")).expect("p"),
+        std::fs::read(d("q.png")).expect("q")
+    );
+    // --sheet names its own limit.
+    let r = run(
+        "fap-view",
+        &[
+            "fixtures/fap/xface_001.fap",
+            "--sheet",
+            "0x3",
+            "-o",
+            &d("s.png"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("1 to 20 columns"), "{}", r.stderr);
+    // A face too small to scale by is refused, not skipped.
+    let fdp =
+        std::fs::read_to_string(crate::util::root().join("fixtures/face/grid.fdp")).expect("fdp");
+    let tiny = regex_free_replace(&fdp, "ES0=\"", "1e-45");
+    std::fs::write(d("tiny.fdp"), tiny).expect("write");
+    let r = run(
+        "fap-convert",
+        &[
+            "fixtures/fap/xface_001.fap",
+            "--scale-from",
+            "fixtures/face/grid.fdp",
+            "--scale-to",
+            &d("tiny.fdp"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("ES0"), "{}", r.stderr);
+    // A missing face file is an I/O error everywhere.
+    let r = run(
+        "fap-view",
+        &[
+            "fixtures/fap/xface_001.fap",
+            "--face",
+            &d("none.fdp"),
+            "-o",
+            &d("f.png"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 2, "{}", r.stderr);
+}
+
+/// `text` with the value of the attribute that starts right after `attr` set to `value`.
+fn regex_free_replace(text: &str, attr: &str, value: &str) -> String {
+    let start = text.find(attr).expect("attribute") + attr.len();
+    let end = start + text[start..].find('"').expect("closing quote");
+    format!("{}{value}{}", &text[..start], &text[end..])
 }

@@ -7,6 +7,7 @@ mod fba;
 mod generate;
 mod hostile;
 mod manual;
+mod outputs;
 mod util;
 mod validate;
 mod view;

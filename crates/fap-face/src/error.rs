@@ -61,6 +61,16 @@ pub enum Error {
 }
 
 impl Error {
+    /// True if a file could not be read (an I/O error, not invalid content), here or in
+    /// the face definition or mesh it came from.
+    pub fn is_io(&self) -> bool {
+        match self {
+            Error::Io(_) | Error::Fdp(fap_format::fdp::Error::Io(_)) => true,
+            Error::Mesh { source, .. } => source.is_io(),
+            _ => false,
+        }
+    }
+
     /// The position, when there is one.
     pub fn pos(&self) -> Option<Pos> {
         match self {

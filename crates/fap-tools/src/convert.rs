@@ -213,7 +213,11 @@ pub fn read_input_at(
 
 impl Plan {
     /// Applies the edits (frames, fps, fill, renumbering) to `stream`.
-    pub fn edit(&self, stream: &mut Stream) -> Report {
+    ///
+    /// # Errors
+    /// `--fps` cannot resample this stream (its own rate is not a usable number, or the
+    /// result would have more than [`fap::resample::MAX_FRAMES`] frames).
+    pub fn edit(&self, stream: &mut Stream) -> anyhow::Result<Report> {
         let mut report = Report::default();
         if let Some(name) = &self.name {
             stream.header.name.clone_from(name);
@@ -227,9 +231,21 @@ impl Plan {
             fap::edit::select(stream, range.clone());
         }
         if let Some(fps) = self.fps
-            && let Some(resampled) = fap::resample::resample(stream, fps)
+            && !stream.frames.is_empty()
         {
-            *stream = resampled;
+            let in_fps = stream.header.fps;
+            if !(in_fps.is_finite() && in_fps > 0.0) {
+                anyhow::bail!(
+                    "--fps {fps}: the stream's own frame rate {in_fps} is not a positive number"
+                );
+            }
+            *stream = fap::resample::resample(stream, fps).ok_or_else(|| {
+                anyhow::anyhow!(
+                    "--fps {fps}: {} frames at {in_fps} fps would become more than {} frames",
+                    stream.frames.len(),
+                    fap::resample::MAX_FRAMES
+                )
+            })?;
         }
         if let Some((from, to)) = &self.retarget {
             let table = fap::scale::UnitTable::Standard;
@@ -257,7 +273,7 @@ impl Plan {
             report.gap_frames = fap::edit::normalize(stream, MAX_GAP_FILL);
         }
         report.frames = stream.frames.len();
-        report
+        Ok(report)
     }
 
     /// Writes `stream` in the target form.

@@ -8,7 +8,7 @@ use std::process::{Command, Stdio};
 use anyhow::Context;
 use tiny_skia::Pixmap;
 
-use crate::output::Output;
+use crate::output::{Destination, Output, destination, parent_of, temp_builder};
 
 /// Output kinds, by extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -87,7 +87,7 @@ pub enum Animation<'a> {
     /// Y4M.
     Y4m(&'a mut Output),
     /// ffmpeg reading raw RGB on its standard input, its temporary output, the target.
-    Mp4(std::process::Child, PathBuf, PathBuf),
+    Mp4(std::process::Child, PathBuf, Destination),
     /// The temporary folder, the target folder, the next frame number.
     Dir(tempfile::TempDir, PathBuf, u32),
 }
@@ -100,14 +100,6 @@ pub fn have_ffmpeg() -> bool {
         .stderr(Stdio::null())
         .status()
         .is_ok_and(|s| s.success())
-}
-
-/// The folder a path's temporary siblings go in.
-fn parent_of(path: &Path) -> PathBuf {
-    match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    }
 }
 
 impl<'a> Animation<'a> {
@@ -129,6 +121,11 @@ impl<'a> Animation<'a> {
         let need_out = |out: Option<&'a mut Output>| {
             out.ok_or_else(|| anyhow::anyhow!("internal: no output for {}", target.display()))
         };
+        if !(fps.is_finite() && (MIN_FPS..=MAX_FPS).contains(&fps)) {
+            anyhow::bail!(
+                "the frame rate {fps} is not from {MIN_FPS} to {MAX_FPS} frames a second"
+            );
+        }
         Ok(match kind {
             Kind::Png => anyhow::bail!("a .png holds one image, not an animation"),
             Kind::Obj => anyhow::bail!("an .obj holds one pose, not an animation"),
@@ -170,10 +167,16 @@ impl<'a> Animation<'a> {
                         "MP4 output needs ffmpeg, which is not installed (Debian: apt-get install ffmpeg); .gif, .apng, .y4m and PNG folders need nothing"
                     );
                 }
-                let temp = tempfile::Builder::new()
-                    .prefix(".fap-partial-")
+                let dest = destination(target)
+                    .with_context(|| format!("cannot write {}", target.display()))?;
+                let temp_dir = match &dest {
+                    Destination::File(p) => parent_of(p),
+                    // A device or FIFO gets the finished file's bytes at the end.
+                    Destination::Special(_) => std::env::temp_dir(),
+                };
+                let temp = temp_builder(false)
                     .suffix(".mp4")
-                    .tempfile_in(parent_of(target))
+                    .tempfile_in(temp_dir)
                     .context("cannot create a temporary file beside the output")?
                     .into_temp_path()
                     .keep()
@@ -213,7 +216,7 @@ impl<'a> Animation<'a> {
                         return Err(anyhow::Error::from(e).context("cannot start ffmpeg"));
                     }
                 };
-                Animation::Mp4(child, temp, target.to_path_buf())
+                Animation::Mp4(child, temp, dest)
             }
             Kind::Dir => {
                 if target.exists()
@@ -228,8 +231,12 @@ impl<'a> Animation<'a> {
                         target.display()
                     );
                 }
-                let dir = tempfile::Builder::new()
-                    .prefix(".fap-partial-")
+                let target = &match destination(target)
+                    .with_context(|| format!("cannot write {}", target.display()))?
+                {
+                    Destination::File(p) | Destination::Special(p) => p,
+                };
+                let dir = temp_builder(true)
                     .tempdir_in(parent_of(target))
                     .with_context(|| {
                         format!("cannot create a folder beside {}", target.display())
@@ -284,9 +291,17 @@ impl<'a> Animation<'a> {
                     .stdin
                     .as_mut()
                     .ok_or_else(|| anyhow::anyhow!("ffmpeg's input is closed"))?;
-                stdin
-                    .write_all(&rgb(p))
-                    .context("ffmpeg stopped reading frames")?;
+                if let Err(e) = stdin.write_all(&rgb(p)) {
+                    // Not our reader going away: ffmpeg failed. Say how, without the
+                    // broken pipe (which the programs treat as success).
+                    drop(child.stdin.take());
+                    let status = child
+                        .wait()
+                        .map_or_else(|w| w.to_string(), |s| s.to_string());
+                    anyhow::bail!(
+                        "ffmpeg stopped reading frames ({e}); it ended with {status} (its message, if any, is above)"
+                    );
+                }
             }
             Animation::Dir(dir, _, n) => {
                 let path = dir.path().join(format!("frame_{n:05}.png"));
@@ -313,9 +328,19 @@ impl<'a> Animation<'a> {
             Animation::Mp4(mut child, temp, target) => {
                 drop(child.stdin.take());
                 let done = match child.wait() {
-                    Ok(s) if s.success() => std::fs::rename(&temp, &target)
-                        .with_context(|| format!("cannot write {}", target.display())),
-                    Ok(s) => Err(anyhow::anyhow!("ffmpeg failed ({s})")),
+                    Ok(s) if s.success() => match &target {
+                        Destination::File(t) => std::fs::rename(&temp, t)
+                            .with_context(|| format!("cannot write {}", t.display())),
+                        Destination::Special(d) => std::fs::read(&temp)
+                            .context("cannot read ffmpeg's output")
+                            .and_then(|bytes| crate::output::write_special(d, &bytes))
+                            .map(|()| {
+                                let _ = std::fs::remove_file(&temp);
+                            }),
+                    },
+                    Ok(s) => Err(anyhow::anyhow!(
+                        "ffmpeg failed ({s}); its message, if any, is above"
+                    )),
                     Err(e) => Err(anyhow::Error::from(e).context("ffmpeg")),
                 };
                 if done.is_err() {
@@ -357,6 +382,13 @@ impl<'a> Animation<'a> {
         }
     }
 }
+
+/// The slowest frame rate an animation is encoded at (Y4M and APNG carry it in
+/// thousandths).
+pub const MIN_FPS: f64 = 0.001;
+
+/// The fastest.
+pub const MAX_FPS: f64 = 1000.0;
 
 /// A frame rate as a fraction (25 -> 25/1, 29.97 -> 2997/100).
 fn fps_fraction(fps: f64) -> (u32, u32) {

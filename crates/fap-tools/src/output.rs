@@ -2,11 +2,81 @@
 //! complete), or to a file (a temporary file in the same folder, renamed over the target
 //! only when everything was written), so that an error never leaves partial output behind
 //! or clobbers an existing file.
+//!
+//! What is at the path decides how: a symbolic link is followed (the temporary file is
+//! made beside its target, and the link stays); a device, FIFO or socket (`/dev/null`, a
+//! terminal, a named pipe) is written in place, once the output is complete; anything else
+//! is replaced atomically. New files get the usual mode, 0666 less the umask.
 
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+
+/// Where an output really goes.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Destination {
+    /// A regular file (or none yet): written beside it and renamed onto this path, which
+    /// has every symbolic link resolved.
+    File(PathBuf),
+    /// A device, FIFO or socket: written in place.
+    Special(PathBuf),
+}
+
+/// The most symbolic links followed for one path.
+const MAX_LINKS: usize = 40;
+
+/// Resolves `path` through symbolic links (dangling ones too) and says how to write it.
+///
+/// # Errors
+/// A loop of links, or a link that cannot be read.
+pub fn destination(path: &Path) -> io::Result<Destination> {
+    let mut p = path.to_path_buf();
+    for _ in 0..MAX_LINKS {
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let target = std::fs::read_link(&p)?;
+                p = match p.parent() {
+                    Some(dir) if target.is_relative() => dir.join(target),
+                    _ => target,
+                };
+            }
+            Ok(m) if !m.is_file() && !m.is_dir() => return Ok(Destination::Special(p)),
+            _ => return Ok(Destination::File(p)),
+        }
+    }
+    Err(io::Error::other(format!(
+        "{}: more than {MAX_LINKS} symbolic links",
+        path.display()
+    )))
+}
+
+/// The folder a temporary file for `target` goes in.
+pub fn parent_of(target: &Path) -> PathBuf {
+    match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// A builder for temporary outputs: hidden (`.fap-partial-…`) and, once renamed into
+/// place, with the mode a new file gets (0666, or 0777 for a folder, less the umask).
+pub fn temp_builder(folder: bool) -> tempfile::Builder<'static, 'static> {
+    let mut b = tempfile::Builder::new();
+    b.prefix(".fap-partial-");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt as _;
+        b.permissions(std::fs::Permissions::from_mode(if folder {
+            0o777
+        } else {
+            0o666
+        }));
+    }
+    #[cfg(not(unix))]
+    let _ = folder;
+    b
+}
 
 /// Where output goes.
 pub enum Output {
@@ -19,10 +89,13 @@ pub enum Output {
         /// The final path.
         target: PathBuf,
     },
+    /// A device, FIFO or socket, written on [`Output::commit`].
+    Special(Vec<u8>, PathBuf),
 }
 
 impl Output {
-    /// Standard output for `None` or `-`, otherwise a temporary file beside `path`.
+    /// Standard output for `None` or `-`, otherwise a temporary file beside `path` (or,
+    /// for a device, FIFO or socket, the bytes held until the commit).
     ///
     /// # Errors
     /// The temporary file cannot be created (e.g. the folder does not exist).
@@ -31,19 +104,20 @@ impl Output {
             None => Ok(Output::Stdout(Vec::new())),
             Some(p) if p.as_os_str() == "-" => Ok(Output::Stdout(Vec::new())),
             Some(p) => {
-                let dir = match p.parent() {
-                    Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-                    _ => PathBuf::from("."),
-                };
-                let temp = tempfile::Builder::new()
-                    .prefix(".fap-partial-")
-                    .tempfile_in(&dir)
-                    .with_context(|| format!("cannot create a file in {}", dir.display()))?;
-                crate::signals::register(temp.path());
-                Ok(Output::File {
-                    temp: BufWriter::with_capacity(64 * 1024, temp),
-                    target: p.to_path_buf(),
-                })
+                match destination(p).with_context(|| format!("cannot write {}", p.display()))? {
+                    Destination::Special(d) => Ok(Output::Special(Vec::new(), d)),
+                    Destination::File(target) => {
+                        let dir = parent_of(&target);
+                        let temp = temp_builder(false).tempfile_in(&dir).with_context(|| {
+                            format!("cannot create a file in {}", dir.display())
+                        })?;
+                        crate::signals::register(temp.path());
+                        Ok(Output::File {
+                            temp: BufWriter::with_capacity(64 * 1024, temp),
+                            target,
+                        })
+                    }
+                }
             }
         }
     }
@@ -60,6 +134,7 @@ impl Output {
                     .and_then(|()| out.flush())
                     .context("cannot write to standard output")
             }
+            Output::Special(bytes, path) => write_special(&path, &bytes),
             Output::File { temp, target } => {
                 let temp = temp
                     .into_inner()
@@ -69,14 +144,6 @@ impl Output {
                     .sync_all()
                     .with_context(|| format!("cannot write {}", target.display()))?;
                 let path = temp.path().to_path_buf();
-                // Temporary files are private (0600); outputs get the usual 0644.
-                #[cfg(unix)]
-                {
-                    use std::os::unix::fs::PermissionsExt as _;
-                    let _ = temp
-                        .as_file()
-                        .set_permissions(std::fs::Permissions::from_mode(0o644));
-                }
                 let done = temp
                     .persist(&target)
                     .map_err(|e| e.error)
@@ -88,24 +155,38 @@ impl Output {
     }
 }
 
+/// Writes `bytes` into a device, FIFO or socket at `path`, in place.
+///
+/// # Errors
+/// It cannot be opened or written.
+pub fn write_special(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let mut f = std::fs::OpenOptions::new()
+        .write(true)
+        .open(path)
+        .with_context(|| format!("cannot open {}", path.display()))?;
+    f.write_all(bytes)
+        .and_then(|()| f.flush())
+        .with_context(|| format!("cannot write {}", path.display()))
+}
+
 impl Write for Output {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
         match self {
-            Output::Stdout(w) => w.write(buf),
+            Output::Stdout(w) | Output::Special(w, _) => w.write(buf),
             Output::File { temp, .. } => temp.write(buf),
         }
     }
 
     fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
         match self {
-            Output::Stdout(w) => w.write_all(buf),
+            Output::Stdout(w) | Output::Special(w, _) => w.write_all(buf),
             Output::File { temp, .. } => temp.write_all(buf),
         }
     }
 
     fn flush(&mut self) -> io::Result<()> {
         match self {
-            Output::Stdout(_) => Ok(()),
+            Output::Stdout(_) | Output::Special(..) => Ok(()),
             Output::File { temp, .. } => temp.flush(),
         }
     }

@@ -1,22 +1,40 @@
-//! Interrupts: on SIGINT (Ctrl-C) or SIGTERM every program removes the temporary files it
-//! was writing (registered by [`crate::output::Output`]) and exits with status 130, so an
-//! interrupted run never leaves a partial output behind. A closed standard output (EPIPE)
-//! is handled where output is written (exit 0, see [`crate::exit::is_broken_pipe`]).
+//! Interrupts: on SIGINT (Ctrl-C), SIGTERM or SIGHUP every program removes the temporary
+//! files it was writing (registered by [`crate::output::Output`]) and exits with status
+//! 128 + the signal's number (130, 143, 129), so an interrupted run never leaves a partial
+//! output behind. A closed standard output (EPIPE) is handled where output is written
+//! (exit 0, see [`crate::exit::is_broken_pipe`]).
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
-/// Exit status after an interrupt (128 + SIGINT).
+/// Exit status after Ctrl-C (128 + SIGINT).
 pub const INTERRUPTED: i32 = 130;
 
-/// Installs the handler (once; later calls do nothing).
+/// The signals that end a program cleanly.
+#[cfg(unix)]
+const SIGNALS: [i32; 3] = [
+    signal_hook::consts::SIGINT,
+    signal_hook::consts::SIGTERM,
+    signal_hook::consts::SIGHUP,
+];
+
+/// Installs the handler: a thread that waits for the signals (once; later calls do
+/// nothing).
 pub fn install() {
-    let _ = ctrlc::set_handler(|| {
-        clean_up();
-        eprintln!("interrupted; no output was written");
-        std::process::exit(INTERRUPTED);
+    static INSTALLED: std::sync::Once = std::sync::Once::new();
+    INSTALLED.call_once(|| {
+        #[cfg(unix)]
+        if let Ok(mut signals) = signal_hook::iterator::Signals::new(SIGNALS) {
+            std::thread::spawn(move || {
+                if let Some(sig) = signals.forever().next() {
+                    clean_up();
+                    eprintln!("interrupted; no output was written");
+                    std::process::exit(128 + sig);
+                }
+            });
+        }
     });
 }
 

@@ -296,8 +296,7 @@ fn check_fdp(path: &Path, opts: &CheckOptions, report: &mut FileReport) -> Vec<D
             face.diagnostics
         }
         Err(e) => {
-            let io = matches!(&e, fap_face::Error::Io(_))
-                || matches!(&e, fap_face::Error::Mesh { source, .. } if matches!(**source, fap_face::Error::Io(_)));
+            let io = e.is_io();
             if io {
                 report.status = "unreadable";
             }

@@ -297,7 +297,9 @@ fn convert_one(
             Failure::Invalid(anyhow::anyhow!("{}:{e}", name))
         }
     })?;
-    let mut report = plan.edit(&mut stream);
+    let mut report = plan
+        .edit(&mut stream)
+        .map_err(|e| Failure::Invalid(anyhow::anyhow!("{name}: {e}")))?;
     if let Some((old, new)) = &report.renamed {
         eprintln!(
             "fap-convert: {name}: warning: the stream name `{old}` has white space, which {} readers split; written as `{new}` (choose another with --name)",
@@ -362,7 +364,23 @@ fn face_fapu(path: &std::path::Path) -> Result<fap_format::Fapu, Failure> {
             path.display()
         )));
     }
-    Ok(doc.fdp().fapu())
+    let fapu = doc.fdp().fapu();
+    for (name, d) in [
+        ("IRISD0", fapu.irisd0),
+        ("ES0", fapu.es0),
+        ("ENS0", fapu.ens0),
+        ("MNS0", fapu.mns0),
+        ("MW0", fapu.mw0),
+    ] {
+        // A unit is the distance / 1024; it must stay a normal number to scale by.
+        if !(d.is_finite() && d / 1024.0 >= f32::MIN_POSITIVE && d < 1e30) {
+            return Err(Failure::Invalid(anyhow::anyhow!(
+                "{}: the FAPU distance {name} is {d}, which values cannot be scaled by (a positive size of a face is needed)",
+                path.display()
+            )));
+        }
+    }
+    Ok(fapu)
 }
 
 /// Rewrites an .fdp document.

@@ -131,7 +131,16 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
 }
 
 fn parse_grid(s: &str) -> Result<(u32, u32), String> {
-    let (c, r) = parse_size(s)?;
+    let bad = || {
+        format!(
+            "`{s}` is not a grid such as 4x2 (1 to {MAX_SHEET_SIDE} columns and 1 to {MAX_SHEET_SIDE} rows)"
+        )
+    };
+    let (a, b) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let (c, r): (u32, u32) = (a.parse().map_err(|_| bad())?, b.parse().map_err(|_| bad())?);
+    if c == 0 || r == 0 {
+        return Err(bad());
+    }
     if c > MAX_SHEET_SIDE || r > MAX_SHEET_SIDE {
         return Err(format!(
             "`{s}`: a sheet has at most {MAX_SHEET_SIDE} columns and {MAX_SHEET_SIDE} rows"
@@ -160,9 +169,12 @@ fn load_face(cli: &Cli) -> Result<Face, Failure> {
         return fap_face::builtin::face()
             .map_err(|e| Failure::invalid(format!("the built-in face: {e}")));
     };
-    let face = Face::load(p, LoadOptions::default()).map_err(|e| match e {
-        fap_face::Error::Io(io) => Failure::io(format!("{}: cannot read: {io}", p.display())),
-        other => Failure::invalid(format!("{}: {other}", p.display())),
+    let face = Face::load(p, LoadOptions::default()).map_err(|e| {
+        if e.is_io() {
+            Failure::io(format!("{}: cannot read: {e}", p.display()))
+        } else {
+            Failure::invalid(format!("{}: {e}", p.display()))
+        }
     })?;
     if !cli.quiet {
         for d in face
@@ -243,15 +255,25 @@ fn chosen_frames<'s>(
 
 /// `--plot`: the chosen FAPs over the chosen frames, as a PNG.
 fn plot(cli: &Cli, frames: &[Frame], fps: f64, out: &Path) -> Result<(), Failure> {
-    let faps: Vec<FapId> = cli
-        .plot
-        .iter()
-        .map(|&n| {
-            FapId::new(n).filter(|f| f.number() >= 3).ok_or_else(|| {
-                Failure::io(format!("--plot {n}: not a low-level FAP number (3 to 68)"))
-            })
-        })
-        .collect::<Result<_, _>>()?;
+    if !out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+    {
+        return Err(Failure::io(format!(
+            "--plot draws a PNG: give -o a .png path, not {}",
+            out.display()
+        )));
+    }
+    let mut faps: Vec<FapId> = Vec::new();
+    for &n in &cli.plot {
+        let fap = FapId::new(n).filter(|f| f.number() >= 3).ok_or_else(|| {
+            Failure::io(format!("--plot {n}: not a low-level FAP number (3 to 68)"))
+        })?;
+        // Each FAP once, in the order first given (at most the 66 there are).
+        if !faps.contains(&fap) {
+            faps.push(fap);
+        }
+    }
     let (w, h) = cli.size.unwrap_or((900, 360));
     let pm = view::plot(frames, fps, &faps, w, h).map_err(Failure::Io)?;
     let png = encode::png(&pm).map_err(Failure::Io)?;
@@ -548,6 +570,13 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     } else if kind == Kind::Obj {
         pose(&mut scene, &frames[0], look.fill, out)?;
     } else {
+        if !(fps.is_finite() && (encode::MIN_FPS..=encode::MAX_FPS).contains(&fps)) {
+            return Err(Failure::invalid(format!(
+                "{name}: the frame rate {fps} cannot be played or encoded; it must be from {} to {} frames a second (fap-convert --fps changes it)",
+                encode::MIN_FPS,
+                encode::MAX_FPS
+            )));
+        }
         animate(cli, &mut scene, &look, (kind, fps), frames, time, out)?;
     }
     if scene.bad_vertices > 0 && !cli.quiet {
