@@ -288,3 +288,37 @@ fn regex_free_replace(text: &str, attr: &str, value: &str) -> String {
     let end = start + text[start..].find('"').expect("closing quote");
     format!("{}{value}{}", &text[..start], &text[end..])
 }
+
+/// A VRML file of 1 KB whose DEF/USE reuse would expand to 10^9 shapes is refused while
+/// it is parsed, before anything is expanded.
+#[test]
+fn def_use_bombs_are_refused_before_expanding() {
+    let dir = tempfile::tempdir().expect("temp");
+    let mut text = String::from(
+        "#VRML V2.0 utf8\nDEF L0 Shape { geometry IndexedFaceSet { coord Coordinate { point [0 0 0, 1 0 0, 0 1 0] } coordIndex [0 1 2 -1] } }\n",
+    );
+    for level in 1..=9 {
+        text.push_str(&format!("DEF L{level} Group {{ children ["));
+        for _ in 0..10 {
+            text.push_str(&format!(" USE L{}", level - 1));
+        }
+        text.push_str(" ] }\n");
+    }
+    assert!(text.len() < 1200, "{}", text.len());
+    let path = dir.path().join("bomb.wrl");
+    std::fs::write(&path, text).expect("write");
+    let r = run("fap-validate", &[&path.display().to_string()], None);
+    assert_eq!(r.code, 1, "{}{}", r.stdout, r.stderr);
+    assert!(r.stdout.contains("DEF/USE reuse expanded"), "{}", r.stdout);
+    // Reuse within the limit still works: L0, L1 (10 × L0) and L2 (100 × L0) are 111 shapes.
+    let small: String = std::fs::read_to_string(&path)
+        .expect("read")
+        .lines()
+        .take(4)
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(&path, small).expect("write");
+    let r = run("fap-validate", &[&path.display().to_string()], None);
+    assert_eq!(r.code, 0, "{}", r.stdout);
+    assert!(r.stdout.contains("111 triangles"), "{}", r.stdout);
+}

@@ -14,6 +14,7 @@
 //! - Unlike Xface's keyword scanner, this follows the standard's grammar: commas are
 //!   optional, any white space separates, comments are skipped, `DEF`/`USE` work.
 
+use std::rc::Rc;
 use fap_format::{Diagnostic, Severity};
 
 use super::vrml_syntax::{Node, Parser, Positions, Value, tokenize};
@@ -138,7 +139,7 @@ impl Builder<'_> {
         });
     }
 
-    fn walk(&mut self, nodes: &[Node], xf: &Affine) -> Result<(), Error> {
+    fn walk(&mut self, nodes: &[Rc<Node>], xf: &Affine) -> Result<(), Error> {
         for n in nodes {
             self.node(n, xf)?;
         }
@@ -428,7 +429,14 @@ pub fn parse(text: &str, file_name: &str, limits: MeshLimits) -> Result<VrmlScen
         }
     }
     let toks = tokenize(text, &pos, limits.max_tokens)?;
-    let nodes = Parser::new(&toks, &pos, text.len(), limits.max_depth).scene()?;
+    let nodes = Parser::new(
+        &toks,
+        &pos,
+        text.len(),
+        limits.max_depth,
+        limits.max_tokens as u64,
+    )
+    .scene()?;
     let mut b = Builder {
         pos: &pos,
         file_name: file_name.to_owned(),

@@ -5,6 +5,7 @@
 //! space and `#` starts a comment. `PROTO` and `EXTERNPROTO` are refused. Each value keeps
 //! its byte offset for error positions.
 
+use std::rc::Rc;
 use nom::branch::alt;
 use nom::bytes::complete::{take_till, take_while, take_while1};
 use nom::character::complete::char as ch;
@@ -231,10 +232,10 @@ fn word(s: &str) -> &str {
 /// A field value.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) enum Value {
-    /// One node (`SFNode`), or `NULL`.
-    Node(Option<Box<Node>>),
+    /// One node (`SFNode`), or `NULL`. Shared: a `USE` is the `DEF`'s node itself.
+    Node(Option<Rc<Node>>),
     /// Nodes in brackets (`MFNode`).
-    Nodes(Vec<Node>),
+    Nodes(Vec<Rc<Node>>),
     /// Numbers, with their byte offsets (`SFFloat`, `MFVec3f`, `MFInt32`...).
     Numbers(Vec<f64>, Vec<usize>),
     /// Strings (`SFString`, `MFString`).
@@ -250,6 +251,21 @@ pub(crate) struct Node {
     pub(crate) def: Option<String>,
     pub(crate) fields: Vec<(String, Value)>,
     pub(crate) offset: usize,
+    /// The node's size with every `USE` in it expanded: its nodes and values.
+    pub(crate) weight: u64,
+}
+
+impl Value {
+    /// The size with every `USE` expanded (see [`Node::weight`]).
+    fn weight(&self) -> u64 {
+        match self {
+            Value::Node(n) => n.as_ref().map_or(0, |n| n.weight),
+            Value::Nodes(list) => list.iter().fold(0u64, |w, n| w.saturating_add(n.weight)),
+            Value::Numbers(v, _) => v.len() as u64,
+            Value::Strings(v) => v.len() as u64,
+            Value::Bools(v) => v.len() as u64,
+        }
+    }
 }
 
 impl Node {
@@ -264,8 +280,10 @@ pub(crate) struct Parser<'t, 'a> {
     pos: &'t Positions<'t>,
     end: usize,
     max_depth: usize,
+    /// The largest size a node or the scene may have with its `USE`s expanded.
+    max_expanded: u64,
     /// DEF name → node, for USE.
-    defs: std::collections::HashMap<String, Node>,
+    defs: std::collections::HashMap<String, Rc<Node>>,
 }
 
 impl<'t, 'a> Parser<'t, 'a> {
@@ -274,6 +292,7 @@ impl<'t, 'a> Parser<'t, 'a> {
         pos: &'t Positions<'t>,
         end: usize,
         max_depth: usize,
+        max_expanded: u64,
     ) -> Self {
         Parser {
             toks,
@@ -281,7 +300,18 @@ impl<'t, 'a> Parser<'t, 'a> {
             pos,
             end,
             max_depth,
+            max_expanded,
             defs: Default::default(),
+        }
+    }
+
+    fn too_big(&self, offset: usize, weight: u64) -> Error {
+        Error::Limit {
+            pos: self.pos.pos(offset),
+            message: format!(
+                "with DEF/USE reuse expanded, the scene holds {weight} or more nodes and values, more than {} (limit max_tokens)",
+                self.max_expanded
+            ),
         }
     }
 
@@ -334,8 +364,9 @@ impl<'t, 'a> Parser<'t, 'a> {
     }
 
     /// The top-level statements: nodes (ROUTEs are skipped).
-    pub(crate) fn scene(&mut self) -> Result<Vec<Node>, Error> {
-        let mut nodes = Vec::new();
+    pub(crate) fn scene(&mut self) -> Result<Vec<Rc<Node>>, Error> {
+        let mut nodes: Vec<Rc<Node>> = Vec::new();
+        let mut total = 0u64;
         while let Some(t) = self.peek() {
             match t {
                 Tok::Ident("ROUTE") => {
@@ -345,7 +376,12 @@ impl<'t, 'a> Parser<'t, 'a> {
                     self.ident("a field after TO")?;
                 }
                 _ => {
+                    let offset = self.offset();
                     if let Some(n) = self.node(0)? {
+                        total = total.saturating_add(n.weight);
+                        if total > self.max_expanded {
+                            return Err(self.too_big(offset, total));
+                        }
                         nodes.push(n);
                     }
                 }
@@ -355,7 +391,7 @@ impl<'t, 'a> Parser<'t, 'a> {
     }
 
     /// `[DEF name] Type { fields }`, `USE name` or `NULL`.
-    fn node(&mut self, depth: usize) -> Result<Option<Node>, Error> {
+    fn node(&mut self, depth: usize) -> Result<Option<Rc<Node>>, Error> {
         if depth >= self.max_depth {
             return Err(Error::Limit {
                 pos: self.pos.pos(self.offset()),
@@ -372,7 +408,7 @@ impl<'t, 'a> Parser<'t, 'a> {
             "USE" => {
                 let name = self.ident("a name after USE")?;
                 return match self.defs.get(name) {
-                    Some(n) => Ok(Some(n.clone())),
+                    Some(n) => Ok(Some(Rc::clone(n))),
                     None => Err(Error::Invalid {
                         pos: self.pos.pos(offset),
                         message: format!("USE {name}: no node was defined with DEF {name} before"),
@@ -420,14 +456,21 @@ impl<'t, 'a> Parser<'t, 'a> {
                 }
             }
         }
-        let node = Node {
+        let weight = fields
+            .iter()
+            .fold(1u64, |w, (_, v)| w.saturating_add(v.weight()));
+        if weight > self.max_expanded {
+            return Err(self.too_big(offset, weight));
+        }
+        let node = Rc::new(Node {
             kind: kind.to_owned(),
             def: def.clone(),
             fields,
             offset,
-        };
+            weight,
+        });
         if let Some(d) = def {
-            self.defs.insert(d, node.clone());
+            self.defs.insert(d, Rc::clone(&node));
         }
         Ok(Some(node))
     }
@@ -443,7 +486,7 @@ impl<'t, 'a> Parser<'t, 'a> {
                 self.at += 1;
                 Ok(Value::Bools(vec![v]))
             }
-            Some(Tok::Ident(_)) => Ok(Value::Node(self.node(depth + 1)?.map(Box::new))),
+            Some(Tok::Ident(_)) => Ok(Value::Node(self.node(depth + 1)?)),
             Some(Tok::Str(s)) => {
                 let s = s.clone();
                 self.at += 1;
@@ -602,7 +645,7 @@ mod tests {
         let text = "Shape {\n  geometry IndexedFaceSet { coordIndex [ 0 1 2 ] \n";
         let pos = Positions::new(text);
         let t = tokenize(text, &pos, 100).expect("tokens");
-        let e = Parser::new(&t, &pos, text.len(), 16)
+        let e = Parser::new(&t, &pos, text.len(), 16, 1000)
             .scene()
             .expect_err("unclosed");
         assert!(

@@ -64,6 +64,29 @@ impl LineIndex {
     }
 }
 
+/// The position after `pos` and then `skipped`.
+fn advance(pos: Pos, skipped: &str) -> Pos {
+    let offset = pos.offset + skipped.len() as u64;
+    match skipped.rfind('\n') {
+        None => Pos::new(
+            pos.line,
+            pos.column
+                .saturating_add(u32::try_from(skipped.chars().count()).unwrap_or(u32::MAX)),
+            offset,
+        ),
+        Some(k) => {
+            let lines = memchr::memchr_iter(b'\n', skipped.as_bytes()).count();
+            let column = skipped[k + 1..].chars().count() + 1;
+            Pos::new(
+                pos.line
+                    .saturating_add(u32::try_from(lines).unwrap_or(u32::MAX)),
+                u32::try_from(column).unwrap_or(u32::MAX),
+                offset,
+            )
+        }
+    }
+}
+
 /// The offset of `part` inside `whole`, if `part` is a slice of it.
 fn offset_in(whole: &str, part: &str) -> Option<usize> {
     let start = (part.as_ptr() as usize).checked_sub(whole.as_ptr() as usize)?;
@@ -390,6 +413,10 @@ impl<'a> Parser<'a> {
         }
         let bytes = raw.as_bytes();
         let mut i = 0;
+        // The position of `raw[at]`, carried along (a token's position from its line's start
+        // would make long lines quadratic).
+        let mut at = 0;
+        let mut pos = self.lines.pos(self.text, start);
         while i < bytes.len() {
             while i < bytes.len() && bytes[i].is_ascii_whitespace() {
                 i += 1;
@@ -408,11 +435,13 @@ impl<'a> Parser<'a> {
                     kind: LimitKind::Indices(self.limits.max_indices),
                 });
             }
+            pos = advance(pos, &raw[at..s]);
+            at = s;
             let text = &raw[s..i];
             let token = IndexToken {
                 text: text.to_owned(),
                 value: text.parse::<u32>().ok(),
-                pos: self.lines.pos(self.text, start + s),
+                pos,
             };
             self.fdp.items[item].indices.push(token);
         }
@@ -423,6 +452,19 @@ impl<'a> Parser<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn carried_positions_equal_computed_ones() {
+        let text = "<a>0 1\n  22 é3\r\n\n 4   5</a>";
+        let idx = LineIndex::new(text);
+        let mut pos = idx.pos(text, 3);
+        let mut last = 3;
+        for (k, _) in text.char_indices().filter(|(k, _)| *k >= 3) {
+            pos = advance(pos, &text[last..k]);
+            last = k;
+            assert_eq!(pos, idx.pos(text, k), "offset {k}");
+        }
+    }
 
     #[test]
     fn line_index_positions() {
