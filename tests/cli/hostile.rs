@@ -322,3 +322,93 @@ fn def_use_bombs_are_refused_before_expanding() {
     assert_eq!(r.code, 0, "{}", r.stdout);
     assert!(r.stdout.contains("111 triangles"), "{}", r.stdout);
 }
+
+/// A missing or corrupt texture is drawn untextured with a warning, and fap-validate
+/// --mesh reports it.
+#[test]
+fn missing_and_corrupt_textures_are_reported() {
+    let dir = tempfile::tempdir().expect("temp");
+    let face = crate::util::root().join("fixtures/face");
+    for f in ["grid.fdp", "grid.wrl"] {
+        std::fs::copy(face.join(f), dir.path().join(f)).expect("copy");
+    }
+    let fdp = dir.path().join("grid.fdp").display().to_string();
+    let png = dir.path().join("g.png").display().to_string();
+    let d = dir.path().display().to_string();
+    for (case, skin) in [("missing", None), ("corrupt", Some(&b"not a bitmap"[..]))] {
+        if let Some(bytes) = skin {
+            std::fs::write(dir.path().join("skin.bmp"), bytes).expect("write");
+        }
+        let r = run(
+            "fap-view",
+            &[
+                "fixtures/fap/xface_001.fap",
+                "--face",
+                &fdp,
+                "-o",
+                &png,
+                "--size",
+                "32x32",
+            ],
+            None,
+        );
+        assert_eq!(r.code, 0, "{case}: {}", r.stderr);
+        assert!(
+            r.stderr
+                .contains("warning: drawn untextured: texture skin.bmp"),
+            "{case}: {}",
+            r.stderr
+        );
+        let v = run("fap-validate", &["--mesh", &d, &fdp], None);
+        assert_eq!(v.code, 0, "{case}: {}", v.stdout);
+        assert!(
+            v.stdout.contains("warning: texture skin.bmp"),
+            "{case}: {}",
+            v.stdout
+        );
+    }
+}
+
+/// Meshes that used to be accepted: every case is an error with its line and column.
+#[test]
+fn invalid_meshes_are_refused_with_positions() {
+    let dir = tempfile::tempdir().expect("temp");
+    let head = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    let tri = "Shape { geometry IndexedFaceSet { coord Coordinate { point [0 0 0, 1 0 0, 0 1 X] } coordIndex [0 1 2 -1] } }\n";
+    let cases: Vec<(&str, String, &str)> = vec![
+        ("two.obj", format!("{head}f 1 2\n"), "4:1:"),
+        ("normals.obj", format!("{head}f 1//1 2//1 3//1\n"), "4:3:"),
+        (
+            "nan.obj",
+            "v 0 nan 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".into(),
+            "1:5:",
+        ),
+        (
+            "huge.obj",
+            "v 0 0 1e39\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".into(),
+            "1:7:",
+        ),
+        ("junk.obj", "v 0 0 0\n\u{1}\u{7f}ELF\n".into(), "2:1:"),
+        (
+            "inf.wrl",
+            format!("#VRML V2.0 utf8\n{}", tri.replace('X', "1e309")),
+            "2:79:",
+        ),
+        (
+            "huge.wrl",
+            format!("#VRML V2.0 utf8\n{}", tri.replace('X', "-1e39")),
+            "2:79:",
+        ),
+    ];
+    for (name, text, at) in cases {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).expect("write");
+        let r = run("fap-validate", &[&path.display().to_string()], None);
+        assert_eq!(r.code, 1, "{name}: {}", r.stdout);
+        assert!(
+            r.stdout.contains(&format!("{name}:{at} error")),
+            "{name}: {}",
+            r.stdout
+        );
+    }
+}

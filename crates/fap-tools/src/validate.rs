@@ -282,9 +282,8 @@ fn check_fdp(path: &Path, opts: &CheckOptions, report: &mut FileReport) -> Vec<D
     let Some(dir) = &opts.mesh_dir else {
         return fdp::validate(&doc);
     };
-    let load = fap_face::LoadOptions::default()
-        .textures(false)
-        .mesh_dir(Some(dir.clone()));
+    // Textures too: a missing or undecodable one is a warning.
+    let load = fap_face::LoadOptions::default().mesh_dir(Some(dir.clone()));
     let fdp_dir = path.parent().unwrap_or(Path::new(""));
     match fap_face::Face::from_document(doc.clone(), fdp_dir, load) {
         Ok(face) => {

@@ -2,6 +2,7 @@
 
 #[cfg(feature = "obj")]
 pub mod obj;
+mod obj_check;
 pub mod vrml;
 mod vrml_syntax;
 

@@ -10,9 +10,13 @@ use crate::mesh::Mesh;
 /// Reads the meshes of an OBJ file (and its MTL materials, when present).
 ///
 /// # Errors
-/// I/O errors, a file over the size limit, and tobj's errors (which carry no position).
+/// I/O errors, a file over the size limit, text that is not valid OBJ (with its line and
+/// column: binary data, numbers out of range, faces of fewer than 3 corners, indices that
+/// point nowhere), and tobj's own errors.
 pub fn load(path: &Path, limits: MeshLimits) -> Result<Vec<Mesh>, Error> {
     super::check_size(path, limits)?;
+    // tobj reports no positions and accepts some broken files: check the text first.
+    super::obj_check::check(&std::fs::read(path)?)?;
     let options = tobj::LoadOptions {
         triangulate: true,
         single_index: false,

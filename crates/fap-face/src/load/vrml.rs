@@ -14,8 +14,8 @@
 //! - Unlike Xface's keyword scanner, this follows the standard's grammar: commas are
 //!   optional, any white space separates, comments are skipped, `DEF`/`USE` work.
 
-use std::rc::Rc;
 use fap_format::{Diagnostic, Severity};
+use std::rc::Rc;
 
 use super::vrml_syntax::{Node, Parser, Positions, Value, tokenize};
 use crate::error::Error;

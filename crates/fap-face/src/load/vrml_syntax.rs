@@ -5,13 +5,13 @@
 //! space and `#` starts a comment. `PROTO` and `EXTERNPROTO` are refused. Each value keeps
 //! its byte offset for error positions.
 
-use std::rc::Rc;
 use nom::branch::alt;
 use nom::bytes::complete::{take_till, take_while, take_while1};
 use nom::character::complete::char as ch;
 use nom::combinator::{opt, recognize};
 use nom::sequence::pair;
 use nom::{IResult, Parser as _};
+use std::rc::Rc;
 
 use crate::error::Error;
 use fap_format::Pos;
@@ -201,6 +201,16 @@ pub(crate) fn tokenize<'a>(
                         pos: pos.pos(at),
                         message: format!("`{text}` is not a number"),
                     })?;
+                    // Coordinates are kept as 32-bit floats: a larger number would become
+                    // infinite and the mesh undrawable.
+                    if !(v.is_finite() && v.abs() <= f64::from(f32::MAX)) {
+                        return Err(Error::Invalid {
+                            pos: pos.pos(at),
+                            message: format!(
+                                "`{text}` is out of range: numbers must be finite and within ±3.4e38"
+                            ),
+                        });
+                    }
                     (r, Tok::Number(v))
                 }
             }

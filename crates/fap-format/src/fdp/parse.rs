@@ -125,6 +125,19 @@ pub(crate) fn parse(text: &str, limits: FdpLimits) -> Result<(Fdp, LineIndex), E
             kind: LimitKind::Bytes(limits.max_bytes),
         });
     }
+    // XML 1.0 allows no control characters but tab, line feed and carriage return.
+    if let Some(at) = text
+        .bytes()
+        .position(|b| b < 0x20 && !matches!(b, b'\t' | b'\n' | b'\r'))
+    {
+        return Err(Error::Syntax {
+            pos: lines.pos(text, at),
+            message: format!(
+                "the control character U+{:04X} is not allowed in XML (binary data?)",
+                text.as_bytes()[at]
+            ),
+        });
+    }
     let mut p = Parser {
         text,
         lines,

@@ -180,9 +180,19 @@ fn load_face(cli: &Cli) -> Result<Face, Failure> {
         for d in face
             .diagnostics
             .iter()
-            .filter(|d| d.severity == fap_format::Severity::Error)
+            .filter(|d| d.severity == fap_format::Severity::Error || d.code == "texture")
         {
-            eprintln!("fap-view: {}:{}: {}", p.display(), d.pos, d.message);
+            let mut line = Vec::new();
+            let _ = fap_tools::diag::print(&mut line, &p.display().to_string(), d);
+            let text = String::from_utf8_lossy(&line);
+            if d.code == "texture" {
+                eprint!(
+                    "fap-view: {}",
+                    text.replacen(": warning: ", ": warning: drawn untextured: ", 1)
+                );
+            } else {
+                eprint!("fap-view: {text}");
+            }
         }
     }
     Ok(face)
