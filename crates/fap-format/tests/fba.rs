@@ -579,3 +579,97 @@ fn encoder_refuses_what_it_cannot_code() {
         .is_err()
     );
 }
+
+/// An intra plane with FAP 1 only (viseme 5/0, blend 0), as [`intra_header`] writes it but
+/// with group 2 empty, then `then` appended.
+fn viseme_only(then: impl FnOnce(&mut Bits)) -> Vec<u8> {
+    let mut b = Bits::default();
+    b.start_code(0xBA);
+    b.start_code(0xBB);
+    b.put(0b1011, 4); // intra, FAPs, is_frame_rate
+    b.put(25, 8);
+    b.put(0, 4 + 1 + 1 + 1); // seconds, offset, time code, skip
+    b.put(2, 5); // fap_quant
+    b.put(1, 1);
+    b.put(1, 2);
+    b.put(0b10, 2); // group 1: FAP 1
+    for _ in 2..=10 {
+        b.put(1, 1);
+        b.put(0, 2);
+    }
+    b.put(0, 2 + 4); // gender, coding_type, no new ranges
+    let mut c = Coder::new();
+    c.code(&mut b, 5, 15);
+    c.code(&mut b, 0, 15);
+    c.code(&mut b, 0, 33);
+    c.flush(&mut b);
+    b.put(0, 1);
+    then(&mut b);
+    b.start_code(0xB1);
+    b.bytes()
+}
+
+#[test]
+fn a_predicted_value_beyond_its_field_is_a_range_error() {
+    // One good P frame (select1 5 → 6), then one that adds 14 more: 20 > 14.
+    let bytes = viseme_only(|b| {
+        for d in [1u32, 14] {
+            b.put(0, 1);
+            b.put(1, 2);
+            b.put(0, 1);
+            let mut c = Coder::new();
+            c.code(b, d + 14, 29);
+            c.code(b, 14, 29);
+            c.code(b, 32, 65);
+            c.flush(b);
+            b.put(0, 1);
+        }
+    });
+    match decode(&bytes) {
+        Err(DecodeError::Invalid {
+            problem:
+                Problem::Range {
+                    fap: 1,
+                    value: 20,
+                    min: 0,
+                    max: 14,
+                },
+            bit,
+        }) => assert!(bit > 8 * 8, "bit {bit}"),
+        other => panic!("{other:?}"),
+    }
+    // Without the second frame it decodes.
+    let ok = viseme_only(|_| {});
+    assert_eq!(decode(&ok).expect("valid").len(), 1);
+}
+
+#[test]
+fn a_mask_cut_short_is_truncation_at_its_bit() {
+    // An intra plane that ends inside group 2's mask bits.
+    let mut b = Bits::default();
+    b.start_code(0xBA);
+    b.start_code(0xBB);
+    b.put(0b1011, 4);
+    b.put(25, 8);
+    b.put(0, 7);
+    b.put(1, 5);
+    b.put(1, 1);
+    b.put(0, 2); // group 1: none
+    b.put(1, 1);
+    b.put(1, 2); // group 2: a mask of 16 bits follows...
+    b.put(0b101, 3); // ...but only 3 come
+    let bytes = b.bytes();
+    match decode(&bytes) {
+        Err(DecodeError::Invalid {
+            problem: Problem::Truncated,
+            bit,
+        }) => {
+            // Past the bits present: the start of the next byte at most.
+            assert!(
+                bit >= 8 * 8 + 33 && bit <= bytes.len() as u64 * 8,
+                "bit {bit}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+}

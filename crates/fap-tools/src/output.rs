@@ -5,8 +5,9 @@
 //!
 //! What is at the path decides how: a symbolic link is followed (the temporary file is
 //! made beside its target, and the link stays); a device, FIFO or socket (`/dev/null`, a
-//! terminal, a named pipe) is written in place, once the output is complete; anything else
-//! is replaced atomically. New files get the usual mode, 0666 less the umask.
+//! terminal, a named pipe) is written in place, as the output is produced (it cannot be
+//! replaced, and holding a large output for it would cost its size in memory); anything
+//! else is replaced atomically. New files get the usual mode, 0666 less the umask.
 
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -89,13 +90,13 @@ pub enum Output {
         /// The final path.
         target: PathBuf,
     },
-    /// A device, FIFO or socket, written on [`Output::commit`].
-    Special(Vec<u8>, PathBuf),
+    /// A device, FIFO or socket, written as the output is produced.
+    Special(BufWriter<std::fs::File>, PathBuf),
 }
 
 impl Output {
     /// Standard output for `None` or `-`, otherwise a temporary file beside `path` (or,
-    /// for a device, FIFO or socket, the bytes held until the commit).
+    /// for a device, FIFO or socket, the path itself, opened for writing).
     ///
     /// # Errors
     /// The temporary file cannot be created (e.g. the folder does not exist).
@@ -105,7 +106,13 @@ impl Output {
             Some(p) if p.as_os_str() == "-" => Ok(Output::Stdout(Vec::new())),
             Some(p) => {
                 match destination(p).with_context(|| format!("cannot write {}", p.display()))? {
-                    Destination::Special(d) => Ok(Output::Special(Vec::new(), d)),
+                    Destination::Special(d) => {
+                        let f = std::fs::OpenOptions::new()
+                            .write(true)
+                            .open(&d)
+                            .with_context(|| format!("cannot open {}", d.display()))?;
+                        Ok(Output::Special(BufWriter::with_capacity(64 * 1024, f), d))
+                    }
                     Destination::File(target) => {
                         let dir = parent_of(&target);
                         let temp = temp_builder(false).tempfile_in(&dir).with_context(|| {
@@ -134,7 +141,9 @@ impl Output {
                     .and_then(|()| out.flush())
                     .context("cannot write to standard output")
             }
-            Output::Special(bytes, path) => write_special(&path, &bytes),
+            Output::Special(mut w, path) => w
+                .flush()
+                .with_context(|| format!("cannot write {}", path.display())),
             Output::File { temp, target } => {
                 let temp = temp
                     .into_inner()
@@ -172,21 +181,24 @@ pub fn write_special(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
 impl Write for Output {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
         match self {
-            Output::Stdout(w) | Output::Special(w, _) => w.write(buf),
+            Output::Stdout(w) => w.write(buf),
+            Output::Special(w, _) => w.write(buf),
             Output::File { temp, .. } => temp.write(buf),
         }
     }
 
     fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
         match self {
-            Output::Stdout(w) | Output::Special(w, _) => w.write_all(buf),
+            Output::Stdout(w) => w.write_all(buf),
+            Output::Special(w, _) => w.write_all(buf),
             Output::File { temp, .. } => temp.write_all(buf),
         }
     }
 
     fn flush(&mut self) -> io::Result<()> {
         match self {
-            Output::Stdout(_) | Output::Special(..) => Ok(()),
+            Output::Stdout(_) => Ok(()),
+            Output::Special(w, _) => w.flush(),
             Output::File { temp, .. } => temp.flush(),
         }
     }

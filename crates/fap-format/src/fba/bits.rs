@@ -84,9 +84,9 @@ const KEEP_BITS: u64 = 4096;
 /// Reads payload bits and start codes from any `Read`, holding a bounded window.
 ///
 /// Payload bits are unstuffed a byte at a time where a byte cannot complete a run of 22
-/// zeros (nearly always), and bit by bit around long runs. They are kept packed in 64-bit
-/// words; where they came from in the input is recovered from anchors (a logical bit and
-/// its physical offset) set at each start code and each removed stuffing bit.
+/// zeros (nearly always), and bit by bit around long runs, into a `BitVec`; where they came
+/// from in the input is recovered from anchors (a logical bit and its physical offset) set
+/// at each start code and each removed stuffing bit.
 pub struct BitReader<R> {
     inner: R,
     /// Bytes `base .. base + buf.len()` of the input.
@@ -98,8 +98,8 @@ pub struct BitReader<R> {
     phys: u64,
     run: u32,
     stuff_next: bool,
-    /// Logical bits `lstart .. lend`, packed most significant first.
-    words: Vec<u64>,
+    /// Logical bits `lstart .. lend`.
+    logical: BitVec<u64, Msb0>,
     lstart: u64,
     lend: u64,
     /// The next logical bit to consume.
@@ -124,7 +124,7 @@ impl<R: Read> BitReader<R> {
             phys: 0,
             run: 0,
             stuff_next: false,
-            words: Vec::with_capacity(64),
+            logical: BitVec::with_capacity(4096),
             lstart: 0,
             lend: 0,
             cursor: 0,
@@ -183,32 +183,24 @@ impl<R: Read> BitReader<R> {
         if !self.have_byte(phys / 8)? {
             return Ok(None);
         }
-        let byte = self.buf[(phys / 8 - self.base) as usize];
-        Ok(Some((byte >> (7 - phys % 8)) & 1 == 1))
+        let bits = self.buf.view_bits::<Msb0>();
+        Ok(Some(bits[((phys / 8 - self.base) * 8 + phys % 8) as usize]))
     }
 
     fn push_bits(&mut self, bits: u64, n: u32) {
         // `bits` holds `n` bits (n ≤ 8) right-aligned.
-        let offset = self.lend - self.lstart;
-        let word = (offset / 64) as usize;
-        let shift = (offset % 64) as u32;
-        if word >= self.words.len() {
-            self.words.push(0);
-        }
-        let aligned = bits << (64 - n);
-        self.words[word] |= aligned >> shift;
-        if shift + n > 64 {
-            self.words.push(aligned << (64 - shift));
-        }
+        self.logical
+            .extend_from_bitslice(&bits.view_bits::<Msb0>()[64 - n as usize..]);
         self.lend += u64::from(n);
     }
 
     fn compact(&mut self) {
         let behind = self.cursor - self.lstart;
         if behind > KEEP_BITS {
-            let drop = (behind / 64) as usize;
-            self.words.drain(..drop);
-            self.lstart += drop as u64 * 64;
+            // Whole words, so that what stays keeps its alignment.
+            let drop = (behind / 64) as usize * 64;
+            self.logical.drain(..drop);
+            self.lstart += drop as u64;
             let keep = self.anchors.partition_point(|a| a.0 <= self.lstart);
             if keep > 1 {
                 self.anchors.drain(..keep - 1);
@@ -285,8 +277,7 @@ impl<R: Read> BitReader<R> {
 
     #[inline]
     fn bit_at(&self, logical: u64) -> bool {
-        let offset = logical - self.lstart;
-        (self.words[(offset / 64) as usize] >> (63 - offset % 64)) & 1 == 1
+        self.logical[(logical - self.lstart) as usize]
     }
 
     /// The payload bit `ahead` bits after the position (0 = the next one), without
@@ -383,7 +374,7 @@ impl<R: Read> BitReader<R> {
         self.phys = aligned + 32;
         self.run = 0;
         self.stuff_next = false;
-        self.words.clear();
+        self.logical.clear();
         self.lstart = 0;
         self.lend = 0;
         self.cursor = 0;
@@ -492,9 +483,9 @@ mod tests {
         }
         assert!(r.buf.len() < 4 * CHUNK, "{}", r.buf.len());
         assert!(
-            r.words.len() < 4 * KEEP_BITS as usize / 64,
+            r.logical.len() < 4 * KEEP_BITS as usize,
             "{}",
-            r.words.len()
+            r.logical.len()
         );
     }
 }
