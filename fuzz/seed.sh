@@ -37,3 +37,10 @@ mkdir -p corpus/fba_decode
 for f in ../fixtures/fap/xface_00*.fap; do
   cargo run -q --manifest-path ../Cargo.toml -p fap-tools --bin fap-convert -- "$f" --to fba > "corpus/fba_decode/$(basename "$f" .fap).fba"
 done
+mkdir -p corpus/obj_parse corpus/timing_parse
+cp ../fixtures/mesh/*.obj corpus/obj_parse/
+cp ../fixtures/bad-text/*.tsv corpus/timing_parse/ 2>/dev/null || true
+printf '0.3\t0.5\tni3\n0.5\t0.8\thao3\n' > corpus/timing_parse/tsv.tsv
+if [ -d ../../shared/third_party ]; then
+  cp ../../shared/third_party/crystal-ttvs/Demo/demoPutonghua.txt corpus/timing_parse/
+fi

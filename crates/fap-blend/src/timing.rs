@@ -158,11 +158,12 @@ pub fn parse_tsv(text: &str) -> Result<Vec<TimedSyllable>, TimingError> {
         }
         let start_s = seconds(line, cols[0], "the start")?;
         let end_s = seconds(line, cols[1], "the end")?;
-        if end_s <= start_s {
+        // A syllable may last no time (as in a Crystal TTVS file), but not end first.
+        if end_s < start_s {
             return Err(TimingError {
                 line,
                 column: cols[1].0,
-                message: format!("the end {end_s} is not after the start {start_s}"),
+                message: format!("the end {end_s} is before the start {start_s}"),
             });
         }
         if let Some(prev) = out.last()
@@ -478,6 +479,12 @@ mod tests {
         assert_eq!((e.line, e.column), (2, 1));
         let e = parse_tsv("0.1 0.05 ni3\n").expect_err("end before start");
         assert_eq!((e.line, e.column), (1, 5));
+        // A syllable that lasts no time reads, as it does from a Crystal TTVS file
+        // (found by the timing_parse fuzz target: Crystal accepted what TSV refused).
+        let zero = parse_tsv("0.2 0.2 ni3\n").expect("zero length");
+        assert_eq!((zero[0].start_s, zero[0].end_s), (0.2, 0.2));
+        let crystal = parse_crystal("ni 0.2 0.0 1 3 1 0 0 0\n").expect("crystal");
+        assert_eq!(crystal[0].start_s, crystal[0].end_s);
         let e = parse_tsv("0.1 0.3 nx3\n").expect_err("not pinyin");
         assert_eq!((e.line, e.column), (1, 9));
         assert!(parse_tsv("0.1 0.3\n").is_err());

@@ -15,8 +15,23 @@ use crate::mesh::Mesh;
 /// point nowhere), and tobj's own errors.
 pub fn load(path: &Path, limits: MeshLimits) -> Result<Vec<Mesh>, Error> {
     super::check_size(path, limits)?;
+    let bytes = std::fs::read(path)?;
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    from_bytes(&bytes, limits, |mtl| tobj::load_mtl(dir.join(mtl)))
+}
+
+/// Reads the meshes of OBJ text held in memory; `mtllib` files are read with `materials`
+/// (given the name the OBJ uses).
+///
+/// # Errors
+/// As [`load`], without the I/O.
+pub fn from_bytes(
+    bytes: &[u8],
+    limits: MeshLimits,
+    materials: impl Fn(&Path) -> tobj::MTLLoadResult,
+) -> Result<Vec<Mesh>, Error> {
     // tobj reports no positions and accepts some broken files: check the text first.
-    super::obj_check::check(&std::fs::read(path)?)?;
+    super::obj_check::check(bytes)?;
     let options = tobj::LoadOptions {
         triangulate: true,
         single_index: false,
@@ -24,7 +39,8 @@ pub fn load(path: &Path, limits: MeshLimits) -> Result<Vec<Mesh>, Error> {
         ignore_lines: true,
     };
     let (models, materials) =
-        tobj::load_obj(path, &options).map_err(|e| Error::Obj(format!("cannot read OBJ: {e}")))?;
+        tobj::load_obj_buf(&mut std::io::BufReader::new(bytes), &options, materials)
+            .map_err(|e| Error::Obj(format!("cannot read OBJ: {e}")))?;
     // A missing or broken MTL file only loses textures and colours.
     let materials = materials.unwrap_or_default();
     let mut out = Vec::new();

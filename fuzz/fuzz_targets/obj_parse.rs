@@ -1,0 +1,26 @@
+//! Any bytes through the OBJ reader (its own check, then tobj): no panic; a refusal names a
+//! line and column inside the input, or is tobj's; every mesh returned has valid indices and
+//! finite positions.
+#![no_main]
+use fap_face::MeshLimits;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    let mut limits = MeshLimits::default();
+    limits.max_vertices = 100_000;
+    let no_materials = |_: &std::path::Path| Err(tobj::LoadError::OpenFileFailed);
+    match fap_face::load::obj::from_bytes(data, limits, no_materials) {
+        Ok(meshes) => {
+            for m in &meshes {
+                assert!(m.triangles().iter().flatten().all(|&i| (i as usize) < m.vertex_count()));
+                assert!(m.positions().iter().flatten().all(|c| c.is_finite()));
+            }
+        }
+        Err(e) => {
+            if let Some(p) = e.pos() {
+                let lines = data.iter().filter(|&&b| b == b'\n').count() as u32 + 1;
+                assert!(p.line >= 1 && p.line <= lines, "{e} ({lines} lines)");
+                assert!(p.column >= 1);
+            }
+        }
+    }
+});
