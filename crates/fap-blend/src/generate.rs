@@ -773,12 +773,31 @@ impl<'m> Generator<'m> {
         if self.total.is_some() {
             return Err(GenError::Ended);
         }
+        self.accept_timed(syllable, start_s, end_s, true, style)?;
+        self.place_syllable(syllable, start_s, end_s, style);
+        Ok(())
+    }
+
+    /// The checks and bookkeeping before a timed syllable reaching from `from_s` (its start,
+    /// or its closure's) to `end_s` is placed; `valid` adds the caller's own conditions.
+    fn accept_timed(
+        &mut self,
+        syllable: &Syllable,
+        from_s: f64,
+        end_s: f64,
+        valid: bool,
+        style: Style,
+    ) -> Result<(), GenError> {
         self.timed_input = true;
         self.release_held(false);
-        if !(start_s.is_finite() && end_s.is_finite()) || start_s < self.cursor || end_s < start_s {
+        let ordered = from_s.is_finite()
+            && end_s.is_finite()
+            && from_s >= self.cursor - 1e-9
+            && end_s >= from_s;
+        if !(valid && ordered) {
             return Err(GenError::Order {
                 syllable: syllable.to_string(),
-                start_s,
+                start_s: from_s,
                 end_s,
                 cursor_s: self.cursor,
             });
@@ -790,7 +809,6 @@ impl<'m> Generator<'m> {
             // The face before the first syllable has the style of the first syllable.
             self.style_at(style, 0.0);
         }
-        self.place_syllable(syllable, start_s, end_s, style);
         Ok(())
     }
 
@@ -810,34 +828,15 @@ impl<'m> Generator<'m> {
         if self.total.is_some() {
             return Err(GenError::Ended);
         }
-        self.timed_input = true;
-        self.release_held(false);
         let timing::Sounded {
             start_s,
             release_s,
             end_s,
             closure_s,
         } = times;
-        let ordered = [start_s, release_s, end_s, closure_s]
-            .iter()
-            .all(|t| t.is_finite())
-            && closure_s >= 0.0
-            && start_s - closure_s >= self.cursor - 1e-9
-            && end_s >= start_s;
-        if !ordered {
-            return Err(GenError::Order {
-                syllable: syllable.to_string(),
-                start_s: start_s - closure_s.max(0.0),
-                end_s,
-                cursor_s: self.cursor,
-            });
-        }
-        if end_s + 1.0 > MAX_DURATION_S {
-            return Err(GenError::TooLong);
-        }
-        if self.last_end.is_none() {
-            self.style_at(style, 0.0);
-        }
+        let valid =
+            release_s.is_finite() && closure_s.is_finite() && closure_s >= 0.0 && end_s >= start_s;
+        self.accept_timed(syllable, start_s - closure_s.max(0.0), end_s, valid, style)?;
         let mut events: Vec<VisemeEvent> = Vec::new();
         timing::sounded_events(syllable, times, None, &mut events);
         self.place_events(syllable, start_s, end_s, style, events);
