@@ -249,6 +249,26 @@ fn options_either_work_or_say_why_not() {
     );
     assert_eq!(r.code, 2);
     assert!(r.stderr.contains("1 to 20 columns"), "{}", r.stderr);
+    // A sheet too big to hold is refused before anything is drawn.
+    let r = run(
+        "fap-view",
+        &[
+            "fixtures/fap/xface_001.fap",
+            "--sheet",
+            "20x20",
+            "--size",
+            "819x819",
+            "-o",
+            &d("s.png"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("more than one sheet holds"),
+        "{}",
+        r.stderr
+    );
     // A face too small to scale by is refused, not skipped.
     let fdp =
         std::fs::read_to_string(crate::util::root().join("fixtures/face/grid.fdp")).expect("fdp");

@@ -164,6 +164,9 @@ const MAX_SHEET_SIDE: u32 = 20;
 /// The largest sheet image, pixels per side.
 const MAX_SHEET_PIXELS: u32 = 16_384;
 
+/// The largest sheet in all, pixels (64 Mpx, 256 MB as RGBA: the picture is held whole).
+const MAX_SHEET_AREA: u64 = 8192 * 8192;
+
 fn load_face(cli: &Cli) -> Result<Face, Failure> {
     let Some(p) = &cli.face else {
         return fap_face::builtin::face()
@@ -338,6 +341,13 @@ fn check_output(
     if let Some((cols, rows)) = cli.sheet {
         if kind != Kind::Png {
             return Err(Failure::io("--sheet makes one image: use a .png output"));
+        }
+        let area = u64::from(width * cols) * u64::from(height * rows);
+        if area > MAX_SHEET_AREA {
+            return Err(Failure::io(format!(
+                "a {cols}x{rows} sheet of {width}x{height} images is {} pixels, more than one sheet holds ({MAX_SHEET_AREA}, 8192x8192): use smaller images or fewer tiles",
+                area
+            )));
         }
         if width * cols > MAX_SHEET_PIXELS || height * rows > MAX_SHEET_PIXELS {
             return Err(Failure::io(format!(
