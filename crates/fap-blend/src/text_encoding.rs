@@ -36,25 +36,41 @@ impl TextEncoding {
 
 /// Bytes that are not text in the chosen encoding.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("the input is not valid {encoding} (first bad byte at offset {offset}); give --encoding")]
+#[error(
+    "{line}:{column}: the input is not valid {encoding} (first bad byte at offset {offset}); give --encoding"
+)]
 pub struct DecodeError {
     /// The encoding tried.
     pub encoding: &'static str,
     /// Byte offset of the first undecodable sequence (approximate for UTF-16).
     pub offset: usize,
+    /// Its line, 1-based.
+    pub line: u32,
+    /// Its column in characters, 1-based.
+    pub column: u32,
+}
+
+impl DecodeError {
+    /// The error after the good text `prefix`.
+    fn after(prefix: &str, encoding: &'static str, offset: usize) -> DecodeError {
+        let line = prefix.matches('\n').count() + 1;
+        let last = prefix.rfind('\n').map_or(prefix, |k| &prefix[k + 1..]);
+        DecodeError {
+            encoding,
+            offset,
+            line: u32::try_from(line).unwrap_or(u32::MAX),
+            column: u32::try_from(last.chars().count() + 1).unwrap_or(u32::MAX),
+        }
+    }
 }
 
 fn strict(bytes: &[u8], enc: &'static Encoding) -> Result<String, DecodeError> {
     let (text, had_errors) = enc.decode_without_bom_handling(bytes);
     if had_errors {
-        let offset = text.find('\u{FFFD}').map_or(0, |i| {
-            // Approximate: the decoded prefix length in the source encoding.
-            enc.encode(&text[..i]).0.len()
-        });
-        return Err(DecodeError {
-            encoding: enc.name(),
-            offset,
-        });
+        let bad = text.find('\u{FFFD}').unwrap_or(0);
+        // Approximate: the decoded prefix length in the source encoding.
+        let offset = enc.encode(&text[..bad]).0.len();
+        return Err(DecodeError::after(&text[..bad], enc.name(), offset));
     }
     Ok(text.into_owned())
 }
@@ -74,11 +90,13 @@ pub fn decode(bytes: &[u8], encoding: TextEncoding) -> Result<String, DecodeErro
         TextEncoding::Gb18030 => strict(bytes, GB18030),
         TextEncoding::Auto => match std::str::from_utf8(bytes) {
             Ok(s) => Ok(s.to_owned()),
-            Err(_) => strict(bytes, GB18030).map_err(|_| DecodeError {
-                encoding: "UTF-8 or GB18030",
-                offset: std::str::from_utf8(bytes)
-                    .err()
-                    .map_or(0, |e| e.valid_up_to()),
+            Err(e) => strict(bytes, GB18030).map_err(|_| {
+                let good = &bytes[..e.valid_up_to()];
+                DecodeError::after(
+                    std::str::from_utf8(good).unwrap_or_default(),
+                    "UTF-8 or GB18030",
+                    e.valid_up_to(),
+                )
             }),
         },
     }

@@ -64,3 +64,27 @@ pub fn read_all(path: &Path, max: u64) -> anyhow::Result<(String, Vec<u8>)> {
         .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", input.name))?;
     Ok((input.name, bytes))
 }
+
+/// The line and column (1-based, in characters) of byte `offset` of `bytes`, where the bytes
+/// before it are UTF-8 (`offset` as `Utf8Error::valid_up_to` gives it).
+pub fn utf8_position(bytes: &[u8], offset: usize) -> (usize, usize) {
+    let good = &bytes[..offset.min(bytes.len())];
+    let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
+    let start = good.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let column = String::from_utf8_lossy(&good[start..]).chars().count() + 1;
+    (line, column)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn positions_of_bad_bytes() {
+        let mut v = "ab\n你好".as_bytes().to_vec();
+        v.push(0xff);
+        let e = std::str::from_utf8(&v).expect_err("bad");
+        assert_eq!(utf8_position(&v, e.valid_up_to()), (2, 3));
+        assert_eq!(utf8_position(&[0xff], 0), (1, 1));
+    }
+}

@@ -386,8 +386,9 @@ fn face_fapu(path: &std::path::Path) -> Result<fap_format::Fapu, Failure> {
 /// Rewrites an .fdp document.
 fn run_fdp(cli: &Cli, name: &str, bytes: &[u8], output: Option<&Path>) -> Result<(), Failure> {
     let text = std::str::from_utf8(bytes).map_err(|e| {
+        let (line, column) = input::utf8_position(bytes, e.valid_up_to());
         Failure::Invalid(anyhow::anyhow!(
-            "{name}: the file is not valid UTF-8 (at byte {})",
+            "{name}:{line}:{column}: the file is not valid UTF-8 (byte offset {})",
             e.valid_up_to()
         ))
     })?;

@@ -162,9 +162,10 @@ const CHUNK_FRAMES: usize = 256;
 fn read_utf8(path: &Path, what: &str) -> Result<(String, String), Failure> {
     let (name, bytes) = input::read_all(path, MAX_INPUT_BYTES).map_err(Failure::Io)?;
     let text = String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let (line, column) = input::utf8_position(e.as_bytes(), at);
         Failure::invalid(format!(
-            "{name}: the {what} is not UTF-8 (at byte {})",
-            e.utf8_error().valid_up_to()
+            "{name}:{line}:{column}: the {what} is not UTF-8 (byte offset {at})"
         ))
     })?;
     Ok((name, text))
@@ -326,7 +327,7 @@ fn generate_one(
         (None, Some(p)) => {
             let (name, bytes) = input::read_all(p, MAX_INPUT_BYTES).map_err(Failure::Io)?;
             let t = text_encoding::decode(&bytes, cli.encoding)
-                .map_err(|e| Failure::invalid(format!("{name}: {e}")))?;
+                .map_err(|e| Failure::invalid(format!("{name}:{e}")))?;
             Some((name, t))
         }
         (None, None) => None,
