@@ -291,11 +291,20 @@ fn options_either_work_or_say_why_not() {
     std::fs::write(d("bad.txt"), b"\xe4\xbd\xa0\xe5\xa5\xbd\n\xe4\xb8\x96\xff").expect("write");
     let r = run("fap-gen", &[&d("bad.txt")], None);
     assert_eq!(r.code, 1, "{}", r.stderr);
-    assert!(r.stderr.contains("bad.txt:2:2: the input is not valid"), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("bad.txt:2:2: the input is not valid"),
+        "{}",
+        r.stderr
+    );
     std::fs::write(d("bad.tsv"), b"0.1 0.2 ni3\n\xff").expect("write");
     let r = run("fap-gen", &["--timing", &d("bad.tsv")], None);
     assert_eq!(r.code, 1, "{}", r.stderr);
-    assert!(r.stderr.contains("bad.tsv:2:1: the timing file is not UTF-8"), "{}", r.stderr);
+    assert!(
+        r.stderr
+            .contains("bad.tsv:2:1: the timing file is not UTF-8"),
+        "{}",
+        r.stderr
+    );
     // A missing face file is an I/O error everywhere.
     let r = run(
         "fap-view",

@@ -203,11 +203,13 @@ pub enum FormatError {
     NegativeFrameNumber(String),
     /// The frame number is outside the declared range.
     #[error(
-        "frame number {number} is outside 0..{declared} (the header declares {declared} frames){hint}"
+        "frame number {written} is outside 0..{declared} (the header declares {declared} frames){hint}"
     )]
     FrameOutOfRange {
-        /// The frame number.
+        /// The frame number (saturated at `u64::MAX`).
         number: u64,
+        /// The frame number as written.
+        written: String,
         /// The declared count.
         declared: u64,
         /// A hint for 1-based files.

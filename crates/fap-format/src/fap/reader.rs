@@ -806,6 +806,7 @@ impl<R: BufRead> Reader<R> {
                 num_at,
                 FormatError::FrameOutOfRange {
                     number,
+                    written: lossy(num_tok),
                     declared,
                     hint,
                 },
@@ -1026,15 +1027,24 @@ fn nth_token_start(line: &[u8], n: usize) -> usize {
     Tokens::new(line).nth(n).map_or(line.len(), |(i, _)| i)
 }
 
+/// A token as it can be quoted in a message: at most 40 characters, control characters
+/// (a NUL from a binary file, say) written as `\u{0}` rather than passed on raw.
 fn lossy(tok: &[u8]) -> String {
     const MAX: usize = 40;
     let text = String::from_utf8_lossy(tok);
-    if text.chars().count() > MAX {
-        let cut: String = text.chars().take(MAX).collect();
-        format!("{cut}…")
-    } else {
-        text.into_owned()
+    let mut out = String::with_capacity(text.len().min(4 * MAX));
+    for (k, c) in text.chars().enumerate() {
+        if k == MAX {
+            out.push('…');
+            break;
+        }
+        if c.is_control() {
+            out.push_str(&format!("\\u{{{:x}}}", u32::from(c)));
+        } else {
+            out.push(c);
+        }
     }
+    out
 }
 
 /// A whole stream, read into memory.
@@ -1124,5 +1134,17 @@ impl Stream {
     /// True when every low-level value is a whole number.
     pub fn is_integral(&self) -> bool {
         self.frames.iter().all(Frame::is_integral)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quoted_tokens_show_control_characters_escaped() {
+        assert_eq!(lossy(b"1\x002"), "1\\u{0}2");
+        assert_eq!(lossy(b"abc"), "abc");
+        assert_eq!(lossy(&[b'x'; 50]).chars().count(), 41);
     }
 }
