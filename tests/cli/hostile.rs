@@ -305,6 +305,23 @@ fn options_either_work_or_say_why_not() {
         "{}",
         r.stderr
     );
+    // A UTF-16 face definition is named as such, not misread.
+    let mut u16 = vec![0xFF, 0xFE];
+    for unit in fdp.encode_utf16() {
+        u16.extend(unit.to_le_bytes());
+    }
+    std::fs::write(d("u16.fdp"), u16).expect("write");
+    let r = run("fap-validate", &[&d("u16.fdp")], None);
+    assert_eq!(r.code, 1);
+    assert!(
+        r.stdout
+            .contains("u16.fdp:1:1: error: the file is UTF-16LE"),
+        "{}",
+        r.stdout
+    );
+    let r = run("fap-convert", &[&d("u16.fdp")], None);
+    assert_eq!(r.code, 1);
+    assert!(r.stderr.contains("the file is UTF-16LE"), "{}", r.stderr);
     // A missing face file is an I/O error everywhere.
     let r = run(
         "fap-view",

@@ -405,6 +405,9 @@ impl<W: Write> FrameSink<W> {
 
 /// True if `bytes` look like an `.fdp` (XML) document.
 pub fn looks_like_xml(bytes: &[u8]) -> bool {
+    if fap_format::fdp::utf16(bytes).is_some() {
+        return true;
+    }
     let start = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
     start.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'<')
 }

@@ -43,6 +43,16 @@ pub struct Document {
     edits: Vec<(Range<usize>, String)>,
 }
 
+/// `Some("UTF-16LE")` or `Some("UTF-16BE")` if `bytes` look like UTF-16 text: a byte-order
+/// mark, or an XML start (`<`) with a NUL byte beside it.
+pub fn utf16(bytes: &[u8]) -> Option<&'static str> {
+    match bytes {
+        [0xFF, 0xFE, ..] | [b'<', 0, ..] => Some("UTF-16LE"),
+        [0xFE, 0xFF, ..] | [0, b'<', ..] => Some("UTF-16BE"),
+        _ => None,
+    }
+}
+
 impl Document {
     /// Parses a document with the default limits.
     ///
@@ -94,6 +104,14 @@ impl Document {
             return Err(Error::Limit {
                 pos: Pos::new(1, 1, 0),
                 kind: LimitKind::Bytes(limits.max_bytes),
+            });
+        }
+        if let Some(encoding) = utf16(&bytes) {
+            return Err(Error::Syntax {
+                pos: Pos::new(1, 1, 0),
+                message: format!(
+                    "the file is {encoding}; face definitions are read as UTF-8, as Xface reads them (convert it, e.g. iconv -f UTF-16 -t UTF-8)"
+                ),
             });
         }
         let text = String::from_utf8(bytes).map_err(|e| {

@@ -385,6 +385,11 @@ fn face_fapu(path: &std::path::Path) -> Result<fap_format::Fapu, Failure> {
 
 /// Rewrites an .fdp document.
 fn run_fdp(cli: &Cli, name: &str, bytes: &[u8], output: Option<&Path>) -> Result<(), Failure> {
+    if let Some(encoding) = fap_format::fdp::utf16(bytes) {
+        return Err(Failure::invalid(format!(
+            "{name}:1:1: the file is {encoding}; face definitions are read as UTF-8, as Xface reads them (convert it, e.g. iconv -f UTF-16 -t UTF-8)"
+        )));
+    }
     let text = std::str::from_utf8(bytes).map_err(|e| {
         let (line, column) = input::utf8_position(bytes, e.valid_up_to());
         Failure::Invalid(anyhow::anyhow!(
