@@ -354,6 +354,45 @@ fn gnu_parallel_recipe_generates_the_corpus_on_every_core() {
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     assert_eq!(run("fap-gen", &args, None).code, 0);
     assert_eq!(outputs(&seq), chunked);
+    // docs/batch.md's xargs recipe: the same streams, and exit 123 when a run failed.
+    let xargs = |inputs: &[PathBuf], out: &str| {
+        let list: String = strings(inputs).iter().map(|p| format!("{p}\0")).collect();
+        let list_file = dir.path().join(format!("{out}.list"));
+        std::fs::write(&list_file, list).expect("list");
+        Command::new("sh")
+            .arg("-c")
+            .arg(format!(
+                "xargs -0 -P2 -n 100 fap-gen -q --out-dir {out} < {}",
+                list_file.display()
+            ))
+            .current_dir(dir.path())
+            .env("PATH", path_with_programs())
+            .output()
+            .expect("sh runs")
+    };
+    let done = xargs(&inputs, "x");
+    assert!(
+        done.status.success(),
+        "{}",
+        String::from_utf8_lossy(&done.stderr)
+    );
+    assert_eq!(outputs(&dir.path().join("x")), chunked);
+    let bad = dir.path().join("bad.ssml");
+    std::fs::write(
+        &bad,
+        "<speak><expression type=\"glee\">好</expression></speak>",
+    )
+    .expect("w");
+    let mut with_bad = inputs.clone();
+    with_bad.push(bad);
+    let failed = xargs(&with_bad, "y");
+    assert_eq!(
+        failed.status.code(),
+        Some(123),
+        "{}",
+        String::from_utf8_lossy(&failed.stderr)
+    );
+    assert_eq!(outputs(&dir.path().join("y")).len(), 20);
 }
 
 #[test]
