@@ -513,6 +513,11 @@ pub struct Generator<'m> {
     marks: Vec<TraceMark>,
     additive: BTreeMap<u8, Vec<(u32, f64)>>,
     timed_input: bool,
+    /// A silence placed by [`Generator::rest_until`] whose plateau end waits for the next
+    /// syllable (or the end of input).
+    open_silence: Option<usize>,
+    /// Frames before this one are final by [`Generator::commit_frames`].
+    committed: u32,
 }
 
 impl<'m> Generator<'m> {
@@ -566,6 +571,8 @@ impl<'m> Generator<'m> {
             marks: Vec::new(),
             additive: BTreeMap::new(),
             timed_input: false,
+            open_silence: None,
+            committed: 0,
         })
     }
 
@@ -615,7 +622,7 @@ impl<'m> Generator<'m> {
         idx
     }
 
-    fn silence(&mut self, label: &'static str, span: timing::SilenceSpan) {
+    fn silence(&mut self, label: &'static str, span: timing::SilenceSpan) -> usize {
         let set = if label == "left" {
             &self.model.left_silence
         } else {
@@ -627,7 +634,18 @@ impl<'m> Generator<'m> {
             span,
             Cow::Borrowed(&set.targets),
             None,
+        )
+    }
+
+    /// Sets the target time and plateau end of the open silence, closing it.
+    fn close_open_silence(&mut self, idx: usize, (t_on, t_c, t_off): timing::SilenceSpan) {
+        let seg = &mut self.segs[idx];
+        debug_assert!(
+            (seg.t_on - t_on).abs() < 1e-9,
+            "an open silence keeps its start"
         );
+        seg.t_c = t_c;
+        seg.t_off = t_off.max(seg.t_on);
     }
 
     /// Switches the expression span at time `t` if `style` differs from the open one.
@@ -680,13 +698,21 @@ impl<'m> Generator<'m> {
         events: Vec<VisemeEvent>,
     ) {
         self.style_at(style, start);
-        match self.last_end {
-            None => self.silence("left", timing::left_silence(start)),
-            Some(a) => {
-                if let Some(span) = timing::pause_silence(a, start) {
+        let open = self.open_silence.take();
+        match (self.last_end, open) {
+            (None, Some(idx)) => self.close_open_silence(idx, timing::left_silence(start)),
+            (None, None) => {
+                self.silence("left", timing::left_silence(start));
+            }
+            (Some(a), open) => match (timing::pause_silence(a, start), open) {
+                (Some(span), Some(idx)) => self.close_open_silence(idx, span),
+                (Some(span), None) => {
                     self.silence("right", span);
                 }
-            }
+                // Not reached: a silence is opened only in a pause long enough for one.
+                (None, Some(idx)) => self.close_open_silence(idx, (a, a, a)),
+                (None, None) => {}
+            },
         }
         self.syllable_names.push(s.to_string());
         self.syllable_spans.push((start, end));
@@ -843,6 +869,94 @@ impl<'m> Generator<'m> {
         Ok(())
     }
 
+    /// Declares that no text comes before `t_s` (seconds): the input rests until then in
+    /// `style`, as if a pause lasting to `t_s` had been pushed (the held syllable ends a
+    /// phrase), and the frames that no later input can reach become final, so that a live
+    /// caller can go on showing the face — the mouth at rest, blinks going on, the
+    /// expression of `style` held — while it waits for text.
+    ///
+    /// Text pushed afterwards starts at [`Generator::input_end_s`] or later. A stream fed
+    /// this way gives the same frames as one fed the same units with `Unit::Pause`s of the
+    /// same lengths (bit for bit in the default layered mode). A `t_s` before
+    /// [`Generator::input_end_s`] changes nothing but the held syllable and the style.
+    ///
+    /// # Errors
+    /// `t_s` is not finite or past [`MAX_DURATION_S`], or the input was ended.
+    pub fn rest_until(&mut self, t_s: f64, style: Style) -> Result<(), GenError> {
+        if self.total.is_some() {
+            return Err(GenError::Ended);
+        }
+        if !t_s.is_finite() || t_s + 1.0 > MAX_DURATION_S {
+            return Err(GenError::TooLong);
+        }
+        if self.segs.is_empty() && !self.timed_input && self.cursor == 0.0 {
+            self.cursor = LEAD_S;
+        }
+        self.release_held(true);
+        self.style_at(style, self.cursor);
+        self.cursor = self.cursor.max(t_s);
+        if self.open_silence.is_none() {
+            self.open_silence = match self.last_end {
+                None => Some(self.silence("left", (0.0, 0.0, f64::INFINITY))),
+                // Long enough that the silence's plateau starts EDGE_SILENCE_S after the
+                // last syllable, wherever the next one starts.
+                Some(a)
+                    if self.cursor - a >= 2.0 * timing::EDGE_SILENCE_S.max(timing::MIN_PAUSE_S) =>
+                {
+                    let (t_on, t_c, _) = timing::pause_silence(a, self.cursor).unwrap_or((a, a, a));
+                    Some(self.silence("right", (t_on, t_c, f64::INFINITY)))
+                }
+                Some(_) => None,
+            };
+        }
+        Ok(())
+    }
+
+    /// Makes the frames before frame `n` final now, for a caller that must show them at a
+    /// wall-clock time (`fap-gen --stream --realtime`). Where they are final already (the
+    /// input reaches far enough past them), nothing changes. Otherwise the input rests in
+    /// `style` until `lead_s` after frame `n` (at least [`timing::EDGE_SILENCE_S`] plus a
+    /// frame), so text pushed next starts there; its anticipatory coarticulation before
+    /// frame `n` is cut, since those frames are out. With `lead_s` of at least
+    /// [`Generator::lookahead_s`] nothing is cut and the frames are those of
+    /// [`Generator::rest_until`].
+    ///
+    /// # Errors
+    /// As [`Generator::rest_until`].
+    pub fn commit_frames(&mut self, n: u32, lead_s: f64, style: Style) -> Result<(), GenError> {
+        if self.total.is_some() {
+            return Err(GenError::Ended);
+        }
+        if n == 0 || self.ready(n - 1) {
+            return Ok(());
+        }
+        let lead = lead_s.max(timing::EDGE_SILENCE_S + 1.0 / self.opts.fps);
+        self.rest_until(self.frame_time(n) + lead, style)?;
+        self.committed = self.committed.max(n);
+        Ok(())
+    }
+
+    /// Where the input stands, seconds: the next syllable starts here or later.
+    pub fn input_end_s(&self) -> f64 {
+        self.cursor
+    }
+
+    /// The number of frames polled so far: the next frame [`Generator::poll`] gives.
+    pub fn next_frame(&self) -> u32 {
+        self.next_frame
+    }
+
+    /// The number of segments placed so far (see [`Generator::segment`]).
+    pub fn segment_count(&self) -> usize {
+        self.segs.len()
+    }
+
+    /// Segment `k` as placed so far, in the trace's form (a silence or span may still
+    /// lengthen: its `t_off` is infinite while it is open).
+    pub fn segment(&self, k: usize) -> Option<TraceSegment> {
+        self.segs.get(k).map(|s| s.trace(&self.syllable_names))
+    }
+
     fn frame_time(&self, n: u32) -> f64 {
         f64::from(n) / self.opts.fps
     }
@@ -940,12 +1054,23 @@ impl<'m> Generator<'m> {
     /// starts at or after it too. (Not at the cursor: a long pause moves the cursor far past
     /// where that silence begins.) Before the first syllable nothing is final, since the
     /// left silence it brings starts at 0.
+    ///
+    /// While a silence opened by [`Generator::rest_until`] waits, later input starts at the
+    /// cursor or after, and the silence's plateau ends at most [`timing::EDGE_SILENCE_S`]
+    /// before that; so frames before the cursor minus the larger of the two are final.
     fn ready(&self, n: u32) -> bool {
-        match (self.total, self.last_end) {
-            (Some(total), _) => n < total,
-            (None, Some(end)) => self.frame_time(n) < end - self.lookahead,
-            (None, None) => false,
+        if let Some(total) = self.total {
+            return n < total;
         }
+        if n < self.committed {
+            return true;
+        }
+        let horizon = match (self.open_silence, self.last_end) {
+            (Some(_), _) => self.cursor - self.lookahead.max(timing::EDGE_SILENCE_S),
+            (None, Some(end)) => end - self.lookahead,
+            (None, None) => return false,
+        };
+        self.frame_time(n) < horizon
     }
 
     /// Ends the input: places the held syllable and the trailing silence, closes the
@@ -964,9 +1089,17 @@ impl<'m> Generator<'m> {
         if self.span.is_none() {
             self.style_at(Style::default(), 0.0);
         }
-        match self.last_end {
-            Some(last) => self.silence("right", timing::right_silence(last, end_t)),
-            None => self.silence("left", (0.0, 0.0, end_t)),
+        match (self.last_end, self.open_silence.take()) {
+            (Some(last), Some(idx)) => {
+                self.close_open_silence(idx, timing::right_silence(last, end_t));
+            }
+            (Some(last), None) => {
+                self.silence("right", timing::right_silence(last, end_t));
+            }
+            (None, Some(idx)) => self.close_open_silence(idx, (0.0, 0.0, end_t)),
+            (None, None) => {
+                self.silence("left", (0.0, 0.0, end_t));
+            }
         }
         if let Some((_, _, idx)) = self.span {
             let seg = &mut self.segs[idx];

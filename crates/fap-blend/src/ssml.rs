@@ -159,16 +159,6 @@ enum SayAs {
     Cardinal,
 }
 
-#[derive(Debug)]
-struct Open<'a> {
-    name: &'a str,
-    pos: Pos,
-    style: Style,
-    say_as: SayAs,
-    /// Content replaced (phoneme, sub): text inside is not read.
-    replaced: bool,
-}
-
 /// Reads plain text or SSML.
 ///
 /// # Errors
@@ -183,231 +173,399 @@ pub fn parse(text: &str, opts: ReadOptions) -> Result<Script, TextError> {
 /// # Errors
 /// As [`parse`].
 pub fn parse_with(text: &str, opts: ReadOptions, lexicon: &Lexicon) -> Result<Script, TextError> {
-    if text.len() > MAX_TEXT_BYTES {
-        return Err(TextError::new(
-            Pos::new(1, 1, 0),
-            format!(
-                "the text is {} bytes; at most {MAX_TEXT_BYTES} are read",
-                text.len()
-            ),
-        ));
+    let mut reader = FragmentReader::with_lexicon(opts, lexicon);
+    let script = reader.read(text)?;
+    reader.finish()?;
+    Ok(script)
+}
+
+/// An element left open at the end of a fragment.
+#[derive(Clone, Debug)]
+struct Open {
+    name: String,
+    pos: Pos,
+    style: Style,
+    say_as: SayAs,
+    /// Content replaced (phoneme, sub): text inside is not read.
+    replaced: bool,
+}
+
+/// Reads a text in fragments as it arrives (a dialog system's sentences, one at a time).
+///
+/// Each [`FragmentReader::read`] returns the units of one fragment. Elements may stay open
+/// from one fragment to the next (`<expression type="joy">` in one, its text in the
+/// following ones, `</expression>` in a later one), positions count lines and bytes from
+/// the start of the first fragment, and a punctuation pause that starts a fragment merges
+/// with one that ended the previous fragment, as it would in the whole text. So the
+/// fragments' units, concatenated, are the units of [`parse`] on the fragments
+/// concatenated (when each fragment ends at a line end).
+#[derive(Clone, Debug)]
+pub struct FragmentReader<'l> {
+    opts: ReadOptions,
+    lexicon: &'l Lexicon,
+    stack: Vec<Open>,
+    /// Lines and bytes read before the next fragment.
+    lines: u32,
+    offset: u64,
+    /// The mergeable pause that ended the last fragment: seconds, style.
+    trailing_pause: Option<(f64, Style)>,
+}
+
+impl FragmentReader<'static> {
+    /// A reader with the built-in lexicon.
+    pub fn new(opts: ReadOptions) -> FragmentReader<'static> {
+        FragmentReader::with_lexicon(opts, Lexicon::builtin())
     }
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut b = Builder {
-        script: Script::default(),
-        opts,
-        lexicon,
-    };
-    let mut stack: Vec<Open<'_>> = Vec::new();
-    let top = |stack: &[Open<'_>]| {
-        stack
-            .last()
-            .map_or((Style::default(), SayAs::Auto, false), |o| {
-                (o.style, o.say_as, o.replaced)
-            })
-    };
-    for token in Tokenizer::new(text) {
-        match token? {
-            Token::Text { text, pos } => {
-                let (style, say_as, replaced) = top(&stack);
-                if replaced {
-                    continue;
+}
+
+impl<'l> FragmentReader<'l> {
+    /// A reader with a given lexicon.
+    pub fn with_lexicon(opts: ReadOptions, lexicon: &'l Lexicon) -> FragmentReader<'l> {
+        FragmentReader {
+            opts,
+            lexicon,
+            stack: Vec::new(),
+            lines: 0,
+            offset: 0,
+            trailing_pause: None,
+        }
+    }
+
+    /// The style in force after what was read (inside the elements still open).
+    pub fn style(&self) -> Style {
+        self.stack.last().map_or(Style::default(), |o| o.style)
+    }
+
+    /// The elements still open, outermost first.
+    pub fn open_elements(&self) -> impl Iterator<Item = &str> {
+        self.stack.iter().map(|o| o.name.as_str())
+    }
+
+    /// Reads one fragment. On an error the reader is left as it was before the fragment,
+    /// except that its lines are counted, so that later positions stay right.
+    ///
+    /// # Errors
+    /// As [`parse`], with positions from the start of the first fragment.
+    pub fn read(&mut self, fragment: &str) -> Result<Script, TextError> {
+        let (line_base, offset_base) = (self.lines, self.offset);
+        let shift = |p: Pos| {
+            Pos::new(
+                p.line.saturating_add(line_base),
+                p.column,
+                p.offset + offset_base,
+            )
+        };
+        let saved = self.stack.clone();
+        let result = self.read_inner(fragment, &shift);
+        let lines = u32::try_from(fragment.matches('\n').count()).unwrap_or(u32::MAX);
+        self.lines = self.lines.saturating_add(lines);
+        self.offset += fragment.len() as u64;
+        match result {
+            Ok(mut script) => {
+                for u in &mut script.units {
+                    let (Unit::Syllable { pos, .. }
+                    | Unit::Pause { pos, .. }
+                    | Unit::Mark { pos, .. }) = u;
+                    *pos = shift(*pos);
                 }
-                b.text(&text, pos, style, say_as)?;
-            }
-            Token::End { name, pos } => match stack.pop() {
-                Some(open) if open.name == name => {
-                    let (style, _, _) = top(&stack);
-                    match name {
-                        "s" => b.pause(SENTENCE_PAUSE_S, PauseKind::Boundary, pos, style, true),
-                        "p" => b.pause(PARAGRAPH_PAUSE_S, PauseKind::Boundary, pos, style, true),
-                        _ => {}
-                    }
+                for w in &mut script.warnings {
+                    w.pos = shift(w.pos);
                 }
-                Some(open) => {
-                    return Err(TextError::new(
-                        pos,
-                        format!(
-                            "expected `</{}>` (opened at {}), found `</{name}>`",
-                            open.name, open.pos
-                        ),
-                    ));
-                }
-                None => {
-                    return Err(TextError::new(
-                        pos,
-                        format!("`</{name}>` closes an element that was never opened"),
-                    ));
-                }
-            },
-            Token::Start {
-                name,
-                attrs,
-                empty,
-                pos,
-            } => {
-                let (mut style, mut say_as, replaced) = top(&stack);
-                let attr = |key: &str| attrs.iter().find(|(k, _)| *k == key).map(|(_, v)| v);
-                if stack.len() >= MAX_DEPTH {
-                    return Err(TextError::new(
-                        pos,
-                        format!("elements nest deeper than {MAX_DEPTH} levels"),
-                    ));
-                }
-                if attrs.first().is_some_and(|(k, _)| *k == BARE_VALUE) && name != "expression" {
-                    return Err(TextError::new(
-                        pos,
-                        format!("`<{name}=...>` is only accepted for `<expression=\"joy\">`"),
-                    ));
-                }
-                let mut now_replaced = replaced;
-                match name {
-                    "speak" | "p" | "s" | "voice" | "emphasis" | "lang" | "audio" => {}
-                    "expression" => {
-                        let kind = attr("type").or_else(|| attr(BARE_VALUE)).ok_or_else(|| {
-                            TextError::new(
-                                pos,
-                                "`<expression>` needs a type: `<expression type=\"joy\">`",
-                            )
-                        })?;
-                        let info = expression_by_name(kind).ok_or_else(|| {
-                            TextError::new(
-                                pos,
-                                format!(
-                                    "unknown expression `{kind}`; expected neutral, joy, sadness (sad), anger, fear, disgust or surprise"
-                                ),
-                            )
-                        })?;
-                        style.expression = info.value;
-                        style.intensity = match attr("intensity") {
-                            None => 1.0,
-                            Some(v) => match v.trim().parse::<f64>() {
-                                Ok(x) if (0.0..=1.0).contains(&x) => x,
-                                _ => {
-                                    return Err(TextError::new(
-                                        pos,
-                                        format!(
-                                            "intensity `{v}` is not a number from 0 to 1"
-                                        ),
-                                    ));
-                                }
-                            },
-                        };
-                    }
-                    "break" => {
-                        let seconds = match (attr("time"), attr("strength")) {
-                            (Some(t), _) => parse_time(t).ok_or_else(|| {
-                                TextError::new(
-                                    pos,
-                                    format!(
-                                        "break time `{t}` is not a duration such as `300ms` or `1.5s` (at most {MAX_BREAK_S} s)"
-                                    ),
-                                )
-                            })?,
-                            (None, Some(s)) => strength(s).ok_or_else(|| {
-                                TextError::new(
-                                    pos,
-                                    format!(
-                                        "break strength `{s}` is not none, x-weak, weak, medium, strong or x-strong"
-                                    ),
-                                )
-                            })?,
-                            (None, None) => 0.35,
-                        };
-                        if !replaced {
-                            b.pause(seconds, PauseKind::Break, pos, style, false);
-                        }
-                    }
-                    "prosody" => {
-                        if let Some(r) = attr("rate") {
-                            let k = parse_rate(r).ok_or_else(|| {
-                                TextError::new(
-                                    pos,
-                                    format!(
-                                        "prosody rate `{r}` is not x-slow, slow, medium, fast, x-fast, a percentage (20%..500%) or a factor (0.2..5)"
-                                    ),
-                                )
-                            })?;
-                            style.rate *= k;
-                        }
-                    }
-                    "phoneme" => {
-                        let ph = attr("ph").ok_or_else(|| {
-                            TextError::new(pos, "`<phoneme>` needs `ph=\"ni3 hao3\"`")
-                        })?;
-                        if let Some(a) = attr("alphabet")
-                            && !matches!(a.as_str(), "x-pinyin" | "pinyin")
-                        {
-                            return Err(TextError::new(
-                                pos,
-                                format!(
-                                    "phoneme alphabet `{a}` is not read; use alphabet=\"x-pinyin\""
-                                ),
-                            ));
-                        }
-                        if !replaced {
-                            b.pinyin_text(ph, pos, style, true)?;
-                        }
-                        now_replaced = true;
-                    }
-                    "sub" => {
-                        let alias = attr("alias").ok_or_else(|| {
-                            TextError::new(pos, "`<sub>` needs an `alias`")
-                        })?;
-                        if !replaced {
-                            b.text(alias, pos, style, say_as)?;
-                        }
-                        now_replaced = true;
-                    }
-                    "say-as" => {
-                        let how = attr("interpret-as").map_or("", String::as_str);
-                        say_as = match how {
-                            "digits" | "telephone" | "characters" | "spell-out" => SayAs::Digits,
-                            "cardinal" | "number" => SayAs::Cardinal,
-                            other => {
-                                b.warn(
-                                    pos,
-                                    "say-as",
-                                    format!("say-as `{other}` is not interpreted; the text is read as written"),
-                                );
-                                SayAs::Auto
-                            }
-                        };
-                    }
-                    "mark" => {
-                        let mark = attr("name").ok_or_else(|| {
-                            TextError::new(pos, "`<mark>` needs a `name`")
-                        })?;
-                        b.script.units.push(Unit::Mark {
-                            name: mark.clone(),
-                            pos,
-                        });
-                    }
-                    other => b.warn(
-                        pos,
-                        "unknown-element",
-                        format!("`<{other}>` is not an SSML element this reader knows; its content is read"),
-                    ),
-                }
-                if !empty {
-                    stack.push(Open {
-                        name,
-                        pos,
+                match script.units.last() {
+                    Some(Unit::Pause {
+                        seconds,
+                        kind: PauseKind::Punctuation | PauseKind::Boundary,
                         style,
-                        say_as,
-                        replaced: now_replaced,
-                    });
+                        ..
+                    }) => self.trailing_pause = Some((*seconds, *style)),
+                    Some(_) => self.trailing_pause = None,
+                    None => {}
                 }
+                Ok(script)
+            }
+            Err(e) => {
+                self.stack = saved;
+                Err(TextError::new(shift(e.pos), e.message))
             }
         }
     }
-    if let Some(open) = stack.pop() {
-        return Err(TextError::new(
-            open.pos,
-            format!("`<{}>` is never closed", open.name),
-        ));
+
+    /// Ends the text.
+    ///
+    /// # Errors
+    /// An element is still open (the error is at its start tag).
+    pub fn finish(&self) -> Result<(), TextError> {
+        match self.stack.last() {
+            Some(open) => Err(TextError::new(
+                open.pos,
+                format!("`<{}>` is never closed", open.name),
+            )),
+            None => Ok(()),
+        }
     }
-    Ok(b.script)
+
+    fn read_inner(
+        &mut self,
+        fragment: &str,
+        shift: &dyn Fn(Pos) -> Pos,
+    ) -> Result<Script, TextError> {
+        if fragment.len() > MAX_TEXT_BYTES {
+            return Err(TextError::new(
+                Pos::new(1, 1, 0),
+                format!(
+                    "the text is {} bytes; at most {MAX_TEXT_BYTES} are read",
+                    fragment.len()
+                ),
+            ));
+        }
+        let fragment = if self.offset == 0 {
+            fragment.strip_prefix('\u{feff}').unwrap_or(fragment)
+        } else {
+            fragment
+        };
+        let mut b = Builder {
+            script: Script::default(),
+            opts: self.opts,
+            lexicon: self.lexicon,
+        };
+        if let Some((seconds, style)) = self.trailing_pause {
+            // Stands for the pause that ended the previous fragment, so that one starting
+            // this fragment merges with it; removed below.
+            b.script.units.push(Unit::Pause {
+                seconds,
+                kind: PauseKind::Punctuation,
+                pos: Pos::default(),
+                style,
+            });
+        }
+        let stack = &mut self.stack;
+        let top = |stack: &[Open]| {
+            stack
+                .last()
+                .map_or((Style::default(), SayAs::Auto, false), |o| {
+                    (o.style, o.say_as, o.replaced)
+                })
+        };
+        for token in Tokenizer::new(fragment) {
+            let token = token?;
+            match token {
+                Token::Text { text, pos } => {
+                    let (style, say_as, replaced) = top(stack);
+                    if replaced {
+                        continue;
+                    }
+                    b.text(&text, pos, style, say_as)?;
+                }
+                Token::End { name, pos } => match stack.pop() {
+                    Some(open) if open.name == name => {
+                        let (style, _, _) = top(stack);
+                        match name {
+                            "s" => b.pause(SENTENCE_PAUSE_S, PauseKind::Boundary, pos, style, true),
+                            "p" => {
+                                b.pause(PARAGRAPH_PAUSE_S, PauseKind::Boundary, pos, style, true)
+                            }
+                            _ => {}
+                        }
+                    }
+                    Some(open) => {
+                        return Err(TextError::new(
+                            pos,
+                            format!(
+                                "expected `</{}>` (opened at {}), found `</{name}>`",
+                                open.name, open.pos
+                            ),
+                        ));
+                    }
+                    None => {
+                        return Err(TextError::new(
+                            pos,
+                            format!("`</{name}>` closes an element that was never opened"),
+                        ));
+                    }
+                },
+                Token::Start {
+                    name,
+                    attrs,
+                    empty,
+                    pos,
+                } => {
+                    let (mut style, mut say_as, replaced) = top(stack);
+                    let attr = |key: &str| attrs.iter().find(|(k, _)| *k == key).map(|(_, v)| v);
+                    if stack.len() >= MAX_DEPTH {
+                        return Err(TextError::new(
+                            pos,
+                            format!("elements nest deeper than {MAX_DEPTH} levels"),
+                        ));
+                    }
+                    if attrs.first().is_some_and(|(k, _)| *k == BARE_VALUE) && name != "expression"
+                    {
+                        return Err(TextError::new(
+                            pos,
+                            format!("`<{name}=...>` is only accepted for `<expression=\"joy\">`"),
+                        ));
+                    }
+                    let mut now_replaced = replaced;
+                    match name {
+                        "speak" | "p" | "s" | "voice" | "emphasis" | "lang" | "audio" => {}
+                        "expression" => {
+                            let kind = attr("type").or_else(|| attr(BARE_VALUE)).ok_or_else(|| {
+                                TextError::new(
+                                    pos,
+                                    "`<expression>` needs a type: `<expression type=\"joy\">`",
+                                )
+                            })?;
+                            let info = expression_by_name(kind).ok_or_else(|| {
+                                TextError::new(
+                                    pos,
+                                    format!(
+                                        "unknown expression `{kind}`; expected neutral, joy, sadness (sad), anger, fear, disgust or surprise"
+                                    ),
+                                )
+                            })?;
+                            style.expression = info.value;
+                            style.intensity = match attr("intensity") {
+                                None => 1.0,
+                                Some(v) => match v.trim().parse::<f64>() {
+                                    Ok(x) if (0.0..=1.0).contains(&x) => x,
+                                    _ => {
+                                        return Err(TextError::new(
+                                            pos,
+                                            format!(
+                                                "intensity `{v}` is not a number from 0 to 1"
+                                            ),
+                                        ));
+                                    }
+                                },
+                            };
+                        }
+                        "break" => {
+                            let seconds = match (attr("time"), attr("strength")) {
+                                (Some(t), _) => parse_time(t).ok_or_else(|| {
+                                    TextError::new(
+                                        pos,
+                                        format!(
+                                            "break time `{t}` is not a duration such as `300ms` or `1.5s` (at most {MAX_BREAK_S} s)"
+                                        ),
+                                    )
+                                })?,
+                                (None, Some(s)) => strength(s).ok_or_else(|| {
+                                    TextError::new(
+                                        pos,
+                                        format!(
+                                            "break strength `{s}` is not none, x-weak, weak, medium, strong or x-strong"
+                                        ),
+                                    )
+                                })?,
+                                (None, None) => 0.35,
+                            };
+                            if !replaced {
+                                b.pause(seconds, PauseKind::Break, pos, style, false);
+                            }
+                        }
+                        "prosody" => {
+                            if let Some(r) = attr("rate") {
+                                let k = parse_rate(r).ok_or_else(|| {
+                                    TextError::new(
+                                        pos,
+                                        format!(
+                                            "prosody rate `{r}` is not x-slow, slow, medium, fast, x-fast, a percentage (20%..500%) or a factor (0.2..5)"
+                                        ),
+                                    )
+                                })?;
+                                style.rate *= k;
+                            }
+                        }
+                        "phoneme" => {
+                            let ph = attr("ph").ok_or_else(|| {
+                                TextError::new(pos, "`<phoneme>` needs `ph=\"ni3 hao3\"`")
+                            })?;
+                            if let Some(a) = attr("alphabet")
+                                && !matches!(a.as_str(), "x-pinyin" | "pinyin")
+                            {
+                                return Err(TextError::new(
+                                    pos,
+                                    format!(
+                                        "phoneme alphabet `{a}` is not read; use alphabet=\"x-pinyin\""
+                                    ),
+                                ));
+                            }
+                            if !replaced {
+                                b.pinyin_text(ph, pos, style, true)?;
+                            }
+                            now_replaced = true;
+                        }
+                        "sub" => {
+                            let alias = attr("alias").ok_or_else(|| {
+                                TextError::new(pos, "`<sub>` needs an `alias`")
+                            })?;
+                            if !replaced {
+                                b.text(alias, pos, style, say_as)?;
+                            }
+                            now_replaced = true;
+                        }
+                        "say-as" => {
+                            let how = attr("interpret-as").map_or("", String::as_str);
+                            say_as = match how {
+                                "digits" | "telephone" | "characters" | "spell-out" => SayAs::Digits,
+                                "cardinal" | "number" => SayAs::Cardinal,
+                                other => {
+                                    b.warn(
+                                        pos,
+                                        "say-as",
+                                        format!("say-as `{other}` is not interpreted; the text is read as written"),
+                                    );
+                                    SayAs::Auto
+                                }
+                            };
+                        }
+                        "mark" => {
+                            let mark = attr("name").ok_or_else(|| {
+                                TextError::new(pos, "`<mark>` needs a `name`")
+                            })?;
+                            b.script.units.push(Unit::Mark {
+                                name: mark.clone(),
+                                pos,
+                            });
+                        }
+                        other => b.warn(
+                            pos,
+                            "unknown-element",
+                            format!("`<{other}>` is not an SSML element this reader knows; its content is read"),
+                        ),
+                    }
+                    if !empty {
+                        stack.push(Open {
+                            name: name.to_owned(),
+                            pos: shift(pos),
+                            style,
+                            say_as,
+                            replaced: now_replaced,
+                        });
+                    }
+                }
+            }
+        }
+        if let Some((before, style)) = self.trailing_pause {
+            let first = b.script.units.remove(0);
+            if let Unit::Pause {
+                seconds: merged, ..
+            } = first
+                && merged > before
+            {
+                // The fragment's own pause was longer: the excess is this fragment's.
+                b.script.units.insert(
+                    0,
+                    Unit::Pause {
+                        seconds: merged - before,
+                        kind: PauseKind::Punctuation,
+                        pos: Pos::new(1, 1, 0),
+                        style,
+                    },
+                );
+            }
+        }
+        Ok(b.script)
+    }
 }
 
 /// `300ms`, `1.5s`, `2` (seconds).
@@ -829,5 +987,78 @@ mod tests {
             })
             .collect();
         assert_eq!(pauses, [0.45, 0.45]);
+    }
+
+    /// Reads `text` one line at a time (each line with its line end).
+    fn by_lines(text: &str) -> Result<Script, TextError> {
+        let mut r = FragmentReader::new(ReadOptions::default());
+        let mut all = Script::default();
+        for line in text.split_inclusive('\n') {
+            let s = r.read(line)?;
+            all.units.extend(s.units);
+            all.warnings.extend(s.warnings);
+        }
+        r.finish()?;
+        Ok(all)
+    }
+
+    #[test]
+    fn fragments_read_as_the_whole_text() {
+        let text = "<speak>\n你好。\n<expression type=\"joy\" intensity=\"0.5\">\n今天天气很好，\n\
+                    <break time=\"300ms\"/>我们去公园ABC。\n</expression>\n\
+                    <s>再见</s>！<mark name=\"m\"/>\n。好的\n</speak>\n";
+        let whole = parse(text, ReadOptions::default()).expect("whole");
+        let parts = by_lines(text).expect("by lines");
+        assert_eq!(parts, whole);
+        assert!(whole.syllable_styles().any(|s| s.expression == 1));
+    }
+
+    #[test]
+    fn a_pause_starting_a_fragment_merges_with_the_one_before() {
+        // `。` ends line 1 and `！` starts line 2: the whole text has one pause, the longest.
+        for text in ["你好。\n！好\n", "你好，\n。好\n", "<s>你好</s>\n。好\n"] {
+            let whole = parse(text, ReadOptions::default()).expect("whole");
+            let mut r = FragmentReader::new(ReadOptions::default());
+            let pauses: f64 = text
+                .split_inclusive('\n')
+                .flat_map(|l| r.read(l).expect("line").units)
+                .filter_map(|u| match u {
+                    Unit::Pause { seconds, .. } => Some(seconds),
+                    _ => None,
+                })
+                .sum();
+            let expected: f64 = whole
+                .units
+                .iter()
+                .filter_map(|u| match u {
+                    Unit::Pause { seconds, .. } => Some(*seconds),
+                    _ => None,
+                })
+                .sum();
+            assert!(
+                (pauses - expected).abs() < 1e-12,
+                "{text:?}: {pauses} vs {expected}"
+            );
+        }
+    }
+
+    #[test]
+    fn fragment_errors_are_placed_in_the_whole_input() {
+        let mut r = FragmentReader::new(ReadOptions::default());
+        r.read("<expression type=\"joy\">\n").expect("open");
+        r.read("你好\n").expect("text");
+        assert_eq!(r.style().expression, 1);
+        assert_eq!(r.open_elements().collect::<Vec<_>>(), ["expression"]);
+        let e = r.read("好 <break time=\"x\"/>\n").expect_err("bad break");
+        assert_eq!((e.pos.line, e.pos.column), (3, 3), "{e}");
+        // The failed fragment changed nothing but the line count.
+        let e = r.read("</s>\n").expect_err("mismatch");
+        assert!(e.message.contains("opened at 1:1"), "{e}");
+        assert_eq!(e.pos.line, 4);
+        let e = r.finish().expect_err("still open");
+        assert_eq!((e.pos.line, e.pos.column), (1, 1));
+        r.read("</expression>\n").expect("close");
+        r.finish().expect("closed");
+        assert_eq!(r.style(), Style::default());
     }
 }

@@ -35,7 +35,7 @@ use super::reader::Stream;
 use crate::tables::faps::FapId;
 
 /// A JSON number for a FAP value: an integer when the value is whole.
-struct Num(f32);
+pub(super) struct Num(pub(super) f32);
 
 impl Serialize for Num {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
@@ -77,7 +77,7 @@ impl Serialize for HeaderJson<'_> {
     }
 }
 
-struct Faps<'a>(&'a Frame);
+pub(super) struct Faps<'a>(pub(super) &'a Frame);
 
 impl Serialize for Faps<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
@@ -231,7 +231,7 @@ pub fn from_reader<R: Read>(input: R) -> Result<Stream, JsonError> {
     Ok(doc.into_stream())
 }
 
-fn strip_position(e: &serde_json::Error) -> String {
+pub(super) fn strip_position(e: &serde_json::Error) -> String {
     let text = e.to_string();
     match text.rfind(" at line ") {
         Some(i) => text[..i].to_owned(),
@@ -305,7 +305,7 @@ struct FrameDoc {
 }
 
 #[derive(PartialEq, Eq, PartialOrd, Ord)]
-struct FapKey(FapId);
+pub(super) struct FapKey(pub(super) FapId);
 
 impl<'de> Deserialize<'de> for FapKey {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
@@ -321,7 +321,7 @@ impl<'de> Deserialize<'de> for FapKey {
     }
 }
 
-struct Finite(f32);
+pub(super) struct Finite(pub(super) f32);
 
 impl<'de> Deserialize<'de> for Finite {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
@@ -406,7 +406,7 @@ fn high_level<'de, D: Deserializer<'de>>(
     d.deserialize_any(V { what, max })
 }
 
-struct VisemeDoc(Fap1);
+pub(super) struct VisemeDoc(pub(super) Fap1);
 
 impl<'de> Deserialize<'de> for VisemeDoc {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
@@ -419,7 +419,7 @@ impl<'de> Deserialize<'de> for VisemeDoc {
     }
 }
 
-struct ExpressionDoc(Fap2);
+pub(super) struct ExpressionDoc(pub(super) Fap2);
 
 impl<'de> Deserialize<'de> for ExpressionDoc {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {

@@ -19,6 +19,8 @@ pub mod edit;
 pub mod fill;
 #[cfg(feature = "serde")]
 pub mod json;
+#[cfg(feature = "serde")]
+pub mod live;
 pub mod resample;
 pub mod scale;
 
