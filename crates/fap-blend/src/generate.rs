@@ -880,9 +880,12 @@ impl<'m> Generator<'m> {
     /// same lengths (bit for bit in the default layered mode). A `t_s` before
     /// [`Generator::input_end_s`] changes nothing but the held syllable and the style.
     ///
+    /// Returns the pause this added, `(from, to)` in seconds (`from` after the held
+    /// syllable and, before any text, the lead silence), or `None` if it added none.
+    ///
     /// # Errors
     /// `t_s` is not finite or past [`MAX_DURATION_S`], or the input was ended.
-    pub fn rest_until(&mut self, t_s: f64, style: Style) -> Result<(), GenError> {
+    pub fn rest_until(&mut self, t_s: f64, style: Style) -> Result<Option<(f64, f64)>, GenError> {
         if self.total.is_some() {
             return Err(GenError::Ended);
         }
@@ -894,6 +897,7 @@ impl<'m> Generator<'m> {
         }
         self.release_held(true);
         self.style_at(style, self.cursor);
+        let from = self.cursor;
         self.cursor = self.cursor.max(t_s);
         if self.open_silence.is_none() {
             self.open_silence = match self.last_end {
@@ -909,7 +913,7 @@ impl<'m> Generator<'m> {
                 Some(_) => None,
             };
         }
-        Ok(())
+        Ok((self.cursor > from).then_some((from, self.cursor)))
     }
 
     /// Makes the frames before frame `n` final now, for a caller that must show them at a
@@ -921,19 +925,26 @@ impl<'m> Generator<'m> {
     /// [`Generator::lookahead_s`] nothing is cut and the frames are those of
     /// [`Generator::rest_until`].
     ///
+    /// Returns the pause added, as [`Generator::rest_until`] does.
+    ///
     /// # Errors
     /// As [`Generator::rest_until`].
-    pub fn commit_frames(&mut self, n: u32, lead_s: f64, style: Style) -> Result<(), GenError> {
+    pub fn commit_frames(
+        &mut self,
+        n: u32,
+        lead_s: f64,
+        style: Style,
+    ) -> Result<Option<(f64, f64)>, GenError> {
         if self.total.is_some() {
             return Err(GenError::Ended);
         }
         if n == 0 || self.ready(n - 1) {
-            return Ok(());
+            return Ok(None);
         }
         let lead = lead_s.max(timing::EDGE_SILENCE_S + 1.0 / self.opts.fps);
-        self.rest_until(self.frame_time(n) + lead, style)?;
+        let rest = self.rest_until(self.frame_time(n) + lead, style)?;
         self.committed = self.committed.max(n);
-        Ok(())
+        Ok(rest)
     }
 
     /// Where the input stands, seconds: the next syllable starts here or later.

@@ -14,6 +14,7 @@
 //!   plateau extensions, and the blend of Eq. 3.
 //! - [`model`]: targets and rates of the 28 segment kinds (the default is embedded).
 //! - [`mod@generate`]: the incremental generator, blinks, head motion, and the trace.
+//! - [`live`]: text pushed as it arrives, frames out as they are final or in real time.
 //!
 //! ```
 //! use fap_blend::{generate, model::Model, ssml};
@@ -29,6 +30,7 @@ pub mod dominance;
 pub mod duration;
 pub mod error;
 pub mod generate;
+pub mod live;
 pub mod markup;
 pub mod model;
 pub mod pinyin;

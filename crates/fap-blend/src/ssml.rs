@@ -111,7 +111,7 @@ impl Unit {
 }
 
 /// How to read text.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[non_exhaustive]
 pub struct ReadOptions {
     /// Text is tone-numbered pinyin (`ni3 hao3`), not hanzi.
