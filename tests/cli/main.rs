@@ -8,6 +8,7 @@ mod generate;
 mod hostile;
 mod manual;
 mod outputs;
+mod stream;
 mod util;
 mod validate;
 mod view;

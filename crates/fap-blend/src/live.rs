@@ -299,6 +299,11 @@ impl Iterator for LiveFrames {
 }
 
 impl LiveFrames {
+    /// The next event if one is waiting, without blocking.
+    pub fn try_next(&mut self) -> Option<Event> {
+        self.rx.try_recv().ok()
+    }
+
     /// Waits for the session to end (drop the [`TextSender`] first, and read or drop the
     /// events) and returns how it ended.
     ///

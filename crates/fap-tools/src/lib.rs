@@ -15,5 +15,6 @@ pub mod manual;
 pub mod output;
 pub mod signals;
 pub mod speech;
+pub mod stream;
 pub mod validate;
 pub mod view;

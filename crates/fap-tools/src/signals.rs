@@ -29,8 +29,12 @@ pub fn install() {
         if let Ok(mut signals) = signal_hook::iterator::Signals::new(SIGNALS) {
             std::thread::spawn(move || {
                 if let Some(sig) = signals.forever().next() {
-                    clean_up();
-                    eprintln!("interrupted; no output was written");
+                    let removed = clean_up();
+                    if removed > 0 {
+                        eprintln!("interrupted; the unfinished output was removed");
+                    } else {
+                        eprintln!("interrupted");
+                    }
                     std::process::exit(128 + sig);
                 }
             });
@@ -38,12 +42,13 @@ pub fn install() {
     });
 }
 
-/// Removes every registered temporary file.
-pub fn clean_up() {
+/// Removes every registered temporary file; returns how many there were.
+pub fn clean_up() -> usize {
     let files = match PENDING.lock() {
         Ok(mut g) => std::mem::take(&mut *g),
         Err(p) => std::mem::take(&mut *p.into_inner()),
     };
+    let n = files.len();
     for f in files {
         if f.is_dir() {
             let _ = std::fs::remove_dir_all(f);
@@ -51,6 +56,7 @@ pub fn clean_up() {
             let _ = std::fs::remove_file(f);
         }
     }
+    n
 }
 
 /// Registers a temporary file (or folder) to remove on interrupt.

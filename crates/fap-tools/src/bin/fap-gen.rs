@@ -95,9 +95,43 @@ struct Cli {
     #[arg(long, default_value = "auto", value_name = "ENCODING", value_parser = parse_encoding)]
     encoding: TextEncoding,
 
-    /// Output form.
-    #[arg(long, value_enum, default_value = "fap")]
-    format: FormatArg,
+    /// Output form: fap, json or csv; with --stream, jsonl (the default there) or
+    /// xface-frames.
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    format: Option<FormatArg>,
+
+    /// Read text from standard input as it arrives (a line, or an SSML fragment ended by a
+    /// blank line; elements may stay open across lines) and write each frame to standard
+    /// output as soon as it is final, flushed: jsonl or xface-frames.
+    #[arg(
+        long,
+        help_heading = "Streaming",
+        conflicts_with_all = ["text", "output", "out_dir", "timing", "trace", "audio", "timing_out"]
+    )]
+    stream: bool,
+
+    /// Pace the frames to the wall clock (frame n at start + n / fps); while no text comes,
+    /// rest frames (the mouth at rest, blinks going on, the expression held).
+    #[arg(long, requires = "stream", help_heading = "Streaming")]
+    realtime: bool,
+
+    /// With --realtime: text that arrives during a rest starts this long after the next
+    /// frame to come (its anticipatory coarticulation before that frame is cut; from the
+    /// model's lookahead up, nothing is cut).
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        default_value_t = fap_blend::live::DEFAULT_LEAD_S,
+        requires = "realtime",
+        help_heading = "Streaming"
+    )]
+    lead: f64,
+
+    /// With --stream (jsonl): also write each viseme as it is placed
+    /// (`{"event":"viseme","syllable","viseme","t_on","t_off"}`) and each rest
+    /// (`{"event":"rest","from","to"}`).
+    #[arg(long, requires = "stream", help_heading = "Streaming")]
+    stream_trace: bool,
 
     /// Also write the trace (segments, times, dominance parameters, additions) as JSON.
     #[arg(long, value_name = "FILE")]
@@ -140,6 +174,10 @@ enum FormatArg {
     Fap,
     Json,
     Csv,
+    /// One JSON object per frame and line (--stream).
+    Jsonl,
+    /// Headerless Xface mask/values line pairs (--stream).
+    XfaceFrames,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -250,6 +288,14 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         )));
     }
     let model = load_model(cli.model.as_deref())?;
+    if cli.stream {
+        return run_stream(cli, model);
+    }
+    if matches!(cli.format, Some(FormatArg::Jsonl | FormatArg::XfaceFrames)) {
+        return Err(Failure::io(
+            "--format jsonl and xface-frames are live forms: they need --stream",
+        ));
+    }
     let Some(dir) = &cli.out_dir else {
         let input = match cli.inputs.as_slice() {
             [] => None,
@@ -266,9 +312,9 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         return Err(Failure::io("--out-dir needs input files"));
     }
     let extension = match cli.format {
-        FormatArg::Fap => "fap",
-        FormatArg::Json => "json",
-        FormatArg::Csv => "csv",
+        Some(FormatArg::Json) => "json",
+        Some(FormatArg::Csv) => "csv",
+        _ => "fap",
     };
     let jobs = fap_tools::batch::plan(&cli.inputs, dir, |_| extension)?;
     let mut tally = fap_tools::batch::Tally::default();
@@ -284,6 +330,66 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
     Ok(tally.exit_code())
 }
 
+fn gen_options(cli: &Cli) -> GenOptions {
+    GenOptions::default()
+        .fps(cli.fps)
+        .mode(match cli.mode {
+            ModeArg::Paper => Mode::Paper,
+            ModeArg::Layered => Mode::Layered,
+        })
+        .seed(cli.seed)
+        .blinks(!cli.no_blink)
+        .head_motion(cli.head_motion)
+}
+
+/// `--stream`: standard input to standard output, live.
+fn run_stream(cli: &Cli, model: Model) -> Result<u8, Failure> {
+    match cli.inputs.as_slice() {
+        [] => {}
+        [one] if one.as_os_str() == "-" => {}
+        _ => {
+            return Err(Failure::io(
+                "--stream reads standard input (give no INPUT, or -)",
+            ));
+        }
+    }
+    let format = match cli.format {
+        None | Some(FormatArg::Jsonl) => fap_format::fap::live::LiveFormat::Jsonl,
+        Some(FormatArg::XfaceFrames) => fap_format::fap::live::LiveFormat::XfaceFrames,
+        Some(other) => {
+            return Err(Failure::io(format!(
+                "--stream writes jsonl or xface-frames, not {}",
+                format!("{other:?}").to_lowercase()
+            )));
+        }
+    };
+    if cli.stream_trace && format != fap_format::fap::live::LiveFormat::Jsonl {
+        return Err(Failure::io(
+            "--stream-trace needs --format jsonl (xface-frames has no place for events)",
+        ));
+    }
+    if !(cli.lead.is_finite() && (0.0..=10.0).contains(&cli.lead)) {
+        return Err(Failure::io(format!(
+            "--lead {} is not a number of seconds from 0 to 10",
+            cli.lead
+        )));
+    }
+    let args = fap_tools::stream::StreamArgs {
+        live: fap_blend::live::LiveOptions::default()
+            .generation(gen_options(cli))
+            .read(ReadOptions::pinyin(cli.pinyin))
+            .realtime(cli.realtime)
+            .lead_s(cli.lead)
+            .events(cli.stream_trace),
+        format,
+        encoding: cli.encoding,
+        quiet: cli.quiet,
+    };
+    let input = Box::new(std::io::BufReader::new(std::io::stdin()));
+    let mut stdout = std::io::stdout().lock();
+    fap_tools::stream::run(model, args, input, &mut stdout)
+}
+
 /// Generates the stream of `input` (or `--text`, or `--timing` alone) into `output`
 /// (standard output for `None`).
 fn generate_one(
@@ -292,15 +398,7 @@ fn generate_one(
     input: Option<&Path>,
     output: Option<&Path>,
 ) -> Result<(), Failure> {
-    let opts = GenOptions::default()
-        .fps(cli.fps)
-        .mode(match cli.mode {
-            ModeArg::Paper => Mode::Paper,
-            ModeArg::Layered => Mode::Layered,
-        })
-        .seed(cli.seed)
-        .blinks(!cli.no_blink)
-        .head_motion(cli.head_motion);
+    let opts = gen_options(cli);
 
     let mut files: Vec<(&str, &Path)> = Vec::new();
     if let Some(p) = input {
@@ -378,9 +476,9 @@ fn generate_one(
     }
     let header = fap_format::fap::Header::new(STREAM_NAME, cli.fps, u64::from(frames));
     let target = match cli.format {
-        FormatArg::Fap => Target::Xface,
-        FormatArg::Json => Target::Json,
-        FormatArg::Csv => Target::Csv,
+        Some(FormatArg::Json) => Target::Json,
+        Some(FormatArg::Csv) => Target::Csv,
+        _ => Target::Xface,
     };
     let write_error = |e: anyhow::Error| Failure::Io(e.context("cannot write the stream"));
     let mut out = Output::create(output).map_err(Failure::Io)?;

@@ -1,0 +1,310 @@
+//! `fap-gen --stream`: text from standard input as it arrives, frames to standard output
+//! as soon as they are final (see `docs/streaming.md`).
+//!
+//! The input is cut into fragments by [`Splitter`]: every line is a fragment, except that
+//! a line that ends inside a tag goes on to the next line, and a blank line ends such a
+//! run. Elements may stay open from one fragment to the next
+//! ([`fap_blend::ssml::FragmentReader`]), so `<expression type="joy">` can open a span
+//! that several later lines speak in.
+
+use std::io::{self, BufRead, Write};
+
+use fap_blend::live::{self, Event, LiveOptions};
+use fap_blend::model::Model;
+use fap_blend::text_encoding::{self, TextEncoding};
+use fap_format::fap::live::{LiveFormat, LiveWriter};
+
+use crate::exit::{self, Failure};
+
+/// The longest line read, bytes (a longer one is reported and skipped).
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
+/// Cuts lines into fragments.
+#[derive(Debug, Default)]
+pub struct Splitter {
+    pending: String,
+    /// The line the pending fragment starts on.
+    start_line: u64,
+}
+
+impl Splitter {
+    /// A splitter with nothing pending.
+    pub fn new() -> Splitter {
+        Splitter::default()
+    }
+
+    /// Takes line number `line` (with its line end, if any); returns a fragment when one
+    /// is complete, with the line it starts on.
+    pub fn push_line(&mut self, line: &str, number: u64) -> Option<(String, u64)> {
+        if self.pending.is_empty() {
+            self.start_line = number;
+        }
+        if line.trim().is_empty() {
+            // A blank line ends a run; alone it is nothing to say.
+            self.pending.push_str(line);
+            return self.take();
+        }
+        self.pending.push_str(line);
+        if ends_inside_tag(&self.pending) && self.pending.len() < MAX_LINE_BYTES {
+            return None;
+        }
+        self.take()
+    }
+
+    /// The end of input: what is pending, if anything.
+    pub fn finish(&mut self) -> Option<(String, u64)> {
+        self.take()
+    }
+
+    fn take(&mut self) -> Option<(String, u64)> {
+        if self.pending.trim().is_empty() {
+            // Blank lines still count for positions: they go with the next fragment.
+            return None;
+        }
+        Some((std::mem::take(&mut self.pending), self.start_line))
+    }
+}
+
+/// True when `text` ends after a `<` that no `>` closes (a tag or comment that goes on).
+fn ends_inside_tag(text: &str) -> bool {
+    match (text.rfind('<'), text.rfind('>')) {
+        (Some(open), Some(close)) => open > close,
+        (Some(_), None) => true,
+        _ => false,
+    }
+}
+
+/// A `--stream-trace` line.
+#[derive(serde::Serialize)]
+#[serde(tag = "event", rename_all = "lowercase")]
+enum TraceEvent<'a> {
+    Viseme {
+        syllable: &'a str,
+        viseme: &'a str,
+        t_on: f64,
+        t_off: f64,
+    },
+    Rest {
+        from: f64,
+        to: f64,
+    },
+}
+
+/// What `fap-gen --stream` was asked to do.
+#[derive(Clone, Copy, Debug)]
+pub struct StreamArgs {
+    /// The live session.
+    pub live: LiveOptions,
+    /// The output form.
+    pub format: LiveFormat,
+    /// The input's encoding (UTF-8 or GB18030; `auto` is UTF-8).
+    pub encoding: TextEncoding,
+    /// No warnings on standard error.
+    pub quiet: bool,
+}
+
+/// Runs a stream from `input` to `output`; returns the exit status (1 when a fragment was
+/// rejected, after the whole input).
+///
+/// # Errors
+/// The output cannot be written (a closed pipe is reported as such, for exit 0), or
+/// generation failed.
+pub fn run(
+    model: Model,
+    args: StreamArgs,
+    input: Box<dyn BufRead + Send>,
+    output: &mut dyn Write,
+) -> Result<u8, Failure> {
+    if matches!(args.encoding, TextEncoding::Utf16Le | TextEncoding::Utf16Be) {
+        return Err(Failure::io(
+            "--stream reads UTF-8 or GB18030 lines; convert UTF-16 first (iconv -f UTF-16 -t UTF-8)",
+        ));
+    }
+    let fps = args.live.generation.fps;
+    let (text, events) = live::spawn(model, args.live).map_err(Failure::io)?;
+    let reader = std::thread::Builder::new()
+        .name("fap-gen-stdin".into())
+        .spawn(move || read_fragments(input, args.encoding, &text))
+        .map_err(|e| Failure::io(format!("cannot start the input reader: {e}")))?;
+    let mut writer = LiveWriter::new(output, args.format, fps);
+    let mut rejected = 0usize;
+    let write_error = |e: io::Error| {
+        Failure::Io(anyhow::Error::from(e).context("cannot write to standard output"))
+    };
+    let mut events = events;
+    while let Some(first) = events.next() {
+        let mut event = Some(first);
+        // Write what is there, then flush once.
+        while let Some(e) = event {
+            match e {
+                Event::Frame(f) => writer.write_frame(&f).map_err(write_error)?,
+                Event::Viseme {
+                    syllable,
+                    viseme,
+                    t_on,
+                    t_off,
+                } => writer
+                    .write_event(&TraceEvent::Viseme {
+                        syllable: &syllable,
+                        viseme: &viseme,
+                        t_on,
+                        t_off,
+                    })
+                    .map_err(write_error)?,
+                Event::Rest { from_s, to_s } => writer
+                    .write_event(&TraceEvent::Rest {
+                        from: from_s,
+                        to: to_s,
+                    })
+                    .map_err(write_error)?,
+                Event::Warning(w) => {
+                    if !args.quiet {
+                        eprintln!("fap-gen: <stdin>:{}: warning: {}", w.pos, w.message);
+                    }
+                }
+                Event::Rejected(e) => {
+                    rejected += 1;
+                    eprintln!("fap-gen: <stdin>:{e} (this text was skipped)");
+                }
+            }
+            event = events.try_next();
+        }
+        writer.flush().map_err(write_error)?;
+    }
+    let input_result = reader
+        .join()
+        .map_err(|_| Failure::io("the input reader failed"))?;
+    events
+        .finish()
+        .map_err(|e| Failure::invalid(format!("<stdin>: {e}")))?;
+    let (bad_lines, read_error) = input_result;
+    if let Some(e) = read_error {
+        return Err(Failure::Io(
+            anyhow::Error::from(e).context("cannot read standard input"),
+        ));
+    }
+    Ok(if rejected + bad_lines > 0 {
+        exit::INVALID
+    } else {
+        exit::OK
+    })
+}
+
+/// Reads lines, cuts them into fragments and sends them; returns the number of lines that
+/// could not be decoded (each reported) and a read error, if reading failed.
+fn read_fragments(
+    mut input: Box<dyn BufRead + Send>,
+    encoding: TextEncoding,
+    text: &live::TextSender,
+) -> (usize, Option<io::Error>) {
+    let mut splitter = Splitter::new();
+    let mut buf = Vec::new();
+    let mut number = 0u64;
+    let mut bad = 0usize;
+    loop {
+        buf.clear();
+        let n = match io::Read::take(&mut input, MAX_LINE_BYTES as u64 + 1)
+            .read_until(b'\n', &mut buf)
+        {
+            Ok(n) => n,
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+            Err(e) => return (bad, Some(e)),
+        };
+        if n == 0 {
+            break;
+        }
+        number += 1;
+        if buf.len() > MAX_LINE_BYTES {
+            eprintln!(
+                "fap-gen: <stdin>:{number}:1: a line longer than {MAX_LINE_BYTES} bytes (skipped)"
+            );
+            bad += 1;
+            // Skip the rest of the line.
+            let mut rest = Vec::new();
+            if input.read_until(b'\n', &mut rest).is_err() {
+                break;
+            }
+            continue;
+        }
+        let line = match decode_line(&buf, encoding) {
+            Ok(l) => l,
+            Err(column) => {
+                eprintln!(
+                    "fap-gen: <stdin>:{number}:{column}: the line is not {} (skipped)",
+                    if encoding == TextEncoding::Gb18030 {
+                        "GB18030"
+                    } else {
+                        "UTF-8"
+                    }
+                );
+                bad += 1;
+                // Keep positions right for the lines after it.
+                "\n".to_owned()
+            }
+        };
+        if let Some((fragment, _)) = splitter.push_line(&line, number)
+            && text.send(fragment).is_err()
+        {
+            return (bad, None);
+        }
+    }
+    if let Some((fragment, _)) = splitter.finish() {
+        let _ = text.send(fragment);
+    }
+    (bad, None)
+}
+
+/// Decodes one line; on failure, the 1-based column where it stops being valid.
+fn decode_line(bytes: &[u8], encoding: TextEncoding) -> Result<String, u64> {
+    match encoding {
+        TextEncoding::Gb18030 => {
+            text_encoding::decode(bytes, TextEncoding::Gb18030).map_err(|e| u64::from(e.column))
+        }
+        _ => String::from_utf8(bytes.to_vec()).map_err(|e| {
+            let at = e.utf8_error().valid_up_to();
+            String::from_utf8_lossy(&bytes[..at]).chars().count() as u64 + 1
+        }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn split(text: &str) -> Vec<(String, u64)> {
+        let mut s = Splitter::new();
+        let mut out: Vec<(String, u64)> = text
+            .split_inclusive('\n')
+            .zip(1..)
+            .filter_map(|(l, n)| s.push_line(l, n))
+            .collect();
+        out.extend(s.finish());
+        out
+    }
+
+    #[test]
+    fn every_line_is_a_fragment_unless_a_tag_goes_on() {
+        let got =
+            split("你好。\n<expression type=\"joy\">\n再见\n<expression\n type=\"sad\">难过\n\n好");
+        let texts: Vec<&str> = got.iter().map(|(t, _)| t.as_str()).collect();
+        assert_eq!(
+            texts,
+            [
+                "你好。\n",
+                "<expression type=\"joy\">\n",
+                "再见\n",
+                "<expression\n type=\"sad\">难过\n",
+                "好"
+            ]
+        );
+        assert_eq!(got[3].1, 4);
+        assert_eq!(got[4].1, 7);
+    }
+
+    #[test]
+    fn a_blank_line_ends_an_unfinished_tag() {
+        let got = split("<expression\n\n你好\n");
+        assert_eq!(got[0].0, "<expression\n\n");
+        assert_eq!(got[1].0, "你好\n");
+    }
+}
