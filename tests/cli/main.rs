@@ -12,3 +12,4 @@ mod stream;
 mod util;
 mod validate;
 mod view;
+mod window;

@@ -92,7 +92,12 @@ fn check(text: &str, pinyin: bool) -> usize {
             );
             checked += 1;
         }
-        assert_eq!(f.low_level().count(), want.len(), "frame {}: the FAPs", f.number);
+        assert_eq!(
+            f.low_level().count(),
+            want.len(),
+            "frame {}: the FAPs",
+            f.number
+        );
     }
     checked
 }
@@ -111,14 +116,14 @@ fn the_figure_6_sentence_is_eq3() {
 #[test]
 fn a_long_random_sentence_is_eq3() {
     const SYLLABLES: [&str; 40] = [
-        "ba", "pa", "ma", "fa", "da", "ta", "na", "la", "ga", "ka", "ha", "ji", "qi", "xi",
-        "zhi", "chi", "shi", "ri", "zi", "ci", "si", "wo", "ni", "ta", "hao", "bu", "mei", "you",
-        "zai", "jian", "peng", "you", "gao", "xing", "er", "yu", "lü", "zhuang", "chuan", "shuo",
+        "ba", "pa", "ma", "fa", "da", "ta", "na", "la", "ga", "ka", "ha", "ji", "qi", "xi", "zhi",
+        "chi", "shi", "ri", "zi", "ci", "si", "wo", "ni", "ta", "hao", "bu", "mei", "you", "zai",
+        "jian", "peng", "you", "gao", "xing", "er", "yu", "lü", "zhuang", "chuan", "shuo",
     ];
     const EXPRESSIONS: [&str; 7] = [
         "neutral", "joy", "sadness", "anger", "fear", "disgust", "surprise",
     ];
-    let mut state: u64 = 0x5EED_0F_E93;
+    let mut state: u64 = 0x0005_EED0_FE93;
     let mut next = |n: u64| {
         state = state
             .wrapping_mul(6_364_136_223_846_793_005)

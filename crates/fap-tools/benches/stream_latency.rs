@@ -22,7 +22,10 @@ const SENTENCES: [&str; 4] = [
 
 fn main() {
     // `cargo bench` passes `--bench`; a filter that does not name this bench skips it.
-    let args: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
+    let args: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with("--"))
+        .collect();
     if !args.is_empty() && !args.iter().any(|a| "stream_latency".contains(a.as_str())) {
         return;
     }

@@ -11,6 +11,7 @@ pub mod encode;
 pub mod exit;
 pub mod font;
 pub mod input;
+pub mod live_input;
 pub mod manual;
 pub mod output;
 pub mod signals;
@@ -18,3 +19,5 @@ pub mod speech;
 pub mod stream;
 pub mod validate;
 pub mod view;
+#[cfg(feature = "window")]
+pub mod window;

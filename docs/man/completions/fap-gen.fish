@@ -10,9 +10,12 @@ complete -c fap-gen -l timing -d 'Syllable timing from a TTS: a Crystal TTVS syl
 complete -c fap-gen -l timing-format -d 'The timing file\'s format (default: from the extension, .tsv is TSV, else Crystal)' -r -f -a "crystal\t''
 tsv\t''"
 complete -c fap-gen -l encoding -d 'The text\'s encoding: auto (BOM, else UTF-8, else GB18030), utf-8, utf-16le, utf-16be, gb18030 (gbk)' -r
-complete -c fap-gen -l format -d 'Output form' -r -f -a "fap\t''
+complete -c fap-gen -l format -d 'Output form: fap, json or csv; with --stream, jsonl (the default there) or xface-frames' -r -f -a "fap\t''
 json\t''
-csv\t''"
+csv\t''
+jsonl\t'One JSON object per frame and line (--stream)'
+xface-frames\t'Headerless Xface mask/values line pairs (--stream)'"
+complete -c fap-gen -l lead -d 'With --realtime: text that arrives during a rest starts this long after the next frame to come (its anticipatory coarticulation before that frame is cut; from the model\'s lookahead up, nothing is cut)' -r
 complete -c fap-gen -l trace -d 'Also write the trace (segments, times, dominance parameters, additions) as JSON' -r -F
 complete -c fap-gen -l audio -d 'Also synthesize neutral Mandarin speech for the text with eSpeak NG (voice cmn-latn-pinyin) into this WAV (16-bit mono); the face is timed by the audio' -r -F
 complete -c fap-gen -l espeak -d 'The eSpeak NG program (default: `espeak-ng` on PATH)' -r -F
@@ -24,6 +27,9 @@ complete -c fap-gen -l print-model -d 'Print the built-in model and exit'
 complete -c fap-gen -l no-blink -d 'No random blinks'
 complete -c fap-gen -l head-motion -d 'Add subtle head motion (FAP 48-50)'
 complete -c fap-gen -l pinyin -d 'The text is tone-numbered pinyin (`ni3 hao3`)'
+complete -c fap-gen -l stream -d 'Read text from standard input as it arrives (a line, or an SSML fragment ended by a blank line; elements may stay open across lines) and write each frame to standard output as soon as it is final, flushed: jsonl or xface-frames'
+complete -c fap-gen -l realtime -d 'Pace the frames to the wall clock (frame n at start + n / fps); while no text comes, rest frames (the mouth at rest, blinks going on, the expression held)'
+complete -c fap-gen -l stream-trace -d 'With --stream (jsonl): also write each viseme as it is placed (`{"event":"viseme","syllable","viseme","t_on","t_off"}`) and each rest (`{"event":"rest","from","to"}`)'
 complete -c fap-gen -s q -l quiet -d 'No summary on standard error (a batch still ends with one if an input failed)'
 complete -c fap-gen -l print-man -d 'Print this program\'s man page (roff) and exit'
 complete -c fap-gen -s h -l help -d 'Print help (see more with \'--help\')'

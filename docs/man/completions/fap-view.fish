@@ -1,4 +1,5 @@
-complete -c fap-view -s o -l output -d 'The output file or folder' -r -F
+complete -c fap-view -s o -l output -d 'The output file or folder; without it, the stream plays in a window' -r -F
+complete -c fap-view -l live -d 'Record a live stream (jsonl or xface-frames, as `fap-gen --stream` writes it) into OUT as it arrives: .y4m, .mp4 (through ffmpeg), .gif or a folder of PNGs. The recording is complete when the stream ends' -r -F
 complete -c fap-view -l face -d 'A face definition (.fdp) with its meshes; default: the built-in face' -r -F
 complete -c fap-view -l export-face -d 'Write the built-in face as builtin.fdp + builtin.obj (+ .mtl, textures) into DIR' -r -F
 complete -c fap-view -l frame -d 'Render this frame (index in the stream, from 0)' -r
@@ -13,13 +14,14 @@ complete -c fap-view -l overlay -d 'Draw over the face (repeatable, or comma-sep
 zones\t'Influence zones (the vertices each feature point moves)'
 counter\t'Frame number and time code'"
 complete -c fap-view -l plot -d 'Plot these FAPs (numbers, comma-separated) over time instead of rendering' -r
-complete -c fap-view -l audio -d 'A WAV file muxed into .mp4 output' -r -F
+complete -c fap-view -l audio -d 'A WAV file muxed into .mp4 output, or played with the window (by ffplay)' -r -F
 complete -c fap-view -l background -d 'Background colour, as RRGGBB hex' -r
 complete -c fap-view -l deform -d 'What a FAP value means to the face: `standard` moves every feature point by exactly its value in FAPU on any face; `xface` plays the .fdp\'s weights as Xface 1.0 does (with its raised cosine on the lips too)' -r -f -a "standard\t'Every feature point moves by exactly its FAP\'s value in FAPU'
 xface\t'Xface 1.0\'s raw influence weights'"
 complete -c fap-view -l print-completions -d 'Print this program\'s completion script for SHELL and exit' -r -f -a "bash\t'GNU Bash (bash-completion)'
 zsh\t'Zsh (a `_program` file for a folder on `$fpath`)'
 fish\t'Fish'"
+complete -c fap-view -l loop -d 'In the window, start with loop on (`l` toggles it)'
 complete -c fap-view -l no-fill -d 'Do not fill missing left/right and inner/outer FAPs before deforming'
 complete -c fap-view -l xface-falloff -d 'Use Xface\'s raised cosine for the lip points too (instead of the paper\'s RBF)'
 complete -c fap-view -s q -l quiet -d 'No progress on standard error'

@@ -9,20 +9,27 @@ use clap::{CommandFactory as _, Parser, ValueEnum};
 use fap_face::deform::{DeformMode, DeformOptions, Falloff};
 use fap_face::{Face, LoadOptions};
 use fap_format::FapId;
+use fap_format::fap::live::Item;
 use fap_format::fap::{Frame, Stream};
 use fap_tools::cli::parse_frame_range;
 use fap_tools::encode::{self, Animation, Kind};
 use fap_tools::exit::Failure;
+use fap_tools::live_input::Opened;
 use fap_tools::manual::DocArgs;
 use fap_tools::output::{Output, write_atomic};
 use fap_tools::view::{self, Look, OverlayArg, Scene, ViewArg};
-use fap_tools::{convert, exit, input};
+use fap_tools::{convert, exit};
 
 /// Render a FAP stream on a face (the built-in one unless --face is given).
 ///
+/// Without -o, the stream plays in a window at its frame rate (keys: space pause, left and
+/// right step, Home restart, l loop, q or Esc quit). A live stream (`fap-gen --stream`,
+/// jsonl or xface-frames) is shown as it arrives, or recorded with --live.
+///
 /// OUT by extension: .png (one frame, or a sheet with --sheet), .gif and .apng (animation
-/// at the stream's frame rate), .y4m, .mp4 (through ffmpeg, with --audio muxed in), or a
-/// folder (numbered PNGs). With --plot, OUT is a PNG of the chosen FAPs over time.
+/// at the stream's frame rate), .y4m, .mp4 (through ffmpeg, with --audio muxed in), .obj
+/// (the frame's deformed meshes), or a folder (numbered PNGs). With --plot, OUT is a PNG of
+/// the chosen FAPs over time.
 #[derive(Parser, Debug)]
 #[command(name = "fap-view", version, after_help = exit::HELP)]
 struct Cli {
@@ -31,9 +38,19 @@ struct Cli {
     #[arg(value_name = "IN")]
     input: Option<PathBuf>,
 
-    /// The output file or folder.
+    /// The output file or folder; without it, the stream plays in a window.
     #[arg(short, long, value_name = "OUT")]
     output: Option<PathBuf>,
+
+    /// Record a live stream (jsonl or xface-frames, as `fap-gen --stream` writes it) into
+    /// OUT as it arrives: .y4m, .mp4 (through ffmpeg), .gif or a folder of PNGs. The
+    /// recording is complete when the stream ends.
+    #[arg(long, value_name = "OUT", conflicts_with_all = ["output", "plot", "sheet", "frame", "frames", "audio"])]
+    live: Option<PathBuf>,
+
+    /// In the window, start with loop on (`l` toggles it).
+    #[arg(long = "loop", conflicts_with_all = ["output", "live"])]
+    looping: bool,
 
     /// A face definition (.fdp) with its meshes; default: the built-in face.
     #[arg(long, value_name = "FDP")]
@@ -72,7 +89,7 @@ struct Cli {
     #[arg(long, value_delimiter = ',', value_name = "FAP,FAP,...")]
     plot: Vec<u8>,
 
-    /// A WAV file muxed into .mp4 output.
+    /// A WAV file muxed into .mp4 output, or played with the window (by ffplay).
     #[arg(long, value_name = "WAV")]
     audio: Option<PathBuf>,
 
@@ -517,6 +534,42 @@ fn animate(
     }
 }
 
+/// The face with the deformation `--deform` and `--xface-falloff` choose.
+fn make_scene(cli: &Cli) -> Result<Scene, Failure> {
+    // Xface's player uses its raised cosine everywhere: `--deform xface` is that player.
+    let falloff = if cli.xface_falloff || cli.deform == DeformArg::Xface {
+        Falloff::Xface
+    } else {
+        Falloff::Paper
+    };
+    let opts = DeformOptions::default()
+        .falloff(falloff)
+        .mode(cli.deform.into());
+    Scene::new(load_face(cli)?, opts).map_err(Failure::Invalid)
+}
+
+fn make_look(cli: &Cli, (width, height): (u32, u32)) -> Look {
+    Look {
+        width,
+        height,
+        view: cli.view,
+        overlays: cli.overlay.clone(),
+        background: cli.background,
+        fill: !cli.no_fill,
+    }
+}
+
+fn check_fps(name: &str, fps: f64) -> Result<(), Failure> {
+    if fps.is_finite() && (encode::MIN_FPS..=encode::MAX_FPS).contains(&fps) {
+        return Ok(());
+    }
+    Err(Failure::invalid(format!(
+        "{name}: the frame rate {fps} cannot be played or encoded; it must be from {} to {} frames a second (fap-convert --fps changes it)",
+        encode::MIN_FPS,
+        encode::MAX_FPS
+    )))
+}
+
 fn run(cli: &Cli) -> Result<(), Failure> {
     if let Some(dir) = &cli.export_face {
         export(dir)?;
@@ -529,29 +582,57 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             "give a FAP stream to render (or --export-face DIR)",
         ));
     };
-    let Some(out) = &cli.output else {
-        return Err(Failure::io(
-            "give -o OUT (.png, .gif, .apng, .y4m, .mp4, .obj or a folder)",
-        ));
-    };
-    if out.as_os_str() == "-" {
+    if cli.output.as_ref().is_some_and(|o| o.as_os_str() == "-") {
         return Err(Failure::io(
             "fap-view writes files: give -o a path, not `-`",
         ));
     }
-    let (name, bytes) = input::read_all(input_path, MAX_INPUT_BYTES).map_err(Failure::Io)?;
-    let stream: Stream = convert::read_input_at(input_path, &bytes, None).map_err(|e| {
-        let io = e
-            .downcast_ref::<convert::FbaInputError>()
-            .is_some_and(convert::FbaInputError::is_io);
-        if io {
-            Failure::io(format!("{name}:{e}"))
-        } else {
-            Failure::invalid(format!("{name}:{e}"))
+    match fap_tools::live_input::open(input_path, MAX_INPUT_BYTES).map_err(Failure::Io)? {
+        Opened::Live { name, reader } => {
+            if cli.output.is_some() || !cli.plot.is_empty() || cli.sheet.is_some() {
+                return Err(Failure::io(format!(
+                    "{name} is a live stream ({}): record it with --live OUT, or leave out -o to watch it",
+                    reader.format().map_or("live", |f| f.name())
+                )));
+            }
+            if cli.frame.is_some() || cli.frames.is_some() {
+                return Err(Failure::io(format!(
+                    "{name} is a live stream: --frame and --frames choose frames of a whole stream"
+                )));
+            }
+            match &cli.live {
+                Some(out) => record_live(cli, &name, reader, out),
+                None => watch_live(cli, &name, reader),
+            }
         }
-    })?;
+        Opened::Whole { name, bytes } => {
+            if cli.live.is_some() {
+                return Err(Failure::io(format!(
+                    "--live records a live stream (fap-gen --stream); {name} is a whole stream: give -o OUT"
+                )));
+            }
+            let stream = convert::read_input_at(input_path, &bytes, None).map_err(|e| {
+                let io = e
+                    .downcast_ref::<convert::FbaInputError>()
+                    .is_some_and(convert::FbaInputError::is_io);
+                if io {
+                    Failure::io(format!("{name}:{e}"))
+                } else {
+                    Failure::invalid(format!("{name}:{e}"))
+                }
+            })?;
+            match &cli.output {
+                Some(out) => render_to(cli, &name, &stream, out),
+                None => watch(cli, &name, &stream),
+            }
+        }
+    }
+}
+
+/// Renders a whole stream into `out`.
+fn render_to(cli: &Cli, name: &str, stream: &Stream, out: &Path) -> Result<(), Failure> {
     let fps = stream.header.fps;
-    let (first, frames) = chosen_frames(cli, &stream, &name)?;
+    let (first, frames) = chosen_frames(cli, stream, name)?;
     let time = |k: usize| (f64::from(first) + k as f64) / fps;
     if !cli.plot.is_empty() {
         return plot(cli, frames, fps, out);
@@ -567,44 +648,212 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     if let Some(a) = &cli.audio {
         check_audio(a, frames.len() as f64 / fps, fps, cli.quiet)?;
     }
-    // Xface's player uses its raised cosine everywhere: `--deform xface` is that player.
-    let falloff = if cli.xface_falloff || cli.deform == DeformArg::Xface {
-        Falloff::Xface
-    } else {
-        Falloff::Paper
-    };
-    let opts = DeformOptions::default()
-        .falloff(falloff)
-        .mode(cli.deform.into());
-    let mut scene = Scene::new(load_face(cli)?, opts).map_err(Failure::Invalid)?;
-    let look = Look {
-        width,
-        height,
-        view: cli.view,
-        overlays: cli.overlay.clone(),
-        background: cli.background,
-        fill: !cli.no_fill,
-    };
+    let mut scene = make_scene(cli)?;
+    let look = make_look(cli, (width, height));
     if kind == Kind::Png {
         still(cli, &mut scene, &look, frames, time, out)?;
     } else if kind == Kind::Obj {
         pose(&mut scene, &frames[0], look.fill, out)?;
     } else {
-        if !(fps.is_finite() && (encode::MIN_FPS..=encode::MAX_FPS).contains(&fps)) {
-            return Err(Failure::invalid(format!(
-                "{name}: the frame rate {fps} cannot be played or encoded; it must be from {} to {} frames a second (fap-convert --fps changes it)",
-                encode::MIN_FPS,
-                encode::MAX_FPS
-            )));
-        }
+        check_fps(name, fps)?;
         animate(cli, &mut scene, &look, (kind, fps), frames, time, out)?;
     }
+    note_bad_vertices(cli, &scene);
+    Ok(())
+}
+
+fn note_bad_vertices(cli: &Cli, scene: &Scene) {
     if scene.bad_vertices > 0 && !cli.quiet {
         eprintln!(
             "fap-view: note: {} vertex positions were not finite and were drawn at rest",
             scene.bad_vertices
         );
     }
+}
+
+/// Plays a whole stream in a window.
+#[cfg(feature = "window")]
+fn watch(cli: &Cli, name: &str, stream: &Stream) -> Result<(), Failure> {
+    use fap_tools::window::{self, Clip, Sound, Window};
+    if !cli.plot.is_empty() || cli.sheet.is_some() {
+        return Err(Failure::io(
+            "--plot and --sheet make a picture: give -o OUT.png",
+        ));
+    }
+    let fps = stream.header.fps;
+    let (first, frames) = chosen_frames(cli, stream, name)?;
+    check_fps(name, fps)?;
+    if let Some(a) = &cli.audio {
+        check_audio(a, frames.len() as f64 / fps, fps, cli.quiet)?;
+    }
+    let mut scene = make_scene(cli)?;
+    let size = cli.size.unwrap_or((512, 512));
+    let mut win = Window::open(&format!("fap-view: {name}"), size).map_err(Failure::io)?;
+    let clip = Clip {
+        frames,
+        fps,
+        name,
+        first,
+    };
+    let sound = cli.audio.as_deref().map(|a| Sound::new(a, cli.quiet));
+    let mut look = make_look(cli, size);
+    window::play(&mut win, &clip, sound, cli.looping, |k, (w, h)| {
+        look.width = w;
+        look.height = h;
+        scene.render(&frames[k], (f64::from(first) + k as f64) / fps, &look)
+    })
+    .map_err(Failure::Io)?;
+    note_bad_vertices(cli, &scene);
+    Ok(())
+}
+
+/// Shows a live stream in a window as it arrives.
+#[cfg(feature = "window")]
+fn watch_live(
+    cli: &Cli,
+    name: &str,
+    reader: fap_format::fap::live::LiveReader<fap_tools::live_input::SendRead>,
+) -> Result<(), Failure> {
+    use fap_tools::window::{self, LiveMsg, Window};
+    let mut scene = make_scene(cli)?;
+    let size = cli.size.unwrap_or((512, 512));
+    let mut win = Window::open(&format!("fap-view: {name} (live)"), size).map_err(Failure::io)?;
+    let (tx, rx) = std::sync::mpsc::channel();
+    let shown = name.to_owned();
+    std::thread::spawn(move || {
+        let mut reader = reader;
+        while let Some(item) = reader.next() {
+            let msg = match item {
+                Ok(Item::Frame(f)) => LiveMsg::Frame(f, reader.fps().unwrap_or(25.0)),
+                Ok(Item::Event(_)) => continue,
+                Err(e) => LiveMsg::Error(format!("{shown}:{e}")),
+            };
+            let stop = matches!(msg, LiveMsg::Error(_));
+            if tx.send(msg).is_err() || stop {
+                return;
+            }
+        }
+        let _ = tx.send(LiveMsg::End);
+    });
+    let mut look = make_look(cli, size);
+    let error = window::play_live(&mut win, name, &rx, |f, t, (w, h)| {
+        look.width = w;
+        look.height = h;
+        scene.render(f, t, &look)
+    })
+    .map_err(Failure::Io)?;
+    note_bad_vertices(cli, &scene);
+    match error {
+        Some(e) => Err(Failure::invalid(e)),
+        None => Ok(()),
+    }
+}
+
+#[cfg(not(feature = "window"))]
+fn watch(_: &Cli, _: &str, _: &Stream) -> Result<(), Failure> {
+    Err(Failure::io(
+        "this fap-view was built without its window (feature `window`): give -o OUT",
+    ))
+}
+
+#[cfg(not(feature = "window"))]
+fn watch_live(
+    _: &Cli,
+    _: &str,
+    _: fap_format::fap::live::LiveReader<fap_tools::live_input::SendRead>,
+) -> Result<(), Failure> {
+    Err(Failure::io(
+        "this fap-view was built without its window (feature `window`): record with --live OUT",
+    ))
+}
+
+/// The next frame of a live stream (events skipped), or `None` at its end.
+fn next_live_frame(
+    reader: &mut fap_format::fap::live::LiveReader<fap_tools::live_input::SendRead>,
+    name: &str,
+) -> Result<Option<Frame>, Failure> {
+    for item in reader.by_ref() {
+        match item {
+            Ok(Item::Frame(f)) => return Ok(Some(f)),
+            Ok(Item::Event(_)) => {}
+            Err(fap_format::fap::live::LiveError::Io(io)) => {
+                return Err(Failure::io(format!("{name}: cannot read: {io}")));
+            }
+            Err(e) => return Err(Failure::invalid(format!("{name}:{e}"))),
+        }
+    }
+    Ok(None)
+}
+
+/// Records a live stream into `out` as it arrives (complete when the stream ends).
+fn record_live(
+    cli: &Cli,
+    name: &str,
+    mut reader: fap_format::fap::live::LiveReader<fap_tools::live_input::SendRead>,
+    out: &Path,
+) -> Result<(), Failure> {
+    let kind = Kind::of(out)
+        .filter(|k| matches!(k, Kind::Y4m | Kind::Mp4 | Kind::Gif | Kind::Dir))
+        .ok_or_else(|| {
+            Failure::io(format!(
+                "--live {}: a live recording is .y4m, .mp4, .gif or a folder",
+                out.display()
+            ))
+        })?;
+    let size = cli.size.unwrap_or((512, 512));
+    let mut scene = make_scene(cli)?;
+    let look = make_look(cli, size);
+    // The frame rate is known from the second jsonl frame (or at once for xface-frames).
+    let mut pending: Vec<Frame> = Vec::new();
+    let mut ended = false;
+    while pending.len() < 2 {
+        match next_live_frame(&mut reader, name)? {
+            Some(f) => pending.push(f),
+            None => {
+                ended = true;
+                break;
+            }
+        }
+    }
+    if pending.is_empty() {
+        return Err(Failure::invalid(format!(
+            "{name}: the live stream has no frames"
+        )));
+    }
+    let fps = reader
+        .fps()
+        .unwrap_or(fap_format::fap::live::XFACE_FRAMES_FPS);
+    check_fps(name, fps)?;
+    let mut file = match kind {
+        Kind::Gif | Kind::Y4m => Some(Output::create(Some(out)).map_err(Failure::Io)?),
+        _ => None,
+    };
+    let mut anim =
+        Animation::start(kind, size, fps, 0, out, file.as_mut(), None).map_err(Failure::Io)?;
+    let mut push = |f: &Frame, anim: &mut Animation<'_>| -> Result<(), Failure> {
+        scene
+            .render(f, f64::from(f.number) / fps, &look)
+            .and_then(|pm| anim.push(&pm))
+            .map_err(Failure::Io)
+    };
+    let mut result = pending.iter().try_for_each(|f| push(f, &mut anim));
+    if result.is_ok() && !ended {
+        result = (|| {
+            while let Some(f) = next_live_frame(&mut reader, name)? {
+                push(&f, &mut anim)?;
+            }
+            Ok(())
+        })();
+    }
+    if let Err(e) = result {
+        anim.abort();
+        return Err(e);
+    }
+    anim.finish().map_err(Failure::Io)?;
+    if let Some(f) = file {
+        f.commit().map_err(Failure::Io)?;
+    }
+    note_bad_vertices(cli, &scene);
     Ok(())
 }
 

@@ -1,0 +1,118 @@
+//! Opening a stream that may be live: a whole `.fap`/JSON/`.fba` stream, read at once, or a
+//! live jsonl or xface-frames stream (`fap-gen --stream`), read frame by frame as it
+//! arrives. The first line tells them apart.
+
+use std::io::{self, BufRead, BufReader, Read};
+use std::path::Path;
+
+use fap_format::fap::live::{LiveFormat, LiveReader};
+
+/// The longest first line looked at, bytes.
+const MAX_FIRST_LINE: u64 = 1 << 20;
+
+/// A readable stream that can go to another thread.
+pub type SendRead = Box<dyn BufRead + Send>;
+
+/// An opened stream.
+pub enum Opened {
+    /// A live stream, to read frame by frame.
+    Live {
+        /// The input's name (`<stdin>` for `-`).
+        name: String,
+        /// Its reader.
+        reader: LiveReader<SendRead>,
+    },
+    /// A whole stream, read into memory.
+    Whole {
+        /// The input's name.
+        name: String,
+        /// Its bytes.
+        bytes: Vec<u8>,
+    },
+}
+
+/// The live form a stream's first line shows, if it is one: a JSON object whose first
+/// key is not `header` (jsonl), or 68 tokens that are each 0 or 1 (xface-frames).
+pub fn live_format_of(first_line: &[u8]) -> Option<LiveFormat> {
+    let text = std::str::from_utf8(first_line).ok()?.trim();
+    if let Some(rest) = text.strip_prefix('{') {
+        let rest = rest.trim_start();
+        return (!rest.starts_with("\"header\"")).then_some(LiveFormat::Jsonl);
+    }
+    let tokens: Vec<&str> = text.split_whitespace().collect();
+    (tokens.len() == fap_format::FapId::COUNT && tokens.iter().all(|t| *t == "0" || *t == "1"))
+        .then_some(LiveFormat::XfaceFrames)
+}
+
+/// Opens `path` (`-` for standard input) and decides from its first line whether it is
+/// live; a whole stream is read up to `max` bytes.
+///
+/// # Errors
+/// The input cannot be opened or read, or is larger than `max`; the message names it.
+pub fn open(path: &Path, max: u64) -> anyhow::Result<Opened> {
+    let (name, mut reader): (String, SendRead) = if path.as_os_str() == "-" {
+        (
+            "<stdin>".to_owned(),
+            Box::new(BufReader::with_capacity(64 * 1024, io::stdin())),
+        )
+    } else {
+        let file = std::fs::File::open(path)
+            .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", path.display()))?;
+        if file.metadata().is_ok_and(|m| m.is_dir()) {
+            anyhow::bail!("{}: cannot read: is a directory", path.display());
+        }
+        (
+            path.display().to_string(),
+            Box::new(BufReader::with_capacity(64 * 1024, file)),
+        )
+    };
+    let cannot = |e: io::Error| anyhow::anyhow!("{name}: cannot read: {e}");
+    let mut first = Vec::new();
+    (&mut reader)
+        .take(MAX_FIRST_LINE)
+        .read_until(b'\n', &mut first)
+        .map_err(cannot)?;
+    let format = live_format_of(&first);
+    let chained: SendRead = Box::new(BufReader::new(io::Cursor::new(first).chain(reader)));
+    match format {
+        Some(f) => Ok(Opened::Live {
+            name,
+            reader: LiveReader::with_format(chained, f),
+        }),
+        None => {
+            let mut bytes = Vec::new();
+            chained
+                .take(max + 1)
+                .read_to_end(&mut bytes)
+                .map_err(cannot)?;
+            if bytes.len() as u64 > max {
+                anyhow::bail!(
+                    "{name}: cannot read: larger than the {max}-byte limit for this input"
+                );
+            }
+            Ok(Opened::Whole { name, bytes })
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn live_forms_are_told_from_whole_streams() {
+        assert_eq!(
+            live_format_of(b"{\"frame\":0,\"t\":0,\"faps\":{}}\n"),
+            Some(LiveFormat::Jsonl)
+        );
+        assert_eq!(live_format_of(b"{ \"header\": {}}\n"), None);
+        let mask = vec!["0"; 68].join(" ");
+        assert_eq!(
+            live_format_of(mask.as_bytes()),
+            Some(LiveFormat::XfaceFrames)
+        );
+        assert_eq!(live_format_of(b"2.1 name 25 10\n"), None);
+        assert_eq!(live_format_of(b"\xff\xfe"), None);
+        assert_eq!(live_format_of(b""), None);
+    }
+}

@@ -1,0 +1,374 @@
+//! `fap-view`'s window, under a virtual X display (Debian's `xvfb`), with screenshots
+//! (`xwd`, from `x11-apps`) and key presses (`xdotool`). Skipped with a note when those
+//! programs are missing, except under CI (`CI=true`), where that is a failure.
+
+use std::io::{BufRead, BufReader, Write};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use crate::util::{bin, root, run};
+
+/// A whole stream from the fixtures.
+const FIXTURE: &str = "fixtures/fap/xface_001.fap";
+
+/// A virtual X display, ended when dropped.
+struct Xvfb {
+    child: Child,
+    display: String,
+}
+
+impl Drop for Xvfb {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn have(program: &str) -> bool {
+    Command::new("sh")
+        .args(["-c", &format!("command -v {program}")])
+        .stdout(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success())
+}
+
+/// Starts Xvfb on a free display, or says why not.
+fn xvfb() -> Option<Xvfb> {
+    let missing: Vec<&str> = ["Xvfb", "xdotool", "xwd"]
+        .into_iter()
+        .filter(|p| !have(p))
+        .collect();
+    if !missing.is_empty() {
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "CI=true but {missing:?} are missing (.ci/run installs xvfb, xdotool, x11-apps)"
+        );
+        eprintln!(
+            "note: window tests skipped: {missing:?} not found (Debian: xvfb xdotool x11-apps)"
+        );
+        return None;
+    }
+    // Xvfb picks a free display and writes its number on standard output.
+    let mut child = Command::new("Xvfb")
+        .args([
+            "-displayfd",
+            "1",
+            "-screen",
+            "0",
+            "800x600x24",
+            "-nolisten",
+            "tcp",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("Xvfb starts");
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().expect("stdout"))
+        .read_line(&mut line)
+        .expect("Xvfb names its display");
+    let display = format!(":{}", line.trim());
+    Some(Xvfb { child, display })
+}
+
+/// The root window as RGB pixels (an XWD dump, 32 bits a pixel, as Xvfb at depth 24 gives).
+fn screenshot(display: &str) -> (u32, u32, Vec<[u8; 3]>) {
+    let out = Command::new("xwd")
+        .args(["-root", "-silent", "-display", display])
+        .output()
+        .expect("xwd runs");
+    assert!(
+        out.status.success(),
+        "xwd: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let d = out.stdout;
+    let word = |k: usize| u32::from_be_bytes([d[4 * k], d[4 * k + 1], d[4 * k + 2], d[4 * k + 3]]);
+    let (header, width, height) = (word(0) as usize, word(4), word(5));
+    let (lsb_first, bits, line, colours) =
+        (word(7) == 0, word(11), word(12) as usize, word(19) as usize);
+    assert_eq!(bits, 32, "XWD bits per pixel");
+    let start = header + colours * 12;
+    let mut pixels = Vec::with_capacity((width * height) as usize);
+    for y in 0..height as usize {
+        for x in 0..width as usize {
+            let p = &d[start + y * line + 4 * x..start + y * line + 4 * x + 4];
+            let v = if lsb_first {
+                u32::from_le_bytes([p[0], p[1], p[2], p[3]])
+            } else {
+                u32::from_be_bytes([p[0], p[1], p[2], p[3]])
+            };
+            pixels.push([(v >> 16) as u8, (v >> 8) as u8, v as u8]);
+        }
+    }
+    (width, height, pixels)
+}
+
+/// Pixels that are neither the empty screen (black) nor fap-view's background.
+fn face_pixels(shot: &[[u8; 3]]) -> usize {
+    shot.iter()
+        .filter(|p| **p != [0, 0, 0] && **p != [0x28, 0x2c, 0x34])
+        .count()
+}
+
+fn xdotool(display: &str, args: &[&str]) -> String {
+    let out = Command::new("xdotool")
+        .args(args)
+        .env("DISPLAY", display)
+        .output()
+        .expect("xdotool runs");
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// Waits for a fap-view window; returns its id.
+fn wait_window(display: &str, viewer: &mut Child) -> String {
+    let start = Instant::now();
+    loop {
+        let ids = xdotool(display, &["search", "--name", "fap-view"]);
+        if let Some(id) = ids.lines().next() {
+            return id.to_owned();
+        }
+        if let Ok(Some(status)) = viewer.try_wait() {
+            panic!("fap-view ended before its window opened: {status}");
+        }
+        assert!(start.elapsed() < Duration::from_secs(20), "no window");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// Sends `q` to the window and waits for fap-view to end; returns its exit code.
+fn quit(display: &str, id: &str, viewer: &mut Child) -> i32 {
+    xdotool(display, &["windowfocus", id]);
+    std::thread::sleep(Duration::from_millis(100));
+    xdotool(display, &["key", "q"]);
+    let start = Instant::now();
+    loop {
+        if let Some(s) = viewer.try_wait().expect("wait") {
+            return s.code().unwrap_or(-1);
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(10),
+            "fap-view did not quit on q"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// Two screenshots some time apart, once the window shows the face.
+fn two_moments(display: &str) -> (usize, usize, usize) {
+    let start = Instant::now();
+    let (_, _, first) = loop {
+        let shot = screenshot(display);
+        if face_pixels(&shot.2) > 20_000 || start.elapsed() > Duration::from_secs(10) {
+            break shot;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    std::thread::sleep(Duration::from_millis(700));
+    let (_, _, second) = screenshot(display);
+    let changed = first.iter().zip(&second).filter(|(a, b)| a != b).count();
+    (face_pixels(&first), face_pixels(&second), changed)
+}
+
+#[test]
+fn a_stream_plays_in_a_window_and_q_quits() {
+    let Some(x) = xvfb() else { return };
+    let dir = tempfile::tempdir().expect("temp dir");
+    let stream = dir.path().join("talk.fap");
+    let r = run(
+        "fap-gen",
+        &[
+            "--text",
+            "<expression type=\"surprise\">好久没有见到你了，真是太高兴了，我们一起去吃饭吧。</expression>",
+            "-o",
+            stream.to_str().expect("utf-8 path"),
+            "-q",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let mut viewer = Command::new(bin("fap-view"))
+        .arg(&stream)
+        .env("DISPLAY", &x.display)
+        .env_remove("WAYLAND_DISPLAY")
+        .current_dir(root())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("fap-view starts");
+    let id = wait_window(&x.display, &mut viewer);
+    let (face1, face2, changed) = two_moments(&x.display);
+    let title = xdotool(&x.display, &["getwindowname", &id]);
+    assert!(title.contains("talk.fap - frame "), "title {title:?}");
+    assert!(
+        face1 > 20_000 && face2 > 20_000,
+        "the face is drawn: {face1}, {face2} pixels"
+    );
+    assert!(changed > 200, "the picture moves: {changed} pixels changed");
+
+    // Keys: space pauses, → steps, Home restarts, l loops.
+    let key = |k: &str| {
+        xdotool(&x.display, &["windowfocus", &id]);
+        xdotool(&x.display, &["key", k]);
+        std::thread::sleep(Duration::from_millis(300));
+        xdotool(&x.display, &["getwindowname", &id])
+    };
+    let frame_of = |title: &str| -> u32 {
+        let after = title
+            .split(" - frame ")
+            .nth(1)
+            .expect("a frame in the title");
+        after
+            .split('/')
+            .next()
+            .expect("number")
+            .trim()
+            .parse()
+            .expect("a frame number")
+    };
+    let paused = key("space");
+    assert!(paused.contains("paused"), "{paused:?}");
+    let still = xdotool(&x.display, &["getwindowname", &id]);
+    assert_eq!(frame_of(&still), frame_of(&paused), "paused means still");
+    let stepped = key("Right");
+    assert_eq!(frame_of(&stepped), frame_of(&paused) + 1, "{stepped:?}");
+    let back = key("Left");
+    assert_eq!(frame_of(&back), frame_of(&paused), "{back:?}");
+    let home = key("Home");
+    assert_eq!(frame_of(&home), 0, "{home:?}");
+    assert!(key("l").contains("loop"));
+    // A smaller window is drawn at its new size.
+    xdotool(&x.display, &["windowsize", &id, "200", "200"]);
+    std::thread::sleep(Duration::from_millis(500));
+    let (_, _, small) = screenshot(&x.display);
+    let small = face_pixels(&small);
+    assert!(
+        small < face1 / 2 && small > 2_000,
+        "{small} face pixels at 200x200, {face1} before"
+    );
+    assert_eq!(quit(&x.display, &id, &mut viewer), 0);
+}
+
+#[test]
+fn a_live_stream_shows_as_it_arrives() {
+    let Some(x) = xvfb() else { return };
+    let mut generator = Command::new(bin("fap-gen"))
+        .args(["--stream", "--realtime"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("fap-gen starts");
+    let gen_out = generator.stdout.take().expect("stdout");
+    let mut viewer = Command::new(bin("fap-view"))
+        .arg("-")
+        .env("DISPLAY", &x.display)
+        .env_remove("WAYLAND_DISPLAY")
+        .stdin(Stdio::from(gen_out))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("fap-view starts");
+    let mut text = generator.stdin.take().expect("stdin");
+    text.write_all("好久没有见到你了，真是太高兴了，我们一起去公园散步吧。\n".as_bytes())
+        .expect("write");
+    text.flush().expect("flush");
+    let id = wait_window(&x.display, &mut viewer);
+    let (face1, _, changed) = two_moments(&x.display);
+    assert!(face1 > 20_000, "the face is drawn: {face1} pixels");
+    assert!(changed > 200, "the picture moves: {changed} pixels changed");
+    let title = xdotool(&x.display, &["getwindowname", &id]);
+    assert!(title.contains("(live) - frame "), "title {title:?}");
+    assert_eq!(quit(&x.display, &id, &mut viewer), 0);
+    drop(text);
+    let _ = generator.kill();
+    let _ = generator.wait();
+}
+
+#[test]
+fn without_a_display_the_viewer_says_so() {
+    let stream = FIXTURE;
+    assert!(root().join(stream).exists());
+    let out = Command::new(bin("fap-view"))
+        .arg(stream)
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .current_dir(root())
+        .output()
+        .expect("fap-view runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("no display") && stderr.contains("-o OUT"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_live_stream_is_recorded_as_it_comes() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let y4m = dir.path().join("live.y4m");
+    let text = "你好。\n<expression type=\"joy\">\n今天天气很好。\n</expression>\n";
+    let stream = run("fap-gen", &["--stream"], Some(text.as_bytes()));
+    assert_eq!(stream.code, 0, "{}", stream.stderr);
+    let frames = stream.stdout.lines().count();
+    let r = run(
+        "fap-view",
+        &[
+            "-",
+            "--live",
+            y4m.to_str().expect("utf-8"),
+            "--size",
+            "64x64",
+        ],
+        Some(stream.stdout.as_bytes()),
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let bytes = std::fs::read(&y4m).expect("y4m");
+    let header =
+        String::from_utf8_lossy(&bytes[..bytes.iter().position(|&b| b == b'\n').expect("header")])
+            .into_owned();
+    assert!(header.contains("W64 H64 F25:1"), "{header}");
+    let recorded = bytes.windows(6).filter(|w| w == b"FRAME\n").count();
+    assert_eq!(recorded, frames);
+    // The xface-frames form too, and the wrong uses are refused.
+    let xf = run(
+        "fap-gen",
+        &["--stream", "--format", "xface-frames"],
+        Some(text.as_bytes()),
+    );
+    let r = run(
+        "fap-view",
+        &[
+            "-",
+            "--live",
+            y4m.to_str().expect("utf-8"),
+            "--size",
+            "64x64",
+        ],
+        Some(xf.stdout.as_bytes()),
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    for (args, input, message) in [
+        (
+            vec!["-", "-o", "x.png"],
+            stream.stdout.as_bytes(),
+            "record it with --live",
+        ),
+        (
+            vec!["-", "--live", "x.apng"],
+            stream.stdout.as_bytes(),
+            ".y4m, .mp4, .gif or a folder",
+        ),
+        (vec![FIXTURE, "--live", "x.y4m"], &b""[..], "whole stream"),
+        (
+            vec!["-", "--live", "x.y4m"],
+            &b"{\"frame\":0,\"faps\":{\"1\":2}}\n"[..],
+            "<stdin>:1:1",
+        ),
+    ] {
+        let r = run("fap-view", &args, Some(input));
+        assert_ne!(r.code, 0, "{args:?}");
+        assert!(r.stderr.contains(message), "{args:?}: {}", r.stderr);
+    }
+}
