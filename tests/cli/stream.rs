@@ -113,8 +113,19 @@ const SECOND: &str = "我们去公园吧。";
 
 #[test]
 fn frames_come_as_the_text_does_and_equal_batch_generation() {
+    check_live_against_batch(&[]);
+    // A lead of the model's lookahead (1.84 s) or more cuts nothing: exactly batch.
+    check_live_against_batch(&["--lead", "2"]);
+}
+
+/// Feeds two sentences with a pause between through a pipe, in real time with `extra`
+/// flags; checks what came when, and the frames against batch generation.
+fn check_live_against_batch(extra: &[&str]) {
+    let exact = !extra.is_empty();
     let first_alone = batch_frames(FIRST).len();
-    let mut live = Live::start(&["--realtime", "--stream-trace"]);
+    let mut args = vec!["--realtime", "--stream-trace"];
+    args.extend_from_slice(extra);
+    let mut live = Live::start(&args);
     live.write(&format!("{FIRST}\n"));
     // The first sentence's frames, and some rest after them, come before the second
     // sentence is written.
@@ -180,8 +191,12 @@ fn frames_come_as_the_text_does_and_equal_batch_generation() {
     .lookahead_s();
     for (a, b) in frames.iter().zip(&batch) {
         let t = f64::from(a.number) / 25.0;
-        let near = onsets.iter().any(|&o| t > o - lookahead - 0.2 && t < o);
-        assert!(a == b || near, "frame {} at {t} s differs", a.number);
+        let near = !exact && onsets.iter().any(|&o| t > o - lookahead - 0.2 && t < o);
+        assert!(
+            a == b || near,
+            "{extra:?}: frame {} at {t} s differs",
+            a.number
+        );
     }
 }
 
