@@ -33,6 +33,9 @@ pub struct ModelError {
     pub column: Option<u32>,
     /// What is wrong.
     pub message: String,
+    /// The dotted key path of the value at fault (`viseme.o.theta_minus`), placed by
+    /// [`Model::parse`].
+    path: String,
 }
 
 impl ModelError {
@@ -41,8 +44,48 @@ impl ModelError {
             line: None,
             column: None,
             message: message.into(),
+            path: String::new(),
         }
     }
+
+    /// An error about the value at the dotted key `path`.
+    fn at(path: impl Into<String>, message: impl Into<String>) -> ModelError {
+        ModelError {
+            path: path.into(),
+            ..ModelError::plain(message)
+        }
+    }
+}
+
+/// The line and column (1-based) of byte `offset` of `text`.
+fn line_column(text: &str, offset: usize) -> (u32, u32) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() as u32 + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) as u32 + 1;
+    (line, column)
+}
+
+/// Where the dotted key `path` is written in `text`: its value, or the deepest part of the
+/// path that is there (the table a missing key belongs in).
+fn locate(text: &str, path: &str) -> Option<(u32, u32)> {
+    use toml::de::{DeTable, DeValue};
+    let root = DeTable::parse(text).ok()?;
+    let mut table = root.get_ref();
+    let mut found: Option<usize> = None;
+    for part in path.split('.') {
+        let (key, value) = table.iter().find(|(k, _)| k.get_ref().as_ref() == part)?;
+        // A table opened by a `[header]` has the header's span; a value its own.
+        found = Some(if value.span().start < value.span().end {
+            value.span().start
+        } else {
+            key.span().start
+        });
+        match value.get_ref() {
+            DeValue::Table(t) => table = t,
+            _ => break,
+        }
+    }
+    found.map(|at| line_column(text, at))
 }
 
 #[derive(Debug, Deserialize)]
@@ -219,15 +262,17 @@ pub fn combine_aus(table: &AuTable, aus: &[(u8, f64)]) -> BTreeMap<FapId, f64> {
         .collect()
 }
 
-fn fap_key(name: &str, key: &str) -> Result<FapId, ModelError> {
+/// FAP `key` of table `table` (`targets`, `rates`) of category `name`.
+fn fap_key(name: &str, table: &str, key: &str) -> Result<FapId, ModelError> {
     key.parse::<u8>()
         .ok()
         .and_then(FapId::new)
         .filter(|f| f.number() >= 3)
         .ok_or_else(|| {
-            ModelError::plain(format!(
-                "{name}: `{key}` is not a low-level FAP number (3 to 68)"
-            ))
+            ModelError::at(
+                format!("{name}.{table}.{key}"),
+                format!("{name}: `{key}` is not a low-level FAP number (3 to 68)"),
+            )
         })
 }
 
@@ -235,9 +280,10 @@ fn fap_value(name: &str, key: &str, v: f64) -> Result<f64, ModelError> {
     if v.is_finite() && v.abs() <= 100_000.0 {
         Ok(v)
     } else {
-        Err(ModelError::plain(format!(
-            "{name}: target {key} = {v} is not a finite FAP value"
-        )))
+        Err(ModelError::at(
+            format!("{name}.targets.{key}"),
+            format!("{name}: target {key} = {v} is not a finite FAP value"),
+        ))
     }
 }
 
@@ -246,14 +292,13 @@ fn au_table(file: &BTreeMap<String, AuFile>) -> Result<AuTable, ModelError> {
     let mut out = AuTable::new();
     for (key, au) in file {
         let name = format!("au.{key}");
-        let n = key
-            .parse::<u8>()
-            .ok()
-            .filter(|n| *n >= 1)
-            .ok_or_else(|| ModelError::plain(format!("{name}: `{key}` is not an AU number")))?;
+        let n =
+            key.parse::<u8>().ok().filter(|n| *n >= 1).ok_or_else(|| {
+                ModelError::at(&name, format!("{name}: `{key}` is not an AU number"))
+            })?;
         let mut faps = BTreeMap::new();
         for (f, &v) in &au.targets {
-            faps.insert(fap_key(&name, f)?, fap_value(&name, f, v)?);
+            faps.insert(fap_key(&name, "targets", f)?, fap_value(&name, f, v)?);
         }
         out.insert(n, faps);
     }
@@ -261,16 +306,17 @@ fn au_table(file: &BTreeMap<String, AuFile>) -> Result<AuTable, ModelError> {
 }
 
 fn category(name: &str, c: &CategoryFile, aus: &AuTable) -> Result<Category, ModelError> {
+    // `what` is the key's path inside the category (`theta_minus`, `rates.16.alpha`).
     let rate = |what: &str, v: f64, min: f64| -> Result<f64, ModelError> {
         if v.is_finite() && v >= min && v <= 1e6 {
             Ok(v)
         } else {
-            Err(ModelError::plain(format!(
-                "{name}: {what} = {v} is out of range (a finite number >= {min})"
-            )))
+            Err(ModelError::at(
+                format!("{name}.{what}"),
+                format!("{name}: {what} = {v} is out of range (a finite number >= {min})"),
+            ))
         }
     };
-    let fap = |key: &str| fap_key(name, key);
     let base = Dominance {
         alpha: rate("alpha", c.alpha, 0.0)?,
         theta_minus: rate("theta_minus", c.theta_minus, 0.01)?,
@@ -283,41 +329,46 @@ fn category(name: &str, c: &CategoryFile, aus: &AuTable) -> Result<Category, Mod
             .ok()
             .filter(|n| aus.contains_key(n))
             .ok_or_else(|| {
-                ModelError::plain(format!("{name}: aus.{key} names no [au.{key}] table"))
+                ModelError::at(
+                    format!("{name}.aus.{key}"),
+                    format!("{name}: aus.{key} names no [au.{key}] table"),
+                )
             })?;
         if !(k.is_finite() && (0.0..=2.0).contains(&k)) {
-            return Err(ModelError::plain(format!(
-                "{name}: aus.{key} = {k} is not an intensity from 0 to 2"
-            )));
+            return Err(ModelError::at(
+                format!("{name}.aus.{key}"),
+                format!("{name}: aus.{key} = {k} is not an intensity from 0 to 2"),
+            ));
         }
         used.push((au, k));
     }
     let mut values = combine_aus(aus, &used);
     for (key, &v) in &c.targets {
-        values.insert(fap(key)?, fap_value(name, key, v)?);
+        values.insert(fap_key(name, "targets", key)?, fap_value(name, key, v)?);
     }
-    let mut rates: BTreeMap<FapId, &RateFile> = BTreeMap::new();
+    let mut rates: BTreeMap<FapId, (&str, &RateFile)> = BTreeMap::new();
     for (key, r) in &c.rates {
-        let f = fap(key)?;
+        let f = fap_key(name, "rates", key)?;
         if !values.contains_key(&f) {
-            return Err(ModelError::plain(format!(
-                "{name}: rates.{key} is given for a FAP without a target"
-            )));
+            return Err(ModelError::at(
+                format!("{name}.rates.{key}"),
+                format!("{name}: rates.{key} is given for a FAP without a target"),
+            ));
         }
-        rates.insert(f, r);
+        rates.insert(f, (key.as_str(), r));
     }
     let mut targets = Vec::with_capacity(values.len());
     for (f, target) in values {
         let mut d = base;
-        if let Some(r) = rates.get(&f) {
+        if let Some((key, r)) = rates.get(&f) {
             if let Some(a) = r.alpha {
-                d.alpha = rate("alpha", a, 0.0)?;
+                d.alpha = rate(&format!("rates.{key}.alpha"), a, 0.0)?;
             }
             if let Some(t) = r.theta_minus {
-                d.theta_minus = rate("theta_minus", t, 0.01)?;
+                d.theta_minus = rate(&format!("rates.{key}.theta_minus"), t, 0.01)?;
             }
             if let Some(t) = r.theta_plus {
-                d.theta_plus = rate("theta_plus", t, 0.01)?;
+                d.theta_plus = rate(&format!("rates.{key}.theta_plus"), t, 0.01)?;
             }
         }
         targets.push(FapTarget {
@@ -370,6 +421,26 @@ impl Model {
     /// Not TOML, an unknown or missing key, a viseme or expression missing or unknown, a
     /// FAP that is not low-level, a rate that is not positive and finite.
     pub fn parse(text: &str) -> Result<Model, ModelError> {
+        Model::parse_unplaced(text).map_err(|mut e| {
+            if e.line.is_none()
+                && !e.path.is_empty()
+                && let Some((line, column)) = locate(text, &e.path)
+            {
+                e.line = Some(line);
+                e.column = Some(column);
+            }
+            e
+        })
+    }
+
+    fn parse_unplaced(text: &str) -> Result<Model, ModelError> {
+        if let Some((pos, c)) = fap_format::pos::find_binary(text) {
+            return Err(ModelError {
+                line: Some(pos.line),
+                column: Some(pos.column),
+                ..ModelError::plain(fap_format::pos::binary_message(c))
+            });
+        }
         if text.len() > MAX_MODEL_BYTES {
             return Err(ModelError::plain(format!(
                 "the model is {} bytes; at most {MAX_MODEL_BYTES} are read",
@@ -380,32 +451,31 @@ impl Model {
             let (line, column) = e
                 .span()
                 .map(|s| {
-                    let before = &text[..s.start.min(text.len())];
-                    let line = before.matches('\n').count() as u32 + 1;
-                    let col =
-                        before.rsplit('\n').next().map_or(0, |l| l.chars().count()) as u32 + 1;
-                    (Some(line), Some(col))
+                    let (line, column) = line_column(text, s.start);
+                    (Some(line), Some(column))
                 })
                 .unwrap_or((None, None));
             ModelError {
                 line,
                 column,
-                message: e.message().to_owned(),
+                ..ModelError::plain(e.message())
             }
         })?;
         if file.version != 1 {
-            return Err(ModelError::plain(format!(
-                "model version {} is not supported (expected 1)",
-                file.version
-            )));
+            return Err(ModelError::at(
+                "version",
+                format!(
+                    "model version {} is not supported (expected 1)",
+                    file.version
+                ),
+            ));
         }
         let aus = au_table(&file.au)?;
         let mut visemes = Vec::new();
         for v in Viseme::ALL.iter().filter(|v| **v != Viseme::Sil) {
-            let c = file
-                .viseme
-                .get(v.label())
-                .ok_or_else(|| ModelError::plain(format!("viseme.{} is missing", v.label())))?;
+            let c = file.viseme.get(v.label()).ok_or_else(|| {
+                ModelError::at("viseme", format!("viseme.{} is missing", v.label()))
+            })?;
             visemes.push((*v, category(&format!("viseme.{}", v.label()), c, &aus)?));
         }
         if let Some(k) = file
@@ -413,26 +483,29 @@ impl Model {
             .keys()
             .find(|k| Viseme::from_label(k).is_none_or(|v| v == Viseme::Sil))
         {
-            return Err(ModelError::plain(format!(
-                "viseme.{k} is not one of the 19 non-silence visemes"
-            )));
+            return Err(ModelError::at(
+                format!("viseme.{k}"),
+                format!("viseme.{k} is not one of the 19 non-silence visemes"),
+            ));
         }
         if let Some(k) = file
             .expression
             .keys()
             .find(|k| !EXPRESSION_NAMES.contains(&k.as_str()))
         {
-            return Err(ModelError::plain(format!(
-                "expression.{k} is not one of {}",
-                EXPRESSION_NAMES.join(", ")
-            )));
+            return Err(ModelError::at(
+                format!("expression.{k}"),
+                format!(
+                    "expression.{k} is not one of {}",
+                    EXPRESSION_NAMES.join(", ")
+                ),
+            ));
         }
         let mut expressions: [Category; 6] = Default::default();
         for (k, name) in EXPRESSION_NAMES.iter().enumerate() {
-            let c = file
-                .expression
-                .get(*name)
-                .ok_or_else(|| ModelError::plain(format!("expression.{name} is missing")))?;
+            let c = file.expression.get(*name).ok_or_else(|| {
+                ModelError::at("expression", format!("expression.{name} is missing"))
+            })?;
             expressions[k] = category(&format!("expression.{name}"), c, &aus)?;
         }
         let left_silence = category("left_silence", &file.left_silence, &aus)?;
@@ -440,9 +513,10 @@ impl Model {
         let mut neutral = category("neutral", &file.neutral, &aus)?;
         let fill_alpha = file.fill_alpha;
         if !(fill_alpha.is_finite() && (0.0..=1e6).contains(&fill_alpha)) {
-            return Err(ModelError::plain(format!(
-                "fill_alpha = {fill_alpha} is out of range (a finite number >= 0)"
-            )));
+            return Err(ModelError::at(
+                "fill_alpha",
+                format!("fill_alpha = {fill_alpha} is out of range (a finite number >= 0)"),
+            ));
         }
         // The face layer: Eq. 3 normalises, so a FAP that only one nearby face segment
         // defined would take that segment's whole target however little of its dominance is
@@ -504,7 +578,8 @@ impl Model {
             || b.interval_max_s < b.interval_min_s
             || !(b.upper.is_finite() && b.lower.is_finite())
         {
-            return Err(ModelError::plain(
+            return Err(ModelError::at(
+                "blink",
                 "blink: times must be 0..60 s with 0 < interval_min_s <= interval_max_s",
             ));
         }
@@ -513,7 +588,7 @@ impl Model {
             .iter()
             .all(|v| v.is_finite() && v.abs() < 1e6)
         {
-            return Err(ModelError::plain("head: amplitudes must be finite"));
+            return Err(ModelError::at("head", "head: amplitudes must be finite"));
         }
         Ok(Model {
             visemes,
@@ -709,6 +784,35 @@ mod tests {
         let e = Model::parse(&DEFAULT_MODEL.replacen("theta_minus = 24.0", "theta_minus = -1", 1))
             .expect_err("bad rate");
         assert!(e.message.contains("viseme.b: theta_minus"), "{e}");
+        // Every refusal is placed: the value's line and column.
+        let at = |needle: &str| {
+            let k = DEFAULT_MODEL.find(needle).expect("in the model");
+            let line = DEFAULT_MODEL[..k].matches('\n').count() as u32 + 1;
+            let column = DEFAULT_MODEL[..k]
+                .rsplit('\n')
+                .next()
+                .map_or(0, |l| l.chars().count());
+            (Some(line), Some(column as u32 + 1))
+        };
+        let rate = DEFAULT_MODEL.find("theta_minus = 24.0").expect("a rate") + 14;
+        assert_eq!(
+            (e.line, e.column),
+            at(&DEFAULT_MODEL[rate..rate + 4]),
+            "{e}"
+        );
+        let e = Model::parse(&DEFAULT_MODEL.replacen(
+            "aus = { 6 = 1.0, 12 = 1.0 }",
+            "aus = { 6 = 1.0, 12 = 7.0 }",
+            1,
+        ))
+        .expect_err("bad intensity");
+        let (line, _) = at("aus = { 6 = 1.0, 12 = 1.0 }");
+        assert_eq!(e.line, line, "{e}");
+        let e = Model::parse(&DEFAULT_MODEL.replace("[viseme.ou]", "[viseme.oo]"))
+            .expect_err("unknown viseme");
+        assert!(e.line.is_some(), "{e:?}");
+        let e = Model::parse("version = 1\nx = \"\u{0}\"\n").expect_err("binary");
+        assert_eq!((e.line, e.column), (Some(2), Some(6)));
         let e = Model::parse(&DEFAULT_MODEL.replacen("3 = 170, 4 = -20", "1 = 170, 4 = -20", 1))
             .expect_err("high-level FAP");
         assert!(e.message.contains("not a low-level FAP"), "{e}");

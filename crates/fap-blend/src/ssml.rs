@@ -323,6 +323,9 @@ impl<'l> FragmentReader<'l> {
         } else {
             fragment
         };
+        if let Some((pos, c)) = fap_format::pos::find_binary(fragment) {
+            return Err(TextError::new(pos, fap_format::pos::binary_message(c)));
+        }
         let mut b = Builder {
             script: Script::default(),
             opts: self.opts,

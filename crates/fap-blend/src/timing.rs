@@ -50,6 +50,18 @@ pub struct TimingError {
     pub message: String,
 }
 
+/// Binary input is reported as such, at its place.
+fn refuse_binary(text: &str) -> Result<(), TimingError> {
+    match fap_format::pos::find_binary(text) {
+        Some((pos, c)) => Err(TimingError {
+            line: pos.line,
+            column: pos.column,
+            message: fap_format::pos::binary_message(c),
+        }),
+        None => Ok(()),
+    }
+}
+
 fn columns(line: &str) -> Vec<(u32, &str)> {
     let mut out = Vec::new();
     let mut start = None;
@@ -103,6 +115,7 @@ fn lines(text: &str) -> impl Iterator<Item = (u32, &str)> {
 /// A line with fewer than 5 columns, a time or tone that is not a number, or a syllable
 /// that is not pinyin, with its line and column.
 pub fn parse_crystal(text: &str) -> Result<Vec<TimedSyllable>, TimingError> {
+    refuse_binary(text)?;
     let mut out = Vec::new();
     let mut t = 0.0;
     for (line, l) in lines(text) {
@@ -146,6 +159,7 @@ pub fn parse_crystal(text: &str) -> Result<Vec<TimedSyllable>, TimingError> {
 /// A line without three columns, times that are not numbers, an end before its start or a
 /// start before the previous end, or a syllable that is not pinyin.
 pub fn parse_tsv(text: &str) -> Result<Vec<TimedSyllable>, TimingError> {
+    refuse_binary(text)?;
     let mut out: Vec<TimedSyllable> = Vec::new();
     for (line, l) in lines(text) {
         let cols = columns(l);

@@ -294,11 +294,12 @@ mod tests {
                 "<expression type=\"joy\">\n",
                 "再见\n",
                 "<expression\n type=\"sad\">难过\n",
-                "好"
+                // A blank line goes with the next fragment, so that its lines still count.
+                "\n好"
             ]
         );
         assert_eq!(got[3].1, 4);
-        assert_eq!(got[4].1, 7);
+        assert_eq!(got[4].1, 6);
     }
 
     #[test]

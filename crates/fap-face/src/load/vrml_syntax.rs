@@ -142,6 +142,12 @@ pub(crate) fn tokenize<'a>(
     pos: &Positions<'_>,
     max_tokens: usize,
 ) -> Result<Vec<(Tok<'a>, usize)>, Error> {
+    if let Some((at, c)) = fap_format::pos::find_binary(text) {
+        return Err(Error::Syntax {
+            pos: pos.pos(at.offset as usize),
+            message: fap_format::pos::binary_message(c),
+        });
+    }
     let mut out = Vec::new();
     let mut rest = text;
     let offset = |r: &str| text.len() - r.len();

@@ -145,6 +145,11 @@ pub enum FormatError {
     /// The bytes are not text.
     #[error("{0}; a FAP file is ASCII or UTF-8 text (is this a binary file?)")]
     NotText(&'static str),
+    /// Lines end with a carriage return alone (classic Mac OS).
+    #[error(
+        "the lines end with CR alone (classic Mac OS); Xface, Greta and VREng read LF or CR LF line ends: convert them (tr '\\r' '\\n' < old.fap > new.fap)"
+    )]
+    CrLineEnds,
     /// The header line has too few fields.
     #[error("the header has {found} field(s); expected 4: VERSION NAME FPS NFRAMES")]
     HeaderFields {
@@ -265,6 +270,7 @@ impl FormatError {
         match self {
             FormatError::Empty => "empty",
             FormatError::NotText(_) => "not-text",
+            FormatError::CrLineEnds => "cr-line-ends",
             FormatError::HeaderFields { .. } => "header-fields",
             FormatError::Version(_) => "bad-version",
             FormatError::Fps(_) => "bad-fps",

@@ -372,6 +372,18 @@ impl<R: BufRead> Reader<R> {
                 LineKind::Content => break,
             }
         }
+        // A CR inside the line, not before its LF: the file's lines end with CR alone.
+        let line = self.src.line();
+        if let Some(at) = line
+            .iter()
+            .position(|&b| b == b'\r')
+            .filter(|&at| line[at + 1..].iter().any(|&b| b != b'\r'))
+        {
+            return Err(Error::Format {
+                pos: self.pos_at(at),
+                kind: FormatError::CrLineEnds,
+            });
+        }
         self.parse_header_line()
     }
 
