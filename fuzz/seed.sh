@@ -44,3 +44,7 @@ printf '0.3\t0.5\tni3\n0.5\t0.8\thao3\n' > corpus/timing_parse/tsv.tsv
 if [ -d ../../shared/third_party ]; then
   cp ../../shared/third_party/crystal-ttvs/Demo/demoPutonghua.txt corpus/timing_parse/
 fi
+mkdir -p corpus/live_rest
+# The first byte is the flags (pinyin, layered, lead); `|` cuts fragments.
+printf '\x02\x05你好。|\x0f今天天气很好，|<expression type="joy">真高兴|</expression>' > corpus/live_rest/pauses.txt
+printf '\x13ni3 hao3|\x1e|zai4 jian4' > corpus/live_rest/pinyin.txt
