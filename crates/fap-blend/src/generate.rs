@@ -38,6 +38,7 @@
 use std::borrow::Cow;
 use std::cmp::Reverse;
 use std::collections::{BTreeMap, BinaryHeap};
+use std::sync::Arc;
 
 use fap_format::FapId;
 use fap_format::fap::{Frame, Header, Stream};
@@ -83,6 +84,11 @@ pub struct GenOptions {
     pub blinks: bool,
     /// Subtle head motion (default off).
     pub head_motion: bool,
+    /// Keep everything the trace needs (default on). Off, the generator forgets each
+    /// segment once no frame to come can reach it, and records no syllables and no
+    /// additions, so that memory stays flat however long the input
+    /// ([`Generator::into_trace`] then has counts only).
+    pub keep_trace: bool,
 }
 
 impl Default for GenOptions {
@@ -93,6 +99,7 @@ impl Default for GenOptions {
             seed: 1,
             blinks: true,
             head_motion: false,
+            keep_trace: true,
         }
     }
 }
@@ -121,6 +128,12 @@ impl GenOptions {
     /// Turns head motion on or off.
     pub fn head_motion(mut self, on: bool) -> Self {
         self.head_motion = on;
+        self
+    }
+    /// Keeps what the trace needs, or forgets finished segments (see
+    /// [`GenOptions::keep_trace`]).
+    pub fn keep_trace(mut self, on: bool) -> Self {
+        self.keep_trace = on;
         self
     }
 }
@@ -347,8 +360,8 @@ impl Sums {
 struct Seg<'m> {
     kind: SegmentKind,
     label: &'static str,
-    /// Index into [`Generator::syllable_names`] for visemes.
-    syllable: Option<usize>,
+    /// The syllable of a viseme, tone-numbered.
+    syllable: Option<Arc<str>>,
     t_on: f64,
     t_c: f64,
     t_off: f64,
@@ -358,14 +371,104 @@ struct Seg<'m> {
     bpm: bool,
     /// Largest support after t_off over the targets, seconds.
     reach_plus: f64,
+    /// No frame to come can reach it any more.
+    done: bool,
+    /// Its number in placement order.
+    number: usize,
+}
+
+/// The segments placed, numbered from 0 in placement order. Held in a vector addressed by
+/// position (what `active`, `pending`, the open span and the open silence hold); without
+/// [`GenOptions::keep_trace`], the finished ones are dropped now and then and the positions
+/// of the others renumbered ([`Generator::compact`]), so that memory stays flat.
+#[derive(Clone, Debug, Default)]
+struct Segments<'m> {
+    /// How many were placed (dropped ones and uncounted timing-only ones included).
+    placed: usize,
+    held: Vec<Seg<'m>>,
+    /// How many of `held` are done.
+    done: usize,
+}
+
+impl<'m> Segments<'m> {
+    /// The number of segments placed so far.
+    fn len(&self) -> usize {
+        self.placed
+    }
+
+    fn is_empty(&self) -> bool {
+        self.placed == 0
+    }
+
+    /// Holds `seg`; returns its position.
+    fn push(&mut self, mut seg: Seg<'m>) -> usize {
+        seg.number = self.placed;
+        self.placed += 1;
+        self.held.push(seg);
+        self.held.len() - 1
+    }
+
+    /// Counts a segment without holding it (a timing-only generator); its position is
+    /// `usize::MAX`, which holds nothing.
+    fn skip(&mut self) -> usize {
+        self.placed += 1;
+        usize::MAX
+    }
+
+    /// Segment number `k`, if it is held.
+    fn get(&self, k: usize) -> Option<&Seg<'m>> {
+        let i = self.held.binary_search_by_key(&k, |s| s.number).ok()?;
+        self.held.get(i)
+    }
+
+    /// The segment at position `pos`.
+    fn at_mut(&mut self, pos: usize) -> Option<&mut Seg<'m>> {
+        self.held.get_mut(pos)
+    }
+
+    /// Drops the done segments when they are most of those held; returns the new position
+    /// of every old one (`usize::MAX` for the dropped), in the same order.
+    fn compact(&mut self) -> Option<Vec<usize>> {
+        if self.done < 256 || self.done * 2 < self.held.len() {
+            return None;
+        }
+        let mut map = vec![usize::MAX; self.held.len()];
+        let mut kept = 0;
+        for (i, s) in self.held.iter().enumerate() {
+            if !s.done {
+                map[i] = kept;
+                kept += 1;
+            }
+        }
+        self.held.retain(|s| !s.done);
+        self.done = 0;
+        Some(map)
+    }
+
+    fn iter(&self) -> impl Iterator<Item = &Seg<'m>> {
+        self.held.iter()
+    }
+}
+
+impl<'m> std::ops::Index<usize> for Segments<'m> {
+    type Output = Seg<'m>;
+    fn index(&self, pos: usize) -> &Seg<'m> {
+        &self.held[pos]
+    }
+}
+
+impl std::ops::IndexMut<usize> for Segments<'_> {
+    fn index_mut(&mut self, pos: usize) -> &mut Self::Output {
+        &mut self.held[pos]
+    }
 }
 
 impl Seg<'_> {
-    fn trace(&self, names: &[String]) -> TraceSegment {
+    fn trace(&self) -> TraceSegment {
         TraceSegment {
             kind: self.kind,
             label: self.label.to_owned(),
-            syllable: self.syllable.and_then(|k| names.get(k).cloned()),
+            syllable: self.syllable.as_deref().map(str::to_owned),
             t_on: self.t_on,
             t_c: self.t_c,
             t_off: self.t_off,
@@ -497,7 +600,9 @@ pub struct Generator<'m> {
     held_marks: Vec<String>,
     /// The open expression span: (expression, intensity, segment index).
     span: Option<(u8, f64, usize)>,
-    segs: Vec<Seg<'m>>,
+    segs: Segments<'m>,
+    /// The syllable being placed (its visemes name it).
+    current_syllable: Option<Arc<str>>,
     /// Segments not yet reaching the next frame, by activation time.
     pending: BinaryHeap<Reverse<(OrdF64, usize)>>,
     /// Segments that may reach the next frame, in push order.
@@ -518,6 +623,8 @@ pub struct Generator<'m> {
     open_silence: Option<usize>,
     /// Frames before this one are final by [`Generator::commit_frames`].
     committed: u32,
+    /// Places no segment and gives no frame: only the timing ([`Generator::timing_only`]).
+    timing_only: bool,
 }
 
 impl<'m> Generator<'m> {
@@ -556,7 +663,8 @@ impl<'m> Generator<'m> {
             held: None,
             held_marks: Vec::new(),
             span: None,
-            segs: Vec::new(),
+            segs: Segments::default(),
+            current_syllable: None,
             pending: BinaryHeap::new(),
             active: Vec::new(),
             next_frame: 0,
@@ -573,7 +681,21 @@ impl<'m> Generator<'m> {
             timed_input: false,
             open_silence: None,
             committed: 0,
+            timing_only: false,
         })
+    }
+
+    /// A generator that only times its input: it takes the same calls, places no segment
+    /// and gives no frame, and knows the frame count once the input has ended. A writer
+    /// whose header holds the frame count (`.fap`) runs one over the text first, then the
+    /// real one, and so writes a stream of any length in constant memory.
+    ///
+    /// # Errors
+    /// As [`Generator::new`].
+    pub fn timing_only(model: &'m Model, opts: GenOptions) -> Result<Generator<'m>, GenError> {
+        let mut g = Generator::new(model, opts.keep_trace(false))?;
+        g.timing_only = true;
+        Ok(g)
     }
 
     /// The lookahead, seconds: frames are final once the input has passed them by this much.
@@ -591,6 +713,11 @@ impl<'m> Generator<'m> {
         self.total
     }
 
+    /// The stream's length once the input has ended (the last frame's time), seconds.
+    pub fn duration_s(&self) -> Option<f64> {
+        self.total.map(|n| self.frame_time(n.saturating_sub(1)))
+    }
+
     fn add_seg(
         &mut self,
         kind: SegmentKind,
@@ -605,11 +732,17 @@ impl<'m> Generator<'m> {
             before = before.max(b);
             after = after.max(a);
         }
-        let idx = self.segs.len();
-        self.segs.push(Seg {
+        if self.timing_only {
+            return self.segs.skip();
+        }
+        let idx = self.segs.push(Seg {
             kind,
             label,
-            syllable: (kind == SegmentKind::Viseme).then(|| self.syllable_names.len() - 1),
+            syllable: if kind == SegmentKind::Viseme {
+                self.current_syllable.clone()
+            } else {
+                None
+            },
             t_on,
             t_c,
             t_off,
@@ -617,6 +750,8 @@ impl<'m> Generator<'m> {
             targets,
             bpm: kind == SegmentKind::Viseme && label == "b",
             reach_plus: after,
+            done: false,
+            number: 0,
         });
         self.pending.push(Reverse((OrdF64(t_on - before), idx)));
         idx
@@ -639,7 +774,9 @@ impl<'m> Generator<'m> {
 
     /// Sets the target time and plateau end of the open silence, closing it.
     fn close_open_silence(&mut self, idx: usize, (t_on, t_c, t_off): timing::SilenceSpan) {
-        let seg = &mut self.segs[idx];
+        let Some(seg) = self.segs.at_mut(idx) else {
+            return; // timing only
+        };
         debug_assert!(
             (seg.t_on - t_on).abs() < 1e-9,
             "an open silence keeps its start"
@@ -654,7 +791,9 @@ impl<'m> Generator<'m> {
         let start = match self.span {
             Some((e, i, _)) if (e, i) == key => return,
             Some((_, _, idx)) => {
-                self.segs[idx].t_off = t;
+                if let Some(seg) = self.segs.at_mut(idx) {
+                    seg.t_off = t;
+                }
                 t
             }
             None => 0.0,
@@ -714,8 +853,12 @@ impl<'m> Generator<'m> {
                 (None, None) => {}
             },
         }
-        self.syllable_names.push(s.to_string());
-        self.syllable_spans.push((start, end));
+        let name: Arc<str> = Arc::from(s.to_string());
+        if self.opts.keep_trace {
+            self.syllable_names.push(name.to_string());
+            self.syllable_spans.push((start, end));
+        }
+        self.current_syllable = Some(name);
         for ev in events {
             let targets = Cow::Borrowed(self.model.viseme(ev.viseme).targets.as_slice());
             self.add_seg(
@@ -965,11 +1108,34 @@ impl<'m> Generator<'m> {
     /// Segment `k` as placed so far, in the trace's form (a silence or span may still
     /// lengthen: its `t_off` is infinite while it is open).
     pub fn segment(&self, k: usize) -> Option<TraceSegment> {
-        self.segs.get(k).map(|s| s.trace(&self.syllable_names))
+        self.segs.get(k).map(Seg::trace)
     }
 
     fn frame_time(&self, n: u32) -> f64 {
         f64::from(n) / self.opts.fps
+    }
+
+    /// Drops the finished segments (see [`Segments::compact`]) and renumbers the
+    /// positions that point at the others. The order of the active ones, hence the order
+    /// of every sum, is kept: the frames do not change.
+    fn compact(&mut self) {
+        let Some(map) = self.segs.compact() else {
+            return;
+        };
+        for i in &mut self.active {
+            *i = map[*i];
+        }
+        self.pending = self
+            .pending
+            .drain()
+            .map(|Reverse((t, i))| Reverse((t, map[i])))
+            .collect();
+        if let Some((_, _, idx)) = &mut self.span {
+            *idx = map[*idx];
+        }
+        if let Some(idx) = &mut self.open_silence {
+            *idx = map[*idx];
+        }
     }
 
     /// Computes frame `n` (all segments reaching it must be known).
@@ -983,9 +1149,16 @@ impl<'m> Generator<'m> {
             let pos = self.active.partition_point(|&i| i < idx);
             self.active.insert(pos, idx);
         }
-        let segs = &self.segs;
-        self.active
-            .retain(|&i| !(segs[i].t_off.is_finite() && t > segs[i].t_off + segs[i].reach_plus));
+        let segs = &mut self.segs;
+        self.active.retain(|&i| {
+            let s = &mut segs.held[i];
+            s.done = s.t_off.is_finite() && t > s.t_off + s.reach_plus;
+            segs.done += usize::from(s.done);
+            !s.done
+        });
+        if !self.opts.keep_trace {
+            self.compact();
+        }
         let mut sums = [Sums::default(); FapId::COUNT];
         for &i in &self.active {
             let s = &self.segs[i];
@@ -1010,7 +1183,9 @@ impl<'m> Generator<'m> {
                 && let Some(f) = FapId::new(fap)
             {
                 values[f.index()] += v;
-                self.additive.entry(fap).or_default().push((n, v));
+                if self.opts.keep_trace {
+                    self.additive.entry(fap).or_default().push((n, v));
+                }
             }
         };
         if self.opts.blinks {
@@ -1047,6 +1222,9 @@ impl<'m> Generator<'m> {
 
     /// [`Generator::poll`], at most `max` frames; returns how many were appended.
     pub fn poll_max(&mut self, out: &mut Vec<Frame>, max: usize) -> usize {
+        if self.timing_only {
+            return 0;
+        }
         let mut n = 0;
         while n < max && self.ready(self.next_frame) {
             let f = self.compute(self.next_frame);
@@ -1112,8 +1290,9 @@ impl<'m> Generator<'m> {
                 self.silence("left", (0.0, 0.0, end_t));
             }
         }
-        if let Some((_, _, idx)) = self.span {
-            let seg = &mut self.segs[idx];
+        if let Some((_, _, idx)) = self.span
+            && let Some(seg) = self.segs.at_mut(idx)
+        {
             seg.t_off = end_t.max(seg.t_on);
         }
         self.total = Some(frames);
@@ -1133,11 +1312,12 @@ impl<'m> Generator<'m> {
             seed: self.opts.seed,
             frames,
             duration_s: self.frame_time(frames.saturating_sub(1)),
-            segments: self
-                .segs
-                .iter()
-                .map(|s| s.trace(&self.syllable_names))
-                .collect(),
+            // Without keep_trace the segments are partly forgotten: none is given.
+            segments: if self.opts.keep_trace {
+                self.segs.iter().map(Seg::trace).collect()
+            } else {
+                Vec::new()
+            },
             marks: self.marks,
             syllables: self
                 .syllable_names

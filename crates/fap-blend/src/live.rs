@@ -154,7 +154,9 @@ impl<'m> Session<'m> {
     pub fn new(model: &'m Model, opts: LiveOptions) -> Result<Session<'m>, GenError> {
         Ok(Session {
             reader: FragmentReader::new(opts.read),
-            generator: Generator::new(model, opts.generation)?,
+            // A session never gives its trace: finished segments are forgotten, so that
+            // memory stays flat through a long session.
+            generator: Generator::new(model, opts.generation.keep_trace(false))?,
             opts,
             reported: 0,
             rest: None,

@@ -183,3 +183,48 @@ fn rest_frames_before_any_text_are_the_rest_face() {
     g.end_input();
     assert!(g.rest_until(4.0, Style::default()).is_err());
 }
+
+#[test]
+fn forgetting_finished_segments_changes_no_frame() {
+    // Long enough that finished segments are dropped many times, with expression spans
+    // that stay open over many of them, pauses, and both modes.
+    let sentence = "<expression type=\"joy\">今天天气很好，我们去公园吧。</expression>\
+                    <break time=\"700ms\"/>好久没有见到你了。\
+                    <expression type=\"sadness\" intensity=\"0.6\">真是太难过了！</expression>";
+    let text = sentence.repeat(60);
+    let model = Model::default_model();
+    for mode in [Mode::Layered, Mode::Paper] {
+        let run = |keep: bool| {
+            let opts = GenOptions::default().mode(mode).keep_trace(keep);
+            let mut g = Generator::new(&model, opts).expect("generator");
+            let mut frames = Vec::new();
+            for u in units(&text) {
+                g.push(&u).expect("push");
+                g.poll(&mut frames);
+            }
+            g.end_input();
+            g.poll(&mut frames);
+            (frames, g.segment_count())
+        };
+        let (kept, placed) = run(true);
+        let (forgot, placed_forgetting) = run(false);
+        assert!(placed > 3000, "{placed} segments");
+        assert_eq!(placed, placed_forgetting);
+        assert_eq!(kept, forgot, "{mode:?}");
+    }
+    // A timing-only generator counts the same frames and gives none.
+    let opts = GenOptions::default();
+    let mut timer = Generator::timing_only(&model, opts).expect("generator");
+    let mut g = Generator::new(&model, opts).expect("generator");
+    let mut none = Vec::new();
+    for u in units(&text) {
+        timer.push(&u).expect("push");
+        g.push(&u).expect("push");
+        timer.poll(&mut none);
+    }
+    timer.end_input();
+    g.end_input();
+    timer.poll(&mut none);
+    assert!(none.is_empty());
+    assert_eq!(timer.frame_count(), g.frame_count());
+}

@@ -223,20 +223,19 @@ fn load_model(path: Option<&Path>) -> Result<Model, Failure> {
     })
 }
 
-/// Feeds the generator: the timing file's syllables (with the text's styles, when there
-/// is a text), or the text's units. Returns the number of syllables.
-fn feed(
-    cli: &Cli,
-    g: &mut Generator<'_>,
-    script: Option<&(String, Script)>,
-) -> Result<usize, Failure> {
+/// What the generator is fed: the text's units, timed syllables (from --timing, with the
+/// text's styles when there is a text), or the syllables where eSpeak NG said them.
+enum Feed<'a> {
+    Text(&'a str, &'a Script),
+    Timed(String, Vec<timing::TimedSyllable>, Vec<Style>),
+    Speech(&'a str, &'a speech::Speech),
+}
+
+/// Reads --timing (when given) and checks it against the text.
+fn prepare<'a>(cli: &Cli, script: Option<&'a (String, Script)>) -> Result<Feed<'a>, Failure> {
     let Some(p) = &cli.timing else {
         let (name, s) = script.ok_or_else(|| Failure::io("no text"))?;
-        for u in &s.units {
-            g.push(u)
-                .map_err(|e| Failure::invalid(format!("{name}:{}: {e}", u.pos())))?;
-        }
-        return Ok(s.syllables().count());
+        return Ok(Feed::Text(name, s));
     };
     let (name, text) = read_utf8(p, "timing file")?;
     let tsv = match cli.timing_format {
@@ -264,11 +263,59 @@ fn feed(
         }
         None => vec![Style::default(); timed.len()],
     };
-    for (s, style) in timed.iter().zip(styles) {
-        g.push_timed(&s.syllable, s.start_s, s.end_s, style)
-            .map_err(|e| Failure::invalid(format!("{name}:{}:1: {e}", s.line)))?;
+    Ok(Feed::Timed(name, timed, styles))
+}
+
+/// Feeds the generator everything, calling `each` after every push (to write the frames
+/// that became final). Returns the number of syllables.
+fn push_all(
+    g: &mut Generator<'_>,
+    feed: &Feed<'_>,
+    each: &mut dyn FnMut(&mut Generator<'_>) -> Result<(), Failure>,
+) -> Result<usize, Failure> {
+    match feed {
+        Feed::Text(name, s) => {
+            for u in &s.units {
+                g.push(u)
+                    .map_err(|e| Failure::invalid(format!("{name}:{}: {e}", u.pos())))?;
+                each(g)?;
+            }
+            Ok(s.syllables().count())
+        }
+        Feed::Timed(name, timed, styles) => {
+            for (s, style) in timed.iter().zip(styles) {
+                g.push_timed(&s.syllable, s.start_s, s.end_s, *style)
+                    .map_err(|e| Failure::invalid(format!("{name}:{}:1: {e}", s.line)))?;
+                each(g)?;
+            }
+            Ok(timed.len())
+        }
+        Feed::Speech(name, speech) => {
+            let mut n = 0;
+            for item in &speech.items {
+                match item {
+                    speech::Item::Syllable {
+                        syllable,
+                        style,
+                        times,
+                    } => {
+                        g.push_sounded(syllable, *times, *style)
+                            .map_err(|e| Failure::invalid(format!("{name}: {e}")))?;
+                        n += 1;
+                    }
+                    speech::Item::Mark { name: mark, t: _ } => {
+                        g.push(&fap_blend::ssml::Unit::Mark {
+                            name: mark.clone(),
+                            pos: fap_format::Pos::default(),
+                        })
+                        .map_err(|e| Failure::invalid(format!("{name}: {e}")))?;
+                    }
+                }
+                each(g)?;
+            }
+            Ok(n)
+        }
     }
-    Ok(timed.len())
 }
 
 fn run(cli: &Cli) -> Result<u8, Failure> {
@@ -398,7 +445,8 @@ fn generate_one(
     input: Option<&Path>,
     output: Option<&Path>,
 ) -> Result<(), Failure> {
-    let opts = gen_options(cli);
+    // The trace is kept only when something is written from it.
+    let opts = gen_options(cli).keep_trace(cli.trace.is_some() || cli.timing_out.is_some());
 
     let mut files: Vec<(&str, &Path)> = Vec::new();
     if let Some(p) = input {
@@ -449,20 +497,25 @@ fn generate_one(
         None => None,
     };
 
-    let mut g = Generator::new(model, opts).map_err(Failure::io)?;
-    let (syllables, speech) = match (&cli.audio, &script) {
-        (Some(_), Some((name, s))) => {
-            let speech = synthesize(cli, name, s)?;
-            (feed_speech(&mut g, name, &speech)?, Some(speech))
-        }
+    let speech = match (&cli.audio, &script) {
+        (Some(_), Some((name, s))) => Some((name.as_str(), synthesize(cli, name, s)?)),
         (Some(_), None) => return Err(Failure::io("--audio needs a text")),
-        (None, _) => (feed(cli, &mut g, script.as_ref())?, None),
+        (None, _) => None,
     };
-    g.end_input();
-    let frames = g.frame_count().unwrap_or(0);
+    let feed = match &speech {
+        Some((name, sp)) => Feed::Speech(name, sp),
+        None => prepare(cli, script.as_ref())?,
+    };
+    // Two passes, so that a stream of any length takes constant memory: one that only times
+    // the input gives the frame count the header needs, then the frames are written as they
+    // become final.
+    let mut timer = Generator::timing_only(model, opts).map_err(Failure::io)?;
+    let syllables = push_all(&mut timer, &feed, &mut |_| Ok(()))?;
+    timer.end_input();
+    let frames = timer.frame_count().unwrap_or(0);
     let mut audio = None;
-    if let (Some(path), Some(speech)) = (&cli.audio, speech) {
-        let mut track = speech.track;
+    if let (Some(path), Some((_, speech))) = (&cli.audio, &speech) {
+        let mut track = speech.track.clone();
         // As long as the video of the stream: `frames` frames of 1/fps each.
         track.set_length(f64::from(frames) / cli.fps);
         track.normalise();
@@ -485,12 +538,21 @@ fn generate_one(
     let mut sink = FrameSink::new(target, &mut out, &header, fap_write_options(target))
         .map_err(write_error)?;
     let mut chunk = Vec::with_capacity(CHUNK_FRAMES);
-    while g.poll_max(&mut chunk, CHUNK_FRAMES) > 0 {
-        for f in chunk.drain(..) {
-            sink.write_frame(&f).map_err(write_error)?;
+    let mut write_final = |g: &mut Generator<'_>| -> Result<(), Failure> {
+        while g.poll_max(&mut chunk, CHUNK_FRAMES) > 0 {
+            for f in chunk.drain(..) {
+                sink.write_frame(&f).map_err(write_error)?;
+            }
         }
-    }
+        Ok(())
+    };
+    let mut g = Generator::new(model, opts).map_err(Failure::io)?;
+    push_all(&mut g, &feed, &mut write_final)?;
+    g.end_input();
+    write_final(&mut g)?;
+    debug_assert_eq!(g.frame_count(), Some(frames), "both passes time alike");
     sink.finish(&[]).map_err(write_error)?;
+    let duration_s = g.duration_s().unwrap_or(0.0);
     let trace = g.into_trace();
     if let Some(p) = &cli.trace {
         let json = serde_json::to_vec_pretty(&trace)
@@ -515,8 +577,7 @@ fn generate_one(
     out.commit().map_err(Failure::Io)?;
     if !cli.quiet {
         eprintln!(
-            "fap-gen: {syllables} syllables, {:.2} s, {frames} frames at {} fps{}{audio_note}",
-            trace.duration_s,
+            "fap-gen: {syllables} syllables, {duration_s:.2} s, {frames} frames at {} fps{}{audio_note}",
             cli.fps,
             output.map_or(String::new(), |p| format!(" -> {}", p.display()))
         );
@@ -551,37 +612,6 @@ fn synthesize(cli: &Cli, name: &str, script: &Script) -> Result<speech::Speech, 
         }
     }
     Ok(speech)
-}
-
-/// Feeds the generator the syllables where they sound, and the marks. Returns the number
-/// of syllables.
-fn feed_speech(
-    g: &mut Generator<'_>,
-    name: &str,
-    speech: &speech::Speech,
-) -> Result<usize, Failure> {
-    let mut n = 0;
-    for item in &speech.items {
-        match item {
-            speech::Item::Syllable {
-                syllable,
-                style,
-                times,
-            } => {
-                g.push_sounded(syllable, *times, *style)
-                    .map_err(|e| Failure::invalid(format!("{name}: {e}")))?;
-                n += 1;
-            }
-            speech::Item::Mark { name: mark, t: _ } => {
-                g.push(&fap_blend::ssml::Unit::Mark {
-                    name: mark.clone(),
-                    pos: fap_format::Pos::default(),
-                })
-                .map_err(|e| Failure::invalid(format!("{name}: {e}")))?;
-            }
-        }
-    }
-    Ok(n)
 }
 
 fn main() -> ExitCode {
