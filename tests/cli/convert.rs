@@ -534,3 +534,69 @@ fn flags_that_do_not_apply_to_the_input_are_usage_errors() {
         );
     }
 }
+
+#[test]
+fn files_convert_a_frame_at_a_time_to_the_same_bytes_as_whole_input() {
+    // A file is converted in two streaming passes; standard input is read whole. Both give
+    // the same output and the same messages, for every fixture, form and edit.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let json = dir.path().join("xface_001.json");
+    let r = run(
+        "fap-convert",
+        &[
+            "fixtures/fap/xface_001.fap",
+            "--to",
+            "json",
+            "-o",
+            json.to_str().expect("utf-8"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let mut inputs: Vec<String> = fixtures("fap").iter().map(|p| rel(p)).collect();
+    inputs.extend(fixtures("warn").iter().map(|p| rel(p)));
+    inputs.push(json.to_str().expect("utf-8").to_owned());
+    // Frames out of order: the streaming pass finds it and falls back to sorting whole.
+    let unsorted = dir.path().join("unsorted.fap");
+    let mask = format!("0 0 1{}", " 0".repeat(65));
+    std::fs::write(
+        &unsorted,
+        format!("2.1 unsorted 25 3\n{mask}\n0 10\n{mask}\n2 30\n{mask}\n1 20\n"),
+    )
+    .expect("write");
+    inputs.push(unsorted.to_str().expect("utf-8").to_owned());
+    let edits: [&[&str]; 7] = [
+        &["--to", "xface"],
+        &["--to", "xface-exact"],
+        &["--to", "json"],
+        &["--to", "csv", "--frames", "1..3"],
+        &["--to", "greta", "--fill", "standard"],
+        &["--to", "vreng", "--values", "exact"],
+        &["--to", "xface-old", "--name", "renamed"],
+    ];
+    let mut compared = 0;
+    for input in &inputs {
+        let bytes = std::fs::read(crate::util::root().join(input)).expect("fixture");
+        for edit in edits {
+            let mut args = vec![input.as_str()];
+            args.extend_from_slice(edit);
+            let file = run("fap-convert", &args, None);
+            let mut args = vec!["-"];
+            args.extend_from_slice(edit);
+            let whole = run("fap-convert", &args, Some(&bytes));
+            assert_eq!(
+                file.code, whole.code,
+                "{input} {edit:?}: {} / {}",
+                file.stderr, whole.stderr
+            );
+            assert_eq!(file.stdout, whole.stdout, "{input} {edit:?}");
+            assert_eq!(
+                file.stderr.replace(input.as_str(), "<stdin>"),
+                whole.stderr,
+                "{input} {edit:?}"
+            );
+            compared += 1;
+        }
+    }
+    assert!(compared > 50, "{compared}");
+}

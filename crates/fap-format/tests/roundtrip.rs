@@ -179,6 +179,30 @@ proptest! {
     }
 
     #[test]
+    fn json_frame_by_frame(s in stream(Dialect::Xface, false, true), stop in 0usize..6) {
+        let bytes = fap::json::to_writer(Vec::new(), &s).expect("writes");
+        let mut frames = Vec::new();
+        let outline = fap::json::for_each_frame(&bytes[..], &mut |f| {
+            frames.push(f);
+            true
+        })
+        .expect("reads");
+        prop_assert_eq!(outline.header.as_ref(), Some(&s.header));
+        prop_assert_eq!(&outline.trailing_comments, &s.trailing_comments);
+        prop_assert_eq!(&frames, &s.frames);
+        // Stopping after `stop` frames reads no further.
+        let mut n = 0;
+        let outline = fap::json::for_each_frame(&bytes[..], &mut |_| {
+            n += 1;
+            n < stop
+        })
+        .expect("reads");
+        let at = stop.max(1);
+        prop_assert_eq!(outline.stopped, at <= s.frames.len());
+        prop_assert_eq!(n, at.min(s.frames.len()));
+    }
+
+    #[test]
     fn json_single_token_high_level(s in stream(Dialect::Greta, false, true)) {
         let bytes = fap::json::to_writer(Vec::new(), &s).expect("writes");
         prop_assert_eq!(fap::json::from_reader(&bytes[..]).expect("reads"), s);

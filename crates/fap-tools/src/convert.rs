@@ -6,7 +6,9 @@ use std::ops::RangeInclusive;
 use std::path::Path;
 
 use clap::ValueEnum;
-use fap_format::fap::{self, Dialect, LineEnding, ReadOptions, Stream, ValueFormat, WriteOptions};
+use fap_format::fap::{
+    self, Dialect, Frame, LineEnding, ReadOptions, Stream, ValueFormat, WriteOptions,
+};
 
 /// The output form.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -219,14 +221,7 @@ impl Plan {
     /// result would have more than [`fap::resample::MAX_FRAMES`] frames).
     pub fn edit(&self, stream: &mut Stream) -> anyhow::Result<Report> {
         let mut report = Report::default();
-        if let Some(name) = &self.name {
-            stream.header.name.clone_from(name);
-        } else if self.target.dialect().is_some_and(|d| d != Dialect::Greta)
-            && let Some(new) = name_without_spaces(&stream.header.name)
-        {
-            let old = std::mem::replace(&mut stream.header.name, new.clone());
-            report.renamed = Some((old, new));
-        }
+        self.edit_header(&mut stream.header, &mut report);
         if let Some(range) = &self.frames {
             fap::edit::select(stream, range.clone());
         }
@@ -247,33 +242,93 @@ impl Plan {
                 )
             })?;
         }
-        if let Some((from, to)) = &self.retarget {
-            let table = fap::scale::UnitTable::Standard;
-            for frame in &mut stream.frames {
-                *frame = fap::scale::convert_units(frame, (from, table), (to, table));
-            }
+        for frame in &mut stream.frames {
+            self.edit_frame(frame, &mut report);
         }
-        if let Some(rules) = self.fill {
-            for frame in &mut stream.frames {
-                report.filled += match rules {
-                    FillArg::Standard => {
-                        fap::fill::inner_outer(frame, fap::fill::FillRules::Standard)
-                            + fap::fill::left_right(frame)
-                    }
-                    FillArg::Xface => fap::fill::inner_outer(frame, fap::fill::FillRules::Xface),
-                };
-            }
-        }
-        let normalize = !matches!(
-            self.target,
-            Target::XfaceExact | Target::Json | Target::Csv | Target::Fba
-        ) || self.frames.is_some()
-            || self.fps.is_some();
-        if normalize {
+        if self.normalizes() {
             report.gap_frames = fap::edit::normalize(stream, MAX_GAP_FILL);
         }
         report.frames = stream.frames.len();
         Ok(report)
+    }
+
+    /// The header part of [`Plan::edit`]: the name.
+    pub fn edit_header(&self, header: &mut fap::Header, report: &mut Report) {
+        if let Some(name) = &self.name {
+            header.name.clone_from(name);
+        } else if self.target.dialect().is_some_and(|d| d != Dialect::Greta)
+            && let Some(new) = name_without_spaces(&header.name)
+        {
+            let old = std::mem::replace(&mut header.name, new.clone());
+            report.renamed = Some((old, new));
+        }
+    }
+
+    /// The per-frame part of [`Plan::edit`] after selection and resampling: new FAPU,
+    /// then filling.
+    pub fn edit_frame(&self, frame: &mut Frame, report: &mut Report) {
+        if let Some((from, to)) = &self.retarget {
+            let table = fap::scale::UnitTable::Standard;
+            *frame = fap::scale::convert_units(frame, (from, table), (to, table));
+        }
+        if let Some(rules) = self.fill {
+            report.filled += match rules {
+                FillArg::Standard => {
+                    fap::fill::inner_outer(frame, fap::fill::FillRules::Standard)
+                        + fap::fill::left_right(frame)
+                }
+                FillArg::Xface => fap::fill::inner_outer(frame, fap::fill::FillRules::Xface),
+            };
+        }
+    }
+
+    /// Whether the frames are renumbered from 0 with gaps filled ([`fap::edit::normalize`]):
+    /// always, but for the forms that keep the input as it is when nothing is cut or
+    /// resampled.
+    pub fn normalizes(&self) -> bool {
+        !matches!(
+            self.target,
+            Target::XfaceExact | Target::Json | Target::Csv | Target::Fba
+        ) || self.frames.is_some()
+            || self.fps.is_some()
+    }
+
+    /// Whether the edits can be made a frame at a time (no resampling).
+    pub fn is_per_frame(&self) -> bool {
+        self.fps.is_none() && self.target != Target::Fba
+    }
+
+    /// The value format for .fap output, given whether every value is whole.
+    fn value_format(&self, integral: bool, report: &mut Report) -> ValueFormat {
+        match self.values {
+            ValuesArg::Int => ValueFormat::Integer,
+            ValuesArg::Exact => ValueFormat::Shortest,
+            ValuesArg::Auto if integral => ValueFormat::Integer,
+            ValuesArg::Auto => {
+                if self.target.dialect().is_some() {
+                    report.wrote_fractions = true;
+                }
+                ValueFormat::Shortest
+            }
+        }
+    }
+
+    /// A writer for the target, for a stream whose frames are all whole numbers or not.
+    ///
+    /// # Errors
+    /// Writing the header fails.
+    pub fn sink<'w, W: Write>(
+        &self,
+        out: &'w mut W,
+        header: &fap::Header,
+        integral: bool,
+        report: &mut Report,
+    ) -> anyhow::Result<FrameSink<&'w mut W>> {
+        let opts = fap_write_options(self.target)
+            .values(self.value_format(integral, report))
+            .comments(self.comments)
+            .drop_high_level(self.drop_high_level);
+        FrameSink::new(self.target, out, header, opts)
     }
 
     /// Writes `stream` in the target form.
@@ -303,27 +358,52 @@ impl Plan {
             out.write_all(&encoded.bytes)?;
             return Ok(());
         }
-        let values = match self.values {
-            ValuesArg::Int => ValueFormat::Integer,
-            ValuesArg::Exact => ValueFormat::Shortest,
-            ValuesArg::Auto if stream.is_integral() => ValueFormat::Integer,
-            ValuesArg::Auto => {
-                if self.target.dialect().is_some() {
-                    report.wrote_fractions = true;
-                }
-                ValueFormat::Shortest
-            }
-        };
-        let opts = fap_write_options(self.target)
-            .values(values)
-            .comments(self.comments)
-            .drop_high_level(self.drop_high_level);
-        let mut sink = FrameSink::new(self.target, out, &stream.header, opts)?;
+        let mut sink = self.sink(out, &stream.header, stream.is_integral(), report)?;
         for f in &stream.frames {
             sink.write_frame(f)?;
         }
         sink.finish(&stream.trailing_comments)?;
         Ok(())
+    }
+}
+
+/// The renumbering of [`fap::edit::normalize`], a frame at a time, for frames that come
+/// in order: renumbered from 0, gaps of up to [`MAX_GAP_FILL`] frames filled with empty
+/// frames.
+#[derive(Debug, Default)]
+pub struct Renumber {
+    first: Option<u32>,
+    prev: Option<u32>,
+    next: u32,
+    /// Empty frames inserted.
+    pub inserted: usize,
+}
+
+impl Renumber {
+    /// Renumbers `frame`, after the empty frames its gap needs; `None` when it comes before
+    /// the frame before it (the stream must then be sorted whole).
+    pub fn push(&mut self, mut frame: Frame) -> Option<Vec<Frame>> {
+        let first = *self.first.get_or_insert(frame.number);
+        let rel = frame.number.checked_sub(first)?;
+        let mut out = Vec::new();
+        if let Some(p) = self.prev {
+            if rel < p {
+                return None;
+            }
+            let gap = rel.saturating_sub(p).saturating_sub(1);
+            if gap > 0 && gap <= MAX_GAP_FILL {
+                for _ in 0..gap {
+                    out.push(Frame::new(self.next));
+                    self.next += 1;
+                    self.inserted += 1;
+                }
+            }
+        }
+        self.prev = Some(rel);
+        frame.number = self.next;
+        self.next += 1;
+        out.push(frame);
+        Some(out)
     }
 }
 

@@ -44,6 +44,18 @@ pub fn live_format_of(first_line: &[u8]) -> Option<LiveFormat> {
         .then_some(LiveFormat::XfaceFrames)
 }
 
+/// Whether the file at `path` starts like a live stream (see [`live_format_of`]).
+pub fn is_live_file(path: &Path) -> bool {
+    let Ok(file) = std::fs::File::open(path) else {
+        return false;
+    };
+    let mut first = Vec::new();
+    let read = BufReader::new(file)
+        .take(MAX_FIRST_LINE)
+        .read_until(b'\n', &mut first);
+    read.is_ok() && live_format_of(&first).is_some()
+}
+
 /// Opens `path` (`-` for standard input) and decides from its first line whether it is
 /// live; a whole stream is read up to `max` bytes.
 ///

@@ -231,6 +231,141 @@ pub fn from_reader<R: Read>(input: R) -> Result<Stream, JsonError> {
     Ok(doc.into_stream())
 }
 
+/// What [`for_each_frame`] read besides the frames.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JsonOutline {
+    /// The header (`None` only when reading stopped before it, in a document that puts
+    /// `frames` first).
+    pub header: Option<Header>,
+    /// The trailing comments (empty when reading stopped before them).
+    pub trailing_comments: Vec<String>,
+    /// Whether `each` stopped the reading.
+    pub stopped: bool,
+}
+
+/// Reads a stream from JSON frame by frame, in constant memory: `each` gets every frame as
+/// it is read and returns whether to go on. The document is checked as [`from_reader`]
+/// checks it, up to where reading stopped.
+///
+/// # Errors
+/// As [`from_reader`]; a missing `header` or `frames` is an error too.
+pub fn for_each_frame<R: Read>(
+    input: R,
+    each: &mut dyn FnMut(Frame) -> bool,
+) -> Result<JsonOutline, JsonError> {
+    let mut de = serde_json::Deserializer::from_reader(input);
+    let mut outline = JsonOutline {
+        header: None,
+        trailing_comments: Vec::new(),
+        stopped: false,
+    };
+    let result = de::DeserializeSeed::deserialize(
+        StreamSeed {
+            each,
+            outline: &mut outline,
+        },
+        &mut de,
+    )
+    .and_then(|()| de.end());
+    match result {
+        Ok(()) => Ok(outline),
+        Err(_) if outline.stopped => Ok(outline),
+        Err(e) => Err(JsonError {
+            line: e.line(),
+            column: e.column(),
+            message: strip_position(&e),
+        }),
+    }
+}
+
+/// The message of the error that stops reading when `each` says so.
+const STOPPED: &str = "reading stopped by the caller";
+
+struct StreamSeed<'a, 'b> {
+    each: &'a mut dyn FnMut(Frame) -> bool,
+    outline: &'b mut JsonOutline,
+}
+
+impl<'de> de::DeserializeSeed<'de> for StreamSeed<'_, '_> {
+    type Value = ();
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_map(self)
+    }
+}
+
+impl<'de> Visitor<'de> for StreamSeed<'_, '_> {
+    type Value = ();
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a stream object {\"header\":...,\"frames\":[...]}")
+    }
+    fn visit_map<A: de::MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+        let mut frames_seen = false;
+        while let Some(key) = map.next_key::<String>()? {
+            match key.as_str() {
+                "header" => {
+                    let h: HeaderDoc = map.next_value()?;
+                    self.outline.header = Some(Header {
+                        version: h.version,
+                        name: h.name,
+                        fps: h.fps,
+                        declared_frames: h.frames,
+                        comments: h.comments,
+                    });
+                }
+                "frames" => {
+                    frames_seen = true;
+                    map.next_value_seed(FramesSeed {
+                        each: &mut *self.each,
+                        stopped: &mut self.outline.stopped,
+                    })?;
+                }
+                "trailing_comments" => self.outline.trailing_comments = map.next_value()?,
+                other => {
+                    return Err(de::Error::unknown_field(
+                        other,
+                        &["header", "frames", "trailing_comments"],
+                    ));
+                }
+            }
+        }
+        if self.outline.header.is_none() {
+            return Err(de::Error::missing_field("header"));
+        }
+        if !frames_seen {
+            return Err(de::Error::missing_field("frames"));
+        }
+        Ok(())
+    }
+}
+
+struct FramesSeed<'a, 'b> {
+    each: &'a mut dyn FnMut(Frame) -> bool,
+    stopped: &'b mut bool,
+}
+
+impl<'de> de::DeserializeSeed<'de> for FramesSeed<'_, '_> {
+    type Value = ();
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_seq(self)
+    }
+}
+
+impl<'de> Visitor<'de> for FramesSeed<'_, '_> {
+    type Value = ();
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("an array of frames")
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+        while let Some(f) = seq.next_element::<FrameDoc>()? {
+            if !(self.each)(f.into_frame()) {
+                *self.stopped = true;
+                return Err(de::Error::custom(STOPPED));
+            }
+        }
+        Ok(())
+    }
+}
+
 pub(super) fn strip_position(e: &serde_json::Error) -> String {
     let text = e.to_string();
     match text.rfind(" at line ") {
@@ -257,20 +392,7 @@ impl StreamDoc {
             declared_frames: self.header.frames,
             comments: self.header.comments,
         };
-        let frames = self
-            .frames
-            .into_iter()
-            .map(|f| {
-                let mut frame = Frame::new(f.frame);
-                for (FapKey(fap), Finite(v)) in f.faps {
-                    frame.set(fap, v);
-                }
-                frame.viseme = f.viseme.map(|v| v.0);
-                frame.expression = f.expression.map(|e| e.0);
-                frame.comments = f.comments;
-                frame
-            })
-            .collect();
+        let frames = self.frames.into_iter().map(FrameDoc::into_frame).collect();
         Stream {
             header,
             frames,
@@ -302,6 +424,19 @@ struct FrameDoc {
     expression: Option<ExpressionDoc>,
     #[serde(default)]
     comments: Vec<String>,
+}
+
+impl FrameDoc {
+    fn into_frame(self) -> Frame {
+        let mut frame = Frame::new(self.frame);
+        for (FapKey(fap), Finite(v)) in self.faps {
+            frame.set(fap, v);
+        }
+        frame.viseme = self.viseme.map(|v| v.0);
+        frame.expression = self.expression.map(|e| e.0);
+        frame.comments = self.comments;
+        frame
+    }
 }
 
 #[derive(PartialEq, Eq, PartialOrd, Ord)]

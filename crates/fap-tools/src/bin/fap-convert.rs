@@ -6,8 +6,9 @@ use std::process::ExitCode;
 
 use clap::{CommandFactory as _, Parser};
 use fap_format::fap::Dialect;
+use fap_format::fap::Frame;
 use fap_tools::cli::{DialectArg, parse_frame_range};
-use fap_tools::convert::{FillArg, Plan, Target, ValuesArg, read_input_at};
+use fap_tools::convert::{FillArg, Plan, Report, Target, ValuesArg, read_input_at};
 use fap_tools::exit::Failure;
 use fap_tools::manual::DocArgs;
 use fap_tools::output::Output;
@@ -260,6 +261,18 @@ fn convert_one(
         name: cli.name.clone(),
         fba: (cli.quant.unwrap_or(1), cli.intra_every.unwrap_or(0)),
     };
+    let retarget = match (&cli.scale_from, &cli.scale_to) {
+        (Some(a), Some(b)) if !cli.canonical => Some((face_fapu(a)?, face_fapu(b)?)),
+        _ => None,
+    };
+    let plan = Plan { retarget, ..plan };
+    if plan.is_per_frame()
+        && !cli.canonical
+        && let Some(form) = fap_tools::frames::streamable(input)
+        && let Some(report) = convert_streamed(&plan, input, form, output)?
+    {
+        return notes(&input.display().to_string(), &report, None);
+    }
     let (name, bytes) = input::read_all(input, MAX_INPUT_BYTES).map_err(Failure::Io)?;
     if convert::looks_like_xml(&bytes) {
         if let [first, ..] = stream_flags(cli).as_slice() {
@@ -281,55 +294,155 @@ fn convert_one(
             name
         )));
     }
-    let retarget = match (&cli.scale_from, &cli.scale_to) {
-        (Some(a), Some(b)) => Some((face_fapu(a)?, face_fapu(b)?)),
-        _ => None,
-    };
-    let plan = Plan { retarget, ..plan };
-    let mut stream = read_input_at(input, &bytes, plan.dialect).map_err(|e| {
-        if e.downcast_ref::<fap_format::fap::Error>()
-            .is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_)))
-            || e.downcast_ref::<convert::FbaInputError>()
-                .is_some_and(convert::FbaInputError::is_io)
-        {
-            Failure::Io(anyhow::anyhow!("{}: {e}", name))
-        } else {
-            Failure::Invalid(anyhow::anyhow!("{}:{e}", name))
-        }
-    })?;
+    let mut stream =
+        read_input_at(input, &bytes, plan.dialect).map_err(|e| read_failure(&name, e))?;
     let mut report = plan
         .edit(&mut stream)
         .map_err(|e| Failure::Invalid(anyhow::anyhow!("{name}: {e}")))?;
+    warn_renamed(&name, &plan, &report);
+    let mut out = Output::create(output).map_err(Failure::Io)?;
+    plan.write(&stream, &mut out, &mut report)
+        .map_err(write_failure)?;
+    out.commit().map_err(Failure::Io)?;
+    notes(&name, &report, Some(stream.header.fps))
+}
+
+fn warn_renamed(name: &str, plan: &Plan, report: &Report) {
     if let Some((old, new)) = &report.renamed {
         eprintln!(
             "fap-convert: {name}: warning: the stream name `{old}` has white space, which {} readers split; written as `{new}` (choose another with --name)",
-            target_label(target)
+            target_label(plan.target)
         );
     }
-    let mut out = Output::create(output).map_err(Failure::Io)?;
-    plan.write(&stream, &mut out, &mut report).map_err(|e| {
-        if e.chain()
-            .any(|c| c.downcast_ref::<std::io::Error>().is_some())
-            || e.downcast_ref::<fap_format::fap::Error>()
-                .is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_)))
-        {
-            Failure::Io(e.context("cannot write the output"))
-        } else {
-            Failure::Invalid(e.context("cannot convert"))
+}
+
+/// A failure while writing: I/O (exit 2), or content the form cannot hold (exit 1).
+fn write_failure(e: anyhow::Error) -> Failure {
+    if e.chain()
+        .any(|c| c.downcast_ref::<std::io::Error>().is_some())
+        || e.downcast_ref::<fap_format::fap::Error>()
+            .is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_)))
+    {
+        Failure::Io(e.context("cannot write the output"))
+    } else {
+        Failure::Invalid(e.context("cannot convert"))
+    }
+}
+
+/// A failure while reading `name`.
+fn read_failure(name: &str, e: anyhow::Error) -> Failure {
+    if e.downcast_ref::<fap_format::fap::Error>()
+        .is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_)))
+        || e.downcast_ref::<convert::FbaInputError>()
+            .is_some_and(convert::FbaInputError::is_io)
+    {
+        Failure::Io(anyhow::anyhow!("{}: {e}", name))
+    } else {
+        Failure::Invalid(anyhow::anyhow!("{}:{e}", name))
+    }
+}
+
+/// Converts a file a frame at a time, in two passes (the first finds the frame count and
+/// whether every value is whole, which the header and the value format need), in constant
+/// memory. `None` when the frames are out of order and must be sorted whole.
+fn convert_streamed(
+    plan: &Plan,
+    input: &Path,
+    form: fap_tools::frames::Form,
+    output: Option<&Path>,
+) -> Result<Option<Report>, Failure> {
+    use fap_tools::frames::for_each_frame;
+    let name = input.display().to_string();
+    let keep = |f: &Frame| plan.frames.as_ref().is_none_or(|r| r.contains(&f.number));
+    // Pass 1: count, check the order, and see whether every value is whole.
+    let mut scratch = Report::default();
+    let mut renumber = convert::Renumber::default();
+    let (mut count, mut integral, mut sorted) = (0usize, true, true);
+    let outline = for_each_frame(input, form, plan.dialect, &mut |mut f| {
+        if !keep(&f) {
+            return Ok(true);
         }
-    })?;
+        plan.edit_frame(&mut f, &mut scratch);
+        integral &= f.is_integral();
+        if plan.normalizes() {
+            match renumber.push(f) {
+                Some(out) => count += out.len(),
+                None => sorted = false,
+            }
+        } else {
+            count += 1;
+        }
+        Ok(sorted)
+    })
+    .map_err(|e| read_failure(&name, e))?;
+    if !sorted {
+        return Ok(None);
+    }
+    // Pass 2: write.
+    let mut report = Report::default();
+    let mut header = outline.header;
+    plan.edit_header(&mut header, &mut report);
+    if plan.normalizes() {
+        header.declared_frames = count as u64;
+    }
+    warn_renamed(&name, plan, &report);
+    let mut out = Output::create(output).map_err(Failure::Io)?;
+    let mut sink = plan
+        .sink(&mut out, &header, integral, &mut report)
+        .map_err(write_failure)?;
+    let mut renumber = convert::Renumber::default();
+    let mut write_error: Option<anyhow::Error> = None;
+    let mut written = 0usize;
+    let read = for_each_frame(input, form, plan.dialect, &mut |mut f| {
+        if !keep(&f) {
+            return Ok(true);
+        }
+        plan.edit_frame(&mut f, &mut report);
+        let frames = if plan.normalizes() {
+            renumber
+                .push(f)
+                .ok_or_else(|| anyhow::anyhow!("the input changed between two reads"))?
+        } else {
+            vec![f]
+        };
+        for f in &frames {
+            if let Err(e) = sink.write_frame(f) {
+                write_error = Some(e);
+                return Ok(false);
+            }
+        }
+        written += frames.len();
+        Ok(true)
+    });
+    if let Some(e) = write_error {
+        return Err(write_failure(e));
+    }
+    let read = read.map_err(|e| read_failure(&name, e))?;
+    if written != count {
+        return Err(Failure::io(format!(
+            "{name}: the input changed while it was converted ({count} frames, then {written})"
+        )));
+    }
+    sink.finish(&read.trailing_comments)
+        .map_err(write_failure)?;
     out.commit().map_err(Failure::Io)?;
+    report.frames = count;
+    report.gap_frames = renumber.inserted;
+    Ok(Some(report))
+}
+
+/// The notes after a conversion.
+fn notes(name: &str, report: &Report, in_fps: Option<f64>) -> Result<(), Failure> {
     if report.wrote_fractions {
         eprintln!(
             "fap-convert: {name}: note: some values are not whole numbers and were written exactly; Greta reads integers only (use --values int to round)"
         );
     }
-    if let Some(fps) = report.fba_fps
-        && (fps - stream.header.fps).abs() > 1e-9
+    if let (Some(fps), Some(in_fps)) = (report.fba_fps, in_fps)
+        && (fps - in_fps).abs() > 1e-9
     {
         eprintln!(
-            "fap-convert: {name}: note: the frame rate {} is written as {fps:.4}, the nearest an .fba stream carries",
-            stream.header.fps
+            "fap-convert: {name}: note: the frame rate {in_fps} is written as {fps:.4}, the nearest an .fba stream carries"
         );
     }
     if report.gap_frames > 0 {

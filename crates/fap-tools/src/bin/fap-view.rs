@@ -587,6 +587,17 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             "fap-view writes files: give -o a path, not `-`",
         ));
     }
+    // Some frames of a file: read only as far as they go, in constant memory.
+    if let Some(out) = &cli.output
+        && (cli.frame.is_some() || cli.frames.is_some())
+        && cli.live.is_none()
+        && let Some(form) = fap_tools::frames::streamable(input_path)
+        && !fap_tools::live_input::is_live_file(input_path)
+    {
+        let name = input_path.display().to_string();
+        let (header, first, frames) = read_chosen(cli, input_path, form, &name)?;
+        return render_frames(cli, &name, header.fps, first, &frames, out);
+    }
     match fap_tools::live_input::open(input_path, MAX_INPUT_BYTES).map_err(Failure::Io)? {
         Opened::Live { name, reader } => {
             if cli.output.is_some() || !cli.plot.is_empty() || cli.sheet.is_some() {
@@ -631,8 +642,73 @@ fn run(cli: &Cli) -> Result<(), Failure> {
 
 /// Renders a whole stream into `out`.
 fn render_to(cli: &Cli, name: &str, stream: &Stream, out: &Path) -> Result<(), Failure> {
-    let fps = stream.header.fps;
     let (first, frames) = chosen_frames(cli, stream, name)?;
+    render_frames(cli, name, stream.header.fps, first, frames, out)
+}
+
+/// The frames `--frame`/`--frames` choose from a file read a frame at a time: only those
+/// are kept, and reading stops after the last (the whole file is read only to count its
+/// frames when the choice starts past its end). Returns the header, the index of the first
+/// frame, and the frames.
+fn read_chosen(
+    cli: &Cli,
+    path: &Path,
+    form: fap_tools::frames::Form,
+    name: &str,
+) -> Result<(fap_format::fap::Header, u32, Vec<Frame>), Failure> {
+    let range = match (&cli.frame, &cli.frames) {
+        (Some(n), _) => *n..=*n,
+        (_, Some(r)) => r.clone(),
+        (None, None) => 0..=u32::MAX,
+    };
+    let mut frames = Vec::new();
+    let mut index = 0u64;
+    let outline = fap_tools::frames::for_each_frame(path, form, None, &mut |f| {
+        let k = index;
+        index += 1;
+        if k > u64::from(*range.end()) {
+            return Ok(false);
+        }
+        if k >= u64::from(*range.start()) {
+            frames.push(f);
+            // One more than a run renders is enough for check_output to refuse.
+            return Ok(frames.len() <= MAX_RENDERED_FRAMES);
+        }
+        Ok(true)
+    })
+    .map_err(|e| {
+        let io = e
+            .downcast_ref::<fap_format::fap::Error>()
+            .is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_)));
+        if io {
+            Failure::io(format!("{name}: {e}"))
+        } else {
+            Failure::invalid(format!("{name}:{e}"))
+        }
+    })?;
+    if index == 0 {
+        return Err(Failure::invalid(format!(
+            "{name}: the stream has no frames"
+        )));
+    }
+    if frames.is_empty() {
+        return Err(Failure::invalid(format!(
+            "{name}: frame {} is past the end (the stream has {index} frames)",
+            range.start()
+        )));
+    }
+    Ok((outline.header, *range.start(), frames))
+}
+
+/// Renders the chosen frames (`frames[0]` is frame `first` of the stream) into `out`.
+fn render_frames(
+    cli: &Cli,
+    name: &str,
+    fps: f64,
+    first: u32,
+    frames: &[Frame],
+    out: &Path,
+) -> Result<(), Failure> {
     let time = |k: usize| (f64::from(first) + k as f64) / fps;
     if !cli.plot.is_empty() {
         return plot(cli, frames, fps, out);

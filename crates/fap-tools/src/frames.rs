@@ -1,0 +1,108 @@
+//! Reading a stream file a frame at a time, in constant memory, whatever its text form
+//! (`.fap` in any dialect, or the JSON export): what `fap-convert` and `fap-view` use for
+//! files, so that a stream of any length converts, or shows one of its frames, without
+//! being held whole. Standard input, `.fba` and `.fdp` inputs are read whole instead.
+
+use std::fs::File;
+use std::io::{BufReader, Read};
+use std::path::Path;
+
+use fap_format::fap::{self, Dialect, Frame, Header, ReadOptions};
+
+use crate::convert::{is_fba, looks_like_json, looks_like_xml};
+
+/// How much of a file is looked at to tell its form.
+const PEEK_BYTES: u64 = 64 * 1024;
+
+/// A text form that can be read frame by frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Form {
+    /// `.fap` text.
+    Fap,
+    /// The JSON export.
+    Json,
+}
+
+/// The form of the file at `path` if it can be read frame by frame: a regular file of
+/// `.fap` text or JSON. `None` for `-`, a FIFO or device, a file that cannot be opened
+/// (the whole-input path reports that), `.fba` and `.fdp`.
+pub fn streamable(path: &Path) -> Option<Form> {
+    if path.as_os_str() == "-" {
+        return None;
+    }
+    let file = File::open(path).ok()?;
+    if !file.metadata().ok()?.is_file() {
+        return None;
+    }
+    let mut head = Vec::new();
+    file.take(PEEK_BYTES).read_to_end(&mut head).ok()?;
+    if looks_like_xml(&head) || is_fba(path, &head) {
+        return None;
+    }
+    Some(if looks_like_json(&head) {
+        Form::Json
+    } else {
+        Form::Fap
+    })
+}
+
+/// The header and trailing comments of a stream read frame by frame.
+#[derive(Clone, Debug)]
+pub struct Outline {
+    /// The header.
+    pub header: Header,
+    /// The `#` lines after the last frame.
+    pub trailing_comments: Vec<String>,
+}
+
+/// Reads `path` in `form`, giving `each` every frame in order until it returns `Ok(false)`
+/// (stop) or an error (returned).
+///
+/// # Errors
+/// The file cannot be read or is not a valid stream (a [`fap::Error`] or
+/// [`fap::json::JsonError`], as the whole-input reader gives them), or `each` failed.
+pub fn for_each_frame(
+    path: &Path,
+    form: Form,
+    dialect: Option<Dialect>,
+    each: &mut dyn FnMut(Frame) -> anyhow::Result<bool>,
+) -> anyhow::Result<Outline> {
+    let file = File::open(path).map_err(fap::Error::Io)?;
+    let input = BufReader::with_capacity(256 * 1024, file);
+    match form {
+        Form::Fap => {
+            let mut reader =
+                fap::Reader::with_options(input, ReadOptions::default().dialect(dialect))?;
+            let mut frame = Frame::new(0);
+            while reader.read_frame_into(&mut frame)? {
+                if !each(std::mem::take(&mut frame))? {
+                    break;
+                }
+            }
+            Ok(Outline {
+                header: reader.header().clone(),
+                trailing_comments: reader.trailing_comments().to_vec(),
+            })
+        }
+        Form::Json => {
+            let mut failed: Option<anyhow::Error> = None;
+            let outline = fap::json::for_each_frame(input, &mut |f| match each(f) {
+                Ok(go_on) => go_on,
+                Err(e) => {
+                    failed = Some(e);
+                    false
+                }
+            })?;
+            if let Some(e) = failed {
+                return Err(e);
+            }
+            let header = outline.header.ok_or_else(|| {
+                anyhow::anyhow!("1:1: the JSON stream has no header before its frames")
+            })?;
+            Ok(Outline {
+                header,
+                trailing_comments: outline.trailing_comments,
+            })
+        }
+    }
+}
