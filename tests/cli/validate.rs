@@ -320,3 +320,67 @@ fn the_song_head_validates_against_its_meshes() {
         r.stdout
     );
 }
+
+#[test]
+fn json_and_live_streams_are_validated_as_what_they_are() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = |name: &str| dir.path().join(name).to_str().expect("utf-8").to_owned();
+    let json = path("ok.json");
+    let r = run(
+        "fap-convert",
+        &["fixtures/fap/xface_001.fap", "--to", "json", "-o", &json],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let r = run("fap-validate", &[&json], None);
+    assert_eq!(r.code, 0, "{}", r.stdout);
+    assert!(
+        r.stdout.contains("valid (JSON stream at 25 fps, 10 frames"),
+        "{}",
+        r.stdout
+    );
+    let bad = path("bad.json");
+    std::fs::write(
+        &bad,
+        "{\"header\":{\"version\":\"2.1\",\"name\":\"e\",\"fps\":25,\"frames\":1},\n\"frames\":[{\"frame\":0,\"faps\":{\"2\":1}}]}\n",
+    )
+    .expect("write");
+    let r = run("fap-validate", &[&bad], None);
+    assert_eq!(r.code, 1);
+    assert!(r.stdout.contains("bad.json:2:"), "{}", r.stdout);
+    assert!(
+        r.stdout.contains("`2` is not a low-level FAP number"),
+        "{}",
+        r.stdout
+    );
+    let truncated = path("cut.json");
+    std::fs::write(&truncated, "{\"header\":\n").expect("write");
+    let r = run("fap-validate", &[&truncated], None);
+    assert!(
+        r.stdout.contains("cut.json:2:1: error: EOF"),
+        "{}",
+        r.stdout
+    );
+    // A live stream, as fap-gen --stream writes it, and a broken line in one.
+    let live = run(
+        "fap-gen",
+        &["--stream", "--stream-trace"],
+        Some("你好。\n".as_bytes()),
+    );
+    let r = run("fap-validate", &["-"], Some(live.stdout.as_bytes()));
+    assert_eq!(r.code, 0, "{}", r.stdout);
+    assert!(
+        r.stdout.contains("valid (live jsonl stream, "),
+        "{}",
+        r.stdout
+    );
+    let broken = format!("{}{{\"frame\":9,\"faps\":{{\"3\":\"x\"}}}}\n", live.stdout);
+    let r = run("fap-validate", &["-"], Some(broken.as_bytes()));
+    assert_eq!(r.code, 1);
+    let line = live.stdout.lines().count() + 1;
+    assert!(
+        r.stdout.contains(&format!("<stdin>:{line}:1: error:")),
+        "{}",
+        r.stdout
+    );
+}

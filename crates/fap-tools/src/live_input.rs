@@ -31,13 +31,17 @@ pub enum Opened {
     },
 }
 
-/// The live form a stream's first line shows, if it is one: a JSON object whose first
-/// key is not `header` (jsonl), or 68 tokens that are each 0 or 1 (xface-frames).
+/// The live form a stream's first line shows, if it is one: a whole JSON object with a
+/// `frame` or `event` key (jsonl), or 68 tokens that are each 0 or 1 (xface-frames).
 pub fn live_format_of(first_line: &[u8]) -> Option<LiveFormat> {
     let text = std::str::from_utf8(first_line).ok()?.trim();
-    if let Some(rest) = text.strip_prefix('{') {
-        let rest = rest.trim_start();
-        return (!rest.starts_with("\"header\"")).then_some(LiveFormat::Jsonl);
+    if text.starts_with('{') {
+        // A whole object on the line, a frame or an event (a JSON export starts with its
+        // header, or with `{` alone when pretty-printed).
+        let value: serde_json::Value = serde_json::from_str(text).ok()?;
+        let object = value.as_object()?;
+        return (object.contains_key("frame") || object.contains_key("event"))
+            .then_some(LiveFormat::Jsonl);
     }
     let tokens: Vec<&str> = text.split_whitespace().collect();
     (tokens.len() == fap_format::FapId::COUNT && tokens.iter().all(|t| *t == "0" || *t == "1"))
@@ -118,6 +122,11 @@ mod tests {
             Some(LiveFormat::Jsonl)
         );
         assert_eq!(live_format_of(b"{ \"header\": {}}\n"), None);
+        assert_eq!(live_format_of(b"{\n"), None);
+        assert_eq!(
+            live_format_of(b"{\"event\":\"rest\",\"from\":0,\"to\":1}\n"),
+            Some(LiveFormat::Jsonl)
+        );
         let mask = vec!["0"; 68].join(" ");
         assert_eq!(
             live_format_of(mask.as_bytes()),

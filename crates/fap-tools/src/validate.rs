@@ -161,7 +161,87 @@ fn check_stream(
         report.kind = Kind::Fba.name();
         return check_fba(opened, report);
     }
+    // The JSON export, or a live stream (`fap-gen --stream`), by its first line.
+    let first_line: Vec<u8> = opened.reader.fill_buf().map_or(Vec::new(), |b| {
+        let end = b
+            .iter()
+            .position(|&c| c == b'\n')
+            .map_or(b.len(), |i| i + 1);
+        b[..end].to_vec()
+    });
+    if let Some(form) = crate::live_input::live_format_of(&first_line) {
+        report.kind = "live";
+        return check_live(opened, form, report);
+    }
+    if crate::convert::looks_like_json(&first_line) {
+        report.kind = "json";
+        return check_json(opened, report);
+    }
     check_fap(opened, opts, report)
+}
+
+/// The JSON export, frame by frame.
+fn check_json(opened: input::Input, report: &mut FileReport) -> Vec<Diagnostic> {
+    let mut frames = 0usize;
+    let result = fap::json::for_each_frame(opened.reader, &mut |_| {
+        frames += 1;
+        true
+    });
+    report.frames = frames;
+    match result {
+        Ok(outline) => {
+            let fps = outline.header.map_or(0.0, |h| h.fps);
+            report.content = format!("JSON stream at {fps} fps, {}", plural(frames, "frame"));
+            Vec::new()
+        }
+        Err(e) => {
+            if e.line == 0 {
+                report.status = "unreadable";
+                return vec![io_error(format!("cannot read: {}", e.message))];
+            }
+            vec![Diagnostic {
+                severity: Severity::Error,
+                pos: Pos::new(e.line as u32, e.column.max(1) as u32, 0),
+                code: "json",
+                message: e.message,
+            }]
+        }
+    }
+}
+
+/// A live stream (jsonl or xface-frames), line by line.
+fn check_live(
+    opened: input::Input,
+    form: fap::live::LiveFormat,
+    report: &mut FileReport,
+) -> Vec<Diagnostic> {
+    let mut diags = Vec::new();
+    for item in fap::live::LiveReader::with_format(opened.reader, form) {
+        match item {
+            Ok(fap::live::Item::Frame(_)) => report.frames += 1,
+            Ok(fap::live::Item::Event(_)) => {}
+            Err(fap::live::LiveError::Io(e)) => {
+                report.status = "unreadable";
+                diags.push(io_error(format!("cannot read: {e}")));
+            }
+            Err(fap::live::LiveError::Syntax {
+                line,
+                column,
+                message,
+            }) => diags.push(Diagnostic {
+                severity: Severity::Error,
+                pos: Pos::new(line as u32, column.max(1) as u32, 0),
+                code: "live",
+                message,
+            }),
+        }
+    }
+    report.content = format!(
+        "live {} stream, {}",
+        form.name(),
+        plural(report.frames, "frame")
+    );
+    diags
 }
 
 /// Decodes an `.fba` stream frame by frame; an error names its bit offset.

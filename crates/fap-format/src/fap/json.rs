@@ -225,7 +225,7 @@ pub struct JsonError {
 pub fn from_reader<R: Read>(input: R) -> Result<Stream, JsonError> {
     let doc: StreamDoc = serde_json::from_reader(input).map_err(|e| JsonError {
         line: e.line(),
-        column: e.column(),
+        column: e.column().max(1),
         message: strip_position(&e),
     })?;
     Ok(doc.into_stream())
@@ -272,7 +272,7 @@ pub fn for_each_frame<R: Read>(
         Err(_) if outline.stopped => Ok(outline),
         Err(e) => Err(JsonError {
             line: e.line(),
-            column: e.column(),
+            column: e.column().max(1),
             message: strip_position(&e),
         }),
     }
