@@ -317,7 +317,7 @@ impl Plan {
     ///
     /// # Errors
     /// Writing the header fails.
-    pub fn sink<'w, W: Write>(
+    pub fn sink<'w, W: Write + ?Sized>(
         &self,
         out: &'w mut W,
         header: &fap::Header,

@@ -81,8 +81,10 @@ pub fn temp_builder(folder: bool) -> tempfile::Builder<'static, 'static> {
 
 /// Where output goes.
 pub enum Output {
-    /// Standard output, written on [`Output::commit`].
-    Stdout(Vec<u8>),
+    /// Standard output, written as the output is produced (every program checks its input
+    /// before it writes the first byte, so an invalid input writes nothing; a stream of any
+    /// length goes through in constant memory).
+    Stdout(BufWriter<io::Stdout>),
     /// A temporary file that becomes `target` on [`Output::commit`].
     File {
         /// The temporary file.
@@ -102,8 +104,8 @@ impl Output {
     /// The temporary file cannot be created (e.g. the folder does not exist).
     pub fn create(path: Option<&Path>) -> anyhow::Result<Output> {
         match path {
-            None => Ok(Output::Stdout(Vec::new())),
-            Some(p) if p.as_os_str() == "-" => Ok(Output::Stdout(Vec::new())),
+            None => Ok(Output::stdout()),
+            Some(p) if p.as_os_str() == "-" => Ok(Output::stdout()),
             Some(p) => {
                 match destination(p).with_context(|| format!("cannot write {}", p.display()))? {
                     Destination::Special(d) => {
@@ -129,18 +131,17 @@ impl Output {
         }
     }
 
+    fn stdout() -> Output {
+        Output::Stdout(BufWriter::with_capacity(64 * 1024, io::stdout()))
+    }
+
     /// Flushes, and for a file renames the temporary file over the target.
     ///
     /// # Errors
     /// Flushing or renaming fails.
     pub fn commit(self) -> anyhow::Result<()> {
         match self {
-            Output::Stdout(bytes) => {
-                let mut out = io::stdout().lock();
-                out.write_all(&bytes)
-                    .and_then(|()| out.flush())
-                    .context("cannot write to standard output")
-            }
+            Output::Stdout(mut w) => w.flush().context("cannot write to standard output"),
             Output::Special(mut w, path) => w
                 .flush()
                 .with_context(|| format!("cannot write {}", path.display())),
@@ -197,7 +198,7 @@ impl Write for Output {
 
     fn flush(&mut self) -> io::Result<()> {
         match self {
-            Output::Stdout(_) => Ok(()),
+            Output::Stdout(w) => w.flush(),
             Output::Special(w, _) => w.flush(),
             Output::File { temp, .. } => temp.flush(),
         }

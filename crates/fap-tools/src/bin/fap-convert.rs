@@ -300,6 +300,11 @@ fn convert_one(
         .edit(&mut stream)
         .map_err(|e| Failure::Invalid(anyhow::anyhow!("{name}: {e}")))?;
     warn_renamed(&name, &plan, &report);
+    if output.is_none_or(|o| o.as_os_str() == "-") {
+        // Standard output cannot be taken back: find what the form cannot hold first.
+        plan.write(&stream, &mut std::io::sink(), &mut Report::default())
+            .map_err(write_failure)?;
+    }
     let mut out = Output::create(output).map_err(Failure::Io)?;
     plan.write(&stream, &mut out, &mut report)
         .map_err(write_failure)?;
@@ -378,7 +383,8 @@ fn convert_streamed(
     if !sorted {
         return Ok(None);
     }
-    // Pass 2: write.
+    // Pass 2: write. Standard output cannot be taken back, so before it a pass writes
+    // nowhere, to find a frame the form cannot hold (FAP 1/2 in Greta, say).
     let mut report = Report::default();
     let mut header = outline.header;
     plan.edit_header(&mut header, &mut report);
@@ -386,49 +392,89 @@ fn convert_streamed(
         header.declared_frames = count as u64;
     }
     warn_renamed(&name, plan, &report);
+    let pass = Pass {
+        plan,
+        input,
+        form,
+        header: &header,
+        integral,
+        count,
+        name: &name,
+    };
+    if output.is_none_or(|o| o.as_os_str() == "-") {
+        pass.write(&mut std::io::sink(), &mut Report::default())?;
+    }
     let mut out = Output::create(output).map_err(Failure::Io)?;
-    let mut sink = plan
-        .sink(&mut out, &header, integral, &mut report)
-        .map_err(write_failure)?;
-    let mut renumber = convert::Renumber::default();
-    let mut write_error: Option<anyhow::Error> = None;
-    let mut written = 0usize;
-    let read = for_each_frame(input, form, plan.dialect, &mut |mut f| {
-        if !keep(&f) {
-            return Ok(true);
-        }
-        plan.edit_frame(&mut f, &mut report);
-        let frames = if plan.normalizes() {
-            renumber
-                .push(f)
-                .ok_or_else(|| anyhow::anyhow!("the input changed between two reads"))?
-        } else {
-            vec![f]
-        };
-        for f in &frames {
-            if let Err(e) = sink.write_frame(f) {
-                write_error = Some(e);
-                return Ok(false);
-            }
-        }
-        written += frames.len();
-        Ok(true)
-    });
-    if let Some(e) = write_error {
-        return Err(write_failure(e));
-    }
-    let read = read.map_err(|e| read_failure(&name, e))?;
-    if written != count {
-        return Err(Failure::io(format!(
-            "{name}: the input changed while it was converted ({count} frames, then {written})"
-        )));
-    }
-    sink.finish(&read.trailing_comments)
-        .map_err(write_failure)?;
+    pass.write(&mut out, &mut report)?;
     out.commit().map_err(Failure::Io)?;
     report.frames = count;
-    report.gap_frames = renumber.inserted;
     Ok(Some(report))
+}
+
+/// The writing pass of [`convert_streamed`].
+struct Pass<'a> {
+    plan: &'a Plan,
+    input: &'a Path,
+    form: fap_tools::frames::Form,
+    header: &'a fap_format::fap::Header,
+    integral: bool,
+    count: usize,
+    name: &'a str,
+}
+
+impl Pass<'_> {
+    /// Reads the input again and writes it, edited, into `out`.
+    fn write(&self, out: &mut dyn std::io::Write, report: &mut Report) -> Result<(), Failure> {
+        let plan = self.plan;
+        let name = self.name;
+        let keep = |f: &Frame| plan.frames.as_ref().is_none_or(|r| r.contains(&f.number));
+        let mut sink = plan
+            .sink(out, self.header, self.integral, report)
+            .map_err(write_failure)?;
+        let mut renumber = convert::Renumber::default();
+        let mut write_error: Option<anyhow::Error> = None;
+        let mut written = 0usize;
+        let mut filled = 0usize;
+        let read =
+            fap_tools::frames::for_each_frame(self.input, self.form, plan.dialect, &mut |mut f| {
+                if !keep(&f) {
+                    return Ok(true);
+                }
+                let mut r = Report::default();
+                plan.edit_frame(&mut f, &mut r);
+                filled += r.filled;
+                let frames = if plan.normalizes() {
+                    renumber
+                        .push(f)
+                        .ok_or_else(|| anyhow::anyhow!("the input changed between two reads"))?
+                } else {
+                    vec![f]
+                };
+                for f in &frames {
+                    if let Err(e) = sink.write_frame(f) {
+                        write_error = Some(e);
+                        return Ok(false);
+                    }
+                }
+                written += frames.len();
+                Ok(true)
+            });
+        if let Some(e) = write_error {
+            return Err(write_failure(e));
+        }
+        let read = read.map_err(|e| read_failure(name, e))?;
+        if written != self.count {
+            return Err(Failure::io(format!(
+                "{name}: the input changed while it was converted ({} frames, then {written})",
+                self.count
+            )));
+        }
+        sink.finish(&read.trailing_comments)
+            .map_err(write_failure)?;
+        report.filled += filled;
+        report.gap_frames = renumber.inserted;
+        Ok(())
+    }
 }
 
 /// The notes after a conversion.
