@@ -726,3 +726,58 @@ fn deform_xface_plays_the_weights_as_xface_does() {
         "--deform xface is Xface's player, raised cosine included"
     );
 }
+
+#[test]
+fn standard_output_takes_the_forms_that_can_stream() {
+    let r = run(
+        "fap-view",
+        &[
+            "fixtures/fap/xface_001.fap",
+            "-o",
+            "-",
+            "--to",
+            "y4m",
+            "--size",
+            "32x32",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout_bytes.starts_with(b"YUV4MPEG2 W32 H32 F25:1"));
+    let frames = r
+        .stdout_bytes
+        .windows(6)
+        .filter(|w| w == b"FRAME\n")
+        .count();
+    assert_eq!(frames, 10);
+    let r = run(
+        "fap-view",
+        &[
+            "fixtures/fap/xface_001.fap",
+            "--frame",
+            "2",
+            "-o",
+            "-",
+            "--to",
+            "png",
+            "--size",
+            "32x32",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout_bytes.starts_with(b"\x89PNG"));
+    for (args, message) in [
+        (&["-o", "-"][..], "--to png, gif, apng or y4m"),
+        (&["-o", "-", "--to", "mp4"][..], "an MP4 needs a file"),
+        (&["-o", "x.png", "--to", "gif"][..], "names another form"),
+        (&["--to", "gif"][..], "give -o too"),
+    ] {
+        let mut all = vec!["fixtures/fap/xface_001.fap"];
+        all.extend_from_slice(args);
+        let r = run("fap-view", &all, None);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(r.stderr.contains(message), "{args:?}: {}", r.stderr);
+        assert!(r.stdout.is_empty());
+    }
+}

@@ -1,4 +1,9 @@
 complete -c fap-view -s o -l output -d 'The output file or folder; without it, the stream plays in a window' -r -F
+complete -c fap-view -l to -d 'The output\'s form, whatever its name says: needed for `-o -` (standard output: png, gif, apng or y4m)' -r -f -a "png\t'One PNG image (or a sheet)'
+gif\t'Animated GIF'
+apng\t'Animated PNG'
+y4m\t'YUV4MPEG2 video (4:4:4), for piping into a player or encoder'
+mp4\t'H.264 MP4 through ffmpeg (a file only)'"
 complete -c fap-view -l live -d 'Record a live stream (jsonl or xface-frames, as `fap-gen --stream` writes it) into OUT as it arrives: .y4m, .mp4 (through ffmpeg), .gif or a folder of PNGs. The recording is complete when the stream ends' -r -F
 complete -c fap-view -l face -d 'A face definition (.fdp) with its meshes; default: the built-in face' -r -F
 complete -c fap-view -l export-face -d 'Write the built-in face as builtin.fdp + builtin.obj (+ .mtl, textures) into DIR' -r -F

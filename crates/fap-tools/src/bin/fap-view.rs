@@ -42,6 +42,11 @@ struct Cli {
     #[arg(short, long, value_name = "OUT")]
     output: Option<PathBuf>,
 
+    /// The output's form, whatever its name says: needed for `-o -` (standard output:
+    /// png, gif, apng or y4m).
+    #[arg(long, value_enum, value_name = "FORM")]
+    to: Option<ToArg>,
+
     /// Record a live stream (jsonl or xface-frames, as `fap-gen --stream` writes it) into
     /// OUT as it arrives: .y4m, .mp4 (through ffmpeg), .gif or a folder of PNGs. The
     /// recording is complete when the stream ends.
@@ -117,6 +122,60 @@ struct Cli {
 
     #[command(flatten)]
     docs: DocArgs,
+}
+
+/// `--to`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum ToArg {
+    /// One PNG image (or a sheet).
+    Png,
+    /// Animated GIF.
+    Gif,
+    /// Animated PNG.
+    Apng,
+    /// YUV4MPEG2 video (4:4:4), for piping into a player or encoder.
+    Y4m,
+    /// H.264 MP4 through ffmpeg (a file only).
+    Mp4,
+}
+
+/// The kind of output `out` is: `--to`, or its extension.
+fn output_kind(cli: &Cli, out: &Path) -> Result<Kind, Failure> {
+    let stdout = out.as_os_str() == "-";
+    let kind = match cli.to {
+        Some(ToArg::Png) => Kind::Png,
+        Some(ToArg::Gif) => Kind::Gif,
+        Some(ToArg::Apng) => Kind::Apng,
+        Some(ToArg::Y4m) => Kind::Y4m,
+        Some(ToArg::Mp4) => Kind::Mp4,
+        None if stdout => {
+            return Err(Failure::io(
+                "-o - writes standard output: say in what form with --to png, gif, apng or y4m",
+            ));
+        }
+        None => Kind::of(out).ok_or_else(|| {
+            Failure::io(format!(
+                "{}: unknown output kind (use .png, .gif, .apng, .y4m, .mp4, .obj or a folder)",
+                out.display()
+            ))
+        })?,
+    };
+    if !stdout
+        && out.extension().is_some()
+        && let Some(named) = Kind::of(out)
+        && named != kind
+    {
+        return Err(Failure::io(format!(
+            "-o {} names another form than --to: make them agree",
+            out.display()
+        )));
+    }
+    if stdout && !matches!(kind, Kind::Png | Kind::Gif | Kind::Apng | Kind::Y4m) {
+        return Err(Failure::io(
+            "an MP4 needs a file: give -o FILE.mp4, or pipe --to y4m into an encoder",
+        ));
+    }
+    Ok(kind)
 }
 
 /// `--deform`.
@@ -285,10 +344,13 @@ fn chosen_frames<'s>(
 
 /// `--plot`: the chosen FAPs over the chosen frames, as a PNG.
 fn plot(cli: &Cli, frames: &[Frame], fps: f64, out: &Path) -> Result<(), Failure> {
-    if !out
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
-    {
+    let to_png = match cli.to {
+        Some(to) => to == ToArg::Png,
+        None => out
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("png")),
+    };
+    if !to_png {
         return Err(Failure::io(format!(
             "--plot draws a PNG: give -o a .png path, not {}",
             out.display()
@@ -582,10 +644,8 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             "give a FAP stream to render (or --export-face DIR)",
         ));
     };
-    if cli.output.as_ref().is_some_and(|o| o.as_os_str() == "-") {
-        return Err(Failure::io(
-            "fap-view writes files: give -o a path, not `-`",
-        ));
+    if cli.to.is_some() && cli.output.is_none() {
+        return Err(Failure::io("--to says the form of -o OUT: give -o too"));
     }
     // Some frames of a file: read only as far as they go, in constant memory.
     if let Some(out) = &cli.output
@@ -713,12 +773,7 @@ fn render_frames(
     if !cli.plot.is_empty() {
         return plot(cli, frames, fps, out);
     }
-    let kind = Kind::of(out).ok_or_else(|| {
-        Failure::io(format!(
-            "{}: unknown output kind (use .png, .gif, .apng, .y4m, .mp4, .obj or a folder)",
-            out.display()
-        ))
-    })?;
+    let kind = output_kind(cli, out)?;
     let (width, height) = cli.size.unwrap_or((512, 512));
     check_output(cli, kind, (width, height), frames.len())?;
     if let Some(a) = &cli.audio {
