@@ -625,6 +625,8 @@ pub struct Generator<'m> {
     committed: u32,
     /// Places no segment and gives no frame: only the timing ([`Generator::timing_only`]).
     timing_only: bool,
+    /// The sums of Eq. 3, reused from frame to frame.
+    sums: Box<[Sums; FapId::COUNT]>,
 }
 
 impl<'m> Generator<'m> {
@@ -682,6 +684,7 @@ impl<'m> Generator<'m> {
             open_silence: None,
             committed: 0,
             timing_only: false,
+            sums: Box::new([Sums::default(); FapId::COUNT]),
         })
     }
 
@@ -1159,11 +1162,52 @@ impl<'m> Generator<'m> {
         if !self.opts.keep_trace {
             self.compact();
         }
-        let mut sums = [Sums::default(); FapId::COUNT];
+        // Only the FAPs some target or addition defines are ever touched: reset those.
+        let sums = &mut self.sums;
+        for f in &self.defined {
+            sums[f.index()] = Sums::default();
+        }
         for &i in &self.active {
             let s = &self.segs[i];
+            // A segment's targets mostly share their rates: exp(−θ·Δt) is computed once
+            // for each run of equal θ (the same value `Dominance::cut_at` gives).
+            let (side_dt, on_plateau) = if t < s.t_on {
+                (s.t_on - t, false)
+            } else if t <= s.t_off {
+                (0.0, true)
+            } else {
+                (t - s.t_off, false)
+            };
+            let before = t < s.t_on;
+            let (mut memo_theta, mut memo_e) = (f64::NAN, 0.0);
             for ft in s.targets.iter() {
-                let d = ft.dominance.cut_at(s.t_on, s.t_off, t);
+                let d = if on_plateau {
+                    ft.dominance.alpha
+                } else {
+                    let theta = if before {
+                        ft.dominance.theta_minus
+                    } else {
+                        ft.dominance.theta_plus
+                    };
+                    if theta.to_bits() != memo_theta.to_bits() {
+                        memo_theta = theta;
+                        let x = theta * side_dt;
+                        memo_e = if x > crate::dominance::LN_INV_EPSILON {
+                            0.0
+                        } else {
+                            (-x).exp()
+                        };
+                    }
+                    if memo_e == 0.0 {
+                        0.0
+                    } else {
+                        ft.dominance.alpha * memo_e
+                    }
+                };
+                debug_assert_eq!(
+                    d.to_bits(),
+                    ft.dominance.cut_at(s.t_on, s.t_off, t).to_bits()
+                );
                 sums[ft.fap.index()].add(
                     self.opts.mode,
                     s.kind.is_speech(),
@@ -1176,7 +1220,7 @@ impl<'m> Generator<'m> {
         }
         let mut values = [0.0f64; FapId::COUNT];
         for f in &self.defined {
-            values[f.index()] = sums[f.index()].combine(self.opts.mode, f.number());
+            values[f.index()] = self.sums[f.index()].combine(self.opts.mode, f.number());
         }
         let mut add = |fap: u8, v: f64, values: &mut [f64; FapId::COUNT]| {
             if v != 0.0
