@@ -372,3 +372,62 @@ fn a_live_stream_is_recorded_as_it_comes() {
         assert!(r.stderr.contains(message), "{args:?}: {}", r.stderr);
     }
 }
+
+#[test]
+fn with_audio_the_window_plays_it_or_warns_and_plays_silent() {
+    let Some(x) = xvfb() else { return };
+    let dir = tempfile::tempdir().expect("temp dir");
+    let stream = dir.path().join("a.fap");
+    let wav = dir.path().join("a.wav");
+    // A silent WAV of 3 s, 8 kHz mono, written by hand (44-byte header).
+    let samples = 3 * 8000u32;
+    let mut bytes = Vec::new();
+    bytes.extend_from_slice(b"RIFF");
+    bytes.extend_from_slice(&(36 + 2 * samples).to_le_bytes());
+    bytes.extend_from_slice(b"WAVEfmt ");
+    bytes.extend_from_slice(&16u32.to_le_bytes());
+    bytes.extend_from_slice(&1u16.to_le_bytes());
+    bytes.extend_from_slice(&1u16.to_le_bytes());
+    bytes.extend_from_slice(&8000u32.to_le_bytes());
+    bytes.extend_from_slice(&16000u32.to_le_bytes());
+    bytes.extend_from_slice(&2u16.to_le_bytes());
+    bytes.extend_from_slice(&16u16.to_le_bytes());
+    bytes.extend_from_slice(b"data");
+    bytes.extend_from_slice(&(2 * samples).to_le_bytes());
+    bytes.resize(bytes.len() + 2 * samples as usize, 0);
+    std::fs::write(&wav, bytes).expect("wav");
+    let r = run(
+        "fap-gen",
+        &[
+            "--text",
+            "你好，今天天气很好，我们去公园吧。",
+            "-o",
+            stream.to_str().expect("utf-8"),
+            "-q",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let mut viewer = Command::new(bin("fap-view"))
+        .arg(&stream)
+        .arg("--audio")
+        .arg(&wav)
+        .env("DISPLAY", &x.display)
+        .env_remove("WAYLAND_DISPLAY")
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("fap-view starts");
+    let id = wait_window(&x.display, &mut viewer);
+    std::thread::sleep(Duration::from_millis(1500));
+    assert_eq!(quit(&x.display, &id, &mut viewer), 0);
+    let mut stderr = String::new();
+    std::io::Read::read_to_string(&mut viewer.stderr.take().expect("stderr"), &mut stderr)
+        .expect("stderr");
+    // Without an audio device (CI), a warning and silence; with one, nothing to say.
+    let lines: Vec<&str> = stderr.lines().filter(|l| !l.contains("lasts")).collect();
+    assert!(
+        lines.is_empty() || lines.iter().all(|l| l.contains("playing silent")),
+        "{stderr}"
+    );
+}

@@ -167,17 +167,21 @@ impl Window {
 /// silent.
 pub struct Sound {
     wav: PathBuf,
+    /// The sound's length, seconds.
+    length_s: f64,
     child: Option<Child>,
-    started: Option<Instant>,
+    /// When the player was started, and from where in the sound.
+    started: Option<(Instant, f64)>,
     disabled: bool,
     quiet: bool,
 }
 
 impl Sound {
-    /// Sound from `wav`.
-    pub fn new(wav: &Path, quiet: bool) -> Sound {
+    /// Sound from `wav`, `length_s` seconds long.
+    pub fn new(wav: &Path, length_s: f64, quiet: bool) -> Sound {
         Sound {
             wav: wav.to_path_buf(),
+            length_s,
             child: None,
             started: None,
             disabled: false,
@@ -209,7 +213,7 @@ impl Sound {
         match spawned {
             Ok(c) => {
                 self.child = Some(c);
-                self.started = Some(Instant::now());
+                self.started = Some((Instant::now(), at_s.max(0.0)));
             }
             Err(e) => self.warn(&format!(
                 "cannot run ffplay for --audio ({e}; Debian package ffmpeg)"
@@ -225,16 +229,19 @@ impl Sound {
         }
     }
 
-    /// Notices a player that failed (checked every tick).
+    /// Notices a player that failed (checked every tick): one that ends with an error, or
+    /// well before the sound does (ffplay exits 0 when it finds no audio device).
     pub fn check(&mut self) {
         let Some(c) = &mut self.child else { return };
         if let Ok(Some(status)) = c.try_wait() {
             self.child = None;
-            let early = self
-                .started
-                .is_some_and(|t| t.elapsed() < Duration::from_millis(1500));
-            if !status.success() && early {
-                self.warn("ffplay cannot play the audio (no audio device?)");
+            let (played, left) = self.started.map_or((0.0, 0.0), |(t, from)| {
+                (t.elapsed().as_secs_f64(), self.length_s - from)
+            });
+            if !status.success() || played + 0.5 < left {
+                self.warn(&format!(
+                    "ffplay stopped after {played:.1} s of {left:.1} s of audio (no audio device?)"
+                ));
             }
         }
     }

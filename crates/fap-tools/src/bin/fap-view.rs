@@ -372,6 +372,19 @@ fn plot(cli: &Cli, frames: &[Frame], fps: f64, out: &Path) -> Result<(), Failure
     write_atomic(out, &png).map_err(Failure::Io)
 }
 
+/// The length of a WAV file (checked by [`check_audio`] first), seconds.
+#[cfg(feature = "window")]
+fn wav_seconds(path: &Path) -> Result<f64, Failure> {
+    let reader = hound::WavReader::open(path).map_err(|e| {
+        Failure::io(format!(
+            "{}: cannot read the audio file: {e}",
+            path.display()
+        ))
+    })?;
+    let rate = f64::from(reader.spec().sample_rate.max(1));
+    Ok(f64::from(reader.duration()) / rate)
+}
+
 /// Checks the `--audio` file with hound before it is muxed, and warns when its length and
 /// the video's differ by more than a frame (the MP4 ends with the shorter of the two).
 fn check_audio(path: &Path, video_s: f64, fps: f64, quiet: bool) -> Result<(), Failure> {
@@ -826,7 +839,10 @@ fn watch(cli: &Cli, name: &str, stream: &Stream) -> Result<(), Failure> {
         name,
         first,
     };
-    let sound = cli.audio.as_deref().map(|a| Sound::new(a, cli.quiet));
+    let sound = match cli.audio.as_deref() {
+        Some(a) => Some(Sound::new(a, wav_seconds(a)?, cli.quiet)),
+        None => None,
+    };
     let mut look = make_look(cli, size);
     window::play(&mut win, &clip, sound, cli.looping, |k, (w, h)| {
         look.width = w;
