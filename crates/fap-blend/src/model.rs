@@ -59,10 +59,8 @@ impl ModelError {
 
 /// The line and column (1-based) of byte `offset` of `text`.
 fn line_column(text: &str, offset: usize) -> (u32, u32) {
-    let before = &text[..offset.min(text.len())];
-    let line = before.matches('\n').count() as u32 + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) as u32 + 1;
-    (line, column)
+    let p = fap_format::pos::position_of(text, offset);
+    (p.line, p.column)
 }
 
 /// Where the dotted key `path` is written in `text`: its value, or the deepest part of the

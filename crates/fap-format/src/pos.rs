@@ -32,6 +32,46 @@ impl fmt::Display for Pos {
     }
 }
 
+/// Byte offset → [`Pos`] for one text: the line starts are found once (`memchr`), then
+/// each lookup is a binary search and a count of the characters before the offset on its
+/// line. The one index type of the text readers (`.fdp`, VRML, the model file, input
+/// decoding).
+#[derive(Clone, Debug)]
+pub struct LineIndex {
+    starts: Vec<usize>,
+}
+
+impl LineIndex {
+    /// The index of `text`.
+    pub fn new(text: &str) -> LineIndex {
+        let mut starts = vec![0];
+        starts.extend(memchr::memchr_iter(b'\n', text.as_bytes()).map(|i| i + 1));
+        LineIndex { starts }
+    }
+
+    /// The position of byte `offset` of `text` (the text the index was made from; an
+    /// offset past its end is its end, and one inside a character counts that character).
+    pub fn pos(&self, text: &str, offset: usize) -> Pos {
+        let offset = offset.min(text.len());
+        let line = self.starts.partition_point(|&s| s <= offset).max(1);
+        let start = self.starts[line - 1];
+        let column = text
+            .get(start..offset)
+            .map_or(offset - start, |s| s.chars().count())
+            + 1;
+        Pos::new(
+            u32::try_from(line).unwrap_or(u32::MAX),
+            u32::try_from(column).unwrap_or(u32::MAX),
+            offset as u64,
+        )
+    }
+}
+
+/// The position of byte `offset` of `text`, for a single lookup.
+pub fn position_of(text: &str, offset: usize) -> Pos {
+    LineIndex::new(text).pos(text, offset)
+}
+
 /// The first character of `text` that no text format read here allows — a control
 /// character other than tab, line feed and carriage return (a NUL from a binary file, say)
 /// — with its position, so that a reader can report binary input as binary instead of
@@ -69,6 +109,24 @@ pub fn binary_message(c: char) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn line_index_positions() {
+        let text = "ab\n你好\n\nx";
+        let index = LineIndex::new(text);
+        let at = |o: usize| {
+            let p = index.pos(text, o);
+            (p.line, p.column)
+        };
+        assert_eq!(at(0), (1, 1));
+        assert_eq!(at(2), (1, 3));
+        assert_eq!(at(3), (2, 1));
+        assert_eq!(at(6), (2, 2));
+        assert_eq!(at(10), (3, 1));
+        assert_eq!(at(11), (4, 1));
+        assert_eq!(at(99), (4, 2));
+        assert_eq!(position_of(text, 6), index.pos(text, 6));
+    }
 
     #[test]
     fn binary_characters_are_found_with_their_place() {

@@ -69,10 +69,9 @@ pub fn read_all(path: &Path, max: u64) -> anyhow::Result<(String, Vec<u8>)> {
 /// before it are UTF-8 (`offset` as `Utf8Error::valid_up_to` gives it).
 pub fn utf8_position(bytes: &[u8], offset: usize) -> (usize, usize) {
     let good = &bytes[..offset.min(bytes.len())];
-    let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
-    let start = good.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-    let column = String::from_utf8_lossy(&good[start..]).chars().count() + 1;
-    (line, column)
+    let text = String::from_utf8_lossy(good);
+    let p = fap_format::pos::position_of(&text, text.len());
+    (p.line as usize, p.column as usize)
 }
 
 #[cfg(test)]

@@ -21,12 +21,10 @@ fn at(line: usize, column: usize, offset: usize) -> Pos {
 /// an out-of-range value, a face of fewer than 3 corners or an index that points nowhere.
 pub fn check(bytes: &[u8]) -> Result<(), Error> {
     let text = std::str::from_utf8(bytes).map_err(|e| {
-        let good = &bytes[..e.valid_up_to()];
-        let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
-        let start = good.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-        let column = String::from_utf8_lossy(&good[start..]).chars().count() + 1;
+        // The bytes before the error are UTF-8.
+        let good = String::from_utf8_lossy(&bytes[..e.valid_up_to()]);
         Error::Syntax {
-            pos: at(line, column, e.valid_up_to()),
+            pos: fap_format::pos::position_of(&good, good.len()),
             message: "binary data (not UTF-8 text): not an OBJ file".to_owned(),
         }
     })?;

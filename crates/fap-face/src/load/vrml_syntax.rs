@@ -28,34 +28,23 @@ pub(crate) enum Tok<'a> {
     Str(String),
 }
 
-/// Byte offset → position, for error messages.
+/// Byte offset → position, for error messages ([`fap_format::pos::LineIndex`] over the
+/// text).
 pub(crate) struct Positions<'a> {
     text: &'a str,
-    line_starts: Vec<usize>,
+    index: fap_format::pos::LineIndex,
 }
 
 impl<'a> Positions<'a> {
     pub(crate) fn new(text: &'a str) -> Self {
-        let mut line_starts = vec![0];
-        line_starts.extend(
-            text.bytes()
-                .enumerate()
-                .filter(|(_, b)| *b == b'\n')
-                .map(|(i, _)| i + 1),
-        );
-        Positions { text, line_starts }
+        Positions {
+            text,
+            index: fap_format::pos::LineIndex::new(text),
+        }
     }
 
     pub(crate) fn pos(&self, offset: usize) -> Pos {
-        let offset = offset.min(self.text.len());
-        let line = self.line_starts.partition_point(|&s| s <= offset).max(1);
-        let start = self.line_starts[line - 1];
-        let column = self
-            .text
-            .get(start..offset)
-            .map_or(offset - start, |s| s.chars().count())
-            + 1;
-        Pos::new(line as u32, column as u32, offset as u64)
+        self.index.pos(self.text, offset)
     }
 }
 

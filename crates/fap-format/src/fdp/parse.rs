@@ -35,34 +35,7 @@ impl Default for FdpLimits {
     }
 }
 
-/// Byte offset → line and column.
-#[derive(Clone, Debug)]
-pub(crate) struct LineIndex {
-    starts: Vec<usize>,
-}
-
-impl LineIndex {
-    pub(crate) fn new(text: &str) -> LineIndex {
-        let mut starts = vec![0];
-        starts.extend(memchr::memchr_iter(b'\n', text.as_bytes()).map(|i| i + 1));
-        LineIndex { starts }
-    }
-
-    pub(crate) fn pos(&self, text: &str, offset: usize) -> Pos {
-        let offset = offset.min(text.len());
-        let line = self.starts.partition_point(|&s| s <= offset).max(1);
-        let start = self.starts[line - 1];
-        let column = text
-            .get(start..offset)
-            .map_or(offset - start, |s| s.chars().count())
-            + 1;
-        Pos::new(
-            u32::try_from(line).unwrap_or(u32::MAX),
-            u32::try_from(column).unwrap_or(u32::MAX),
-            offset as u64,
-        )
-    }
-}
+pub(crate) use crate::pos::LineIndex;
 
 /// The position after `pos` and then `skipped`.
 fn advance(pos: Pos, skipped: &str) -> Pos {
