@@ -8,9 +8,8 @@
 //! Units are millimetre-like: the head is about 250 units tall, y up, the gaze along +z,
 //! the face's left at +x.
 
-use std::fmt::Write as _;
-
-use fap_format::fdp::Document;
+use fap_format::FapId;
+use fap_format::fdp::{Document, FdpBuilder, InfluenceType, PointSpec};
 
 use crate::error::Error;
 use crate::face::Face;
@@ -905,89 +904,65 @@ pub fn parts() -> Result<BuiltinParts, Error> {
     let mns0 = pos("9.15")[1] - pos("2.2")[1];
     let mw0 = pos("8.3")[0] - pos("8.4")[0];
 
-    let mut fdp = String::new();
-    let _ = writeln!(
-        fdp,
-        "<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"no\" ?>"
-    );
-    let _ = writeln!(fdp, "<xfdp>");
-    let _ = writeln!(
-        fdp,
-        "  <!--The fap-face built-in face (made by code; see docs/builtin-face.md)-->"
-    );
-    let _ = writeln!(fdp, "  <head>");
-    let _ = writeln!(fdp, "    <file version=\"0.2\"/>");
-    let _ = writeln!(
-        fdp,
-        "    <fapu ENS0=\"{}\" ES0=\"{}\" IRISD0=\"{}\" MNS0=\"{}\" MW0=\"{}\"/>",
-        fmt(ens0),
-        fmt(es0),
-        fmt(irisd0),
-        fmt(mns0),
-        fmt(mw0)
-    );
-    let _ = writeln!(fdp, "    <translation x=\"0\" y=\"0\" z=\"-600\"/>");
-    let _ = writeln!(
-        fdp,
-        "    <rotation axis_angle=\"0\" axis_x=\"0\" axis_y=\"0\" axis_z=\"0\"/>"
-    );
-    let _ = writeln!(fdp, "  </head>");
-    let _ = writeln!(fdp, "  <source>");
-    let _ = writeln!(fdp, "    <entity alias=\"Rest\" category=\"Expression\">");
-    let _ = writeln!(fdp, "      <mesh file=\"builtin.obj\" format=\"obj\"/>");
+    let mut builder = FdpBuilder::new()
+        .fapu(&fap_format::Fapu {
+            irisd0,
+            es0,
+            ens0,
+            mns0,
+            mw0,
+        })
+        .translation([0.0, 0.0, -600.0])
+        .rest_mesh("builtin.obj", "obj");
     for (k, item) in [(0, "LeftEye"), (1, "RightEye")] {
         let c = pos(if k == 0 { "3.5" } else { "3.6" });
-        let r = EYE_RADIUS;
-        let _ = writeln!(
-            fdp,
-            "      <bind item=\"{item}\" pivotX=\"{}\" pivotY=\"{}\" pivotZ=\"{}\" submesh=\"{}\"/>",
-            fmt(c[0]),
-            fmt(c[1]),
-            fmt(c[2] - r),
-            if k == 0 {
-                "eyeball_left"
-            } else {
-                "eyeball_right"
-            }
-        );
+        let submesh = if k == 0 {
+            "eyeball_left"
+        } else {
+            "eyeball_right"
+        };
+        builder = builder.bind(item, submesh, Some([c[0], c[1], c[2] - EYE_RADIUS]));
     }
-    let _ = writeln!(fdp, "    </entity>");
-    let _ = writeln!(fdp, "  </source>");
     for item in &items {
         let mut zone: Vec<u32> = item.zone.iter().map(|&v| remap(item.mesh, v)).collect();
         zone.sort_unstable();
         zone.dedup();
-        let _ = write!(
-            fdp,
-            "  <fdp affects=\"{}\" index=\"{}\" name=\"{}\">\n    <indices>",
-            item.mesh,
-            remap(item.mesh, item.vertex),
-            item.name
+        let influences: Vec<(FapId, InfluenceType, f32)> = item
+            .influences
+            .iter()
+            .filter_map(|&(fap, kind, weight)| {
+                Some((
+                    FapId::new(fap)?,
+                    InfluenceType::from_xml_name(kind)?,
+                    weight,
+                ))
+            })
+            .collect();
+        debug_assert_eq!(
+            influences.len(),
+            item.influences.len(),
+            "known FAPs and kinds"
         );
-        for v in zone {
-            let _ = write!(fdp, "{v} ");
-        }
-        let _ = writeln!(fdp, "</indices>");
-        for (fap, kind, weight) in &item.influences {
-            let _ = writeln!(
-                fdp,
-                "    <influence fap=\"{}\" type=\"{kind}\" weight=\"{weight}\"/>",
-                fap - 1
-            );
-        }
-        let _ = writeln!(fdp, "  </fdp>");
+        builder = builder.point(&PointSpec {
+            name: item.name,
+            mesh: item.mesh,
+            vertex: remap(item.mesh, item.vertex),
+            zone: &zone,
+            influences: &influences,
+        });
     }
-    let _ = writeln!(fdp, "</xfdp>");
+    // The canonical writer lays the file out as XFaceEd does, saying so in its first
+    // comment; this one was not made by XFaceEd.
+    let fdp = fap_format::fdp::write_canonical(&builder.build()).replacen(
+        "XFaceEd generated MPEG-4 FDP specification file",
+        "The fap-face built-in face, made by code (docs/builtin-face.md), in XFaceEd's layout",
+        1,
+    );
     Ok(BuiltinParts {
         fdp,
         meshes,
         textures,
     })
-}
-
-/// Numbers in the `.fdp` as Xface writes them (`%g`, 6 significant digits).
-fn fmt(v: f32) -> String {
-    fap_format::cfloat::format_g6(v)
 }
 
 /// The built-in face, ready to deform and render.

@@ -12,6 +12,7 @@
 //! MPEG-4 FAP number (slot + 1), and the editing and canonical writing functions take FAP
 //! numbers and convert at the boundary.
 
+mod builder;
 mod canonical;
 mod error;
 mod model;
@@ -21,6 +22,7 @@ mod validate;
 use std::fmt;
 use std::ops::Range;
 
+pub use builder::{FdpBuilder, PointSpec};
 pub use canonical::write_canonical;
 pub use error::{EditError, Error, LimitKind, StructureError};
 pub use model::{

@@ -1,0 +1,206 @@
+//! Building an [`Fdp`] in code, for faces made by programs (the built-in face of
+//! `fap-face`), to be written with [`super::write_canonical`].
+
+use super::model::{
+    Attr, Attrs, Bind, Entity, Fdp, Head, IndexToken, Influence, InfluenceType, Item, Mesh,
+};
+use crate::cfloat::format_g6;
+use crate::pos::Pos;
+use crate::tables::faps::FapId;
+use crate::tables::fapu::Fapu;
+
+/// Attributes made in code: no place in any source.
+fn attrs(list: Vec<(&str, String)>) -> Attrs {
+    Attrs {
+        pos: Pos::default(),
+        list: list
+            .into_iter()
+            .map(|(name, value)| Attr {
+                name: name.to_owned(),
+                value,
+                span: 0..0,
+                pos: Pos::default(),
+            })
+            .collect(),
+    }
+}
+
+/// A feature point's `<fdp>` item: where it is, the vertices it moves, and the FAPs that
+/// move it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointSpec<'a> {
+    /// The MPEG-4 name (`2.1`).
+    pub name: &'a str,
+    /// The mesh it is on (`affects`).
+    pub mesh: &'a str,
+    /// Its vertex in that mesh.
+    pub vertex: u32,
+    /// Its influence zone: the vertices it moves.
+    pub zone: &'a [u32],
+    /// Its influences: FAP, function, weight.
+    pub influences: &'a [(FapId, InfluenceType, f32)],
+}
+
+/// Builds an [`Fdp`]: the head (FAPU, placement), the `Rest` entity's meshes and bindings,
+/// and the feature points, in the order given.
+///
+/// ```
+/// use fap_format::fdp::{FdpBuilder, InfluenceType, PointSpec, write_canonical};
+/// use fap_format::{FapId, Fapu};
+/// let open_jaw = FapId::from_name("open_jaw").expect("a FAP");
+/// let fdp = FdpBuilder::new()
+///     .fapu(&Fapu { irisd0: 12.0, es0: 60.0, ens0: 40.0, mns0: 30.0, mw0: 50.0 })
+///     .rest_mesh("face.obj", "obj")
+///     .point(&PointSpec {
+///         name: "2.1",
+///         mesh: "face",
+///         vertex: 7,
+///         zone: &[6, 7, 8],
+///         influences: &[(open_jaw, InfluenceType::Sph, 1.0)],
+///     })
+///     .build();
+/// assert_eq!(fdp.items[0].zone(), [6, 7, 8]);
+/// assert!(write_canonical(&fdp).contains("<fdp affects=\"face\" index=\"7\" name=\"2.1\">"));
+/// ```
+#[derive(Clone, Debug)]
+pub struct FdpBuilder {
+    fdp: Fdp,
+}
+
+impl Default for FdpBuilder {
+    fn default() -> Self {
+        FdpBuilder::new()
+    }
+}
+
+impl FdpBuilder {
+    /// An empty face definition: file version 0.2, no translation or rotation, FAPU 0.
+    pub fn new() -> FdpBuilder {
+        let zero =
+            |names: &[&'static str]| attrs(names.iter().map(|n| (*n, "0".to_owned())).collect());
+        FdpBuilder {
+            fdp: Fdp {
+                head: Head {
+                    pos: Pos::default(),
+                    file: Some(attrs(vec![("version", "0.2".to_owned())])),
+                    model: None,
+                    fapu: Some(zero(&["ENS0", "ES0", "IRISD0", "MNS0", "MW0"])),
+                    translation: Some(zero(&["x", "y", "z"])),
+                    rotation: Some(zero(&["axis_angle", "axis_x", "axis_y", "axis_z"])),
+                },
+                ..Fdp::default()
+            },
+        }
+    }
+
+    /// Sets the five FAPU distances.
+    pub fn fapu(mut self, f: &Fapu) -> Self {
+        self.fdp.head.fapu = Some(attrs(vec![
+            ("ENS0", format_g6(f.ens0)),
+            ("ES0", format_g6(f.es0)),
+            ("IRISD0", format_g6(f.irisd0)),
+            ("MNS0", format_g6(f.mns0)),
+            ("MW0", format_g6(f.mw0)),
+        ]));
+        self
+    }
+
+    /// Sets the global translation.
+    pub fn translation(mut self, [x, y, z]: [f32; 3]) -> Self {
+        self.fdp.head.translation = Some(attrs(vec![
+            ("x", format_g6(x)),
+            ("y", format_g6(y)),
+            ("z", format_g6(z)),
+        ]));
+        self
+    }
+
+    /// Sets the global rotation: an axis and an angle (radians).
+    pub fn rotation(mut self, [x, y, z]: [f32; 3], angle: f32) -> Self {
+        self.fdp.head.rotation = Some(attrs(vec![
+            ("axis_angle", format_g6(angle)),
+            ("axis_x", format_g6(x)),
+            ("axis_y", format_g6(y)),
+            ("axis_z", format_g6(z)),
+        ]));
+        self
+    }
+
+    fn rest(&mut self) -> &mut Entity {
+        if let Some(k) = self.fdp.entities.iter().position(|e| e.alias() == "Rest") {
+            return &mut self.fdp.entities[k];
+        }
+        self.fdp.entities.push(Entity {
+            attrs: attrs(vec![
+                ("alias", "Rest".to_owned()),
+                ("category", "Expression".to_owned()),
+            ]),
+            ..Entity::default()
+        });
+        let last = self.fdp.entities.len() - 1;
+        &mut self.fdp.entities[last]
+    }
+
+    /// Adds a mesh file of the rendered face (`format`: `obj` or `wrl`).
+    pub fn rest_mesh(mut self, file: &str, format: &str) -> Self {
+        self.rest().meshes.push(Mesh {
+            attrs: attrs(vec![
+                ("file", file.to_owned()),
+                ("format", format.to_owned()),
+            ]),
+        });
+        self
+    }
+
+    /// Binds a mesh as a part (`LeftEye`, `RightEye`, `Hair`, ...); eyes have a pivot.
+    pub fn bind(mut self, item: &str, submesh: &str, pivot: Option<[f32; 3]>) -> Self {
+        let mut list = vec![("item", item.to_owned()), ("submesh", submesh.to_owned())];
+        if let Some([x, y, z]) = pivot {
+            list.extend([
+                ("pivotX", format_g6(x)),
+                ("pivotY", format_g6(y)),
+                ("pivotZ", format_g6(z)),
+            ]);
+        }
+        self.rest().binds.push(Bind { attrs: attrs(list) });
+        self
+    }
+
+    /// Adds a feature point.
+    pub fn point(mut self, p: &PointSpec<'_>) -> Self {
+        self.fdp.items.push(Item {
+            attrs: attrs(vec![
+                ("affects", p.mesh.to_owned()),
+                ("index", p.vertex.to_string()),
+                ("name", p.name.to_owned()),
+            ]),
+            indices: p
+                .zone
+                .iter()
+                .map(|&v| IndexToken {
+                    text: v.to_string(),
+                    value: Some(v),
+                    pos: Pos::default(),
+                })
+                .collect(),
+            indices_span: None,
+            influences: p
+                .influences
+                .iter()
+                .map(|&(fap, kind, weight)| Influence {
+                    attrs: attrs(vec![
+                        ("fap", (u32::from(fap.number()) - 1).to_string()),
+                        ("type", kind.xml_name().to_owned()),
+                        ("weight", format_g6(weight)),
+                    ]),
+                })
+                .collect(),
+        });
+        self
+    }
+
+    /// The face definition.
+    pub fn build(self) -> Fdp {
+        self.fdp
+    }
+}
