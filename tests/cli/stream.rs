@@ -270,10 +270,12 @@ fn stream_input_errors_are_placed_and_skipped() {
     }
 }
 
-#[test]
-fn a_closed_output_ends_the_stream_at_once() {
-    // `| head -1`: fap-gen ends with status 0 when its reader goes away, even while its
-    // input stays open.
+/// Starts `fap-gen --stream --realtime` and reads its first frame line.
+fn live_realtime() -> (
+    std::process::Child,
+    BufReader<std::process::ChildStdout>,
+    String,
+) {
     let mut child = Command::new(bin("fap-gen"))
         .args(["--stream", "--realtime"])
         .stdin(Stdio::piped())
@@ -284,8 +286,11 @@ fn a_closed_output_ends_the_stream_at_once() {
     let mut stdout = BufReader::new(child.stdout.take().expect("stdout"));
     let mut line = String::new();
     stdout.read_line(&mut line).expect("a first frame");
-    assert!(line.starts_with("{\"frame\":0"), "{line}");
-    drop(stdout);
+    (child, stdout, line)
+}
+
+/// Waits (at most 5 s) for `child` to end; returns its exit code and standard error.
+fn ends_soon(child: &mut std::process::Child) -> (Option<i32>, String) {
     let start = Instant::now();
     let status = loop {
         if let Some(s) = child.try_wait().expect("wait") {
@@ -294,41 +299,33 @@ fn a_closed_output_ends_the_stream_at_once() {
         assert!(start.elapsed() < Duration::from_secs(5), "still running");
         std::thread::sleep(Duration::from_millis(20));
     };
-    assert_eq!(status.code(), Some(0));
     let mut stderr = String::new();
     std::io::Read::read_to_string(&mut child.stderr.take().expect("stderr"), &mut stderr)
         .expect("stderr");
+    (status.code(), stderr)
+}
+
+#[test]
+fn a_closed_output_ends_the_stream_at_once() {
+    // `| head -1`: fap-gen ends with status 0 when its reader goes away, even while its
+    // input stays open.
+    let (mut child, stdout, line) = live_realtime();
+    assert!(line.starts_with("{\"frame\":0"), "{line}");
+    drop(stdout);
+    let (code, stderr) = ends_soon(&mut child);
+    assert_eq!(code, Some(0));
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
 
 #[test]
 fn ctrl_c_ends_a_live_stream_at_once() {
-    let mut child = Command::new(bin("fap-gen"))
-        .args(["--stream", "--realtime"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("fap-gen starts");
-    let mut stdout = BufReader::new(child.stdout.take().expect("stdout"));
-    let mut line = String::new();
-    stdout.read_line(&mut line).expect("a first frame");
+    let (mut child, _stdout, _) = live_realtime();
     let kill = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
         .expect("kill runs");
     assert!(kill.success());
-    let start = Instant::now();
-    let status = loop {
-        if let Some(s) = child.try_wait().expect("wait") {
-            break s;
-        }
-        assert!(start.elapsed() < Duration::from_secs(5), "still running");
-        std::thread::sleep(Duration::from_millis(20));
-    };
-    assert_eq!(status.code(), Some(130));
-    let mut stderr = String::new();
-    std::io::Read::read_to_string(&mut child.stderr.take().expect("stderr"), &mut stderr)
-        .expect("stderr");
+    let (code, stderr) = ends_soon(&mut child);
+    assert_eq!(code, Some(130));
     assert_eq!(stderr.trim(), "interrupted");
 }

@@ -120,6 +120,20 @@ fn xdotool(display: &str, args: &[&str]) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
+/// Starts fap-view with `args` on the virtual display (Wayland out of the way).
+fn viewer(x: &Xvfb, args: &[&std::ffi::OsStr], stdin: Stdio) -> Child {
+    Command::new(bin("fap-view"))
+        .args(args)
+        .env("DISPLAY", &x.display)
+        .env_remove("WAYLAND_DISPLAY")
+        .current_dir(root())
+        .stdin(stdin)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("fap-view starts")
+}
+
 /// Waits for a fap-view window; returns its id.
 fn wait_window(display: &str, viewer: &mut Child) -> String {
     let start = Instant::now();
@@ -187,15 +201,7 @@ fn a_stream_plays_in_a_window_and_q_quits() {
         None,
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
-    let mut viewer = Command::new(bin("fap-view"))
-        .arg(&stream)
-        .env("DISPLAY", &x.display)
-        .env_remove("WAYLAND_DISPLAY")
-        .current_dir(root())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("fap-view starts");
+    let mut viewer = viewer(&x, &[stream.as_os_str()], Stdio::null());
     let id = wait_window(&x.display, &mut viewer);
     let (face1, face2, changed) = two_moments(&x.display);
     let title = xdotool(&x.display, &["getwindowname", &id]);
@@ -260,15 +266,7 @@ fn a_live_stream_shows_as_it_arrives() {
         .spawn()
         .expect("fap-gen starts");
     let gen_out = generator.stdout.take().expect("stdout");
-    let mut viewer = Command::new(bin("fap-view"))
-        .arg("-")
-        .env("DISPLAY", &x.display)
-        .env_remove("WAYLAND_DISPLAY")
-        .stdin(Stdio::from(gen_out))
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("fap-view starts");
+    let mut viewer = viewer(&x, &["-".as_ref()], Stdio::from(gen_out));
     let mut text = generator.stdin.take().expect("stdin");
     text.write_all("好久没有见到你了，真是太高兴了，我们一起去公园散步吧。\n".as_bytes())
         .expect("write");
@@ -408,16 +406,11 @@ fn with_audio_the_window_plays_it_or_warns_and_plays_silent() {
         None,
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
-    let mut viewer = Command::new(bin("fap-view"))
-        .arg(&stream)
-        .arg("--audio")
-        .arg(&wav)
-        .env("DISPLAY", &x.display)
-        .env_remove("WAYLAND_DISPLAY")
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("fap-view starts");
+    let mut viewer = viewer(
+        &x,
+        &[stream.as_os_str(), "--audio".as_ref(), wav.as_os_str()],
+        Stdio::null(),
+    );
     let id = wait_window(&x.display, &mut viewer);
     std::thread::sleep(Duration::from_millis(1500));
     assert_eq!(quit(&x.display, &id, &mut viewer), 0);

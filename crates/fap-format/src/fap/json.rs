@@ -89,6 +89,21 @@ impl Serialize for Faps<'_> {
     }
 }
 
+/// The `viseme` and `expression` entries of a frame, when FAP 1 / FAP 2 are present.
+pub(super) fn high_level_entries<M: SerializeMap>(m: &mut M, f: &Frame) -> Result<(), M::Error> {
+    match f.viseme {
+        Some(Fap1::Viseme(v)) => m.serialize_entry("viseme", &v.fields())?,
+        Some(Fap1::Single(v)) => m.serialize_entry("viseme", &Num(v))?,
+        None => {}
+    }
+    match f.expression {
+        Some(Fap2::Expression(e)) => m.serialize_entry("expression", &e.fields())?,
+        Some(Fap2::Single(v)) => m.serialize_entry("expression", &Num(v))?,
+        None => {}
+    }
+    Ok(())
+}
+
 /// Serializes one frame in the documented JSON shape.
 pub struct FrameJson<'a>(pub &'a Frame);
 
@@ -98,16 +113,7 @@ impl Serialize for FrameJson<'_> {
         let mut m = s.serialize_map(None)?;
         m.serialize_entry("frame", &f.number)?;
         m.serialize_entry("faps", &Faps(f))?;
-        match f.viseme {
-            Some(Fap1::Viseme(v)) => m.serialize_entry("viseme", &v.fields())?,
-            Some(Fap1::Single(v)) => m.serialize_entry("viseme", &Num(v))?,
-            None => {}
-        }
-        match f.expression {
-            Some(Fap2::Expression(e)) => m.serialize_entry("expression", &e.fields())?,
-            Some(Fap2::Single(v)) => m.serialize_entry("expression", &Num(v))?,
-            None => {}
-        }
+        high_level_entries(&mut m, f)?;
         if !f.comments.is_empty() {
             m.serialize_entry("comments", &f.comments)?;
         }

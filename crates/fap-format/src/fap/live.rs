@@ -23,8 +23,8 @@ use std::io::{self, BufRead, Write};
 use serde::Serialize;
 use serde::ser::{SerializeMap, Serializer};
 
-use super::frame::{Fap1, Fap2, Frame};
-use super::json::{ExpressionDoc, FapKey, Faps, Finite, Num, VisemeDoc};
+use super::frame::Frame;
+use super::json::{ExpressionDoc, FapKey, Faps, Finite, VisemeDoc, high_level_entries};
 use crate::tables::faps::FapId;
 
 /// The longest line read, bytes.
@@ -65,16 +65,7 @@ impl Serialize for LiveFrame<'_> {
         m.serialize_entry("frame", &f.number)?;
         m.serialize_entry("t", &self.t)?;
         m.serialize_entry("faps", &Faps(f))?;
-        match f.viseme {
-            Some(Fap1::Viseme(v)) => m.serialize_entry("viseme", &v.fields())?,
-            Some(Fap1::Single(v)) => m.serialize_entry("viseme", &Num(v))?,
-            None => {}
-        }
-        match f.expression {
-            Some(Fap2::Expression(e)) => m.serialize_entry("expression", &e.fields())?,
-            Some(Fap2::Single(v)) => m.serialize_entry("expression", &Num(v))?,
-            None => {}
-        }
+        high_level_entries(&mut m, f)?;
         m.end()
     }
 }
@@ -508,6 +499,7 @@ impl fmt::Display for LiveFormat {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fap::Fap1;
     use proptest::prelude::*;
 
     fn frame(number: u32, values: &[(u8, f32)]) -> Frame {
