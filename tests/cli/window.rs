@@ -120,6 +120,24 @@ fn xdotool(display: &str, args: &[&str]) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
+/// A stream generated from `text` into `dir/name`.
+fn generated(dir: &std::path::Path, name: &str, text: &str) -> std::path::PathBuf {
+    let path = dir.join(name);
+    let r = run(
+        "fap-gen",
+        &[
+            "--text",
+            text,
+            "-o",
+            path.to_str().expect("utf-8 path"),
+            "-q",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    path
+}
+
 /// Starts fap-view with `args` on the virtual display (Wayland out of the way).
 fn viewer(x: &Xvfb, args: &[&std::ffi::OsStr], stdin: Stdio) -> Child {
     Command::new(bin("fap-view"))
@@ -188,19 +206,11 @@ fn two_moments(display: &str) -> (usize, usize, usize) {
 fn a_stream_plays_in_a_window_and_q_quits() {
     let Some(x) = xvfb() else { return };
     let dir = tempfile::tempdir().expect("temp dir");
-    let stream = dir.path().join("talk.fap");
-    let r = run(
-        "fap-gen",
-        &[
-            "--text",
-            "<expression type=\"surprise\">好久没有见到你了，真是太高兴了，我们一起去吃饭吧。</expression>",
-            "-o",
-            stream.to_str().expect("utf-8 path"),
-            "-q",
-        ],
-        None,
+    let stream = generated(
+        dir.path(),
+        "talk.fap",
+        "<expression type=\"surprise\">好久没有见到你了，真是太高兴了，我们一起去吃饭吧。</expression>",
     );
-    assert_eq!(r.code, 0, "{}", r.stderr);
     let mut viewer = viewer(&x, &[stream.as_os_str()], Stdio::null());
     let id = wait_window(&x.display, &mut viewer);
     let (face1, face2, changed) = two_moments(&x.display);
@@ -394,18 +404,7 @@ fn with_audio_the_window_plays_it_or_warns_and_plays_silent() {
     bytes.extend_from_slice(&(2 * samples).to_le_bytes());
     bytes.resize(bytes.len() + 2 * samples as usize, 0);
     std::fs::write(&wav, bytes).expect("wav");
-    let r = run(
-        "fap-gen",
-        &[
-            "--text",
-            "你好，今天天气很好，我们去公园吧。",
-            "-o",
-            stream.to_str().expect("utf-8"),
-            "-q",
-        ],
-        None,
-    );
-    assert_eq!(r.code, 0, "{}", r.stderr);
+    generated(dir.path(), "a.fap", "你好，今天天气很好，我们去公园吧。");
     let mut viewer = viewer(
         &x,
         &[stream.as_os_str(), "--audio".as_ref(), wav.as_os_str()],
