@@ -781,3 +781,34 @@ fn standard_output_takes_the_forms_that_can_stream() {
         assert!(r.stdout.is_empty());
     }
 }
+
+#[test]
+fn frames_rendered_on_several_threads_are_the_same_frames_in_order() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let mut outputs = Vec::new();
+    for jobs in ["1", "3"] {
+        let out = dir.path().join(format!("j{jobs}.y4m"));
+        let r = run(
+            "fap-view",
+            &[
+                "fixtures/fap/xface_001.fap",
+                "--size",
+                "48x48",
+                "--jobs",
+                jobs,
+                "-o",
+                out.to_str().expect("utf-8"),
+            ],
+            None,
+        );
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        outputs.push(std::fs::read(&out).expect("y4m"));
+    }
+    assert_eq!(outputs[0], outputs[1]);
+    let r = run(
+        "fap-view",
+        &["fixtures/fap/xface_001.fap", "--jobs", "0", "-o", "x.y4m"],
+        None,
+    );
+    assert_eq!(r.code, 2, "{}", r.stderr);
+}

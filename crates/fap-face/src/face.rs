@@ -93,7 +93,7 @@ pub struct BoundPoint {
 pub const DEFAULT_EYE_PIVOTS: [[f32; 3]; 2] = [[-33.8, -33.2, -28.8], [33.8, -33.2, -28.8]];
 
 /// A loaded face.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct Face {
     /// The face definition.
     pub document: Document,

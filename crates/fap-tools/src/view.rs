@@ -113,6 +113,19 @@ impl Scene {
         &self.face
     }
 
+    /// Another scene of the same face and deformation, for another thread (its own
+    /// buffers, no count of bad vertices).
+    pub fn worker(&self) -> Scene {
+        Scene {
+            face: self.face.clone(),
+            deformer: self.deformer.clone(),
+            bounds: self.bounds,
+            positions: Vec::new(),
+            renderer: None,
+            bad_vertices: 0,
+        }
+    }
+
     fn view(look: &Look, t: f64) -> View {
         match look.view {
             ViewArg::Front => View::FRONT,

@@ -63,6 +63,10 @@ struct Cli {
     #[arg(long, value_name = "OUT", conflicts_with_all = ["output", "plot", "sheet", "frame", "frames", "audio"])]
     live: Option<PathBuf>,
 
+    /// Threads rendering an animation (default: every core).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=256))]
+    jobs: Option<u16>,
+
     /// In the window, start with loop on (`l` toggles it).
     #[arg(long = "loop", conflicts_with_all = ["output", "live"])]
     looping: bool,

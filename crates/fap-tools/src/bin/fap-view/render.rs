@@ -273,7 +273,7 @@ pub(crate) fn still(
     scene: &mut Scene,
     look: &Look,
     frames: &[Frame],
-    time: impl Fn(usize) -> f64,
+    time: impl Fn(usize) -> f64 + Sync,
     out: &Path,
 ) -> Result<(), Failure> {
     let pm = match cli.sheet {
@@ -312,7 +312,7 @@ pub(crate) fn animate(
     look: &Look,
     (kind, fps): (Kind, f64),
     frames: &[Frame],
-    time: impl Fn(usize) -> f64,
+    time: impl Fn(usize) -> f64 + Sync,
     out: &Path,
 ) -> Result<(), Failure> {
     let mut file = match kind {
@@ -330,12 +330,25 @@ pub(crate) fn animate(
     )
     .map_err(Failure::Io)?;
     let bar = progress_bar(frames.len(), cli.quiet);
-    for (k, f) in frames.iter().enumerate() {
-        if let Err(e) = scene.render(f, time(k), look).and_then(|pm| anim.push(&pm)) {
-            anim.abort();
-            return Err(Failure::Io(e));
-        }
-        bar.inc(1);
+    let jobs = jobs(cli).min(frames.len().max(1));
+    let result = if jobs <= 1 {
+        frames.iter().enumerate().try_for_each(|(k, f)| {
+            scene
+                .render(f, time(k), look)
+                .and_then(|pm| anim.push(&pm))?;
+            bar.inc(1);
+            Ok(())
+        })
+    } else {
+        render_parallel(scene, look, frames, &time, jobs, &mut |pm| {
+            anim.push(pm)?;
+            bar.inc(1);
+            Ok(())
+        })
+    };
+    if let Err(e) = result {
+        anim.abort();
+        return Err(Failure::Io(e));
     }
     bar.finish_and_clear();
     anim.finish().map_err(Failure::Io)?;
@@ -343,6 +356,69 @@ pub(crate) fn animate(
         Some(f) => f.commit().map_err(Failure::Io),
         None => Ok(()),
     }
+}
+
+/// The number of rendering threads: `--jobs`, or every core.
+fn jobs(cli: &Cli) -> usize {
+    cli.jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, std::num::NonZero::get),
+        |n| n as usize,
+    )
+}
+
+/// Renders `frames` on `jobs` threads (rayon), each with its own copy of the scene, and
+/// hands the pictures to `push` in order on this thread. At most a few frames a thread
+/// are in flight, so memory does not grow with the stream.
+fn render_parallel(
+    scene: &mut Scene,
+    look: &Look,
+    frames: &[Frame],
+    time: &(dyn Fn(usize) -> f64 + Sync),
+    jobs: usize,
+    push: &mut dyn FnMut(&tiny_skia::Pixmap) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
+    use std::collections::BTreeMap;
+    use std::sync::Mutex;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .thread_name(|i| format!("fap-view-render-{i}"))
+        .build()?;
+    let scenes: Vec<Mutex<Scene>> = (0..jobs).map(|_| Mutex::new(scene.worker())).collect();
+    let window = 3 * jobs;
+    let (tx, rx) = std::sync::mpsc::channel::<(usize, anyhow::Result<tiny_skia::Pixmap>)>();
+    let result = pool.in_place_scope(|s| -> anyhow::Result<()> {
+        let (mut next, mut written) = (0usize, 0usize);
+        let mut done: BTreeMap<usize, tiny_skia::Pixmap> = BTreeMap::new();
+        while written < frames.len() {
+            while next < frames.len() && next - written < window {
+                let (k, tx, scenes) = (next, tx.clone(), &scenes);
+                s.spawn(move |_| {
+                    let slot = rayon::current_thread_index().unwrap_or(0) % scenes.len();
+                    let picture = match scenes[slot].lock() {
+                        Ok(mut scene) => scene.render(&frames[k], time(k), look),
+                        Err(_) => Err(anyhow::anyhow!("a rendering thread failed")),
+                    };
+                    let _ = tx.send((k, picture));
+                });
+                next += 1;
+            }
+            let (k, picture) = rx
+                .recv()
+                .map_err(|_| anyhow::anyhow!("the rendering threads stopped"))?;
+            done.insert(k, picture?);
+            while let Some(p) = done.remove(&written) {
+                push(&p)?;
+                written += 1;
+            }
+        }
+        Ok(())
+    });
+    for s in scenes {
+        if let Ok(s) = s.into_inner() {
+            scene.bad_vertices += s.bad_vertices;
+        }
+    }
+    result
 }
 
 /// Renders a whole stream into `out`.
