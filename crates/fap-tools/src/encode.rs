@@ -67,6 +67,39 @@ fn rgb(p: &Pixmap) -> Vec<u8> {
         .collect()
 }
 
+/// The picture as three full-size planes Y, U, V: BT.601 limited range, in the usual 8-bit
+/// fixed-point form (coefficients × 256, rounded), which is within one level of the exact
+/// formula and four times cheaper than it in floating point.
+pub fn yuv444(p: &Pixmap) -> Vec<u8> {
+    let n = p.pixels().len();
+    let mut planes = vec![0u8; n * 3];
+    let (ys, rest) = planes.split_at_mut(n);
+    let (us, vs) = rest.split_at_mut(n);
+    let outs = ys.iter_mut().zip(us.iter_mut()).zip(vs.iter_mut());
+    for (&c, ((y, u), v)) in p.pixels().iter().zip(outs) {
+        // Opaque pixels (all of them on a background) need no demultiplying.
+        let (r, g, b) = if c.alpha() == 255 {
+            (
+                i32::from(c.red()),
+                i32::from(c.green()),
+                i32::from(c.blue()),
+            )
+        } else {
+            let c = c.demultiply();
+            (
+                i32::from(c.red()),
+                i32::from(c.green()),
+                i32::from(c.blue()),
+            )
+        };
+        // Each sum is within 0..=255 for any 8-bit r, g, b: no clamping needed.
+        *y = (((66 * r + 129 * g + 25 * b + 128) >> 8) + 16) as u8;
+        *u = (((-38 * r - 74 * g + 112 * b + 128) >> 8) + 128) as u8;
+        *v = (((112 * r - 94 * g - 18 * b + 128) >> 8) + 128) as u8;
+    }
+    planes
+}
+
 /// A PNG of one image.
 ///
 /// # Errors
@@ -270,19 +303,7 @@ impl<'a> Animation<'a> {
             }
             Animation::Apng(w) => w.write_image_data(&rgb(p)).context("APNG frame")?,
             Animation::Y4m(out) => {
-                let px = rgb(p);
-                let n = px.len() / 3;
-                let mut planes = vec![0u8; n * 3];
-                for (i, c) in px.chunks_exact(3).enumerate() {
-                    let (r, g, b) = (f32::from(c[0]), f32::from(c[1]), f32::from(c[2]));
-                    // BT.601 limited range.
-                    let y = 16.0 + 0.257 * r + 0.504 * g + 0.098 * b;
-                    let u = 128.0 - 0.148 * r - 0.291 * g + 0.439 * b;
-                    let v = 128.0 + 0.439 * r - 0.368 * g - 0.071 * b;
-                    planes[i] = y.round().clamp(0.0, 255.0) as u8;
-                    planes[n + i] = u.round().clamp(0.0, 255.0) as u8;
-                    planes[2 * n + i] = v.round().clamp(0.0, 255.0) as u8;
-                }
+                let planes = yuv444(p);
                 out.write_all(b"FRAME\n").context("Y4M")?;
                 out.write_all(&planes).context("Y4M")?;
             }
@@ -396,5 +417,47 @@ fn fps_fraction(fps: f64) -> (u32, u32) {
         (fps.round() as u32, 1)
     } else {
         ((fps * 1000.0).round() as u32, 1000)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fixed_point_yuv_is_within_a_level_of_the_exact_formula() {
+        let mut p = Pixmap::new(52, 52 * 52).expect("pixmap");
+        let levels: Vec<u8> = (0..=255).step_by(5).collect();
+        let mut k = 0;
+        for &r in &levels {
+            for &g in &levels {
+                for &b in &levels {
+                    p.pixels_mut()[k] = tiny_skia::ColorU8::from_rgba(r, g, b, 255).premultiply();
+                    k += 1;
+                }
+            }
+        }
+        let planes = yuv444(&p);
+        let n = p.pixels().len();
+        for (i, c) in p.pixels().iter().take(k).enumerate() {
+            let c = c.demultiply();
+            let (r, g, b) = (
+                f64::from(c.red()),
+                f64::from(c.green()),
+                f64::from(c.blue()),
+            );
+            let exact = [
+                16.0 + 0.257 * r + 0.504 * g + 0.098 * b,
+                128.0 - 0.148 * r - 0.291 * g + 0.439 * b,
+                128.0 + 0.439 * r - 0.368 * g - 0.071 * b,
+            ];
+            for (plane, want) in exact.iter().enumerate() {
+                let got = f64::from(planes[plane * n + i]);
+                assert!(
+                    (got - want).abs() <= 1.0,
+                    "{r} {g} {b}: plane {plane} {got} vs {want}"
+                );
+            }
+        }
     }
 }
