@@ -238,6 +238,29 @@ fn stream_input_errors_are_placed_and_skipped() {
     assert_eq!(r.code, 1, "{}", r.stderr);
     assert!(r.stderr.contains("<stdin>:3:1: break time"), "{}", r.stderr);
     assert!(r.stdout.lines().count() > 30);
+    // A line of 3 MB is skipped (without being held) and the lines after it keep their
+    // numbers.
+    let mut long = "你好。\n".as_bytes().to_vec();
+    long.extend(std::iter::repeat_n(b'a', 3 << 20));
+    long.extend_from_slice("\n再见。\n<break time=\"x\"/>\n".as_bytes());
+    let r = run("fap-gen", &["--stream"], Some(&long));
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("<stdin>:2:1: a line longer than"),
+        "{}",
+        r.stderr
+    );
+    assert!(r.stderr.contains("<stdin>:4:1: break time"), "{}", r.stderr);
+    // GB18030 lines read as their UTF-8 text does.
+    let (gb, _, _) = encoding_rs::GB18030.encode("你好。\n今天天气很好。\n");
+    let g = run("fap-gen", &["--stream", "--encoding", "gb18030"], Some(&gb));
+    let u = run(
+        "fap-gen",
+        &["--stream"],
+        Some("你好。\n今天天气很好。\n".as_bytes()),
+    );
+    assert_eq!(g.code, 0, "{}", g.stderr);
+    assert_eq!(g.stdout, u.stdout);
     let mut bytes = "你好。\n".as_bytes().to_vec();
     bytes.extend_from_slice(b"\xff\xfe\n");
     let r = run("fap-gen", &["--stream"], Some(&bytes));

@@ -214,17 +214,19 @@ fn read_fragments(
             break;
         }
         number += 1;
-        if buf.len() > MAX_LINE_BYTES {
+        if buf.len() - usize::from(buf.ends_with(b"\n")) > MAX_LINE_BYTES {
             eprintln!(
                 "fap-gen: <stdin>:{number}:1: a line longer than {MAX_LINE_BYTES} bytes (skipped)"
             );
             bad += 1;
-            // Skip the rest of the line.
-            let mut rest = Vec::new();
-            if input.read_until(b'\n', &mut rest).is_err() {
-                break;
+            if !buf.ends_with(b"\n")
+                && let Err(e) = skip_line(&mut input)
+            {
+                return (bad, Some(e));
             }
-            continue;
+            // A line end stands for it, so that the positions after it stay right.
+            buf.clear();
+            buf.push(b'\n');
         }
         let line = match decode_line(&buf, encoding) {
             Ok(l) => l,
@@ -261,9 +263,33 @@ fn decode_line(bytes: &[u8], encoding: TextEncoding) -> Result<String, u64> {
             text_encoding::decode(bytes, TextEncoding::Gb18030).map_err(|e| u64::from(e.column))
         }
         _ => String::from_utf8(bytes.to_vec()).map_err(|e| {
-            let at = e.utf8_error().valid_up_to();
-            String::from_utf8_lossy(&bytes[..at]).chars().count() as u64 + 1
+            let (_, column) = crate::input::utf8_position(bytes, e.utf8_error().valid_up_to());
+            column as u64
         }),
+    }
+}
+
+/// Reads and drops the rest of the current line, a buffer at a time (never holding it).
+fn skip_line(input: &mut dyn BufRead) -> io::Result<()> {
+    loop {
+        let buf = match input.fill_buf() {
+            Ok(b) => b,
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
+        if buf.is_empty() {
+            return Ok(());
+        }
+        match buf.iter().position(|&b| b == b'\n') {
+            Some(i) => {
+                input.consume(i + 1);
+                return Ok(());
+            }
+            None => {
+                let n = buf.len();
+                input.consume(n);
+            }
+        }
     }
 }
 
