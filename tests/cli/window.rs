@@ -317,46 +317,41 @@ fn a_live_stream_is_recorded_as_it_comes() {
     let dir = tempfile::tempdir().expect("temp dir");
     let y4m = dir.path().join("live.y4m");
     let text = "你好。\n<expression type=\"joy\">\n今天天气很好。\n</expression>\n";
+    // Records `live` (a stream's lines) into live.y4m; returns its header and frame count.
+    let record = |live: &str| {
+        let r = run(
+            "fap-view",
+            &[
+                "-",
+                "--live",
+                y4m.to_str().expect("utf-8"),
+                "--size",
+                "64x64",
+            ],
+            Some(live.as_bytes()),
+        );
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        let bytes = std::fs::read(&y4m).expect("y4m");
+        let end = bytes.iter().position(|&b| b == b'\n').expect("header");
+        let header = String::from_utf8_lossy(&bytes[..end]).into_owned();
+        (header, bytes.windows(6).filter(|w| w == b"FRAME\n").count())
+    };
     let stream = run("fap-gen", &["--stream"], Some(text.as_bytes()));
     assert_eq!(stream.code, 0, "{}", stream.stderr);
     let frames = stream.stdout.lines().count();
-    let r = run(
-        "fap-view",
-        &[
-            "-",
-            "--live",
-            y4m.to_str().expect("utf-8"),
-            "--size",
-            "64x64",
-        ],
-        Some(stream.stdout.as_bytes()),
-    );
-    assert_eq!(r.code, 0, "{}", r.stderr);
-    let bytes = std::fs::read(&y4m).expect("y4m");
-    let header =
-        String::from_utf8_lossy(&bytes[..bytes.iter().position(|&b| b == b'\n').expect("header")])
-            .into_owned();
+    let (header, recorded) = record(&stream.stdout);
     assert!(header.contains("W64 H64 F25:1"), "{header}");
-    let recorded = bytes.windows(6).filter(|w| w == b"FRAME\n").count();
     assert_eq!(recorded, frames);
-    // The xface-frames form too, and the wrong uses are refused.
+    // The xface-frames form too (two lines a frame), and the wrong uses are refused.
     let xf = run(
         "fap-gen",
         &["--stream", "--format", "xface-frames"],
         Some(text.as_bytes()),
     );
-    let r = run(
-        "fap-view",
-        &[
-            "-",
-            "--live",
-            y4m.to_str().expect("utf-8"),
-            "--size",
-            "64x64",
-        ],
-        Some(xf.stdout.as_bytes()),
-    );
-    assert_eq!(r.code, 0, "{}", r.stderr);
+    let (header, recorded) = record(&xf.stdout);
+    assert!(header.contains("F25:1"), "{header}");
+    assert_eq!(recorded, xf.stdout.lines().count() / 2);
+    assert_eq!(recorded, frames);
     for (args, input, message) in [
         (
             vec!["-", "-o", "x.png"],
@@ -407,11 +402,19 @@ fn with_audio_the_window_plays_it_or_warns_and_plays_silent() {
     generated(dir.path(), "a.fap", "你好，今天天气很好，我们去公园吧。");
     let mut viewer = viewer(
         &x,
-        &[stream.as_os_str(), "--audio".as_ref(), wav.as_os_str()],
+        &[
+            stream.as_os_str(),
+            "--audio".as_ref(),
+            wav.as_os_str(),
+            "--loop".as_ref(),
+        ],
         Stdio::null(),
     );
     let id = wait_window(&x.display, &mut viewer);
     std::thread::sleep(Duration::from_millis(1500));
+    // --loop starts with loop on.
+    let title = xdotool(&x.display, &["getwindowname", &id]);
+    assert!(title.contains(" - loop"), "title {title:?}");
     assert_eq!(quit(&x.display, &id, &mut viewer), 0);
     let mut stderr = String::new();
     std::io::Read::read_to_string(&mut viewer.stderr.take().expect("stderr"), &mut stderr)

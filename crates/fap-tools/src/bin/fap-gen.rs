@@ -228,7 +228,7 @@ fn load_model(path: Option<&Path>) -> Result<Model, Failure> {
 enum Feed<'a> {
     Text(&'a str, &'a Script),
     Timed(String, Vec<timing::TimedSyllable>, Vec<Style>),
-    Speech(&'a str, &'a speech::Speech),
+    Speech(&'a str, &'a [speech::Item]),
 }
 
 /// Reads --timing (when given) and checks it against the text.
@@ -290,9 +290,9 @@ fn push_all(
             }
             Ok(timed.len())
         }
-        Feed::Speech(name, speech) => {
+        Feed::Speech(name, items) => {
             let mut n = 0;
-            for item in &speech.items {
+            for item in *items {
                 match item {
                     speech::Item::Syllable {
                         syllable,
@@ -497,13 +497,19 @@ fn generate_one(
         None => None,
     };
 
-    let speech = match (&cli.audio, &script) {
-        (Some(_), Some((name, s))) => Some((name.as_str(), synthesize(cli, name, s)?)),
+    // The speech's syllables feed the generator; its track is written once the length is
+    // known.
+    let (speech, track) = match (&cli.audio, &script) {
+        (Some(_), Some((name, s))) => {
+            let sp = synthesize(cli, name, s)?;
+            let track = (sp.track, sp.engine_s);
+            (Some((name.as_str(), sp.items)), Some(track))
+        }
         (Some(_), None) => return Err(Failure::io("--audio needs a text")),
-        (None, _) => None,
+        (None, _) => (None, None),
     };
     let feed = match &speech {
-        Some((name, sp)) => Feed::Speech(name, sp),
+        Some((name, items)) => Feed::Speech(name, items),
         None => prepare(cli, script.as_ref())?,
     };
     // Two passes, so that a stream of any length takes constant memory: one that only times
@@ -514,8 +520,7 @@ fn generate_one(
     timer.end_input();
     let frames = timer.frame_count().unwrap_or(0);
     let mut audio = None;
-    if let (Some(path), Some((_, speech))) = (&cli.audio, &speech) {
-        let mut track = speech.track.clone();
+    if let (Some(path), Some((mut track, engine_s))) = (&cli.audio, track) {
         // As long as the video of the stream: `frames` frames of 1/fps each.
         track.set_length(f64::from(frames) / cli.fps);
         track.normalise();
@@ -525,7 +530,7 @@ fn generate_one(
         let mut out = Output::create(Some(path)).map_err(Failure::Io)?;
         out.write_all(&wav)
             .map_err(|e| Failure::io(format!("cannot write {}: {e}", path.display())))?;
-        audio = Some((out, speech.engine_s, track.seconds()));
+        audio = Some((out, engine_s, track.seconds()));
     }
     let header = fap_format::fap::Header::new(STREAM_NAME, cli.fps, u64::from(frames));
     let target = match cli.format {

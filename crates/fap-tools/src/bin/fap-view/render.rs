@@ -118,7 +118,12 @@ pub(crate) fn plot(cli: &Cli, frames: &[Frame], fps: f64, out: &Path) -> Result<
 
 /// Checks the `--audio` file with hound before it is muxed, and warns when its length and
 /// the video's differ by more than a frame (the MP4 ends with the shorter of the two).
-pub(crate) fn check_audio(path: &Path, video_s: f64, fps: f64, quiet: bool) -> Result<(), Failure> {
+pub(crate) fn check_audio(
+    path: &Path,
+    video_s: f64,
+    fps: f64,
+    quiet: bool,
+) -> Result<f64, Failure> {
     let reader = hound::WavReader::open(path).map_err(|e| match e {
         hound::Error::IoError(io) => Failure::io(format!(
             "{}: cannot read the audio file: {io}",
@@ -151,7 +156,7 @@ pub(crate) fn check_audio(path: &Path, video_s: f64, fps: f64, quiet: bool) -> R
             path.display()
         );
     }
-    Ok(())
+    Ok(audio_s)
 }
 
 /// The flags that only some outputs take, checked before anything is rendered.

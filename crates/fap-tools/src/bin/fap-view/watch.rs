@@ -4,19 +4,6 @@
 use super::render::{check_audio, chosen_frames};
 use super::*;
 
-/// The length of a WAV file (checked by [`check_audio`] first), seconds.
-#[cfg(feature = "window")]
-pub(crate) fn wav_seconds(path: &Path) -> Result<f64, Failure> {
-    let reader = hound::WavReader::open(path).map_err(|e| {
-        Failure::io(format!(
-            "{}: cannot read the audio file: {e}",
-            path.display()
-        ))
-    })?;
-    let rate = f64::from(reader.spec().sample_rate.max(1));
-    Ok(f64::from(reader.duration()) / rate)
-}
-
 /// Plays a whole stream in a window.
 #[cfg(feature = "window")]
 pub(crate) fn watch(cli: &Cli, name: &str, stream: &Stream) -> Result<(), Failure> {
@@ -29,9 +16,13 @@ pub(crate) fn watch(cli: &Cli, name: &str, stream: &Stream) -> Result<(), Failur
     let fps = stream.header.fps;
     let (first, frames) = chosen_frames(cli, stream, name)?;
     check_fps(name, fps)?;
-    if let Some(a) = &cli.audio {
-        check_audio(a, frames.len() as f64 / fps, fps, cli.quiet)?;
-    }
+    let sound = match cli.audio.as_deref() {
+        Some(a) => {
+            let length_s = check_audio(a, frames.len() as f64 / fps, fps, cli.quiet)?;
+            Some(Sound::new(a, length_s, cli.quiet))
+        }
+        None => None,
+    };
     let mut scene = make_scene(cli)?;
     let size = cli.size.unwrap_or((512, 512));
     let mut win = Window::open(&format!("fap-view: {name}"), size).map_err(Failure::io)?;
@@ -40,10 +31,6 @@ pub(crate) fn watch(cli: &Cli, name: &str, stream: &Stream) -> Result<(), Failur
         fps,
         name,
         first,
-    };
-    let sound = match cli.audio.as_deref() {
-        Some(a) => Some(Sound::new(a, wav_seconds(a)?, cli.quiet)),
-        None => None,
     };
     let mut look = make_look(cli, size);
     window::play(&mut win, &clip, sound, cli.looping, |k, (w, h)| {
