@@ -5,17 +5,13 @@
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use fap_face::deform::{DeformOptions, Deformer};
-use fap_face::mesh::vertex_normals;
-use fap_face::render::{Projection, Renderer, View};
+use fap_face::deform::DeformOptions;
+use fap_face::render::{Camera, Scene, View};
 use fap_face::{Face, LoadOptions};
 
 fn frame_loop(c: &mut Criterion, name: &str, face: &Face, frames: &[fap_format::fap::Frame]) {
-    let deformer = Deformer::new(face, DeformOptions::default());
-    let bounds = face.bounds().expect("vertices");
-    let mut renderer = Renderer::new(512, 512).expect("size");
-    let proj = Projection::fit(bounds, View::FRONT, 512, 512, 0.05);
-    let mut positions = Vec::new();
+    let mut scene = Scene::new(face.clone(), DeformOptions::default()).expect("vertices");
+    let camera = Camera::new(512, 512).with_view(View::FRONT);
     let mut k = 0;
     let mut group = c.benchmark_group("render");
     group.sample_size(20);
@@ -23,13 +19,8 @@ fn frame_loop(c: &mut Criterion, name: &str, face: &Face, frames: &[fap_format::
         b.iter(|| {
             let frame = &frames[k % frames.len()];
             k += 1;
-            renderer.clear([40, 44, 52]);
-            for (i, (m, t)) in face.meshes.iter().zip(&face.textures).enumerate() {
-                deformer.apply(frame, i, m.positions(), &mut positions);
-                let normals = vertex_normals(&positions, m.triangles());
-                renderer.draw(m, &positions, &normals, t.as_ref(), &proj);
-            }
-            renderer.stats.drawn
+            scene.render(frame, &camera).expect("size");
+            scene.stats().drawn
         })
     });
     group.finish();

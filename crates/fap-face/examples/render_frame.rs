@@ -1,8 +1,7 @@
 //! Renders a face at rest, or one frame of a FAP stream on it:
 //! `cargo run -p fap-face --example render_frame -- FACE.fdp OUT.png [STREAM.fap FRAME] [--yaw DEG]`.
-use fap_face::deform::{DeformOptions, Deformer};
-use fap_face::mesh::vertex_normals;
-use fap_face::render::{Projection, Renderer, View};
+use fap_face::deform::DeformOptions;
+use fap_face::render::{Camera, Scene, View};
 use fap_face::{Face, LoadOptions};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -46,28 +45,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
     }
-    let deformer = Deformer::new(&face, DeformOptions::default());
-    let bounds = face.bounds().ok_or("the face has no vertices")?;
-    let (w, h) = (512, 512);
-    let mut r = Renderer::new(w, h)?;
-    r.clear([40, 44, 52]);
-    let proj = Projection::fit(
-        bounds,
-        View {
-            yaw_deg: yaw,
-            pitch_deg: 0.0,
-        },
-        w,
-        h,
-        0.05,
-    );
-    let mut positions = Vec::new();
-    for (k, (m, t)) in face.meshes.iter().zip(&face.textures).enumerate() {
-        deformer.apply(&frame, k, m.positions(), &mut positions);
-        let normals = vertex_normals(&positions, m.triangles());
-        r.draw(m, &positions, &normals, t.as_ref(), &proj);
-    }
-    r.pixmap().save_png(&args[1])?;
-    println!("{}: {:?}", args[1], r.stats);
+    let mut scene = Scene::new(face, DeformOptions::default())?;
+    let camera = Camera::new(512, 512).with_view(View {
+        yaw_deg: yaw,
+        pitch_deg: 0.0,
+    });
+    scene.render(&frame, &camera)?.save_png(&args[1])?;
+    println!("{}: {:?}", args[1], scene.stats());
     Ok(())
 }

@@ -177,21 +177,37 @@ fn normalize(v: [f32; 3]) -> Option<[f32; 3]> {
 /// Vertex normals as Xface computes them. Degenerate faces contribute nothing; a vertex
 /// with no proper face gets (0, 0, 1).
 pub fn vertex_normals(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> Vec<[f32; 3]> {
-    let mut acc = vec![[0.0f32; 3]; positions.len()];
+    let mut out = Vec::new();
+    vertex_normals_into(positions, triangles, &mut out);
+    out
+}
+
+/// [`vertex_normals`] into `out` (cleared first), whose allocation is reused from call to
+/// call.
+///
+/// # Panics
+/// An index of `triangles` is out of range for `positions` (as [`vertex_normals`]).
+pub fn vertex_normals_into(
+    positions: &[[f32; 3]],
+    triangles: &[[u32; 3]],
+    out: &mut Vec<[f32; 3]>,
+) {
+    out.clear();
+    out.resize(positions.len(), [0.0; 3]);
     for t in triangles {
         let [a, b, c] = t.map(|i| positions[i as usize]);
         if let Some(n) = normalize(cross(sub(b, a), sub(c, a))) {
             for &i in t {
-                let s = &mut acc[i as usize];
+                let s = &mut out[i as usize];
                 s[0] += n[0];
                 s[1] += n[1];
                 s[2] += n[2];
             }
         }
     }
-    acc.into_iter()
-        .map(|v| normalize(v).unwrap_or([0.0, 0.0, 1.0]))
-        .collect()
+    for v in out.iter_mut() {
+        *v = normalize(*v).unwrap_or([0.0, 0.0, 1.0]);
+    }
 }
 
 #[cfg(test)]

@@ -1,14 +1,10 @@
-//! Rendering FAP frames on a face for `fap-view`: deformation (after the standard's
-//! left/right and inner/outer fill), cameras, overlays (feature points with labels,
-//! influence zones, frame counter and time code), sheets, and FAP-curve plots.
+//! What `fap-view` adds to [`fap_face::render::Scene`]: the camera and overlay arguments,
+//! overlays (feature points with labels, influence zones, frame counter and time code),
+//! sheets, and FAP-curve plots.
 
-use fap_face::Face;
-use fap_face::deform::{DeformOptions, Deformer};
-use fap_face::mesh::vertex_normals;
-use fap_face::render::{Projection, Renderer, View};
+use fap_face::render::{Camera, Projection, Scene, View};
 use fap_format::FapId;
 use fap_format::fap::Frame;
-use fap_format::fap::fill::{self, FillRules};
 use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, PixmapPaint, Stroke, Transform};
 
 use crate::font;
@@ -50,84 +46,12 @@ pub struct Look {
     pub overlays: Vec<OverlayArg>,
     /// Background colour.
     pub background: [u8; 3],
-    /// Apply the standard's fill rules before deforming.
-    pub fill: bool,
 }
 
-/// `frame` with the standard's left/right and inner/outer fill applied, when `fill`.
-fn filled(frame: &Frame, fill: bool) -> Frame {
-    let mut frame = frame.clone();
-    if fill {
-        fill::left_right(&mut frame);
-        fill::inner_outer(&mut frame, FillRules::Standard);
-    }
-    frame
-}
-
-/// A face ready to render frames.
-pub struct Scene {
-    face: Face,
-    deformer: Deformer,
-    /// Bounds used to frame every view the same way.
-    bounds: ([f32; 3], [f32; 3]),
-    positions: Vec<[f32; 3]>,
-    /// Kept between frames (its depth buffer and image are reused).
-    renderer: Option<Renderer>,
-    /// Vertex positions that came out non-finite (huge FAP values) and were drawn at rest.
-    pub bad_vertices: usize,
-}
-
-impl Scene {
-    /// A scene for `face`.
-    ///
-    /// # Errors
-    /// The face has no vertices.
-    pub fn new(face: Face, opts: DeformOptions) -> anyhow::Result<Scene> {
-        let deformer = Deformer::new(&face, opts);
-        let (lo, hi) = face
-            .bounds()
-            .ok_or_else(|| anyhow::anyhow!("the face has no vertices to draw"))?;
-        // A cube around the centre, so that turning the camera keeps the scale.
-        let c = [
-            (lo[0] + hi[0]) / 2.0,
-            (lo[1] + hi[1]) / 2.0,
-            (lo[2] + hi[2]) / 2.0,
-        ];
-        let r = (0..3).map(|i| (hi[i] - lo[i]) / 2.0).fold(0.0f32, f32::max);
-        let bounds = (
-            [c[0] - r, c[1] - r, c[2] - r],
-            [c[0] + r, c[1] + r, c[2] + r],
-        );
-        Ok(Scene {
-            face,
-            deformer,
-            bounds,
-            positions: Vec::new(),
-            renderer: None,
-            bad_vertices: 0,
-        })
-    }
-
-    /// The face.
-    pub fn face(&self) -> &Face {
-        &self.face
-    }
-
-    /// Another scene of the same face and deformation, for another thread (its own
-    /// buffers, no count of bad vertices).
-    pub fn worker(&self) -> Scene {
-        Scene {
-            face: self.face.clone(),
-            deformer: self.deformer.clone(),
-            bounds: self.bounds,
-            positions: Vec::new(),
-            renderer: None,
-            bad_vertices: 0,
-        }
-    }
-
-    fn view(look: &Look, t: f64) -> View {
-        match look.view {
+impl Look {
+    /// The camera for a frame at time `t` seconds (the orbit turns with time).
+    pub fn camera(&self, t: f64) -> Camera {
+        let view = match self.view {
             ViewArg::Front => View::FRONT,
             ViewArg::Side => View::SIDE,
             ViewArg::ThreeQuarter => View::THREE_QUARTER,
@@ -135,119 +59,77 @@ impl Scene {
                 yaw_deg: (t * 45.0 % 360.0) as f32,
                 pitch_deg: 5.0,
             },
-        }
-    }
-
-    /// The face's meshes deformed by `frame` (filled first when `fill`), for export. A
-    /// vertex whose position comes out not finite stays at rest.
-    pub fn posed(&mut self, frame: &Frame, fill: bool) -> Vec<fap_face::Mesh> {
-        let frame = filled(frame, fill);
-        (0..self.face.meshes.len())
-            .map(|k| {
-                self.deform(&frame, k);
-                let m = &self.face.meshes[k];
-                m.with_positions(self.positions.clone())
-                    .unwrap_or_else(|| m.clone())
-            })
-            .collect()
-    }
-
-    /// Deforms mesh `k` for `frame` into `self.positions`; a vertex whose position comes
-    /// out not finite stays at rest (and is counted).
-    fn deform(&mut self, frame: &Frame, k: usize) {
-        let rest = self.face.meshes[k].positions();
-        self.deformer.apply(frame, k, rest, &mut self.positions);
-        for (p, rest) in self.positions.iter_mut().zip(rest) {
-            if !(p[0].is_finite() && p[1].is_finite() && p[2].is_finite()) {
-                *p = *rest;
-                self.bad_vertices += 1;
-            }
-        }
-    }
-
-    /// Renders `frame` (at time `t` seconds) into a new image.
-    ///
-    /// # Errors
-    /// The size is not drawable (0 or too large).
-    pub fn render(&mut self, frame: &Frame, t: f64, look: &Look) -> anyhow::Result<Pixmap> {
-        let frame = filled(frame, look.fill);
-        let reuse = self
-            .renderer
-            .take()
-            .filter(|r| r.pixmap().width() == look.width && r.pixmap().height() == look.height);
-        let mut r = match reuse {
-            Some(r) => r,
-            None => Renderer::new(look.width, look.height)?,
         };
-        r.clear(look.background);
-        let view = Self::view(look, t);
-        // The image is a little taller than the face cube when it is not square.
-        let proj = Projection::fit(self.bounds, view, look.width, look.height, 0.03);
-        let mut drawn: Vec<Vec<[f32; 3]>> = Vec::with_capacity(self.face.meshes.len());
-        for k in 0..self.face.meshes.len() {
-            self.deform(&frame, k);
-            let m = &self.face.meshes[k];
-            let tex = self.face.textures.get(k).and_then(Option::as_ref);
-            let normals = vertex_normals(&self.positions, m.triangles());
-            r.draw(m, &self.positions, &normals, tex, &proj);
-            if !look.overlays.is_empty() {
-                drawn.push(self.positions.clone());
-            }
-        }
-        let mut pixmap = r.pixmap().clone();
-        self.renderer = Some(r);
-        for o in &look.overlays {
-            match o {
-                OverlayArg::Zones => self.draw_zones(&mut pixmap, &drawn, &proj),
-                OverlayArg::Points => self.draw_points(&mut pixmap, &drawn, &proj),
-                OverlayArg::Counter => {
-                    let text = format!("{:05} {}", frame.number, time_code(t));
-                    let scale = (look.width / 160).clamp(1, 4);
-                    font::draw(&mut pixmap, &text, 4, 4, scale, [255, 255, 255]);
-                }
-            }
-        }
-        Ok(pixmap)
+        Camera::new(self.width, self.height)
+            .with_view(view)
+            .with_background(self.background)
     }
+}
 
-    fn draw_points(&self, pixmap: &mut Pixmap, drawn: &[Vec<[f32; 3]>], proj: &Projection) {
-        let scale = (pixmap.width() / 320).clamp(1, 3);
-        for p in &self.face.points {
-            let Some(v) = drawn.get(p.mesh).and_then(|m| m.get(p.vertex as usize)) else {
-                continue;
-            };
-            let s = proj.project(*v);
-            dot(pixmap, s[0], s[1], 2.5, [255, 220, 40]);
-            font::draw(
-                pixmap,
-                &p.name,
-                (s[0] + 3.0) as i32,
-                (s[1] - 3.0) as i32,
-                scale,
-                [255, 240, 120],
-            );
+/// Renders `frame` (at time `t` seconds) on `scene` into a new image, with the overlays
+/// `look` asks for.
+///
+/// # Errors
+/// The size is not drawable (0 or too large).
+pub fn render(scene: &mut Scene, frame: &Frame, t: f64, look: &Look) -> anyhow::Result<Pixmap> {
+    let camera = look.camera(t);
+    let mut pixmap = scene.render(frame, &camera)?.clone();
+    let proj = scene.projection(&camera);
+    for o in &look.overlays {
+        match o {
+            OverlayArg::Zones => draw_zones(&mut pixmap, scene, &proj),
+            OverlayArg::Points => draw_points(&mut pixmap, scene, &proj),
+            OverlayArg::Counter => {
+                let text = format!("{:05} {}", frame.number, time_code(t));
+                let scale = (look.width / 160).clamp(1, 4);
+                font::draw(&mut pixmap, &text, 4, 4, scale, [255, 255, 255]);
+            }
         }
     }
+    Ok(pixmap)
+}
 
-    fn draw_zones(&self, pixmap: &mut Pixmap, drawn: &[Vec<[f32; 3]>], proj: &Projection) {
-        const COLOURS: [[u8; 3]; 6] = [
-            [90, 200, 255],
-            [255, 120, 90],
-            [120, 255, 120],
-            [255, 90, 220],
-            [255, 200, 60],
-            [160, 130, 255],
-        ];
-        for (k, p) in self.face.points.iter().enumerate() {
-            if p.influences.is_empty() {
-                continue;
-            }
-            let Some(m) = drawn.get(p.mesh) else { continue };
-            for &v in &p.zone {
-                if let Some(q) = m.get(v as usize) {
-                    let s = proj.project(*q);
-                    dot(pixmap, s[0], s[1], 1.0, COLOURS[k % COLOURS.len()]);
-                }
+/// The bound feature points where the last frame put them, with their names.
+fn draw_points(pixmap: &mut Pixmap, scene: &Scene, proj: &Projection) {
+    let scale = (pixmap.width() / 320).clamp(1, 3);
+    let drawn = scene.positions();
+    for p in &scene.face().points {
+        let Some(v) = drawn.get(p.mesh).and_then(|m| m.get(p.vertex as usize)) else {
+            continue;
+        };
+        let s = proj.project(*v);
+        dot(pixmap, s[0], s[1], 2.5, [255, 220, 40]);
+        font::draw(
+            pixmap,
+            &p.name,
+            (s[0] + 3.0) as i32,
+            (s[1] - 3.0) as i32,
+            scale,
+            [255, 240, 120],
+        );
+    }
+}
+
+/// Each feature point's influence zone, a colour a point, where the last frame put it.
+fn draw_zones(pixmap: &mut Pixmap, scene: &Scene, proj: &Projection) {
+    const COLOURS: [[u8; 3]; 6] = [
+        [90, 200, 255],
+        [255, 120, 90],
+        [120, 255, 120],
+        [255, 90, 220],
+        [255, 200, 60],
+        [160, 130, 255],
+    ];
+    let drawn = scene.positions();
+    for (k, p) in scene.face().points.iter().enumerate() {
+        if p.influences.is_empty() {
+            continue;
+        }
+        let Some(m) = drawn.get(p.mesh) else { continue };
+        for &v in &p.zone {
+            if let Some(q) = m.get(v as usize) {
+                let s = proj.project(*q);
+                dot(pixmap, s[0], s[1], 1.0, COLOURS[k % COLOURS.len()]);
             }
         }
     }

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 use clap::{CommandFactory as _, Parser, ValueEnum};
 use fap_face::deform::{DeformMode, DeformOptions, Falloff};
+use fap_face::render::Scene;
 use fap_face::{Face, LoadOptions};
 use fap_format::FapId;
 use fap_format::fap::live::Item;
@@ -17,7 +18,7 @@ use fap_tools::exit::Failure;
 use fap_tools::live_input::Opened;
 use fap_tools::manual::DocArgs;
 use fap_tools::output::{Output, write_atomic};
-use fap_tools::view::{self, Look, OverlayArg, Scene, ViewArg};
+use fap_tools::view::{self, Look, OverlayArg, ViewArg};
 use fap_tools::{convert, exit};
 
 mod record;
@@ -283,7 +284,9 @@ fn make_scene(cli: &Cli) -> Result<Scene, Failure> {
     let opts = DeformOptions::default()
         .falloff(falloff)
         .mode(cli.deform.into());
-    Scene::new(load_face(cli)?, opts).map_err(Failure::Invalid)
+    Scene::new(load_face(cli)?, opts)
+        .map(|s| s.with_fill(!cli.no_fill))
+        .map_err(|e| Failure::Invalid(e.into()))
 }
 
 fn make_look(cli: &Cli, (width, height): (u32, u32)) -> Look {
@@ -293,7 +296,6 @@ fn make_look(cli: &Cli, (width, height): (u32, u32)) -> Look {
         view: cli.view,
         overlays: cli.overlay.clone(),
         background: cli.background,
-        fill: !cli.no_fill,
     }
 }
 

@@ -66,8 +66,7 @@ pub(crate) fn record_live(
     let mut anim =
         Animation::start(kind, size, fps, 0, out, file.as_mut(), None).map_err(Failure::Io)?;
     let mut push = |f: &Frame, anim: &mut Animation<'_>| -> Result<(), Failure> {
-        scene
-            .render(f, f64::from(f.number) / fps, &look)
+        view::render(&mut scene, f, f64::from(f.number) / fps, &look)
             .and_then(|pm| anim.push(&pm))
             .map_err(Failure::Io)
     };

@@ -203,18 +203,13 @@ pub(crate) fn check_output(
 /// textures as PNG beside it (each file written whole; the `.obj` last, so that it never
 /// names files that are not there). Texture coordinates as OBJ means them (t = 0 at the
 /// image's bottom), for Blender and other modellers.
-pub(crate) fn pose(
-    scene: &mut Scene,
-    frame: &Frame,
-    fill: bool,
-    out: &Path,
-) -> Result<(), Failure> {
+pub(crate) fn pose(scene: &mut Scene, frame: &Frame, out: &Path) -> Result<(), Failure> {
     let dir = out.parent().unwrap_or(Path::new(""));
     let stem = out
         .file_stem()
         .and_then(|s| s.to_str())
         .ok_or_else(|| Failure::io(format!("{}: not a usable file name", out.display())))?;
-    let mut meshes = scene.posed(frame, fill);
+    let mut meshes = scene.posed_meshes(frame);
     // Named but not decoded: the material keeps its colour only.
     let decoded: Vec<Option<&str>> = meshes
         .iter()
@@ -292,19 +287,13 @@ pub(crate) fn still(
                 } else {
                     k * (frames.len() - 1) / (n - 1)
                 };
-                tiles.push(
-                    scene
-                        .render(&frames[i], time(i), look)
-                        .map_err(Failure::Io)?,
-                );
+                tiles.push(view::render(scene, &frames[i], time(i), look).map_err(Failure::Io)?);
                 bar.inc(1);
             }
             bar.finish_and_clear();
             view::sheet(&tiles, cols, rows, cli.background).map_err(Failure::Io)?
         }
-        None => scene
-            .render(&frames[0], time(0), look)
-            .map_err(Failure::Io)?,
+        None => view::render(scene, &frames[0], time(0), look).map_err(Failure::Io)?,
     };
     let png = encode::png(&pm).map_err(Failure::Io)?;
     write_atomic(out, &png).map_err(Failure::Io)
@@ -338,9 +327,7 @@ pub(crate) fn animate(
     let jobs = jobs(cli).min(frames.len().max(1));
     let result = if jobs <= 1 {
         frames.iter().enumerate().try_for_each(|(k, f)| {
-            scene
-                .render(f, time(k), look)
-                .and_then(|pm| anim.push(&pm))?;
+            view::render(scene, f, time(k), look).and_then(|pm| anim.push(&pm))?;
             bar.inc(1);
             Ok(())
         })
@@ -400,7 +387,7 @@ fn render_parallel(
                 s.spawn(move |_| {
                     let slot = rayon::current_thread_index().unwrap_or(0) % scenes.len();
                     let picture = match scenes[slot].lock() {
-                        Ok(mut scene) => scene.render(&frames[k], time(k), look),
+                        Ok(mut scene) => view::render(&mut scene, &frames[k], time(k), look),
                         Err(_) => Err(anyhow::anyhow!("a rendering thread failed")),
                     };
                     let _ = tx.send((k, picture));
@@ -510,7 +497,7 @@ pub(crate) fn render_frames(
     if kind == Kind::Png {
         still(cli, &mut scene, &look, frames, time, out)?;
     } else if kind == Kind::Obj {
-        pose(&mut scene, &frames[0], look.fill, out)?;
+        pose(&mut scene, &frames[0], out)?;
     } else {
         check_fps(name, fps)?;
         animate(cli, &mut scene, &look, (kind, fps), frames, time, out)?;

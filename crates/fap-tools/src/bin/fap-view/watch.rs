@@ -36,7 +36,12 @@ pub(crate) fn watch(cli: &Cli, name: &str, stream: &Stream) -> Result<(), Failur
     window::play(&mut win, &clip, sound, cli.looping, |k, (w, h)| {
         look.width = w;
         look.height = h;
-        scene.render(&frames[k], (f64::from(first) + k as f64) / fps, &look)
+        view::render(
+            &mut scene,
+            &frames[k],
+            (f64::from(first) + k as f64) / fps,
+            &look,
+        )
     })
     .map_err(Failure::Io)?;
     note_bad_vertices(cli, &scene);
@@ -75,7 +80,7 @@ pub(crate) fn watch_live(
     let error = window::play_live(&mut win, name, &rx, |f, t, (w, h)| {
         look.width = w;
         look.height = h;
-        scene.render(f, t, &look)
+        view::render(&mut scene, f, t, &look)
     })
     .map_err(Failure::Io)?;
     note_bad_vertices(cli, &scene);

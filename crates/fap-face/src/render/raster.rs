@@ -1,5 +1,4 @@
-//! A CPU software renderer for faces: orthographic projection, a depth buffer of its own,
-//! back-face culling, Gouraud-interpolated Lambert shading with a key and a fill light,
+//! The rasteriser: orthographic projection, a depth buffer of its own, back-face culling, Gouraud-interpolated Lambert shading with a key and a fill light,
 //! per-mesh colours, and affine texture mapping, into a tiny-skia `Pixmap`.
 //!
 //! Pixels are covered by the top-left rule, so triangles that share an edge leave no seam
