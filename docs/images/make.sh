@@ -24,9 +24,11 @@ $bin/fap-view "$tmp/surprise.fap" -o $out/sheet_surprise.png --sheet 4x2 --size 
 $bin/fap-gen fixtures/expressions/atlas.ssml -o "$tmp/atlas.fap" --no-blink -q
 $bin/fap-view "$tmp/atlas.fap" --frames 32..332 --sheet 7x1 --size 200x200 -o $out/atlas_builtin.png -q
 
-# Fig. 6: /er4 ba2/ from neutral to surprise.
-$bin/fap-gen fixtures/paper/fig6.ssml -o "$tmp/fig6.fap" -q
-$bin/fap-view "$tmp/fig6.fap" --plot 3,4,5,33 -o $out/fig6_plot.png --size 700x300 -q
+# Fig. 6: /er4 ba2/ from neutral to surprise: the dominance functions of FAP 3 above, the
+# blended values below.
+$bin/fap-gen fixtures/paper/fig6.ssml -o "$tmp/fig6.fap" --trace "$tmp/fig6.json" -q
+$bin/fap-view "$tmp/fig6.fap" --plot-dominance "$tmp/fig6.json" --plot 3,4,5,33 \
+  -o $out/fig6_plot.png --size 900x640 -q
 
 if [ -f "$song" ]; then
   $bin/fap-view "$tmp/atlas.fap" --frames 32..332 --sheet 7x1 --size 200x200 --face "$song" \

@@ -812,3 +812,107 @@ fn frames_rendered_on_several_threads_are_the_same_frames_in_order() {
     );
     assert_eq!(r.code, 2, "{}", r.stderr);
 }
+
+/// `--plot-dominance`: the paper's Fig. 6 from a stream and its trace; the dominance panel
+/// draws every segment of FAP 3 in its own colour, and a trace that is not one, or not
+/// from the stream's run, is refused with exit 1 and a position.
+#[test]
+fn plot_dominance_draws_fig6() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = |name: &str| dir.path().join(name).to_str().expect("utf-8").to_owned();
+    let r = run(
+        "fap-gen",
+        &[
+            "fixtures/paper/fig6.ssml",
+            "-o",
+            &d("fig6.fap"),
+            "--trace",
+            &d("fig6.json"),
+            "-q",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let r = run(
+        "fap-view",
+        &[
+            &d("fig6.fap"),
+            "--plot-dominance",
+            &d("fig6.json"),
+            "--plot",
+            "3,4,5,33",
+            "-o",
+            &d("fig6.png"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let (w, h, px) = decode(&dir.path().join("fig6.png"));
+    assert_eq!((w, h), (900, 640));
+    // Seven segments define FAP 3 in Fig. 6 (two silences, er, b, a, neutral, surprise):
+    // each has its own colour in the upper panel, the four FAPs theirs in the lower one.
+    let colours = |y0: u32, y1: u32| {
+        let mut seen = std::collections::BTreeSet::new();
+        for y in y0..y1 {
+            for x in 0..w {
+                let i = ((y * w + x) * 3) as usize;
+                let c = [px[i], px[i + 1], px[i + 2]];
+                let grey = c[0].abs_diff(c[1]) < 12 && c[1].abs_diff(c[2]) < 12;
+                if !grey {
+                    seen.insert(c);
+                }
+            }
+        }
+        seen.len()
+    };
+    assert!(colours(0, h / 2) >= 6, "{}", colours(0, h / 2));
+    assert!(colours(h / 2, h) >= 4, "{}", colours(h / 2, h));
+
+    // Not a trace: exit 1 with line and column.
+    std::fs::write(d("bad.json"), "{\"fps\": 25.0,\n  \"mode\": 3}").expect("write");
+    let r = run(
+        "fap-view",
+        &[
+            &d("fig6.fap"),
+            "--plot-dominance",
+            &d("bad.json"),
+            "-o",
+            &d("x.png"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("bad.json:2:"), "{}", r.stderr);
+    assert!(!dir.path().join("x.png").exists());
+    // A trace of another frame rate belongs to another run.
+    let json = std::fs::read_to_string(d("fig6.json")).expect("trace");
+    let other = json.replacen("\"fps\": 25.0", "\"fps\": 30.0", 1);
+    assert_ne!(json, other, "the trace names its rate as `\"fps\": 25.0`");
+    std::fs::write(d("other.json"), other).expect("write");
+    let r = run(
+        "fap-view",
+        &[
+            &d("fig6.fap"),
+            "--plot-dominance",
+            &d("other.json"),
+            "-o",
+            &d("x.png"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("30 fps"), "{}", r.stderr);
+    // A missing trace is an I/O error.
+    let r = run(
+        "fap-view",
+        &[
+            &d("fig6.fap"),
+            "--plot-dominance",
+            &d("none.json"),
+            "-o",
+            &d("x.png"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 2, "{}", r.stderr);
+}

@@ -15,6 +15,7 @@ pub mod input;
 pub mod live_input;
 pub mod manual;
 pub mod output;
+pub mod plot;
 pub mod signals;
 pub mod speech;
 pub mod stream;

@@ -23,7 +23,7 @@ _fap__view() {
 
     case "${cmd}" in
         fap__view)
-            opts="-o -q -h -V --output --to --live --jobs --loop --face --export-face --frame --frames --size --view --sheet --overlay --plot --audio --background --no-fill --xface-falloff --deform --quiet --print-man --print-completions --help --version"
+            opts="-o -q -h -V --output --to --live --jobs --loop --face --export-face --frame --frames --size --view --sheet --overlay --plot --plot-dominance --audio --background --no-fill --xface-falloff --deform --quiet --print-man --print-completions --help --version"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 1 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
@@ -82,6 +82,10 @@ _fap__view() {
                     return 0
                     ;;
                 --plot)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --plot-dominance)
                     COMPREPLY=($(compgen -f "${cur}"))
                     return 0
                     ;;

@@ -20,6 +20,7 @@ complete -c fap-view -l overlay -d 'Draw over the face (repeatable, or comma-sep
 zones\t'Influence zones (the vertices each feature point moves)'
 counter\t'Frame number and time code'"
 complete -c fap-view -l plot -d 'Plot these FAPs (numbers, comma-separated) over time instead of rendering' -r
+complete -c fap-view -l plot-dominance -d 'Draw the paper\'s Fig. 6 from this trace (written by `fap-gen --trace` with the stream): each segment\'s dominance for the first --plot FAP (default 3, open_jaw) above, the blended values of the --plot FAPs below' -r -F
 complete -c fap-view -l audio -d 'A WAV file muxed into .mp4 output, or played with the window (by ffplay)' -r -F
 complete -c fap-view -l background -d 'Background colour, as RRGGBB hex' -r
 complete -c fap-view -l deform -d 'What a FAP value means to the face: `standard` moves every feature point by exactly its value in FAPU on any face; `xface` plays the .fdp\'s weights as Xface 1.0 does (with its raised cosine on the lips too)' -r -f -a "standard\t'Every feature point moves by exactly its FAP\'s value in FAPU'

@@ -31,6 +31,138 @@ impl FapId {
     pub const VISEME: FapId = FapId::from_index(0);
     /// FAP 2, the expression.
     pub const EXPRESSION: FapId = FapId::from_index(1);
+    /// FAP 3, `open_jaw`.
+    pub const OPEN_JAW: FapId = FapId::from_index(2);
+    /// FAP 4, `lower_t_midlip`.
+    pub const LOWER_T_MIDLIP: FapId = FapId::from_index(3);
+    /// FAP 5, `raise_b_midlip`.
+    pub const RAISE_B_MIDLIP: FapId = FapId::from_index(4);
+    /// FAP 6, `stretch_l_cornerlip`.
+    pub const STRETCH_L_CORNERLIP: FapId = FapId::from_index(5);
+    /// FAP 7, `stretch_r_cornerlip`.
+    pub const STRETCH_R_CORNERLIP: FapId = FapId::from_index(6);
+    /// FAP 8, `lower_t_lip_lm`.
+    pub const LOWER_T_LIP_LM: FapId = FapId::from_index(7);
+    /// FAP 9, `lower_t_lip_rm`.
+    pub const LOWER_T_LIP_RM: FapId = FapId::from_index(8);
+    /// FAP 10, `raise_b_lip_lm`.
+    pub const RAISE_B_LIP_LM: FapId = FapId::from_index(9);
+    /// FAP 11, `raise_b_lip_rm`.
+    pub const RAISE_B_LIP_RM: FapId = FapId::from_index(10);
+    /// FAP 12, `raise_l_cornerlip`.
+    pub const RAISE_L_CORNERLIP: FapId = FapId::from_index(11);
+    /// FAP 13, `raise_r_cornerlip`.
+    pub const RAISE_R_CORNERLIP: FapId = FapId::from_index(12);
+    /// FAP 14, `thrust_jaw`.
+    pub const THRUST_JAW: FapId = FapId::from_index(13);
+    /// FAP 15, `shift_jaw`.
+    pub const SHIFT_JAW: FapId = FapId::from_index(14);
+    /// FAP 16, `push_b_lip`.
+    pub const PUSH_B_LIP: FapId = FapId::from_index(15);
+    /// FAP 17, `push_t_lip`.
+    pub const PUSH_T_LIP: FapId = FapId::from_index(16);
+    /// FAP 18, `depress_chin`.
+    pub const DEPRESS_CHIN: FapId = FapId::from_index(17);
+    /// FAP 19, `close_t_l_eyelid`.
+    pub const CLOSE_T_L_EYELID: FapId = FapId::from_index(18);
+    /// FAP 20, `close_t_r_eyelid`.
+    pub const CLOSE_T_R_EYELID: FapId = FapId::from_index(19);
+    /// FAP 21, `close_b_l_eyelid`.
+    pub const CLOSE_B_L_EYELID: FapId = FapId::from_index(20);
+    /// FAP 22, `close_b_r_eyelid`.
+    pub const CLOSE_B_R_EYELID: FapId = FapId::from_index(21);
+    /// FAP 23, `yaw_l_eyeball`.
+    pub const YAW_L_EYEBALL: FapId = FapId::from_index(22);
+    /// FAP 24, `yaw_r_eyeball`.
+    pub const YAW_R_EYEBALL: FapId = FapId::from_index(23);
+    /// FAP 25, `pitch_l_eyeball`.
+    pub const PITCH_L_EYEBALL: FapId = FapId::from_index(24);
+    /// FAP 26, `pitch_r_eyeball`.
+    pub const PITCH_R_EYEBALL: FapId = FapId::from_index(25);
+    /// FAP 27, `thrust_l_eyeball`.
+    pub const THRUST_L_EYEBALL: FapId = FapId::from_index(26);
+    /// FAP 28, `thrust_r_eyeball`.
+    pub const THRUST_R_EYEBALL: FapId = FapId::from_index(27);
+    /// FAP 29, `dilate_l_pupil`.
+    pub const DILATE_L_PUPIL: FapId = FapId::from_index(28);
+    /// FAP 30, `dilate_r_pupil`.
+    pub const DILATE_R_PUPIL: FapId = FapId::from_index(29);
+    /// FAP 31, `raise_l_i_eyebrow`.
+    pub const RAISE_L_I_EYEBROW: FapId = FapId::from_index(30);
+    /// FAP 32, `raise_r_i_eyebrow`.
+    pub const RAISE_R_I_EYEBROW: FapId = FapId::from_index(31);
+    /// FAP 33, `raise_l_m_eyebrow`.
+    pub const RAISE_L_M_EYEBROW: FapId = FapId::from_index(32);
+    /// FAP 34, `raise_r_m_eyebrow`.
+    pub const RAISE_R_M_EYEBROW: FapId = FapId::from_index(33);
+    /// FAP 35, `raise_l_o_eyebrow`.
+    pub const RAISE_L_O_EYEBROW: FapId = FapId::from_index(34);
+    /// FAP 36, `raise_r_o_eyebrow`.
+    pub const RAISE_R_O_EYEBROW: FapId = FapId::from_index(35);
+    /// FAP 37, `squeeze_l_eyebrow`.
+    pub const SQUEEZE_L_EYEBROW: FapId = FapId::from_index(36);
+    /// FAP 38, `squeeze_r_eyebrow`.
+    pub const SQUEEZE_R_EYEBROW: FapId = FapId::from_index(37);
+    /// FAP 39, `puff_l_cheek`.
+    pub const PUFF_L_CHEEK: FapId = FapId::from_index(38);
+    /// FAP 40, `puff_r_cheek`.
+    pub const PUFF_R_CHEEK: FapId = FapId::from_index(39);
+    /// FAP 41, `lift_l_cheek`.
+    pub const LIFT_L_CHEEK: FapId = FapId::from_index(40);
+    /// FAP 42, `lift_r_cheek`.
+    pub const LIFT_R_CHEEK: FapId = FapId::from_index(41);
+    /// FAP 43, `shift_tongue_tip`.
+    pub const SHIFT_TONGUE_TIP: FapId = FapId::from_index(42);
+    /// FAP 44, `raise_tongue_tip`.
+    pub const RAISE_TONGUE_TIP: FapId = FapId::from_index(43);
+    /// FAP 45, `thrust_tongue_tip`.
+    pub const THRUST_TONGUE_TIP: FapId = FapId::from_index(44);
+    /// FAP 46, `raise_tongue`.
+    pub const RAISE_TONGUE: FapId = FapId::from_index(45);
+    /// FAP 47, `tongue_roll`.
+    pub const TONGUE_ROLL: FapId = FapId::from_index(46);
+    /// FAP 48, `head_pitch`.
+    pub const HEAD_PITCH: FapId = FapId::from_index(47);
+    /// FAP 49, `head_yaw`.
+    pub const HEAD_YAW: FapId = FapId::from_index(48);
+    /// FAP 50, `head_roll`.
+    pub const HEAD_ROLL: FapId = FapId::from_index(49);
+    /// FAP 51, `lower_t_midlip_o`.
+    pub const LOWER_T_MIDLIP_O: FapId = FapId::from_index(50);
+    /// FAP 52, `raise_b_midlip_o`.
+    pub const RAISE_B_MIDLIP_O: FapId = FapId::from_index(51);
+    /// FAP 53, `stretch_l_cornerlip_o`.
+    pub const STRETCH_L_CORNERLIP_O: FapId = FapId::from_index(52);
+    /// FAP 54, `stretch_r_cornerlip_o`.
+    pub const STRETCH_R_CORNERLIP_O: FapId = FapId::from_index(53);
+    /// FAP 55, `lower_t_lip_lm_o`.
+    pub const LOWER_T_LIP_LM_O: FapId = FapId::from_index(54);
+    /// FAP 56, `lower_t_lip_rm_o`.
+    pub const LOWER_T_LIP_RM_O: FapId = FapId::from_index(55);
+    /// FAP 57, `raise_b_lip_lm_o`.
+    pub const RAISE_B_LIP_LM_O: FapId = FapId::from_index(56);
+    /// FAP 58, `raise_b_lip_rm_o`.
+    pub const RAISE_B_LIP_RM_O: FapId = FapId::from_index(57);
+    /// FAP 59, `raise_l_cornerlip_o`.
+    pub const RAISE_L_CORNERLIP_O: FapId = FapId::from_index(58);
+    /// FAP 60, `raise_r_cornerlip_o`.
+    pub const RAISE_R_CORNERLIP_O: FapId = FapId::from_index(59);
+    /// FAP 61, `stretch_l_nose`.
+    pub const STRETCH_L_NOSE: FapId = FapId::from_index(60);
+    /// FAP 62, `stretch_r_nose`.
+    pub const STRETCH_R_NOSE: FapId = FapId::from_index(61);
+    /// FAP 63, `raise_nose`.
+    pub const RAISE_NOSE: FapId = FapId::from_index(62);
+    /// FAP 64, `bend_nose`.
+    pub const BEND_NOSE: FapId = FapId::from_index(63);
+    /// FAP 65, `raise_l_ear`.
+    pub const RAISE_L_EAR: FapId = FapId::from_index(64);
+    /// FAP 66, `raise_r_ear`.
+    pub const RAISE_R_EAR: FapId = FapId::from_index(65);
+    /// FAP 67, `pull_l_ear`.
+    pub const PULL_L_EAR: FapId = FapId::from_index(66);
+    /// FAP 68, `pull_r_ear`.
+    pub const PULL_R_EAR: FapId = FapId::from_index(67);
 
     /// The FAP with this number, or `None` outside 1..=68.
     pub const fn new(number: u8) -> Option<FapId> {
@@ -418,6 +550,25 @@ mod tests {
         for (i, info) in FAPS.iter().enumerate() {
             assert_eq!(info.id.index(), i, "row {i} has id {:?}", info.id);
         }
+    }
+
+    #[test]
+    fn named_constants_are_their_rows() {
+        for (id, name) in [
+            (FapId::OPEN_JAW, "open_jaw"),
+            (FapId::LOWER_T_MIDLIP, "lower_t_midlip"),
+            (FapId::RAISE_L_CORNERLIP, "raise_l_cornerlip"),
+            (FapId::CLOSE_T_L_EYELID, "close_t_l_eyelid"),
+            (FapId::RAISE_L_I_EYEBROW, "raise_l_i_eyebrow"),
+            (FapId::HEAD_PITCH, "head_pitch"),
+            (FapId::RAISE_R_CORNERLIP_O, "raise_r_cornerlip_o"),
+        ] {
+            assert_eq!(id.name(), name);
+            assert_eq!(FapId::from_name(name), Some(id));
+        }
+        assert_eq!(FapId::OPEN_JAW.number(), 3);
+        assert_eq!(FapId::RAISE_R_CORNERLIP_O.number(), 60);
+        assert_eq!(FapId::PULL_R_EAR.number(), 68);
     }
 
     #[test]

@@ -18,6 +18,7 @@ use fap_tools::exit::Failure;
 use fap_tools::live_input::Opened;
 use fap_tools::manual::DocArgs;
 use fap_tools::output::{Output, write_atomic};
+use fap_tools::plot;
 use fap_tools::view::{self, Look, OverlayArg, ViewArg};
 use fap_tools::{convert, exit};
 
@@ -40,7 +41,7 @@ use watch::{watch, watch_live};
 /// OUT by extension: .png (one frame, or a sheet with --sheet), .gif and .apng (animation
 /// at the stream's frame rate), .y4m, .mp4 (through ffmpeg, with --audio muxed in), .obj
 /// (the frame's deformed meshes), or a folder (numbered PNGs). With --plot, OUT is a PNG of
-/// the chosen FAPs over time.
+/// the chosen FAPs over time; with --plot-dominance, the paper's Fig. 6.
 #[derive(Parser, Debug)]
 #[command(name = "fap-view", version, after_help = exit::HELP)]
 struct Cli {
@@ -61,7 +62,7 @@ struct Cli {
     /// Record a live stream (jsonl or xface-frames, as `fap-gen --stream` writes it) into
     /// OUT as it arrives: .y4m, .mp4 (through ffmpeg), .gif or a folder of PNGs. The
     /// recording is complete when the stream ends.
-    #[arg(long, value_name = "OUT", conflicts_with_all = ["output", "plot", "sheet", "frame", "frames", "audio"])]
+    #[arg(long, value_name = "OUT", conflicts_with_all = ["output", "plot", "plot_dominance", "sheet", "frame", "frames", "audio"])]
     live: Option<PathBuf>,
 
     /// Threads rendering an animation (default: every core).
@@ -108,6 +109,12 @@ struct Cli {
     /// Plot these FAPs (numbers, comma-separated) over time instead of rendering.
     #[arg(long, value_delimiter = ',', value_name = "FAP,FAP,...")]
     plot: Vec<u8>,
+
+    /// Draw the paper's Fig. 6 from this trace (written by `fap-gen --trace` with the
+    /// stream): each segment's dominance for the first --plot FAP (default 3, open_jaw)
+    /// above, the blended values of the --plot FAPs below.
+    #[arg(long, value_name = "TRACE.json", conflicts_with_all = ["sheet", "frame"])]
+    plot_dominance: Option<PathBuf>,
 
     /// A WAV file muxed into .mp4 output, or played with the window (by ffplay).
     #[arg(long, value_name = "WAV")]
@@ -169,6 +176,13 @@ impl From<DeformArg> for DeformMode {
             DeformArg::Standard => DeformMode::Standard,
             DeformArg::Xface => DeformMode::Xface,
         }
+    }
+}
+
+impl Cli {
+    /// `--plot` or `--plot-dominance`: a plot, not the face.
+    fn plotting(&self) -> bool {
+        !self.plot.is_empty() || self.plot_dominance.is_some()
     }
 }
 
@@ -338,7 +352,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     }
     match fap_tools::live_input::open(input_path, MAX_INPUT_BYTES).map_err(Failure::Io)? {
         Opened::Live { name, reader } => {
-            if cli.output.is_some() || !cli.plot.is_empty() || cli.sheet.is_some() {
+            if cli.output.is_some() || cli.plotting() || cli.sheet.is_some() {
                 return Err(Failure::io(format!(
                     "{name} is a live stream ({}): record it with --live OUT, or leave out -o to watch it",
                     reader.format().map_or("live", |f| f.name())

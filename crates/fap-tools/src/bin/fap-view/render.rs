@@ -86,7 +86,8 @@ pub(crate) fn chosen_frames<'s>(
     ))
 }
 
-/// `--plot`: the chosen FAPs over the chosen frames, as a PNG.
+/// `--plot` and `--plot-dominance`: the chosen FAPs over the chosen frames (and the
+/// trace's dominance functions), as a PNG.
 pub(crate) fn plot(cli: &Cli, frames: &[Frame], fps: f64, out: &Path) -> Result<(), Failure> {
     let to_png = match cli.to {
         Some(to) => to == ToArg::Png,
@@ -96,7 +97,7 @@ pub(crate) fn plot(cli: &Cli, frames: &[Frame], fps: f64, out: &Path) -> Result<
     };
     if !to_png {
         return Err(Failure::io(format!(
-            "--plot draws a PNG: give -o a .png path, not {}",
+            "a plot is a PNG: give -o a .png path, not {}",
             out.display()
         )));
     }
@@ -110,10 +111,70 @@ pub(crate) fn plot(cli: &Cli, frames: &[Frame], fps: f64, out: &Path) -> Result<
             faps.push(fap);
         }
     }
-    let (w, h) = cli.size.unwrap_or((900, 360));
-    let pm = view::plot(frames, fps, &faps, w, h).map_err(Failure::Io)?;
+    let curves = |faps| plot::Curves { frames, fps, faps };
+    let pm = match &cli.plot_dominance {
+        None => {
+            let (w, h) = cli.size.unwrap_or((900, 360));
+            plot::fap_curves(&curves(&faps), w, h).map_err(Failure::Io)?
+        }
+        Some(path) => {
+            let trace = read_trace(path)?;
+            if faps.is_empty() {
+                faps.push(FapId::OPEN_JAW);
+            }
+            if !plot::same_rate(trace.fps, fps) {
+                return Err(Failure::invalid(format!(
+                    "{}: the trace is for {} fps and the stream is {fps} fps: they are not from one run",
+                    path.display(),
+                    trace.fps
+                )));
+            }
+            let (w, h) = cli.size.unwrap_or((900, 640));
+            plot::dominance_figure(&curves(&faps), &trace, w, h).map_err(Failure::Io)?
+        }
+    };
     let png = encode::png(&pm).map_err(Failure::Io)?;
     write_atomic(out, &png).map_err(Failure::Io)
+}
+
+/// The largest trace `--plot-dominance` reads.
+const MAX_TRACE_BYTES: u64 = 256 << 20;
+
+/// Reads a `fap-gen --trace` file; what is not one is reported with its line and column.
+fn read_trace(path: &Path) -> Result<fap_blend::Trace, Failure> {
+    let name = path.display();
+    let file = std::fs::File::open(path).map_err(|e| Failure::io(format!("{name}: {e}")))?;
+    let mut text = String::new();
+    let read = std::io::Read::read_to_string(
+        &mut std::io::Read::take(file, MAX_TRACE_BYTES + 1),
+        &mut text,
+    );
+    match read {
+        Ok(n) if n as u64 > MAX_TRACE_BYTES => {
+            return Err(Failure::invalid(format!(
+                "{name}: a trace larger than {} MiB is not read",
+                MAX_TRACE_BYTES >> 20
+            )));
+        }
+        Ok(_) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::InvalidData => {
+            return Err(Failure::invalid(format!(
+                "{name}: not a trace from fap-gen --trace (not UTF-8 text)"
+            )));
+        }
+        Err(e) => return Err(Failure::io(format!("{name}: {e}"))),
+    }
+    serde_json::from_str(&text).map_err(|e| {
+        let full = e.to_string();
+        let what = full
+            .strip_suffix(&format!(" at line {} column {}", e.line(), e.column()))
+            .unwrap_or(&full);
+        Failure::invalid(format!(
+            "{name}:{}:{}: not a trace from fap-gen --trace: {what}",
+            e.line(),
+            e.column()
+        ))
+    })
 }
 
 /// Checks the `--audio` file with hound before it is muxed, and warns when its length and
@@ -483,7 +544,7 @@ pub(crate) fn render_frames(
     out: &Path,
 ) -> Result<(), Failure> {
     let time = |k: usize| (f64::from(first) + k as f64) / fps;
-    if !cli.plot.is_empty() {
+    if cli.plotting() {
         return plot(cli, frames, fps, out);
     }
     let kind = output_kind(cli, out)?;

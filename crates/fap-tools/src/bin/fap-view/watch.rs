@@ -8,9 +8,9 @@ use super::*;
 #[cfg(feature = "window")]
 pub(crate) fn watch(cli: &Cli, name: &str, stream: &Stream) -> Result<(), Failure> {
     use fap_tools::window::{self, Clip, Sound, Window};
-    if !cli.plot.is_empty() || cli.sheet.is_some() {
+    if cli.plotting() || cli.sheet.is_some() {
         return Err(Failure::io(
-            "--plot and --sheet make a picture: give -o OUT.png",
+            "--plot, --plot-dominance and --sheet make a picture: give -o OUT.png",
         ));
     }
     let fps = stream.header.fps;
