@@ -25,7 +25,7 @@ libfuzzer_sys::fuzz_target!(|input: Input| {
             let mut f = Frame::new(i as u32);
             for (n, x) in values {
                 if let Some(id) = FapId::new(3 + n % 66) {
-                    f.set(id, x);
+                    f.set(id, x).expect("3 to 68 are low-level");
                 }
             }
             if compound {

@@ -28,7 +28,7 @@ libfuzzer_sys::fuzz_target!(|input: Input| {
             number += 1;
             for (n, x) in values {
                 if let Some(id) = FapId::new(3 + n % 66) {
-                    f.set(id, f32::from(x % 2000));
+                    f.set(id, f32::from(x % 2000)).expect("3 to 68 are low-level");
                 }
             }
             f.viseme = v.map(|(a, b, c, d)| Fap1::Viseme(Viseme { select1: a % 15, select2: b % 15, blend: c % 64, def: d }));

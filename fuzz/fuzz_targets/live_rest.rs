@@ -7,7 +7,7 @@
 #![no_main]
 use fap_blend::generate::{GenOptions, Generator, Mode};
 use fap_blend::model::Model;
-use fap_blend::ssml::{FragmentReader, PauseKind, ReadOptions, Style, Unit};
+use fap_blend::ssml::{FragmentReader, PauseKind, ReadOptions, Unit};
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let Some((&flags, rest)) = data.split_first() else { return };

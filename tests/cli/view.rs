@@ -113,8 +113,8 @@ fn the_xface_samples_render_on_the_built_in_face() {
                 "{name} ({which}): the face fills too little ({lit})"
             );
         }
-        let jaw_range = stream.frames[b].value_or_zero(fap_format::FapId::new(3).expect("fap"))
-            - stream.frames[a].value_or_zero(fap_format::FapId::new(3).expect("fap"));
+        let jaw_range = stream.frames[b].value_or_zero(fap_format::FapId::OPEN_JAW)
+            - stream.frames[a].value_or_zero(fap_format::FapId::OPEN_JAW);
         if jaw_range > 100.0 {
             assert!(
                 region_diff(&closed, &open, w, 44, 84, 70, 104) > 20,

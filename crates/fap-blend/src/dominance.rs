@@ -157,7 +157,7 @@ mod tests {
     use super::*;
 
     fn jaw() -> FapId {
-        FapId::new(3).expect("valid")
+        FapId::OPEN_JAW
     }
 
     fn seg(t: f64, target: f64, alpha: f64) -> Segment {
@@ -219,7 +219,7 @@ mod tests {
         assert!((blend(&s, jaw(), 0.2).expect("defined") - 100.0 / (1.0 + w)).abs() < 1e-9);
         assert_eq!(blend_all(&s, 0.1)[jaw().index()], blend(&s, jaw(), 0.1));
         assert_eq!(
-            blend(&s, FapId::new(4).expect("valid"), 0.1),
+            blend(&s, FapId::LOWER_T_MIDLIP, 0.1),
             None,
             "no segment defines FAP 4"
         );

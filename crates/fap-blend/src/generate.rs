@@ -1253,7 +1253,7 @@ impl<'m> Generator<'m> {
         let mut frame = Frame::new(n);
         for f in &self.defined {
             let v = values[f.index()].round().clamp(-1e6, 1e6);
-            frame.set(*f, v as f32);
+            frame.set(*f, v as f32).expect("a low-level FAP");
         }
         frame
     }

@@ -39,7 +39,8 @@ fn builtin(c: &mut Criterion) {
             (31, 200.0 * s),
             (32, 200.0 * s),
         ] {
-            f.set(fap_format::FapId::new(n).expect("fap"), v);
+            f.set(fap_format::FapId::new(n).expect("fap"), v)
+                .expect("a low-level FAP");
         }
         frames.push(f);
     }

@@ -41,7 +41,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 && let (Ok(k), Ok(v)) = (k.parse::<u8>(), v.parse::<f32>())
                 && let Some(f) = fap_format::FapId::new(k)
             {
-                frame.set(f, v);
+                frame.set(f, v)?;
             }
         }
     }

@@ -27,7 +27,8 @@ fn render(face: &Face, frame: &Frame, view: View) -> Vec<u8> {
 fn frame(values: &[(u8, f32)]) -> Frame {
     let mut f = Frame::new(0);
     for &(n, v) in values {
-        f.set(FapId::new(n).expect("fap"), v);
+        f.set(FapId::new(n).expect("fap"), v)
+            .expect("a low-level FAP");
     }
     f
 }

@@ -62,7 +62,7 @@ fn check_every_bound_fap(face: &Face, label: &str) {
             }
             let value = 200.0;
             let mut frame = Frame::new(0);
-            frame.set(fap, value);
+            frame.set(fap, value).expect("a low-level FAP");
             let rest = face.meshes[p.mesh].positions()[p.vertex as usize];
             let now = moved(face, &d, &frame, p.mesh, p.vertex);
             let along: f32 = (0..3).map(|k| (now[k] - rest[k]) * dir[k]).sum();
@@ -104,14 +104,14 @@ fn every_bound_fap_moves_its_feature_point_by_value_times_fapu_on_song() {
 fn xface_mode_keeps_the_raw_weights() {
     let Some(face) = song() else { return };
     let d = Deformer::new(&face, DeformOptions::default().mode(DeformMode::Xface));
-    let jaw = FapId::new(3).expect("open_jaw");
+    let jaw = FapId::OPEN_JAW;
     let chin = face
         .points
         .iter()
         .find(|p| p.name == "2.1" && face.meshes[p.mesh].name() == "song_head-FACES")
         .expect("2.1");
     let mut frame = Frame::new(0);
-    frame.set(jaw, 500.0);
+    frame.set(jaw, 500.0).expect("a low-level FAP");
     let rest = face.meshes[chin.mesh].positions()[chin.vertex as usize];
     let now = moved(&face, &d, &frame, chin.mesh, chin.vertex);
     let unit = factor(jaw, &face.fapu, UnitTable::Standard);
@@ -127,7 +127,7 @@ fn xface_mode_keeps_the_raw_weights() {
 fn opening_mns(face: &Face, d: &Deformer, targets: &[(FapId, f64)]) -> f32 {
     let mut frame = Frame::new(0);
     for &(f, v) in targets {
-        frame.set(f, v as f32);
+        frame.set(f, v as f32).expect("a low-level FAP");
     }
     fill::left_right(&mut frame);
     fill::inner_outer(&mut frame, FillRules::Standard);
@@ -211,7 +211,7 @@ fn thousands_of_overlapping_zones_do_not_stall_the_deformer() {
     assert_eq!(face.points.len(), 600);
     let d = Deformer::new(&face, DeformOptions::default());
     let mut frame = Frame::new(0);
-    frame.set(FapId::new(3).expect("fap"), 100.0);
+    frame.set(FapId::OPEN_JAW, 100.0).expect("a low-level FAP");
     let mut out = Vec::new();
     d.apply(&frame, 0, face.meshes[0].positions(), &mut out);
     assert!(out.iter().flatten().all(|v| v.is_finite()));
@@ -239,11 +239,13 @@ fn the_expressions_keep_lids_outside_the_eyeballs() {
         for blink in [0.0f32, 1150.0] {
             let mut frame = Frame::new(0);
             for t in &model.expression(select).targets {
-                frame.set(t.fap, t.target as f32);
+                frame.set(t.fap, t.target as f32).expect("a low-level FAP");
             }
             for fap in [19u8, 20] {
                 let id = FapId::new(fap).expect("fap");
-                frame.set(id, frame.value_or_zero(id) + blink);
+                frame
+                    .set(id, frame.value_or_zero(id) + blink)
+                    .expect("a low-level FAP");
             }
             for (k, m) in face.meshes.iter().enumerate() {
                 if !m.name().starts_with("lid_") {

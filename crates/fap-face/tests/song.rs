@@ -112,7 +112,9 @@ fn open_jaw_moves_the_chin_down_by_the_xface_amount() {
     assert_eq!(deformer.dropped, 0);
     let (head, mesh) = face.mesh("song_head-FACES").expect("head");
     let mut frame = fap_format::fap::Frame::new(0);
-    frame.set(fap_format::FapId::new(3).expect("open_jaw"), 713.0);
+    frame
+        .set(fap_format::FapId::OPEN_JAW, 713.0)
+        .expect("a low-level FAP");
     let mut out = Vec::new();
     deformer.apply(&frame, head, mesh.positions(), &mut out);
     let rest = mesh.positions()[23];
@@ -138,7 +140,9 @@ fn open_jaw_moves_the_chin_down_by_the_xface_amount() {
         .expect("a vertex outside every zone");
     assert_eq!(out[still], mesh.positions()[still]);
     // Not-finite values never reach the vertices.
-    frame.set(fap_format::FapId::new(3).expect("open_jaw"), f32::NAN);
+    frame
+        .set(fap_format::FapId::OPEN_JAW, f32::NAN)
+        .expect("a low-level FAP");
     deformer.apply(&frame, head, mesh.positions(), &mut out);
     assert!(out.iter().flatten().all(|v| v.is_finite()));
 }

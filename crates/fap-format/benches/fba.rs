@@ -25,7 +25,8 @@ fn frames(n: u32) -> Vec<Frame> {
                     31..=36 => 200.0 * (t * 0.3 + i as f64).sin().abs(),
                     _ => 0.0,
                 };
-                f.set(FapId::new(fap).expect("fap"), v.round() as f32);
+                f.set(FapId::new(fap).expect("fap"), v.round() as f32)
+                    .expect("a low-level FAP");
             }
             f
         })

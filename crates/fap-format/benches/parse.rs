@@ -26,7 +26,7 @@ fn generated(frames: u32) -> Stream {
             for (k, fap) in faps.iter().enumerate() {
                 seed = seed.wrapping_mul(1_103_515_245).wrapping_add(12_345);
                 let v = ((seed >> 16) % 1400) as i32 - 700 + k as i32;
-                f.set(*fap, v as f32);
+                f.set(*fap, v as f32).expect("a low-level FAP");
             }
             f
         })

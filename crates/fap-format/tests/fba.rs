@@ -89,7 +89,8 @@ fn frames() -> impl Strategy<Value = Vec<Frame>> {
                         f.set(
                             fap,
                             values.first().map_or(0, |v| v.1) as f32 * 0.5 + fap.number() as f32,
-                        );
+                        )
+                        .expect("a low-level FAP");
                     }
                     f.viseme = prev.viseme.map(|_| {
                         Fap1::Viseme(Viseme::from_fields(
@@ -106,7 +107,7 @@ fn frames() -> impl Strategy<Value = Vec<Frame>> {
                 }
                 _ => {
                     for (fap, v) in values {
-                        f.set(id(fap), v as f32);
+                        f.set(id(fap), v as f32).expect("a low-level FAP");
                     }
                     f.viseme = vis
                         .map(|v| Fap1::Viseme(Viseme::from_fields([v.0, v.1, v.2, u8::from(v.3)])));
@@ -157,7 +158,7 @@ proptest! {
                 let values: Vec<(FapId, f32)> = f.low_level().collect();
                 for (fap, v) in values {
                     let s = fba::step(fap, q);
-                    f.set(fap, ((f64::from(v) / s).round() * s) as f32);
+                    f.set(fap, ((f64::from(v) / s).round() * s) as f32).expect("a low-level FAP");
                 }
                 f
             })
@@ -443,8 +444,8 @@ fn sample() -> Vec<u8> {
     let mut frames = Vec::new();
     for n in 0..30u32 {
         let mut f = Frame::new(n);
-        f.set(id(3), (n * 10) as f32);
-        f.set(id(31), 50.0 - n as f32);
+        f.set(id(3), (n * 10) as f32).expect("a low-level FAP");
+        f.set(id(31), 50.0 - n as f32).expect("a low-level FAP");
         frames.push(f);
     }
     fba::encode(&frames, 25.0, &EncodeOptions::default())
@@ -506,7 +507,7 @@ fn hostile_streams_get_clear_errors() {
     // of an intra plane, and its arithmetic-coded values overwritten with zeros.
     let mut all = Frame::new(0);
     for n in 3..=68 {
-        all.set(id(n), 0.0);
+        all.set(id(n), 0.0).expect("a low-level FAP");
     }
     let mut zeros = fba::encode(&[all], 25.0, &EncodeOptions::default())
         .expect("encodes")
@@ -543,7 +544,7 @@ fn a_megabyte_of_noise_never_panics() {
 #[test]
 fn encoder_refuses_what_it_cannot_code() {
     let mut f = Frame::new(0);
-    f.set(id(3), 1e9);
+    f.set(id(3), 1e9).expect("a low-level FAP");
     assert!(matches!(
         fba::encode(&[f], 25.0, &EncodeOptions::default()),
         Err(fba::EncodeError::OutOfRange { fap: 3, .. })

@@ -91,7 +91,8 @@ fn stream(dialect: Dialect, integral: bool, with_comments: bool) -> impl Strateg
                     .map(|(i, (values, v, e, sv, se, c))| {
                         let mut f = Frame::new(i as u32);
                         for (n, x) in values {
-                            f.set(FapId::new(n).expect("3..=68"), x);
+                            f.set(FapId::new(n).expect("3..=68"), x)
+                                .expect("a low-level FAP");
                         }
                         if compound {
                             f.viseme = v.map(Fap1::Viseme);

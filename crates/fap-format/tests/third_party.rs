@@ -77,8 +77,8 @@ fn xface_samples_round_trip_byte_for_byte() {
 #[test]
 fn xface_sample_values_match_the_documented_facts() {
     let Some(dir) = third_party() else { return };
-    let jaw = FapId::new(3).expect("valid");
-    let lip = FapId::new(4).expect("valid");
+    let jaw = FapId::OPEN_JAW;
+    let lip = FapId::LOWER_T_MIDLIP;
     let stream = fap::Stream::open(dir.join("xface/faps/anger.fap")).expect("valid");
     // Frame 0 of every sample is the "10" lip pose: FAPs 4, 5, 8-11, 51, 52, 55-58 = 10.
     let f0 = &stream.frames[0];
@@ -152,10 +152,7 @@ fn crystal_files_keep_floats_and_comment_separators() {
     let names: Vec<&str> = stream.frames.iter().map(|f| f.comments[0].trim()).collect();
     assert_eq!(names[0], "anger");
     assert_eq!(names.len(), 7);
-    assert_eq!(
-        stream.frames[0].get(FapId::new(4).expect("valid")),
-        Some(-154.8)
-    );
+    assert_eq!(stream.frames[0].get(FapId::LOWER_T_MIDLIP), Some(-154.8));
     // Xface 1.0 rejects `#` lines between blocks: each one is reported as a warning.
     let warnings = loaded
         .diagnostics

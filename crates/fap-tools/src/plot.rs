@@ -468,9 +468,9 @@ mod tests {
         (0..n)
             .map(|k| {
                 let mut f = Frame::new(k);
-                f.set(fap(3), k as f32 * 10.0);
+                f.set(fap(3), k as f32 * 10.0).expect("a low-level FAP");
                 if k % 10 != 5 {
-                    f.set(fap(5), -(k as f32));
+                    f.set(fap(5), -(k as f32)).expect("a low-level FAP");
                 }
                 f
             })

@@ -324,7 +324,9 @@ mod tests {
             (31, f32::NAN),
             (19, f32::INFINITY),
         ] {
-            frame.set(FapId::new(n).expect("fap"), v);
+            frame
+                .set(FapId::new(n).expect("fap"), v)
+                .expect("a low-level FAP");
         }
         let mut out = Vec::new();
         for (k, m) in face.meshes.iter().enumerate() {

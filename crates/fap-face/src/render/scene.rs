@@ -74,7 +74,7 @@ pub struct EmptyFace;
 /// let face = fap_face::builtin::face()?;
 /// let mut scene = Scene::new(face, Default::default())?;
 /// let mut frame = Frame::new(0);
-/// frame.set(FapId::new(3).expect("open_jaw"), 400.0);
+/// frame.set(FapId::OPEN_JAW, 400.0)?;
 /// let image = scene.render(&frame, &Camera::new(128, 128))?;
 /// assert_eq!((image.width(), image.height()), (128, 128));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -256,7 +256,7 @@ mod tests {
         assert_eq!((rest.width(), rest.height()), (96, 80));
         assert!(scene.stats().drawn > 100);
         let mut open = Frame::new(1);
-        open.set(fap(3), 800.0);
+        open.set(fap(3), 800.0).expect("a low-level FAP");
         let opened = scene.render(&open, &camera).expect("size").clone();
         assert_ne!(rest.data(), opened.data(), "the open jaw shows");
         // Back to rest: the same picture as the first time (buffers cleared properly).
@@ -270,7 +270,7 @@ mod tests {
         let face = crate::builtin::face().expect("the built-in face");
         let mut frame = Frame::new(0);
         // raise_l_cornerlip only: the fill copies it to the right corner (and outer lip).
-        frame.set(fap(12), 300.0);
+        frame.set(fap(12), 300.0).expect("a low-level FAP");
         let mut filled = Scene::new(face.clone(), DeformOptions::default()).expect("vertices");
         let mut unfilled = Scene::new(face, DeformOptions::default())
             .expect("vertices")
@@ -293,8 +293,8 @@ mod tests {
         let face = crate::builtin::face().expect("the built-in face");
         let mut scene = Scene::new(face, DeformOptions::default()).expect("vertices");
         let mut frame = Frame::new(0);
-        frame.set(fap(3), f32::MAX);
-        frame.set(fap(48), f32::MAX);
+        frame.set(fap(3), f32::MAX).expect("a low-level FAP");
+        frame.set(fap(48), f32::MAX).expect("a low-level FAP");
         let meshes = scene.posed_meshes(&frame);
         assert!(
             meshes

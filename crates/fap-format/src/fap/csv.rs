@@ -100,8 +100,8 @@ mod tests {
     #[test]
     fn rows_have_one_cell_per_column() {
         let mut f = Frame::new(2);
-        f.set(FapId::new(3).expect("valid"), 120.0);
-        f.set(FapId::new(68).expect("valid"), -1.5);
+        f.put(FapId::OPEN_JAW, 120.0);
+        f.put(FapId::PULL_R_EAR, -1.5);
         let mut w = CsvWriter::new(Vec::new(), 25.0).expect("in memory");
         w.write_frame(&f).expect("in memory");
         let text = String::from_utf8(w.finish().expect("in memory")).expect("utf8");

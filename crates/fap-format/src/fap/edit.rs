@@ -58,12 +58,12 @@ mod tests {
     use crate::tables::faps::FapId;
 
     fn stream(numbers: &[u32]) -> Stream {
-        let jaw = FapId::new(3).expect("valid");
+        let jaw = FapId::OPEN_JAW;
         let frames = numbers
             .iter()
             .map(|&n| {
                 let mut f = Frame::new(n);
-                f.set(jaw, n as f32);
+                f.put(jaw, n as f32);
                 f
             })
             .collect();
@@ -80,7 +80,7 @@ mod tests {
         assert_eq!(normalize(&mut s, 100), 2);
         let numbers: Vec<u32> = s.frames.iter().map(|f| f.number).collect();
         assert_eq!(numbers, [0, 1, 2, 3, 4, 5]);
-        let jaw = FapId::new(3).expect("valid");
+        let jaw = FapId::OPEN_JAW;
         let values: Vec<Option<f32>> = s.frames.iter().map(|f| f.get(jaw)).collect();
         assert_eq!(
             values,

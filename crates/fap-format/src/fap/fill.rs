@@ -35,10 +35,10 @@ pub fn inner_outer(frame: &mut Frame, rules: FillRules) -> usize {
                 let (vi, vo) = (frame.value_or_zero(i), frame.value_or_zero(o));
                 let both_ways = inner <= 11;
                 if vi != 0.0 && vo == 0.0 {
-                    frame.set(o, vi);
+                    frame.put(o, vi);
                     filled += 1;
                 } else if vo != 0.0 && vi == 0.0 && both_ways {
-                    frame.set(i, vo);
+                    frame.put(i, vo);
                     filled += 1;
                 }
             }
@@ -59,11 +59,11 @@ pub fn left_right(frame: &mut Frame) -> usize {
 fn copy_missing(frame: &mut Frame, a: FapId, b: FapId) -> usize {
     match (frame.get(a), frame.get(b)) {
         (Some(v), None) => {
-            frame.set(b, v);
+            frame.put(b, v);
             1
         }
         (None, Some(v)) => {
-            frame.set(a, v);
+            frame.put(a, v);
             1
         }
         _ => 0,
@@ -77,7 +77,7 @@ mod tests {
     fn frame(values: &[(u8, f32)]) -> Frame {
         let mut f = Frame::new(0);
         for &(n, v) in values {
-            f.set(id(n), v);
+            f.put(id(n), v);
         }
         f
     }

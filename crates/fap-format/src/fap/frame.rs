@@ -164,6 +164,11 @@ pub enum Fap2 {
     Single(f32),
 }
 
+/// FAP 1 or FAP 2 given to [`Frame::set`], which takes the low-level FAPs 3 to 68.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("FAP {0} is high-level: set it through Frame::viseme or Frame::expression")]
+pub struct HighLevelFap(pub FapId);
+
 /// One frame: its number, the low-level FAPs 3 to 68 it holds, and FAP 1 and 2 if present.
 ///
 /// Values are in FAP units (FAPU), as written in the file. A FAP that is not present has no
@@ -224,17 +229,28 @@ impl Frame {
 
     /// Sets a low-level FAP and marks it present.
     ///
-    /// # Panics
-    /// If `fap` is FAP 1 or FAP 2, which are not numbers; set [`Frame::viseme`] or
-    /// [`Frame::expression`] instead.
+    /// # Errors
+    /// `fap` is FAP 1 or FAP 2, which are not numbers: set [`Frame::viseme`] or
+    /// [`Frame::expression`] instead. The frame is then unchanged.
     #[inline]
-    pub fn set(&mut self, fap: FapId, value: f32) {
-        assert!(
-            !fap.is_high_level(),
-            "FAP 1 and 2 are set through Frame::viseme/expression"
-        );
+    pub fn set(&mut self, fap: FapId, value: f32) -> Result<(), HighLevelFap> {
+        if fap.is_high_level() {
+            return Err(HighLevelFap(fap));
+        }
         self.values[fap.index()] = value;
         self.mask.insert(fap);
+        Ok(())
+    }
+
+    /// [`Frame::set`] for callers in this crate whose `fap` is low-level by construction
+    /// (a slot of 3 to 68, a low-level mask's member).
+    #[inline]
+    pub(crate) fn put(&mut self, fap: FapId, value: f32) {
+        debug_assert!(!fap.is_high_level(), "{fap:?} is not low-level");
+        if !fap.is_high_level() {
+            self.values[fap.index()] = value;
+            self.mask.insert(fap);
+        }
     }
 
     /// Removes a low-level FAP (its value becomes absent).
@@ -328,8 +344,8 @@ mod tests {
     fn set_get_remove() {
         let mut f = Frame::new(7);
         assert_eq!(f.get(id(3)), None);
-        f.set(id(3), 120.0);
-        f.set(id(68), -1.5);
+        f.put(id(3), 120.0);
+        f.put(id(68), -1.5);
         assert_eq!(f.get(id(3)), Some(120.0));
         assert_eq!(f.low_level().count(), 2);
         assert!(!f.is_integral());
@@ -345,8 +361,13 @@ mod tests {
     }
 
     #[test]
-    #[should_panic(expected = "FAP 1 and 2")]
     fn high_level_cannot_be_set_as_a_number() {
-        Frame::new(0).set(FapId::VISEME, 1.0);
+        let mut f = Frame::new(0);
+        assert_eq!(f.set(FapId::VISEME, 1.0), Err(HighLevelFap(FapId::VISEME)));
+        assert_eq!(
+            f.set(FapId::EXPRESSION, 1.0),
+            Err(HighLevelFap(FapId::EXPRESSION))
+        );
+        assert_eq!(f, Frame::new(0));
     }
 }

@@ -436,7 +436,7 @@ impl FrameDoc {
     fn into_frame(self) -> Frame {
         let mut frame = Frame::new(self.frame);
         for (FapKey(fap), Finite(v)) in self.faps {
-            frame.set(fap, v);
+            frame.put(fap, v);
         }
         frame.viseme = self.viseme.map(|v| v.0);
         frame.expression = self.expression.map(|e| e.0);
@@ -581,8 +581,8 @@ mod tests {
 
     fn sample() -> Stream {
         let mut a = Frame::new(0);
-        a.set(FapId::new(3).expect("valid"), 10.0);
-        a.set(FapId::new(4).expect("valid"), -154.8);
+        a.put(FapId::OPEN_JAW, 10.0);
+        a.put(FapId::LOWER_T_MIDLIP, -154.8);
         let mut b = Frame::new(1);
         b.viseme = Some(Fap1::Viseme(Viseme {
             select1: 1,

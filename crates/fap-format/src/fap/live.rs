@@ -323,7 +323,7 @@ impl<R: BufRead> LiveReader<R> {
         }
         let mut frame = Frame::new(f.frame);
         for (FapKey(fap), Finite(v)) in f.faps {
-            frame.set(fap, v);
+            frame.put(fap, v);
         }
         frame.viseme = f.viseme.map(|v| v.0);
         frame.expression = f.expression.map(|e| e.0);
@@ -425,7 +425,7 @@ impl<R: BufRead> LiveReader<R> {
                         ),
                     )
                 })?;
-            frame.set(fap, v);
+            frame.put(fap, v);
         }
         self.next_frame = self.next_frame.saturating_add(1);
         Ok(Some(Item::Frame(frame)))
@@ -505,7 +505,7 @@ mod tests {
     fn frame(number: u32, values: &[(u8, f32)]) -> Frame {
         let mut f = Frame::new(number);
         for &(fap, v) in values {
-            f.set(FapId::new(fap).expect("fap"), v);
+            f.put(FapId::new(fap).expect("fap"), v);
         }
         f
     }
@@ -604,7 +604,7 @@ mod tests {
                     let mut f = Frame::new(n as u32);
                     for (fap, v, half) in vals {
                         let v = v as f32 + if half { 0.5 } else { 0.0 };
-                        f.set(FapId::new(fap).expect("fap"), v);
+                        f.put(FapId::new(fap).expect("fap"), v);
                     }
                     f
                 })

@@ -28,7 +28,7 @@ pub use dialect::{Dialect, ParseDialectError};
 pub use error::{
     Diagnostic, Error, FormatError, HighLevelField, LimitError, Severity, UsageError, Warning,
 };
-pub use frame::{Expression, Fap1, Fap2, FapMask, Frame, Viseme};
+pub use frame::{Expression, Fap1, Fap2, FapMask, Frame, HighLevelFap, Viseme};
 pub use header::Header;
 pub use limits::Limits;
 pub use reader::{Loaded, Mode, ReadOptions, Reader, Stream, read, read_with};

@@ -891,7 +891,7 @@ impl<R: BufRead> Reader<R> {
                     },
                 },
                 _ => match self.value(line, &mut toks, fap)? {
-                    Some(v) => frame.set(fap, v),
+                    Some(v) => frame.put(fap, v),
                     None => values_ok = false,
                 },
             }

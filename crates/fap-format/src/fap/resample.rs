@@ -62,7 +62,7 @@ pub fn resample(stream: &Stream, fps: f64) -> Option<Stream> {
                 }
                 _ => v,
             };
-            frame.set(fap, value);
+            frame.put(fap, value);
         }
         frame.viseme = nearest.viseme;
         frame.expression = nearest.expression;
@@ -85,11 +85,11 @@ mod tests {
     use crate::tables::faps::FapId;
 
     fn ramp(n: u32, fps: f64) -> Stream {
-        let jaw = FapId::new(3).expect("valid");
+        let jaw = FapId::OPEN_JAW;
         let frames = (0..n)
             .map(|i| {
                 let mut f = Frame::new(i);
-                f.set(jaw, (i * 10) as f32);
+                f.put(jaw, (i * 10) as f32);
                 f
             })
             .collect();
@@ -105,7 +105,7 @@ mod tests {
         let out = resample(&ramp(5, 25.0), 50.0).expect("valid");
         assert_eq!(out.frames.len(), 10);
         assert_eq!(out.header.declared_frames, 10);
-        let jaw = FapId::new(3).expect("valid");
+        let jaw = FapId::OPEN_JAW;
         let values: Vec<f32> = out.frames.iter().filter_map(|f| f.get(jaw)).collect();
         assert_eq!(
             values,
@@ -118,7 +118,7 @@ mod tests {
         let mut s = ramp(6, 25.0);
         s.frames.drain(..2); // frames 2..=5, values 20..=50
         let out = resample(&s, 50.0).expect("valid");
-        let jaw = FapId::new(3).expect("valid");
+        let jaw = FapId::OPEN_JAW;
         let values: Vec<f32> = out.frames.iter().filter_map(|f| f.get(jaw)).collect();
         assert_eq!(values, [20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0, 50.0]);
     }
@@ -126,7 +126,7 @@ mod tests {
     #[test]
     fn halving_the_rate_keeps_every_other_frame() {
         let out = resample(&ramp(10, 50.0), 25.0).expect("valid");
-        let jaw = FapId::new(3).expect("valid");
+        let jaw = FapId::OPEN_JAW;
         let values: Vec<f32> = out.frames.iter().filter_map(|f| f.get(jaw)).collect();
         assert_eq!(values, [0.0, 20.0, 40.0, 60.0, 80.0]);
         assert!(resample(&ramp(3, 25.0), 0.0).is_none());

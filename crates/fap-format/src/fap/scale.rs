@@ -52,7 +52,7 @@ pub fn from_model_units(
         }
         let f = factor(fap, fapu, table);
         if f != 0.0 && f.is_finite() {
-            frame.set(fap, values[fap.index()] / f);
+            frame.put(fap, values[fap.index()] / f);
         }
     }
     frame
@@ -68,7 +68,7 @@ pub fn convert_units(frame: &Frame, from: (&Fapu, UnitTable), to: (&Fapu, UnitTa
         let a = factor(fap, from.0, from.1);
         let b = factor(fap, to.0, to.1);
         if a != 0.0 && b != 0.0 {
-            out.set(fap, v * a / b);
+            out.put(fap, v * a / b);
         }
     }
     out
@@ -93,9 +93,9 @@ mod tests {
     #[test]
     fn scales_by_the_fapu_of_each_fap() {
         let mut f = Frame::new(0);
-        f.set(id(3), 1024.0);
-        f.set(id(19), 1024.0);
-        f.set(id(48), 100_000.0);
+        f.put(id(3), 1024.0);
+        f.put(id(19), 1024.0);
+        f.put(id(48), 100_000.0);
         let s = to_model_units(&f, &ALICE, UnitTable::Standard);
         assert_eq!(s[2], 30.0);
         assert_eq!(s[18], 16.0);
@@ -116,8 +116,8 @@ mod tests {
     #[test]
     fn unit_conversion_between_tables() {
         let mut f = Frame::new(0);
-        f.set(id(19), 100.0);
-        f.set(id(3), 100.0);
+        f.put(id(19), 100.0);
+        f.put(id(3), 100.0);
         let g = convert_units(
             &f,
             (&ALICE, UnitTable::Standard),

@@ -321,7 +321,7 @@ impl<R: Read> Decoder<R> {
                 self.recon[k] + ac.decode(src, model)? as i64 - i64::from(min)
             };
             self.recon[k] = q;
-            frame.set(f, (q as f64 * syntax::step(f, quant)) as f32);
+            frame.put(f, (q as f64 * syntax::step(f, quant)) as f32);
         }
         if let Some(ac) = ac {
             ac.finish(src)?;
