@@ -31,7 +31,7 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
         let values = trace.recompute(f.number);
         for (fap, v) in f.low_level() {
             assert!(v.is_finite());
-            let r = values.get(&fap.number()).copied().unwrap_or(0.0);
+            let r = values.get(&fap).copied().unwrap_or(0.0);
             assert_eq!(f64::from(v), r.round().clamp(-1e6, 1e6), "frame {} FAP {}", f.number, fap.number());
         }
     }

@@ -184,7 +184,7 @@ fn check_live_against_batch(extra: &[&str]) {
     // Equal, but where the text's anticipation before its onset was cut because the
     // frames there were out before the text came (docs/streaming.md).
     let lookahead = fap_blend::Generator::new(
-        &fap_blend::model::Model::default_model(),
+        fap_blend::model::Model::builtin(),
         fap_blend::GenOptions::default(),
     )
     .expect("generator")

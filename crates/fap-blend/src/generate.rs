@@ -42,6 +42,7 @@ use std::sync::Arc;
 
 use fap_format::FapId;
 use fap_format::fap::{Frame, Header, Stream};
+use fap_format::tables::expressions::ExpressionId;
 use serde::{Deserialize, Serialize};
 
 pub use crate::dominance::EPSILON;
@@ -56,7 +57,15 @@ use crate::timing::{self, VisemeEvent};
 pub const MAX_DURATION_S: f64 = 86_400.0;
 
 /// The vertical lip FAPs whose face-layer value yields to b/p/m closure in layered mode.
-pub const CLOSURE_FAPS: [u8; 7] = [3, 4, 5, 8, 9, 10, 11];
+pub const CLOSURE_FAPS: [FapId; 7] = [
+    FapId::OPEN_JAW,
+    FapId::LOWER_T_MIDLIP,
+    FapId::RAISE_B_MIDLIP,
+    FapId::LOWER_T_LIP_LM,
+    FapId::LOWER_T_LIP_RM,
+    FapId::RAISE_B_LIP_LM,
+    FapId::RAISE_B_LIP_RM,
+];
 
 /// How visemes and expressions are combined.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -212,8 +221,8 @@ pub struct TraceSegment {
     /// Expression intensity (spans only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub intensity: Option<f64>,
-    /// Per-FAP parameters, keyed by FAP number.
-    pub fap: BTreeMap<String, TraceTarget>,
+    /// Per-FAP parameters, keyed by FAP (written as its number, `"3"`).
+    pub fap: BTreeMap<FapId, TraceTarget>,
 }
 
 /// A `<mark>` and its time.
@@ -261,21 +270,20 @@ pub struct Trace {
     pub syllables: Vec<TraceSyllable>,
     /// Values added after blending: FAP number -> `[frame, value]` for every frame where
     /// the addition is not 0.
-    pub additive: BTreeMap<String, Vec<(u32, f64)>>,
+    pub additive: BTreeMap<FapId, Vec<(u32, f64)>>,
 }
 
 impl Trace {
     /// Recomputes the blended (pre-rounding) value of every FAP at frame `n` from the trace
     /// alone, by the formulas of the module documentation: every segment is visited (no
     /// windows), so this checks the generator's bookkeeping as well as its arithmetic.
-    pub fn recompute(&self, n: u32) -> BTreeMap<u8, f64> {
+    pub fn recompute(&self, n: u32) -> BTreeMap<FapId, f64> {
         let t = f64::from(n) / self.fps;
-        let mut sums: BTreeMap<u8, Sums> = BTreeMap::new();
+        let mut sums: BTreeMap<FapId, Sums> = BTreeMap::new();
         for s in &self.segments {
             let speech = s.kind.is_speech();
             let bpm = s.kind == SegmentKind::Viseme && s.label == "b";
-            for (k, p) in &s.fap {
-                let Ok(fap) = k.parse::<u8>() else { continue };
+            for (&fap, p) in &s.fap {
                 let d = Dominance {
                     alpha: p.alpha,
                     theta_minus: p.theta_minus,
@@ -287,13 +295,13 @@ impl Trace {
                     .add(self.mode, speech, bpm, d, p.target, p.alpha);
             }
         }
-        let mut out: BTreeMap<u8, f64> = sums
+        let mut out: BTreeMap<FapId, f64> = sums
             .into_iter()
             .map(|(f, s)| (f, s.combine(self.mode, f)))
             .collect();
-        for (k, list) in &self.additive {
-            if let (Ok(f), Ok(i)) = (k.parse::<u8>(), list.binary_search_by_key(&n, |e| e.0)) {
-                *out.entry(f).or_default() += list[i].1;
+        for (&fap, list) in &self.additive {
+            if let Ok(i) = list.binary_search_by_key(&n, |e| e.0) {
+                *out.entry(fap).or_default() += list[i].1;
             }
         }
         out
@@ -337,7 +345,7 @@ impl Sums {
         }
     }
 
-    fn combine(&self, mode: Mode, fap: u8) -> f64 {
+    fn combine(&self, mode: Mode, fap: FapId) -> f64 {
         let v = (self.speech_den > 0.0).then(|| self.speech_num / self.speech_den);
         let e = (self.face_den > 0.0).then(|| self.face_num / self.face_den);
         match (mode, v, e) {
@@ -478,7 +486,7 @@ impl Seg<'_> {
                 .iter()
                 .map(|t| {
                     (
-                        t.fap.number().to_string(),
+                        t.fap,
                         TraceTarget {
                             target: t.target,
                             alpha: t.dominance.alpha,
@@ -599,7 +607,7 @@ pub struct Generator<'m> {
     held: Option<(Syllable, Style)>,
     held_marks: Vec<String>,
     /// The open expression span: (expression, intensity, segment index).
-    span: Option<(u8, f64, usize)>,
+    span: Option<(ExpressionId, f64, usize)>,
     segs: Segments<'m>,
     /// The syllable being placed (its visemes name it).
     current_syllable: Option<Arc<str>>,
@@ -616,7 +624,7 @@ pub struct Generator<'m> {
     blinks: Blinks,
     head_phase: [f64; 6],
     marks: Vec<TraceMark>,
-    additive: BTreeMap<u8, Vec<(u32, f64)>>,
+    additive: BTreeMap<FapId, Vec<(u32, f64)>>,
     timed_input: bool,
     /// A silence placed by [`Generator::rest_until`] whose plateau end waits for the next
     /// syllable (or the end of input).
@@ -802,12 +810,8 @@ impl<'m> Generator<'m> {
             None => 0.0,
         };
         let (kind, label, intensity) = match style.expression {
-            0 => (SegmentKind::Neutral, "neutral", None),
-            n => (
-                SegmentKind::Expression,
-                fap_format::tables::expressions::expression(n).map_or("neutral", |e| e.name),
-                Some(style.intensity),
-            ),
+            ExpressionId::Neutral => (SegmentKind::Neutral, "neutral", None),
+            e => (SegmentKind::Expression, e.name(), Some(style.intensity)),
         };
         let category = self.model.expression(style.expression);
         let targets = match intensity {
@@ -1220,7 +1224,7 @@ impl<'m> Generator<'m> {
         }
         let mut values = [0.0f64; FapId::COUNT];
         for f in &self.defined {
-            values[f.index()] = self.sums[f.index()].combine(self.opts.mode, f.number());
+            values[f.index()] = self.sums[f.index()].combine(self.opts.mode, *f);
         }
         let mut add = |fap: u8, v: f64, values: &mut [f64; FapId::COUNT]| {
             if v != 0.0
@@ -1228,7 +1232,7 @@ impl<'m> Generator<'m> {
             {
                 values[f.index()] += v;
                 if self.opts.keep_trace {
-                    self.additive.entry(fap).or_default().push((n, v));
+                    self.additive.entry(f).or_default().push((n, v));
                 }
             }
         };
@@ -1373,11 +1377,7 @@ impl<'m> Generator<'m> {
                     end,
                 })
                 .collect(),
-            additive: self
-                .additive
-                .into_iter()
-                .map(|(k, v)| (k.to_string(), v))
-                .collect(),
+            additive: self.additive,
         }
     }
 

@@ -19,7 +19,7 @@
 //! ```
 //! use fap_blend::{generate, model::Model, ssml};
 //! let script = ssml::parse("<expression type=\"joy\">你好</expression>", Default::default())?;
-//! let out = generate::generate(&script, &Model::default_model(), Default::default())?;
+//! let out = generate::generate(&script, Model::builtin(), Default::default())?;
 //! assert!(out.stream.frames.len() > 10);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

@@ -10,8 +10,10 @@
 //! other expressions, at 0 where it leaves one alone ([`Model::parse`] says why).
 
 use std::collections::BTreeMap;
+use std::sync::LazyLock;
 
 use fap_format::FapId;
+use fap_format::tables::expressions::ExpressionId;
 use serde::Deserialize;
 
 use crate::dominance::{Dominance, FapTarget};
@@ -379,38 +381,24 @@ fn category(name: &str, c: &CategoryFile, aus: &AuTable) -> Result<Category, Mod
 }
 
 impl Model {
-    /// The embedded default model.
-    pub fn default_model() -> Model {
-        // The embedded file is tested to parse; the fallback is never used.
-        Model::parse(DEFAULT_MODEL).unwrap_or_else(|_| Model::empty())
+    /// The embedded default model (`data/model.toml`, `fap-gen --print-model`), parsed
+    /// once and shared.
+    ///
+    /// # Panics
+    /// Never in a released build: the embedded file is tested to parse
+    /// (`the_default_model_has_28_categories`), and a model that did not would be a build defect,
+    /// not something to fall back from silently.
+    pub fn builtin() -> &'static Model {
+        static BUILTIN: LazyLock<Model> = LazyLock::new(|| {
+            Model::parse(DEFAULT_MODEL)
+                .unwrap_or_else(|e| panic!("the embedded data/model.toml does not parse: {e}"))
+        });
+        &BUILTIN
     }
 
-    fn empty() -> Model {
-        Model {
-            visemes: Viseme::ALL
-                .iter()
-                .filter(|v| **v != Viseme::Sil)
-                .map(|v| (*v, Category::default()))
-                .collect(),
-            left_silence: Category::default(),
-            right_silence: Category::default(),
-            neutral: Category::default(),
-            expressions: Default::default(),
-            blink: Blink {
-                close_s: 0.08,
-                hold_s: 0.04,
-                open_s: 0.16,
-                interval_min_s: 2.0,
-                interval_max_s: 5.0,
-                upper: 0.0,
-                lower: 0.0,
-            },
-            head: Head {
-                pitch: 0.0,
-                yaw: 0.0,
-                roll: 0.0,
-            },
-        }
+    /// A copy of [`Model::builtin`], to change or to move into a thread.
+    pub fn default_model() -> Model {
+        Model::builtin().clone()
     }
 
     /// Parses a model file (TOML, the shape of `data/model.toml`).
@@ -622,11 +610,11 @@ impl Model {
             .map_or(&self.right_silence, |(_, c)| c)
     }
 
-    /// The category of an expression (`0` is the neutral face).
-    pub fn expression(&self, select: u8) -> &Category {
-        match select {
-            1..=6 => &self.expressions[usize::from(select) - 1],
-            _ => &self.neutral,
+    /// The category of an expression (or of the neutral face).
+    pub fn expression(&self, id: ExpressionId) -> &Category {
+        match id.value().checked_sub(1) {
+            Some(k) => &self.expressions[usize::from(k)],
+            None => &self.neutral,
         }
     }
 

@@ -11,7 +11,7 @@
 //! read through with a warning. Malformed markup is an error with its line and column.
 
 use fap_format::Pos;
-use fap_format::tables::expressions::expression_by_name;
+use fap_format::tables::expressions::ExpressionId;
 
 use crate::error::{TextError, TextWarning};
 use crate::markup::{BARE_VALUE, Token, Tokenizer};
@@ -36,8 +36,8 @@ pub const LATIN_WORD_PAUSE_MAX_S: f64 = 0.8;
 /// The expression and speaking rate in force.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Style {
-    /// `expression_select` value: 0 neutral, 1 joy ... 6 surprise.
-    pub expression: u8,
+    /// The expression (neutral by default).
+    pub expression: ExpressionId,
     /// Intensity 0..1 (default 1).
     pub intensity: f64,
     /// Speaking rate multiplier (1 = the duration model's normal rate; 2 = twice as fast).
@@ -47,7 +47,7 @@ pub struct Style {
 impl Default for Style {
     fn default() -> Self {
         Style {
-            expression: 0,
+            expression: ExpressionId::Neutral,
             intensity: 1.0,
             rate: 1.0,
         }
@@ -417,7 +417,7 @@ impl<'l> FragmentReader<'l> {
                                     "`<expression>` needs a type: `<expression type=\"joy\">`",
                                 )
                             })?;
-                            let info = expression_by_name(kind).ok_or_else(|| {
+                            let id = ExpressionId::from_name(kind).ok_or_else(|| {
                                 TextError::new(
                                     pos,
                                     format!(
@@ -425,7 +425,7 @@ impl<'l> FragmentReader<'l> {
                                     ),
                                 )
                             })?;
-                            style.expression = info.value;
+                            style.expression = id;
                             style.intensity = match attr("intensity") {
                                 None => 1.0,
                                 Some(v) => match v.trim().parse::<f64>() {
@@ -850,7 +850,9 @@ mod tests {
     }
 
     fn expressions(s: &Script) -> Vec<u8> {
-        s.syllable_styles().map(|st| st.expression).collect()
+        s.syllable_styles()
+            .map(|st| st.expression.value())
+            .collect()
     }
 
     #[test]
@@ -1013,7 +1015,11 @@ mod tests {
         let whole = parse(text, ReadOptions::default()).expect("whole");
         let parts = by_lines(text).expect("by lines");
         assert_eq!(parts, whole);
-        assert!(whole.syllable_styles().any(|s| s.expression == 1));
+        assert!(
+            whole
+                .syllable_styles()
+                .any(|s| s.expression == ExpressionId::Joy)
+        );
     }
 
     #[test]
@@ -1050,7 +1056,7 @@ mod tests {
         let mut r = FragmentReader::new(ReadOptions::default());
         r.read("<expression type=\"joy\">\n").expect("open");
         r.read("你好\n").expect("text");
-        assert_eq!(r.style().expression, 1);
+        assert_eq!(r.style().expression, ExpressionId::Joy);
         assert_eq!(r.open_elements().collect::<Vec<_>>(), ["expression"]);
         let e = r.read("好 <break time=\"x\"/>\n").expect_err("bad break");
         assert_eq!((e.pos.line, e.pos.column), (3, 3), "{e}");

@@ -71,7 +71,7 @@ fn check(text: &str, pinyin: bool) -> usize {
     let script = ssml::parse(text, ReadOptions::pinyin(pinyin)).expect("text");
     let out = generate(
         &script,
-        &Model::default_model(),
+        Model::builtin(),
         GenOptions::default().mode(Mode::Paper),
     )
     .expect("generates");

@@ -23,7 +23,7 @@ const FEATURES: [(&str, &[u8], f64, bool); 5] = [
 fn generate_text(text: &str, mode: Mode) -> Output {
     let script = ssml::parse(text, ReadOptions::default()).expect("parses");
     let opts = GenOptions::default().mode(mode).blinks(false);
-    generate(&script, &Model::default_model(), opts).expect("generates")
+    generate(&script, Model::builtin(), opts).expect("generates")
 }
 
 fn mean(f: &Frame, faps: &[u8]) -> f64 {
@@ -35,12 +35,8 @@ fn mean(f: &Frame, faps: &[u8]) -> f64 {
 
 /// The model's own value of the feature at intensity 1.
 fn target(name: &str, faps: &[u8]) -> f64 {
-    let model = Model::default_model();
-    let select = fap_format::tables::expressions::EXPRESSIONS
-        .iter()
-        .position(|e| e.name == name)
-        .expect("an expression") as u8;
-    let cat = model.expression(select);
+    let id = fap_format::tables::expressions::ExpressionId::from_name(name).expect("an expression");
+    let cat = Model::builtin().expression(id);
     faps.iter()
         .map(|&n| {
             cat.targets

@@ -31,7 +31,7 @@ fn fragments_without_real_time_give_the_batch_frames() {
     let events: Vec<Event> = rx.collect();
     let script = ssml::parse(text, ReadOptions::default()).expect("text");
     let batch =
-        generate::generate(&script, &Model::default_model(), GenOptions::default()).expect("batch");
+        generate::generate(&script, Model::builtin(), GenOptions::default()).expect("batch");
     assert_eq!(frames(&events), batch.stream.frames);
 }
 
@@ -155,7 +155,7 @@ fn batch_with_rests(fragments: &[&str], events: &[Event]) -> (Vec<Frame>, Vec<f6
 #[test]
 fn real_time_rests_are_pauses_and_frames_come_paced() {
     let fragments = ["今天天气很好。\n", "我们去公园吧。\n"];
-    let lookahead = Generator::new(&Model::default_model(), GenOptions::default())
+    let lookahead = Generator::new(Model::builtin(), GenOptions::default())
         .expect("generator")
         .lookahead_s();
     // A lead of the whole lookahead cuts nothing: exactly the batch frames.

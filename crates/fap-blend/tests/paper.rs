@@ -23,7 +23,7 @@ fn script(name: &str) -> Script {
 }
 
 fn run(s: &Script, opts: GenOptions) -> Output {
-    generate(s, &Model::default_model(), opts).expect("generates")
+    generate(s, Model::builtin(), opts).expect("generates")
 }
 
 fn v(f: &Frame, n: u8) -> f32 {
@@ -170,7 +170,7 @@ fn blinks_are_present_and_reproducible() {
     assert_ne!(a.stream.frames, c.stream.frames);
     let closed = a.stream.frames.iter().filter(|f| v(f, 19) > 900.0).count();
     assert!(closed >= 1, "a blink closes the lids");
-    assert!(a.trace.additive.contains_key("19"));
+    assert!(a.trace.additive.contains_key(&fap_format::FapId::CLOSE_T_L_EYELID));
     let none = run(&s, GenOptions::default().blinks(false));
     assert!(none.trace.additive.is_empty());
     assert!(none.stream.frames.iter().all(|f| v(f, 19) < 400.0));
@@ -218,7 +218,7 @@ fn every_value_is_eq3_over_the_trace_plus_the_additive_part() {
         for f in &out.stream.frames {
             let values = trace.recompute(f.number);
             for (fap, value) in f.low_level() {
-                let r = values.get(&fap.number()).copied().unwrap_or(0.0);
+                let r = values.get(&fap).copied().unwrap_or(0.0);
                 assert_eq!(
                     value as f64,
                     r.round(),

@@ -82,7 +82,7 @@ fn batch(model: &Model, opts: GenOptions, steps: &[Step]) -> Vec<Frame> {
 
 fn joy() -> Style {
     Style {
-        expression: 1,
+        expression: fap_format::tables::expressions::ExpressionId::Joy,
         ..Style::default()
     }
 }

@@ -222,7 +222,7 @@ fn thousands_of_overlapping_zones_do_not_stall_the_deformer() {
 #[test]
 fn the_expressions_keep_lids_outside_the_eyeballs() {
     let face = builtin::face().expect("the built-in face");
-    let model = Model::default_model();
+    let model = Model::builtin();
     let d = Deformer::new(&face, DeformOptions::default());
     let centre = |name: &str| {
         let (_, m) = face.mesh(name).expect("eyeball");
@@ -235,16 +235,15 @@ fn the_expressions_keep_lids_outside_the_eyeballs() {
     };
     let eyes = [centre("eyeball_left"), centre("eyeball_right")];
     let mut worst = f32::INFINITY;
-    for select in 0..=6u8 {
+    for id in fap_format::tables::expressions::ExpressionId::ALL {
         for blink in [0.0f32, 1150.0] {
             let mut frame = Frame::new(0);
-            for t in &model.expression(select).targets {
+            for t in &model.expression(id).targets {
                 frame.set(t.fap, t.target as f32).expect("a low-level FAP");
             }
-            for fap in [19u8, 20] {
-                let id = FapId::new(fap).expect("fap");
+            for lid in [FapId::CLOSE_T_L_EYELID, FapId::CLOSE_T_R_EYELID] {
                 frame
-                    .set(id, frame.value_or_zero(id) + blink)
+                    .set(lid, frame.value_or_zero(lid) + blink)
                     .expect("a low-level FAP");
             }
             for (k, m) in face.meshes.iter().enumerate() {

@@ -299,13 +299,12 @@ fn segments_in<'t>(
     fap: FapId,
     span: &Range<f64>,
 ) -> Vec<(&'t TraceSegment, Dominance)> {
-    let key = fap.number().to_string();
     let mut found: Vec<(usize, &TraceSegment, Dominance)> = trace
         .segments
         .iter()
         .enumerate()
         .filter_map(|(k, s)| {
-            let p = s.fap.get(&key)?;
+            let p = s.fap.get(&fap)?;
             let d = Dominance {
                 alpha: p.alpha,
                 theta_minus: p.theta_minus,

@@ -48,6 +48,69 @@ pub static EXPRESSIONS: [ExpressionInfo; 7] = [
     e(6, "surprise", "brows raised; upper lids wide open, lower lids relaxed; jaw opened", "Surprise"),
 ];
 
+/// An `expression_select` value: the neutral face or one of the six primary expressions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+#[repr(u8)]
+pub enum ExpressionId {
+    /// 0, the neutral face.
+    #[default]
+    Neutral = 0,
+    /// 1, joy.
+    Joy = 1,
+    /// 2, sadness.
+    Sadness = 2,
+    /// 3, anger.
+    Anger = 3,
+    /// 4, fear.
+    Fear = 4,
+    /// 5, disgust.
+    Disgust = 5,
+    /// 6, surprise.
+    Surprise = 6,
+}
+
+impl ExpressionId {
+    /// All seven, in `expression_select` order (neutral first).
+    pub const ALL: [ExpressionId; 7] = [
+        ExpressionId::Neutral,
+        ExpressionId::Joy,
+        ExpressionId::Sadness,
+        ExpressionId::Anger,
+        ExpressionId::Fear,
+        ExpressionId::Disgust,
+        ExpressionId::Surprise,
+    ];
+
+    /// The expression with this `expression_select` value, or `None` past 6.
+    pub const fn from_value(value: u8) -> Option<ExpressionId> {
+        if (value as usize) < Self::ALL.len() {
+            Some(Self::ALL[value as usize])
+        } else {
+            None
+        }
+    }
+
+    /// The `expression_select` value, 0 to 6.
+    pub const fn value(self) -> u8 {
+        self as u8
+    }
+
+    /// This expression's row of the table.
+    pub fn info(self) -> &'static ExpressionInfo {
+        &EXPRESSIONS[usize::from(self.value())]
+    }
+
+    /// Its name: `neutral`, `joy`, ... `surprise`.
+    pub fn name(self) -> &'static str {
+        self.info().name
+    }
+
+    /// Looks an expression up by name, as [`expression_by_name`] does.
+    pub fn from_name(name: &str) -> Option<ExpressionId> {
+        expression_by_name(name).and_then(|e| ExpressionId::from_value(e.value))
+    }
+}
+
 /// Looks an expression up by its `expression_select` value.
 pub fn expression(value: u8) -> Option<&'static ExpressionInfo> {
     EXPRESSIONS.get(usize::from(value))
@@ -78,5 +141,17 @@ mod tests {
         assert_eq!(expression_by_name("surprise").map(|e| e.value), Some(6));
         assert_eq!(expression_by_name("boredom"), None);
         assert_eq!(expression(MAX_EXPRESSION + 1), None);
+    }
+
+    #[test]
+    fn typed_ids_are_the_table_rows() {
+        for (k, id) in ExpressionId::ALL.into_iter().enumerate() {
+            assert_eq!(usize::from(id.value()), k);
+            assert_eq!(ExpressionId::from_value(id.value()), Some(id));
+            assert_eq!(ExpressionId::from_name(id.name()), Some(id));
+        }
+        assert_eq!(ExpressionId::from_value(MAX_EXPRESSION + 1), None);
+        assert_eq!(ExpressionId::from_name("sad"), Some(ExpressionId::Sadness));
+        assert_eq!(ExpressionId::default(), ExpressionId::Neutral);
     }
 }
