@@ -2,7 +2,7 @@
 #![no_main]
 use arbitrary::Arbitrary;
 use fap_format::FapId;
-use fap_format::fap::{Dialect, Expression, Fap1, Fap2, Frame, Header, Stream, Viseme};
+use fap_format::fap::{Dialect, ExpressionFields, Fap1, Fap2, Frame, Header, Stream, VisemeFields};
 
 #[derive(Arbitrary, Debug)]
 struct Input {
@@ -29,9 +29,9 @@ libfuzzer_sys::fuzz_target!(|input: Input| {
                 }
             }
             if compound {
-                f.viseme = v.map(|(a, b, c, d)| Fap1::Viseme(Viseme { select1: a % 15, select2: b % 15, blend: c % 64, def: d }));
+                f.viseme = v.map(|(a, b, c, d)| Fap1::Viseme(VisemeFields { select1: a % 15, select2: b % 15, blend: c % 64, def: d }));
                 f.expression = e.map(|(a, b, c, d, g, h)| {
-                    Fap2::Expression(Expression { select1: a % 7, intensity1: b % 64, select2: c % 7, intensity2: d % 64, init_face: g, def: h })
+                    Fap2::Expression(ExpressionFields { select1: a % 7, intensity1: b % 64, select2: c % 7, intensity2: d % 64, init_face: g, def: h })
                 });
             } else {
                 f.viseme = single.map(Fap1::Single);

@@ -4,7 +4,7 @@
 #![no_main]
 use arbitrary::Arbitrary;
 use fap_format::FapId;
-use fap_format::fap::{Expression, Fap1, Fap2, Frame, Viseme};
+use fap_format::fap::{ExpressionFields, Fap1, Fap2, Frame, VisemeFields};
 use fap_format::fba::{self, EncodeOptions};
 
 #[derive(Arbitrary, Debug)]
@@ -31,9 +31,9 @@ libfuzzer_sys::fuzz_target!(|input: Input| {
                     f.set(id, f32::from(x % 2000)).expect("3 to 68 are low-level");
                 }
             }
-            f.viseme = v.map(|(a, b, c, d)| Fap1::Viseme(Viseme { select1: a % 15, select2: b % 15, blend: c % 64, def: d }));
+            f.viseme = v.map(|(a, b, c, d)| Fap1::Viseme(VisemeFields { select1: a % 15, select2: b % 15, blend: c % 64, def: d }));
             f.expression = e.map(|(a, b, c, d, g, h)| {
-                Fap2::Expression(Expression { select1: a % 7, intensity1: b % 64, select2: c % 7, intensity2: d % 64, init_face: g, def: h })
+                Fap2::Expression(ExpressionFields { select1: a % 7, intensity1: b % 64, select2: c % 7, intensity2: d % 64, init_face: g, def: h })
             });
             f
         })

@@ -2,17 +2,17 @@
 //! no panic; every value finite; incremental generation (polling after every unit) gives
 //! the batch frames; every frame is Eq. 3 over its trace, up to rounding.
 #![no_main]
-use fap_blend::generate::{GenOptions, Generator, Mode, generate};
+use fap_blend::generate::{GenOptions, Generator, BlendMode, generate};
 use fap_blend::model::Model;
-use fap_blend::ssml::{self, ReadOptions};
+use fap_blend::ssml::{self, TextOptions};
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let Some((&flags, rest)) = data.split_first() else { return };
     let Ok(text) = std::str::from_utf8(rest) else { return };
-    let Ok(script) = ssml::parse(text, ReadOptions::pinyin(flags & 1 == 1)) else { return };
+    let Ok(script) = ssml::parse(text, TextOptions::pinyin(flags & 1 == 1)) else { return };
     let model = Model::default_model();
     let opts = GenOptions::default()
-        .mode(if flags & 2 == 2 { Mode::Layered } else { Mode::Paper })
+        .mode(if flags & 2 == 2 { BlendMode::Layered } else { BlendMode::Paper })
         .head_motion(flags & 4 == 4)
         .seed(u64::from(flags));
     let Ok(batch) = generate(&script, &model, opts) else { return };

@@ -5,15 +5,15 @@
 //! `commit_frames` at every fifth frame must never panic and keep the frames numbered in
 //! order.
 #![no_main]
-use fap_blend::generate::{GenOptions, Generator, Mode};
+use fap_blend::generate::{GenOptions, Generator, BlendMode};
 use fap_blend::model::Model;
-use fap_blend::ssml::{FragmentReader, PauseKind, ReadOptions, Unit};
+use fap_blend::ssml::{FragmentReader, PauseKind, TextOptions, Unit};
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let Some((&flags, rest)) = data.split_first() else { return };
     let Ok(text) = std::str::from_utf8(rest) else { return };
-    let read = ReadOptions::pinyin(flags & 1 == 1);
-    let opts = GenOptions::default().mode(if flags & 2 == 2 { Mode::Layered } else { Mode::Paper });
+    let read = TextOptions::pinyin(flags & 1 == 1);
+    let opts = GenOptions::default().mode(if flags & 2 == 2 { BlendMode::Layered } else { BlendMode::Paper });
     let model = Model::default_model();
     // Fragments and the rest before each: the first char's code point mod 256, in 0.1 s.
     let mut steps: Vec<(f64, &str)> = Vec::new();
@@ -53,7 +53,7 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     live.finish(&mut frames);
     let mut want = Vec::new();
     batch.finish(&mut want);
-    if opts.mode == Mode::Layered {
+    if opts.mode == BlendMode::Layered {
         assert_eq!(frames, want);
     } else {
         // The paper mode sums one layer in another order: equal up to rounding ties.

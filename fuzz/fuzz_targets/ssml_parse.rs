@@ -2,13 +2,13 @@
 //! whatever parses has positions inside the text, in order, and reads the same when the
 //! text is given with a UTF-8 byte-order mark.
 #![no_main]
-use fap_blend::ssml::{self, ReadOptions, Unit};
+use fap_blend::ssml::{self, TextOptions, Unit};
 use fap_blend::text_encoding::{self, TextEncoding};
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let Ok(text) = text_encoding::decode(data, TextEncoding::Auto) else { return };
     for pinyin in [false, true] {
-        let Ok(script) = ssml::parse(&text, ReadOptions::pinyin(pinyin)) else { continue };
+        let Ok(script) = ssml::parse(&text, TextOptions::pinyin(pinyin)) else { continue };
         let mut last = 0;
         for u in &script.units {
             let p = u.pos();
@@ -20,7 +20,7 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
             }
         }
         let with_bom = format!("\u{feff}{text}");
-        let again = ssml::parse(&with_bom, ReadOptions::pinyin(pinyin)).expect("a BOM changes nothing");
+        let again = ssml::parse(&with_bom, TextOptions::pinyin(pinyin)).expect("a BOM changes nothing");
         assert_eq!(again.units.len(), script.units.len());
     }
 });

@@ -1,6 +1,6 @@
 //! Shared harness for the fuzz targets: tight limits, and checks that hold for every input.
 
-use fap_format::fap::{self, Limits, Mode, ReadOptions, Severity};
+use fap_format::fap::{self, Limits, ReadMode, ReadOptions, Severity};
 
 /// Limits small enough that the fuzzer explores structure, not size.
 pub fn limits() -> Limits {
@@ -14,7 +14,7 @@ pub fn read_everything(data: &[u8]) {
     for dialect in [None, Some(fap::Dialect::Xface), Some(fap::Dialect::XfaceOld), Some(fap::Dialect::Greta), Some(fap::Dialect::Vreng)] {
         let opts = ReadOptions::default().dialect(dialect).limits(limits());
         let strict = fap::read_with(data, opts);
-        let lenient = fap::read_with(data, opts.mode(Mode::Lenient));
+        let lenient = fap::read_with(data, opts.mode(ReadMode::Lenient));
         match (&strict, &lenient) {
             (Ok(s), Ok(l)) => {
                 assert!(!l.has_errors(), "strict accepted what lenient rejects");

@@ -4,14 +4,14 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use fap_blend::generate::{GenOptions, Generator, generate};
 use fap_blend::model::Model;
-use fap_blend::ssml::{self, ReadOptions};
+use fap_blend::ssml::{self, TextOptions};
 
 const SENTENCE: &str = "我张大了嘴巴，眼珠子差点没跳出来。<expression type=\"surprise\">天哪！太不可思议了！金字塔竟然这么大！</expression>";
 
 fn bench(c: &mut Criterion) {
     let model = Model::default_model();
     let text = SENTENCE.repeat(10);
-    let script = ssml::parse(&text, ReadOptions::default()).expect("parses");
+    let script = ssml::parse(&text, TextOptions::default()).expect("parses");
     let out = generate(&script, &model, GenOptions::default()).expect("generates");
     eprintln!(
         "note: batch input is {:.1} s of output",
@@ -23,9 +23,9 @@ fn bench(c: &mut Criterion) {
         b.iter(|| generate(&script, &model, GenOptions::default()).expect("generates"))
     });
     group.bench_function("parse_and_read_10_sentences", |b| {
-        b.iter(|| ssml::parse(&text, ReadOptions::default()).expect("parses"))
+        b.iter(|| ssml::parse(&text, TextOptions::default()).expect("parses"))
     });
-    let one = ssml::parse(SENTENCE, ReadOptions::default()).expect("parses");
+    let one = ssml::parse(SENTENCE, TextOptions::default()).expect("parses");
     group.bench_function("incremental_first_frames", |b| {
         b.iter(|| {
             let mut g = Generator::new(&model, GenOptions::default()).expect("generator");

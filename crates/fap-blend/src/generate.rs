@@ -22,8 +22,8 @@
 //! generation, and keeps the cost per frame independent of the utterance length.
 //!
 //! Modes:
-//! - [`Mode::Paper`]: Eq. 3 over all segments that define a FAP.
-//! - [`Mode::Layered`]: Eq. 3 separately over the speech segments (visemes, silences) and
+//! - [`BlendMode::Paper`]: Eq. 3 over all segments that define a FAP.
+//! - [`BlendMode::Layered`]: Eq. 3 separately over the speech segments (visemes, silences) and
 //!   over the face segments (neutral, expressions). A FAP defined by one layer takes that
 //!   layer's value. A FAP defined by both takes the speech value plus the face value, except
 //!   the vertical lip FAPs 3, 4, 5, 8, 9, 10, 11, where the face value is scaled by
@@ -70,7 +70,7 @@ pub const CLOSURE_FAPS: [FapId; 7] = [
 /// How visemes and expressions are combined.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
-pub enum Mode {
+pub enum BlendMode {
     /// The paper: one Eq. 3 over all segments.
     Paper,
     /// Speech and face blended apart, then added with the closure rule. Default: the
@@ -86,7 +86,7 @@ pub struct GenOptions {
     /// Frames per second (default 25).
     pub fps: f64,
     /// Blending mode (default layered).
-    pub mode: Mode,
+    pub mode: BlendMode,
     /// Seed of the blink and head-motion generator (default 1).
     pub seed: u64,
     /// Random blinks (default on).
@@ -104,7 +104,7 @@ impl Default for GenOptions {
     fn default() -> Self {
         GenOptions {
             fps: 25.0,
-            mode: Mode::Layered,
+            mode: BlendMode::Layered,
             seed: 1,
             blinks: true,
             head_motion: false,
@@ -120,7 +120,7 @@ impl GenOptions {
         self
     }
     /// Sets the mode.
-    pub fn mode(mut self, mode: Mode) -> Self {
+    pub fn mode(mut self, mode: BlendMode) -> Self {
         self.mode = mode;
         self
     }
@@ -251,7 +251,7 @@ pub struct Trace {
     /// Frames per second; frame n is at n / fps seconds.
     pub fps: f64,
     /// Blending mode.
-    pub mode: Mode,
+    pub mode: BlendMode,
     /// Dominance cut-off ([`EPSILON`]).
     pub epsilon: f64,
     /// Seed of blinks and head motion.
@@ -329,11 +329,11 @@ struct Sums {
 
 impl Sums {
     /// Adds a segment's dominance `d` (of magnitude `alpha`) and target.
-    fn add(&mut self, mode: Mode, speech: bool, bpm: bool, d: f64, target: f64, alpha: f64) {
+    fn add(&mut self, mode: BlendMode, speech: bool, bpm: bool, d: f64, target: f64, alpha: f64) {
         if d == 0.0 {
             return;
         }
-        if speech || mode == Mode::Paper {
+        if speech || mode == BlendMode::Paper {
             self.speech_num += d * target;
             self.speech_den += d;
             if bpm && alpha > 0.0 {
@@ -345,14 +345,14 @@ impl Sums {
         }
     }
 
-    fn combine(&self, mode: Mode, fap: FapId) -> f64 {
+    fn combine(&self, mode: BlendMode, fap: FapId) -> f64 {
         let v = (self.speech_den > 0.0).then(|| self.speech_num / self.speech_den);
         let e = (self.face_den > 0.0).then(|| self.face_num / self.face_den);
         match (mode, v, e) {
             (_, None, None) => 0.0,
-            (Mode::Paper, Some(v), _) | (_, Some(v), None) => v,
+            (BlendMode::Paper, Some(v), _) | (_, Some(v), None) => v,
             (_, None, Some(e)) => e,
-            (Mode::Layered, Some(v), Some(e)) => {
+            (BlendMode::Layered, Some(v), Some(e)) => {
                 if CLOSURE_FAPS.contains(&fap) {
                     v + e * (1.0 - (2.0 * self.bpm_peak).clamp(0.0, 1.0))
                 } else {
@@ -1389,11 +1389,11 @@ impl<'m> Generator<'m> {
     }
 
     /// [`Generator::finish`] into a stream named `name`, with the trace.
-    pub fn finish_output(self, name: &str) -> Output {
+    pub fn finish_output(self, name: &str) -> Generated {
         let mut frames = Vec::new();
         let trace = self.finish(&mut frames);
         let header = Header::new(name, trace.fps, frames.len() as u64);
-        Output {
+        Generated {
             stream: Stream {
                 header,
                 frames,
@@ -1406,7 +1406,7 @@ impl<'m> Generator<'m> {
 
 /// A generated stream with its trace.
 #[derive(Clone, Debug)]
-pub struct Output {
+pub struct Generated {
     /// The FAP stream.
     pub stream: Stream,
     /// How it was made.
@@ -1420,7 +1420,7 @@ pub const STREAM_NAME: &str = "fap-gen";
 ///
 /// # Errors
 /// As [`Generator::new`] and [`Generator::push`].
-pub fn generate(script: &Script, model: &Model, opts: GenOptions) -> Result<Output, GenError> {
+pub fn generate(script: &Script, model: &Model, opts: GenOptions) -> Result<Generated, GenError> {
     let mut g = Generator::new(model, opts)?;
     for u in &script.units {
         g.push(u)?;
@@ -1437,7 +1437,7 @@ pub fn generate_timed(
     styles: &dyn Fn(usize) -> Style,
     model: &Model,
     opts: GenOptions,
-) -> Result<Output, GenError> {
+) -> Result<Generated, GenError> {
     let mut g = Generator::new(model, opts)?;
     for (k, s) in syllables.iter().enumerate() {
         g.push_timed(&s.syllable, s.start_s, s.end_s, styles(k))?;

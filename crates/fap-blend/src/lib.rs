@@ -41,4 +41,4 @@ pub mod timing;
 pub mod viseme;
 
 pub use error::{TextError, TextWarning};
-pub use generate::{GenOptions, Generator, Mode, Output, Trace, generate};
+pub use generate::{BlendMode, GenOptions, Generated, Generator, Trace, generate};

@@ -34,7 +34,7 @@ use fap_format::fap::Frame;
 use crate::error::{TextError, TextWarning};
 use crate::generate::{GenError, GenOptions, Generator, SegmentKind};
 use crate::model::Model;
-use crate::ssml::{FragmentReader, ReadOptions};
+use crate::ssml::{FragmentReader, TextOptions};
 
 /// The lead of text that arrives during a rest, seconds (see [`LiveOptions::lead_s`]).
 pub const DEFAULT_LEAD_S: f64 = 0.2;
@@ -49,7 +49,7 @@ pub struct LiveOptions {
     /// Generation options.
     pub generation: GenOptions,
     /// How the text is read.
-    pub read: ReadOptions,
+    pub read: TextOptions,
     /// Frames paced to the wall clock, with rest frames while no text comes.
     pub realtime: bool,
     /// In real time, how far after the next frame to come text that arrives during a rest
@@ -65,7 +65,7 @@ impl Default for LiveOptions {
     fn default() -> Self {
         LiveOptions {
             generation: GenOptions::default(),
-            read: ReadOptions::default(),
+            read: TextOptions::default(),
             realtime: false,
             lead_s: DEFAULT_LEAD_S,
             events: false,
@@ -80,7 +80,7 @@ impl LiveOptions {
         self
     }
     /// Sets how the text is read.
-    pub fn read(mut self, read: ReadOptions) -> Self {
+    pub fn read(mut self, read: TextOptions) -> Self {
         self.read = read;
         self
     }

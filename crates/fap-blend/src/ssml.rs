@@ -113,15 +113,15 @@ impl Unit {
 /// How to read text.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[non_exhaustive]
-pub struct ReadOptions {
+pub struct TextOptions {
     /// Text is tone-numbered pinyin (`ni3 hao3`), not hanzi.
     pub pinyin: bool,
 }
 
-impl ReadOptions {
+impl TextOptions {
     /// Options for tone-numbered pinyin text (`true`) or hanzi (`false`).
-    pub fn pinyin(pinyin: bool) -> ReadOptions {
-        ReadOptions { pinyin }
+    pub fn pinyin(pinyin: bool) -> TextOptions {
+        TextOptions { pinyin }
     }
 }
 
@@ -164,7 +164,7 @@ enum SayAs {
 /// # Errors
 /// Malformed markup, an unknown expression, a bad attribute value, bad pinyin, or input over
 /// the limits; the error names the line and column.
-pub fn parse(text: &str, opts: ReadOptions) -> Result<Script, TextError> {
+pub fn parse(text: &str, opts: TextOptions) -> Result<Script, TextError> {
     parse_with(text, opts, Lexicon::builtin())
 }
 
@@ -172,7 +172,7 @@ pub fn parse(text: &str, opts: ReadOptions) -> Result<Script, TextError> {
 ///
 /// # Errors
 /// As [`parse`].
-pub fn parse_with(text: &str, opts: ReadOptions, lexicon: &Lexicon) -> Result<Script, TextError> {
+pub fn parse_with(text: &str, opts: TextOptions, lexicon: &Lexicon) -> Result<Script, TextError> {
     let mut reader = FragmentReader::with_lexicon(opts, lexicon);
     let script = reader.read(text)?;
     reader.finish()?;
@@ -201,7 +201,7 @@ struct Open {
 /// concatenated (when each fragment ends at a line end).
 #[derive(Clone, Debug)]
 pub struct FragmentReader<'l> {
-    opts: ReadOptions,
+    opts: TextOptions,
     lexicon: &'l Lexicon,
     stack: Vec<Open>,
     /// Lines and bytes read before the next fragment.
@@ -213,14 +213,14 @@ pub struct FragmentReader<'l> {
 
 impl FragmentReader<'static> {
     /// A reader with the built-in lexicon.
-    pub fn new(opts: ReadOptions) -> FragmentReader<'static> {
+    pub fn new(opts: TextOptions) -> FragmentReader<'static> {
         FragmentReader::with_lexicon(opts, Lexicon::builtin())
     }
 }
 
 impl<'l> FragmentReader<'l> {
     /// A reader with a given lexicon.
-    pub fn with_lexicon(opts: ReadOptions, lexicon: &'l Lexicon) -> FragmentReader<'l> {
+    pub fn with_lexicon(opts: TextOptions, lexicon: &'l Lexicon) -> FragmentReader<'l> {
         FragmentReader {
             opts,
             lexicon,
@@ -619,7 +619,7 @@ fn parse_rate(r: &str) -> Option<f64> {
 
 struct Builder<'l> {
     script: Script,
-    opts: ReadOptions,
+    opts: TextOptions,
     lexicon: &'l Lexicon,
 }
 
@@ -859,12 +859,12 @@ mod tests {
     fn the_papers_example_in_both_forms() {
         let lit = parse(
             "好久没有见到的老朋友又碰上了,真是<expression=\"joy\"> 太高兴了.</expression>",
-            ReadOptions::default(),
+            TextOptions::default(),
         )
         .expect("literal form");
         let wf = parse(
             "<speak>好久没有见到的老朋友又碰上了,真是<expression type=\"joy\" intensity=\"0.8\"> 太高兴了.</expression></speak>",
-            ReadOptions::default(),
+            TextOptions::default(),
         )
         .expect("well-formed");
         assert_eq!(syllables(&lit), syllables(&wf));
@@ -882,32 +882,32 @@ mod tests {
 
     #[test]
     fn numbers_breaks_phonemes_and_rates() {
-        let s = parse("2, 8", ReadOptions::default()).expect("digits");
+        let s = parse("2, 8", TextOptions::default()).expect("digits");
         assert_eq!(syllables(&s), "er4 ba1");
         let s = parse(
             "<say-as interpret-as=\"digits\">28</say-as>",
-            ReadOptions::default(),
+            TextOptions::default(),
         )
         .expect("digits");
         assert_eq!(syllables(&s), "er4 ba1");
-        let s = parse("28", ReadOptions::default()).expect("cardinal");
+        let s = parse("28", TextOptions::default()).expect("cardinal");
         assert_eq!(syllables(&s), "er4 shi2 ba1");
-        let s = parse("3.5", ReadOptions::default()).expect("decimal");
+        let s = parse("3.5", TextOptions::default()).expect("decimal");
         assert_eq!(syllables(&s), "san1 dian3 wu3");
         let s = parse(
             "你<break time=\"300ms\"/><phoneme alphabet=\"x-pinyin\" ph=\"hao3\">好</phoneme>",
-            ReadOptions::default(),
+            TextOptions::default(),
         )
         .expect("break");
         assert_eq!(syllables(&s), "ni3 hao3");
         assert!(
             matches!(s.units[1], Unit::Pause { seconds, kind: PauseKind::Break, .. } if (seconds - 0.3).abs() < 1e-12)
         );
-        let s = parse("<prosody rate=\"50%\">你</prosody>", ReadOptions::default()).expect("rate");
+        let s = parse("<prosody rate=\"50%\">你</prosody>", TextOptions::default()).expect("rate");
         assert!(matches!(&s.units[0], Unit::Syllable { style, .. } if style.rate == 0.5));
         let s = parse(
             "<sub alias=\"世界卫生组织\">世卫</sub>",
-            ReadOptions::default(),
+            TextOptions::default(),
         )
         .expect("sub");
         assert_eq!(s.syllables().count(), 6);
@@ -915,9 +915,9 @@ mod tests {
 
     #[test]
     fn pinyin_input() {
-        let s = parse("er4 ba2, ni3hao3", ReadOptions { pinyin: true }).expect("pinyin");
+        let s = parse("er4 ba2, ni3hao3", TextOptions { pinyin: true }).expect("pinyin");
         assert_eq!(syllables(&s), "er4 ba2 ni3 hao3");
-        let e = parse("ni3 hqo3", ReadOptions { pinyin: true }).expect_err("bad");
+        let e = parse("ni3 hqo3", TextOptions { pinyin: true }).expect_err("bad");
         assert_eq!((e.pos.line, e.pos.column), (1, 5));
     }
 
@@ -931,7 +931,7 @@ mod tests {
             } else {
                 "\u{feff}\u{feff}你\u{200b}好"
             };
-            let s = parse(text, ReadOptions { pinyin }).expect("reads");
+            let s = parse(text, TextOptions { pinyin }).expect("reads");
             assert_eq!(syllables(&s), "ni3 hao3");
             assert!(s.warnings.is_empty(), "{:?}", s.warnings);
         }
@@ -939,7 +939,7 @@ mod tests {
 
     #[test]
     fn fallbacks_warn() {
-        let s = parse("你好 TTS ☺", ReadOptions::default()).expect("reads");
+        let s = parse("你好 TTS ☺", TextOptions::default()).expect("reads");
         let codes: Vec<&str> = s.warnings.iter().map(|w| w.code).collect();
         assert_eq!(codes, ["latin", "unknown-char"]);
         assert_eq!(s.warnings[0].pos.column, 4);
@@ -950,7 +950,7 @@ mod tests {
                 ..
             }
         ));
-        let s = parse("<foo>你</foo>", ReadOptions::default()).expect("reads");
+        let s = parse("<foo>你</foo>", TextOptions::default()).expect("reads");
         assert_eq!(s.warnings[0].code, "unknown-element");
         assert_eq!(syllables(&s), "ni3");
     }
@@ -973,16 +973,16 @@ mod tests {
             ("<s=\"x\">好</s>", (1, 1)),
         ];
         for (src, (line, col)) in cases {
-            let e = parse(src, ReadOptions::default()).expect_err(src);
+            let e = parse(src, TextOptions::default()).expect_err(src);
             assert_eq!((e.pos.line, e.pos.column), (line, col), "{src}: {e}");
         }
         let deep = "<s>".repeat(MAX_DEPTH + 1);
-        assert!(parse(&deep, ReadOptions::default()).is_err());
+        assert!(parse(&deep, TextOptions::default()).is_err());
     }
 
     #[test]
     fn sentences_and_punctuation_pause() {
-        let s = parse("<s>你好。</s><s>好！！</s>", ReadOptions::default()).expect("reads");
+        let s = parse("<s>你好。</s><s>好！！</s>", TextOptions::default()).expect("reads");
         let pauses: Vec<f64> = s
             .units
             .iter()
@@ -996,7 +996,7 @@ mod tests {
 
     /// Reads `text` one line at a time (each line with its line end).
     fn by_lines(text: &str) -> Result<Script, TextError> {
-        let mut r = FragmentReader::new(ReadOptions::default());
+        let mut r = FragmentReader::new(TextOptions::default());
         let mut all = Script::default();
         for line in text.split_inclusive('\n') {
             let s = r.read(line)?;
@@ -1012,7 +1012,7 @@ mod tests {
         let text = "<speak>\n你好。\n<expression type=\"joy\" intensity=\"0.5\">\n今天天气很好，\n\
                     <break time=\"300ms\"/>我们去公园ABC。\n</expression>\n\
                     <s>再见</s>！<mark name=\"m\"/>\n。好的\n</speak>\n";
-        let whole = parse(text, ReadOptions::default()).expect("whole");
+        let whole = parse(text, TextOptions::default()).expect("whole");
         let parts = by_lines(text).expect("by lines");
         assert_eq!(parts, whole);
         assert!(
@@ -1026,8 +1026,8 @@ mod tests {
     fn a_pause_starting_a_fragment_merges_with_the_one_before() {
         // `。` ends line 1 and `！` starts line 2: the whole text has one pause, the longest.
         for text in ["你好。\n！好\n", "你好，\n。好\n", "<s>你好</s>\n。好\n"] {
-            let whole = parse(text, ReadOptions::default()).expect("whole");
-            let mut r = FragmentReader::new(ReadOptions::default());
+            let whole = parse(text, TextOptions::default()).expect("whole");
+            let mut r = FragmentReader::new(TextOptions::default());
             let pauses: f64 = text
                 .split_inclusive('\n')
                 .flat_map(|l| r.read(l).expect("line").units)
@@ -1053,7 +1053,7 @@ mod tests {
 
     #[test]
     fn fragment_errors_are_placed_in_the_whole_input() {
-        let mut r = FragmentReader::new(ReadOptions::default());
+        let mut r = FragmentReader::new(TextOptions::default());
         r.read("<expression type=\"joy\">\n").expect("open");
         r.read("你好\n").expect("text");
         assert_eq!(r.style().expression, ExpressionId::Joy);

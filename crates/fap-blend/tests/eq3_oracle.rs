@@ -9,9 +9,9 @@
 
 use std::collections::BTreeMap;
 
-use fap_blend::generate::{GenOptions, Mode, generate};
+use fap_blend::generate::{BlendMode, GenOptions, generate};
 use fap_blend::model::Model;
-use fap_blend::ssml::{self, ReadOptions};
+use fap_blend::ssml::{self, TextOptions};
 use serde_json::Value;
 
 /// Eq. 2 for one segment and FAP.
@@ -68,11 +68,11 @@ fn oracle(trace: &Value, n: u32) -> BTreeMap<u8, f64> {
 }
 
 fn check(text: &str, pinyin: bool) -> usize {
-    let script = ssml::parse(text, ReadOptions::pinyin(pinyin)).expect("text");
+    let script = ssml::parse(text, TextOptions::pinyin(pinyin)).expect("text");
     let out = generate(
         &script,
         Model::builtin(),
-        GenOptions::default().mode(Mode::Paper),
+        GenOptions::default().mode(BlendMode::Paper),
     )
     .expect("generates");
     let trace: Value =

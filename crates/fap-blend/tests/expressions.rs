@@ -5,9 +5,9 @@
 
 use std::path::Path;
 
-use fap_blend::generate::{GenOptions, Mode, Output, SegmentKind, generate};
+use fap_blend::generate::{BlendMode, GenOptions, Generated, SegmentKind, generate};
 use fap_blend::model::Model;
-use fap_blend::ssml::{self, ReadOptions};
+use fap_blend::ssml::{self, TextOptions};
 use fap_format::FapId;
 use fap_format::fap::Frame;
 
@@ -20,8 +20,8 @@ const FEATURES: [(&str, &[u8], f64, bool); 5] = [
     ("surprise", &[3], 1.0, true),
 ];
 
-fn generate_text(text: &str, mode: Mode) -> Output {
-    let script = ssml::parse(text, ReadOptions::default()).expect("parses");
+fn generate_text(text: &str, mode: BlendMode) -> Generated {
+    let script = ssml::parse(text, TextOptions::default()).expect("parses");
     let opts = GenOptions::default().mode(mode).blinks(false);
     generate(&script, Model::builtin(), opts).expect("generates")
 }
@@ -51,7 +51,7 @@ fn target(name: &str, faps: &[u8]) -> f64 {
 /// The share of the span's frames (away from its flanks and, where closure overrides the
 /// feature, from b/p/m) on which the tagged sentence shows at least half of the feature's
 /// target more than the same sentence untagged.
-fn share_shown(name: &str, faps: &[u8], sign: f64, bpm: bool, mode: Mode) -> (f64, usize) {
+fn share_shown(name: &str, faps: &[u8], sign: f64, bpm: bool, mode: BlendMode) -> (f64, usize) {
     let file = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../fixtures/expressions")
         .join(format!("{name}.ssml"));
@@ -107,8 +107,8 @@ fn share_shown(name: &str, faps: &[u8], sign: f64, bpm: bool, mode: Mode) -> (f6
 #[test]
 fn every_expression_keeps_its_mouth_features_through_speech() {
     for (name, faps, sign, bpm) in FEATURES {
-        let (layered, n) = share_shown(name, faps, sign, bpm, Mode::Layered);
-        let (paper, _) = share_shown(name, faps, sign, bpm, Mode::Paper);
+        let (layered, n) = share_shown(name, faps, sign, bpm, BlendMode::Layered);
+        let (paper, _) = share_shown(name, faps, sign, bpm, BlendMode::Paper);
         println!(
             "{name:9} FAPs {faps:?}: shown on {:5.1} % of {n} span frames (layered), {:5.1} % (paper)",
             layered * 100.0,
@@ -121,7 +121,7 @@ fn every_expression_keeps_its_mouth_features_through_speech() {
 
 #[test]
 fn layered_is_the_default_mode() {
-    assert_eq!(GenOptions::default().mode, Mode::Layered);
+    assert_eq!(GenOptions::default().mode, BlendMode::Layered);
 }
 
 /// A FAP that one expression uses and the next leaves alone returns to rest inside the
@@ -131,7 +131,7 @@ fn layered_is_the_default_mode() {
 fn an_expression_leaves_nothing_behind_in_the_next_span() {
     let text = "<speak><expression type=\"joy\">好久没有见到你了</expression>\
                 <expression type=\"sadness\">他走了以后家里只剩下我一个人</expression></speak>";
-    for mode in [Mode::Layered, Mode::Paper] {
+    for mode in [BlendMode::Layered, BlendMode::Paper] {
         let out = generate_text(text, mode);
         let span = out
             .trace

@@ -5,7 +5,7 @@ use std::time::Duration;
 use fap_blend::generate::{self, GenOptions, Generator, SegmentKind};
 use fap_blend::live::{self, Event, LiveOptions};
 use fap_blend::model::Model;
-use fap_blend::ssml::{self, PauseKind, ReadOptions, Style, Unit};
+use fap_blend::ssml::{self, PauseKind, Style, TextOptions, Unit};
 use fap_format::Pos;
 use fap_format::fap::Frame;
 
@@ -29,7 +29,7 @@ fn fragments_without_real_time_give_the_batch_frames() {
     }
     drop(tx);
     let events: Vec<Event> = rx.collect();
-    let script = ssml::parse(text, ReadOptions::default()).expect("text");
+    let script = ssml::parse(text, TextOptions::default()).expect("text");
     let batch =
         generate::generate(&script, Model::builtin(), GenOptions::default()).expect("batch");
     assert_eq!(frames(&events), batch.stream.frames);
@@ -94,7 +94,7 @@ fn realtime(fragments: &[&str], gap: Duration, lead_s: f64) -> Vec<Event> {
 fn viseme_count(fragment: &str) -> usize {
     let model = Model::default_model();
     let mut g = Generator::new(&model, GenOptions::default()).expect("generator");
-    for u in ssml::parse(fragment, ReadOptions::default())
+    for u in ssml::parse(fragment, TextOptions::default())
         .expect("text")
         .units
     {
@@ -129,7 +129,7 @@ fn batch_with_rests(fragments: &[&str], events: &[Event]) -> (Vec<Frame>, Vec<f6
             }
             Event::Viseme { t_on, .. } => {
                 if seen == starts_at && next < fragments.len() {
-                    let units = ssml::parse(fragments[next], ReadOptions::default())
+                    let units = ssml::parse(fragments[next], TextOptions::default())
                         .expect("text")
                         .units;
                     for u in units {

@@ -5,9 +5,9 @@
 
 use std::path::{Path, PathBuf};
 
-use fap_blend::generate::{GenOptions, Generator, Mode, Output, SegmentKind, generate};
+use fap_blend::generate::{BlendMode, GenOptions, Generated, Generator, SegmentKind, generate};
 use fap_blend::model::Model;
-use fap_blend::ssml::{self, ReadOptions, Script};
+use fap_blend::ssml::{self, Script, TextOptions};
 use fap_format::FapId;
 use fap_format::fap::Frame;
 
@@ -19,10 +19,10 @@ fn fixture(name: &str) -> PathBuf {
 
 fn script(name: &str) -> Script {
     let text = std::fs::read_to_string(fixture(name)).expect("fixture");
-    ssml::parse(&text, ReadOptions::default()).unwrap_or_else(|e| panic!("{name}: {e}"))
+    ssml::parse(&text, TextOptions::default()).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
-fn run(s: &Script, opts: GenOptions) -> Output {
+fn run(s: &Script, opts: GenOptions) -> Generated {
     generate(s, Model::builtin(), opts).expect("generates")
 }
 
@@ -30,7 +30,7 @@ fn v(f: &Frame, n: u8) -> f32 {
     f.value_or_zero(FapId::new(n).expect("fap"))
 }
 
-fn frame_at(out: &Output, t: f64) -> &Frame {
+fn frame_at(out: &Generated, t: f64) -> &Frame {
     let n = ((t * out.trace.fps).round() as usize).min(out.stream.frames.len() - 1);
     &out.stream.frames[n]
 }
@@ -56,7 +56,7 @@ fn the_six_sentences_give_valid_plausible_streams() {
         let s = script(file);
         assert!(s.warnings.is_empty(), "{file}: {:?}", s.warnings);
         let n = s.syllables().count();
-        for mode in [Mode::Paper, Mode::Layered] {
+        for mode in [BlendMode::Paper, BlendMode::Layered] {
             let out = run(&s, GenOptions::default().mode(mode));
             let dur = out.trace.duration_s;
             // 0.13 to 0.33 s a syllable, plus pauses.
@@ -81,7 +81,7 @@ fn the_six_sentences_give_valid_plausible_streams() {
 fn lips_close_on_every_bpm_and_open_on_every_open_vowel() {
     for (file, _, _, _, _) in SENTENCES {
         let s = script(file);
-        for mode in [Mode::Paper, Mode::Layered] {
+        for mode in [BlendMode::Paper, BlendMode::Layered] {
             let out = run(&s, GenOptions::default().mode(mode));
             let mut checked = 0;
             for seg in &out.trace.segments {
@@ -122,7 +122,7 @@ fn lips_close_on_every_bpm_and_open_on_every_open_vowel() {
 fn each_expression_shows_inside_its_span_and_not_outside() {
     for (file, name, fap, sign, whole) in SENTENCES {
         let s = script(file);
-        for mode in [Mode::Paper, Mode::Layered] {
+        for mode in [BlendMode::Paper, BlendMode::Layered] {
             let out = run(&s, GenOptions::default().mode(mode).blinks(false));
             let span = out
                 .trace
@@ -170,7 +170,11 @@ fn blinks_are_present_and_reproducible() {
     assert_ne!(a.stream.frames, c.stream.frames);
     let closed = a.stream.frames.iter().filter(|f| v(f, 19) > 900.0).count();
     assert!(closed >= 1, "a blink closes the lids");
-    assert!(a.trace.additive.contains_key(&fap_format::FapId::CLOSE_T_L_EYELID));
+    assert!(
+        a.trace
+            .additive
+            .contains_key(&fap_format::FapId::CLOSE_T_L_EYELID)
+    );
     let none = run(&s, GenOptions::default().blinks(false));
     assert!(none.trace.additive.is_empty());
     assert!(none.stream.frames.iter().all(|f| v(f, 19) < 400.0));
@@ -183,7 +187,9 @@ fn incremental_generation_gives_the_batch_frames() {
         let s = script(file);
         for opts in [
             GenOptions::default(),
-            GenOptions::default().mode(Mode::Layered).head_motion(true),
+            GenOptions::default()
+                .mode(BlendMode::Layered)
+                .head_motion(true),
         ] {
             let batch = generate(&s, &model, opts).expect("batch");
             let mut g = Generator::new(&model, opts).expect("generator");
@@ -210,7 +216,7 @@ fn incremental_generation_gives_the_batch_frames() {
 
 #[test]
 fn every_value_is_eq3_over_the_trace_plus_the_additive_part() {
-    for mode in [Mode::Paper, Mode::Layered] {
+    for mode in [BlendMode::Paper, BlendMode::Layered] {
         let s = script("surprise.ssml");
         let out = run(&s, GenOptions::default().mode(mode).head_motion(true));
         let json = serde_json::to_string(&out.trace).expect("serializes");
@@ -260,7 +266,7 @@ fn figure_6_er4_ba2_from_neutral_to_surprise() {
 
 #[test]
 fn text_without_syllables_still_gives_a_resting_stream() {
-    let s = ssml::parse("。", ReadOptions::default()).expect("reads");
+    let s = ssml::parse("。", TextOptions::default()).expect("reads");
     let out = run(&s, GenOptions::default().blinks(false));
     assert!(!out.stream.frames.is_empty());
     assert!(
@@ -282,10 +288,10 @@ fn incremental_equals_batch_across_long_pauses() {
         "<break time=\"3s\"/>你好<break time=\"5s\"/>再见",
         "你<break time=\"1.2s\"/>好<break time=\"2s\"/><expression type=\"sad\">好</expression>",
     ] {
-        let s = ssml::parse(text, ReadOptions::default()).expect("parses");
+        let s = ssml::parse(text, TextOptions::default()).expect("parses");
         for opts in [
             GenOptions::default(),
-            GenOptions::default().mode(Mode::Layered),
+            GenOptions::default().mode(BlendMode::Layered),
         ] {
             let batch = generate(&s, &model, opts).expect("batch");
             let mut g = Generator::new(&model, opts).expect("generator");

@@ -2,14 +2,14 @@
 //! stream fed with rests equals one fed the same units with pauses of the same lengths.
 
 use fap_blend::duration;
-use fap_blend::generate::{GenOptions, Generator, Mode};
+use fap_blend::generate::{BlendMode, GenOptions, Generator};
 use fap_blend::model::Model;
-use fap_blend::ssml::{self, PauseKind, ReadOptions, Style, Unit};
+use fap_blend::ssml::{self, PauseKind, Style, TextOptions, Unit};
 use fap_format::Pos;
 use fap_format::fap::Frame;
 
 fn units(text: &str) -> Vec<Unit> {
-    ssml::parse(text, ReadOptions::default())
+    ssml::parse(text, TextOptions::default())
         .expect("test text")
         .units
 }
@@ -114,7 +114,7 @@ fn rests_give_the_frames_of_pauses() {
             Step::Rest(0.5, Style::default()),
         ],
     ];
-    for mode in [Mode::Layered, Mode::Paper] {
+    for mode in [BlendMode::Layered, BlendMode::Paper] {
         let opts = GenOptions::default().mode(mode);
         for (k, steps) in cases.iter().enumerate() {
             let (got, _) = live(&model, opts, steps);
@@ -193,7 +193,7 @@ fn forgetting_finished_segments_changes_no_frame() {
                     <expression type=\"sadness\" intensity=\"0.6\">真是太难过了！</expression>";
     let text = sentence.repeat(60);
     let model = Model::default_model();
-    for mode in [Mode::Layered, Mode::Paper] {
+    for mode in [BlendMode::Layered, BlendMode::Paper] {
         let run = |keep: bool| {
             let opts = GenOptions::default().mode(mode).keep_trace(keep);
             let mut g = Generator::new(&model, opts).expect("generator");

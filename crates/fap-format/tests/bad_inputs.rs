@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use fap_format::fap::{self, Mode, ReadOptions, Severity};
+use fap_format::fap::{self, ReadMode, ReadOptions, Severity};
 
 #[test]
 fn every_bad_fixture_fails_where_expected() {
@@ -41,7 +41,7 @@ fn every_bad_fixture_fails_where_expected() {
             continue;
         }
 
-        match fap::read_with(&bytes[..], ReadOptions::default().mode(Mode::Lenient)) {
+        match fap::read_with(&bytes[..], ReadOptions::default().mode(ReadMode::Lenient)) {
             Err(e) => assert_eq!(e.code(), err.code(), "{}", path.display()),
             Ok(loaded) => {
                 let first = loaded

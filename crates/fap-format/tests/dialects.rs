@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use fap_format::FapId;
-use fap_format::fap::{self, Dialect, Fap1, Fap2, Mode, ReadOptions, Severity};
+use fap_format::fap::{self, Dialect, Fap1, Fap2, ReadMode, ReadOptions, Severity};
 
 fn fixture(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -173,8 +173,11 @@ fn lenient_mode_reports_every_bad_frame_and_keeps_the_good_ones() {
         "2.1 clip 25 4\n{m}\n0 10\n{m}\n1 abc\n{m}\n2 30 40\n{m}\n3 nan\n",
         m = mask(3)
     );
-    let loaded = fap::read_with(text.as_bytes(), ReadOptions::default().mode(Mode::Lenient))
-        .expect("no fatal error");
+    let loaded = fap::read_with(
+        text.as_bytes(),
+        ReadOptions::default().mode(ReadMode::Lenient),
+    )
+    .expect("no fatal error");
     let codes: Vec<_> = loaded
         .diagnostics
         .iter()

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use fap_format::FapId;
-use fap_format::fap::{Expression, Fap1, Fap2, FapMask, Frame, Viseme};
+use fap_format::fap::{ExpressionFields, Fap1, Fap2, FapMask, Frame, VisemeFields};
 use fap_format::fba::{self, DecodeError, EncodeOptions, Problem};
 use proptest::prelude::*;
 
@@ -93,12 +93,12 @@ fn frames() -> impl Strategy<Value = Vec<Frame>> {
                         .expect("a low-level FAP");
                     }
                     f.viseme = prev.viseme.map(|_| {
-                        Fap1::Viseme(Viseme::from_fields(
+                        Fap1::Viseme(VisemeFields::from_fields(
                             vis.map_or([1, 2, 3, 0], |v| [v.0, v.1, v.2, u8::from(v.3)]),
                         ))
                     });
                     f.expression = prev.expression.map(|_| {
-                        Fap2::Expression(Expression::from_fields(
+                        Fap2::Expression(ExpressionFields::from_fields(
                             expr.map_or([1, 2, 3, 4, 0, 1], |e| {
                                 [e.0, e.1, e.2, e.3, u8::from(e.4), u8::from(e.5)]
                             }),
@@ -109,10 +109,11 @@ fn frames() -> impl Strategy<Value = Vec<Frame>> {
                     for (fap, v) in values {
                         f.set(id(fap), v as f32).expect("a low-level FAP");
                     }
-                    f.viseme = vis
-                        .map(|v| Fap1::Viseme(Viseme::from_fields([v.0, v.1, v.2, u8::from(v.3)])));
+                    f.viseme = vis.map(|v| {
+                        Fap1::Viseme(VisemeFields::from_fields([v.0, v.1, v.2, u8::from(v.3)]))
+                    });
                     f.expression = expr.map(|e| {
-                        Fap2::Expression(Expression::from_fields([
+                        Fap2::Expression(ExpressionFields::from_fields([
                             e.0,
                             e.1,
                             e.2,

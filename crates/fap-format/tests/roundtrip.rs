@@ -2,8 +2,8 @@
 
 use fap_format::FapId;
 use fap_format::fap::{
-    self, Dialect, Expression, Fap1, Fap2, Frame, Header, ReadOptions, Stream, ValueFormat, Viseme,
-    WriteOptions,
+    self, Dialect, ExpressionFields, Fap1, Fap2, Frame, Header, ReadOptions, Stream, ValueFormat,
+    VisemeFields, WriteOptions,
 };
 use proptest::prelude::*;
 
@@ -20,9 +20,9 @@ fn value(integral: bool) -> BoxedStrategy<f32> {
     }
 }
 
-fn viseme() -> impl Strategy<Value = Viseme> {
+fn viseme() -> impl Strategy<Value = VisemeFields> {
     (0u8..=14, 0u8..=14, 0u8..=63, any::<bool>()).prop_map(|(select1, select2, blend, def)| {
-        Viseme {
+        VisemeFields {
             select1,
             select2,
             blend,
@@ -31,7 +31,7 @@ fn viseme() -> impl Strategy<Value = Viseme> {
     })
 }
 
-fn expression() -> impl Strategy<Value = Expression> {
+fn expression() -> impl Strategy<Value = ExpressionFields> {
     (
         0u8..=6,
         0u8..=63,
@@ -40,7 +40,7 @@ fn expression() -> impl Strategy<Value = Expression> {
         any::<bool>(),
         any::<bool>(),
     )
-        .prop_map(|(s1, i1, s2, i2, init, def)| Expression {
+        .prop_map(|(s1, i1, s2, i2, init, def)| ExpressionFields {
             select1: s1,
             intensity1: i1,
             select2: s2,

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use fap_format::FapId;
-use fap_format::fap::{self, Dialect, Mode, ReadOptions, Severity, WriteOptions};
+use fap_format::fap::{self, Dialect, ReadMode, ReadOptions, Severity, WriteOptions};
 
 fn third_party() -> Option<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/third_party");
@@ -114,7 +114,7 @@ fn every_third_party_fap_converts_to_json_and_back_losslessly() {
     for path in files {
         let loaded = fap::read_with(
             std::io::BufReader::new(std::fs::File::open(&path).expect("open")),
-            ReadOptions::default().mode(Mode::Lenient),
+            ReadOptions::default().mode(ReadMode::Lenient),
         )
         .expect("readable");
         let errors: Vec<_> = loaded
@@ -132,8 +132,8 @@ fn every_third_party_fap_converts_to_json_and_back_losslessly() {
             .values(fap::ValueFormat::Shortest)
             .comments(true);
         let text = fap::write(Vec::new(), &stream, &opts).expect("writes");
-        let again =
-            fap::read_with(&text[..], ReadOptions::default().mode(Mode::Lenient)).expect("reads");
+        let again = fap::read_with(&text[..], ReadOptions::default().mode(ReadMode::Lenient))
+            .expect("reads");
         assert_eq!(again.stream, stream, "{}: .fap round trip", path.display());
     }
 }

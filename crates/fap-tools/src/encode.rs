@@ -8,7 +8,7 @@ use std::process::{Command, Stdio};
 use anyhow::Context;
 use tiny_skia::Pixmap;
 
-use crate::output::{Destination, Output, destination, parent_of, temp_builder};
+use crate::output::{Destination, OutputSink, destination, parent_of, temp_builder};
 
 /// Output kinds, by extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -109,16 +109,16 @@ pub fn png(p: &Pixmap) -> anyhow::Result<Vec<u8>> {
 }
 
 /// Streams frames into an animated output. In-file kinds (GIF, APNG, Y4M) write into the
-/// caller's [`Output`] (a temporary file, renamed into place on commit); MP4 goes through
+/// caller's [`OutputSink`] (a temporary file, renamed into place on commit); MP4 goes through
 /// ffmpeg into a registered temporary file; a folder is filled as a temporary folder and
 /// renamed into place at the end. Nothing half-written is ever left under the target name.
 pub enum Animation<'a> {
     /// GIF encoder and frame delay (1/100 s).
-    Gif(Box<gif::Encoder<&'a mut Output>>, u16),
+    Gif(Box<gif::Encoder<&'a mut OutputSink>>, u16),
     /// APNG writer (the frame count is declared up front).
-    Apng(png::Writer<&'a mut Output>),
+    Apng(png::Writer<&'a mut OutputSink>),
     /// Y4M.
-    Y4m(&'a mut Output),
+    Y4m(&'a mut OutputSink),
     /// ffmpeg reading raw RGB on its standard input, its temporary output, the target.
     Mp4(std::process::Child, PathBuf, Destination),
     /// The temporary folder, the target folder, the next frame number.
@@ -148,10 +148,10 @@ impl<'a> Animation<'a> {
         fps: f64,
         frames: u32,
         target: &Path,
-        out: Option<&'a mut Output>,
+        out: Option<&'a mut OutputSink>,
         audio: Option<&Path>,
     ) -> anyhow::Result<Animation<'a>> {
-        let need_out = |out: Option<&'a mut Output>| {
+        let need_out = |out: Option<&'a mut OutputSink>| {
             out.ok_or_else(|| anyhow::anyhow!("internal: no output for {}", target.display()))
         };
         if !(fps.is_finite() && (MIN_FPS..=MAX_FPS).contains(&fps)) {
@@ -334,7 +334,7 @@ impl<'a> Animation<'a> {
         Ok(())
     }
 
-    /// Finishes: ends the in-file formats (the caller then commits its [`Output`]), waits
+    /// Finishes: ends the in-file formats (the caller then commits its [`OutputSink`]), waits
     /// for ffmpeg and renames its file into place, or renames the folder into place.
     ///
     /// # Errors
@@ -389,7 +389,7 @@ impl<'a> Animation<'a> {
     }
 
     /// Abandons the animation, removing anything half-written (the caller drops its
-    /// [`Output`], which removes the in-file kinds' temporary file).
+    /// [`OutputSink`], which removes the in-file kinds' temporary file).
     pub fn abort(self) {
         match self {
             Animation::Mp4(mut child, temp, _) => {

@@ -80,12 +80,12 @@ pub fn temp_builder(folder: bool) -> tempfile::Builder<'static, 'static> {
 }
 
 /// Where output goes.
-pub enum Output {
+pub enum OutputSink {
     /// Standard output, written as the output is produced (every program checks its input
     /// before it writes the first byte, so an invalid input writes nothing; a stream of any
     /// length goes through in constant memory).
     Stdout(BufWriter<io::Stdout>),
-    /// A temporary file that becomes `target` on [`Output::commit`].
+    /// A temporary file that becomes `target` on [`OutputSink::commit`].
     File {
         /// The temporary file.
         temp: BufWriter<tempfile::NamedTempFile>,
@@ -96,16 +96,16 @@ pub enum Output {
     Special(BufWriter<std::fs::File>, PathBuf),
 }
 
-impl Output {
+impl OutputSink {
     /// Standard output for `None` or `-`, otherwise a temporary file beside `path` (or,
     /// for a device, FIFO or socket, the path itself, opened for writing).
     ///
     /// # Errors
     /// The temporary file cannot be created (e.g. the folder does not exist).
-    pub fn create(path: Option<&Path>) -> anyhow::Result<Output> {
+    pub fn create(path: Option<&Path>) -> anyhow::Result<OutputSink> {
         match path {
-            None => Ok(Output::stdout()),
-            Some(p) if p.as_os_str() == "-" => Ok(Output::stdout()),
+            None => Ok(OutputSink::stdout()),
+            Some(p) if p.as_os_str() == "-" => Ok(OutputSink::stdout()),
             Some(p) => {
                 match destination(p).with_context(|| format!("cannot write {}", p.display()))? {
                     Destination::Special(d) => {
@@ -113,7 +113,10 @@ impl Output {
                             .write(true)
                             .open(&d)
                             .with_context(|| format!("cannot open {}", d.display()))?;
-                        Ok(Output::Special(BufWriter::with_capacity(64 * 1024, f), d))
+                        Ok(OutputSink::Special(
+                            BufWriter::with_capacity(64 * 1024, f),
+                            d,
+                        ))
                     }
                     Destination::File(target) => {
                         let dir = parent_of(&target);
@@ -121,7 +124,7 @@ impl Output {
                             format!("cannot create a file in {}", dir.display())
                         })?;
                         crate::signals::register(temp.path());
-                        Ok(Output::File {
+                        Ok(OutputSink::File {
                             temp: BufWriter::with_capacity(64 * 1024, temp),
                             target,
                         })
@@ -131,8 +134,8 @@ impl Output {
         }
     }
 
-    fn stdout() -> Output {
-        Output::Stdout(BufWriter::with_capacity(64 * 1024, io::stdout()))
+    fn stdout() -> OutputSink {
+        OutputSink::Stdout(BufWriter::with_capacity(64 * 1024, io::stdout()))
     }
 
     /// Flushes, and for a file renames the temporary file over the target.
@@ -141,11 +144,11 @@ impl Output {
     /// Flushing or renaming fails.
     pub fn commit(self) -> anyhow::Result<()> {
         match self {
-            Output::Stdout(mut w) => w.flush().context("cannot write to standard output"),
-            Output::Special(mut w, path) => w
+            OutputSink::Stdout(mut w) => w.flush().context("cannot write to standard output"),
+            OutputSink::Special(mut w, path) => w
                 .flush()
                 .with_context(|| format!("cannot write {}", path.display())),
-            Output::File { temp, target } => {
+            OutputSink::File { temp, target } => {
                 let temp = temp
                     .into_inner()
                     .map_err(|e| e.into_error())
@@ -179,28 +182,28 @@ pub fn write_special(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
         .with_context(|| format!("cannot write {}", path.display()))
 }
 
-impl Write for Output {
+impl Write for OutputSink {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
         match self {
-            Output::Stdout(w) => w.write(buf),
-            Output::Special(w, _) => w.write(buf),
-            Output::File { temp, .. } => temp.write(buf),
+            OutputSink::Stdout(w) => w.write(buf),
+            OutputSink::Special(w, _) => w.write(buf),
+            OutputSink::File { temp, .. } => temp.write(buf),
         }
     }
 
     fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
         match self {
-            Output::Stdout(w) => w.write_all(buf),
-            Output::Special(w, _) => w.write_all(buf),
-            Output::File { temp, .. } => temp.write_all(buf),
+            OutputSink::Stdout(w) => w.write_all(buf),
+            OutputSink::Special(w, _) => w.write_all(buf),
+            OutputSink::File { temp, .. } => temp.write_all(buf),
         }
     }
 
     fn flush(&mut self) -> io::Result<()> {
         match self {
-            Output::Stdout(w) => w.flush(),
-            Output::Special(w, _) => w.flush(),
-            Output::File { temp, .. } => temp.flush(),
+            OutputSink::Stdout(w) => w.flush(),
+            OutputSink::Special(w, _) => w.flush(),
+            OutputSink::File { temp, .. } => temp.flush(),
         }
     }
 }
@@ -210,7 +213,7 @@ impl Write for Output {
 /// # Errors
 /// The file cannot be created, written or renamed.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let mut out = Output::create(Some(path))?;
+    let mut out = OutputSink::create(Some(path))?;
     out.write_all(bytes)
         .with_context(|| format!("cannot write {}", path.display()))?;
     out.commit()

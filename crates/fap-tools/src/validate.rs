@@ -4,7 +4,7 @@
 use std::io::BufRead;
 use std::path::{Path, PathBuf};
 
-use fap_format::fap::{self, Dialect, Mode, ReadOptions};
+use fap_format::fap::{self, Dialect, ReadMode, ReadOptions};
 use fap_format::fdp::{self, Document};
 use fap_format::{Diagnostic, Pos, Severity};
 
@@ -291,9 +291,9 @@ fn check_fap(
 ) -> Vec<Diagnostic> {
     let mut diags = Vec::new();
     let mode = if opts.strict {
-        Mode::Strict
+        ReadMode::Strict
     } else {
-        Mode::Lenient
+        ReadMode::Lenient
     };
     let reader: Box<dyn BufRead> = opened.reader;
     match fap::Reader::with_options(

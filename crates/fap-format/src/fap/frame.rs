@@ -73,7 +73,7 @@ impl std::fmt::Debug for FapMask {
 
 /// The compound fields of FAP 1 (Xface 1.0 writes them as four tokens).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
-pub struct Viseme {
+pub struct VisemeFields {
     /// `viseme_select1`, 0 to 14 (see [`crate::tables::visemes`]).
     pub select1: u8,
     /// `viseme_select2`, 0 to 14.
@@ -84,10 +84,10 @@ pub struct Viseme {
     pub def: bool,
 }
 
-impl Viseme {
+impl VisemeFields {
     /// From the four fields in file order: select1, select2, blend, def (non-zero = set).
-    pub const fn from_fields(f: [u8; 4]) -> Viseme {
-        Viseme {
+    pub const fn from_fields(f: [u8; 4]) -> VisemeFields {
+        VisemeFields {
             select1: f[0],
             select2: f[1],
             blend: f[2],
@@ -103,7 +103,7 @@ impl Viseme {
 
 /// The compound fields of FAP 2 (Xface 1.0 writes them as six tokens).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
-pub struct Expression {
+pub struct ExpressionFields {
     /// `expression_select1`, 0 to 6 (see [`crate::tables::expressions`]).
     pub select1: u8,
     /// `expression_intensity1`, 0 to 63.
@@ -118,11 +118,11 @@ pub struct Expression {
     pub def: bool,
 }
 
-impl Expression {
+impl ExpressionFields {
     /// From the six fields in file order: select1, intensity1, select2, intensity2,
     /// init_face, def (non-zero = set).
-    pub const fn from_fields(f: [u8; 6]) -> Expression {
-        Expression {
+    pub const fn from_fields(f: [u8; 6]) -> ExpressionFields {
+        ExpressionFields {
             select1: f[0],
             intensity1: f[1],
             select2: f[2],
@@ -149,7 +149,7 @@ impl Expression {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Fap1 {
     /// The four compound fields (Xface 1.0 dialect).
-    Viseme(Viseme),
+    Viseme(VisemeFields),
     /// One number (the older Xface/Crystal and Greta dialects; Greta uses it as a private
     /// lip/face blend coefficient ×1000, not as a viseme number).
     Single(f32),
@@ -159,7 +159,7 @@ pub enum Fap1 {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Fap2 {
     /// The six compound fields (Xface 1.0 dialect).
-    Expression(Expression),
+    Expression(ExpressionFields),
     /// One number (the older Xface/Crystal and Greta dialects).
     Single(f32),
 }
@@ -352,9 +352,9 @@ mod tests {
         f.remove(id(68));
         assert!(f.is_integral());
         assert_eq!(f.value_or_zero(id(68)), 0.0);
-        f.viseme = Some(Fap1::Viseme(Viseme {
+        f.viseme = Some(Fap1::Viseme(VisemeFields {
             select1: 1,
-            ..Viseme::default()
+            ..VisemeFields::default()
         }));
         assert!(f.contains(FapId::VISEME) && f.mask().contains(FapId::VISEME));
         assert_eq!(f.xface_slots()[0], 1.0);

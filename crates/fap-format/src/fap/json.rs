@@ -29,7 +29,7 @@ use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::ser::{SerializeMap, Serializer};
 use serde::{Deserialize, Serialize};
 
-use super::frame::{Expression, Fap1, Fap2, Frame, Viseme};
+use super::frame::{ExpressionFields, Fap1, Fap2, Frame, VisemeFields};
 use super::header::Header;
 use super::reader::Stream;
 use crate::tables::faps::FapId;
@@ -553,7 +553,7 @@ impl<'de> Deserialize<'de> for VisemeDoc {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         Ok(VisemeDoc(
             match high_level(d, "viseme", &[14, 14, 63, 1])? {
-                Ok(f) => Fap1::Viseme(Viseme::from_fields([f[0], f[1], f[2], f[3]])),
+                Ok(f) => Fap1::Viseme(VisemeFields::from_fields([f[0], f[1], f[2], f[3]])),
                 Err(v) => Fap1::Single(v),
             },
         ))
@@ -566,7 +566,7 @@ impl<'de> Deserialize<'de> for ExpressionDoc {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         Ok(ExpressionDoc(
             match high_level(d, "expression", &[6, 63, 6, 63, 1, 1])? {
-                Ok(f) => Fap2::Expression(Expression::from_fields([
+                Ok(f) => Fap2::Expression(ExpressionFields::from_fields([
                     f[0], f[1], f[2], f[3], f[4], f[5],
                 ])),
                 Err(v) => Fap2::Single(v),
@@ -584,16 +584,16 @@ mod tests {
         a.put(FapId::OPEN_JAW, 10.0);
         a.put(FapId::LOWER_T_MIDLIP, -154.8);
         let mut b = Frame::new(1);
-        b.viseme = Some(Fap1::Viseme(Viseme {
+        b.viseme = Some(Fap1::Viseme(VisemeFields {
             select1: 1,
             select2: 0,
             blend: 63,
             def: false,
         }));
-        b.expression = Some(Fap2::Expression(Expression {
+        b.expression = Some(Fap2::Expression(ExpressionFields {
             select1: 1,
             intensity1: 40,
-            ..Expression::default()
+            ..ExpressionFields::default()
         }));
         b.comments = vec![" joy".into()];
         Stream {

@@ -28,8 +28,8 @@ pub use dialect::{Dialect, ParseDialectError};
 pub use error::{
     Diagnostic, Error, FormatError, HighLevelField, LimitError, Severity, UsageError, Warning,
 };
-pub use frame::{Expression, Fap1, Fap2, FapMask, Frame, HighLevelFap, Viseme};
+pub use frame::{ExpressionFields, Fap1, Fap2, FapMask, Frame, HighLevelFap, VisemeFields};
 pub use header::Header;
 pub use limits::Limits;
-pub use reader::{Loaded, Mode, ReadOptions, Reader, Stream, read, read_with};
+pub use reader::{Loaded, ReadMode, ReadOptions, Reader, Stream, read, read_with};
 pub use writer::{LineEnding, ValueFormat, WriteOptions, Writer, write};

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use super::dialect::Dialect;
 use super::error::{Diagnostic, Error, FormatError, HighLevelField, LimitError, Severity, Warning};
-use super::frame::{Expression, Fap1, Fap2, FapMask, Frame, Viseme};
+use super::frame::{ExpressionFields, Fap1, Fap2, FapMask, Frame, VisemeFields};
 use super::frame_set::FrameSet;
 use super::header::Header;
 use super::limits::Limits;
@@ -17,7 +17,7 @@ use crate::tables::faps::FapId;
 
 /// What the reader does with an invalid frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Mode {
+pub enum ReadMode {
     /// Stop at the first error: the iterator yields it and then ends. Default.
     #[default]
     Strict,
@@ -36,8 +36,8 @@ pub struct ReadOptions {
     /// 69-entry mask means Greta; FAP 1/2 written as one number each means the older
     /// Xface/Crystal form; otherwise Xface 1.0.
     pub dialect: Option<Dialect>,
-    /// Strict or lenient. Default: [`Mode::Strict`].
-    pub mode: Mode,
+    /// Strict or lenient. Default: [`ReadMode::Strict`].
+    pub mode: ReadMode,
     /// Input limits. Default: [`Limits::default`].
     pub limits: Limits,
 }
@@ -55,7 +55,7 @@ impl ReadOptions {
     }
 
     /// Sets the mode.
-    pub fn mode(mut self, mode: Mode) -> ReadOptions {
+    pub fn mode(mut self, mode: ReadMode) -> ReadOptions {
         self.mode = mode;
         self
     }
@@ -79,7 +79,7 @@ enum HighLevelForm {
 /// Reads a FAP stream frame by frame, in constant memory.
 ///
 /// [`Reader::new`] reads the leading comments and the header; iterating yields frames.
-/// Warnings (and, in [`Mode::Lenient`], errors) are collected in [`Reader::diagnostics`].
+/// Warnings (and, in [`ReadMode::Lenient`], errors) are collected in [`Reader::diagnostics`].
 ///
 /// The reader needs each mask and each value list on a line of its own, as every known
 /// writer produces them. (Xface's own reader ignores line breaks altogether, which is why a
@@ -254,8 +254,8 @@ impl<R: BufRead> Reader<R> {
     fn fail_at(&mut self, pos: Pos, kind: FormatError) -> Result<(), Error> {
         let error = Error::Format { pos, kind };
         match self.opts.mode {
-            Mode::Strict => Err(error),
-            Mode::Lenient => {
+            ReadMode::Strict => Err(error),
+            ReadMode::Lenient => {
                 self.errors += 1;
                 self.diagnostics.push(error.to_diagnostic());
                 Ok(())
@@ -849,7 +849,7 @@ impl<R: BufRead> Reader<R> {
                         let def = self.field(line, &mut toks, HighLevelField::VisemeDef)?;
                         match (s1, s2, blend, def) {
                             (Some(select1), Some(select2), Some(blend), Some(def)) => {
-                                frame.viseme = Some(Fap1::Viseme(Viseme::from_fields([
+                                frame.viseme = Some(Fap1::Viseme(VisemeFields::from_fields([
                                     select1, select2, blend, def,
                                 ])));
                             }
@@ -880,7 +880,8 @@ impl<R: BufRead> Reader<R> {
                             }
                         }
                         if all {
-                            frame.expression = Some(Fap2::Expression(Expression::from_fields(f)));
+                            frame.expression =
+                                Some(Fap2::Expression(ExpressionFields::from_fields(f)));
                         } else {
                             values_ok = false;
                         }

@@ -10,7 +10,7 @@ use super::syntax::{
     VISEME_MAX,
 };
 use crate::FapId;
-use crate::fap::{Expression, Fap1, Fap2, FapMask, Frame, Viseme};
+use crate::fap::{ExpressionFields, Fap1, Fap2, FapMask, Frame, VisemeFields};
 use crate::tables::groups::FAP_GROUPS;
 
 /// What the last intra plane set up.
@@ -269,7 +269,7 @@ impl<R: Read> Decoder<R> {
             }
             ac.finish(src)?;
             self.vis[3] = u32::from(src.take_bit()?);
-            frame.viseme = Some(Fap1::Viseme(Viseme {
+            frame.viseme = Some(Fap1::Viseme(VisemeFields {
                 select1: self.vis[0] as u8,
                 select2: self.vis[1] as u8,
                 blend: (self.vis[2] * quant).min(BLEND_MAX) as u8,
@@ -295,7 +295,7 @@ impl<R: Read> Decoder<R> {
             self.expr[4] = u32::from(src.take_bit()?);
             self.expr[5] = u32::from(src.take_bit()?);
             let intensity = |q: u32| (q * quant).min(BLEND_MAX) as u8;
-            frame.expression = Some(Fap2::Expression(Expression {
+            frame.expression = Some(Fap2::Expression(ExpressionFields {
                 select1: self.expr[0] as u8,
                 intensity1: intensity(self.expr[1]),
                 select2: self.expr[2] as u8,

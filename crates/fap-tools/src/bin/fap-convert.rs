@@ -11,7 +11,7 @@ use fap_tools::cli::{DialectArg, parse_frame_range};
 use fap_tools::convert::{FillArg, Plan, Report, Target, ValuesArg, read_input_at};
 use fap_tools::exit::Failure;
 use fap_tools::manual::DocArgs;
-use fap_tools::output::Output;
+use fap_tools::output::OutputSink;
 use fap_tools::{batch, convert, exit, input};
 
 /// Convert a FAP stream (.fap in any supported dialect, or this toolchain's JSON) to
@@ -305,7 +305,7 @@ fn convert_one(
         plan.write(&stream, &mut std::io::sink(), &mut Report::default())
             .map_err(write_failure)?;
     }
-    let mut out = Output::create(output).map_err(Failure::Io)?;
+    let mut out = OutputSink::create(output).map_err(Failure::Io)?;
     plan.write(&stream, &mut out, &mut report)
         .map_err(write_failure)?;
     out.commit().map_err(Failure::Io)?;
@@ -404,7 +404,7 @@ fn convert_streamed(
     if output.is_none_or(|o| o.as_os_str() == "-") {
         pass.write(&mut std::io::sink(), &mut Report::default())?;
     }
-    let mut out = Output::create(output).map_err(Failure::Io)?;
+    let mut out = OutputSink::create(output).map_err(Failure::Io)?;
     pass.write(&mut out, &mut report)?;
     out.commit().map_err(Failure::Io)?;
     report.frames = count;
@@ -558,7 +558,7 @@ fn run_fdp(cli: &Cli, name: &str, bytes: &[u8], output: Option<&Path>) -> Result
     })?;
     let out_text = convert::convert_fdp(text, cli.canonical)
         .map_err(|e| Failure::Invalid(anyhow::anyhow!("{name}:{e}")))?;
-    let mut out = Output::create(output).map_err(Failure::Io)?;
+    let mut out = OutputSink::create(output).map_err(Failure::Io)?;
     std::io::Write::write_all(&mut out, out_text.as_bytes())
         .map_err(|e| Failure::Io(anyhow::anyhow!("cannot write the output: {e}")))?;
     out.commit().map_err(Failure::Io)

@@ -6,15 +6,15 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{CommandFactory as _, Parser, ValueEnum};
-use fap_blend::generate::{GenOptions, Generator, Mode, STREAM_NAME};
+use fap_blend::generate::{BlendMode, GenOptions, Generator, STREAM_NAME};
 use fap_blend::model::Model;
-use fap_blend::ssml::{self, ReadOptions, Script, Style};
+use fap_blend::ssml::{self, Script, Style, TextOptions};
 use fap_blend::text_encoding::{self, TextEncoding};
 use fap_blend::timing;
 use fap_tools::convert::{FrameSink, Target, fap_write_options};
 use fap_tools::exit::Failure;
 use fap_tools::manual::DocArgs;
-use fap_tools::output::{Output, write_atomic};
+use fap_tools::output::{OutputSink, write_atomic};
 use fap_tools::{exit, input, speech};
 
 /// Generate a FAP stream from Chinese text with expression tags.
@@ -381,8 +381,8 @@ fn gen_options(cli: &Cli) -> GenOptions {
     GenOptions::default()
         .fps(cli.fps)
         .mode(match cli.mode {
-            ModeArg::Paper => Mode::Paper,
-            ModeArg::Layered => Mode::Layered,
+            ModeArg::Paper => BlendMode::Paper,
+            ModeArg::Layered => BlendMode::Layered,
         })
         .seed(cli.seed)
         .blinks(!cli.no_blink)
@@ -424,7 +424,7 @@ fn run_stream(cli: &Cli, model: Model) -> Result<u8, Failure> {
     let args = fap_tools::stream::StreamArgs {
         live: fap_blend::live::LiveOptions::default()
             .generation(gen_options(cli))
-            .read(ReadOptions::pinyin(cli.pinyin))
+            .read(TextOptions::pinyin(cli.pinyin))
             .realtime(cli.realtime)
             .lead_s(cli.lead)
             .events(cli.stream_trace),
@@ -485,7 +485,7 @@ fn generate_one(
     }
     let script = match text {
         Some((name, t)) => {
-            let s = ssml::parse(&t, ReadOptions::pinyin(cli.pinyin))
+            let s = ssml::parse(&t, TextOptions::pinyin(cli.pinyin))
                 .map_err(|e| Failure::invalid(format!("{name}:{e}")))?;
             if !cli.quiet {
                 for w in &s.warnings {
@@ -527,7 +527,7 @@ fn generate_one(
         let wav = track
             .to_wav()
             .map_err(|e| Failure::io(format!("cannot encode the audio: {e}")))?;
-        let mut out = Output::create(Some(path)).map_err(Failure::Io)?;
+        let mut out = OutputSink::create(Some(path)).map_err(Failure::Io)?;
         out.write_all(&wav)
             .map_err(|e| Failure::io(format!("cannot write {}: {e}", path.display())))?;
         audio = Some((out, engine_s, track.seconds()));
@@ -539,7 +539,7 @@ fn generate_one(
         _ => Target::Xface,
     };
     let write_error = |e: anyhow::Error| Failure::Io(e.context("cannot write the stream"));
-    let mut out = Output::create(output).map_err(Failure::Io)?;
+    let mut out = OutputSink::create(output).map_err(Failure::Io)?;
     let mut sink = FrameSink::new(target, &mut out, &header, fap_write_options(target))
         .map_err(write_error)?;
     let mut chunk = Vec::with_capacity(CHUNK_FRAMES);

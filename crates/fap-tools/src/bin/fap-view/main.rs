@@ -17,7 +17,7 @@ use fap_tools::encode::{self, Animation, Kind};
 use fap_tools::exit::Failure;
 use fap_tools::live_input::Opened;
 use fap_tools::manual::DocArgs;
-use fap_tools::output::{Output, write_atomic};
+use fap_tools::output::{OutputSink, write_atomic};
 use fap_tools::plot;
 use fap_tools::view::{self, Look, OverlayArg, ViewArg};
 use fap_tools::{convert, exit};

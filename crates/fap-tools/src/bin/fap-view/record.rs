@@ -60,7 +60,7 @@ pub(crate) fn record_live(
         .unwrap_or(fap_format::fap::live::XFACE_FRAMES_FPS);
     check_fps(name, fps)?;
     let mut file = match kind {
-        Kind::Gif | Kind::Y4m => Some(Output::create(Some(out)).map_err(Failure::Io)?),
+        Kind::Gif | Kind::Y4m => Some(OutputSink::create(Some(out)).map_err(Failure::Io)?),
         _ => None,
     };
     let mut anim =

@@ -371,7 +371,9 @@ pub(crate) fn animate(
     out: &Path,
 ) -> Result<(), Failure> {
     let mut file = match kind {
-        Kind::Gif | Kind::Apng | Kind::Y4m => Some(Output::create(Some(out)).map_err(Failure::Io)?),
+        Kind::Gif | Kind::Apng | Kind::Y4m => {
+            Some(OutputSink::create(Some(out)).map_err(Failure::Io)?)
+        }
         _ => None,
     };
     let mut anim = Animation::start(
