@@ -24,16 +24,50 @@ impl Texture {
     /// made for Xface are authored for: the Song head's lips and eyes land on its lips and
     /// eyes this way only. Coordinates wrap; nearest pixel.
     pub fn sample(&self, s: f32, t: f32) -> [u8; 4] {
-        let (w, h) = (self.width.max(1), self.height.max(1));
-        let wrap = |v: f32| if v.is_finite() { v - v.floor() } else { 0.0 };
-        let x = ((wrap(s) * w as f32) as u32).min(w - 1);
-        let y = ((wrap(t) * h as f32) as u32).min(h - 1);
-        let i = ((y * w + x) * 4) as usize;
+        let i = self.offset(s, t);
         match self.rgba.get(i..i + 4) {
             Some(p) => [p[0], p[1], p[2], p[3]],
             None => [255, 0, 255, 255],
         }
     }
+
+    /// [`Texture::sample`]'s colour without alpha, for the rasteriser's inner loop.
+    #[inline]
+    pub fn texel(&self, s: f32, t: f32) -> [u8; 3] {
+        let i = self.offset(s, t);
+        match self.rgba.get(i..i + 3) {
+            Some(p) => [p[0], p[1], p[2]],
+            None => [255, 0, 255],
+        }
+    }
+
+    /// The byte offset of the texel at (s, t).
+    #[inline]
+    fn offset(&self, s: f32, t: f32) -> usize {
+        let (w, h) = (self.width.max(1), self.height.max(1));
+        let x = ((wrap(s) * w as f32) as u32).min(w - 1);
+        let y = ((wrap(t) * h as f32) as u32).min(h - 1);
+        (y as usize * w as usize + x as usize) * 4
+    }
+}
+
+/// `v` wrapped into [0, 1) (0 when not finite). The floor is taken by truncation, which
+/// compiles to one instruction on every x86-64 (a `floor` call does not).
+#[inline]
+fn wrap(v: f32) -> f32 {
+    if (0.0..1.0).contains(&v) {
+        return v;
+    }
+    if !v.is_finite() {
+        return 0.0;
+    }
+    if v.abs() >= 8_388_608.0 {
+        // 2^23 and beyond, every f32 is an integer.
+        return 0.0;
+    }
+    let i = v as i32 as f32;
+    let floor = if i > v { i - 1.0 } else { i };
+    v - floor
 }
 
 /// Decodes an image file (format by content: TGA, BMP or PNG).

@@ -75,28 +75,34 @@ pub fn yuv444(p: &Pixmap) -> Vec<u8> {
     let mut planes = vec![0u8; n * 3];
     let (ys, rest) = planes.split_at_mut(n);
     let (us, vs) = rest.split_at_mut(n);
-    let outs = ys.iter_mut().zip(us.iter_mut()).zip(vs.iter_mut());
-    for (&c, ((y, u), v)) in p.pixels().iter().zip(outs) {
-        // Opaque pixels (all of them on a background) need no demultiplying.
-        let (r, g, b) = if c.alpha() == 255 {
-            (
-                i32::from(c.red()),
-                i32::from(c.green()),
-                i32::from(c.blue()),
-            )
-        } else {
-            let c = c.demultiply();
-            (
-                i32::from(c.red()),
-                i32::from(c.green()),
-                i32::from(c.blue()),
-            )
-        };
-        // Each sum is within 0..=255 for any 8-bit r, g, b: no clamping needed.
-        *y = (((66 * r + 129 * g + 25 * b + 128) >> 8) + 16) as u8;
-        *u = (((-38 * r - 74 * g + 112 * b + 128) >> 8) + 128) as u8;
-        *v = (((112 * r - 94 * g - 18 * b + 128) >> 8) + 128) as u8;
-    }
+    // Opaque pixels (all of them on a background) need no demultiplying; a picture with
+    // any other is demultiplied into a copy first.
+    let demultiplied;
+    let rgba: &[u8] = if p.pixels().iter().all(|c| c.alpha() == 255) {
+        p.data()
+    } else {
+        demultiplied = p
+            .pixels()
+            .iter()
+            .flat_map(|c| {
+                let c = c.demultiply();
+                [c.red(), c.green(), c.blue(), c.alpha()]
+            })
+            .collect::<Vec<u8>>();
+        &demultiplied
+    };
+    // One plane at a time: each loop is a plain multiply-add over the pixels, which the
+    // compiler vectorises. Each sum is within 0..=255 for any 8-bit r, g, b.
+    let plane = |out: &mut [u8], k: [i32; 3], offset: i32| {
+        let (pixels, _) = rgba.as_chunks::<4>();
+        for (o, c) in out.iter_mut().zip(pixels) {
+            let (r, g, b) = (i32::from(c[0]), i32::from(c[1]), i32::from(c[2]));
+            *o = (((k[0] * r + k[1] * g + k[2] * b + 128) >> 8) + offset) as u8;
+        }
+    };
+    plane(ys, [66, 129, 25], 16);
+    plane(us, [-38, -74, 112], 128);
+    plane(vs, [112, -94, -18], 128);
     planes
 }
 

@@ -163,6 +163,10 @@ pub struct Stats {
 pub struct Renderer {
     pixmap: Pixmap,
     depth: Vec<f32>,
+    /// Projected vertices and their light, reused from mesh to mesh.
+    screen: Vec<[f32; 3]>,
+    fixed: Vec<Option<[i64; 2]>>,
+    light: Vec<f32>,
     /// What the frames drawn since the last [`Renderer::clear`] skipped.
     pub stats: Stats,
 }
@@ -180,6 +184,9 @@ impl Renderer {
         Ok(Renderer {
             pixmap,
             depth: vec![f32::NEG_INFINITY; n],
+            screen: Vec::new(),
+            fixed: Vec::new(),
+            light: Vec::new(),
             stats: Stats::default(),
         })
     }
@@ -201,6 +208,12 @@ impl Renderer {
     /// Draws `mesh` with these vertex `positions` (the mesh's own or deformed ones, same
     /// count) and `normals`, coloured by the texture when given, else by `mesh.diffuse`.
     /// Vertices beyond the given slices are skipped.
+    ///
+    /// Triangles are scan-converted in fixed point (1/256 pixel): the edge functions are
+    /// exact integers, stepped from pixel to pixel, and each row is cut to the span inside
+    /// all three edges, so no pixel outside is visited and shared edges follow the
+    /// top-left rule exactly. Depth, light and texture coordinates are interpolated
+    /// linearly along the span.
     pub fn draw(
         &mut self,
         mesh: &Mesh,
@@ -210,99 +223,209 @@ impl Renderer {
         proj: &Projection,
     ) {
         let (w, h) = (self.pixmap.width() as i64, self.pixmap.height() as i64);
-        let screen: Vec<[f32; 3]> = positions.iter().map(|p| proj.project(*p)).collect();
-        let light: Vec<f32> = normals
-            .iter()
-            .map(|n| shade(normalized(proj.rotate(*n))))
-            .collect();
+        self.screen.clear();
+        self.screen
+            .extend(positions.iter().map(|p| proj.project(*p)));
+        self.fixed.clear();
+        self.fixed.extend(self.screen.iter().map(|p| fixed(*p)));
+        self.light.clear();
+        self.light
+            .extend(normals.iter().map(|n| shade(normalized(proj.rotate(*n)))));
         let tex = texture.filter(|_| {
             mesh.tex_triangles().len() == mesh.triangles().len() && !mesh.texcoords().is_empty()
         });
         let base = mesh.diffuse.map(|c| c.clamp(0.0, 1.0) * 255.0);
+        let width = w as usize;
+        let pixels = self.pixmap.data_mut();
         for (t, tri) in mesh.triangles().iter().enumerate() {
             let idx = tri.map(|i| i as usize);
-            let (Some(a), Some(b), Some(c)) =
-                (screen.get(idx[0]), screen.get(idx[1]), screen.get(idx[2]))
+            let (Some(a), Some(b), Some(c)) = (
+                self.screen.get(idx[0]),
+                self.screen.get(idx[1]),
+                self.screen.get(idx[2]),
+            ) else {
+                self.stats.skipped += 1;
+                continue;
+            };
+            let (Some(fa), Some(fb), Some(fc)) =
+                (self.fixed[idx[0]], self.fixed[idx[1]], self.fixed[idx[2]])
             else {
                 self.stats.skipped += 1;
                 continue;
             };
-            if !(a.iter().chain(b).chain(c).all(|v| v.is_finite())) {
-                self.stats.skipped += 1;
-                continue;
-            }
-            // Signed area in screen space (y down): counter-clockwise in the model is
-            // clockwise on screen, i.e. negative area here, for a front face.
-            let area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-            if area >= 0.0 {
-                if area == 0.0 {
+            // Twice the signed area in fixed point (y down): a front face (counter-clockwise
+            // in the model) is clockwise on screen, negative here.
+            let area = (fb[0] - fa[0]) * (fc[1] - fa[1]) - (fb[1] - fa[1]) * (fc[0] - fa[0]);
+            if area >= 0 {
+                if area == 0 {
                     self.stats.skipped += 1;
                 } else {
                     self.stats.culled += 1;
                 }
                 continue;
             }
-            let x0 = a[0].min(b[0]).min(c[0]).floor().max(0.0) as i64;
+            let x0 = (a[0].min(b[0]).min(c[0]).floor().max(0.0) as i64).min(w);
             let x1 = (a[0].max(b[0]).max(c[0]).ceil() as i64).min(w - 1);
-            let y0 = a[1].min(b[1]).min(c[1]).floor().max(0.0) as i64;
+            let y0 = (a[1].min(b[1]).min(c[1]).floor().max(0.0) as i64).min(h);
             let y1 = (a[1].max(b[1]).max(c[1]).ceil() as i64).min(h - 1);
             if x0 > x1 || y0 > y1 {
                 self.stats.skipped += 1;
                 continue;
             }
             self.stats.drawn += 1;
-            let li = idx.map(|i| light.get(i).copied().unwrap_or(1.0));
+            // The edge opposite each vertex: e0 = b→c, e1 = c→a, e2 = a→b. Each is
+            // positive inside, and the three sum to −area everywhere.
+            let edges = [Edge::new(fb, fc), Edge::new(fc, fa), Edge::new(fa, fb)];
+            let sum = -area as f64;
+            let li = idx.map(|i| self.light.get(i).copied().unwrap_or(1.0));
             let uv = tex.map(|_| mesh.tex_triangles()[t].map(|k| mesh.texcoords()[k as usize]));
-            // Edge functions, oriented so that inside is positive (area < 0).
-            let edge = |p: &[f32; 3], q: &[f32; 3], x: f32, y: f32| {
-                (q[0] - p[0]) * (y - p[1]) - (q[1] - p[1]) * (x - p[0])
+            // Each attribute is Σ F_i · a_i / sum; its step along x.
+            let plane = |vals: [f32; 3]| -> Plane {
+                let dx: f64 = (0..3)
+                    .map(|k| edges[k].step_x as f64 * f64::from(vals[k]))
+                    .sum();
+                Plane {
+                    vals: vals.map(f64::from),
+                    dx: (dx / sum) as f32,
+                }
             };
-            // Top-left rule: on an edge, a pixel belongs to the triangle only for top or
-            // left edges (screen y down, clockwise winding).
-            let top_left = |p: &[f32; 3], q: &[f32; 3]| {
-                let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
-                (dy == 0.0 && dx < 0.0) || dy > 0.0
-            };
-            let (tl0, tl1, tl2) = (top_left(b, c), top_left(c, a), top_left(a, b));
-            let inv = 1.0 / area;
-            let width = w as usize;
+            let z_plane = plane([a[2], b[2], c[2]]);
+            let l_plane = plane(li);
+            let uv_planes = uv.map(|uv| {
+                (
+                    plane([uv[0][0], uv[1][0], uv[2][0]]),
+                    plane([uv[0][1], uv[1][1], uv[2][1]]),
+                )
+            });
+            let mut row_f = edges.map(|e| e.at(x0, y0));
             for y in y0..=y1 {
-                let py = y as f32 + 0.5;
-                for x in x0..=x1 {
-                    let px = x as f32 + 0.5;
-                    let w0 = -edge(b, c, px, py);
-                    let w1 = -edge(c, a, px, py);
-                    let w2 = -edge(a, b, px, py);
-                    let inside = |v: f32, tl: bool| v > 0.0 || (v == 0.0 && tl);
-                    if !(inside(w0, tl0) && inside(w1, tl1) && inside(w2, tl2)) {
-                        continue;
+                let f = row_f;
+                for (r, e) in row_f.iter_mut().zip(&edges) {
+                    *r += e.step_y;
+                }
+                let Some((lo, hi)) = row_span(&f, &edges, x1 - x0) else {
+                    continue;
+                };
+                let at = |k: usize| (f[k] + lo * edges[k].step_x) as f64;
+                let fs = [at(0), at(1), at(2)];
+                let start = |p: &Plane| {
+                    ((fs[0] * p.vals[0] + fs[1] * p.vals[1] + fs[2] * p.vals[2]) / sum) as f32
+                };
+                let (mut z, mut lum) = (start(&z_plane), start(&l_plane));
+                let mut st = uv_planes.as_ref().map(|(s, t)| (start(s), start(t)));
+                let row = y as usize * width;
+                for x in (x0 + lo) as usize..=(x0 + hi) as usize {
+                    let i = row + x;
+                    if z > self.depth[i] {
+                        self.depth[i] = z;
+                        let rgb = match (tex, st) {
+                            (Some(tx), Some((s, t))) => tx.texel(s, t).map(f32::from),
+                            _ => base,
+                        };
+                        let px = &mut pixels[i * 4..i * 4 + 4];
+                        // `as u8` saturates: 0 to 255.
+                        px[0] = (rgb[0] * lum) as u8;
+                        px[1] = (rgb[1] * lum) as u8;
+                        px[2] = (rgb[2] * lum) as u8;
+                        px[3] = 255;
                     }
-                    let (l0, l1, l2) = (w0 * -inv, w1 * -inv, w2 * -inv);
-                    let z = l0 * a[2] + l1 * b[2] + l2 * c[2];
-                    let i = y as usize * width + x as usize;
-                    if z <= self.depth[i] {
-                        continue;
+                    z += z_plane.dx;
+                    lum += l_plane.dx;
+                    if let (Some((s, t)), Some((ps, pt))) = (st.as_mut(), uv_planes.as_ref()) {
+                        *s += ps.dx;
+                        *t += pt.dx;
                     }
-                    self.depth[i] = z;
-                    let lum = l0 * li[0] + l1 * li[1] + l2 * li[2];
-                    let rgb = match (tex, uv) {
-                        (Some(tx), Some(uv)) => {
-                            let s = l0 * uv[0][0] + l1 * uv[1][0] + l2 * uv[2][0];
-                            let tt = l0 * uv[0][1] + l1 * uv[1][1] + l2 * uv[2][1];
-                            let p = tx.sample(s, tt);
-                            [f32::from(p[0]), f32::from(p[1]), f32::from(p[2])]
-                        }
-                        _ => base,
-                    };
-                    let px = &mut self.pixmap.data_mut()[i * 4..i * 4 + 4];
-                    for k in 0..3 {
-                        px[k] = (rgb[k] * lum).clamp(0.0, 255.0) as u8;
-                    }
-                    px[3] = 255;
                 }
             }
         }
     }
+}
+
+/// Fixed-point sub-pixel steps per pixel (8 bits).
+const SUBPIXEL: f32 = 256.0;
+
+/// Screen coordinates farther than this from the image (in pixels) are not drawn: the
+/// fixed-point edge products then stay far inside `i64`.
+const MAX_COORD: f32 = 1.0e6;
+
+/// A projected vertex in fixed point, or `None` when it is not finite or absurdly far.
+fn fixed(p: [f32; 3]) -> Option<[i64; 2]> {
+    let ok = |v: f32| v.is_finite() && v.abs() <= MAX_COORD;
+    // Rounded half away from zero by truncation (one instruction; `round` is a call).
+    let round = |v: f32| {
+        let t = v * SUBPIXEL;
+        (if t >= 0.0 { t + 0.5 } else { t - 0.5 }) as i64
+    };
+    (ok(p[0]) && ok(p[1]) && p[2].is_finite()).then(|| [round(p[0]), round(p[1])])
+}
+
+/// The edge function of the directed edge p→q at pixel centres: positive on the inside of
+/// a clockwise (on screen) triangle, exact in fixed point.
+#[derive(Clone, Copy, Debug)]
+struct Edge {
+    /// Its value at the centre of pixel (0, 0).
+    origin: i64,
+    /// Its change from one pixel to the next along x.
+    step_x: i64,
+    /// Its change from one row to the next.
+    step_y: i64,
+    /// 0 for a top or left edge (a pixel centre exactly on it is inside), 1 otherwise.
+    bias: i64,
+}
+
+impl Edge {
+    fn new(p: [i64; 2], q: [i64; 2]) -> Edge {
+        let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+        let half = (SUBPIXEL / 2.0) as i64;
+        // F(P) = dy·(Px − px) − dx·(Py − py), at P = (half, half).
+        let origin = dy * (half - p[0]) - dx * (half - p[1]);
+        let top_left = (dy == 0 && dx < 0) || dy > 0;
+        let unit = SUBPIXEL as i64;
+        Edge {
+            origin,
+            step_x: dy * unit,
+            step_y: -dx * unit,
+            bias: i64::from(!top_left),
+        }
+    }
+
+    fn at(&self, x: i64, y: i64) -> i64 {
+        self.origin + x * self.step_x + y * self.step_y
+    }
+}
+
+/// The pixels `x0 + k`, `k` in `0..=last`, of a row inside all three edges, whose values
+/// at `x0` are `f`: the `k` with `f[i] + k·step_x ≥ bias` for every edge, as `(lo, hi)`,
+/// or `None` when there is none.
+fn row_span(f: &[i64; 3], edges: &[Edge; 3], last: i64) -> Option<(i64, i64)> {
+    let (mut lo, mut hi) = (0i64, last);
+    for (fk, e) in f.iter().zip(edges) {
+        let need = e.bias - fk;
+        match e.step_x.cmp(&0) {
+            std::cmp::Ordering::Greater => lo = lo.max(ceil_div(need, e.step_x)),
+            std::cmp::Ordering::Less => hi = hi.min(floor_div(-need, -e.step_x)),
+            std::cmp::Ordering::Equal if need > 0 => return None,
+            std::cmp::Ordering::Equal => {}
+        }
+    }
+    (lo <= hi).then_some((lo, hi))
+}
+
+/// A linearly interpolated attribute: its values at the three vertices, and its change
+/// from one pixel to the next along x.
+struct Plane {
+    vals: [f64; 3],
+    dx: f32,
+}
+
+/// ⌈a / b⌉ for b > 0.
+fn ceil_div(a: i64, b: i64) -> i64 {
+    -((-a).div_euclid(b))
+}
+
+/// ⌊a / b⌋ for b > 0.
+fn floor_div(a: i64, b: i64) -> i64 {
+    a.div_euclid(b)
 }
 
 #[cfg(test)]
@@ -396,6 +519,69 @@ mod tests {
         r.draw(&far, far.positions(), far.normals(), None, &proj);
         let centre = &r.pixmap().data()[(16 * 32 + 16) * 4..(16 * 32 + 16) * 4 + 4];
         assert!(centre[0] > 0 && centre[2] == 0, "{centre:?}");
+    }
+
+    /// Pixels of the triangle (fixed-point vertices, clockwise on screen) by the spans,
+    /// and by testing every pixel of the box against the three edge functions.
+    fn coverage(t: [[i64; 2]; 3], size: i64) -> (Vec<(i64, i64)>, Vec<(i64, i64)>) {
+        let edges = [
+            Edge::new(t[1], t[2]),
+            Edge::new(t[2], t[0]),
+            Edge::new(t[0], t[1]),
+        ];
+        let (mut spans, mut brute) = (Vec::new(), Vec::new());
+        for y in 0..size {
+            let f = edges.map(|e| e.at(0, y));
+            if let Some((lo, hi)) = row_span(&f, &edges, size - 1) {
+                spans.extend((lo..=hi).map(|x| (x, y)));
+            }
+            for x in 0..size {
+                if edges.iter().all(|e| e.at(x, y) >= e.bias) {
+                    brute.push((x, y));
+                }
+            }
+        }
+        (spans, brute)
+    }
+
+    #[test]
+    fn spans_are_exactly_the_pixels_inside_and_shared_edges_split_them() {
+        // A deterministic spread of triangles with sub-pixel vertices, in both windings.
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % (40 * 256)) as i64 - 4 * 256
+        };
+        for _ in 0..300 {
+            let (a, b, c, d) = (
+                [next(), next()],
+                [next(), next()],
+                [next(), next()],
+                [next(), next()],
+            );
+            let area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+            if area == 0 {
+                continue;
+            }
+            // Clockwise on screen (negative area), as the renderer draws front faces.
+            let (b, c) = if area < 0 { (b, c) } else { (c, b) };
+            let (spans, brute) = coverage([a, b, c], 32);
+            assert_eq!(spans, brute);
+            // A second triangle across edge a–c from b shares that edge: no pixel twice.
+            // (b is where (c − a) × (b − a) > 0; d must give < 0, and (a, c, d) is then
+            // clockwise on screen.)
+            let side = (c[0] - a[0]) * (d[1] - a[1]) - (c[1] - a[1]) * (d[0] - a[0]);
+            if side >= 0 {
+                continue;
+            }
+            let (other, _) = coverage([a, c, d], 32);
+            assert!(
+                other.iter().all(|p| !spans.contains(p)),
+                "{a:?} {b:?} {c:?} {d:?}"
+            );
+        }
     }
 
     #[test]
