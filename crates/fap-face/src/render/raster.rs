@@ -521,9 +521,11 @@ mod tests {
         assert!(centre[0] > 0 && centre[2] == 0, "{centre:?}");
     }
 
+    type Pixels = Vec<(i64, i64)>;
+
     /// Pixels of the triangle (fixed-point vertices, clockwise on screen) by the spans,
     /// and by testing every pixel of the box against the three edge functions.
-    fn coverage(t: [[i64; 2]; 3], size: i64) -> (Vec<(i64, i64)>, Vec<(i64, i64)>) {
+    fn coverage(t: [[i64; 2]; 3], size: i64) -> (Pixels, Pixels) {
         let edges = [
             Edge::new(t[1], t[2]),
             Edge::new(t[2], t[0]),
