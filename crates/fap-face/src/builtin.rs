@@ -10,6 +10,7 @@
 
 use fap_format::FapId;
 use fap_format::fdp::{Document, FdpBuilder, InfluenceType, PointSpec};
+use glam::Vec3;
 
 use crate::error::Error;
 use crate::face::Face;
@@ -273,7 +274,7 @@ pub struct BuiltinParts {
 
 /// Nearest vertex of `part` to `p`.
 fn nearest(part: &Part, p: [f32; 3]) -> u32 {
-    let d = |q: [f32; 3]| (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) + (q[2] - p[2]).powi(2);
+    let d = |q: [f32; 3]| Vec3::from(q).distance_squared(Vec3::from(p));
     (0..part.positions.len() as u32)
         .min_by(|&a, &b| d(part.positions[a as usize]).total_cmp(&d(part.positions[b as usize])))
         .unwrap_or(0)
@@ -286,7 +287,7 @@ fn select(part: &Part, f: impl Fn(u32, [f32; 3]) -> bool) -> Vec<u32> {
 }
 
 fn dist(a: [f32; 3], b: [f32; 3]) -> f32 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    Vec3::from(a).distance(Vec3::from(b))
 }
 
 struct Skin {
@@ -349,17 +350,13 @@ fn sphere(part: &mut Part, centre: [f32; 3], radius: f32, stacks: usize, slices:
         for i in 0..=slices {
             let psi = std::f32::consts::TAU * i as f32 / slices as f32;
             // Pole at +z (the gaze).
-            let d = [
+            let d = Vec3::new(
                 theta.sin() * psi.cos(),
                 theta.sin() * psi.sin(),
                 theta.cos(),
-            ];
+            );
             part.vertex(
-                [
-                    centre[0] + radius * d[0],
-                    centre[1] + radius * d[1],
-                    centre[2] + radius * d[2],
-                ],
+                (Vec3::from(centre) + radius * d).to_array(),
                 [i as f32 / slices as f32, j as f32 / stacks as f32],
             );
         }

@@ -1,5 +1,7 @@
 //! Triangle meshes with validated indices.
 
+use glam::Vec3;
+
 /// A triangle mesh. Every index is checked at construction, so users never check again.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mesh {
@@ -157,23 +159,6 @@ impl Mesh {
     }
 }
 
-fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn normalize(v: [f32; 3]) -> Option<[f32; 3]> {
-    let len = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    (len > 0.0 && len.is_finite()).then(|| [v[0] / len, v[1] / len, v[2] / len])
-}
-
 /// Vertex normals as Xface computes them. Degenerate faces contribute nothing; a vertex
 /// with no proper face gets (0, 0, 1).
 pub fn vertex_normals(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> Vec<[f32; 3]> {
@@ -195,18 +180,16 @@ pub fn vertex_normals_into(
     out.clear();
     out.resize(positions.len(), [0.0; 3]);
     for t in triangles {
-        let [a, b, c] = t.map(|i| positions[i as usize]);
-        if let Some(n) = normalize(cross(sub(b, a), sub(c, a))) {
+        let [a, b, c] = t.map(|i| Vec3::from(positions[i as usize]));
+        if let Some(n) = (b - a).cross(c - a).try_normalize() {
             for &i in t {
                 let s = &mut out[i as usize];
-                s[0] += n[0];
-                s[1] += n[1];
-                s[2] += n[2];
+                *s = (Vec3::from(*s) + n).to_array();
             }
         }
     }
     for v in out.iter_mut() {
-        *v = normalize(*v).unwrap_or([0.0, 0.0, 1.0]);
+        *v = Vec3::from(*v).try_normalize().unwrap_or(Vec3::Z).to_array();
     }
 }
 

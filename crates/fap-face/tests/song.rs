@@ -152,6 +152,10 @@ fn open_jaw_moves_the_chin_down_by_the_xface_amount() {
 /// computed: the same hash came out of that build's `Deformer` with `Falloff::Xface`, and
 /// renders of eleven frames of three streams on Song, and of the grid face, were
 /// byte-identical between that build (`--xface-falloff`) and this one (`--deform xface`).
+/// Since the head and eye rotations are one glam matrix (issue #13) instead of three
+/// rotations one after the other, the rotated coordinates differ from that build's in the
+/// last bits (at most 2e-5 on Song, whose head is about 200 units tall): the hash is this
+/// build's, and guards against any other change.
 #[test]
 fn xface_mode_deforms_bit_for_bit_as_before() {
     use fap_face::deform::{DeformMode, DeformOptions, Deformer, Falloff};
@@ -182,5 +186,5 @@ fn xface_mode_deforms_bit_for_bit_as_before() {
             }
         }
     }
-    assert_eq!(hash, 0xf158_f9e6_a8d2_f5bb, "got {hash:#018x}");
+    assert_eq!(hash, 0x3044_7cbc_b044_b10f, "got {hash:#018x}");
 }

@@ -8,6 +8,7 @@
 use fap_format::fdp::InfluenceType;
 use fap_format::tables::faps::{Direction, FAPS, MotionKind};
 use fap_format::{FapId, FeaturePointId};
+use glam::Vec3;
 
 use super::Falloff;
 use crate::face::Face;
@@ -82,14 +83,12 @@ pub(super) fn raw(face: &Face, falloff: Falloff, with_control: bool) -> Vec<Fiel
         for inf in &point.influences {
             let rbf = falloff == Falloff::Paper && lip_point(point.feature_point);
             let dist = |v: [f32; 3]| -> f32 {
-                let d = [v[0] - p[0], v[1] - p[1], v[2] - p[2]];
+                let d = Vec3::from(v) - Vec3::from(p);
                 match (rbf, inf.kind) {
-                    (true, _) | (false, InfluenceType::Sph) => {
-                        (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
-                    }
-                    (false, InfluenceType::WaveX) => d[0].abs(),
-                    (false, InfluenceType::WaveY) => d[1].abs(),
-                    (false, InfluenceType::WaveZ) => d[2].abs(),
+                    (true, _) | (false, InfluenceType::Sph) => d.length(),
+                    (false, InfluenceType::WaveX) => d.x.abs(),
+                    (false, InfluenceType::WaveY) => d.y.abs(),
+                    (false, InfluenceType::WaveZ) => d.z.abs(),
                 }
             };
             let far = point

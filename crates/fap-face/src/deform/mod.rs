@@ -53,6 +53,7 @@ use fap_format::fap::Frame;
 use fap_format::fap::scale::{UnitTable, factor};
 use fap_format::tables::faps::MotionKind;
 use fap_format::{FapId, FeaturePointId};
+use glam::{EulerRot, Mat3, Vec3};
 
 use crate::face::Face;
 
@@ -135,15 +136,19 @@ pub struct Deformer {
     pub dropped: usize,
 }
 
-fn rotate(p: [f32; 3], pivot: [f32; 3], axis: usize, angle: f32) -> [f32; 3] {
-    let (s, c) = angle.sin_cos();
-    let v = [p[0] - pivot[0], p[1] - pivot[1], p[2] - pivot[2]];
-    let r = match axis {
-        0 => [v[0], v[1] * c - v[2] * s, v[1] * s + v[2] * c],
-        1 => [v[0] * c + v[2] * s, v[1], -v[0] * s + v[2] * c],
-        _ => [v[0] * c - v[1] * s, v[0] * s + v[1] * c, v[2]],
-    };
-    [r[0] + pivot[0], r[1] + pivot[1], r[2] + pivot[2]]
+/// Turns the points about `pivot` by `m`.
+fn turn(points: &mut [[f32; 3]], pivot: [f32; 3], m: Mat3) {
+    let pivot = Vec3::from(pivot);
+    for p in points {
+        *p = (pivot + m * (Vec3::from(*p) - pivot)).to_array();
+    }
+}
+
+/// The standard's rotations, right-handed about the model axes (x to the face's left, y up,
+/// z out of the face): yaw about y, then pitch about x, then roll about z, applied in the
+/// order roll, pitch, yaw (as `Mat3::from_euler(YXZ, ..)` composes them).
+fn yaw_pitch_roll(yaw: f32, pitch: f32, roll: f32) -> Mat3 {
+    Mat3::from_euler(EulerRot::YXZ, yaw, pitch, roll)
 }
 
 impl Deformer {
@@ -184,13 +189,9 @@ impl Deformer {
         }
         let factors = std::array::from_fn(|i| factor(FapId::from_index(i), &face.fapu, opts.units));
         let centre = |mesh: usize| {
-            face.meshes[mesh].bounds().map(|(lo, hi)| {
-                [
-                    (lo[0] + hi[0]) / 2.0,
-                    (lo[1] + hi[1]) / 2.0,
-                    (lo[2] + hi[2]) / 2.0,
-                ]
-            })
+            face.meshes[mesh]
+                .bounds()
+                .map(|(lo, hi)| Vec3::from(lo).midpoint(Vec3::from(hi)).to_array())
         };
         let eye = |item: &str| {
             face.bindings
@@ -218,10 +219,9 @@ impl Deformer {
                     .map(|(lo, hi)| [(lo[0] + hi[0]) / 2.0, lo[1], (lo[2] + hi[2]) / 2.0])
             })
             .unwrap_or([0.0; 3]);
-        let max_shift = face.bounds().map_or(0.0, |(lo, hi)| {
-            let d = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
-            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
-        });
+        let max_shift = face
+            .bounds()
+            .map_or(0.0, |(lo, hi)| Vec3::from(hi).distance(Vec3::from(lo)));
         Deformer {
             weights,
             factors,
@@ -255,21 +255,22 @@ impl Deformer {
         out.extend_from_slice(rest);
         if let Some(w) = self.weights.get(mesh) {
             // Once a frame, not once a slot: the values in model units and their directions.
-            let moves: [(f32, [f32; 3]); FapId::COUNT] = std::array::from_fn(|i| {
+            let moves: [(f32, Vec3); FapId::COUNT] = std::array::from_fn(|i| {
                 let fap = FapId::from_index(i);
-                (self.scaled(frame, fap), fap.info().xface_direction)
+                (
+                    self.scaled(frame, fap),
+                    Vec3::from(fap.info().xface_direction),
+                )
             });
             for (p, slots) in out.iter_mut().zip(&w.slots) {
+                let mut q = Vec3::from(*p);
                 for s in slots.iter().filter(|s| s.fap != 0) {
                     let (f, dir) = moves[usize::from(s.fap)];
-                    if f == 0.0 {
-                        continue;
+                    if f != 0.0 {
+                        q += dir * (f * s.weight);
                     }
-                    let m = f * s.weight;
-                    p[0] += dir[0] * m;
-                    p[1] += dir[1] * m;
-                    p[2] += dir[2] * m;
                 }
+                *p = q.to_array();
             }
         }
         let angle = |n: u8| FapId::new(n).map_or(0.0, |f| self.scaled(frame, f));
@@ -282,26 +283,14 @@ impl Deformer {
                 } else {
                     (angle(24), angle(26))
                 };
-                for p in out.iter_mut() {
-                    *p = rotate(rotate(*p, *c, 0, pitch), *c, 1, yaw);
+                if yaw != 0.0 || pitch != 0.0 {
+                    turn(out, *c, yaw_pitch_roll(yaw, pitch, 0.0));
                 }
             }
         }
         let (pitch, yaw, roll) = (angle(48), angle(49), angle(50));
         if pitch != 0.0 || yaw != 0.0 || roll != 0.0 {
-            for p in out.iter_mut() {
-                *p = rotate(
-                    rotate(
-                        rotate(*p, self.head_pivot, 2, roll),
-                        self.head_pivot,
-                        0,
-                        pitch,
-                    ),
-                    self.head_pivot,
-                    1,
-                    yaw,
-                );
-            }
+            turn(out, self.head_pivot, yaw_pitch_roll(yaw, pitch, roll));
         }
     }
 }
@@ -349,15 +338,21 @@ mod tests {
 
     #[test]
     fn rotations_follow_the_standard_directions() {
-        let eye = [0.0, 0.0, 0.0];
+        let turned =
+            |p: [f32; 3], yaw, pitch, roll| yaw_pitch_roll(yaw, pitch, roll) * Vec3::from(p);
         // yaw left: the gaze (+z) turns toward +x (the face's left).
-        let g = rotate([0.0, 0.0, 1.0], eye, 1, 0.1);
-        assert!(g[0] > 0.0);
+        assert!(turned([0.0, 0.0, 1.0], 0.1, 0.0, 0.0).x > 0.0);
         // pitch down: the gaze turns toward -y.
-        let g = rotate([0.0, 0.0, 1.0], eye, 0, 0.1);
-        assert!(g[1] < 0.0);
+        assert!(turned([0.0, 0.0, 1.0], 0.0, 0.1, 0.0).y < 0.0);
         // roll right: the top of the head (+y) moves toward -x (the face's right).
-        let g = rotate([0.0, 1.0, 0.0], eye, 2, 0.1);
-        assert!(g[0] < 0.0);
+        assert!(turned([0.0, 1.0, 0.0], 0.0, 0.0, 0.1).x < 0.0);
+        // Roll first, then pitch, then yaw: the head's forward axis after a roll alone
+        // stays +z; after roll and yaw it is the yawed one.
+        let g = turned([0.0, 0.0, 1.0], 0.3, 0.0, 0.5);
+        assert!((g.x - 0.3f32.sin()).abs() < 1e-6 && g.y.abs() < 1e-6);
+        // Pivoting: the pivot stays put.
+        let mut pts = [[1.0, 2.0, 3.0]];
+        turn(&mut pts, [1.0, 2.0, 3.0], yaw_pitch_roll(0.4, 0.2, 0.1));
+        assert_eq!(pts, [[1.0, 2.0, 3.0]]);
     }
 }

@@ -13,6 +13,7 @@
 
 use super::fields::Field;
 use crate::face::Face;
+use glam::Vec3;
 
 /// The most (zone vertex, outside vertex) distances measured for one zone.
 const MAX_PAIRS: usize = 4_000_000;
@@ -83,13 +84,10 @@ fn point_tapers(face: &Face, adjacency: &[Option<Adjacency>]) -> Vec<Option<Vec<
                 return None;
             }
             let depth = |v: u32| -> f32 {
-                let a = positions[v as usize];
+                let a = Vec3::from(positions[v as usize]);
                 outside
                     .iter()
-                    .map(|&o| {
-                        let b = positions[o as usize];
-                        (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)
-                    })
+                    .map(|&o| a.distance_squared(Vec3::from(positions[o as usize])))
                     .fold(f32::INFINITY, f32::min)
                     .sqrt()
             };

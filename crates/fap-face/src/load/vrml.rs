@@ -15,6 +15,7 @@
 //!   optional, any white space separates, comments are skipped, `DEF`/`USE` work.
 
 use fap_format::{Diagnostic, Severity};
+use glam::{DAffine3, DVec3};
 use std::rc::Rc;
 
 use super::vrml_syntax::{Node, Parser, Positions, Value, tokenize};
@@ -31,71 +32,12 @@ pub struct VrmlScene {
     pub warnings: Vec<Diagnostic>,
 }
 
-/// An affine transform (3×3 matrix and translation), in f64.
-#[derive(Clone, Copy, Debug)]
-struct Affine {
-    m: [[f64; 3]; 3],
-    t: [f64; 3],
-}
-
-impl Affine {
-    const IDENTITY: Affine = Affine {
-        m: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
-        t: [0.0; 3],
-    };
-
-    fn apply(&self, p: [f64; 3]) -> [f64; 3] {
-        let m = &self.m;
-        [
-            m[0][0] * p[0] + m[0][1] * p[1] + m[0][2] * p[2] + self.t[0],
-            m[1][0] * p[0] + m[1][1] * p[1] + m[1][2] * p[2] + self.t[1],
-            m[2][0] * p[0] + m[2][1] * p[1] + m[2][2] * p[2] + self.t[2],
-        ]
-    }
-
-    /// self ∘ other (apply `other` first).
-    fn then(&self, other: &Affine) -> Affine {
-        let mut m = [[0.0; 3]; 3];
-        for (i, row) in m.iter_mut().enumerate() {
-            for (j, cell) in row.iter_mut().enumerate() {
-                *cell = (0..3).map(|k| self.m[i][k] * other.m[k][j]).sum();
-            }
-        }
-        let t = self.apply(other.t);
-        Affine { m, t }
-    }
-
-    fn translation(t: [f64; 3]) -> Affine {
-        Affine {
-            t,
-            ..Affine::IDENTITY
-        }
-    }
-
-    fn scale(s: [f64; 3]) -> Affine {
-        Affine {
-            m: [[s[0], 0.0, 0.0], [0.0, s[1], 0.0], [0.0, 0.0, s[2]]],
-            t: [0.0; 3],
-        }
-    }
-
-    /// Rotation by `angle` radians about `axis` (Rodrigues).
-    fn rotation(axis: [f64; 3], angle: f64) -> Affine {
-        let len = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
-        if len == 0.0 || angle == 0.0 || !len.is_finite() {
-            return Affine::IDENTITY;
-        }
-        let [x, y, z] = [axis[0] / len, axis[1] / len, axis[2] / len];
-        let (s, c) = angle.sin_cos();
-        let k = 1.0 - c;
-        Affine {
-            m: [
-                [c + x * x * k, x * y * k - z * s, x * z * k + y * s],
-                [y * x * k + z * s, c + y * y * k, y * z * k - x * s],
-                [z * x * k - y * s, z * y * k + x * s, c + z * z * k],
-            ],
-            t: [0.0; 3],
-        }
+/// Rotation by `angle` radians about `axis` (VRML's `rotation` field); the identity for a
+/// zero, or not finite, axis.
+fn rotation(axis: [f64; 3], angle: f64) -> DAffine3 {
+    match DVec3::from(axis).try_normalize() {
+        Some(axis) if angle != 0.0 => DAffine3::from_axis_angle(axis, angle),
+        _ => DAffine3::IDENTITY,
     }
 }
 
@@ -139,14 +81,14 @@ impl Builder<'_> {
         });
     }
 
-    fn walk(&mut self, nodes: &[Rc<Node>], xf: &Affine) -> Result<(), Error> {
+    fn walk(&mut self, nodes: &[Rc<Node>], xf: &DAffine3) -> Result<(), Error> {
         for n in nodes {
             self.node(n, xf)?;
         }
         Ok(())
     }
 
-    fn children(&mut self, node: &Node, field: &str, xf: &Affine) -> Result<(), Error> {
+    fn children(&mut self, node: &Node, field: &str, xf: &DAffine3) -> Result<(), Error> {
         match node.field(field) {
             Some(Value::Nodes(list)) => self.walk(list, xf),
             Some(Value::Node(Some(n))) => self.node(n, xf),
@@ -154,15 +96,15 @@ impl Builder<'_> {
         }
     }
 
-    fn node(&mut self, node: &Node, xf: &Affine) -> Result<(), Error> {
+    fn node(&mut self, node: &Node, xf: &DAffine3) -> Result<(), Error> {
         match node.kind.as_str() {
             "Transform" => {
                 let t = vec3(node, "translation", [0.0; 3]);
                 let c = vec3(node, "center", [0.0; 3]);
                 let s = vec3(node, "scale", [1.0; 3]);
                 let r = match numbers(node.field("rotation")) {
-                    Some((n, _)) if n.len() >= 4 => Affine::rotation([n[0], n[1], n[2]], n[3]),
-                    _ => Affine::IDENTITY,
+                    Some((n, _)) if n.len() >= 4 => rotation([n[0], n[1], n[2]], n[3]),
+                    _ => DAffine3::IDENTITY,
                 };
                 if let Some((n, o)) = numbers(node.field("scaleOrientation"))
                     && n.len() >= 4
@@ -175,11 +117,13 @@ impl Builder<'_> {
                         "scaleOrientation is ignored".to_owned(),
                     );
                 }
-                let local = Affine::translation([t[0] + c[0], t[1] + c[1], t[2] + c[2]])
-                    .then(&r)
-                    .then(&Affine::scale(s))
-                    .then(&Affine::translation([-c[0], -c[1], -c[2]]));
-                self.children(node, "children", &xf.then(&local))
+                let (t, c) = (DVec3::from(t), DVec3::from(c));
+                // VRML97: T × C × R × S × −C (scaleOrientation aside).
+                let local = DAffine3::from_translation(t + c)
+                    * r
+                    * DAffine3::from_scale(DVec3::from(s))
+                    * DAffine3::from_translation(-c);
+                self.children(node, "children", &(*xf * local))
             }
             "Group" | "Anchor" | "Billboard" | "Collision" => self.children(node, "children", xf),
             "Switch" => {
@@ -202,7 +146,7 @@ impl Builder<'_> {
         }
     }
 
-    fn shape(&mut self, shape: &Node, xf: &Affine) -> Result<(), Error> {
+    fn shape(&mut self, shape: &Node, xf: &DAffine3) -> Result<(), Error> {
         let Some(geometry) = child(shape, "geometry") else {
             return Ok(());
         };
@@ -316,7 +260,7 @@ impl Builder<'_> {
         Ok(out)
     }
 
-    fn face_set(&mut self, ifs: &Node, name: &str, xf: &Affine) -> Result<Mesh, Error> {
+    fn face_set(&mut self, ifs: &Node, name: &str, xf: &DAffine3) -> Result<Mesh, Error> {
         let coord = child(ifs, "coord");
         let tex = child(ifs, "texCoord");
         let points: Vec<[f64; 3]> = self.points(coord, ifs, "Coordinate")?;
@@ -382,7 +326,7 @@ impl Builder<'_> {
         }
         let positions = points
             .iter()
-            .map(|p| xf.apply(*p).map(|v| v as f32))
+            .map(|p| xf.transform_point3(DVec3::from(*p)).as_vec3().to_array())
             .collect();
         let texcoords = uvs.iter().map(|t| [t[0] as f32, t[1] as f32]).collect();
         Mesh::new(name, positions, tris, texcoords, tex_tris).map_err(|e| Error::Invalid {
@@ -445,7 +389,7 @@ pub fn parse(text: &str, file_name: &str, limits: MeshLimits) -> Result<VrmlScen
         warnings: Vec::new(),
         unnamed: 0,
     };
-    b.walk(&nodes, &Affine::IDENTITY)?;
+    b.walk(&nodes, &DAffine3::IDENTITY)?;
     Ok(VrmlScene {
         meshes: b.meshes,
         warnings: b.warnings,
@@ -506,8 +450,10 @@ mod tests {
 
     #[test]
     fn rotation_about_y() {
-        let r = Affine::rotation([0.0, 1.0, 0.0], std::f64::consts::FRAC_PI_2);
-        let p = r.apply([1.0, 0.0, 0.0]);
-        assert!((p[0]).abs() < 1e-12 && (p[2] + 1.0).abs() < 1e-12, "{p:?}");
+        let r = rotation([0.0, 1.0, 0.0], std::f64::consts::FRAC_PI_2);
+        let p = r.transform_point3(DVec3::X);
+        assert!((p.x).abs() < 1e-12 && (p.z + 1.0).abs() < 1e-12, "{p:?}");
+        assert_eq!(rotation([0.0; 3], 1.0), DAffine3::IDENTITY);
+        assert_eq!(rotation([f64::NAN, 0.0, 0.0], 1.0), DAffine3::IDENTITY);
     }
 }

@@ -5,6 +5,7 @@
 //! and cover no pixel twice. Anti-aliasing is not used (tiny-skia's would leave seams
 //! between mesh triangles); render larger and scale down to smooth edges.
 
+use glam::{Mat3, Vec3};
 use tiny_skia::Pixmap;
 
 use crate::mesh::Mesh;
@@ -52,9 +53,9 @@ impl View {
 /// bounds into the image.
 #[derive(Clone, Copy, Debug)]
 pub struct Projection {
-    rot: [[f32; 3]; 3],
+    rot: Mat3,
     scale: f32,
-    center: [f32; 3],
+    center: Vec3,
     half: [f32; 2],
 }
 
@@ -68,31 +69,16 @@ impl Projection {
         height: u32,
         margin: f32,
     ) -> Projection {
-        let (y, p) = (view.yaw_deg.to_radians(), view.pitch_deg.to_radians());
-        let (sy, cy) = y.sin_cos();
-        let (sp, cp) = p.sin_cos();
-        // Yaw about +y, then pitch about +x. Viewing along −z after the rotation.
-        let rot = [
-            [cy, 0.0, -sy],
-            [sp * sy, cp, sp * cy],
-            [cp * sy, -sp, cp * cy],
-        ];
-        let (lo, hi) = bounds;
-        let center = [
-            (lo[0] + hi[0]) / 2.0,
-            (lo[1] + hi[1]) / 2.0,
-            (lo[2] + hi[2]) / 2.0,
-        ];
-        // The rotated box's extent: the radius of the box bounds it in every view.
-        let size = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
-        let rx = (0..3)
-            .map(|k| rot[0][k].abs() * size[k])
-            .sum::<f32>()
-            .max(1e-6);
-        let ry = (0..3)
-            .map(|k| rot[1][k].abs() * size[k])
-            .sum::<f32>()
-            .max(1e-6);
+        // The camera turns by the view's yaw about +y, then its pitch about +x; so the
+        // model turns the other way. Viewing along −z after the rotation.
+        let rot = Mat3::from_rotation_x(-view.pitch_deg.to_radians())
+            * Mat3::from_rotation_y(-view.yaw_deg.to_radians());
+        let (lo, hi) = (Vec3::from(bounds.0), Vec3::from(bounds.1));
+        let center = (lo + hi) / 2.0;
+        // The rotated box's extent along the image's x and y.
+        let size = hi - lo;
+        let rx = rot.row(0).abs().dot(size).max(1e-6);
+        let ry = rot.row(1).abs().dot(size).max(1e-6);
         let (w, h) = (width as f32, height as f32);
         let usable = 1.0 - 2.0 * margin.clamp(0.0, 0.45);
         let scale = (w * usable / rx).min(h * usable / ry);
@@ -104,48 +90,30 @@ impl Projection {
         }
     }
 
-    fn rotate(&self, v: [f32; 3]) -> [f32; 3] {
-        let r = &self.rot;
-        [
-            r[0][0] * v[0] + r[0][1] * v[1] + r[0][2] * v[2],
-            r[1][0] * v[0] + r[1][1] * v[1] + r[1][2] * v[2],
-            r[2][0] * v[0] + r[2][1] * v[1] + r[2][2] * v[2],
-        ]
+    fn rotate(&self, v: [f32; 3]) -> Vec3 {
+        self.rot * Vec3::from(v)
     }
 
     /// Pixel x, pixel y (down), and depth (larger is nearer the viewer).
     pub fn project(&self, p: [f32; 3]) -> [f32; 3] {
-        let q = self.rotate([
-            p[0] - self.center[0],
-            p[1] - self.center[1],
-            p[2] - self.center[2],
-        ]);
+        let q = self.rot * (Vec3::from(p) - self.center);
         [
-            self.half[0] + q[0] * self.scale,
-            self.half[1] - q[1] * self.scale,
-            q[2],
+            self.half[0] + q.x * self.scale,
+            self.half[1] - q.y * self.scale,
+            q.z,
         ]
     }
 }
 
 /// The lights: a key from the upper left front and a dimmer fill from the right.
-const KEY: [f32; 3] = [-0.45, 0.55, 0.70];
-const FILL: [f32; 3] = [0.60, 0.10, 0.80];
+const KEY: Vec3 = Vec3::new(-0.45, 0.55, 0.70);
+const FILL: Vec3 = Vec3::new(0.60, 0.10, 0.80);
 const AMBIENT: f32 = 0.25;
 
-fn normalized(v: [f32; 3]) -> [f32; 3] {
-    let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    if l > 0.0 {
-        [v[0] / l, v[1] / l, v[2] / l]
-    } else {
-        [0.0, 0.0, 1.0]
-    }
-}
-
-fn shade(n: [f32; 3]) -> f32 {
-    let (k, f) = (normalized(KEY), normalized(FILL));
-    let d = |l: [f32; 3]| (n[0] * l[0] + n[1] * l[1] + n[2] * l[2]).max(0.0);
-    (AMBIENT + 0.65 * d(k) + 0.3 * d(f)).min(1.2)
+/// The light on a surface with normal `n` (camera space, unit length).
+fn shade(n: Vec3) -> f32 {
+    let d = |l: Vec3| n.dot(l.normalize()).max(0.0);
+    (AMBIENT + 0.65 * d(KEY) + 0.3 * d(FILL)).min(1.2)
 }
 
 /// Counters of what the last frame skipped.
@@ -229,8 +197,11 @@ impl Renderer {
         self.fixed.clear();
         self.fixed.extend(self.screen.iter().map(|p| fixed(*p)));
         self.light.clear();
-        self.light
-            .extend(normals.iter().map(|n| shade(normalized(proj.rotate(*n)))));
+        self.light.extend(
+            normals
+                .iter()
+                .map(|n| shade(proj.rotate(*n).try_normalize().unwrap_or(Vec3::Z))),
+        );
         let tex = texture.filter(|_| {
             mesh.tex_triangles().len() == mesh.triangles().len() && !mesh.texcoords().is_empty()
         });

@@ -3,6 +3,7 @@
 
 use fap_format::fap::Frame;
 use fap_format::fap::fill::{self, FillRules};
+use glam::Vec3;
 use tiny_skia::Pixmap;
 
 use super::raster::{Projection, Renderer, SizeError, Stats, View};
@@ -102,14 +103,15 @@ impl Scene {
     /// The face has no vertices.
     pub fn new(face: Face, opts: DeformOptions) -> Result<Scene, EmptyFace> {
         let (lo, hi) = face.bounds().ok_or(EmptyFace)?;
-        let c = [0, 1, 2].map(|i| (lo[i] + hi[i]) / 2.0);
-        let r = (0..3).map(|i| (hi[i] - lo[i]) / 2.0).fold(0.0f32, f32::max);
+        let (lo, hi) = (Vec3::from(lo), Vec3::from(hi));
+        let c = lo.midpoint(hi);
+        let r = Vec3::splat((hi - lo).max_element() / 2.0);
         let deformer = Deformer::new(&face, opts);
         let posed = vec![Vec::new(); face.meshes.len()];
         Ok(Scene {
             face,
             deformer,
-            cube: (c.map(|v| v - r), c.map(|v| v + r)),
+            cube: ((c - r).to_array(), (c + r).to_array()),
             fill: true,
             filled: Frame::new(0),
             posed,
