@@ -91,10 +91,10 @@ pub fn yuv444(p: &Pixmap) -> Vec<u8> {
             .collect::<Vec<u8>>();
         &demultiplied
     };
-    // One plane at a time: each loop is a plain multiply-add over the pixels, which the
-    // compiler vectorises. Each sum is within 0..=255 for any 8-bit r, g, b.
+    // One plane at a time: a plain multiply-add over the pixels. Each sum is within
+    // 0..=255 for any 8-bit r, g, b.
+    let (pixels, _) = rgba.as_chunks::<4>();
     let plane = |out: &mut [u8], k: [i32; 3], offset: i32| {
-        let (pixels, _) = rgba.as_chunks::<4>();
         for (o, c) in out.iter_mut().zip(pixels) {
             let (r, g, b) = (i32::from(c[0]), i32::from(c[1]), i32::from(c[2]));
             *o = (((k[0] * r + k[1] * g + k[2] * b + 128) >> 8) + offset) as u8;

@@ -235,10 +235,14 @@ impl Renderer {
                 }
                 continue;
             }
-            let x0 = (a[0].min(b[0]).min(c[0]).floor().max(0.0) as i64).min(w);
-            let x1 = (a[0].max(b[0]).max(c[0]).ceil() as i64).min(w - 1);
-            let y0 = (a[1].min(b[1]).min(c[1]).floor().max(0.0) as i64).min(h);
-            let y1 = (a[1].max(b[1]).max(c[1]).ceil() as i64).min(h - 1);
+            // The pixels whose centres (x + ½, in fixed point 256·x + 128) can be inside
+            // the snapped triangle: ⌈(min − 128) / 256⌉ to ⌊(max − 128) / 256⌋.
+            let (lo_x, hi_x) = (fa[0].min(fb[0]).min(fc[0]), fa[0].max(fb[0]).max(fc[0]));
+            let (lo_y, hi_y) = (fa[1].min(fb[1]).min(fc[1]), fa[1].max(fb[1]).max(fc[1]));
+            let x0 = first_centre(lo_x);
+            let x1 = last_centre(hi_x).min(w - 1);
+            let y0 = first_centre(lo_y);
+            let y1 = last_centre(hi_y).min(h - 1);
             if x0 > x1 || y0 > y1 {
                 self.stats.skipped += 1;
                 continue;
@@ -248,6 +252,7 @@ impl Renderer {
             // positive inside, and the three sum to −area everywhere.
             let edges = [Edge::new(fb, fc), Edge::new(fc, fa), Edge::new(fa, fb)];
             let sum = -area as f64;
+            let inv_sum = 1.0 / sum;
             let li = idx.map(|i| self.light.get(i).copied().unwrap_or(1.0));
             let uv = tex.map(|_| mesh.tex_triangles()[t].map(|k| mesh.texcoords()[k as usize]));
             // Each attribute is Σ F_i · a_i / sum; its step along x.
@@ -280,7 +285,7 @@ impl Renderer {
                 let at = |k: usize| (f[k] + lo * edges[k].step_x) as f64;
                 let fs = [at(0), at(1), at(2)];
                 let start = |p: &Plane| {
-                    ((fs[0] * p.vals[0] + fs[1] * p.vals[1] + fs[2] * p.vals[2]) / sum) as f32
+                    ((fs[0] * p.vals[0] + fs[1] * p.vals[1] + fs[2] * p.vals[2]) * inv_sum) as f32
                 };
                 let (mut z, mut lum) = (start(&z_plane), start(&l_plane));
                 let mut st = uv_planes.as_ref().map(|(s, t)| (start(s), start(t)));
@@ -311,6 +316,21 @@ impl Renderer {
         }
     }
 }
+
+/// The first pixel (at least 0) whose centre is at or right of fixed-point `v`.
+fn first_centre(v: i64) -> i64 {
+    ((v - HALF + UNIT - 1) >> SHIFT).max(0)
+}
+
+/// The last pixel whose centre is at or left of fixed-point `v` (negative when none is).
+fn last_centre(v: i64) -> i64 {
+    (v - HALF) >> SHIFT
+}
+
+/// log2 of [`SUBPIXEL`], one pixel in fixed point, and half a pixel.
+const SHIFT: u32 = 8;
+const UNIT: i64 = 1 << SHIFT;
+const HALF: i64 = UNIT / 2;
 
 /// Fixed-point sub-pixel steps per pixel (8 bits).
 const SUBPIXEL: f32 = 256.0;
@@ -367,19 +387,33 @@ impl Edge {
 
 /// The pixels `x0 + k`, `k` in `0..=last`, of a row inside all three edges, whose values
 /// at `x0` are `f`: the `k` with `f[i] + k·step_x ≥ bias` for every edge, as `(lo, hi)`,
-/// or `None` when there is none.
+/// or `None` when there is none. A triangle is convex, so they are one run: it is found by
+/// stepping in from both ends with integer additions (no division; faces are made of
+/// small triangles, whose rows are short).
 fn row_span(f: &[i64; 3], edges: &[Edge; 3], last: i64) -> Option<(i64, i64)> {
-    let (mut lo, mut hi) = (0i64, last);
-    for (fk, e) in f.iter().zip(edges) {
-        let need = e.bias - fk;
-        match e.step_x.cmp(&0) {
-            std::cmp::Ordering::Greater => lo = lo.max(ceil_div(need, e.step_x)),
-            std::cmp::Ordering::Less => hi = hi.min(floor_div(-need, -e.step_x)),
-            std::cmp::Ordering::Equal if need > 0 => return None,
-            std::cmp::Ordering::Equal => {}
+    let step = [edges[0].step_x, edges[1].step_x, edges[2].step_x];
+    // Biased so that inside is "all three ≥ 0", i.e. the sign bit of their OR is clear.
+    let mut w = [0, 1, 2].map(|i| f[i] - edges[i].bias);
+    let mut lo = 0;
+    while (w[0] | w[1] | w[2]) < 0 {
+        if lo == last {
+            return None;
+        }
+        lo += 1;
+        for i in 0..3 {
+            w[i] += step[i];
         }
     }
-    (lo <= hi).then_some((lo, hi))
+    let mut v = [0, 1, 2].map(|i| f[i] - edges[i].bias + last * step[i]);
+    let mut hi = last;
+    // Stops at `lo` at the latest, which is inside.
+    while (v[0] | v[1] | v[2]) < 0 && hi > lo {
+        hi -= 1;
+        for i in 0..3 {
+            v[i] -= step[i];
+        }
+    }
+    Some((lo, hi))
 }
 
 /// A linearly interpolated attribute: its values at the three vertices, and its change
@@ -387,16 +421,6 @@ fn row_span(f: &[i64; 3], edges: &[Edge; 3], last: i64) -> Option<(i64, i64)> {
 struct Plane {
     vals: [f64; 3],
     dx: f32,
-}
-
-/// ⌈a / b⌉ for b > 0.
-fn ceil_div(a: i64, b: i64) -> i64 {
-    -((-a).div_euclid(b))
-}
-
-/// ⌊a / b⌋ for b > 0.
-fn floor_div(a: i64, b: i64) -> i64 {
-    a.div_euclid(b)
 }
 
 #[cfg(test)]
