@@ -170,14 +170,31 @@ fn skin_colour(u: f32, y: f32) -> [u8; 4] {
     rgb(c(0, 225.0), c(1, 120.0), c(2, 120.0))
 }
 
-fn paint(width: u32, height: u32, f: impl Fn(f32, f32) -> [u8; 4]) -> Texture {
-    let mut rgba = Vec::with_capacity((width * height * 4) as usize);
-    for py in 0..height {
-        for px in 0..width {
+fn paint(width: u32, height: u32, f: impl Fn(f32, f32) -> [u8; 4] + Sync) -> Texture {
+    let (w, h) = (width as usize, height as usize);
+    let mut rgba = vec![0u8; w * h * 4];
+    let fill = |first_row: usize, band: &mut [u8]| {
+        for (k, out) in band.chunks_exact_mut(4).enumerate() {
+            let (px, py) = (k % w, first_row + k / w);
             let s = (px as f32 + 0.5) / width as f32;
             let t = (py as f32 + 0.5) / height as f32;
-            rgba.extend_from_slice(&f(s, t));
+            out.copy_from_slice(&f(s, t));
         }
+    };
+    // The skin (512×256, a few exponentials a texel) is painted in bands on every core:
+    // it is the largest serial step of starting on the built-in face. Each texel is a
+    // pure function of its position, so the picture does not depend on the split.
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if w * h < 16_384 || threads < 2 || h < 2 {
+        fill(0, &mut rgba);
+    } else {
+        let rows = h.div_ceil(threads.min(h));
+        std::thread::scope(|scope| {
+            for (b, band) in rgba.chunks_mut(rows * w * 4).enumerate() {
+                let fill = &fill;
+                scope.spawn(move || fill(b * rows, band));
+            }
+        });
     }
     Texture {
         width,
