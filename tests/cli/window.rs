@@ -222,12 +222,19 @@ fn a_stream_plays_in_a_window_and_q_quits() {
     );
     assert!(changed > 200, "the picture moves: {changed} pixels changed");
 
-    // Keys: space pauses, → steps, Home restarts, l loops.
-    let key = |k: &str| {
+    // Keys: space pauses, → steps, Home restarts, l loops. Each key's effect is waited
+    // for (up to 5 s: the machine may be busy), then checked.
+    let key = |k: &str, done: &dyn Fn(&str) -> bool| {
         xdotool(&x.display, &["windowfocus", &id]);
         xdotool(&x.display, &["key", k]);
-        std::thread::sleep(Duration::from_millis(300));
-        xdotool(&x.display, &["getwindowname", &id])
+        let start = std::time::Instant::now();
+        loop {
+            std::thread::sleep(Duration::from_millis(100));
+            let title = xdotool(&x.display, &["getwindowname", &id]);
+            if done(&title) || start.elapsed() > Duration::from_secs(5) {
+                break title;
+            }
+        }
     };
     let frame_of = |title: &str| -> u32 {
         let after = title
@@ -242,17 +249,19 @@ fn a_stream_plays_in_a_window_and_q_quits() {
             .parse()
             .expect("a frame number")
     };
-    let paused = key("space");
+    let paused = key("space", &|t| t.contains("paused"));
     assert!(paused.contains("paused"), "{paused:?}");
+    std::thread::sleep(Duration::from_millis(300));
     let still = xdotool(&x.display, &["getwindowname", &id]);
     assert_eq!(frame_of(&still), frame_of(&paused), "paused means still");
-    let stepped = key("Right");
-    assert_eq!(frame_of(&stepped), frame_of(&paused) + 1, "{stepped:?}");
-    let back = key("Left");
-    assert_eq!(frame_of(&back), frame_of(&paused), "{back:?}");
-    let home = key("Home");
+    let at = frame_of(&paused);
+    let stepped = key("Right", &|t| frame_of(t) == at + 1);
+    assert_eq!(frame_of(&stepped), at + 1, "{stepped:?}");
+    let back = key("Left", &|t| frame_of(t) == at);
+    assert_eq!(frame_of(&back), at, "{back:?}");
+    let home = key("Home", &|t| frame_of(t) == 0);
     assert_eq!(frame_of(&home), 0, "{home:?}");
-    assert!(key("l").contains("loop"));
+    assert!(key("l", &|t| t.contains("loop")).contains("loop"));
     // A smaller window is drawn at its new size.
     xdotool(&x.display, &["windowsize", &id, "200", "200"]);
     std::thread::sleep(Duration::from_millis(500));

@@ -226,7 +226,7 @@ impl<W: Write> Writer<W> {
 
     fn push_value(&mut self, v: f32) {
         const EXACT_INT: f32 = 16_777_216.0; // 2^24: every integer below is an f32
-        let r = v.round();
+        let r = round_half_away(v);
         let whole = match self.opts.values {
             ValueFormat::Integer => Some(r),
             ValueFormat::Shortest => (v == r).then_some(v),
@@ -401,4 +401,56 @@ pub fn write<W: Write>(out: W, stream: &Stream, opts: &WriteOptions) -> Result<W
         }
     }
     w.finish()
+}
+
+/// `v.round()` (half away from zero) without the library call that `round` is on the
+/// x86-64 baseline: from 2^23 on every `f32` is whole.
+#[inline]
+fn round_half_away(v: f32) -> f32 {
+    if v.is_nan() || v.abs() >= 8_388_608.0 {
+        return v;
+    }
+    let t = v as i32;
+    let frac = v - t as f32;
+    let r = if frac >= 0.5 {
+        t + 1
+    } else if frac <= -0.5 {
+        t - 1
+    } else {
+        t
+    };
+    // `as f32` of 0 is +0.0; `round` keeps the sign of a negative zero result.
+    if r == 0 { 0.0f32.copysign(v) } else { r as f32 }
+}
+
+#[cfg(test)]
+mod round_tests {
+    use super::round_half_away;
+
+    #[test]
+    fn rounds_as_the_library_does() {
+        let mut v = -70_000.0f32;
+        while v < 70_000.0 {
+            for x in [v, v + 0.5, v + 0.499_999_97, v + 0.25, -v - 0.5] {
+                assert_eq!(round_half_away(x).to_bits(), x.round().to_bits(), "{x}");
+            }
+            v += 0.75;
+        }
+        for x in [
+            0.0,
+            -0.0,
+            -0.4,
+            0.49999997,
+            8_388_607.5,
+            -8_388_607.5,
+            8_388_608.0,
+            1e30,
+            -1e30,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+        ] {
+            assert_eq!(round_half_away(x).to_bits(), x.round().to_bits(), "{x}");
+        }
+        assert!(round_half_away(f32::NAN).is_nan());
+    }
 }

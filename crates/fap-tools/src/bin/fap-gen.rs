@@ -197,6 +197,9 @@ const MAX_INPUT_BYTES: u64 = 16 << 20;
 /// Frames computed and written at a time: the stream is never held whole in memory.
 const CHUNK_FRAMES: usize = 256;
 
+/// Chunks of frames waiting for the writer at most.
+const QUEUED_CHUNKS: usize = 4;
+
 fn read_utf8(path: &Path, what: &str) -> Result<(String, String), Failure> {
     let (name, bytes) = input::read_all(path, MAX_INPUT_BYTES).map_err(Failure::Io)?;
     let text = String::from_utf8(bytes).map_err(|e| {
@@ -542,21 +545,48 @@ fn generate_one(
     let mut out = OutputSink::create(output).map_err(Failure::Io)?;
     let mut sink = FrameSink::new(target, &mut out, &header, fap_write_options(target))
         .map_err(write_error)?;
-    let mut chunk = Vec::with_capacity(CHUNK_FRAMES);
-    let mut write_final = |g: &mut Generator<'_>| -> Result<(), Failure> {
-        while g.poll_max(&mut chunk, CHUNK_FRAMES) > 0 {
-            for f in chunk.drain(..) {
-                sink.write_frame(&f).map_err(write_error)?;
+    // Generation and writing run on two threads: the generator hands chunks of final
+    // frames to the writer through a short queue (memory stays bounded), so on two cores
+    // the text takes as long as the slower of the two.
+    let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<fap_format::fap::Frame>>(QUEUED_CHUNKS);
+    let (generated, written) = std::thread::scope(|scope| {
+        let writer = scope.spawn(move || -> Result<(), Failure> {
+            for chunk in rx {
+                for f in &chunk {
+                    sink.write_frame(f).map_err(write_error)?;
+                }
             }
-        }
-        Ok(())
-    };
-    let mut g = Generator::new(model, opts).map_err(Failure::io)?;
-    push_all(&mut g, &feed, &mut write_final)?;
-    g.end_input();
-    write_final(&mut g)?;
+            sink.finish(&[]).map_err(write_error)?;
+            Ok(())
+        });
+        let generated = (|| -> Result<Generator<'_>, Failure> {
+            let mut send_final = |g: &mut Generator<'_>| -> Result<(), Failure> {
+                loop {
+                    let mut chunk = Vec::with_capacity(CHUNK_FRAMES);
+                    if g.poll_max(&mut chunk, CHUNK_FRAMES) == 0 {
+                        return Ok(());
+                    }
+                    if tx.send(chunk).is_err() {
+                        return Err(Failure::io("the writer stopped"));
+                    }
+                }
+            };
+            let mut g = Generator::new(model, opts).map_err(Failure::io)?;
+            push_all(&mut g, &feed, &mut send_final)?;
+            g.end_input();
+            send_final(&mut g)?;
+            Ok(g)
+        })();
+        drop(tx);
+        let written = writer
+            .join()
+            .unwrap_or_else(|_| Err(Failure::io("the writer thread failed")));
+        (generated, written)
+    });
+    // A write error explains a generator stopped by it.
+    written?;
+    let g = generated?;
     debug_assert_eq!(g.frame_count(), Some(frames), "both passes time alike");
-    sink.finish(&[]).map_err(write_error)?;
     let duration_s = g.duration_s().unwrap_or(0.0);
     let trace = g.into_trace();
     if let Some(p) = &cli.trace {
