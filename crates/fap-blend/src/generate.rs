@@ -1256,7 +1256,7 @@ impl<'m> Generator<'m> {
         }
         let mut frame = Frame::new(n);
         for f in &self.defined {
-            let v = round_half_away(values[f.index()]).clamp(-1e6, 1e6);
+            let v = fap_format::fap::round_half_away(values[f.index()]).clamp(-1e6, 1e6);
             frame.set(*f, v as f32).expect("a low-level FAP");
         }
         frame
@@ -1443,54 +1443,4 @@ pub fn generate_timed(
         g.push_timed(&s.syllable, s.start_s, s.end_s, styles(k))?;
     }
     Ok(g.finish_output(STREAM_NAME))
-}
-
-/// `v.round()` (half away from zero) without the library call that `round` is on the
-/// x86-64 baseline: from 2^52 on every `f64` is whole.
-#[inline]
-fn round_half_away(v: f64) -> f64 {
-    if v.is_nan() || v.abs() >= 4_503_599_627_370_496.0 {
-        return v;
-    }
-    let t = v as i64;
-    let frac = v - t as f64;
-    let r = if frac >= 0.5 {
-        t + 1
-    } else if frac <= -0.5 {
-        t - 1
-    } else {
-        t
-    };
-    // `as f64` of 0 is +0.0; `round` keeps the sign of a negative zero result.
-    if r == 0 { 0.0f64.copysign(v) } else { r as f64 }
-}
-
-#[cfg(test)]
-mod round_tests {
-    use super::round_half_away;
-
-    #[test]
-    fn rounding_is_the_library_s() {
-        let mut v = -3000.0f64;
-        while v < 3000.0 {
-            for x in [v, v + 0.5, v + 0.499_999_999_999_999_94, v + 0.3, -v - 0.5] {
-                assert_eq!(round_half_away(x).to_bits(), x.round().to_bits(), "{x}");
-            }
-            v += 0.37;
-        }
-        for x in [
-            0.0,
-            -0.0,
-            -0.4,
-            0.5,
-            -0.5,
-            4.5e15,
-            -4.5e15,
-            1e300,
-            f64::INFINITY,
-        ] {
-            assert_eq!(round_half_away(x).to_bits(), x.round().to_bits(), "{x}");
-        }
-        assert!(round_half_away(f64::NAN).is_nan());
-    }
 }

@@ -476,6 +476,14 @@ mod tests {
             .collect()
     }
 
+    fn at_25_fps<'a>(frames: &'a [Frame], faps: &'a [FapId]) -> Curves<'a> {
+        Curves {
+            frames,
+            fps: 25.0,
+            faps,
+        }
+    }
+
     /// Pixels of roughly `rgb` (each channel within 40).
     fn count(pm: &Pixmap, rgb: RGBColor) -> usize {
         pm.data()
@@ -492,11 +500,7 @@ mod tests {
     fn curves_have_their_colours_and_text() {
         let frames = ramp(50);
         let faps = [fap(3), fap(5)];
-        let c = Curves {
-            frames: &frames,
-            fps: 25.0,
-            faps: &faps,
-        };
+        let c = at_25_fps(&frames, &faps);
         let pm = fap_curves(&c, 600, 300).expect("drawn");
         assert!(count(&pm, COLOURS[0]) > 300, "FAP 3's curve");
         assert!(count(&pm, COLOURS[1]) > 200, "FAP 5's curve");
@@ -512,11 +516,8 @@ mod tests {
     #[test]
     fn a_missing_value_breaks_the_curve() {
         let frames = ramp(50);
-        let c = Curves {
-            frames: &frames,
-            fps: 25.0,
-            faps: &[fap(5)],
-        };
+        let faps = [fap(5)];
+        let c = at_25_fps(&frames, &faps);
         let runs = c.runs(fap(5), 1000);
         assert_eq!(runs.len(), 6);
         assert!(runs.iter().all(|r| r.iter().all(|p| p.1 <= 0.0)));
@@ -525,11 +526,8 @@ mod tests {
     #[test]
     fn long_streams_are_reduced_to_columns() {
         let frames = ramp(100_000);
-        let c = Curves {
-            frames: &frames,
-            fps: 25.0,
-            faps: &[fap(3)],
-        };
+        let faps = [fap(3)];
+        let c = at_25_fps(&frames, &faps);
         let runs = c.runs(fap(3), 500);
         let points: usize = runs.iter().map(Vec::len).sum();
         assert!(points <= 4 * 501, "{points}");

@@ -31,5 +31,6 @@ pub use error::{
 pub use frame::{ExpressionFields, Fap1, Fap2, FapMask, Frame, HighLevelFap, VisemeFields};
 pub use header::Header;
 pub use limits::Limits;
+pub use number::round_half_away;
 pub use reader::{Loaded, ReadMode, ReadOptions, Reader, Stream, read, read_with};
 pub use writer::{LineEnding, ValueFormat, WriteOptions, Writer, write};

@@ -336,6 +336,57 @@ pub(crate) fn push_int(out: &mut Vec<u8>, v: i64) {
     out.extend_from_slice(&buf[i..]);
 }
 
+/// `v.round()` (half away from zero, the sign of zero kept) without the library call that
+/// `round` is on the x86-64 baseline, for the writers and the generator that round every
+/// value they print: from 2^52 on every `f64` is whole.
+#[inline]
+pub fn round_half_away(v: f64) -> f64 {
+    if v.is_nan() || v.abs() >= 4_503_599_627_370_496.0 {
+        return v;
+    }
+    let t = v as i64;
+    let frac = v - t as f64;
+    let r = if frac >= 0.5 {
+        t + 1
+    } else if frac <= -0.5 {
+        t - 1
+    } else {
+        t
+    };
+    // `as f64` of 0 is +0.0; `round` keeps the sign of a negative zero result.
+    if r == 0 { 0.0f64.copysign(v) } else { r as f64 }
+}
+
+#[cfg(test)]
+mod round_tests {
+    use super::round_half_away;
+
+    #[test]
+    fn rounding_is_the_library_s() {
+        let mut v = -3000.0f64;
+        while v < 3000.0 {
+            for x in [v, v + 0.5, v + 0.499_999_999_999_999_94, v + 0.3, -v - 0.5] {
+                assert_eq!(round_half_away(x).to_bits(), x.round().to_bits(), "{x}");
+            }
+            v += 0.37;
+        }
+        for x in [
+            0.0,
+            -0.0,
+            -0.4,
+            0.5,
+            -0.5,
+            4.5e15,
+            -4.5e15,
+            1e300,
+            f64::INFINITY,
+        ] {
+            assert_eq!(round_half_away(x).to_bits(), x.round().to_bits(), "{x}");
+        }
+        assert!(round_half_away(f64::NAN).is_nan());
+    }
+}
+
 #[cfg(test)]
 mod fast_path_tests {
     use super::*;

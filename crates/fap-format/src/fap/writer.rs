@@ -403,24 +403,11 @@ pub fn write<W: Write>(out: W, stream: &Stream, opts: &WriteOptions) -> Result<W
     w.finish()
 }
 
-/// `v.round()` (half away from zero) without the library call that `round` is on the
-/// x86-64 baseline: from 2^23 on every `f32` is whole.
+/// `v.round()` for an `f32`, through [`super::number::round_half_away`]: exact, since every
+/// `f32` is an `f64` and every whole result below 2^24 is an `f32`.
 #[inline]
 fn round_half_away(v: f32) -> f32 {
-    if v.is_nan() || v.abs() >= 8_388_608.0 {
-        return v;
-    }
-    let t = v as i32;
-    let frac = v - t as f32;
-    let r = if frac >= 0.5 {
-        t + 1
-    } else if frac <= -0.5 {
-        t - 1
-    } else {
-        t
-    };
-    // `as f32` of 0 is +0.0; `round` keeps the sign of a negative zero result.
-    if r == 0 { 0.0f32.copysign(v) } else { r as f32 }
+    super::number::round_half_away(f64::from(v)) as f32
 }
 
 #[cfg(test)]
