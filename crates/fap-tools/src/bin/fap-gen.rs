@@ -560,16 +560,15 @@ fn generate_one(
             Ok(())
         });
         let generated = (|| -> Result<Generator<'_>, Failure> {
+            let mut chunk = Vec::with_capacity(CHUNK_FRAMES);
             let mut send_final = |g: &mut Generator<'_>| -> Result<(), Failure> {
-                loop {
-                    let mut chunk = Vec::with_capacity(CHUNK_FRAMES);
-                    if g.poll_max(&mut chunk, CHUNK_FRAMES) == 0 {
-                        return Ok(());
-                    }
-                    if tx.send(chunk).is_err() {
+                while g.poll_max(&mut chunk, CHUNK_FRAMES) > 0 {
+                    let full = std::mem::replace(&mut chunk, Vec::with_capacity(CHUNK_FRAMES));
+                    if tx.send(full).is_err() {
                         return Err(Failure::io("the writer stopped"));
                     }
                 }
+                Ok(())
             };
             let mut g = Generator::new(model, opts).map_err(Failure::io)?;
             push_all(&mut g, &feed, &mut send_final)?;
