@@ -1,6 +1,6 @@
 //! What `fap-view` adds to [`fap_face::render::Scene`]: the camera and overlay arguments,
 //! overlays (feature points with labels, influence zones, frame counter and time code),
-//! sheets, and FAP-curve plots.
+//! and sheets. Plots are in [`crate::plot`].
 
 use fap_face::render::{Camera, Projection, Scene, View};
 use fap_format::fap::Frame;
