@@ -1,5 +1,5 @@
 //! Interrupts: on SIGINT (Ctrl-C), SIGTERM or SIGHUP every program removes the temporary
-//! files it was writing (registered by [`crate::output::Output`]) and exits with status
+//! files it was writing (registered by [`crate::output::OutputSink`]) and exits with status
 //! 128 + the signal's number (130, 143, 129), so an interrupted run never leaves a partial
 //! output behind. A closed standard output (EPIPE) is handled where output is written
 //! (exit 0, see [`crate::exit::is_broken_pipe`]).
