@@ -7,7 +7,7 @@
 //! that, written to standard output.
 //!
 //! Without real time, frames come out as soon as no later text can change them, and the
-//! frames of the whole input are those of [`crate::generate`] on the fragments
+//! frames of the whole input are those of [`crate::generate()`] on the fragments
 //! concatenated. In real time ([`LiveOptions::realtime`]), frame n comes out at t0 + n/fps
 //! (t0 when the worker starts). When text has not come by the time the face must move on,
 //! the input rests ([`Generator::commit_frames`]): rest frames — the mouth at rest, blinks
