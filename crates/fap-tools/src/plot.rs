@@ -20,6 +20,7 @@ use fap_blend::generate::{SegmentKind, TraceSegment};
 use fap_format::FapId;
 use fap_format::fap::Frame;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
 use tiny_skia::Pixmap;
@@ -256,15 +257,23 @@ fn draw_values(
             }
         }
     }
+    draw_legend(&mut chart, sizes.1)
+}
+
+/// A chart with time and a value on its axes.
+type Chart<'a, 'b> =
+    ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The legend of `chart`'s labelled series, in its upper right corner.
+fn draw_legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, font_size: u32) -> anyhow::Result<()> {
     chart
         .configure_series_labels()
-        .label_font((FONT, sizes.1))
+        .label_font((FONT, font_size))
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(160, 160, 160))
         .position(SeriesLabelPosition::UpperRight)
         .draw()
-        .map_err(failed)?;
-    Ok(())
+        .map_err(failed)
 }
 
 /// The FAP curves of `curves` as a `width × height` picture.
@@ -442,14 +451,7 @@ pub fn dominance_figure(
             }
         }
         if !segments.is_empty() {
-            chart
-                .configure_series_labels()
-                .label_font((FONT, sizes.1))
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(160, 160, 160))
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()
-                .map_err(failed)?;
+            draw_legend(&mut chart, sizes.1)?;
         }
         draw_values(&lower, curves, "Blended FAP values", sizes)
     })
