@@ -64,7 +64,8 @@ fn rows() -> Vec<f32> {
     let mut y = 125.0;
     while y > -29.0 {
         out.push(y);
-        y -= 5.0;
+        // Twice as fine around the eyes, where the skin is carved behind the lids.
+        y -= if (2.0..=42.0).contains(&y) { 2.5 } else { 5.0 };
     }
     let mut y = -30.0;
     while y > -71.0 {
@@ -145,8 +146,9 @@ fn skin_colour(u: f32, y: f32) -> [u8; 4] {
     // Brows.
     let brow_y =
         BROW_Y + BROW_ARCH * (std::f32::consts::PI * ((ax - 12.0) / 34.0).clamp(0.0, 1.0)).sin();
-    if front > 0.5 && (12.0..=47.0).contains(&ax) && (y - brow_y).abs() < 1.8 - 0.03 * (ax - 12.0) {
-        return rgb(105, 74, 58);
+    if front > 0.5 && (12.0..=47.0).contains(&ax) && (y - brow_y).abs() < 2.4 - 0.035 * (ax - 12.0)
+    {
+        return rgb(62, 44, 36);
     }
     // Lips: upper 7 and lower 8 units thick in the middle, thinning to the corners.
     let lw = MOUTH_HALF_WIDTH + 2.0;
@@ -154,13 +156,20 @@ fn skin_colour(u: f32, y: f32) -> [u8; 4] {
         let k = (1.0 - (ax / lw).powi(2)).max(0.0).sqrt();
         let dy = y - MOUTH_Y;
         if (dy >= 0.0 && dy < 1.5 + 5.5 * k) || (dy < 0.0 && -dy < 1.5 + 6.5 * k) {
-            return rgb(178, 82, 86);
+            return rgb(186, 112, 108);
         }
     }
     // Nostrils.
     if front > 0.8 && gauss(ax - 6.0, 2.2) * gauss(y + 26.0, 1.5) > 0.5 {
         return rgb(110, 60, 55);
     }
+    bare_skin(x, y, z, front)
+}
+
+/// The skin's own colour (blush and shading, no hair, brows, lips or nostrils) at (x, y, z)
+/// with `front` the cosine of the angle from the front.
+fn bare_skin(x: f32, y: f32, z: f32, front: f32) -> [u8; 4] {
+    let ax = x.abs();
     let base = [232.0, 188.0, 160.0];
     let blush = 0.35 * gauss(ax - 40.0, 12.0) * gauss(y + 10.0, 10.0) * front.max(0.0);
     let shade = 1.0 - 0.08 * smoothstep(0.0, -1.0, z / 90.0);
@@ -319,10 +328,20 @@ fn build_skin() -> Skin {
     let (y_top, y_bot) = (ys[0], ys[ys.len() - 1]);
     let mut part = Part::default();
     let cols = COLUMNS + 1;
+    // The eye sockets: under the lids and behind the opening, the skin lies behind the
+    // eye, so that no skin shows in front of the eyeball (the head's curve would otherwise
+    // hide its inner side, and the iris would look crossed).
+    let eyes = [eye_centre(0), eye_centre(1)];
     for &y in &ys {
         for i in 0..cols {
             let u = i as f32 / COLUMNS as f32;
-            part.vertex(head_point(u, y), [u, (y_top - y) / (y_top - y_bot)]);
+            let mut p = head_point(u, y);
+            if p[2] > 0.0
+                && let Some(front) = eye_front(&eyes, p[0], y)
+            {
+                p[2] = p[2].min(front - SOCKET_CLEARANCE);
+            }
+            part.vertex(p, [u, (y_top - y) / (y_top - y_bot)]);
         }
     }
     let at = |r: usize, i: usize| (r * cols + i) as u32;
@@ -443,28 +462,157 @@ fn cuboid(part: &mut Part, lo: [f32; 3], hi: [f32; 3]) {
     }
 }
 
+/// Half the width of the eye opening (the lid sheets' corners), about the eye centre.
+const LID_HALF_WIDTH: f32 = 13.0;
+/// Radius of the cylinder (about the eye's vertical axis) the lids' free edges lie on.
+const LID_RADIUS: f32 = 13.2;
+/// How far the upper lid sheet reaches above its free edge (it stays below the brow).
+const UPPER_LID_HEIGHT: f32 = 3.8;
+/// How far the lower lid sheet reaches below its free edge.
+const LOWER_LID_HEIGHT: f32 = 7.0;
+/// How far the lids' outer rows stand in front of the skin they blend into.
+const LID_LIFT: f32 = 0.3;
+/// How far the skin under the lids and behind the opening lies behind them.
+const SOCKET_CLEARANCE: f32 = 2.0;
+
+/// The front of the head (before the eye sockets are carved) at (x, y): the z of the
+/// head surface there, found on the lathed profile.
+fn surface_z(x: f32, y: f32) -> f32 {
+    head_point(column_at(x, y), y)[2]
+}
+
+/// The column parameter u of the front of the head at (x, y).
+fn column_at(x: f32, y: f32) -> f32 {
+    // x grows with u on the front half, from the middle (u = 0.5) toward the side.
+    let (mut lo, mut hi) = if x >= 0.0 {
+        (0.5f32, 0.75f32)
+    } else {
+        (0.25, 0.5)
+    };
+    for _ in 0..32 {
+        let mid = 0.5 * (lo + hi);
+        if head_point(mid, y)[0] < x {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The centre of eyeball `k` (0 left, 1 right): its front 4 units in front of the skin.
+fn eye_centre(k: usize) -> [f32; 3] {
+    let [x, y] = EYE_CENTRES[k];
+    [x, y, surface_z(x, y) + 4.0 - EYE_RADIUS]
+}
+
+/// A lid's free edge and how its rows spread: at `dx` from the eye centre, row `flat`
+/// (0 the free edge, 1 the far row) lies `edge + span * flat` above (below, for the lower
+/// lid) the eye centre. The free edges are arcs that meet at the eye's corners (an almond
+/// opening, not a slot); the rows above (below) follow them, flattening away from the edge.
+fn lid_rows(dx: f32, up: bool) -> (f32, f32) {
+    let arc = (1.0 - (dx / LID_HALF_WIDTH).powi(2)).max(0.0).sqrt();
+    let (edge, height) = if up {
+        (IRIS_RADIUS - UPPER_LID_COVER, UPPER_LID_HEIGHT)
+    } else {
+        (IRIS_RADIUS, LOWER_LID_HEIGHT)
+    };
+    (edge * arc, edge * (1.0 - arc) + height)
+}
+
+/// The lid's depth at `dx` from the centre of the eye at `eye`, on row `flat`, height `y`:
+/// the free edge hugs the eyeball (on a cylinder about it), and the rows blend into the
+/// skin, so that the lids read as folds of it.
+fn lid_z(eye: [f32; 3], dx: f32, flat: f32, y: f32) -> f32 {
+    let hug = eye[2] + (LID_RADIUS * LID_RADIUS - dx * dx).max(0.0).sqrt();
+    let skin = surface_z(eye[0] + dx, y) + LID_LIFT;
+    // Toward the far row and toward the corners, the lid meets the skin it lies on.
+    let side = smoothstep(0.55, 1.0, dx.abs() / LID_HALF_WIDTH);
+    let k = smoothstep(0.0, 1.0, flat).max(side);
+    hug + (skin - hug) * k
+}
+
+/// The depth of the eye (lids and eyeball) in front of the skin at (x, y), if (x, y) is
+/// inside the lid sheets' outline of either eye.
+fn eye_front(eyes: &[[f32; 3]; 2], x: f32, y: f32) -> Option<f32> {
+    eyes.iter().find_map(|&eye| {
+        let (dx, dy) = (x - eye[0], y - eye[1]);
+        if dx.abs() > LID_HALF_WIDTH {
+            return None;
+        }
+        let (up_edge, up_span) = lid_rows(dx, true);
+        let (low_edge, low_span) = lid_rows(dx, false);
+        let lid = if dy >= up_edge {
+            let flat = (dy - up_edge) / up_span;
+            if flat > 1.0 {
+                return None;
+            }
+            lid_z(eye, dx, flat, y)
+        } else if dy <= -low_edge {
+            let flat = (-dy - low_edge) / low_span;
+            if flat > 1.0 {
+                return None;
+            }
+            lid_z(eye, dx, flat, y)
+        } else {
+            f32::INFINITY
+        };
+        // Behind the eyeball as well as the lids (past its outline, behind its middle):
+        // the eyeball's front is a dome, so skin triangles between points behind it stay
+        // behind it.
+        let r2 = EYE_RADIUS * EYE_RADIUS - dx * dx - dy * dy;
+        Some(lid.min(eye[2] + r2.max(0.0).sqrt()))
+    })
+}
+
+/// How far each lid sheet reaches past the eye's corners, lying on the skin.
+const LID_SIDE_BAND: f32 = 3.5;
+/// How far each lid sheet reaches past its far row, lying on the skin (upper, lower lid).
+/// The bands cover the skin around the carved socket, so that the carve does not tilt the
+/// shading of the skin the viewer sees (a skin triangle is about 3.5 × 2.5 units here).
+const LID_FAR_BAND: [f32; 2] = [1.2, 2.5];
+
+/// The lid sheets' texture coordinates: `s` across (0 at the left eye's inner side), `t`
+/// from the free edge (0) to the end of the far band (1); returns (dx, distance from the
+/// free edge).
+fn lid_texel_place(s: f32, t: f32, up: bool) -> (f32, f32) {
+    let dx = (LID_HALF_WIDTH + LID_SIDE_BAND) * (2.0 * s - 1.0);
+    let (_, span) = lid_rows(dx, up);
+    (dx, t * (span + LID_FAR_BAND[usize::from(!up)]))
+}
+
 /// A lid sheet in front of an eyeball: `up` for the upper lid. Row 0 is the free edge.
-fn lid(part: &mut Part, eye: [f32; 3], up: bool) -> Vec<u32> {
-    let (nx, ny) = (11, 7);
-    let height = if up { 11.0 } else { 8.0 };
+/// The texture is the left eye's; `mirror` flips it for the right eye. Returns the lid's
+/// zone of influence (the sheet without its bands).
+fn lid(part: &mut Part, eye: [f32; 3], up: bool, mirror: bool) -> Vec<u32> {
+    let half = LID_HALF_WIDTH + LID_SIDE_BAND;
+    // Columns: 11 across the opening, two more on each side over the side band.
+    let mut columns: Vec<f32> = (0..11)
+        .map(|i| LID_HALF_WIDTH * (i as f32 / 5.0 - 1.0))
+        .collect();
+    for side in [-1.0f32, 1.0] {
+        columns.extend([side * (LID_HALF_WIDTH + 0.5 * LID_SIDE_BAND), side * half]);
+    }
+    columns.sort_by(f32::total_cmp);
+    let band = LID_FAR_BAND[usize::from(!up)];
     let first = part.positions.len() as u32;
+    let (nx, ny) = (columns.len(), 9);
     for j in 0..ny {
-        let dy = height * j as f32 / (ny - 1) as f32;
-        for i in 0..nx {
-            let x = -14.0 + 28.0 * i as f32 / (nx - 1) as f32;
-            // The free edges are arcs that meet at the eye's corners (an almond opening,
-            // not a slot); the rows above (below) follow them, flattening away from the edge.
-            let arc = (1.0 - (x / 14.0).powi(2)).max(0.0).sqrt();
-            let flat = j as f32 / (ny - 1) as f32;
-            let y = if up {
-                (IRIS_RADIUS - UPPER_LID_COVER) * (arc + (1.0 - arc) * flat) + dy
+        for &dx in &columns {
+            let (edge, span) = lid_rows(dx, up);
+            // Rows 0..=6 spread over the lid, 7 and 8 over the far band.
+            let (flat, from_edge) = if j <= 6 {
+                let f = j as f32 / 6.0;
+                (f, span * f)
             } else {
-                -IRIS_RADIUS * (arc + (1.0 - arc) * flat) - dy
+                (1.0, span + band * (j - 6) as f32 / 2.0)
             };
-            let r = 13.2f32;
-            let z = (r * r - x * x).max(0.0).sqrt() - 0.25 * dy;
-            let uv = [i as f32 / (nx - 1) as f32, j as f32 / (ny - 1) as f32];
-            part.vertex([eye[0] + x, eye[1] + y, eye[2] + z], uv);
+            let dy = edge + from_edge;
+            let y = eye[1] + if up { dy } else { -dy };
+            let s = (dx + half) / (2.0 * half);
+            let t = from_edge / (span + band);
+            let uv = [if mirror { 1.0 - s } else { s }, t];
+            part.vertex([eye[0] + dx, y, lid_z(eye, dx, flat, y)], uv);
         }
     }
     let at = |j: usize, i: usize| first + (j * nx + i) as u32;
@@ -477,7 +625,16 @@ fn lid(part: &mut Part, eye: [f32; 3], up: bool) -> Vec<u32> {
             }
         }
     }
-    (first..first + (nx * ny) as u32).collect()
+    // The zone: the lid itself; the bands stay on the skin while the lid moves.
+    (0..=6)
+        .flat_map(|j| {
+            columns
+                .iter()
+                .enumerate()
+                .filter(|(_, dx)| dx.abs() <= LID_HALF_WIDTH)
+                .map(move |(i, _)| at(j, i))
+        })
+        .collect()
 }
 
 /// The parts of the built-in face.
@@ -691,17 +848,8 @@ pub fn parts() -> Result<BuiltinParts, Error> {
     let mut textures = Vec::new();
     let mut eye_items = Vec::new();
     let mut eye_meshes = Vec::new();
-    for (k, c) in EYE_CENTRES.iter().enumerate() {
-        let u = (0..=400)
-            .map(|i| i as f32 / 400.0)
-            .min_by(|a, b| {
-                (head_point(*a, c[1])[0] - c[0])
-                    .abs()
-                    .total_cmp(&(head_point(*b, c[1])[0] - c[0]).abs())
-            })
-            .unwrap_or(0.5);
-        let skin_z = head_point(u, c[1])[2];
-        let centre = [c[0], c[1], skin_z + 4.0 - EYE_RADIUS];
+    for k in 0..2 {
+        let centre = eye_centre(k);
         let mut ball = Part::default();
         sphere(&mut ball, centre, EYE_RADIUS, 16, 24);
         let pupil = nearest(&ball, [centre[0], centre[1], centre[2] + EYE_RADIUS]);
@@ -720,7 +868,7 @@ pub fn parts() -> Result<BuiltinParts, Error> {
         eye_meshes.push((ball_name, ball, Some("eye.png"), [1.0, 1.0, 1.0]));
         for up in [true, false] {
             let mut sheet = Part::default();
-            let zone = lid(&mut sheet, centre, up);
+            let zone = lid(&mut sheet, centre, up, k == 1);
             let edge = nearest(
                 &sheet,
                 [
@@ -731,7 +879,7 @@ pub fn parts() -> Result<BuiltinParts, Error> {
                         } else {
                             -IRIS_RADIUS
                         },
-                    centre[2] + 13.2,
+                    centre[2] + LID_RADIUS,
                 ],
             );
             let (name, fap): (&'static str, u8) = match (up, k) {
@@ -864,18 +1012,29 @@ pub fn parts() -> Result<BuiltinParts, Error> {
             rgb(232, 228, 222)
         }
     });
-    // Lids: skin, with the lash line along the free edge (row 0, the top of the image):
-    // dark on the upper lid, a faint shadow on the lower.
-    let lid_tex = |edge: [u8; 3], width: f32| {
-        paint(8, 32, move |_, t| {
-            let k = smoothstep(width, width * 0.4, t);
-            let skin = [196.0, 150.0, 128.0];
-            let c = |i: usize| (skin[i] + (f32::from(edge[i]) - skin[i]) * k) as u8;
+    // Lids: the skin they lie on (so that they blend into it), with the lash line along
+    // the free edge (row 0, the top of the image): dark on the upper lid, a faint shadow on
+    // the lower. Painted for the left eye; the right eye's lids take it mirrored.
+    let lid_tex = |up: bool, edge: [u8; 3], core: f32, fade: f32| {
+        paint(64, 32, move |s, t| {
+            let (dx, from_edge) = lid_texel_place(s, t, up);
+            let (free_edge, _) = lid_rows(dx, up);
+            let [ex, ey] = EYE_CENTRES[0];
+            let y = ey + if up { 1.0 } else { -1.0 } * (free_edge + from_edge);
+            let u = column_at(ex + dx, y);
+            let p = head_point(u, y);
+            let skin = bare_skin(p[0], y, p[2], phi(u).cos());
+            let k = smoothstep(fade, core, from_edge)
+                * smoothstep(LID_HALF_WIDTH + 0.5, LID_HALF_WIDTH - 1.0, dx.abs());
+            let c = |i: usize| {
+                let (a, b) = (f32::from(skin[i]), f32::from(edge[i]));
+                (a + (b - a) * k) as u8
+            };
             rgb(c(0), c(1), c(2))
         })
     };
-    let lid_upper_tex = lid_tex([45, 30, 28], 0.22);
-    let lid_lower_tex = lid_tex([170, 120, 105], 0.12);
+    let lid_upper_tex = lid_tex(true, [45, 30, 28], 0.6, 1.6);
+    let lid_lower_tex = lid_tex(false, [170, 120, 105], 0.3, 0.9);
     let mut maps = Vec::new();
     for (name, part, tex, diffuse) in all {
         let (mesh, map) = part

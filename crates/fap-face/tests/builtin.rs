@@ -153,3 +153,65 @@ fn the_export_reloads_with_the_same_bindings() {
     }
     assert!(loaded.textures.iter().filter(|t| t.is_some()).count() >= 3);
 }
+
+/// The name of the mesh whose surface is frontmost (largest z, the front view's depth) at
+/// (x, y), if any covers it.
+fn frontmost(face: &Face, x: f32, y: f32) -> Option<&str> {
+    let mut best: Option<(f32, &str)> = None;
+    for m in &face.meshes {
+        let p = m.positions();
+        for t in m.triangles() {
+            let [a, b, c] = t.map(|i| p[i as usize]);
+            let det = (b[1] - c[1]) * (a[0] - c[0]) + (c[0] - b[0]) * (a[1] - c[1]);
+            if det.abs() < 1e-9 {
+                continue;
+            }
+            let l1 = ((b[1] - c[1]) * (x - c[0]) + (c[0] - b[0]) * (y - c[1])) / det;
+            let l2 = ((c[1] - a[1]) * (x - c[0]) + (a[0] - c[0]) * (y - c[1])) / det;
+            let l3 = 1.0 - l1 - l2;
+            if l1 < 0.0 || l2 < 0.0 || l3 < 0.0 {
+                continue;
+            }
+            let z = l1 * a[2] + l2 * b[2] + l3 * c[2];
+            if best.is_none_or(|(bz, _)| z > bz) {
+                best = Some((z, m.name()));
+            }
+        }
+    }
+    best.map(|(_, name)| name)
+}
+
+/// Seen from the front at rest, the eyeball fills the eye opening from corner to corner
+/// (no skin in front of it; the head's curve would otherwise hide the inner side and the
+/// iris would look crossed), and the lids cover it above and below.
+#[test]
+fn the_eye_openings_show_the_whole_eyeball_and_the_lids_frame_it() {
+    let face = builtin::face().expect("builds");
+    for (k, [ex, ey]) in builtin::EYE_CENTRES.into_iter().enumerate() {
+        let ball = if k == 0 {
+            "eyeball_left"
+        } else {
+            "eyeball_right"
+        };
+        let side = if k == 0 { "left" } else { "right" };
+        for i in -20..=20 {
+            let x = ex + 0.5 * i as f32;
+            let got = frontmost(&face, x, ey);
+            assert_eq!(got, Some(ball), "at x = {x}, y = {ey}: {got:?}");
+            for dy in [-1.5f32, 1.5] {
+                assert_eq!(frontmost(&face, ex + 0.25 * i as f32, ey + dy), Some(ball));
+            }
+        }
+        // Above the iris's top and below its bottom: the lids.
+        let upper = format!("lid_upper_{side}");
+        let lower = format!("lid_lower_{side}");
+        assert_eq!(
+            frontmost(&face, ex, ey + builtin::IRIS_RADIUS),
+            Some(upper.as_str())
+        );
+        assert_eq!(
+            frontmost(&face, ex, ey - builtin::IRIS_RADIUS - 1.0),
+            Some(lower.as_str())
+        );
+    }
+}
