@@ -97,8 +97,8 @@ fn relief(x: f32, y: f32) -> f32 {
     let brow = 4.0 * gauss(y - BROW_Y, 5.0) * smoothstep(55.0, 40.0, ax);
     let cheeks = 5.0 * gauss(ax - 38.0, 12.0) * gauss(y + 12.0, 12.0);
     // Lips: upper and lower bulges meeting on the mouth line; the philtrum above.
-    let upper = 6.0 * gauss(y - (MOUTH_Y + 4.0), 3.5) * (-(x / 24.0).powi(4)).exp();
-    let lower = 6.0 * gauss(y - (MOUTH_Y - 5.0), 4.0) * (-(x / 22.0).powi(4)).exp();
+    let upper = 4.0 * gauss(y - (MOUTH_Y + 3.0), 3.0) * (-(x / 24.0).powi(4)).exp();
+    let lower = 3.5 * gauss(y - (MOUTH_Y - 3.5), 3.5) * (-(x / 22.0).powi(4)).exp();
     let chin = 8.0 * gauss(x, 16.0) * gauss(y + 92.0, 9.0);
     nose + wings + sockets + brow + cheeks + upper + lower + chin
 }
@@ -150,13 +150,17 @@ fn skin_colour(u: f32, y: f32) -> [u8; 4] {
     {
         return rgb(62, 44, 36);
     }
-    // Lips: upper 7 and lower 8 units thick in the middle, thinning to the corners.
-    let lw = MOUTH_HALF_WIDTH + 2.0;
+    // Lips: upper 5 and lower 6 units thick in the middle, thinning to the corners, with a
+    // dark line where they meet.
+    let lw = MOUTH_HALF_WIDTH + 1.0;
     if front > 0.5 && ax < lw {
         let k = (1.0 - (ax / lw).powi(2)).max(0.0).sqrt();
         let dy = y - MOUTH_Y;
-        if (dy >= 0.0 && dy < 1.5 + 5.5 * k) || (dy < 0.0 && -dy < 1.5 + 6.5 * k) {
-            return rgb(186, 112, 108);
+        if dy.abs() < 1.2 {
+            return rgb(120, 62, 62);
+        }
+        if (dy >= 0.0 && dy < 1.0 + 4.0 * k) || (dy < 0.0 && -dy < 1.0 + 5.0 * k) {
+            return rgb(214, 146, 138);
         }
     }
     // Nostrils.
@@ -462,6 +466,8 @@ fn cuboid(part: &mut Part, lo: [f32; 3], hi: [f32; 3]) {
     }
 }
 
+/// How far the teeth's ends lie behind their middle.
+const TEETH_BEND: f32 = 6.0;
 /// Half the width of the eye opening (the lid sheets' corners), about the eye centre.
 const LID_HALF_WIDTH: f32 = 13.0;
 /// Radius of the cylinder (about the eye's vertical axis) the lids' free edges lie on.
@@ -579,6 +585,70 @@ fn lid_texel_place(s: f32, t: f32, up: bool) -> (f32, f32) {
     let dx = (LID_HALF_WIDTH + LID_SIDE_BAND) * (2.0 * s - 1.0);
     let (_, span) = lid_rows(dx, up);
     (dx, t * (span + LID_FAR_BAND[usize::from(!up)]))
+}
+
+/// A row of teeth: a box `lo`..`hi` bent back into an arch (its ends `bend` units behind
+/// its middle, on a parabola), so that toward the mouth's corners the teeth recede into the
+/// dark of the mouth instead of ending in a flat white face. Faces outward.
+fn teeth_arch(part: &mut Part, lo: [f32; 3], hi: [f32; 3], bend: f32) {
+    const COLUMNS: usize = 8;
+    let half = 0.5 * (hi[0] - lo[0]);
+    let mid = 0.5 * (hi[0] + lo[0]);
+    let back = |x: f32| bend * ((x - mid) / half).powi(2);
+    let xs: Vec<f32> = (0..=COLUMNS)
+        .map(|i| lo[0] + (hi[0] - lo[0]) * i as f32 / COLUMNS as f32)
+        .collect();
+    // Each side has its own vertices (flat shading at the edges), as in `cuboid`.
+    let point = |x: f32, y: f32, z: f32| [x, y, z - back(x)];
+    for w in xs.windows(2) {
+        let (x0, x1) = (w[0], w[1]);
+        // Front (+z), back (−z), top (+y), bottom (−y): counter-clockwise from outside.
+        let sides = [
+            [
+                (x0, lo[1], hi[2]),
+                (x1, lo[1], hi[2]),
+                (x1, hi[1], hi[2]),
+                (x0, hi[1], hi[2]),
+            ],
+            [
+                (x1, lo[1], lo[2]),
+                (x0, lo[1], lo[2]),
+                (x0, hi[1], lo[2]),
+                (x1, hi[1], lo[2]),
+            ],
+            [
+                (x0, hi[1], hi[2]),
+                (x1, hi[1], hi[2]),
+                (x1, hi[1], lo[2]),
+                (x0, hi[1], lo[2]),
+            ],
+            [
+                (x0, lo[1], lo[2]),
+                (x1, lo[1], lo[2]),
+                (x1, lo[1], hi[2]),
+                (x0, lo[1], hi[2]),
+            ],
+        ];
+        for side in sides {
+            let v = side.map(|(x, y, z)| part.vertex(point(x, y, z), [0.0, 0.0]));
+            part.quad(v[0], v[1], v[2], v[3]);
+        }
+    }
+    // The two ends (−x, +x).
+    for (x, sign) in [(lo[0], -1.0f32), (hi[0], 1.0)] {
+        let corners = [
+            (lo[1], lo[2]),
+            (lo[1], hi[2]),
+            (hi[1], hi[2]),
+            (hi[1], lo[2]),
+        ];
+        let v = corners.map(|(y, z)| part.vertex(point(x, y, z), [0.0, 0.0]));
+        if sign > 0.0 {
+            part.quad(v[1], v[0], v[3], v[2]);
+        } else {
+            part.quad(v[0], v[1], v[2], v[3]);
+        }
+    }
 }
 
 /// A lid sheet in front of an eyeball: `up` for the upper lid. Row 0 is the free edge.
@@ -918,17 +988,19 @@ pub fn parts() -> Result<BuiltinParts, Error> {
         cavity.quad(a, b, c, d);
     }
     let mut upper_teeth = Part::default();
-    cuboid(
+    teeth_arch(
         &mut upper_teeth,
         [-15.0, ym - 1.5, z0 - 8.0],
         [15.0, ym + 6.0, z0 - 2.0],
+        TEETH_BEND,
     );
     let ut = nearest(&upper_teeth, [0.0, ym - 1.5, z0 - 2.0]);
     let mut lower_teeth = Part::default();
-    cuboid(
+    teeth_arch(
         &mut lower_teeth,
         [-14.0, ym - 8.0, z0 - 9.0],
         [14.0, ym - 1.5, z0 - 3.0],
+        TEETH_BEND,
     );
     let lt = nearest(&lower_teeth, [0.0, ym - 1.5, z0 - 3.0]);
     lower_teeth.anchor([0.0, ym - 1.5 - 4000.0, z0]);

@@ -215,3 +215,25 @@ fn the_eye_openings_show_the_whole_eyeball_and_the_lids_frame_it() {
         );
     }
 }
+
+/// The teeth form an arch: their ends lie well behind their middle, so that the corners of
+/// an open mouth show the dark of the mouth rather than the flat end of a white box.
+#[test]
+fn the_teeth_recede_toward_the_mouth_corners() {
+    let face = builtin::face().expect("builds");
+    for name in ["teeth_upper", "teeth_lower"] {
+        let (_, m) = face.mesh(name).expect("teeth");
+        let (_, hi) = m.bounds().expect("bounds");
+        // The lower teeth's far anchor vertex (see the crate docs) is not a tooth.
+        let teeth = m.positions().iter().filter(|p| p[1] > -1000.0);
+        let front_at = |x: f32| {
+            teeth
+                .clone()
+                .filter(|p| (p[0] - x).abs() < 0.5)
+                .map(|p| p[2])
+                .fold(f32::MIN, f32::max)
+        };
+        let (middle, end) = (front_at(0.0), front_at(hi[0]));
+        assert!(middle - end >= 5.0, "{name}: middle {middle}, end {end}");
+    }
+}
