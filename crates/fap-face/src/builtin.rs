@@ -163,11 +163,16 @@ fn skin_colour(u: f32, y: f32) -> [u8; 4] {
             return rgb(214, 146, 138);
         }
     }
-    // Nostrils.
-    if front > 0.8 && gauss(ax - 6.0, 2.2) * gauss(y + 26.0, 1.5) > 0.5 {
-        return rgb(110, 60, 55);
-    }
-    bare_skin(x, y, z, front)
+    // Nostrils: shadows that fade into the skin, darkest in the middle.
+    let skin = bare_skin(x, y, z, front);
+    let k = if front > 0.8 {
+        smoothstep(0.2, 0.9, gauss(ax - 6.0, 2.4) * gauss(y + 26.0, 1.6))
+    } else {
+        0.0
+    };
+    let nostril = [110.0, 62.0, 56.0];
+    let c = |i: usize| (f32::from(skin[i]) + (nostril[i] - f32::from(skin[i])) * k) as u8;
+    rgb(c(0), c(1), c(2))
 }
 
 /// The skin's own colour (blush and shading, no hair, brows, lips or nostrils) at (x, y, z)
