@@ -214,11 +214,7 @@ fn paint(width: u32, height: u32, f: impl Fn(f32, f32) -> [u8; 4] + Sync) -> Tex
             }
         });
     }
-    Texture {
-        width,
-        height,
-        rgba,
-    }
+    Texture::new(width, height, rgba)
 }
 
 /// Builder of one mesh: positions with one texture coordinate each.

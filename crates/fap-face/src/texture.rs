@@ -6,6 +6,10 @@ use std::path::Path;
 use crate::error::Error;
 use crate::limits::MeshLimits;
 
+/// Texels whose alpha is below this are holes: the rasteriser draws nothing there (alpha
+/// testing, as cut-out textures such as eyelash and hair cards are authored for).
+pub const ALPHA_CUTOFF: u8 = 128;
+
 /// An RGBA image, rows top to bottom, 4 bytes per pixel (not premultiplied).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Texture {
@@ -15,9 +19,29 @@ pub struct Texture {
     pub height: u32,
     /// `width × height × 4` bytes.
     pub rgba: Vec<u8>,
+    /// Whether some texel's alpha is below [`ALPHA_CUTOFF`] (found by [`Texture::new`]).
+    cutout: bool,
 }
 
 impl Texture {
+    /// A texture of `width × height` texels from `rgba` (4 bytes a texel, rows top to
+    /// bottom). Notes whether it has holes (texels with alpha below [`ALPHA_CUTOFF`]).
+    pub fn new(width: u32, height: u32, rgba: Vec<u8>) -> Texture {
+        let cutout = rgba.chunks_exact(4).any(|p| p[3] < ALPHA_CUTOFF);
+        Texture {
+            width,
+            height,
+            rgba,
+            cutout,
+        }
+    }
+
+    /// Whether the texture has holes: texels with alpha below [`ALPHA_CUTOFF`], where the
+    /// rasteriser draws nothing.
+    pub fn has_holes(&self) -> bool {
+        self.cutout
+    }
+
     /// The colour at texture coordinates (s, t) as Xface maps them: (0, 0) is the
     /// top-left corner of the image (Xface hands the rows to OpenGL top row first). This is
     /// the opposite of the VRML97 specification's lower-left origin, and it is what faces
@@ -92,11 +116,7 @@ pub fn load(path: &Path, limits: MeshLimits) -> Result<Texture, Error> {
         .decode()
         .map_err(|e| Error::Texture(format!("cannot decode the image: {e}")))?;
     let rgba = img.to_rgba8();
-    Ok(Texture {
-        width: rgba.width(),
-        height: rgba.height(),
-        rgba: rgba.into_raw(),
-    })
+    Ok(Texture::new(rgba.width(), rgba.height(), rgba.into_raw()))
 }
 
 /// Without the `textures` feature no image can be decoded.

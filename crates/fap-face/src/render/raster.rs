@@ -1,5 +1,6 @@
 //! The rasteriser: orthographic projection, a depth buffer of its own, back-face culling, Gouraud-interpolated Lambert shading with a key and a fill light,
-//! per-mesh colours, and affine texture mapping, into a tiny-skia `Pixmap`.
+//! per-mesh colours, and affine texture mapping with alpha testing (texels whose alpha is
+//! below [`ALPHA_CUTOFF`] are holes), into a tiny-skia `Pixmap`.
 //!
 //! Pixels are covered by the top-left rule, so triangles that share an edge leave no seam
 //! and cover no pixel twice. Anti-aliasing is not used (tiny-skia's would leave seams
@@ -9,7 +10,7 @@ use glam::{Mat3, Vec3};
 use tiny_skia::Pixmap;
 
 use crate::mesh::Mesh;
-use crate::texture::Texture;
+use crate::texture::{ALPHA_CUTOFF, Texture};
 
 /// Why a renderer could not be made.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -205,6 +206,7 @@ impl Renderer {
         let tex = texture.filter(|_| {
             mesh.tex_triangles().len() == mesh.triangles().len() && !mesh.texcoords().is_empty()
         });
+        let holes = tex.is_some_and(Texture::has_holes);
         let base = mesh.diffuse.map(|c| c.clamp(0.0, 1.0) * 255.0);
         let width = w as usize;
         let pixels = self.pixmap.data_mut();
@@ -293,17 +295,23 @@ impl Renderer {
                 for x in (x0 + lo) as usize..=(x0 + hi) as usize {
                     let i = row + x;
                     if z > self.depth[i] {
-                        self.depth[i] = z;
                         let rgb = match (tex, st) {
-                            (Some(tx), Some((s, t))) => tx.texel(s, t).map(f32::from),
-                            _ => base,
+                            (Some(tx), Some((s, t))) if holes => {
+                                let [r, g, b, a] = tx.sample(s, t);
+                                (a >= ALPHA_CUTOFF).then(|| [r, g, b].map(f32::from))
+                            }
+                            (Some(tx), Some((s, t))) => Some(tx.texel(s, t).map(f32::from)),
+                            _ => Some(base),
                         };
-                        let px = &mut pixels[i * 4..i * 4 + 4];
-                        // `as u8` saturates: 0 to 255.
-                        px[0] = (rgb[0] * lum) as u8;
-                        px[1] = (rgb[1] * lum) as u8;
-                        px[2] = (rgb[2] * lum) as u8;
-                        px[3] = 255;
+                        if let Some(rgb) = rgb {
+                            self.depth[i] = z;
+                            let px = &mut pixels[i * 4..i * 4 + 4];
+                            // `as u8` saturates: 0 to 255.
+                            px[0] = (rgb[0] * lum) as u8;
+                            px[1] = (rgb[1] * lum) as u8;
+                            px[2] = (rgb[2] * lum) as u8;
+                            px[3] = 255;
+                        }
                     }
                     z += z_plane.dx;
                     lum += l_plane.dx;
@@ -514,6 +522,56 @@ mod tests {
         r.draw(&far, far.positions(), far.normals(), None, &proj);
         let centre = &r.pixmap().data()[(16 * 32 + 16) * 4..(16 * 32 + 16) * 4 + 4];
         assert!(centre[0] > 0 && centre[2] == 0, "{centre:?}");
+    }
+
+    /// A textured square whose texture's left half is transparent (alpha 0), in front of
+    /// a blue one: through the holes the far square shows (they write no depth either), and
+    /// the rest is the texture's red.
+    #[test]
+    fn texels_below_the_alpha_cutoff_are_holes() {
+        let mut near = Mesh::new(
+            "n",
+            vec![
+                [-1.0, -1.0, 1.0],
+                [1.0, -1.0, 1.0],
+                [1.0, 1.0, 1.0],
+                [-1.0, 1.0, 1.0],
+            ],
+            vec![[0, 1, 2], [0, 2, 3]],
+            vec![[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.0]],
+            vec![[0, 1, 2], [0, 2, 3]],
+        )
+        .expect("valid");
+        near.diffuse = [1.0, 1.0, 1.0];
+        let mut far = square();
+        far.diffuse = [0.0, 0.0, 1.0];
+        let holes = Texture::new(2, 1, vec![255, 0, 0, 0, 255, 0, 0, 255]);
+        assert!(holes.has_holes());
+        assert!(!Texture::new(1, 1, vec![1, 2, 3, 255]).has_holes());
+        let mut r = Renderer::new(32, 32).expect("size");
+        r.clear([0, 0, 0]);
+        let proj = Projection::fit(
+            ([-1.0, -1.0, 0.0], [1.0, 1.0, 1.0]),
+            View::FRONT,
+            32,
+            32,
+            0.1,
+        );
+        r.draw(&near, near.positions(), near.normals(), Some(&holes), &proj);
+        r.draw(&far, far.positions(), far.normals(), None, &proj);
+        let px = |x: usize, y: usize| {
+            let i = (y * 32 + x) * 4;
+            r.pixmap().data()[i..i + 3].to_vec()
+        };
+        let (left, right) = (px(10, 16), px(22, 16));
+        assert!(
+            left[2] > 0 && left[0] == 0,
+            "the hole shows the far square: {left:?}"
+        );
+        assert!(
+            right[0] > 0 && right[2] == 0,
+            "the opaque half is red: {right:?}"
+        );
     }
 
     type Pixels = Vec<(i64, i64)>;
