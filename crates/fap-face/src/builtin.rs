@@ -203,7 +203,7 @@ fn paint(width: u32, height: u32, f: impl Fn(f32, f32) -> [u8; 4] + Sync) -> Tex
     // it is the largest serial step of starting on the built-in face. Each texel is a
     // pure function of its position, so the picture does not depend on the split.
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    if w * h < 16_384 || threads < 2 || h < 2 {
+    if w * h < 2_048 || threads < 2 || h < 2 {
         fill(0, &mut rgba);
     } else {
         let rows = h.div_ceil(threads.min(h));
@@ -490,18 +490,40 @@ fn surface_z(x: f32, y: f32) -> f32 {
 
 /// The column parameter u of the front of the head at (x, y).
 fn column_at(x: f32, y: f32) -> f32 {
-    // x grows with u on the front half, from the middle (u = 0.5) toward the side.
+    // x grows with u on the front half, from the middle (u = 0.5) toward the side: the
+    // Illinois variant of regula falsi on that bracket, to within 0.001 units.
     let (mut lo, mut hi) = if x >= 0.0 {
         (0.5f32, 0.75f32)
     } else {
         (0.25, 0.5)
     };
-    for _ in 0..32 {
-        let mid = 0.5 * (lo + hi);
-        if head_point(mid, y)[0] < x {
-            lo = mid;
+    let f = |u: f32| head_point(u, y)[0] - x;
+    let (mut f_lo, mut f_hi) = (f(lo), f(hi));
+    if f_lo >= 0.0 {
+        return lo;
+    }
+    if f_hi <= 0.0 {
+        return hi;
+    }
+    let mut side = 0i8;
+    for _ in 0..24 {
+        let u = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+        let fu = f(u);
+        if fu.abs() < 1e-3 {
+            return u;
+        }
+        if fu < 0.0 {
+            (lo, f_lo) = (u, fu);
+            if side == -1 {
+                f_hi *= 0.5;
+            }
+            side = -1;
         } else {
-            hi = mid;
+            (hi, f_hi) = (u, fu);
+            if side == 1 {
+                f_lo *= 0.5;
+            }
+            side = 1;
         }
     }
     0.5 * (lo + hi)
@@ -1089,7 +1111,7 @@ pub fn parts() -> Result<BuiltinParts, Error> {
     // the free edge (row 0, the top of the image): dark on the upper lid, a faint shadow on
     // the lower. Painted for the left eye; the right eye's lids take it mirrored.
     let lid_tex = |up: bool, edge: [u8; 3], core: f32, fade: f32| {
-        paint(64, 32, move |s, t| {
+        paint(32, 32, move |s, t| {
             let (dx, from_edge) = lid_texel_place(s, t, up);
             let (free_edge, _) = lid_rows(dx, up);
             let [ex, ey] = EYE_CENTRES[0];
