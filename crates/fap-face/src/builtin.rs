@@ -124,6 +124,39 @@ fn head_point(u: f32, y: f32) -> [f32; 3] {
     p
 }
 
+/// The face's band of heights (from above the brows to below the chin), which gets most
+/// of the skin texture's rows: `FACE_BAND_V` of them.
+const FACE_BAND: (f32, f32) = (50.0, -110.0);
+const FACE_BAND_V: (f32, f32) = (0.12, 0.88);
+
+/// The skin texture's v at height y (0 at the top of the head `y_top`, 1 at the bottom of
+/// the neck `y_bot`): piecewise linear, with the face's band three times as dense as the
+/// hair and neck, so that brows, lashes and lips stay sharp.
+fn skin_v(y: f32, y_top: f32, y_bot: f32) -> f32 {
+    let (hi, lo) = FACE_BAND;
+    let (v_hi, v_lo) = FACE_BAND_V;
+    if y >= hi {
+        v_hi * (y_top - y) / (y_top - hi)
+    } else if y >= lo {
+        v_hi + (v_lo - v_hi) * (hi - y) / (hi - lo)
+    } else {
+        v_lo + (1.0 - v_lo) * (lo - y) / (lo - y_bot)
+    }
+}
+
+/// The height at skin texture coordinate v: the inverse of [`skin_v`].
+fn skin_y(v: f32, y_top: f32, y_bot: f32) -> f32 {
+    let (hi, lo) = FACE_BAND;
+    let (v_hi, v_lo) = FACE_BAND_V;
+    if v <= v_hi {
+        y_top - (y_top - hi) * v / v_hi
+    } else if v <= v_lo {
+        hi - (hi - lo) * (v - v_hi) / (v_lo - v_hi)
+    } else {
+        lo - (lo - y_bot) * (v - v_lo) / (1.0 - v_lo)
+    }
+}
+
 fn rgb(r: u8, g: u8, b: u8) -> [u8; 4] {
     [r, g, b, 255]
 }
@@ -346,7 +379,7 @@ fn build_skin() -> Skin {
             {
                 p[2] = p[2].min(front - SOCKET_CLEARANCE);
             }
-            part.vertex(p, [u, (y_top - y) / (y_top - y_bot)]);
+            part.vertex(p, [u, skin_v(y, y_top, y_bot)]);
         }
     }
     let at = |r: usize, i: usize| (r * cols + i) as u32;
@@ -1090,7 +1123,7 @@ pub fn parts() -> Result<BuiltinParts, Error> {
         let ys = rows();
         (ys[0], ys[ys.len() - 1])
     };
-    let skin_tex = paint(512, 256, |s, t| skin_colour(s, y_top - t * (y_top - y_bot)));
+    let skin_tex = paint(512, 384, |s, t| skin_colour(s, skin_y(t, y_top, y_bot)));
     let eye_tex = paint(96, 64, |_, t| {
         let theta = t * std::f32::consts::PI;
         let iris = (IRIS_RADIUS / EYE_RADIUS).asin();
