@@ -268,3 +268,83 @@ fn the_expressions_keep_lids_outside_the_eyeballs() {
     println!("closest lid vertex to an eyeball's surface: {worst:.2} units");
     assert!(worst >= 0.0, "a lid goes {} units into its eyeball", -worst);
 }
+
+/// On the built-in face, no viseme and no expression (each target alone, filled as fap-view
+/// fills it) pushes a lip through the teeth: every skin vertex in front of a row of teeth at
+/// rest stays in front of it.
+#[test]
+fn no_target_pushes_the_lips_through_the_teeth() {
+    let face = builtin::face().expect("the built-in face");
+    let model = Model::default_model();
+    let d = Deformer::new(&face, DeformOptions::default());
+    let (skin_index, skin) = face.mesh("skin").expect("skin");
+    // Each row of teeth as its front surface: for a column x, the largest z of its vertices
+    // there, over its height (the lower teeth's far anchor vertex is left out), as the frame
+    // moves them (the lower row follows the jaw).
+    let teeth_rows = |frame: &Frame| -> Vec<(f32, f32, Vec<[f32; 3]>)> {
+        ["teeth_upper", "teeth_lower"]
+            .iter()
+            .map(|name| {
+                let (k, m) = face.mesh(name).expect("teeth");
+                let mut moved = Vec::new();
+                d.apply(frame, k, m.positions(), &mut moved);
+                let p: Vec<[f32; 3]> = moved.into_iter().filter(|p| p[1] > -1000.0).collect();
+                let lo = p.iter().map(|q| q[1]).fold(f32::MAX, f32::min);
+                let hi = p.iter().map(|q| q[1]).fold(f32::MIN, f32::max);
+                (lo, hi, p)
+            })
+            .collect()
+    };
+    let rest_rows = teeth_rows(&Frame::new(0));
+    let front_at = |teeth: &[[f32; 3]], x: f32| {
+        teeth
+            .iter()
+            .filter(|q| (q[0] - x).abs() <= 2.0)
+            .map(|q| q[2])
+            .fold(f32::MIN, f32::max)
+    };
+    let mut worst = f32::INFINITY;
+    let mut at = String::new();
+    for (label, cat) in model.categories() {
+        let mut frame = Frame::new(0);
+        for t in &cat.targets {
+            frame.set(t.fap, t.target as f32).expect("a low-level FAP");
+        }
+        fill::left_right(&mut frame);
+        fill::inner_outer(&mut frame, FillRules::Standard);
+        let mut moved = Vec::new();
+        d.apply(&frame, skin_index, skin.positions(), &mut moved);
+        let rows = teeth_rows(&frame);
+        for (rest, now) in skin.positions().iter().zip(&moved) {
+            for ((lo, hi, teeth), (_, _, moved_teeth)) in rest_rows.iter().zip(&rows) {
+                let x_span = teeth.iter().map(|q| q[0].abs()).fold(0.0f32, f32::max);
+                if rest[0].abs() > x_span - 1.0 || rest[1] < *lo || rest[1] > *hi {
+                    continue;
+                }
+                let front = front_at(teeth, rest[0]);
+                if rest[2] <= front {
+                    continue;
+                }
+                // Still in front of that row where the lip is now, if the row is there.
+                let (mlo, mhi) = (
+                    moved_teeth.iter().map(|q| q[1]).fold(f32::MAX, f32::min),
+                    moved_teeth.iter().map(|q| q[1]).fold(f32::MIN, f32::max),
+                );
+                if now[1] < mlo || now[1] > mhi {
+                    continue;
+                }
+                let gap = now[2] - front_at(moved_teeth, now[0]);
+                if gap < worst {
+                    worst = gap;
+                    at = format!("{label} at ({:.1}, {:.1})", rest[0], rest[1]);
+                }
+            }
+        }
+    }
+    println!("closest lip vertex to the teeth: {worst:.2} units in front ({at})");
+    assert!(
+        worst > 0.0,
+        "a lip goes {:.2} units through the teeth: {at}",
+        -worst
+    );
+}
