@@ -488,6 +488,20 @@ mod tests {
         assert_eq!(back.stats.culled, 2);
     }
 
+    /// A cleared 32×32 renderer and the front view of the box (−1, −1, 0)..(1, 1, 1).
+    fn renderer_32() -> (Renderer, Projection) {
+        let mut r = Renderer::new(32, 32).expect("size");
+        r.clear([0, 0, 0]);
+        let proj = Projection::fit(
+            ([-1.0, -1.0, 0.0], [1.0, 1.0, 1.0]),
+            View::FRONT,
+            32,
+            32,
+            0.1,
+        );
+        (r, proj)
+    }
+
     #[test]
     fn the_nearer_surface_wins() {
         let near = Mesh::new(
@@ -509,15 +523,7 @@ mod tests {
         far.diffuse = [0.0, 0.0, 1.0];
         let mut nearm = near;
         nearm.diffuse = [1.0, 0.0, 0.0];
-        let mut r = Renderer::new(32, 32).expect("size");
-        r.clear([0, 0, 0]);
-        let proj = Projection::fit(
-            ([-1.0, -1.0, 0.0], [1.0, 1.0, 1.0]),
-            View::FRONT,
-            32,
-            32,
-            0.1,
-        );
+        let (mut r, proj) = renderer_32();
         r.draw(&nearm, nearm.positions(), nearm.normals(), None, &proj);
         r.draw(&far, far.positions(), far.normals(), None, &proj);
         let centre = &r.pixmap().data()[(16 * 32 + 16) * 4..(16 * 32 + 16) * 4 + 4];
@@ -548,15 +554,7 @@ mod tests {
         let holes = Texture::new(2, 1, vec![255, 0, 0, 0, 255, 0, 0, 255]);
         assert!(holes.has_holes());
         assert!(!Texture::new(1, 1, vec![1, 2, 3, 255]).has_holes());
-        let mut r = Renderer::new(32, 32).expect("size");
-        r.clear([0, 0, 0]);
-        let proj = Projection::fit(
-            ([-1.0, -1.0, 0.0], [1.0, 1.0, 1.0]),
-            View::FRONT,
-            32,
-            32,
-            0.1,
-        );
+        let (mut r, proj) = renderer_32();
         r.draw(&near, near.positions(), near.normals(), Some(&holes), &proj);
         r.draw(&far, far.positions(), far.normals(), None, &proj);
         let px = |x: usize, y: usize| {
