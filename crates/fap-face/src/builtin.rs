@@ -361,7 +361,8 @@ struct Skin {
     pivot: u32,
 }
 
-fn build_skin() -> Skin {
+/// The head's skin, carved behind the eyes centred at `eyes` (see [`eye_front`]).
+fn build_skin(eyes: &[[f32; 3]; 2]) -> Skin {
     let ys = rows();
     let (y_top, y_bot) = (ys[0], ys[ys.len() - 1]);
     let mut part = Part::default();
@@ -369,13 +370,12 @@ fn build_skin() -> Skin {
     // The eye sockets: under the lids and behind the opening, the skin lies behind the
     // eye, so that no skin shows in front of the eyeball (the head's curve would otherwise
     // hide its inner side, and the iris would look crossed).
-    let eyes = [eye_centre(0), eye_centre(1)];
     for &y in &ys {
         for i in 0..cols {
             let u = i as f32 / COLUMNS as f32;
             let mut p = head_point(u, y);
             if p[2] > 0.0
-                && let Some(front) = eye_front(&eyes, p[0], y)
+                && let Some(front) = eye_front(eyes, p[0], y)
             {
                 p[2] = p[2].min(front - SOCKET_CLEARANCE);
             }
@@ -518,11 +518,11 @@ const SOCKET_CLEARANCE: f32 = 2.0;
 /// The front of the head (before the eye sockets are carved) at (x, y): the z of the
 /// head surface there, found on the lathed profile.
 fn surface_z(x: f32, y: f32) -> f32 {
-    head_point(column_at(x, y), y)[2]
+    front_at(x, y).1[2]
 }
 
-/// The column parameter u of the front of the head at (x, y).
-fn column_at(x: f32, y: f32) -> f32 {
+/// The column parameter u of the front of the head at (x, y), and the head's point there.
+fn front_at(x: f32, y: f32) -> (f32, [f32; 3]) {
     // x grows with u on the front half, from the middle (u = 0.5) toward the side: the
     // Illinois variant of regula falsi on that bracket, to within 0.001 units.
     let (mut lo, mut hi) = if x >= 0.0 {
@@ -530,20 +530,21 @@ fn column_at(x: f32, y: f32) -> f32 {
     } else {
         (0.25, 0.5)
     };
-    let f = |u: f32| head_point(u, y)[0] - x;
-    let (mut f_lo, mut f_hi) = (f(lo), f(hi));
+    let (p_lo, p_hi) = (head_point(lo, y), head_point(hi, y));
+    let (mut f_lo, mut f_hi) = (p_lo[0] - x, p_hi[0] - x);
     if f_lo >= 0.0 {
-        return lo;
+        return (lo, p_lo);
     }
     if f_hi <= 0.0 {
-        return hi;
+        return (hi, p_hi);
     }
     let mut side = 0i8;
     for _ in 0..24 {
         let u = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-        let fu = f(u);
+        let p = head_point(u, y);
+        let fu = p[0] - x;
         if fu.abs() < 1e-3 {
-            return u;
+            return (u, p);
         }
         if fu < 0.0 {
             (lo, f_lo) = (u, fu);
@@ -559,7 +560,8 @@ fn column_at(x: f32, y: f32) -> f32 {
             side = 1;
         }
     }
-    0.5 * (lo + hi)
+    let u = 0.5 * (lo + hi);
+    (u, head_point(u, y))
 }
 
 /// The centre of eyeball `k` (0 left, 1 right): its front 4 units in front of the skin.
@@ -769,11 +771,12 @@ fn lid(part: &mut Part, eye: [f32; 3], up: bool, mirror: bool) -> Vec<u32> {
 /// None in practice (the construction is tested); a defect in it would show as an index
 /// error here rather than a panic.
 pub fn parts() -> Result<BuiltinParts, Error> {
+    let eyes = [eye_centre(0), eye_centre(1)];
     let Skin {
         part: skin,
         slit,
         pivot,
-    } = build_skin();
+    } = build_skin(&eyes);
     let mut items: Vec<Item> = Vec::new();
     let sp = |v: u32| skin.positions[v as usize];
     let lip_front = slit
@@ -975,7 +978,7 @@ pub fn parts() -> Result<BuiltinParts, Error> {
     let mut eye_items = Vec::new();
     let mut eye_meshes = Vec::new();
     for k in 0..2 {
-        let centre = eye_centre(k);
+        let centre = eyes[k];
         let mut ball = Part::default();
         sphere(&mut ball, centre, EYE_RADIUS, 16, 24);
         let pupil = nearest(&ball, [centre[0], centre[1], centre[2] + EYE_RADIUS]);
@@ -1149,8 +1152,7 @@ pub fn parts() -> Result<BuiltinParts, Error> {
             let (free_edge, _) = lid_rows(dx, up);
             let [ex, ey] = EYE_CENTRES[0];
             let y = ey + if up { 1.0 } else { -1.0 } * (free_edge + from_edge);
-            let u = column_at(ex + dx, y);
-            let p = head_point(u, y);
+            let (u, p) = front_at(ex + dx, y);
             let skin = bare_skin(p[0], y, p[2], phi(u).cos());
             let k = smoothstep(fade, core, from_edge)
                 * smoothstep(LID_HALF_WIDTH + 0.5, LID_HALF_WIDTH - 1.0, dx.abs());
