@@ -977,8 +977,7 @@ pub fn parts() -> Result<BuiltinParts, Error> {
     let mut textures = Vec::new();
     let mut eye_items = Vec::new();
     let mut eye_meshes = Vec::new();
-    for k in 0..2 {
-        let centre = eyes[k];
+    for (k, &centre) in eyes.iter().enumerate() {
         let mut ball = Part::default();
         sphere(&mut ball, centre, EYE_RADIUS, 16, 24);
         let pupil = nearest(&ball, [centre[0], centre[1], centre[2] + EYE_RADIUS]);
