@@ -17,7 +17,8 @@ pub struct Texture {
     pub width: u32,
     /// Height in pixels.
     pub height: u32,
-    /// `width × height × 4` bytes.
+    /// `width × height × 4` bytes. Whether it has holes is found once, by
+    /// [`Texture::new`]: after changing alpha values here, make the texture anew.
     pub rgba: Vec<u8>,
     /// Whether some texel's alpha is below [`ALPHA_CUTOFF`] (found by [`Texture::new`]).
     cutout: bool,

@@ -237,3 +237,36 @@ fn the_teeth_recede_toward_the_mouth_corners() {
         assert!(middle - end >= 5.0, "{name}: middle {middle}, end {end}");
     }
 }
+
+/// Under a full blink the upper lids close, while the bands of each lid sheet that lie on
+/// the skin past the eye's corners and past the sheet's far row stay where they are (the
+/// lid's zone is the sheet without them), so the lid never pulls away from the skin.
+#[test]
+fn a_blink_moves_the_lids_but_not_their_bands_on_the_skin() {
+    let face = builtin::face().expect("builds");
+    let d = Deformer::new(&face, DeformOptions::default());
+    let shut = frame(&[(19, 1150.0), (20, 1150.0)]);
+    for (k, [ex, _]) in builtin::EYE_CENTRES.into_iter().enumerate() {
+        let side = if k == 0 { "left" } else { "right" };
+        let (index, lid) = face.mesh(&format!("lid_upper_{side}")).expect("upper lid");
+        let mut moved = Vec::new();
+        d.apply(&shut, index, lid.positions(), &mut moved);
+        let top = lid
+            .positions()
+            .iter()
+            .map(|p| p[1])
+            .fold(f32::MIN, f32::max);
+        let (mut band, mut edge_drop) = (0, 0.0f32);
+        for (rest, now) in lid.positions().iter().zip(&moved) {
+            let past_corner = (rest[0] - ex).abs() > 14.0;
+            if past_corner || rest[1] > top - 0.01 {
+                band += 1;
+                assert_eq!(rest, now, "a band vertex moved: {rest:?} -> {now:?}");
+            } else {
+                edge_drop = edge_drop.max(rest[1] - now[1]);
+            }
+        }
+        assert!(band >= 20, "{side}: {band} band vertices");
+        assert!(edge_drop > 5.0, "{side}: the lid drops {edge_drop} units");
+    }
+}
