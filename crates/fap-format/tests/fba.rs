@@ -58,9 +58,31 @@ fn assert_close(orig: &[Frame], back: &[Frame], quant: u8) {
     }
 }
 
+/// Random frames (see [`any_frames`]); in half the streams, where both FAPs of a left/right
+/// or inner/outer pair are present, the second takes the first's value, as in generated and
+/// Xface streams, so that the encoder leaves some out for the decoder to fill in.
+fn frames() -> impl Strategy<Value = Vec<Frame>> {
+    (any_frames(), any::<bool>()).prop_map(|(mut frames, mirrored)| {
+        if mirrored {
+            let pairs = fap_format::tables::groups::LEFT_RIGHT_PAIRS
+                .iter()
+                .chain(&fap_format::tables::groups::INNER_OUTER_PAIRS);
+            let pairs: Vec<(u8, u8)> = pairs.copied().collect();
+            for f in &mut frames {
+                for &(a, b) in &pairs {
+                    if let (Some(v), Some(_)) = (f.get(id(a)), f.get(id(b))) {
+                        f.set(id(b), v).expect("a low-level FAP");
+                    }
+                }
+            }
+        }
+        frames
+    })
+}
+
 /// Random frames: increasing numbers with gaps, a mask that changes now and then, values
 /// within ±1500 (what any FAP can carry), and FAP 1/2 in Xface 1.0's compound form.
-fn frames() -> impl Strategy<Value = Vec<Frame>> {
+fn any_frames() -> impl Strategy<Value = Vec<Frame>> {
     let frame = (
         0u32..4,
         prop::collection::vec((3u8..=68, -1500i32..=1500), 0..20),
@@ -388,6 +410,93 @@ fn a_stream_assembled_from_the_syntax_decodes() {
     );
 }
 
+#[test]
+fn a_group_with_mask_type_2_has_its_missing_faps_filled_in() {
+    let mut b = Bits::default();
+    b.start_code(0xBA);
+    b.start_code(0xBB);
+    b.put(1, 1); // is_intra
+    b.put(1, 2); // FAPs
+    b.put(1, 1); // is_frame_rate
+    b.put(25, 8);
+    b.put(0, 4);
+    b.put(0, 1);
+    b.put(0, 1); // is_time_code
+    b.put(0, 1); // skip_frames
+    b.put(2, 5); // fap_quant 2
+    b.put(1, 1); // group 1: nothing
+    b.put(0, 2);
+    // Group 2: mask type 2 (the decoder interpolates), FAPs 3 and 6 sent.
+    b.put(1, 1);
+    b.put(2, 2);
+    b.put(0b1001_0000_0000_0000, 16);
+    // Group 8 (outer lips): mask type 1, FAP 53 sent, so 54 (and FAPs 51/52 from the
+    // inner lips) stay absent.
+    for group in 3..=10 {
+        b.put(1, 1);
+        if group == 8 {
+            b.put(1, 2);
+            b.put(0b00_1000_0000, 10);
+        } else {
+            b.put(0, 2);
+        }
+    }
+    b.put(0, 1); // gender
+    b.put(0, 1); // coding_type
+    b.put(0, 4); // default ranges: FAP 3 ±540, FAP 6 ±300, FAP 53 ±300 (intra, quant 2)
+    let mut c = Coder::new();
+    c.code(&mut b, 540 + 10, 1081); // FAP 3: 10 steps of 8 = 80
+    c.code(&mut b, 300 - 5, 601); // FAP 6: -5 steps of 4 = -20
+    c.code(&mut b, 300 + 7, 601); // FAP 53: 7 steps of 4 = 28
+    c.flush(&mut b);
+    b.start_code(0xB1);
+
+    let f = &fba::decode_all(&b.bytes()[..], "fixture", 10)
+        .expect("decodes")
+        .frames;
+    assert_eq!(f.len(), 1);
+    let got: Vec<(u8, f32)> = f[0].low_level().map(|(k, v)| (k.number(), v)).collect();
+    // Group 2 gains FAP 7 from 6 (left/right); none of its other FAPs has a sent
+    // counterpart. Group 8 has mask type 1: FAP 54 stays absent beside 53.
+    assert_eq!(got, [(3, 80.0), (6, -20.0), (7, -20.0), (53, 28.0)]);
+}
+
+#[test]
+fn symmetric_faps_are_coded_once_and_come_back_all() {
+    let frames: Vec<Frame> = (0..50u32)
+        .map(|n| {
+            let mut f = Frame::new(n);
+            let open = (f64::from(n) * 0.7).sin() * 200.0;
+            f.set(id(3), (open / 4.0).round() as f32 * 4.0)
+                .expect("low-level");
+            for fap in [6, 7, 12, 13, 59, 60] {
+                f.set(id(fap), (open * 0.3).round() as f32 * 2.0)
+                    .expect("low-level");
+            }
+            // One-sided: FAP 19 without 20, and FAP 4 without its outer 51.
+            f.set(id(19), 30.0).expect("low-level");
+            f.set(id(4), -(open * 0.2).round() as f32 * 2.0)
+                .expect("low-level");
+            f
+        })
+        .collect();
+    let all =
+        fba::encode(&frames, 25.0, &EncodeOptions::default().interpolate(false)).expect("encodes");
+    let fewer = fba::encode(&frames, 25.0, &EncodeOptions::default()).expect("encodes");
+    assert!(
+        fewer.bytes.len() * 10 < all.bytes.len() * 8,
+        "{} bytes with interpolation, {} without",
+        fewer.bytes.len(),
+        all.bytes.len()
+    );
+    for bytes in [&all.bytes, &fewer.bytes] {
+        let back = decode(bytes).expect("decodes");
+        assert_close(&frames, &back, 1);
+        // Values on the grid: exactly the input, and the missing sides stay missing.
+        assert!(back == frames, "the decoded frames differ from the input");
+    }
+}
+
 // ---------------------------------------------------------------------------------------
 
 fn third_party() -> Option<PathBuf> {
@@ -505,12 +614,13 @@ fn hostile_streams_get_clear_errors() {
     skips.extend(std::iter::repeat_n(0xff, 1 << 20));
     assert!(matches!(problem(&skips), Problem::TooManySkipped(_)));
     // 23 zeros inside a plane: the emulation-prevention bit is missing. Every low-level FAP
-    // of an intra plane, and its arithmetic-coded values overwritten with zeros.
+    // of an intra plane (every one coded), and its arithmetic-coded values overwritten with
+    // zeros.
     let mut all = Frame::new(0);
     for n in 3..=68 {
         all.set(id(n), 0.0).expect("a low-level FAP");
     }
-    let mut zeros = fba::encode(&[all], 25.0, &EncodeOptions::default())
+    let mut zeros = fba::encode(&[all], 25.0, &EncodeOptions::default().interpolate(false))
         .expect("encodes")
         .bytes;
     let end = zeros.len() - 4;

@@ -43,6 +43,11 @@ impl FapMask {
         FapMask(self.0 & other.0)
     }
 
+    /// The FAPs in either mask.
+    pub const fn union(self, other: FapMask) -> FapMask {
+        FapMask(self.0 | other.0)
+    }
+
     /// True when no FAP is in the mask.
     pub const fn is_empty(self) -> bool {
         self.0 == 0

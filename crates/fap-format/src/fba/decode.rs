@@ -5,6 +5,7 @@ use std::io::Read;
 use super::arith::{Decoder as Ac, Model};
 use super::bits::BitReader;
 use super::error::{DecodeError, Problem};
+use super::interpolate::{GroupSet, Interpolation};
 use super::syntax::{
     self, BLEND_MAX, END, EXPRESSION_MAX, MAX_FRAME_NUMBER, OBJECT_START, PLANE_START, Ranges,
     VISEME_MAX,
@@ -16,6 +17,8 @@ use crate::tables::groups::FAP_GROUPS;
 /// What the last intra plane set up.
 struct Group {
     mask: FapMask,
+    /// The FAPs the decoder fills in (groups with `fap_mask_type` 2).
+    interpolation: Interpolation,
     quant: u32,
     ranges: Ranges,
     /// One model for each masked low-level FAP, in FAP order, made when first used (an
@@ -174,12 +177,16 @@ impl<R: Read> Decoder<R> {
             return self.bad(Problem::QuantZero);
         }
         let mut mask = FapMask::EMPTY;
+        let mut interpolated: GroupSet = 0;
         for group in &FAP_GROUPS {
             self.marker()?;
             match self.src.read(2)? {
                 0 => {}
                 3 => group.faps().for_each(|f| mask.insert(f)),
-                _ => {
+                mask_type => {
+                    if mask_type == 2 {
+                        interpolated |= 1 << (group.number - 1);
+                    }
                     for f in group.faps() {
                         if self.src.take_bit()? {
                             mask.insert(f);
@@ -216,6 +223,7 @@ impl<R: Read> Decoder<R> {
         let bq = syntax::blend_max(quant) as usize;
         self.group = Some(Group {
             mask,
+            interpolation: Interpolation::plan(mask, interpolated),
             quant,
             ranges,
             p_low: vec![None; mask.iter().filter(|f| !f.is_high_level()).count()],
@@ -326,6 +334,7 @@ impl<R: Read> Decoder<R> {
         if let Some(ac) = ac {
             ac.finish(src)?;
         }
+        g.interpolation.apply(frame);
         Ok(())
     }
 }

@@ -6,10 +6,16 @@
 //! Predicted values are coded against the previous *reconstructed* value (closed loop), so the
 //! error never grows past half a step. For each group the encoder writes the ranges two ways
 //! (the defaults where they suffice, or tight ranges for every FAP) and keeps the shorter.
+//!
+//! A FAP whose reconstruction equals that of its left/right or inner/outer counterpart on
+//! every frame of a group is left out of the group's mask, and its FAP group is given
+//! `fap_mask_type` 2, so that the decoder copies it back (see [`super::interpolate`]): the
+//! decoded stream is the same, with fewer values coded.
 
 use super::arith::{Encoder, Model};
 use super::bits::BitWriter;
 use super::error::EncodeError;
+use super::interpolate::{self, GroupSet, Interpolation};
 use super::syntax::{self, BLEND_MAX, END, EXPRESSION_MAX, MAGIC, PLANE_START, Ranges, VISEME_MAX};
 use crate::FapId;
 use crate::fap::{Fap1, Fap2, FapMask, Frame};
@@ -24,6 +30,8 @@ pub struct EncodeOptions {
     pub intra_every: u32,
     /// The FAPs to keep (others are left out of the stream).
     pub faps: FapMask,
+    /// Leave out FAPs the decoder can copy from a counterpart (`fap_mask_type` 2).
+    pub interpolate: bool,
 }
 
 impl Default for EncodeOptions {
@@ -32,6 +40,7 @@ impl Default for EncodeOptions {
             fap_quant: 1,
             intra_every: 0,
             faps: FapMask::ALL,
+            interpolate: true,
         }
     }
 }
@@ -52,6 +61,12 @@ impl EncodeOptions {
     /// Sets [`EncodeOptions::faps`].
     pub fn faps(mut self, faps: FapMask) -> Self {
         self.faps = faps;
+        self
+    }
+
+    /// Sets [`EncodeOptions::interpolate`].
+    pub fn interpolate(mut self, on: bool) -> Self {
+        self.interpolate = on;
         self
     }
 }
@@ -87,7 +102,14 @@ struct Coded {
 /// A group of pictures: an intra frame and the predicted frames after it.
 #[derive(Clone, Debug)]
 struct Group {
+    /// The FAPs the frames hold.
     mask: FapMask,
+    /// The FAPs coded, and the FAP groups whose left-out FAPs the decoder fills in.
+    sent: FapMask,
+    interpolated: GroupSet,
+    /// Bit `k` set: the two FAPs of interpolation pair `k` have had the same reconstruction
+    /// on every frame so far (where both are in the mask).
+    same: u64,
     frames: Vec<Coded>,
     /// Needed `[max, min]` magnitudes of intra values and predicted differences.
     need_i: [[u32; 2]; FapId::COUNT],
@@ -206,10 +228,14 @@ fn plan(frames: &[Frame], opts: &EncodeOptions) -> Result<Vec<Group>, EncodeErro
                 recon[f.index()] += d;
                 need(&mut g.need_p[f.index()], d);
             }
+            g.same &= same_pairs(mask, &recon);
             g.frames.push(coded);
         } else {
             let mut g = Group {
                 mask,
+                sent: mask,
+                interpolated: 0,
+                same: u64::MAX,
                 frames: Vec::new(),
                 need_i: [[0; 2]; FapId::COUNT],
                 need_p: [[0; 2]; FapId::COUNT],
@@ -229,11 +255,58 @@ fn plan(frames: &[Frame], opts: &EncodeOptions) -> Result<Vec<Group>, EncodeErro
                 recon[f.index()] = q;
                 need(&mut g.need_i[f.index()], q);
             }
+            g.same &= same_pairs(mask, &recon);
             g.frames.push(coded);
             groups.push(g);
         }
     }
+    if opts.interpolate {
+        for g in &mut groups {
+            (g.sent, g.interpolated) = choose_sent(g.mask, g.same);
+        }
+    }
     Ok(groups)
+}
+
+const _: () = assert!(interpolate::PAIRS <= 64, "a pair's bit fits a u64");
+
+/// The interpolation pairs, as bits, whose two FAPs are both in `mask` with different
+/// reconstructions (all other bits set). Pairs share their step, so equal quantised values
+/// are equal values.
+fn same_pairs(mask: FapMask, recon: &[i64; FapId::COUNT]) -> u64 {
+    let mut bits = u64::MAX;
+    for (k, a, b) in interpolate::pairs() {
+        if mask.contains(a) && mask.contains(b) && recon[a.index()] != recon[b.index()] {
+            bits &= !(1 << k);
+        }
+    }
+    bits
+}
+
+/// The FAPs to code for a group whose frames hold `mask`, and the FAP groups to give
+/// `fap_mask_type` 2: FAPs are left out, right sides and outer lips first, wherever the
+/// decoder's copies then rebuild exactly `mask`, each copy from a FAP with the same
+/// reconstruction on every frame (`same`, by pair).
+fn choose_sent(mask: FapMask, same: u64) -> (FapMask, GroupSet) {
+    let mut sent = mask;
+    let mut groups: GroupSet = 0;
+    let low: Vec<FapId> = mask.iter().filter(|f| !f.is_high_level()).collect();
+    for &f in low.iter().rev() {
+        let mut trial = sent;
+        trial.remove(f);
+        let trial_groups = groups | interpolate::group_bit(f);
+        let plan = Interpolation::plan(trial, trial_groups);
+        let rebuilt = plan.filled().union(trial) == mask;
+        let exact = plan
+            .copies()
+            .iter()
+            .all(|&(t, s)| interpolate::pair_index(t, s).is_some_and(|k| same & (1 << k) != 0));
+        if rebuilt && exact {
+            sent = trial;
+            groups = trial_groups;
+        }
+    }
+    (sent, groups)
 }
 
 /// The models of one group.
@@ -253,7 +326,7 @@ fn write_group(
     out: &mut BitWriter,
 ) {
     let bq = syntax::blend_max(quant);
-    let low_faps: Vec<FapId> = g.mask.iter().filter(|f| !f.is_high_level()).collect();
+    let low_faps: Vec<FapId> = g.sent.iter().filter(|f| !f.is_high_level()).collect();
     let mut models = Models {
         p_low: low_faps
             .iter()
@@ -296,15 +369,16 @@ fn write_group(
             for group in &FAP_GROUPS {
                 out.bit(true); // marker
                 let faps: Vec<FapId> = group.faps().collect();
-                let present = faps.iter().filter(|f| g.mask.contains(**f)).count();
-                if present == 0 {
+                let present = faps.iter().filter(|f| g.sent.contains(**f)).count();
+                let fills = g.interpolated & (1 << (group.number - 1)) != 0;
+                if present == 0 && !fills {
                     out.bits(0, 2);
                 } else if present == faps.len() {
                     out.bits(3, 2);
                 } else {
-                    out.bits(1, 2);
+                    out.bits(if fills { 2 } else { 1 }, 2);
                     for f in &faps {
-                        out.bit(g.mask.contains(*f));
+                        out.bit(g.sent.contains(*f));
                     }
                 }
             }
@@ -322,7 +396,7 @@ fn write_group(
                     if marker {
                         out.bit(true);
                     }
-                    if g.mask.contains(f) {
+                    if g.sent.contains(f) {
                         let b = bounds[f.index()][n % 2];
                         let v = syntax::field_for(b, quant).unwrap_or(syntax::MAX_RANGE_FIELD);
                         out.bits(v, 5);
@@ -407,7 +481,7 @@ fn ranges_for(g: &Group, quant: u32, tight: bool) -> (Ranges, [bool; 4]) {
     let defaults = Ranges::defaults(quant);
     let mut r = defaults;
     let mut flags = [tight; 4];
-    let low: Vec<FapId> = g.mask.iter().filter(|f| !f.is_high_level()).collect();
+    let low: Vec<FapId> = g.sent.iter().filter(|f| !f.is_high_level()).collect();
     if !tight {
         for f in &low {
             let k = f.index();

@@ -15,6 +15,7 @@ mod bits;
 mod decode;
 mod encode;
 mod error;
+mod interpolate;
 mod syntax;
 
 pub use decode::Decoder;

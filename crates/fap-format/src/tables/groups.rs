@@ -105,6 +105,20 @@ pub fn mirror(fap: FapId) -> Option<FapId> {
     })
 }
 
+/// The other FAP of an inner/outer lip pair (inner n, outer n + 47), if `fap` belongs to one.
+pub fn lip_counterpart(fap: FapId) -> Option<FapId> {
+    let n = fap.number();
+    INNER_OUTER_PAIRS.iter().find_map(|&(i, o)| {
+        if i == n {
+            FapId::new(o)
+        } else if o == n {
+            FapId::new(i)
+        } else {
+            None
+        }
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -163,6 +177,10 @@ mod tests {
             assert_eq!(ii.direction, oi.direction, "{i}/{o}");
             assert_eq!(ii.group, 2);
             assert_eq!(oi.group, 8);
+            let (fi, fo) = (FapId::new(i), FapId::new(o));
+            assert_eq!(fi.and_then(lip_counterpart), fo);
+            assert_eq!(fo.and_then(lip_counterpart), fi);
         }
+        assert_eq!(FapId::new(3).and_then(lip_counterpart), None);
     }
 }
