@@ -258,6 +258,21 @@ impl Frame {
         }
     }
 
+    /// Marks the low-level FAPs of `mask` present and sets the values given by slot
+    /// (`FapId::index`), for callers in this crate that give a value to every slot of `mask`
+    /// and no other.
+    #[inline]
+    pub(crate) fn put_slots(
+        &mut self,
+        mask: FapMask,
+        values: impl IntoIterator<Item = (usize, f32)>,
+    ) {
+        for (slot, v) in values {
+            self.values[slot] = v;
+        }
+        self.mask = self.mask.union(mask);
+    }
+
     /// Removes a low-level FAP (its value becomes absent).
     pub fn remove(&mut self, fap: FapId) {
         self.values[fap.index()] = 0.0;

@@ -27,9 +27,13 @@ pub const MAX_TOTAL: u32 = 16_383;
 pub const MAX_SYMBOLS: usize = MAX_TOTAL as usize - 1;
 
 /// An adaptive frequency model over `0..n`, with a Fenwick tree for cumulative counts.
+///
+/// The tree spans a power of two of symbols (those past `n` count 0), so that a lookup
+/// descends it without bounds to check.
 #[derive(Clone, Debug)]
 pub struct Model {
     counts: Vec<u32>,
+    /// Node `k` (1-based) sums the counts of symbols `k - lowbit(k) .. k`; `tree[0]` unused.
     tree: Vec<u32>,
     total: u32,
 }
@@ -38,10 +42,17 @@ impl Model {
     /// A uniform model over `n` symbols (1 ≤ n ≤ [`MAX_SYMBOLS`]; clamped).
     pub fn new(n: usize) -> Model {
         let n = n.clamp(1, MAX_SYMBOLS);
-        // With every count 1, each tree node holds the size of the range it covers.
+        // With every count 1, each node holds how many real symbols its range covers.
+        let span = n.next_power_of_two();
+        let tree = (0..=span)
+            .map(|k| {
+                let first = k - (k & k.wrapping_neg());
+                k.min(n).saturating_sub(first) as u32
+            })
+            .collect();
         Model {
             counts: vec![1; n],
-            tree: (0..=n).map(|k| (k & k.wrapping_neg()) as u32).collect(),
+            tree,
             total: n as u32,
         }
     }
@@ -81,15 +92,15 @@ impl Model {
     fn find(&self, target: u32) -> (usize, u32) {
         let mut pos = 0;
         let mut rest = target;
-        let mut step = self.tree.len().next_power_of_two() >> 1;
+        // The tree has a power of two plus one nodes: every `pos + step` is inside it.
+        // The top node holds the total, above any target: start below it.
+        let mut step = (self.tree.len() - 1) >> 1;
         while step > 0 {
             let next = pos + step;
-            if let Some(&t) = self.tree.get(next)
-                && t <= rest
-            {
-                pos = next;
-                rest -= t;
-            }
+            let t = self.tree[next];
+            let take = t <= rest;
+            pos = if take { next } else { pos };
+            rest -= if take { t } else { 0 };
             step >>= 1;
         }
         (pos, target - rest)
@@ -193,6 +204,34 @@ impl Encoder {
     }
 }
 
+/// Renormalises `low ..= high` (16-bit, `low ≤ high`) all steps at once: how many steps,
+/// whether the last were pending steps (then the top bit of every shifted value, `value`'s
+/// too, is flipped), and the new bounds.
+///
+/// While the top bits of `low` and `high` agree, each step drops that bit (the encoder's 0
+/// and 1 steps): `k` steps. Their top bits then differ, and while `low` reads 01… and
+/// `high` 10…, each step drops the second bit and flips the first (the encoder's pending
+/// steps): `m` steps, after which neither kind applies.
+#[inline]
+fn renormalise(low: u32, high: u32) -> (u32, bool, u32, u32) {
+    let k = ((low ^ high) << 16).leading_zeros().min(16);
+    let (low, high) = shifted(low, high, k);
+    let m = ((low & !high & 0x7fff) << 17).leading_ones();
+    let (mut low, mut high) = shifted(low, high, m);
+    if m > 0 {
+        low ^= HALF;
+        high ^= HALF;
+    }
+    (k + m, m > 0, low, high)
+}
+
+/// `low` and `high` (16-bit) shifted left by `n` (≤ 16), `high` filled with ones.
+#[inline]
+fn shifted(low: u32, high: u32, n: u32) -> (u32, u32) {
+    let ones = (1u32 << n) - 1;
+    ((low << n) & TOP, ((high << n) | ones) & TOP)
+}
+
 /// Decodes symbols from a [`BitReader`].
 #[derive(Debug)]
 pub struct Decoder {
@@ -201,6 +240,11 @@ pub struct Decoder {
     value: u32,
     /// Renormalisation steps so far: the bits consumed before the 16 looked ahead.
     steps: usize,
+    /// Bits read ahead of `value`: the low `avail` bits of `window` come next, and
+    /// `fetched` bits past the first 16 have been peeked so far.
+    window: u64,
+    avail: u32,
+    fetched: usize,
     start: u64,
 }
 
@@ -210,17 +254,31 @@ impl Decoder {
     /// # Errors
     /// The input cannot be read.
     pub fn new<R: Read>(src: &mut BitReader<R>) -> Result<Decoder, DecodeError> {
-        let mut value = 0;
-        for k in 0..16 {
-            value = (value << 1) | u32::from(src.peek(k)?);
-        }
+        let value = src.peek_bits(0, 16)?;
         Ok(Decoder {
             low: 0,
             high: TOP,
             value,
             steps: 0,
+            window: 0,
+            avail: 0,
+            fetched: 0,
             start: src.position(),
         })
+    }
+
+    /// The next `n` (≤ 31) bits after `value`, peeked 32 at a time.
+    #[inline]
+    fn next_bits<R: Read>(&mut self, src: &mut BitReader<R>, n: u32) -> Result<u32, DecodeError> {
+        if n > self.avail {
+            let more = src.peek_bits(16 + self.fetched, 32)?;
+            self.window = (self.window << 32) | u64::from(more);
+            self.avail += 32;
+            self.fetched += 32;
+        }
+        self.avail -= n;
+        let mask = (1u64 << n) - 1;
+        Ok(((self.window >> self.avail) & mask) as u32)
     }
 
     /// Decodes one symbol of a fresh uniform model over `n` symbols.
@@ -260,26 +318,17 @@ impl Decoder {
         total: u32,
     ) -> Result<(), DecodeError> {
         let range = self.high - self.low + 1;
-        self.high = self.low + range * hi / total - 1;
-        self.low += range * lo / total;
-        loop {
-            if self.high < HALF {
-            } else if self.low >= HALF {
-                self.value -= HALF;
-                self.low -= HALF;
-                self.high -= HALF;
-            } else if self.low >= FIRST_QUARTER && self.high < THIRD_QUARTER {
-                self.value -= FIRST_QUARTER;
-                self.low -= FIRST_QUARTER;
-                self.high -= FIRST_QUARTER;
-            } else {
-                break;
-            }
-            self.low <<= 1;
-            self.high = (self.high << 1) | 1;
-            self.value = (self.value << 1) | u32::from(src.peek(16 + self.steps)?);
-            self.steps += 1;
+        let high = self.low + range * hi / total - 1;
+        let low = self.low + range * lo / total;
+        let (n, pending, low, high) = renormalise(low, high);
+        let mut value = ((self.value << n) | self.next_bits(src, n)?) & TOP;
+        if pending {
+            value ^= HALF;
         }
+        self.low = low;
+        self.high = high;
+        self.value = value;
+        self.steps += n as usize;
         Ok(())
     }
 
@@ -349,6 +398,38 @@ mod tests {
         }
         assert!(m.total < MAX_TOTAL);
         assert!(m.counts.iter().all(|&c| c >= 1));
+    }
+
+    #[test]
+    fn renormalising_at_once_matches_the_rule_step_by_step() {
+        let by_steps = |mut low: u32, mut high: u32| {
+            let (mut n, mut pending) = (0, false);
+            loop {
+                if high < HALF {
+                    pending = false;
+                } else if low >= HALF {
+                    low -= HALF;
+                    high -= HALF;
+                    pending = false;
+                } else if low >= FIRST_QUARTER && high < THIRD_QUARTER {
+                    low -= FIRST_QUARTER;
+                    high -= FIRST_QUARTER;
+                    pending = true;
+                } else {
+                    break;
+                }
+                low <<= 1;
+                high = (high << 1) | 1;
+                n += 1;
+            }
+            (n, pending, low, high)
+        };
+        for low in (0..=TOP).step_by(37) {
+            for high in (low..=TOP).step_by(41) {
+                assert_eq!(renormalise(low, high), by_steps(low, high), "{low:#x}..{high:#x}");
+            }
+        }
+        assert_eq!(renormalise(0x1234, 0x1234), by_steps(0x1234, 0x1234));
     }
 
     #[test]

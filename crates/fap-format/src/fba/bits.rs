@@ -188,7 +188,7 @@ impl<R: Read> BitReader<R> {
     }
 
     fn push_bits(&mut self, bits: u64, n: u32) {
-        // `bits` holds `n` bits (n ≤ 8) right-aligned.
+        // `bits` holds `n` bits (n ≤ 64) right-aligned.
         self.logical
             .extend_from_bitslice(&bits.view_bits::<Msb0>()[64 - n as usize..]);
         self.lend += u64::from(n);
@@ -223,8 +223,23 @@ impl<R: Read> BitReader<R> {
             self.push_bits(0, 1);
             return Ok(());
         }
-        let byte = self.buf[(byte_index - self.base) as usize];
+        let at = (byte_index - self.base) as usize;
+        let byte = self.buf[at];
         if self.phys.is_multiple_of(8) && !self.stuff_next {
+            // Eight bytes at once, when none is zero: a run of zeros inside them is then at
+            // most 7 + 7 bits long, and only the first byte's leading zeros join the run
+            // carried in.
+            if let Some(word) = self.buf.get(at..at + 8)
+                && word.iter().all(|&b| b != 0)
+                && self.run + byte.leading_zeros() < MAX_ZERO_RUN
+            {
+                let mut bytes = [0u8; 8];
+                bytes.copy_from_slice(word);
+                self.push_bits(u64::from_be_bytes(bytes), 64);
+                self.run = bytes[7].trailing_zeros();
+                self.phys += 64;
+                return Ok(());
+            }
             // A whole byte, when it cannot complete a run of 22 zeros.
             if byte == 0 && self.run + 8 < MAX_ZERO_RUN {
                 self.push_bits(0, 8);
@@ -280,18 +295,23 @@ impl<R: Read> BitReader<R> {
         self.logical[(logical - self.lstart) as usize]
     }
 
-    /// The payload bit `ahead` bits after the position (0 = the next one), without
-    /// consuming it. Past the end of the input it reads 0.
+    /// The `n` payload bits (n ≤ 32) starting `ahead` bits after the position, most
+    /// significant first, without consuming them. Past the end of the input they read 0.
     ///
     /// # Errors
     /// The input cannot be read.
     #[inline]
-    pub fn peek(&mut self, ahead: usize) -> Result<bool, DecodeError> {
-        let at = self.cursor + ahead as u64;
-        if at >= self.lend {
-            self.ensure(at + 1)?;
+    pub fn peek_bits(&mut self, ahead: usize, n: u32) -> Result<u32, DecodeError> {
+        if n == 0 {
+            return Ok(0);
         }
-        Ok(self.bit_at(at))
+        let at = self.cursor + ahead as u64;
+        let end = at + u64::from(n);
+        if end > self.lend {
+            self.ensure(end)?;
+        }
+        let from = (at - self.lstart) as usize;
+        Ok(self.logical[from..from + n as usize].load_be::<u32>())
     }
 
     /// Consumes `n` payload bits after checking them.
@@ -355,18 +375,24 @@ impl<R: Read> BitReader<R> {
     pub fn start_code(&mut self) -> Result<Option<u8>, DecodeError> {
         let p = self.position();
         let aligned = p.div_ceil(8) * 8;
-        for q in p..aligned {
-            if self.phys_bit(q)? != Some(false) {
+        // The bits up to the byte boundary must be zeros.
+        if p < aligned {
+            if !self.have_byte(p / 8)? {
+                return Ok(None);
+            }
+            let byte = self.buf[(p / 8 - self.base) as usize];
+            if byte & (0xff >> (p % 8)) != 0 {
                 return Ok(None);
             }
         }
-        let mut word = 0u32;
-        for q in aligned..aligned + 32 {
-            match self.phys_bit(q)? {
-                Some(b) => word = (word << 1) | u32::from(b),
-                None => return Ok(None),
-            }
+        let first = aligned / 8;
+        if !self.have_byte(first + 3)? || first < self.base {
+            return Ok(None);
         }
+        let at = (first - self.base) as usize;
+        let mut code = [0u8; 4];
+        code.copy_from_slice(&self.buf[at..at + 4]);
+        let word = u32::from_be_bytes(code);
         if word >> 8 != START_CODE_PREFIX {
             return Ok(None);
         }
@@ -434,7 +460,8 @@ mod tests {
         let bytes = [0u8, 0, 0, 0b0000_0011, 0xff];
         let mut r = BitReader::new(&bytes[..]);
         // Looking ahead is fine.
-        assert!(!r.peek(25).expect("peek"));
+        assert_eq!(r.peek_bits(0, 30).expect("peek"), 0);
+        assert_eq!(r.peek_bits(30, 10).expect("peek"), 0b11_1111_1111);
         for _ in 0..22 {
             assert!(!r.take_bit().expect("bit"));
         }
@@ -456,7 +483,7 @@ mod tests {
         let bytes = [0xffu8];
         let mut r = BitReader::new(&bytes[..]);
         assert_eq!(r.read(8).expect("8 bits"), 0xff);
-        assert!(!r.peek(3).expect("peek past the end reads 0"));
+        assert_eq!(r.peek_bits(3, 32).expect("peek past the end reads 0"), 0);
         let e = r.read(1).expect_err("past the end");
         assert!(
             matches!(

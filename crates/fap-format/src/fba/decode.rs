@@ -14,13 +14,28 @@ use crate::FapId;
 use crate::fap::{ExpressionFields, Fap1, Fap2, FapMask, Frame, VisemeFields};
 use crate::tables::groups::FAP_GROUPS;
 
+/// How one masked low-level FAP is coded in a group of pictures.
+struct LowSlot {
+    /// `FapId::index`.
+    index: usize,
+    /// Intra values run from `-i_min` over `i_symbols` symbols, predicted differences from
+    /// `-p_min` over `p_symbols`.
+    i_min: i64,
+    i_symbols: usize,
+    p_min: i64,
+    p_symbols: usize,
+    step: f64,
+}
+
 /// What the last intra plane set up.
 struct Group {
     mask: FapMask,
+    /// The masked low-level FAPs, in order, and their mask.
+    low: Vec<LowSlot>,
+    low_mask: FapMask,
     /// The FAPs the decoder fills in (groups with `fap_mask_type` 2).
     interpolation: Interpolation,
     quant: u32,
-    ranges: Ranges,
     /// One model for each masked low-level FAP, in FAP order, made when first used (an
     /// intra plane alone costs no models).
     p_low: Vec<Option<Model>>,
@@ -221,12 +236,31 @@ impl<R: Read> Decoder<R> {
             }
         }
         let bq = syntax::blend_max(quant) as usize;
+        let mut low_mask = FapMask::EMPTY;
+        let low: Vec<LowSlot> = mask
+            .iter()
+            .filter(|f| !f.is_high_level())
+            .map(|f| {
+                low_mask.insert(f);
+                let k = f.index();
+                let ([i_max, i_min], [p_max, p_min]) = (ranges.i[k], ranges.p[k]);
+                LowSlot {
+                    index: k,
+                    i_min: i64::from(i_min),
+                    i_symbols: (i_max + i_min + 1) as usize,
+                    p_min: i64::from(p_min),
+                    p_symbols: (p_max + p_min + 1) as usize,
+                    step: syntax::step(f, quant),
+                }
+            })
+            .collect();
         self.group = Some(Group {
             mask,
+            p_low: vec![None; low.len()],
+            low,
+            low_mask,
             interpolation: Interpolation::plan(mask, interpolated),
             quant,
-            ranges,
-            p_low: vec![None; mask.iter().filter(|f| !f.is_high_level()).count()],
             p_vis: [
                 Model::new(2 * VISEME_MAX as usize + 1),
                 Model::new(2 * VISEME_MAX as usize + 1),
@@ -312,27 +346,25 @@ impl<R: Read> Decoder<R> {
                 def: self.expr[5] == 1,
             }));
         }
-        let low = g.mask.iter().filter(|f| !f.is_high_level());
-        let mut ac: Option<Ac> = None;
-        for (j, f) in low.enumerate() {
-            let ac = match ac.as_mut() {
-                Some(a) => a,
-                None => ac.insert(Ac::new(src)?),
-            };
-            let k = f.index();
-            let q = if intra {
-                let [max, min] = g.ranges.i[k];
-                ac.decode_uniform(src, (max + min + 1) as usize)? as i64 - i64::from(min)
-            } else {
-                let [max, min] = g.ranges.p[k];
-                let model = g.p_low[j].get_or_insert_with(|| Model::new((max + min + 1) as usize));
-                self.recon[k] + ac.decode(src, model)? as i64 - i64::from(min)
-            };
-            self.recon[k] = q;
-            frame.put(f, (q as f64 * syntax::step(f, quant)) as f32);
-        }
-        if let Some(ac) = ac {
+        if !g.low.is_empty() {
+            let mut ac = Ac::new(src)?;
+            for (slot, model) in g.low.iter().zip(&mut g.p_low) {
+                let q = if intra {
+                    ac.decode_uniform(src, slot.i_symbols)? as i64 - slot.i_min
+                } else {
+                    let model = model.get_or_insert_with(|| Model::new(slot.p_symbols));
+                    self.recon[slot.index] + ac.decode(src, model)? as i64 - slot.p_min
+                };
+                self.recon[slot.index] = q;
+            }
             ac.finish(src)?;
+            let recon = &self.recon;
+            frame.put_slots(
+                g.low_mask,
+                g.low
+                    .iter()
+                    .map(|s| (s.index, (recon[s.index] as f64 * s.step) as f32)),
+            );
         }
         g.interpolation.apply(frame);
         Ok(())
