@@ -26,6 +26,32 @@ pub const MAX_TOTAL: u32 = 16_383;
 /// [`MAX_TOTAL`]).
 pub const MAX_SYMBOLS: usize = MAX_TOTAL as usize - 1;
 
+/// `⌈2^46 / d⌉` for every total `d` a model can have (1 ≤ d < [`MAX_TOTAL`]; slot 0 unused):
+/// see [`div_total`].
+static RECIPROCALS: [u64; MAX_TOTAL as usize] = reciprocals();
+
+const RECIPROCAL_SHIFT: u32 = 46;
+
+const fn reciprocals() -> [u64; MAX_TOTAL as usize] {
+    let mut table = [0u64; MAX_TOTAL as usize];
+    let mut d = 1;
+    while d < table.len() {
+        table[d] = (1u64 << RECIPROCAL_SHIFT).div_ceil(d as u64);
+        d += 1;
+    }
+    table
+}
+
+/// `x / total`, exactly, by a multiplication (the coder's two divisions a symbol by the
+/// model's total). With `c = ⌈2^46 / total⌉`, `c · total = 2^46 + e` where `e < total`, so
+/// `x · c / 2^46 = x / total + x · e / (total · 2^46)`, and for `x < 2^32`, `total < 2^14`
+/// the extra term is below `1 / total`: it never reaches the next integer.
+#[inline]
+fn div_total(x: u32, total: u32) -> u32 {
+    let c = RECIPROCALS[total as usize];
+    ((u128::from(x) * u128::from(c)) >> RECIPROCAL_SHIFT) as u32
+}
+
 /// An adaptive frequency model over `0..n`, with a Fenwick tree for cumulative counts.
 ///
 /// The tree spans a power of two of symbols (those past `n` count 0), so that a lookup
@@ -175,8 +201,8 @@ impl Encoder {
 
     fn narrow(&mut self, out: &mut BitWriter, lo: u32, hi: u32, total: u32) {
         let range = self.high - self.low + 1;
-        self.high = self.low + range * hi / total - 1;
-        self.low += range * lo / total;
+        self.high = self.low + div_total(range * hi, total) - 1;
+        self.low += div_total(range * lo, total);
         loop {
             if self.high < HALF {
                 self.emit(out, false);
@@ -268,13 +294,10 @@ impl Decoder {
     }
 
     /// The next `n` (≤ 31) bits after `value`, peeked 32 at a time.
-    #[inline]
+    #[inline(always)]
     fn next_bits<R: Read>(&mut self, src: &mut BitReader<R>, n: u32) -> Result<u32, DecodeError> {
         if n > self.avail {
-            let more = src.peek_bits(16 + self.fetched, 32)?;
-            self.window = (self.window << 32) | u64::from(more);
-            self.avail += 32;
-            self.fetched += 32;
+            self.refill(src)?;
         }
         self.avail -= n;
         let mask = (1u64 << n) - 1;
@@ -296,7 +319,17 @@ impl Decoder {
         Ok(target as usize)
     }
 
-    #[inline]
+    /// Peeks 32 more bits into the window (out of line: once every few symbols).
+    #[inline(never)]
+    fn refill<R: Read>(&mut self, src: &mut BitReader<R>) -> Result<(), DecodeError> {
+        let more = src.peek_bits(16 + self.fetched, 32)?;
+        self.window = (self.window << 32) | u64::from(more);
+        self.avail += 32;
+        self.fetched += 32;
+        Ok(())
+    }
+
+    #[inline(always)]
     fn target(&self, total: u32) -> Result<u32, DecodeError> {
         if self.value < self.low || self.value > self.high {
             return Err(DecodeError::at(self.start, Problem::Corrupt));
@@ -309,7 +342,7 @@ impl Decoder {
         Ok(target)
     }
 
-    #[inline]
+    #[inline(always)]
     fn narrow<R: Read>(
         &mut self,
         src: &mut BitReader<R>,
@@ -318,8 +351,8 @@ impl Decoder {
         total: u32,
     ) -> Result<(), DecodeError> {
         let range = self.high - self.low + 1;
-        let high = self.low + range * hi / total - 1;
-        let low = self.low + range * lo / total;
+        let high = self.low + div_total(range * hi, total) - 1;
+        let low = self.low + div_total(range * lo, total);
         let (n, pending, low, high) = renormalise(low, high);
         let mut value = ((self.value << n) | self.next_bits(src, n)?) & TOP;
         if pending {
@@ -401,6 +434,31 @@ mod tests {
     }
 
     #[test]
+    fn dividing_by_a_total_through_its_reciprocal_is_exact() {
+        for d in 1..MAX_TOTAL {
+            let top = u32::MAX - u32::MAX % d;
+            for x in [
+                0,
+                1,
+                d - 1,
+                d,
+                d + 1,
+                65_536 * d - 1,
+                65_536 * d,
+                top - 1,
+                top,
+                u32::MAX,
+            ] {
+                assert_eq!(div_total(x, d), x / d, "{x} / {d}");
+            }
+            for k in 0..40u32 {
+                let x = k.wrapping_mul(2_654_435_761) ^ d;
+                assert_eq!(div_total(x, d), x / d, "{x} / {d}");
+            }
+        }
+    }
+
+    #[test]
     fn renormalising_at_once_matches_the_rule_step_by_step() {
         let by_steps = |mut low: u32, mut high: u32| {
             let (mut n, mut pending) = (0, false);
@@ -426,7 +484,11 @@ mod tests {
         };
         for low in (0..=TOP).step_by(37) {
             for high in (low..=TOP).step_by(41) {
-                assert_eq!(renormalise(low, high), by_steps(low, high), "{low:#x}..{high:#x}");
+                assert_eq!(
+                    renormalise(low, high),
+                    by_steps(low, high),
+                    "{low:#x}..{high:#x}"
+                );
             }
         }
         assert_eq!(renormalise(0x1234, 0x1234), by_steps(0x1234, 0x1234));
