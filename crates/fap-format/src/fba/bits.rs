@@ -188,9 +188,19 @@ impl<R: Read> BitReader<R> {
     }
 
     fn push_bits(&mut self, bits: u64, n: u32) {
-        // `bits` holds `n` bits (n ≤ 64) right-aligned.
-        self.logical
-            .extend_from_bitslice(&bits.view_bits::<Msb0>()[64 - n as usize..]);
+        // `bits` holds `n` bits (1 ≤ n ≤ 64) right-aligned. They are written into the
+        // words directly: the queue starts at the head of its first word.
+        let len = self.logical.len();
+        self.logical.resize(len + n as usize, false);
+        let left = bits << (64 - n);
+        let (w, off) = (len / 64, len % 64);
+        let words = self.logical.as_raw_mut_slice();
+        words[w] |= left >> off;
+        if off > 0
+            && let Some(next) = words.get_mut(w + 1)
+        {
+            *next |= left << (64 - off);
+        }
         self.lend += u64::from(n);
     }
 
@@ -310,8 +320,16 @@ impl<R: Read> BitReader<R> {
         if end > self.lend {
             self.ensure(end)?;
         }
+        // Straight from the words: the queue starts at the head of its first word (it is
+        // only ever drained by whole words), most significant bit first.
         let from = (at - self.lstart) as usize;
-        Ok(self.logical[from..from + n as usize].load_be::<u32>())
+        let words = self.logical.as_raw_slice();
+        let (w, off) = (from / 64, from % 64);
+        let mut next = words[w] << off;
+        if off > 0 {
+            next |= words.get(w + 1).map_or(0, |x| x >> (64 - off));
+        }
+        Ok((next >> (64 - n)) as u32)
     }
 
     /// Consumes `n` payload bits after checking them.
