@@ -182,8 +182,13 @@ impl Encoder {
         self.pending = 0;
     }
 
-    /// Codes `symbol` (clamped into the model's range) and updates the model.
+    /// Codes `symbol` (clamped into the model's range) and updates the model. The one
+    /// symbol of a one-symbol model is certain: coding it would narrow nothing and write
+    /// no bits, so it is skipped (and so is the model's update, which nothing reads).
     pub fn encode(&mut self, out: &mut BitWriter, model: &mut Model, symbol: usize) {
+        if model.len() == 1 {
+            return;
+        }
         let s = symbol.min(model.len() - 1);
         let lo = model.below(s);
         let hi = lo + model.counts[s];
@@ -195,6 +200,9 @@ impl Encoder {
     /// first), without building one.
     pub fn encode_uniform(&mut self, out: &mut BitWriter, symbol: usize, n: usize) {
         let n = n.clamp(1, MAX_SYMBOLS) as u32;
+        if n == 1 {
+            return;
+        }
         let s = (symbol as u32).min(n - 1);
         self.narrow(out, s, s + 1, n);
     }
@@ -314,6 +322,9 @@ impl Decoder {
         n: usize,
     ) -> Result<usize, DecodeError> {
         let n = n.clamp(1, MAX_SYMBOLS) as u32;
+        if n == 1 {
+            return Ok(0);
+        }
         let target = self.target(n)?;
         self.narrow(src, target, target + 1, n)?;
         Ok(target as usize)
@@ -374,6 +385,10 @@ impl Decoder {
         src: &mut BitReader<R>,
         model: &mut Model,
     ) -> Result<usize, DecodeError> {
+        if model.len() == 1 {
+            // A certain symbol narrows nothing and costs no bits (see `Encoder::encode`).
+            return Ok(0);
+        }
         let target = self.target(model.total)?;
         let (s, lo) = model.find(target);
         let hi = lo + model.counts[s];
@@ -456,6 +471,27 @@ mod tests {
                 assert_eq!(div_total(x, d), x / d, "{x} / {d}");
             }
         }
+    }
+
+    #[test]
+    fn a_one_symbol_model_costs_no_bits() {
+        // What the coder skips, coded for real: a certain symbol, with its model's total
+        // at 1 and grown, narrows nothing and writes nothing.
+        let code = |with_certain: bool| {
+            let mut w = BitWriter::new();
+            let mut enc = Encoder::new();
+            let mut m = Model::new(9);
+            for k in 0..300usize {
+                enc.encode(&mut w, &mut m, k * 7 % 9);
+                if with_certain {
+                    enc.narrow(&mut w, 0, 1, 1);
+                    enc.narrow(&mut w, 0, k as u32 + 2, k as u32 + 2);
+                }
+            }
+            enc.flush(&mut w);
+            w.into_bytes()
+        };
+        assert_eq!(code(true), code(false));
     }
 
     #[test]

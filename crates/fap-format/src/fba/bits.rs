@@ -81,6 +81,9 @@ const CHUNK: usize = 8 * 1024;
 /// Logical bits kept behind the position before the buffer is compacted.
 const KEEP_BITS: u64 = 4096;
 
+/// How many zero bits the queue of logical bits grows by when it is full.
+const GROW_BITS: usize = 4096;
+
 /// Reads payload bits and start codes from any `Read`, holding a bounded window.
 ///
 /// Payload bits are unstuffed a byte at a time where a byte cannot complete a run of 22
@@ -98,7 +101,8 @@ pub struct BitReader<R> {
     phys: u64,
     run: u32,
     stuff_next: bool,
-    /// Logical bits `lstart .. lend`.
+    /// Logical bits `lstart .. lend`, from the head of the first word; the vector is
+    /// grown ahead in steps of [`GROW_BITS`], and its bits past `lend` are zeros.
     logical: BitVec<u64, Msb0>,
     lstart: u64,
     lend: u64,
@@ -178,20 +182,13 @@ impl<R: Read> BitReader<R> {
         Ok(byte >= self.base)
     }
 
-    /// The physical bit at `phys`, or `None` past the end of the input.
-    fn phys_bit(&mut self, phys: u64) -> Result<Option<bool>, DecodeError> {
-        if !self.have_byte(phys / 8)? {
-            return Ok(None);
-        }
-        let bits = self.buf.view_bits::<Msb0>();
-        Ok(Some(bits[((phys / 8 - self.base) * 8 + phys % 8) as usize]))
-    }
-
     fn push_bits(&mut self, bits: u64, n: u32) {
         // `bits` holds `n` bits (1 ≤ n ≤ 64) right-aligned. They are written into the
         // words directly: the queue starts at the head of its first word.
-        let len = self.logical.len();
-        self.logical.resize(len + n as usize, false);
+        let len = (self.lend - self.lstart) as usize;
+        if len + n as usize > self.logical.len() {
+            self.logical.resize(len + n as usize + GROW_BITS, false);
+        }
         let left = bits << (64 - n);
         let (w, off) = (len / 64, len % 64);
         let words = self.logical.as_raw_mut_slice();
@@ -300,11 +297,6 @@ impl<R: Read> BitReader<R> {
         Ok(())
     }
 
-    #[inline]
-    fn bit_at(&self, logical: u64) -> bool {
-        self.logical[(logical - self.lstart) as usize]
-    }
-
     /// The `n` payload bits (n ≤ 32) starting `ahead` bits after the position, most
     /// significant first, without consuming them. Past the end of the input they read 0.
     ///
@@ -357,12 +349,7 @@ impl<R: Read> BitReader<R> {
     /// # Errors
     /// The input ends inside them, or one breaks the stuffing rule.
     pub fn read(&mut self, n: u32) -> Result<u32, DecodeError> {
-        let from = self.cursor;
-        self.ensure(from + u64::from(n))?;
-        let mut v = 0u32;
-        for k in 0..u64::from(n) {
-            v = (v << 1) | u32::from(self.bit_at(from + k));
-        }
+        let v = self.peek_bits(0, n)?;
         self.consume(u64::from(n))?;
         Ok(v)
     }
@@ -391,19 +378,10 @@ impl<R: Read> BitReader<R> {
     /// # Errors
     /// The input cannot be read.
     pub fn start_code(&mut self) -> Result<Option<u8>, DecodeError> {
-        let p = self.position();
-        let aligned = p.div_ceil(8) * 8;
-        // The bits up to the byte boundary must be zeros.
-        if p < aligned {
-            if !self.have_byte(p / 8)? {
-                return Ok(None);
-            }
-            let byte = self.buf[(p / 8 - self.base) as usize];
-            if byte & (0xff >> (p % 8)) != 0 {
-                return Ok(None);
-            }
-        }
-        let first = aligned / 8;
+        let Some(first) = self.zeros_to_byte()? else {
+            return Ok(None);
+        };
+        let aligned = first * 8;
         if !self.have_byte(first + 3)? || first < self.base {
             return Ok(None);
         }
@@ -434,14 +412,24 @@ impl<R: Read> BitReader<R> {
     /// # Errors
     /// The input cannot be read.
     pub fn at_end_of_input(&mut self) -> Result<bool, DecodeError> {
-        let p = self.position();
-        let aligned = p.div_ceil(8) * 8;
-        for q in p..aligned {
-            if self.phys_bit(q)? != Some(false) {
-                return Ok(false);
-            }
+        match self.zeros_to_byte()? {
+            Some(next) => Ok(!self.have_byte(next)?),
+            None => Ok(false),
         }
-        Ok(self.phys_bit(aligned)?.is_none())
+    }
+
+    /// If the bits from the position to the next byte boundary are zeros (or there are
+    /// none), the index of the byte after them. `None` also when the input ends inside them.
+    fn zeros_to_byte(&mut self) -> Result<Option<u64>, DecodeError> {
+        let p = self.position();
+        if p.is_multiple_of(8) {
+            return Ok(Some(p / 8));
+        }
+        if !self.have_byte(p / 8)? {
+            return Ok(None);
+        }
+        let byte = self.buf[(p / 8 - self.base) as usize];
+        Ok((byte & (0xff >> (p % 8)) == 0).then_some(p / 8 + 1))
     }
 }
 
@@ -528,7 +516,7 @@ mod tests {
         }
         assert!(r.buf.len() < 4 * CHUNK, "{}", r.buf.len());
         assert!(
-            r.logical.len() < 4 * KEEP_BITS as usize,
+            r.logical.len() < 4 * KEEP_BITS as usize + GROW_BITS,
             "{}",
             r.logical.len()
         );
