@@ -133,6 +133,39 @@ fn damaged_fba_names_the_bit_and_exits_1() {
 }
 
 #[test]
+fn symmetric_faps_are_coded_once_unless_asked_and_come_back_the_same() {
+    let dir = tempfile::tempdir().expect("temp");
+    let fap = dir.path().join("s.fap").display().to_string();
+    let r = run(
+        "fap-gen",
+        &["fixtures/paper/joy.ssml", "-q", "-o", &fap],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let mut sizes = Vec::new();
+    let mut decoded = Vec::new();
+    for extra in [&[][..], &["--no-interpolation"][..]] {
+        let fba = dir.path().join("s.fba").display().to_string();
+        let mut args = vec![fap.as_str(), "-o", &fba];
+        args.extend_from_slice(extra);
+        let r = run("fap-convert", &args, None);
+        assert_eq!(r.code, 0, "{extra:?}: {}", r.stderr);
+        sizes.push(std::fs::metadata(&fba).expect("fba").len());
+        let back = run("fap-convert", &[&fba], None);
+        assert_eq!(back.code, 0, "{}", back.stderr);
+        decoded.push(back.stdout);
+    }
+    // Generated streams move both sides of the face alike: a third fewer bytes.
+    assert!(sizes[0] * 4 < sizes[1] * 3, "{sizes:?}");
+    assert_eq!(decoded[0], decoded[1], "the same frames either way");
+    assert!(
+        decoded[0].lines().nth(1).is_some_and(|mask| mask
+            == std::fs::read_to_string(&fap).expect("fap").lines().nth(1).expect("mask")),
+        "the decoded mask is the input's"
+    );
+}
+
+#[test]
 fn fba_flags_apply_only_where_they_mean_something() {
     for (args, says) in [
         (
@@ -156,6 +189,10 @@ fn fba_flags_apply_only_where_they_mean_something() {
         (
             vec!["fixtures/face/grid.fdp", "--quant", "2"],
             "--quant applies to .fba output",
+        ),
+        (
+            vec!["fixtures/fap/xface_001.fap", "--no-interpolation"],
+            "--no-interpolation applies to .fba output",
         ),
     ] {
         let r = run("fap-convert", &args, None);

@@ -108,9 +108,9 @@ pub struct Plan {
     pub retarget: Option<(fap_format::Fapu, fap_format::Fapu)>,
     /// The header name to write instead of the input's.
     pub name: Option<String>,
-    /// For `.fba` output: `fap_quant` (1 to 31) and an intra plane every this many frames
-    /// (0: only where needed).
-    pub fba: (u8, u32),
+    /// For `.fba` output: `fap_quant`, the intra period and interpolation (the FAPs are
+    /// set by `drop_high_level`).
+    pub fba: fap_format::fba::EncodeOptions,
 }
 
 /// What the conversion did, for notes on standard error.
@@ -348,10 +348,7 @@ impl Plan {
                 faps.remove(fap_format::FapId::VISEME);
                 faps.remove(fap_format::FapId::EXPRESSION);
             }
-            let opts = fap_format::fba::EncodeOptions::default()
-                .fap_quant(self.fba.0)
-                .intra_every(self.fba.1)
-                .faps(faps);
+            let opts = self.fba.faps(faps);
             let encoded = fap_format::fba::encode(&stream.frames, stream.header.fps, &opts)?;
             report.frames = encoded.frames;
             report.fba_fps = Some(encoded.fps);

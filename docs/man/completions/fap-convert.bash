@@ -23,7 +23,7 @@ _fap__convert() {
 
     case "${cmd}" in
         fap__convert)
-            opts="-o -h -V --output --out-dir --name --to --values --drop-high-level --comments --dialect --frames --fps --scale-from --scale-to --quant --intra-every --canonical --fill --print-man --print-completions --help --version"
+            opts="-o -h -V --output --out-dir --name --to --values --drop-high-level --comments --dialect --frames --fps --scale-from --scale-to --quant --intra-every --no-interpolation --canonical --fill --print-man --print-completions --help --version"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 1 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0

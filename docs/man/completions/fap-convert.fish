@@ -30,6 +30,7 @@ zsh\t'Zsh (a `_program` file for a folder on `$fpath`)'
 fish\t'Fish'"
 complete -c fap-convert -l drop-high-level -d 'Leave FAP 1 (viseme) and FAP 2 (expression) out of the output'
 complete -c fap-convert -l comments -d 'Keep `#` comment lines in .fap output (Xface 1.0 rejects them after the header)'
+complete -c fap-convert -l no-interpolation -d 'For .fba output: code every FAP, also those a decoder copies from an identical left/right or inner/outer counterpart (by default they are left out, mask type 2)'
 complete -c fap-convert -l canonical -d 'For .fdp input: write the canonical (XFaceEd) layout instead of the input\'s own'
 complete -c fap-convert -l print-man -d 'Print this program\'s man page (roff) and exit'
 complete -c fap-convert -s h -l help -d 'Print help (see more with \'--help\')'

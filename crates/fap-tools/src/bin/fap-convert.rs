@@ -115,6 +115,11 @@ struct Cli {
     #[arg(long, value_name = "N", help_heading = "Output")]
     intra_every: Option<u32>,
 
+    /// For .fba output: code every FAP, also those a decoder copies from an identical
+    /// left/right or inner/outer counterpart (by default they are left out, mask type 2).
+    #[arg(long, help_heading = "Output")]
+    no_interpolation: bool,
+
     /// For .fdp input: write the canonical (XFaceEd) layout instead of the input's own.
     #[arg(long, help_heading = "Output")]
     canonical: bool,
@@ -169,6 +174,7 @@ fn stream_flags(cli: &Cli) -> Vec<&'static str> {
         ("--fill", cli.fill.is_some()),
         ("--quant", cli.quant.is_some()),
         ("--intra-every", cli.intra_every.is_some()),
+        ("--no-interpolation", cli.no_interpolation),
     ];
     given
         .iter()
@@ -193,6 +199,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
     let fba_flags = [
         ("--quant", cli.quant.is_some()),
         ("--intra-every", cli.intra_every.is_some()),
+        ("--no-interpolation", cli.no_interpolation),
     ];
     let text_flags = [
         ("--values", cli.values != ValuesArg::Auto),
@@ -259,7 +266,10 @@ fn convert_one(
         comments: cli.comments,
         retarget: None,
         name: cli.name.clone(),
-        fba: (cli.quant.unwrap_or(1), cli.intra_every.unwrap_or(0)),
+        fba: fap_format::fba::EncodeOptions::default()
+            .fap_quant(cli.quant.unwrap_or(1))
+            .intra_every(cli.intra_every.unwrap_or(0))
+            .interpolate(!cli.no_interpolation),
     };
     let retarget = match (&cli.scale_from, &cli.scale_to) {
         (Some(a), Some(b)) if !cli.canonical => Some((face_fapu(a)?, face_fapu(b)?)),
