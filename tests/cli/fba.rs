@@ -160,7 +160,11 @@ fn symmetric_faps_are_coded_once_unless_asked_and_come_back_the_same() {
     assert_eq!(decoded[0], decoded[1], "the same frames either way");
     assert!(
         decoded[0].lines().nth(1).is_some_and(|mask| mask
-            == std::fs::read_to_string(&fap).expect("fap").lines().nth(1).expect("mask")),
+            == std::fs::read_to_string(&fap)
+                .expect("fap")
+                .lines()
+                .nth(1)
+                .expect("mask")),
         "the decoded mask is the input's"
     );
 }

@@ -70,12 +70,15 @@ impl Model {
         let n = n.clamp(1, MAX_SYMBOLS);
         // With every count 1, each node holds how many real symbols its range covers.
         let span = n.next_power_of_two();
-        let tree = (0..=span)
-            .map(|k| {
-                let first = k - (k & k.wrapping_neg());
-                k.min(n).saturating_sub(first) as u32
-            })
-            .collect();
+        let mut tree = vec![0u32; span + 1];
+        for (k, node) in tree.iter_mut().enumerate().skip(1) {
+            let low = k & k.wrapping_neg();
+            *node = if k <= n {
+                low
+            } else {
+                n.saturating_sub(k - low)
+            } as u32;
+        }
         Model {
             counts: vec![1; n],
             tree,

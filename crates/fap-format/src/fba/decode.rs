@@ -39,8 +39,9 @@ struct Group {
     /// One model for each masked low-level FAP, in FAP order, made when first used (an
     /// intra plane alone costs no models).
     p_low: Vec<Option<Model>>,
-    p_vis: [Model; 3],
-    p_expr: [Model; 4],
+    /// The models of FAP 1's and FAP 2's predicted fields (by field), made when first used.
+    p_vis: Vec<Model>,
+    p_expr: Vec<Model>,
 }
 
 /// Decodes an `.fba` stream frame by frame.
@@ -235,7 +236,6 @@ impl<R: Read> Decoder<R> {
                 }
             }
         }
-        let bq = syntax::blend_max(quant) as usize;
         let mut low_mask = FapMask::EMPTY;
         let low: Vec<LowSlot> = mask
             .iter()
@@ -261,17 +261,8 @@ impl<R: Read> Decoder<R> {
             low_mask,
             interpolation: Interpolation::plan(mask, interpolated),
             quant,
-            p_vis: [
-                Model::new(2 * VISEME_MAX as usize + 1),
-                Model::new(2 * VISEME_MAX as usize + 1),
-                Model::new(2 * bq + 1),
-            ],
-            p_expr: [
-                Model::new(2 * EXPRESSION_MAX as usize + 1),
-                Model::new(2 * bq + 1),
-                Model::new(2 * EXPRESSION_MAX as usize + 1),
-                Model::new(2 * bq + 1),
-            ],
+            p_vis: Vec::new(),
+            p_expr: Vec::new(),
         });
         Ok(())
     }
@@ -297,6 +288,9 @@ impl<R: Read> Decoder<R> {
         if g.mask.contains(FapId::VISEME) {
             let mut ac = Ac::new(src)?;
             let limits = [VISEME_MAX, VISEME_MAX, bq];
+            if !intra && g.p_vis.is_empty() {
+                g.p_vis = limits.map(difference_model).into();
+            }
             for (i, &limit) in limits.iter().enumerate() {
                 let v = if intra {
                     ac.decode_uniform(src, limit as usize + 1)? as i64
@@ -321,6 +315,9 @@ impl<R: Read> Decoder<R> {
         if g.mask.contains(FapId::EXPRESSION) {
             let mut ac = Ac::new(src)?;
             let limits = [EXPRESSION_MAX, bq, EXPRESSION_MAX, bq];
+            if !intra && g.p_expr.is_empty() {
+                g.p_expr = limits.map(difference_model).into();
+            }
             for (i, &limit) in limits.iter().enumerate() {
                 let v = if intra {
                     ac.decode_uniform(src, limit as usize + 1)? as i64
@@ -369,6 +366,11 @@ impl<R: Read> Decoder<R> {
         g.interpolation.apply(frame);
         Ok(())
     }
+}
+
+/// The model of a FAP 1/2 field's differences: `-limit ..= limit`.
+fn difference_model(limit: u32) -> Model {
+    Model::new(2 * limit as usize + 1)
 }
 
 impl<R: Read> Iterator for Decoder<R> {

@@ -309,11 +309,11 @@ fn choose_sent(mask: FapMask, same: u64) -> (FapMask, GroupSet) {
     (sent, groups)
 }
 
-/// The models of one group.
+/// The models of one group's predicted frames (none when it has only its intra frame).
 struct Models {
     p_low: Vec<Model>,
-    p_vis: [Model; 3],
-    p_expr: [Model; 4],
+    p_vis: Vec<Model>,
+    p_expr: Vec<Model>,
 }
 
 /// Writes one group with `ranges` (and which of the four new-range flags are set).
@@ -327,25 +327,32 @@ fn write_group(
 ) {
     let bq = syntax::blend_max(quant);
     let low_faps: Vec<FapId> = g.sent.iter().filter(|f| !f.is_high_level()).collect();
+    let predicted = g.frames.len() > 1;
+    // Differences of a FAP 1/2 field run over -limit ..= limit.
+    let fields = |fap: FapId, limits: &[u32]| -> Vec<Model> {
+        if predicted && g.sent.contains(fap) {
+            limits
+                .iter()
+                .map(|&l| Model::new(2 * l as usize + 1))
+                .collect()
+        } else {
+            Vec::new()
+        }
+    };
     let mut models = Models {
-        p_low: low_faps
-            .iter()
-            .map(|f| {
-                let [max, min] = ranges.p[f.index()];
-                Model::new((max + min + 1) as usize)
-            })
-            .collect(),
-        p_vis: [
-            Model::new(2 * VISEME_MAX as usize + 1),
-            Model::new(2 * VISEME_MAX as usize + 1),
-            Model::new(2 * bq as usize + 1),
-        ],
-        p_expr: [
-            Model::new(2 * EXPRESSION_MAX as usize + 1),
-            Model::new(2 * bq as usize + 1),
-            Model::new(2 * EXPRESSION_MAX as usize + 1),
-            Model::new(2 * bq as usize + 1),
-        ],
+        p_low: if predicted {
+            low_faps
+                .iter()
+                .map(|f| {
+                    let [max, min] = ranges.p[f.index()];
+                    Model::new((max + min + 1) as usize)
+                })
+                .collect()
+        } else {
+            Vec::new()
+        },
+        p_vis: fields(FapId::VISEME, &[VISEME_MAX, VISEME_MAX, bq]),
+        p_expr: fields(FapId::EXPRESSION, &[EXPRESSION_MAX, bq, EXPRESSION_MAX, bq]),
     };
     let mut prev_vis: Option<Vis> = None;
     let mut prev_expr: Option<Expr> = None;
