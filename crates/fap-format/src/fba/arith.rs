@@ -55,7 +55,7 @@ fn div_total(x: u32, total: u32) -> u32 {
 /// An adaptive frequency model over `0..n`, with a Fenwick tree for cumulative counts.
 ///
 /// The tree spans a power of two of symbols (those past `n` count 0), so that a lookup
-/// descends it without bounds to check.
+/// descends it in a fixed number of halvings, each landing inside it.
 #[derive(Clone, Debug)]
 pub struct Model {
     counts: Vec<u32>,
