@@ -4,10 +4,10 @@
 //! symbol of its range, a count grows by 1 each time its symbol is coded, and every count is
 //! halved (rounding up) when the total reaches [`MAX_TOTAL`].
 //!
-//! A coded segment ends with a flush: the pending bits and two more. The decoder reads 16
-//! bits ahead; at the end of a segment it has consumed exactly the encoder's bits (its
-//! renormalisation steps plus two), so the raw fields after a flush are read from the right
-//! place.
+//! A coded segment ends with a flush: the pending bits and two more. The decoder holds 16
+//! bits of value and peeks further ahead, 32 bits at a time; at the end of a segment it
+//! consumes exactly the encoder's bits (its renormalisation steps plus two), so the raw
+//! fields after a flush are read from the right place.
 
 use std::io::Read;
 

@@ -6,8 +6,8 @@
 //! that align them to a byte are written and read outside that rule.
 //!
 //! The reader keeps a queue of payload ("logical") bits it has unstuffed ahead of the
-//! current position: the arithmetic decoder looks up to 16 bits ahead of what it finally
-//! consumes. A broken stuffing rule or the end of the input found in that look-ahead is an
+//! current position: the arithmetic decoder looks ahead of what it finally consumes (its 16
+//! bits of value and a window of up to 63 more). A broken stuffing rule or the end of the input found in that look-ahead is an
 //! error only if those bits are consumed.
 
 use std::io::Read;
