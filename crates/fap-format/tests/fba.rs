@@ -307,8 +307,8 @@ impl Coder {
     }
 }
 
-/// The plane header of an intra plane at 25 fps with fap_quant 2, FAP 1 and FAPs 3 and 5.
-fn intra_header(b: &mut Bits) {
+/// An intra plane's start code and header at 25 fps, up to and with `fap_quant` 2.
+fn intra_start(b: &mut Bits) {
     b.start_code(0xBB);
     b.put(1, 1); // is_intra
     b.put(1, 2); // fba_object_mask: FAPs
@@ -319,6 +319,11 @@ fn intra_header(b: &mut Bits) {
     b.put(0, 1); // is_time_code
     b.put(0, 1); // skip_frames
     b.put(2, 5); // fap_quant
+}
+
+/// The plane header of an intra plane at 25 fps with fap_quant 2, FAP 1 and FAPs 3 and 5.
+fn intra_header(b: &mut Bits) {
+    intra_start(b);
     // Group 1 (FAP 1, 2): a mask, FAP 1 only.
     b.put(1, 1);
     b.put(1, 2);
@@ -414,16 +419,7 @@ fn a_stream_assembled_from_the_syntax_decodes() {
 fn a_group_with_mask_type_2_has_its_missing_faps_filled_in() {
     let mut b = Bits::default();
     b.start_code(0xBA);
-    b.start_code(0xBB);
-    b.put(1, 1); // is_intra
-    b.put(1, 2); // FAPs
-    b.put(1, 1); // is_frame_rate
-    b.put(25, 8);
-    b.put(0, 4);
-    b.put(0, 1);
-    b.put(0, 1); // is_time_code
-    b.put(0, 1); // skip_frames
-    b.put(2, 5); // fap_quant 2
+    intra_start(&mut b);
     b.put(1, 1); // group 1: nothing
     b.put(0, 2);
     // Group 2: mask type 2 (the decoder interpolates), FAPs 3 and 6 sent.

@@ -93,29 +93,21 @@ pub const INNER_OUTER_PAIRS: [(u8, u8); 10] = [
 
 /// The other side of a left/right pair, if `fap` belongs to one.
 pub fn mirror(fap: FapId) -> Option<FapId> {
-    let n = fap.number();
-    LEFT_RIGHT_PAIRS.iter().find_map(|&(l, r)| {
-        if l == n {
-            FapId::new(r)
-        } else if r == n {
-            FapId::new(l)
-        } else {
-            None
-        }
-    })
+    partner(&LEFT_RIGHT_PAIRS, fap)
 }
 
 /// The other FAP of an inner/outer lip pair (inner n, outer n + 47), if `fap` belongs to one.
 pub fn lip_counterpart(fap: FapId) -> Option<FapId> {
+    partner(&INNER_OUTER_PAIRS, fap)
+}
+
+/// The other FAP of the pair in `pairs` that holds `fap`.
+fn partner(pairs: &[(u8, u8)], fap: FapId) -> Option<FapId> {
     let n = fap.number();
-    INNER_OUTER_PAIRS.iter().find_map(|&(i, o)| {
-        if i == n {
-            FapId::new(o)
-        } else if o == n {
-            FapId::new(i)
-        } else {
-            None
-        }
+    pairs.iter().find_map(|&(a, b)| match n {
+        _ if n == a => FapId::new(b),
+        _ if n == b => FapId::new(a),
+        _ => None,
     })
 }
 
