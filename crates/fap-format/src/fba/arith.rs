@@ -279,10 +279,9 @@ pub struct Decoder {
     value: u32,
     /// Renormalisation steps so far: the bits consumed before the 16 looked ahead.
     steps: usize,
-    /// Bits read ahead of `value`: the low `avail` bits of `window` come next, and
-    /// `fetched` bits past the first 16 have been peeked so far.
+    /// Bits read ahead of `value`: `fetched` bits past the first 16 have been peeked so
+    /// far, and the low `fetched - steps` bits of `window` come next.
     window: u64,
-    avail: u32,
     fetched: usize,
     start: u64,
 }
@@ -300,21 +299,21 @@ impl Decoder {
             value,
             steps: 0,
             window: 0,
-            avail: 0,
             fetched: 0,
             start: src.position(),
         })
     }
 
-    /// The next `n` (≤ 31) bits after `value`, peeked 32 at a time.
+    /// The next `n` (≤ 31) bits after `value`, peeked 32 at a time; the caller counts
+    /// them into `steps`.
     #[inline(always)]
     fn next_bits<R: Read>(&mut self, src: &mut BitReader<R>, n: u32) -> Result<u32, DecodeError> {
-        if n > self.avail {
+        if n as usize > self.fetched - self.steps {
             self.refill(src)?;
         }
-        self.avail -= n;
+        let rest = self.fetched - self.steps - n as usize;
         let mask = (1u64 << n) - 1;
-        Ok(((self.window >> self.avail) & mask) as u32)
+        Ok(((self.window >> rest) & mask) as u32)
     }
 
     /// Decodes one symbol of a fresh uniform model over `n` symbols.
@@ -340,7 +339,6 @@ impl Decoder {
     fn refill<R: Read>(&mut self, src: &mut BitReader<R>) -> Result<(), DecodeError> {
         let more = src.peek_bits(16 + self.fetched, 32)?;
         self.window = (self.window << 32) | u64::from(more);
-        self.avail += 32;
         self.fetched += 32;
         Ok(())
     }
