@@ -19,7 +19,7 @@ use super::interpolate::{self, GroupSet, Interpolation};
 use super::syntax::{self, BLEND_MAX, END, EXPRESSION_MAX, MAGIC, PLANE_START, Ranges, VISEME_MAX};
 use crate::FapId;
 use crate::fap::{Fap1, Fap2, FapMask, Frame};
-use crate::tables::groups::FAP_GROUPS;
+use crate::tables::groups::{FAP_GROUPS, lip_counterpart, mirror};
 
 /// How to encode.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -228,7 +228,9 @@ fn plan(frames: &[Frame], opts: &EncodeOptions) -> Result<Vec<Group>, EncodeErro
                 recon[f.index()] += d;
                 need(&mut g.need_p[f.index()], d);
             }
-            g.same &= same_pairs(mask, &recon);
+            if opts.interpolate {
+                g.same &= same_pairs(mask, &recon);
+            }
             g.frames.push(coded);
         } else {
             let mut g = Group {
@@ -255,7 +257,9 @@ fn plan(frames: &[Frame], opts: &EncodeOptions) -> Result<Vec<Group>, EncodeErro
                 recon[f.index()] = q;
                 need(&mut g.need_i[f.index()], q);
             }
-            g.same &= same_pairs(mask, &recon);
+            if opts.interpolate {
+                g.same &= same_pairs(mask, &recon);
+            }
             g.frames.push(coded);
             groups.push(g);
         }
@@ -291,7 +295,18 @@ fn choose_sent(mask: FapMask, same: u64) -> (FapMask, GroupSet) {
     let mut sent = mask;
     let mut groups: GroupSet = 0;
     let low: Vec<FapId> = mask.iter().filter(|f| !f.is_high_level()).collect();
-    for &f in low.iter().rev() {
+    // Only a FAP whose pair partner has had the same reconstruction all along can be
+    // copied from it (directly or through a filled partner): try those alone.
+    let copyable = |f: FapId| {
+        [mirror(f), lip_counterpart(f)]
+            .into_iter()
+            .flatten()
+            .any(|p| {
+                mask.contains(p)
+                    && interpolate::pair_index(f, p).is_some_and(|k| same & (1 << k) != 0)
+            })
+    };
+    for &f in low.iter().rev().filter(|f| copyable(**f)) {
         let mut trial = sent;
         trial.remove(f);
         let trial_groups = groups | interpolate::group_bit(f);
