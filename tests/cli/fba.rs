@@ -132,6 +132,29 @@ fn damaged_fba_names_the_bit_and_exits_1() {
     assert!(v.stdout.contains("\"code\": \"fba-"), "{}", v.stdout);
 }
 
+/// The README's and docs/formats.md's figure: a generated sentence at `--quant 1` (the
+/// default) takes at most 2 kbit/s at 25 fps.
+#[test]
+fn generated_sentences_take_at_most_2_kbit_s() {
+    let dir = tempfile::tempdir().expect("temp");
+    for name in ["joy", "fear", "surprise"] {
+        let fap = dir.path().join(format!("{name}.fap")).display().to_string();
+        let fba = dir.path().join(format!("{name}.fba")).display().to_string();
+        let ssml = format!("fixtures/paper/{name}.ssml");
+        let r = run("fap-gen", &[&ssml, "-q", "-o", &fap], None);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        let r = run("fap-convert", &[&fap, "-o", &fba], None);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        let frames = fap_format::fap::read(&std::fs::read(&fap).expect("fap")[..])
+            .expect("a stream")
+            .frames
+            .len();
+        let bits = std::fs::metadata(&fba).expect("fba").len() as f64 * 8.0;
+        let kbit_s = bits / (frames as f64 / 25.0) / 1000.0;
+        assert!(kbit_s <= 2.0, "{name}: {kbit_s:.2} kbit/s");
+    }
+}
+
 #[test]
 fn symmetric_faps_are_coded_once_unless_asked_and_come_back_the_same() {
     let dir = tempfile::tempdir().expect("temp");
