@@ -316,6 +316,55 @@ pub(crate) fn plain_integers(line: &[u8], out: &mut [i32]) -> Option<usize> {
     Some(n)
 }
 
+/// The two-digit decimal forms of 0 to 99 (`00` to `99`), each as the little-endian `u16`
+/// of its two ASCII bytes.
+const DIGIT_PAIRS: [u16; 100] = {
+    let mut pairs = [0u16; 100];
+    let mut i = 0;
+    while i < 100 {
+        pairs[i] = (b'0' + (i / 10) as u8) as u16 | (((b'0' + (i % 10) as u8) as u16) << 8);
+        i += 1;
+    }
+    pairs
+};
+
+/// Appends the decimal form of `v` and a space to `out`, as [`push_int`] then `b' '` do.
+/// Numbers of up to 6 digits (the writers' hot path) are assembled in a register, their
+/// first character in the lowest byte, and stored as one word.
+#[inline]
+pub(crate) fn push_int_space(out: &mut Vec<u8>, v: i64) {
+    let mut u = v.unsigned_abs();
+    if u >= 1_000_000 {
+        push_int(out, v);
+        out.push(b' ');
+        return;
+    }
+    // Digits are shifted in from the least significant, so the most significant lands in
+    // the lowest byte; the sign, if any, goes in last, below them.
+    let (mut word, mut len) = (0u64, 0u32);
+    while u >= 100 {
+        word = (word << 16) | u64::from(DIGIT_PAIRS[(u % 100) as usize]);
+        u /= 100;
+        len += 2;
+    }
+    if u >= 10 {
+        word = (word << 16) | u64::from(DIGIT_PAIRS[u as usize]);
+        len += 2;
+    } else {
+        word = (word << 8) | (u64::from(b'0') + u);
+        len += 1;
+    }
+    if v < 0 {
+        word = (word << 8) | u64::from(b'-');
+        len += 1;
+    }
+    // At most 7 characters, then the space.
+    word |= u64::from(b' ') << (8 * len);
+    let at = out.len();
+    out.extend_from_slice(&word.to_le_bytes());
+    out.truncate(at + len as usize + 1);
+}
+
 /// Appends the decimal form of `v` to `out`, without going through `fmt`.
 #[inline]
 pub(crate) fn push_int(out: &mut Vec<u8>, v: i64) {
@@ -490,6 +539,24 @@ mod fast_path_tests {
             let mut out = Vec::new();
             push_int(&mut out, v);
             assert_eq!(String::from_utf8(out).expect("ascii"), v.to_string());
+        }
+    }
+
+    #[test]
+    fn integers_with_a_space_print_like_display() {
+        let mut cases = vec![i64::MIN, i64::MAX, i64::MIN + 1, -1, 0, 1];
+        let mut p = 1i64;
+        for _ in 0..18 {
+            cases.extend([p - 1, p, p + 1, -p + 1, -p, -p - 1]);
+            p *= 10;
+        }
+        cases.extend((-12_345..12_345).step_by(7));
+        let mut out = b"x".to_vec();
+        let mut want = String::from("x");
+        for v in cases {
+            push_int_space(&mut out, v);
+            want.push_str(&format!("{v} "));
+            assert_eq!(std::str::from_utf8(&out).expect("ascii"), want, "{v}");
         }
     }
 }

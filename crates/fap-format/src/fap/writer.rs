@@ -4,7 +4,7 @@ use std::io::Write;
 
 use super::dialect::Dialect;
 use super::error::{Error, UsageError};
-use super::frame::{Fap1, Fap2, Frame};
+use super::frame::{Fap1, Fap2, FapMask, Frame};
 use super::header::{Header, is_forbidden_control, is_valid_version};
 use super::number;
 use super::reader::Stream;
@@ -49,6 +49,16 @@ pub struct WriteOptions {
     /// Leave FAP 1 and FAP 2 out. Greta and VREng cannot read Xface's compound FAP 1/2.
     /// Default: false.
     pub drop_high_level: bool,
+}
+
+impl LineEnding {
+    /// The bytes written.
+    pub fn bytes(self) -> &'static [u8] {
+        match self {
+            LineEnding::Lf => b"\n",
+            LineEnding::CrLf => b"\r\n",
+        }
+    }
 }
 
 impl Default for WriteOptions {
@@ -120,13 +130,25 @@ impl WriteOptions {
 
 /// Writes a FAP stream frame by frame: [`Writer::new`] writes the header, then
 /// [`Writer::write_frame`] each frame, then [`Writer::finish`] checks the count and flushes.
+///
+/// Lines are gathered and handed to the output about 64 KB at a time, so a writer dropped
+/// without [`Writer::finish`] may not have written its last frames.
 pub struct Writer<W: Write> {
     out: W,
     opts: WriteOptions,
     declared: u64,
     written: u64,
+    /// Finished lines not yet handed to `out`, then the line being built.
     line: Vec<u8>,
+    /// The last mask line written (line end included) and what it says: the low-level
+    /// mask, FAP 1 present, FAP 2 present. Streams repeat a few masks, so most mask lines
+    /// are a copy of this one.
+    last_mask: Option<(FapMask, bool, bool)>,
+    mask_line: Vec<u8>,
 }
+
+/// `line` is handed to the output once it holds this many bytes: few, large writes.
+const FLUSH_AT: usize = 64 * 1024;
 
 impl<W: Write> Writer<W> {
     /// Writes the header (and its comments, if enabled).
@@ -182,7 +204,9 @@ impl<W: Write> Writer<W> {
             opts,
             declared: header.declared_frames,
             written: 0,
-            line: Vec::with_capacity(512),
+            line: Vec::with_capacity(FLUSH_AT + 4096),
+            last_mask: None,
+            mask_line: Vec::with_capacity(256),
         };
         if opts.comments {
             for c in &header.comments {
@@ -215,33 +239,59 @@ impl<W: Write> Writer<W> {
         if trailing && !self.opts.trailing_space && self.line.last() == Some(&b' ') {
             self.line.pop();
         }
-        match self.opts.line_ending {
-            LineEnding::Lf => self.line.push(b'\n'),
-            LineEnding::CrLf => self.line.extend_from_slice(b"\r\n"),
+        self.line.extend_from_slice(self.opts.line_ending.bytes());
+        if self.line.len() >= FLUSH_AT {
+            self.flush_lines()?;
         }
+        Ok(())
+    }
+
+    /// Hands the finished lines to the output.
+    fn flush_lines(&mut self) -> Result<(), Error> {
         self.out.write_all(&self.line)?;
         self.line.clear();
         Ok(())
     }
 
     fn push_value(&mut self, v: f32) {
-        const EXACT_INT: f32 = 16_777_216.0; // 2^24: every integer below is an f32
+        // Below 2^24 every integer is an f32, so a whole f32 prints as that integer.
+        const EXACT_INT: f32 = 16_777_216.0;
         let r = round_half_away(v);
         let whole = match self.opts.values {
             ValueFormat::Integer => Some(r),
             ValueFormat::Shortest => (v == r).then_some(v),
         };
         match whole {
-            Some(r) if r.abs() < EXACT_INT => number::push_int(&mut self.line, r as i64),
+            Some(r) if r.abs() < EXACT_INT => number::push_int_space(&mut self.line, r as i64),
             // Adding 0.0 turns -0 into 0. `{:.0}` prints a whole f32 exactly.
             Some(r) => {
-                let _ = write!(self.line, "{:.0}", r + 0.0);
+                let _ = write!(self.line, "{:.0} ", r + 0.0);
             }
             None => {
-                let _ = write!(self.line, "{}", v);
+                let _ = write!(self.line, "{} ", v);
             }
         }
-        self.line.push(b' ');
+    }
+
+    /// Renders the mask line of `(low-level mask, FAP 1 present, FAP 2 present)` into
+    /// `mask_line`, line end included, and remembers it.
+    fn render_mask_line(&mut self, key: (FapMask, bool, bool)) {
+        let (low, viseme, expression) = key;
+        let m = &mut self.mask_line;
+        m.clear();
+        let flag = |on: bool| if on { b'1' } else { b'0' };
+        m.extend_from_slice(&[flag(viseme), b' ', flag(expression), b' ']);
+        for fap in FapId::low_level() {
+            m.extend_from_slice(&[flag(low.contains(fap)), b' ']);
+        }
+        if self.opts.dialect.mask_len() == 69 {
+            m.extend_from_slice(b"0 ");
+        }
+        if !self.opts.trailing_space {
+            m.pop();
+        }
+        m.extend_from_slice(self.opts.line_ending.bytes());
+        self.last_mask = Some(key);
     }
 
     /// Writes one frame: its comments (if enabled), mask line and value line.
@@ -324,28 +374,21 @@ impl<W: Write> Writer<W> {
                 self.comment(c)?;
             }
         }
-        let low = frame.low_level_mask();
-        self.line.push(if viseme.is_some() { b'1' } else { b'0' });
-        self.line.push(b' ');
-        self.line
-            .push(if expression.is_some() { b'1' } else { b'0' });
-        self.line.push(b' ');
-        for fap in FapId::low_level() {
-            self.line.push(if low.contains(fap) { b'1' } else { b'0' });
-            self.line.push(b' ');
+        let key = (
+            frame.low_level_mask(),
+            viseme.is_some(),
+            expression.is_some(),
+        );
+        if self.last_mask != Some(key) {
+            self.render_mask_line(key);
         }
-        if dialect.mask_len() == 69 {
-            self.line.extend_from_slice(b"0 ");
-        }
-        self.end_line(true)?;
+        self.line.extend_from_slice(&self.mask_line);
 
-        number::push_int(&mut self.line, i64::from(frame.number));
-        self.line.push(b' ');
+        number::push_int_space(&mut self.line, i64::from(frame.number));
         match viseme {
             Some(Fap1::Viseme(v)) => {
                 for f in v.fields() {
-                    number::push_int(&mut self.line, i64::from(f));
-                    self.line.push(b' ');
+                    number::push_int_space(&mut self.line, i64::from(f));
                 }
             }
             Some(Fap1::Single(v)) => self.push_value(v),
@@ -354,8 +397,7 @@ impl<W: Write> Writer<W> {
         match expression {
             Some(Fap2::Expression(e)) => {
                 for f in e.fields() {
-                    number::push_int(&mut self.line, i64::from(f));
-                    self.line.push(b' ');
+                    number::push_int_space(&mut self.line, i64::from(f));
                 }
             }
             Some(Fap2::Single(v)) => self.push_value(v),
@@ -381,6 +423,7 @@ impl<W: Write> Writer<W> {
                 written: self.written,
             }));
         }
+        self.flush_lines()?;
         self.out.flush()?;
         Ok(self.out)
     }
