@@ -211,6 +211,34 @@ proptest! {
 
     /// One byte per read gives the same frames as the whole input at once.
     #[test]
+    fn lines_formatted_apart_are_the_writers_bytes(
+        s in stream(Dialect::Xface, false, true),
+        cut in 0usize..8,
+        exact in proptest::bool::ANY,
+    ) {
+        let opts = if exact { WriteOptions::xface_exact() } else { WriteOptions::default() }
+            .values(ValueFormat::Shortest)
+            .comments(true);
+        let whole = fap::write(Vec::new(), &s, &opts).expect("writes");
+        // The frames in two runs, each formatted by its own formatter (as two threads
+        // would), their lines written in order.
+        let mut w = fap::Writer::new(Vec::new(), &s.header, opts).expect("header");
+        let cut = cut.min(s.frames.len());
+        for run in [&s.frames[..cut], &s.frames[cut..]] {
+            let mut lines = w.frame_lines();
+            let mut bytes = Vec::new();
+            for f in run {
+                lines.push_frame(f, &mut bytes).expect("formats");
+            }
+            w.write_lines(&bytes, run.len() as u64).expect("writes");
+        }
+        for c in &s.trailing_comments {
+            w.comment(c).expect("comment");
+        }
+        prop_assert_eq!(w.finish().expect("finishes"), whole);
+    }
+
+    #[test]
     fn independent_of_read_sizes(s in stream(Dialect::Xface, false, true)) {
         let opts = WriteOptions::default().values(ValueFormat::Shortest).comments(true);
         let bytes = fap::write(Vec::new(), &s, &opts).expect("writes");

@@ -319,6 +319,18 @@ impl Frame {
         self.mask.iter().map(|id| (id, self.values[id.index()]))
     }
 
+    /// The first low-level FAP of the frame whose value is not finite.
+    pub(crate) fn first_non_finite(&self) -> Option<FapId> {
+        // Every slot at once first (no early exit, so it vectorises); absent slots only
+        // ever hold what was set before, so this is almost always the answer.
+        if self.values.iter().fold(true, |ok, v| ok & v.is_finite()) {
+            return None;
+        }
+        self.low_level()
+            .find(|(_, v)| !v.is_finite())
+            .map(|(f, _)| f)
+    }
+
     /// All 68 slots as Xface's reader stores them before scaling: absent FAPs are 0, and
     /// slots 0 and 1 hold 1.0 when FAP 1 / FAP 2 are present.
     pub fn xface_slots(&self) -> [f32; FapId::COUNT] {

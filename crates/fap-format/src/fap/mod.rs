@@ -6,6 +6,7 @@
 mod dialect;
 mod error;
 mod frame;
+mod frame_lines;
 mod frame_set;
 mod header;
 mod limits;
@@ -29,6 +30,7 @@ pub use error::{
     Diagnostic, Error, FormatError, HighLevelField, LimitError, Severity, UsageError, Warning,
 };
 pub use frame::{ExpressionFields, Fap1, Fap2, FapMask, Frame, HighLevelFap, VisemeFields};
+pub use frame_lines::FrameLines;
 pub use header::Header;
 pub use limits::Limits;
 pub use number::round_half_away;

@@ -4,11 +4,11 @@ use std::io::Write;
 
 use super::dialect::Dialect;
 use super::error::{Error, UsageError};
-use super::frame::{Fap1, Fap2, FapMask, Frame};
+use super::frame::Frame;
+use super::frame_lines::FrameLines;
 use super::header::{Header, is_forbidden_control, is_valid_version};
 use super::number;
 use super::reader::Stream;
-use crate::tables::faps::FapId;
 
 /// The line end written after each line.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -135,16 +135,11 @@ impl WriteOptions {
 /// without [`Writer::finish`] may not have written its last frames.
 pub struct Writer<W: Write> {
     out: W,
-    opts: WriteOptions,
     declared: u64,
     written: u64,
-    /// Finished lines not yet handed to `out`, then the line being built.
+    /// Lines not yet handed to `out`.
     line: Vec<u8>,
-    /// The last mask line written (line end included) and what it says: the low-level
-    /// mask, FAP 1 present, FAP 2 present. Streams repeat a few masks, so most mask lines
-    /// are a copy of this one.
-    last_mask: Option<(FapMask, bool, bool)>,
-    mask_line: Vec<u8>,
+    lines: FrameLines,
 }
 
 /// `line` is handed to the output once it holds this many bytes: few, large writes.
@@ -201,12 +196,10 @@ impl<W: Write> Writer<W> {
         }
         let mut w = Writer {
             out,
-            opts,
             declared: header.declared_frames,
             written: 0,
             line: Vec::with_capacity(FLUSH_AT + 4096),
-            last_mask: None,
-            mask_line: Vec::with_capacity(256),
+            lines: FrameLines::new(opts, header.declared_frames),
         };
         if opts.comments {
             for c in &header.comments {
@@ -218,7 +211,8 @@ impl<W: Write> Writer<W> {
             header.version, header.name, header.fps, header.declared_frames
         );
         w.line.extend_from_slice(line.as_bytes());
-        w.end_line(false)?;
+        w.lines.end_line(&mut w.line, false);
+        w.flush_if_full()?;
         Ok(w)
     }
 
@@ -227,19 +221,12 @@ impl<W: Write> Writer<W> {
     /// # Errors
     /// [`UsageError::CommentLineBreak`] if `text` has a line break; I/O errors.
     pub fn comment(&mut self, text: &str) -> Result<(), Error> {
-        if text.contains(['\n', '\r']) || text.chars().any(is_forbidden_control) {
-            return Err(Error::Usage(UsageError::CommentLineBreak));
-        }
-        self.line.push(b'#');
-        self.line.extend_from_slice(text.as_bytes());
-        self.end_line(false)
+        self.lines.push_comment(text, &mut self.line)?;
+        self.flush_if_full()
     }
 
-    fn end_line(&mut self, trailing: bool) -> Result<(), Error> {
-        if trailing && !self.opts.trailing_space && self.line.last() == Some(&b' ') {
-            self.line.pop();
-        }
-        self.line.extend_from_slice(self.opts.line_ending.bytes());
+    /// Hands the lines to the output once there are enough of them.
+    fn flush_if_full(&mut self) -> Result<(), Error> {
         if self.line.len() >= FLUSH_AT {
             self.flush_lines()?;
         }
@@ -253,161 +240,36 @@ impl<W: Write> Writer<W> {
         Ok(())
     }
 
-    fn push_value(&mut self, v: f32) {
-        // Below 2^24 every integer is an f32, so a whole f32 prints as that integer.
-        const EXACT_INT: f32 = 16_777_216.0;
-        let r = round_half_away(v);
-        let whole = match self.opts.values {
-            ValueFormat::Integer => Some(r),
-            ValueFormat::Shortest => (v == r).then_some(v),
-        };
-        match whole {
-            Some(r) if r.abs() < EXACT_INT => number::push_int_space(&mut self.line, r as i64),
-            // Adding 0.0 turns -0 into 0. `{:.0}` prints a whole f32 exactly.
-            Some(r) => {
-                let _ = write!(self.line, "{:.0} ", r + 0.0);
-            }
-            None => {
-                let _ = write!(self.line, "{} ", v);
-            }
-        }
-    }
-
-    /// Renders the mask line of `(low-level mask, FAP 1 present, FAP 2 present)` into
-    /// `mask_line`, line end included, and remembers it.
-    fn render_mask_line(&mut self, key: (FapMask, bool, bool)) {
-        let (low, viseme, expression) = key;
-        let m = &mut self.mask_line;
-        m.clear();
-        let flag = |on: bool| if on { b'1' } else { b'0' };
-        m.extend_from_slice(&[flag(viseme), b' ', flag(expression), b' ']);
-        for fap in FapId::low_level() {
-            m.extend_from_slice(&[flag(low.contains(fap)), b' ']);
-        }
-        if self.opts.dialect.mask_len() == 69 {
-            m.extend_from_slice(b"0 ");
-        }
-        if !self.opts.trailing_space {
-            m.pop();
-        }
-        m.extend_from_slice(self.opts.line_ending.bytes());
-        self.last_mask = Some(key);
-    }
-
     /// Writes one frame: its comments (if enabled), mask line and value line.
     ///
     /// # Errors
     /// [`Error::Usage`] for a frame number outside the declared range, a value that is not
     /// finite, or FAP 1/2 in a form the dialect cannot write; I/O errors.
     pub fn write_frame(&mut self, frame: &Frame) -> Result<(), Error> {
-        let dialect = self.opts.dialect;
-        let max = if dialect.allows_one_based_frames() {
-            self.declared
-        } else {
-            self.declared.saturating_sub(1)
-        };
-        if u64::from(frame.number) > max || self.declared == 0 {
-            return Err(Error::Usage(UsageError::FrameOutOfRange {
-                frame: frame.number,
-                declared: self.declared,
-            }));
-        }
-        if let Some((fap, _)) = frame.low_level().find(|(_, v)| !v.is_finite()) {
-            return Err(Error::Usage(UsageError::NonFinite {
-                frame: frame.number,
-                fap,
-            }));
-        }
-        let (viseme, expression) = if self.opts.drop_high_level {
-            (None, None)
-        } else {
-            (frame.viseme, frame.expression)
-        };
-        let compound = dialect.compound_high_level();
-        let form_error = |fap: u8, form: &'static str| {
-            let other = if compound { "xface-old" } else { "xface" };
-            Error::Usage(UsageError::HighLevelForm {
-                frame: frame.number,
-                fap,
-                form,
-                dialect: dialect.name(),
-                other,
-            })
-        };
-        match viseme {
-            Some(Fap1::Single(_)) if compound => return Err(form_error(1, "a single number")),
-            Some(Fap1::Viseme(_)) if !compound => {
-                return Err(form_error(1, "the four viseme fields"));
-            }
-            Some(Fap1::Single(v)) if !v.is_finite() => {
-                return Err(Error::Usage(UsageError::NonFinite {
-                    frame: frame.number,
-                    fap: FapId::VISEME,
-                }));
-            }
-            _ => {}
-        }
-        match expression {
-            Some(Fap2::Single(_)) if compound => return Err(form_error(2, "a single number")),
-            Some(Fap2::Expression(_)) if !compound => {
-                return Err(form_error(2, "the six expression fields"));
-            }
-            Some(Fap2::Single(v)) if !v.is_finite() => {
-                return Err(Error::Usage(UsageError::NonFinite {
-                    frame: frame.number,
-                    fap: FapId::EXPRESSION,
-                }));
-            }
-            _ => {}
-        }
-
-        if self.opts.comments {
-            let max = super::limits::Limits::default().max_comments;
-            if frame.comments.len() > max {
-                return Err(Error::Usage(UsageError::Header(format!(
-                    "frame {} has {} comment lines; readers take at most {max} in a row",
-                    frame.number,
-                    frame.comments.len()
-                ))));
-            }
-            for c in &frame.comments {
-                self.comment(c)?;
-            }
-        }
-        let key = (
-            frame.low_level_mask(),
-            viseme.is_some(),
-            expression.is_some(),
-        );
-        if self.last_mask != Some(key) {
-            self.render_mask_line(key);
-        }
-        self.line.extend_from_slice(&self.mask_line);
-
-        number::push_int_space(&mut self.line, i64::from(frame.number));
-        match viseme {
-            Some(Fap1::Viseme(v)) => {
-                for f in v.fields() {
-                    number::push_int_space(&mut self.line, i64::from(f));
-                }
-            }
-            Some(Fap1::Single(v)) => self.push_value(v),
-            None => {}
-        }
-        match expression {
-            Some(Fap2::Expression(e)) => {
-                for f in e.fields() {
-                    number::push_int_space(&mut self.line, i64::from(f));
-                }
-            }
-            Some(Fap2::Single(v)) => self.push_value(v),
-            None => {}
-        }
-        for (_, v) in frame.low_level() {
-            self.push_value(v);
-        }
-        self.end_line(true)?;
+        self.lines.push_frame(frame, &mut self.line)?;
         self.written += 1;
+        self.flush_if_full()
+    }
+
+    /// A formatter that makes the lines this writer would write for each frame, to be
+    /// used on another thread and its lines given to [`Writer::write_lines`].
+    pub fn frame_lines(&self) -> FrameLines {
+        FrameLines::new(self.lines.options(), self.declared)
+    }
+
+    /// Writes lines made by a formatter from [`Writer::frame_lines`] that hold `frames`
+    /// frames (counted for [`Writer::finish`]). The lines are written as given.
+    ///
+    /// # Errors
+    /// I/O errors.
+    pub fn write_lines(&mut self, lines: &[u8], frames: u64) -> Result<(), Error> {
+        self.written = self.written.saturating_add(frames);
+        if self.line.len() + lines.len() < FLUSH_AT {
+            self.line.extend_from_slice(lines);
+            return Ok(());
+        }
+        self.flush_lines()?;
+        self.out.write_all(lines)?;
         Ok(())
     }
 
@@ -444,43 +306,4 @@ pub fn write<W: Write>(out: W, stream: &Stream, opts: &WriteOptions) -> Result<W
         }
     }
     w.finish()
-}
-
-/// `v.round()` for an `f32`, through [`super::number::round_half_away`]: exact, since every
-/// `f32` is an `f64` and every whole result below 2^24 is an `f32`.
-#[inline]
-fn round_half_away(v: f32) -> f32 {
-    super::number::round_half_away(f64::from(v)) as f32
-}
-
-#[cfg(test)]
-mod round_tests {
-    use super::round_half_away;
-
-    #[test]
-    fn rounds_as_the_library_does() {
-        let mut v = -70_000.0f32;
-        while v < 70_000.0 {
-            for x in [v, v + 0.5, v + 0.499_999_97, v + 0.25, -v - 0.5] {
-                assert_eq!(round_half_away(x).to_bits(), x.round().to_bits(), "{x}");
-            }
-            v += 0.75;
-        }
-        for x in [
-            0.0,
-            -0.0,
-            -0.4,
-            0.49999997,
-            8_388_607.5,
-            -8_388_607.5,
-            8_388_608.0,
-            1e30,
-            -1e30,
-            f32::INFINITY,
-            f32::NEG_INFINITY,
-        ] {
-            assert_eq!(round_half_away(x).to_bits(), x.round().to_bits(), "{x}");
-        }
-        assert!(round_half_away(f32::NAN).is_nan());
-    }
 }
