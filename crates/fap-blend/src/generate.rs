@@ -35,7 +35,6 @@
 //! After blending, blinks (FAP 19-22) and optional head motion (FAP 48-50) are added; the
 //! trace lists them per frame. Output values are rounded to integers.
 
-use std::borrow::Cow;
 use std::cmp::Reverse;
 use std::collections::{BTreeMap, BinaryHeap};
 use std::sync::Arc;
@@ -45,8 +44,9 @@ use fap_format::fap::{Frame, Header, Stream};
 use fap_format::tables::expressions::ExpressionId;
 use serde::{Deserialize, Serialize};
 
+use crate::batch::{BatchSeg, FrameBatch, Sums, Targets};
+use crate::dominance::Dominance;
 pub use crate::dominance::EPSILON;
-use crate::dominance::{Dominance, FapTarget};
 use crate::duration::{self, LEAD_S, TAIL_S};
 use crate::model::Model;
 use crate::pinyin::Syllable;
@@ -315,54 +315,6 @@ impl SegmentKind {
     }
 }
 
-/// The Eq. 3 sums of one FAP at one time: speech numerator and denominator, face numerator
-/// and denominator (in paper mode everything goes to the first pair), and the strongest
-/// b/p/m dominance relative to its own magnitude.
-#[derive(Clone, Copy, Debug, Default)]
-struct Sums {
-    speech_num: f64,
-    speech_den: f64,
-    face_num: f64,
-    face_den: f64,
-    bpm_peak: f64,
-}
-
-impl Sums {
-    /// Adds a segment's dominance `d` (of magnitude `alpha`) and target.
-    fn add(&mut self, mode: BlendMode, speech: bool, bpm: bool, d: f64, target: f64, alpha: f64) {
-        if d == 0.0 {
-            return;
-        }
-        if speech || mode == BlendMode::Paper {
-            self.speech_num += d * target;
-            self.speech_den += d;
-            if bpm && alpha > 0.0 {
-                self.bpm_peak = self.bpm_peak.max(d / alpha);
-            }
-        } else {
-            self.face_num += d * target;
-            self.face_den += d;
-        }
-    }
-
-    fn combine(&self, mode: BlendMode, fap: FapId) -> f64 {
-        let v = (self.speech_den > 0.0).then(|| self.speech_num / self.speech_den);
-        let e = (self.face_den > 0.0).then(|| self.face_num / self.face_den);
-        match (mode, v, e) {
-            (_, None, None) => 0.0,
-            (BlendMode::Paper, Some(v), _) | (_, Some(v), None) => v,
-            (_, None, Some(e)) => e,
-            (BlendMode::Layered, Some(v), Some(e)) => {
-                if CLOSURE_FAPS.contains(&fap) {
-                    v + e * (1.0 - (2.0 * self.bpm_peak).clamp(0.0, 1.0))
-                } else {
-                    v + e
-                }
-            }
-        }
-    }
-}
-
 /// One segment while generating; its trace entry is made from it at the end.
 #[derive(Clone, Debug)]
 struct Seg<'m> {
@@ -375,7 +327,7 @@ struct Seg<'m> {
     t_off: f64,
     intensity: Option<f64>,
     /// The model's targets (borrowed), or scaled copies for expressions.
-    targets: Cow<'m, [FapTarget]>,
+    targets: Targets<'m>,
     bpm: bool,
     /// Largest support after t_off over the targets, seconds.
     reach_plus: f64,
@@ -383,6 +335,8 @@ struct Seg<'m> {
     done: bool,
     /// Its number in placement order.
     number: usize,
+    /// The batch it was last put in ([`FrameBatch::id`]) and its position there.
+    batch: (u64, u32),
 }
 
 /// The segments placed, numbered from 0 in placement order. Held in a vector addressed by
@@ -429,9 +383,13 @@ impl<'m> Segments<'m> {
         self.held.get(i)
     }
 
-    /// The segment at position `pos`.
+    /// The segment at position `pos`, to change it. It leaves the batch it is in (see
+    /// [`Seg::batch`]): frames planned from now on take a fresh copy, while those planned
+    /// before keep the one they had.
     fn at_mut(&mut self, pos: usize) -> Option<&mut Seg<'m>> {
-        self.held.get_mut(pos)
+        let seg = self.held.get_mut(pos)?;
+        seg.batch = (0, 0);
+        Some(seg)
     }
 
     /// Drops the done segments when they are most of those held; returns the new position
@@ -620,7 +578,7 @@ pub struct Generator<'m> {
     total: Option<u32>,
     /// The largest support before t_on of any category: the lookahead.
     lookahead: f64,
-    defined: Vec<FapId>,
+    defined: Arc<[FapId]>,
     blinks: Blinks,
     head_phase: [f64; 6],
     marks: Vec<TraceMark>,
@@ -633,8 +591,6 @@ pub struct Generator<'m> {
     committed: u32,
     /// Places no segment and gives no frame: only the timing ([`Generator::timing_only`]).
     timing_only: bool,
-    /// The sums of Eq. 3, reused from frame to frame.
-    sums: Box<[Sums; FapId::COUNT]>,
 }
 
 impl<'m> Generator<'m> {
@@ -692,7 +648,6 @@ impl<'m> Generator<'m> {
             open_silence: None,
             committed: 0,
             timing_only: false,
-            sums: Box::new([Sums::default(); FapId::COUNT]),
         })
     }
 
@@ -734,7 +689,7 @@ impl<'m> Generator<'m> {
         kind: SegmentKind,
         label: &'static str,
         (t_on, t_c, t_off): (f64, f64, f64),
-        targets: Cow<'m, [FapTarget]>,
+        targets: Targets<'m>,
         intensity: Option<f64>,
     ) -> usize {
         let (mut before, mut after) = (0.0f64, 0.0f64);
@@ -763,6 +718,7 @@ impl<'m> Generator<'m> {
             reach_plus: after,
             done: false,
             number: 0,
+            batch: (0, 0),
         });
         self.pending.push(Reverse((OrdF64(t_on - before), idx)));
         idx
@@ -778,7 +734,7 @@ impl<'m> Generator<'m> {
             SegmentKind::Silence,
             label,
             span,
-            Cow::Borrowed(&set.targets),
+            Targets::Model(&set.targets),
             None,
         )
     }
@@ -815,8 +771,8 @@ impl<'m> Generator<'m> {
         };
         let category = self.model.expression(style.expression);
         let targets = match intensity {
-            None => Cow::Borrowed(category.targets.as_slice()),
-            Some(k) => Cow::Owned(category.scaled(k)),
+            None => Targets::Model(category.targets.as_slice()),
+            Some(k) => Targets::Scaled(category.scaled(k).into()),
         };
         let idx = self.add_seg(
             kind,
@@ -867,7 +823,7 @@ impl<'m> Generator<'m> {
         }
         self.current_syllable = Some(name);
         for ev in events {
-            let targets = Cow::Borrowed(self.model.viseme(ev.viseme).targets.as_slice());
+            let targets = Targets::Model(self.model.viseme(ev.viseme).targets.as_slice());
             self.add_seg(
                 SegmentKind::Viseme,
                 ev.viseme.label(),
@@ -1145,9 +1101,9 @@ impl<'m> Generator<'m> {
         }
     }
 
-    /// Computes frame `n` (all segments reaching it must be known).
-    fn compute(&mut self, n: u32) -> Frame {
-        let t = self.frame_time(n);
+    /// Brings the active segments up to time `t`: those whose reach begins are added (in
+    /// placement order), those no frame from `t` on can reach are marked done and left.
+    fn activate(&mut self, t: f64) {
         while let Some(Reverse((OrdF64(act), idx))) = self.pending.peek().copied() {
             if act > t {
                 break;
@@ -1163,76 +1119,20 @@ impl<'m> Generator<'m> {
             segs.done += usize::from(s.done);
             !s.done
         });
-        if !self.opts.keep_trace {
-            self.compact();
-        }
-        // Only the FAPs some target or addition defines are ever touched: reset those.
-        let sums = &mut self.sums;
-        for f in &self.defined {
-            sums[f.index()] = Sums::default();
-        }
-        for &i in &self.active {
-            let s = &self.segs[i];
-            // A segment's targets mostly share their rates: exp(−θ·Δt) is computed once
-            // for each run of equal θ (the same value `Dominance::cut_at` gives).
-            let (side_dt, on_plateau) = if t < s.t_on {
-                (s.t_on - t, false)
-            } else if t <= s.t_off {
-                (0.0, true)
-            } else {
-                (t - s.t_off, false)
-            };
-            let before = t < s.t_on;
-            let (mut memo_theta, mut memo_e) = (f64::NAN, 0.0);
-            for ft in s.targets.iter() {
-                let d = if on_plateau {
-                    ft.dominance.alpha
-                } else {
-                    let theta = if before {
-                        ft.dominance.theta_minus
-                    } else {
-                        ft.dominance.theta_plus
-                    };
-                    if theta.to_bits() != memo_theta.to_bits() {
-                        memo_theta = theta;
-                        let x = theta * side_dt;
-                        memo_e = if x > crate::dominance::LN_INV_EPSILON {
-                            0.0
-                        } else {
-                            (-x).exp()
-                        };
-                    }
-                    if memo_e == 0.0 {
-                        0.0
-                    } else {
-                        ft.dominance.alpha * memo_e
-                    }
-                };
-                debug_assert_eq!(
-                    d.to_bits(),
-                    ft.dominance.cut_at(s.t_on, s.t_off, t).to_bits()
-                );
-                sums[ft.fap.index()].add(
-                    self.opts.mode,
-                    s.kind.is_speech(),
-                    s.bpm,
-                    d,
-                    ft.target,
-                    ft.dominance.alpha,
-                );
-            }
-        }
-        let mut values = [0.0f64; FapId::COUNT];
-        for f in &self.defined {
-            values[f.index()] = self.sums[f.index()].combine(self.opts.mode, *f);
-        }
-        let mut add = |fap: u8, v: f64, values: &mut [f64; FapId::COUNT]| {
+    }
+
+    /// Records in `batch` what frame `n` at time `t` adds after blending: blinks and head
+    /// motion (and, for the trace, every addition that is not 0).
+    fn plan_additions(&mut self, n: u32, t: f64, batch: &mut FrameBatch<'m>) {
+        let keep_trace = self.opts.keep_trace;
+        let additive = &mut self.additive;
+        let mut add = |fap: u8, v: f64| {
             if v != 0.0
                 && let Some(f) = FapId::new(fap)
             {
-                values[f.index()] += v;
-                if self.opts.keep_trace {
-                    self.additive.entry(f).or_default().push((n, v));
+                batch.push_addition(f.index(), v);
+                if keep_trace {
+                    additive.entry(f).or_default().push((n, v));
                 }
             }
         };
@@ -1240,7 +1140,7 @@ impl<'m> Generator<'m> {
             let c = self.blinks.closure(self.model, t);
             let b = self.model.blink;
             for (fap, amp) in [(19, b.upper), (20, b.upper), (21, b.lower), (22, b.lower)] {
-                add(fap, amp * c, &mut values);
+                add(fap, amp * c);
             }
         }
         if self.opts.head_motion {
@@ -1250,16 +1150,58 @@ impl<'m> Generator<'m> {
             let wave = |a: f64, f1: f64, f2: f64, p1: f64, p2: f64| {
                 a * (0.6 * (w * f1 * t + p1).sin() + 0.4 * (w * f2 * t + p2).sin())
             };
-            add(48, wave(h.pitch, 0.11, 0.29, p[0], p[1]), &mut values);
-            add(49, wave(h.yaw, 0.07, 0.23, p[2], p[3]), &mut values);
-            add(50, wave(h.roll, 0.09, 0.31, p[4], p[5]), &mut values);
+            add(48, wave(h.pitch, 0.11, 0.29, p[0], p[1]));
+            add(49, wave(h.yaw, 0.07, 0.23, p[2], p[3]));
+            add(50, wave(h.roll, 0.09, 0.31, p[4], p[5]));
         }
-        let mut frame = Frame::new(n);
-        for f in &self.defined {
-            let v = fap_format::fap::round_half_away(values[f.index()]).clamp(-1e6, 1e6);
-            frame.set(*f, v as f32).expect("a low-level FAP");
+    }
+
+    /// Plans up to `max` of the frames that no later input can change, from the next one
+    /// on, into `batch`, and moves past them; returns how many. [`FrameBatch::compute`]
+    /// then gives them, the same as [`Generator::poll_max`] would.
+    ///
+    /// The frames are added to `batch` when its frames end just before this generator's
+    /// next one (a batch it planned before); otherwise `batch` is emptied first.
+    /// Planning is the part of a frame that must go in order (which segments reach it,
+    /// blinks, head motion, the trace); computing the batch is the rest, most of the work,
+    /// and needs nothing from the generator.
+    pub fn plan_frames(&mut self, batch: &mut FrameBatch<'m>, max: usize) -> usize {
+        if self.timing_only || max == 0 || !self.ready(self.next_frame) {
+            return 0;
         }
-        frame
+        if !self.opts.keep_trace {
+            self.compact();
+        }
+        let mode = self.opts.mode;
+        if !batch.continues(self.next_frame, self.opts.fps, mode, &self.defined) {
+            batch.restart(self.next_frame, self.opts.fps, mode, self.defined.clone());
+        }
+        let id = batch.id();
+        let mut planned = 0;
+        while planned < max && self.ready(self.next_frame) {
+            let n = self.next_frame;
+            let t = self.frame_time(n);
+            self.activate(t);
+            for &i in &self.active {
+                let s = &mut self.segs.held[i];
+                if s.batch.0 != id {
+                    let pos = batch.push_seg(BatchSeg {
+                        t_on: s.t_on,
+                        t_off: s.t_off,
+                        layer: usize::from(!(s.kind.is_speech() || mode == BlendMode::Paper)),
+                        bpm: s.bpm,
+                        targets: s.targets.clone(),
+                    });
+                    s.batch = (id, pos);
+                }
+                batch.push_active(s.batch.1);
+            }
+            self.plan_additions(n, t, batch);
+            batch.end_frame();
+            self.next_frame += 1;
+            planned += 1;
+        }
+        planned
     }
 
     /// Appends to `out` every frame that no later input can change (after
@@ -1270,15 +1212,18 @@ impl<'m> Generator<'m> {
 
     /// [`Generator::poll`], at most `max` frames; returns how many were appended.
     pub fn poll_max(&mut self, out: &mut Vec<Frame>, max: usize) -> usize {
-        if self.timing_only {
-            return 0;
-        }
+        /// Frames planned at a time, so that a batch stays small however many are asked.
+        const PLAN_FRAMES: usize = 1024;
+        let mut batch = FrameBatch::new();
         let mut n = 0;
-        while n < max && self.ready(self.next_frame) {
-            let f = self.compute(self.next_frame);
-            out.push(f);
-            self.next_frame += 1;
-            n += 1;
+        while n < max {
+            batch.clear();
+            let planned = self.plan_frames(&mut batch, (max - n).min(PLAN_FRAMES));
+            if planned == 0 {
+                break;
+            }
+            batch.compute_all(out);
+            n += planned;
         }
         n
     }

@@ -13,7 +13,8 @@
 //! - [`dominance`]: the dominance function of the paper's Eq. 2 with the magnitude and
 //!   plateau extensions, and the blend of Eq. 3.
 //! - [`model`]: targets and rates of the 28 segment kinds (the default is embedded).
-//! - [`mod@generate`]: the incremental generator, blinks, head motion, and the trace.
+//! - [`mod@generate`]: the incremental generator, blinks, head motion, and the trace;
+//!   [`batch`]: runs of its frames planned in order and computed apart, on any thread.
 //! - [`live`]: text pushed as it arrives, frames out as they are final or in real time.
 //!
 //! ```
@@ -26,6 +27,7 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod batch;
 pub mod dominance;
 pub mod duration;
 pub mod error;
@@ -40,5 +42,6 @@ pub mod text_encoding;
 pub mod timing;
 pub mod viseme;
 
+pub use batch::FrameBatch;
 pub use error::{TextError, TextWarning};
 pub use generate::{BlendMode, GenOptions, Generated, Generator, Trace, generate};

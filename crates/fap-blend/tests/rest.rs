@@ -1,6 +1,7 @@
 //! Live input: `Generator::rest_until` makes frames final while no text comes, and a
 //! stream fed with rests equals one fed the same units with pauses of the same lengths.
 
+use fap_blend::FrameBatch;
 use fap_blend::duration;
 use fap_blend::generate::{BlendMode, GenOptions, Generator};
 use fap_blend::model::Model;
@@ -60,6 +61,52 @@ fn live(model: &Model, opts: GenOptions, steps: &[Step]) -> (Vec<Frame>, Vec<u32
     }
     g.finish(&mut frames);
     (frames, polled)
+}
+
+/// [`live`], with the frames planned into one batch that goes on across every step (its
+/// segments change as the input comes: open silences close, spans end) and computed at the
+/// end in uneven pieces.
+fn planned(model: &Model, opts: GenOptions, steps: &[Step]) -> Vec<Frame> {
+    fn plan<'m>(g: &mut Generator<'m>, batch: &mut FrameBatch<'m>) {
+        // A few frames at a time, so that planning stops and starts inside a batch.
+        while g.plan_frames(batch, 3) > 0 {}
+    }
+    let mut g = Generator::new(model, opts).expect("generator");
+    let mut batch = FrameBatch::new();
+    for step in steps {
+        match step {
+            Step::Text(t) => {
+                for u in units(t) {
+                    g.push(&u).expect("push");
+                    plan(&mut g, &mut batch);
+                }
+            }
+            Step::Rest(seconds, style) => {
+                g.rest_until(0.0, *style).expect("release");
+                let from = if g.segment_count() == 0 {
+                    g.input_end_s().max(duration::LEAD_S)
+                } else {
+                    g.input_end_s()
+                };
+                g.rest_until(from + seconds, *style).expect("rest");
+            }
+        }
+        plan(&mut g, &mut batch);
+    }
+    g.end_input();
+    plan(&mut g, &mut batch);
+    assert_eq!(batch.first_frame(), 0, "one batch from the first frame");
+    assert_eq!(batch.len() as u32, g.frame_count().expect("ended"));
+    let mut frames = Vec::new();
+    let mut at = 0;
+    for piece in [1, 7, 50].into_iter().cycle() {
+        if at >= batch.len() {
+            break;
+        }
+        batch.compute(at..at + piece, &mut frames);
+        at += piece;
+    }
+    frames
 }
 
 /// The same steps with every rest a pause unit.
@@ -122,6 +169,30 @@ fn rests_give_the_frames_of_pauses() {
             assert_eq!(got.len(), want.len(), "case {k}, {mode:?}: frame count");
             for (a, b) in got.iter().zip(&want) {
                 assert_eq!(a, b, "case {k}, {mode:?}: frame {}", a.number);
+            }
+        }
+    }
+}
+
+#[test]
+fn frames_planned_into_one_batch_across_the_input_are_the_batch_frames() {
+    let model = Model::default_model();
+    let steps = [
+        Step::Rest(0.5, Style::default()),
+        Step::Text("<expression type=\"joy\">今天天气很好。</expression>"),
+        Step::Rest(1.3, joy()),
+        Step::Text("<expression type=\"surprise\">真的吗？</expression>"),
+        Step::Rest(0.9, Style::default()),
+        Step::Text("我们去公园吧。"),
+    ];
+    for mode in [BlendMode::Layered, BlendMode::Paper] {
+        for keep in [true, false] {
+            let opts = GenOptions::default().mode(mode).keep_trace(keep);
+            let got = planned(&model, opts, &steps);
+            let want = batch(&model, opts, &steps);
+            assert_eq!(got.len(), want.len(), "{mode:?}: frame count");
+            for (a, b) in got.iter().zip(&want) {
+                assert_eq!(a, b, "{mode:?}, keep_trace {keep}: frame {}", a.number);
             }
         }
     }
