@@ -251,3 +251,29 @@ fn one_file_named_twice_is_refused_before_anything_is_written() {
         assert!(!dir.path().join("x.fap").exists(), "{args:?}");
     }
 }
+
+#[test]
+fn the_stream_is_the_same_for_any_number_of_frame_threads() {
+    // Long enough for several batches of frames in flight at once, in every form.
+    let long =
+        "好久没有见到的老朋友又碰上了，真是太高兴了。<expression type=\"sadness\">听到一个老朋友生病过世了，真是太伤心了。</expression>"
+            .repeat(12);
+    for format in ["fap", "json", "csv"] {
+        let outs: Vec<String> = ["1", "2", "3"]
+            .iter()
+            .map(|jobs| {
+                let r = run(
+                    "fap-gen",
+                    &["-", "-q", "--format", format, "--jobs", jobs],
+                    Some(long.as_bytes()),
+                );
+                assert_eq!(r.code, 0, "{format} --jobs {jobs}: {}", r.stderr);
+                r.stdout
+            })
+            .collect();
+        assert!(outs[0].len() > 100_000, "{format}: {} bytes", outs[0].len());
+        assert!(outs.windows(2).all(|w| w[0] == w[1]), "{format}");
+    }
+    let zero = run("fap-gen", &["--text", "你好", "--jobs", "0"], None);
+    assert_eq!(zero.code, 2, "{}", zero.stderr);
+}

@@ -460,6 +460,30 @@ impl<W: Write> FrameSink<W> {
         Ok(())
     }
 
+    /// For a `.fap` form, a formatter of the lines this sink writes for each frame, to run
+    /// on another thread (see [`FrameSink::write_lines`]).
+    pub fn frame_lines(&self) -> Option<fap::FrameLines> {
+        match self {
+            FrameSink::Fap(w, _) => Some(w.frame_lines()),
+            FrameSink::Json(_) | FrameSink::Csv(_) => None,
+        }
+    }
+
+    /// Writes `.fap` lines made by [`FrameSink::frame_lines`]'s formatter, holding `frames`
+    /// frames.
+    ///
+    /// # Errors
+    /// The sink is not a `.fap` form, or writing fails.
+    pub fn write_lines(&mut self, lines: &[u8], frames: u64) -> anyhow::Result<()> {
+        match self {
+            FrameSink::Fap(w, _) => w.write_lines(lines, frames)?,
+            FrameSink::Json(_) | FrameSink::Csv(_) => {
+                anyhow::bail!("only a .fap stream takes formatted lines")
+            }
+        }
+        Ok(())
+    }
+
     /// Ends the stream (with `trailing_comments` where the form keeps them).
     ///
     /// # Errors

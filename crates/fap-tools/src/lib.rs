@@ -10,6 +10,7 @@ pub mod diag;
 pub mod encode;
 pub mod exit;
 pub mod font;
+pub mod frame_pipeline;
 pub mod frames;
 pub mod input;
 pub mod live_input;

@@ -23,7 +23,7 @@ _fap__gen() {
 
     case "${cmd}" in
         fap__gen)
-            opts="-o -q -h -V --text --output --out-dir --fps --model --print-model --mode --seed --no-blink --head-motion --timing --timing-format --pinyin --encoding --format --stream --realtime --lead --stream-trace --trace --audio --espeak --timing-out --quiet --print-man --print-completions --help --version"
+            opts="-o -q -h -V --text --output --out-dir --fps --jobs --model --print-model --mode --seed --no-blink --head-motion --timing --timing-format --pinyin --encoding --format --stream --realtime --lead --stream-trace --trace --audio --espeak --timing-out --quiet --print-man --print-completions --help --version"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 1 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
@@ -46,6 +46,10 @@ _fap__gen() {
                     return 0
                     ;;
                 --fps)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --jobs)
                     COMPREPLY=($(compgen -f "${cur}"))
                     return 0
                     ;;

@@ -13,6 +13,7 @@ use fap_blend::text_encoding::{self, TextEncoding};
 use fap_blend::timing;
 use fap_tools::convert::{FrameSink, Target, fap_write_options};
 use fap_tools::exit::Failure;
+use fap_tools::frame_pipeline::{self, RunError};
 use fap_tools::manual::DocArgs;
 use fap_tools::output::{OutputSink, write_atomic};
 use fap_tools::{exit, input, speech};
@@ -52,6 +53,11 @@ struct Cli {
     /// Frames per second.
     #[arg(long, default_value_t = 25.0, value_name = "FPS")]
     fps: f64,
+
+    /// Threads computing and formatting frames (default: every core). The output is the
+    /// same for any number.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=256))]
+    jobs: Option<u16>,
 
     /// A model file (TOML, the shape of the built-in one: `--print-model`).
     #[arg(long, value_name = "FILE")]
@@ -194,12 +200,6 @@ fn parse_encoding(s: &str) -> Result<TextEncoding, String> {
 /// Longest text or timing input read, bytes.
 const MAX_INPUT_BYTES: u64 = 16 << 20;
 
-/// Frames computed and written at a time: the stream is never held whole in memory.
-const CHUNK_FRAMES: usize = 256;
-
-/// Chunks of frames waiting for the writer at most.
-const QUEUED_CHUNKS: usize = 4;
-
 fn read_utf8(path: &Path, what: &str) -> Result<(String, String), Failure> {
     let (name, bytes) = input::read_all(path, MAX_INPUT_BYTES).map_err(Failure::Io)?;
     let text = String::from_utf8(bytes).map_err(|e| {
@@ -271,10 +271,10 @@ fn prepare<'a>(cli: &Cli, script: Option<&'a (String, Script)>) -> Result<Feed<'
 
 /// Feeds the generator everything, calling `each` after every push (to write the frames
 /// that became final). Returns the number of syllables.
-fn push_all(
-    g: &mut Generator<'_>,
+fn push_all<'m>(
+    g: &mut Generator<'m>,
     feed: &Feed<'_>,
-    each: &mut dyn FnMut(&mut Generator<'_>) -> Result<(), Failure>,
+    each: &mut dyn FnMut(&mut Generator<'m>) -> Result<(), Failure>,
 ) -> Result<usize, Failure> {
     match feed {
         Feed::Text(name, s) => {
@@ -541,50 +541,24 @@ fn generate_one(
         Some(FormatArg::Csv) => Target::Csv,
         _ => Target::Xface,
     };
-    let write_error = |e: anyhow::Error| Failure::Io(e.context("cannot write the stream"));
     let mut out = OutputSink::create(output).map_err(Failure::Io)?;
-    let mut sink = FrameSink::new(target, &mut out, &header, fap_write_options(target))
-        .map_err(write_error)?;
-    // Generation and writing run on two threads: the generator hands chunks of final
-    // frames to the writer through a short queue (memory stays bounded), so on two cores
-    // the text takes as long as the slower of the two.
-    let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<fap_format::fap::Frame>>(QUEUED_CHUNKS);
-    let (generated, written) = std::thread::scope(|scope| {
-        let writer = scope.spawn(move || -> Result<(), Failure> {
-            for chunk in rx {
-                for f in &chunk {
-                    sink.write_frame(f).map_err(write_error)?;
-                }
-            }
-            sink.finish(&[]).map_err(write_error)?;
-            Ok(())
-        });
-        let generated = (|| -> Result<Generator<'_>, Failure> {
-            let mut chunk = Vec::with_capacity(CHUNK_FRAMES);
-            let mut send_final = |g: &mut Generator<'_>| -> Result<(), Failure> {
-                while g.poll_max(&mut chunk, CHUNK_FRAMES) > 0 {
-                    let full = std::mem::replace(&mut chunk, Vec::with_capacity(CHUNK_FRAMES));
-                    if tx.send(full).is_err() {
-                        return Err(Failure::io("the writer stopped"));
-                    }
-                }
-                Ok(())
-            };
-            let mut g = Generator::new(model, opts).map_err(Failure::io)?;
-            push_all(&mut g, &feed, &mut send_final)?;
-            g.end_input();
-            send_final(&mut g)?;
-            Ok(g)
-        })();
-        drop(tx);
-        let written = writer
-            .join()
-            .unwrap_or_else(|_| Err(Failure::io("the writer thread failed")));
-        (generated, written)
+    let sink = FrameSink::new(target, &mut out, &header, fap_write_options(target))
+        .map_err(|e| Failure::Io(e.context("cannot write the stream")))?;
+    // Frames are planned in order on this thread, computed and formatted on `--jobs`
+    // threads, and written in order by another: memory stays bounded, and the bytes are
+    // the same for any number of threads.
+    let planned = frame_pipeline::run(sink, jobs(cli), |planner| {
+        let mut g = Generator::new(model, opts).map_err(Failure::io)?;
+        push_all(&mut g, &feed, &mut |g| plan_final(g, planner))?;
+        g.end_input();
+        plan_final(&mut g, planner)?;
+        Ok(g)
     });
-    // A write error explains a generator stopped by it.
-    written?;
-    let g = generated?;
+    let g = match planned {
+        Ok((g, _)) => g,
+        Err(RunError::Plan(f)) => return Err(f),
+        Err(RunError::Write(e)) => return Err(Failure::Io(e.context("cannot write the stream"))),
+    };
     debug_assert_eq!(g.frame_count(), Some(frames), "both passes time alike");
     let duration_s = g.duration_s().unwrap_or(0.0);
     let trace = g.into_trace();
@@ -626,6 +600,29 @@ fn timing_tsv(trace: &fap_blend::Trace) -> String {
         text.push_str(&format!("{:.4}\t{:.4}\t{}\n", s.start, s.end, s.syllable));
     }
     text
+}
+
+/// Plans every frame that is final into the planner's batches.
+fn plan_final<'m>(
+    g: &mut Generator<'m>,
+    planner: &mut frame_pipeline::Planner<'m>,
+) -> Result<(), Failure> {
+    loop {
+        let room = frame_pipeline::BATCH_FRAMES - planner.batch().len();
+        let planned = g.plan_frames(planner.batch(), room);
+        planner.send_if_full().map_err(Failure::Io)?;
+        if planned < room {
+            return Ok(());
+        }
+    }
+}
+
+/// The number of frame threads: `--jobs`, or every core.
+fn jobs(cli: &Cli) -> usize {
+    cli.jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, std::num::NonZero::get),
+        usize::from,
+    )
 }
 
 /// Says the script with eSpeak NG.
