@@ -16,7 +16,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use fap_format::FapId;
-use fap_format::fap::Frame;
+use fap_format::fap::{FapMask, Frame};
 
 use crate::dominance::{FapTarget, LN_INV_EPSILON};
 use crate::generate::{BlendMode, CLOSURE_FAPS};
@@ -188,8 +188,9 @@ pub struct FrameBatch<'m> {
     first: u32,
     fps: f64,
     mode: BlendMode,
-    /// Every FAP a frame holds, in order.
+    /// Every FAP a frame holds, in order, and as a mask.
     defined: Arc<[FapId]>,
+    defined_mask: FapMask,
     /// The segments that reach some frame of the batch, in the generator's order.
     segs: Vec<BatchSeg<'m>>,
     /// The segments of frame `k` (positions in `segs`, in summation order) are
@@ -221,6 +222,7 @@ impl<'m> FrameBatch<'m> {
             fps: 25.0,
             mode: BlendMode::default(),
             defined: Arc::from([]),
+            defined_mask: FapMask::EMPTY,
             segs: Vec::new(),
             active: Vec::new(),
             active_ends: Vec::new(),
@@ -246,6 +248,10 @@ impl<'m> FrameBatch<'m> {
         self.first = first;
         self.fps = fps;
         self.mode = mode;
+        self.defined_mask = FapMask::EMPTY;
+        for f in defined.iter() {
+            self.defined_mask.insert(*f);
+        }
         self.defined = defined;
     }
 
@@ -376,11 +382,11 @@ impl<'m> FrameBatch<'m> {
         for &(slot, v) in &self.additions[Self::span(&self.addition_ends, k)] {
             values[usize::from(slot)] += v;
         }
-        let mut frame = Frame::new(n);
+        let mut slots = [0.0f32; FapId::COUNT];
         for f in self.defined.iter() {
             let v = fap_format::fap::round_half_away(values[f.index()]).clamp(-1e6, 1e6);
-            frame.set(*f, v as f32).expect("a low-level FAP");
+            slots[f.index()] = v as f32;
         }
-        frame
+        Frame::with_values(n, self.defined_mask, &slots).expect("low-level FAPs")
     }
 }

@@ -211,6 +211,47 @@ impl Frame {
         }
     }
 
+    /// A frame with this number holding the low-level FAPs of `mask`, each with its slot
+    /// of `values` (slot = `FapId::index`; the other slots are ignored), as [`Frame::set`]
+    /// for each would make it.
+    ///
+    /// # Errors
+    /// `mask` holds FAP 1 or FAP 2.
+    pub fn with_values(
+        number: u32,
+        mask: FapMask,
+        values: &[f32; FapId::COUNT],
+    ) -> Result<Frame, HighLevelFap> {
+        if let Some(high) = [FapId::VISEME, FapId::EXPRESSION]
+            .into_iter()
+            .find(|f| mask.contains(*f))
+        {
+            return Err(HighLevelFap(high));
+        }
+        let mut frame = Frame::new(number);
+        frame.mask = mask;
+        for (i, (slot, v)) in frame.values.iter_mut().zip(values).enumerate() {
+            if mask.0 >> i & 1 == 1 {
+                *slot = *v;
+            }
+        }
+        Ok(frame)
+    }
+
+    /// The values of the low-level FAPs present, in ascending order.
+    #[inline]
+    pub(crate) fn low_level_values(&self) -> impl Iterator<Item = f32> + '_ {
+        let mut bits = self.mask.0;
+        std::iter::from_fn(move || {
+            if bits == 0 {
+                return None;
+            }
+            let index = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            self.values.get(index).copied()
+        })
+    }
+
     /// The value of a low-level FAP, or `None` if it is absent. FAP 1 and 2 always give
     /// `None` here; see [`Frame::viseme`] and [`Frame::expression`].
     pub fn get(&self, fap: FapId) -> Option<f32> {

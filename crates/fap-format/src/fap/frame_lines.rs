@@ -65,7 +65,14 @@ impl FrameLines {
         out.extend_from_slice(self.opts.line_ending.bytes());
     }
 
+    #[inline]
     fn push_value(&self, out: &mut Vec<u8>, v: f32) {
+        // A small whole number prints as itself in either value format (-0 as 0).
+        let small = v as i32;
+        if small as f32 == v && small.abs() < 1_000_000 {
+            number::push_int_space(out, i64::from(small));
+            return;
+        }
         // Below 2^24 every integer is an f32, so a whole f32 prints as that integer.
         const EXACT_INT: f32 = 16_777_216.0;
         let r = round_half_away(v);
@@ -220,7 +227,7 @@ impl FrameLines {
             Some(Fap2::Single(v)) => self.push_value(out, v),
             None => {}
         }
-        for (_, v) in frame.low_level() {
+        for v in frame.low_level_values() {
             self.push_value(out, v);
         }
         self.end_line(out, true);
