@@ -230,9 +230,15 @@ impl Frame {
         }
         let mut frame = Frame::new(number);
         frame.mask = mask;
-        for (i, (slot, v)) in frame.values.iter_mut().zip(values).enumerate() {
-            if mask.0 >> i & 1 == 1 {
-                *slot = *v;
+        // The mask's bits, a 64-bit half at a time.
+        for (half, base) in [(mask.0 as u64, 0), ((mask.0 >> 64) as u64, 64)] {
+            let mut bits = half;
+            while bits != 0 {
+                let i = base + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                if let (Some(slot), Some(v)) = (frame.values.get_mut(i), values.get(i)) {
+                    *slot = *v;
+                }
             }
         }
         Ok(frame)
@@ -396,6 +402,25 @@ mod tests {
 
     fn id(n: u8) -> FapId {
         FapId::new(n).expect("valid FAP")
+    }
+
+    #[test]
+    fn a_frame_made_from_slots_is_the_frame_set_one_by_one() {
+        let values: [f32; FapId::COUNT] = std::array::from_fn(|i| i as f32 * 1.5 - 7.0);
+        let mut mask = FapMask::EMPTY;
+        let mut want = Frame::new(9);
+        for n in [3, 4, 19, 63, 64, 65, 68] {
+            mask.insert(id(n));
+            want.set(id(n), values[id(n).index()]).expect("low-level");
+        }
+        let got = Frame::with_values(9, mask, &values).expect("low-level");
+        assert_eq!(got, want, "the slots outside the mask are ignored");
+        assert_eq!(got.low_level_values().count(), 7);
+        mask.insert(id(2));
+        assert_eq!(
+            Frame::with_values(9, mask, &values),
+            Err(HighLevelFap(FapId::EXPRESSION))
+        );
     }
 
     #[test]

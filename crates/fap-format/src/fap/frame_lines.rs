@@ -227,9 +227,24 @@ impl FrameLines {
             Some(Fap2::Single(v)) => self.push_value(out, v),
             None => {}
         }
+        // Most values are small integers: their forms are gathered in a buffer on the
+        // stack, a word each, and appended at once.
+        let mut buf = [0u8; 8 * FapId::COUNT];
+        let mut len = 0;
         for v in frame.low_level_values() {
-            self.push_value(out, v);
+            match number::small_value_word(v) {
+                Some((word, n)) if len + 8 <= buf.len() => {
+                    buf[len..len + 8].copy_from_slice(&word.to_le_bytes());
+                    len += n;
+                }
+                _ => {
+                    out.extend_from_slice(&buf[..len]);
+                    len = 0;
+                    self.push_value(out, v);
+                }
+            }
         }
+        out.extend_from_slice(&buf[..len]);
         self.end_line(out, true);
         Ok(())
     }

@@ -328,10 +328,57 @@ const DIGIT_PAIRS: [u16; 100] = {
     pairs
 };
 
+/// The largest magnitude in [`VALUE_WORDS`].
+const WORD_MAX: i32 = 999;
+
+/// The decimal form and a space of every integer from −999 to 999 (at most 5 bytes, its
+/// first character in the lowest byte), with its length in the top byte: entry `v + 999`.
+const VALUE_WORDS: [u64; 2 * WORD_MAX as usize + 1] = {
+    let mut words = [0u64; 2 * WORD_MAX as usize + 1];
+    let mut k = 0;
+    while k < words.len() {
+        let v = k as i32 - WORD_MAX;
+        let mut u = v.unsigned_abs();
+        // Digits shifted in from the least significant, the sign below them, the space
+        // above (as in `push_int_space`).
+        let mut word = 0u64;
+        let mut len = 0u32;
+        loop {
+            word = (word << 8) | (b'0' as u64 + (u % 10) as u64);
+            len += 1;
+            u /= 10;
+            if u == 0 {
+                break;
+            }
+        }
+        if v < 0 {
+            word = (word << 8) | b'-' as u64;
+            len += 1;
+        }
+        word |= (b' ' as u64) << (8 * len);
+        words[k] = word | (((len + 1) as u64) << 56);
+        k += 1;
+    }
+    words
+};
+
+/// A whole `v` from −999 to 999 as its decimal form and a space, packed in the low bytes of
+/// a word (first character lowest), and the form's length; `None` for any other value.
+#[inline(always)]
+pub(crate) fn small_value_word(v: f32) -> Option<(u64, usize)> {
+    // A NaN is not equal to itself as an integer either.
+    let i = v as i32;
+    if v.abs() > WORD_MAX as f32 || i as f32 != v {
+        return None;
+    }
+    let entry = VALUE_WORDS[(i + WORD_MAX) as usize];
+    Some((entry & 0x00FF_FFFF_FFFF_FFFF, (entry >> 56) as usize))
+}
+
 /// Appends the decimal form of `v` and a space to `out`, as [`push_int`] then `b' '` do.
 /// Numbers of up to 6 digits (the writers' hot path) are assembled in a register, their
 /// first character in the lowest byte, and stored as one word.
-#[inline]
+#[inline(always)]
 pub(crate) fn push_int_space(out: &mut Vec<u8>, v: i64) {
     let mut u = v.unsigned_abs();
     if u >= 1_000_000 {
@@ -540,6 +587,24 @@ mod fast_path_tests {
             push_int(&mut out, v);
             assert_eq!(String::from_utf8(out).expect("ascii"), v.to_string());
         }
+    }
+
+    #[test]
+    fn small_values_print_like_display() {
+        for v in -1200..=1200 {
+            for x in [v as f32, v as f32 + 0.5, -0.0] {
+                let want = (x.fract() == 0.0 && x.abs() <= 999.0).then(|| format!("{} ", x as i32));
+                let got = small_value_word(x).map(|(word, len)| {
+                    String::from_utf8(word.to_le_bytes()[..len].to_vec()).expect("ascii")
+                });
+                assert_eq!(got, want, "{x}");
+                if let Some((word, len)) = small_value_word(x) {
+                    assert_eq!(word >> (8 * len), 0, "{x}: nothing past the form");
+                }
+            }
+        }
+        assert_eq!(small_value_word(f32::NAN), None);
+        assert_eq!(small_value_word(f32::INFINITY), None);
     }
 
     #[test]
