@@ -77,71 +77,96 @@ impl Sums {
     }
 }
 
+/// Slots of [`SumsByFap`]: every `u8`, so that a term's slot needs no bounds check (only
+/// the first [`FapId::COUNT`] are used).
+const SLOTS: usize = 256;
+
 /// The Eq. 3 sums of every FAP at one time, as [`Sums`] holds them for one, laid out by
 /// field (slot = `FapId::index`) so that a segment's terms are a multiply and two adds each.
 #[derive(Clone, Debug)]
 struct SumsByFap {
     /// Numerators: `[0]` the speech layer (everything in paper mode), `[1]` the face layer.
-    num: [[f64; FapId::COUNT]; 2],
+    num: [[f64; SLOTS]; 2],
     /// Denominators, by layer as `num`.
-    den: [[f64; FapId::COUNT]; 2],
+    den: [[f64; SLOTS]; 2],
     /// The strongest b/p/m dominance relative to its magnitude.
-    bpm_peak: [f64; FapId::COUNT],
+    bpm_peak: [f64; SLOTS],
 }
 
 impl SumsByFap {
     fn new() -> SumsByFap {
         SumsByFap {
-            num: [[0.0; FapId::COUNT]; 2],
-            den: [[0.0; FapId::COUNT]; 2],
-            bpm_peak: [0.0; FapId::COUNT],
+            num: [[0.0; SLOTS]; 2],
+            den: [[0.0; SLOTS]; 2],
+            bpm_peak: [0.0; SLOTS],
         }
     }
 
-    /// Sets the sums of slot `i` to 0.
-    fn reset(&mut self, i: usize) {
-        for layer in 0..2 {
-            self.num[layer][i] = 0.0;
-            self.den[layer][i] = 0.0;
-        }
-        self.bpm_peak[i] = 0.0;
-    }
-
-    /// The sums of slot `i`.
-    fn get(&self, i: usize) -> Sums {
-        Sums {
+    /// The sums of slot `i`, which are set to 0 for the next frame.
+    fn take(&mut self, i: usize) -> Sums {
+        let i = i % SLOTS;
+        let sums = Sums {
             speech_num: self.num[0][i],
             speech_den: self.den[0][i],
             face_num: self.num[1][i],
             face_den: self.den[1][i],
             bpm_peak: self.bpm_peak[i],
+        };
+        for layer in 0..2 {
+            self.num[layer][i] = 0.0;
+            self.den[layer][i] = 0.0;
         }
+        self.bpm_peak[i] = 0.0;
+        sums
+    }
+}
+
+/// The terms of the segments of a batch, by field: segment `k`'s are positions
+/// `terms` of each vector, in its targets' order.
+#[derive(Clone, Debug, Default)]
+struct Terms {
+    slot: Vec<u8>,
+    alpha: Vec<f64>,
+    target: Vec<f64>,
+    /// Runs of equal θ(−), then of equal θ(+), of each segment: (end of the run, θ).
+    runs: Vec<(u32, f64)>,
+}
+
+impl Terms {
+    fn clear(&mut self) {
+        self.slot.clear();
+        self.alpha.clear();
+        self.target.clear();
+        self.runs.clear();
     }
 
-    /// Adds the terms of one segment at one time, as [`Sums::add`] would for each of its
-    /// targets: `layer` 0 or 1, `bpm` for a b/p/m viseme, and `weight(ft)` its dominance
-    /// (the same value [`Dominance::cut_at`] gives).
-    #[inline]
-    fn add_segment(
-        &mut self,
-        layer: usize,
-        bpm: bool,
-        targets: &[FapTarget],
-        mut weight: impl FnMut(&FapTarget) -> f64,
-    ) {
-        let (num, den) = (&mut self.num[layer], &mut self.den[layer]);
+    /// Appends `targets`; returns where their terms and their runs of θ(−) and θ(+) are.
+    fn push(&mut self, targets: &[FapTarget]) -> (Range<u32>, Range<u32>, Range<u32>) {
+        let start = self.slot.len() as u32;
         for ft in targets {
-            let d = weight(ft);
-            if d == 0.0 {
-                continue;
-            }
-            let i = ft.fap.index();
-            num[i] += d * ft.target;
-            den[i] += d;
-            if bpm && layer == 0 && ft.dominance.alpha > 0.0 {
-                self.bpm_peak[i] = self.bpm_peak[i].max(d / ft.dominance.alpha);
-            }
+            self.slot.push(ft.fap.index() as u8);
+            self.alpha.push(ft.dominance.alpha);
+            self.target.push(ft.target);
         }
+        let end = self.slot.len() as u32;
+        let mut side = |theta: fn(&FapTarget) -> f64| {
+            let first = self.runs.len() as u32;
+            for (k, ft) in targets.iter().enumerate() {
+                let at = start + k as u32;
+                let open = self.runs.len() as u32 > first;
+                match self.runs.last_mut() {
+                    // The same θ as the previous target: its run goes on.
+                    Some((run_end, t)) if open && t.to_bits() == theta(ft).to_bits() => {
+                        *run_end = at + 1;
+                    }
+                    _ => self.runs.push((at + 1, theta(ft))),
+                }
+            }
+            first..self.runs.len() as u32
+        };
+        let minus = side(|ft| ft.dominance.theta_minus);
+        let plus = side(|ft| ft.dominance.theta_plus);
+        (start..end, minus, plus)
     }
 }
 
@@ -163,16 +188,18 @@ impl std::ops::Deref for Targets<'_> {
     }
 }
 
-/// One segment as a batch holds it: its plateau, its layer and its targets.
+/// One segment as a batch holds it: its plateau, its layer and where its terms are.
 #[derive(Clone, Debug)]
-pub(crate) struct BatchSeg<'m> {
-    pub(crate) t_on: f64,
-    pub(crate) t_off: f64,
+struct BatchSeg {
+    t_on: f64,
+    t_off: f64,
     /// 0 for the speech layer (everything in paper mode), 1 for the face layer.
-    pub(crate) layer: usize,
+    layer: usize,
     /// A b/p/m viseme.
-    pub(crate) bpm: bool,
-    pub(crate) targets: Targets<'m>,
+    bpm: bool,
+    terms: Range<u32>,
+    runs_minus: Range<u32>,
+    runs_plus: Range<u32>,
 }
 
 /// A run of consecutive final frames, planned by [`Generator::plan_frames`]. Computing them
@@ -181,7 +208,7 @@ pub(crate) struct BatchSeg<'m> {
 ///
 /// [`Generator::plan_frames`]: crate::generate::Generator::plan_frames
 #[derive(Clone, Debug)]
-pub struct FrameBatch<'m> {
+pub struct FrameBatch {
     /// Unique among the batches of the process, so that a segment knows whether it is in
     /// this one; 0 for a batch that was never planned into.
     id: u64,
@@ -191,8 +218,10 @@ pub struct FrameBatch<'m> {
     /// Every FAP a frame holds, in order, and as a mask.
     defined: Arc<[FapId]>,
     defined_mask: FapMask,
-    /// The segments that reach some frame of the batch, in the generator's order.
-    segs: Vec<BatchSeg<'m>>,
+    /// The segments that reach some frame of the batch, in the generator's order, and
+    /// their terms.
+    segs: Vec<BatchSeg>,
+    terms: Terms,
     /// The segments of frame `k` (positions in `segs`, in summation order) are
     /// `active[active_ends[k - 1]..active_ends[k]]`.
     active: Vec<u32>,
@@ -202,7 +231,7 @@ pub struct FrameBatch<'m> {
     addition_ends: Vec<u32>,
 }
 
-impl Default for FrameBatch<'_> {
+impl Default for FrameBatch {
     fn default() -> Self {
         FrameBatch::new()
     }
@@ -211,7 +240,7 @@ impl Default for FrameBatch<'_> {
 /// The last batch id given out.
 static LAST_BATCH_ID: AtomicU64 = AtomicU64::new(0);
 
-impl<'m> FrameBatch<'m> {
+impl FrameBatch {
     /// An empty batch, for [`Generator::plan_frames`].
     ///
     /// [`Generator::plan_frames`]: crate::generate::Generator::plan_frames
@@ -224,6 +253,7 @@ impl<'m> FrameBatch<'m> {
             defined: Arc::from([]),
             defined_mask: FapMask::EMPTY,
             segs: Vec::new(),
+            terms: Terms::default(),
             active: Vec::new(),
             active_ends: Vec::new(),
             additions: Vec::new(),
@@ -235,6 +265,7 @@ impl<'m> FrameBatch<'m> {
     pub fn clear(&mut self) {
         self.id = 0;
         self.segs.clear();
+        self.terms.clear();
         self.active.clear();
         self.active_ends.clear();
         self.additions.clear();
@@ -276,9 +307,25 @@ impl<'m> FrameBatch<'m> {
         self.id
     }
 
-    /// Adds a segment; returns its position for [`FrameBatch::push_active`].
-    pub(crate) fn push_seg(&mut self, seg: BatchSeg<'m>) -> u32 {
-        self.segs.push(seg);
+    /// Adds a segment with plateau `[t_on, t_off]` in `layer` (0 speech, 1 face; `bpm` for
+    /// a b/p/m viseme); returns its position for [`FrameBatch::push_active`].
+    pub(crate) fn push_seg(
+        &mut self,
+        (t_on, t_off): (f64, f64),
+        layer: usize,
+        bpm: bool,
+        targets: &[FapTarget],
+    ) -> u32 {
+        let (terms, runs_minus, runs_plus) = self.terms.push(targets);
+        self.segs.push(BatchSeg {
+            t_on,
+            t_off,
+            layer: layer.min(1),
+            bpm,
+            terms,
+            runs_minus,
+            runs_plus,
+        });
         (self.segs.len() - 1) as u32
     }
 
@@ -337,56 +384,154 @@ impl<'m> FrameBatch<'m> {
     fn compute_one(&self, k: usize, sums: &mut SumsByFap) -> Frame {
         let n = self.first + k as u32;
         let t = f64::from(n) / self.fps;
-        // Only the FAPs some target or addition defines are ever touched: reset those.
-        for f in self.defined.iter() {
-            sums.reset(f.index());
-        }
+        let terms = &self.terms;
         for &pos in &self.active[Self::span(&self.active_ends, k)] {
             let s = &self.segs[pos as usize];
+            let (num, den) = (&mut sums.num[s.layer], &mut sums.den[s.layer]);
+            let bpm_peak = (s.bpm && s.layer == 0).then_some(&mut sums.bpm_peak);
+            let range = s.terms.start as usize..s.terms.end as usize;
             if t >= s.t_on && t <= s.t_off {
-                sums.add_segment(s.layer, s.bpm, &s.targets, |ft| ft.dominance.alpha);
+                add_terms(terms, range, None, num, den, bpm_peak);
                 continue;
             }
-            // A segment's targets mostly share their rates: exp(−θ·Δt) is computed once
-            // for each run of equal θ (the same value `Dominance::cut_at` gives).
+            // exp(−θ·Δt) once for each run of equal θ: the value `Dominance::cut_at` gives.
             let before = t < s.t_on;
-            let side_dt = if before { s.t_on - t } else { t - s.t_off };
-            let (mut memo_theta, mut memo_e) = (f64::NAN, 0.0);
-            sums.add_segment(s.layer, s.bpm, &s.targets, |ft| {
-                let theta = if before {
-                    ft.dominance.theta_minus
-                } else {
-                    ft.dominance.theta_plus
-                };
-                if theta.to_bits() != memo_theta.to_bits() {
-                    memo_theta = theta;
-                    let x = theta * side_dt;
-                    memo_e = if x > LN_INV_EPSILON { 0.0 } else { (-x).exp() };
+            let (side_dt, runs) = if before {
+                (s.t_on - t, &s.runs_minus)
+            } else {
+                (t - s.t_off, &s.runs_plus)
+            };
+            let mut bpm_peak = bpm_peak;
+            let mut at = range.start;
+            for &(end, theta) in &terms.runs[runs.start as usize..runs.end as usize] {
+                let run = at..end as usize;
+                at = run.end;
+                let x = theta * side_dt;
+                // Beyond the cut-off every term of the run is 0: nothing to add.
+                if x > LN_INV_EPSILON {
+                    continue;
                 }
-                let d = if memo_e == 0.0 {
-                    0.0
-                } else {
-                    ft.dominance.alpha * memo_e
-                };
-                debug_assert_eq!(
-                    d.to_bits(),
-                    ft.dominance.cut_at(s.t_on, s.t_off, t).to_bits()
-                );
-                d
-            });
+                let e = (-x).exp();
+                if e != 0.0 {
+                    add_terms(terms, run, Some(e), num, den, bpm_peak.as_deref_mut());
+                }
+            }
         }
+        // Only the FAPs some target or addition defines are ever touched: taking their
+        // sums sets them to 0 for the next frame.
         let mut values = [0.0f64; FapId::COUNT];
         for f in self.defined.iter() {
-            values[f.index()] = sums.get(f.index()).combine(self.mode, *f);
+            values[f.index()] = sums.take(f.index()).combine(self.mode, *f);
         }
         for &(slot, v) in &self.additions[Self::span(&self.addition_ends, k)] {
             values[usize::from(slot)] += v;
         }
         let mut slots = [0.0f32; FapId::COUNT];
         for f in self.defined.iter() {
-            let v = fap_format::fap::round_half_away(values[f.index()]).clamp(-1e6, 1e6);
-            slots[f.index()] = v as f32;
+            slots[f.index()] = round_clamped(values[f.index()]);
         }
         Frame::with_values(n, self.defined_mask, &slots).expect("low-level FAPs")
+    }
+}
+
+/// The output value of a blended `x`: `round_half_away(x).clamp(-1e6, 1e6) as f32`
+/// ([`fap_format::fap::round_half_away`]), bit for bit, clamped first (the same, since
+/// every bound is whole) so that the rounding needs no check for large values.
+#[inline]
+fn round_clamped(x: f64) -> f32 {
+    let c = x.clamp(-1e6, 1e6);
+    if c.is_nan() {
+        return f32::NAN;
+    }
+    let t = c as i64;
+    let frac = c - t as f64;
+    let r = t + i64::from(frac >= 0.5) - i64::from(frac <= -0.5);
+    // A zero result keeps the sign of the input, as `round` does.
+    if r == 0 {
+        0.0f32.copysign(c as f32)
+    } else {
+        r as f32
+    }
+}
+
+/// Adds the terms `range` of a segment to the sums of its layer, as [`Sums::add`] does for
+/// each: dominance α, or α·`e` off the plateau. A term of dominance 0 adds nothing (a sum
+/// is never −0, so adding ±0 leaves it as it is), so none is tested for it.
+#[inline]
+fn add_terms(
+    terms: &Terms,
+    range: Range<usize>,
+    e: Option<f64>,
+    num: &mut [f64; SLOTS],
+    den: &mut [f64; SLOTS],
+    bpm_peak: Option<&mut [f64; SLOTS]>,
+) {
+    let slot = &terms.slot[range.clone()];
+    let alpha = &terms.alpha[range.clone()];
+    let target = &terms.target[range];
+    let weight = |a: f64| match e {
+        Some(e) => a * e,
+        None => a,
+    };
+    match bpm_peak {
+        None => {
+            for ((&i, &a), &tv) in slot.iter().zip(alpha).zip(target) {
+                let d = weight(a);
+                let i = usize::from(i);
+                num[i] += d * tv;
+                den[i] += d;
+            }
+        }
+        Some(peak) => {
+            for ((&i, &a), &tv) in slot.iter().zip(alpha).zip(target) {
+                let d = weight(a);
+                let i = usize::from(i);
+                num[i] += d * tv;
+                den[i] += d;
+                if a > 0.0 && d != 0.0 {
+                    peak[i] = peak[i].max(d / a);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rounding_and_clamping_are_the_libraries() {
+        let want = |x: f64| fap_format::fap::round_half_away(x).clamp(-1e6, 1e6) as f32;
+        let mut cases = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            0.499_999_999_999_999_94,
+            -0.499_999_999_999_999_94,
+            2.5,
+            -2.5,
+            999_999.5,
+            -999_999.5,
+            1e6,
+            1e6 + 0.5,
+            -1e6 - 0.5,
+            1e300,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+        ];
+        let mut x = -1_100_000.0;
+        while x < 1_100_000.0 {
+            cases.extend([x, x + 0.5, x + 0.499_999_9, x - 0.25]);
+            x += 997.3;
+        }
+        for x in cases {
+            assert_eq!(round_clamped(x).to_bits(), want(x).to_bits(), "{x}");
+        }
+        assert!(round_clamped(f64::NAN).is_nan());
     }
 }

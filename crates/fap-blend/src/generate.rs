@@ -44,7 +44,7 @@ use fap_format::fap::{Frame, Header, Stream};
 use fap_format::tables::expressions::ExpressionId;
 use serde::{Deserialize, Serialize};
 
-use crate::batch::{BatchSeg, FrameBatch, Sums, Targets};
+use crate::batch::{FrameBatch, Sums, Targets};
 use crate::dominance::Dominance;
 pub use crate::dominance::EPSILON;
 use crate::duration::{self, LEAD_S, TAIL_S};
@@ -1123,7 +1123,7 @@ impl<'m> Generator<'m> {
 
     /// Records in `batch` what frame `n` at time `t` adds after blending: blinks and head
     /// motion (and, for the trace, every addition that is not 0).
-    fn plan_additions(&mut self, n: u32, t: f64, batch: &mut FrameBatch<'m>) {
+    fn plan_additions(&mut self, n: u32, t: f64, batch: &mut FrameBatch) {
         let keep_trace = self.opts.keep_trace;
         let additive = &mut self.additive;
         let mut add = |fap: u8, v: f64| {
@@ -1165,7 +1165,7 @@ impl<'m> Generator<'m> {
     /// Planning is the part of a frame that must go in order (which segments reach it,
     /// blinks, head motion, the trace); computing the batch is the rest, most of the work,
     /// and needs nothing from the generator.
-    pub fn plan_frames(&mut self, batch: &mut FrameBatch<'m>, max: usize) -> usize {
+    pub fn plan_frames(&mut self, batch: &mut FrameBatch, max: usize) -> usize {
         if self.timing_only || max == 0 || !self.ready(self.next_frame) {
             return 0;
         }
@@ -1185,13 +1185,8 @@ impl<'m> Generator<'m> {
             for &i in &self.active {
                 let s = &mut self.segs.held[i];
                 if s.batch.0 != id {
-                    let pos = batch.push_seg(BatchSeg {
-                        t_on: s.t_on,
-                        t_off: s.t_off,
-                        layer: usize::from(!(s.kind.is_speech() || mode == BlendMode::Paper)),
-                        bpm: s.bpm,
-                        targets: s.targets.clone(),
-                    });
+                    let layer = usize::from(!(s.kind.is_speech() || mode == BlendMode::Paper));
+                    let pos = batch.push_seg((s.t_on, s.t_off), layer, s.bpm, &s.targets);
                     s.batch = (id, pos);
                 }
                 batch.push_active(s.batch.1);

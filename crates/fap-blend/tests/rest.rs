@@ -67,7 +67,7 @@ fn live(model: &Model, opts: GenOptions, steps: &[Step]) -> (Vec<Frame>, Vec<u32
 /// segments change as the input comes: open silences close, spans end) and computed at the
 /// end in uneven pieces.
 fn planned(model: &Model, opts: GenOptions, steps: &[Step]) -> Vec<Frame> {
-    fn plan<'m>(g: &mut Generator<'m>, batch: &mut FrameBatch<'m>) {
+    fn plan(g: &mut Generator<'_>, batch: &mut FrameBatch) {
         // A few frames at a time, so that planning stops and starts inside a batch.
         while g.plan_frames(batch, 3) > 0 {}
     }

@@ -35,16 +35,16 @@ enum Done {
 }
 
 /// The planning side of the pipeline: the batch being planned, and where full ones go.
-pub struct Planner<'m> {
-    current: FrameBatch<'m>,
+pub struct Planner {
+    current: FrameBatch,
     next_seq: u64,
-    jobs: SyncSender<(u64, FrameBatch<'m>)>,
-    spare: Receiver<FrameBatch<'m>>,
+    jobs: SyncSender<(u64, FrameBatch)>,
+    spare: Receiver<FrameBatch>,
 }
 
-impl<'m> Planner<'m> {
+impl Planner {
     /// The batch to plan frames into ([`fap_blend::Generator::plan_frames`]).
-    pub fn batch(&mut self) -> &mut FrameBatch<'m> {
+    pub fn batch(&mut self) -> &mut FrameBatch {
         &mut self.current
     }
 
@@ -95,20 +95,20 @@ pub enum RunError<E> {
 ///
 /// # Errors
 /// See [`RunError`].
-pub fn run<'m, W, T, E>(
+pub fn run<W, T, E>(
     sink: FrameSink<W>,
     workers: usize,
-    plan: impl FnOnce(&mut Planner<'m>) -> Result<T, E>,
+    plan: impl FnOnce(&mut Planner) -> Result<T, E>,
 ) -> Result<(T, W), RunError<E>>
 where
     W: Write + Send,
 {
     let workers = workers.max(1);
     let lines = sink.frame_lines();
-    let (job_tx, job_rx) = sync_channel::<(u64, FrameBatch<'m>)>(workers * QUEUED_PER_WORKER);
+    let (job_tx, job_rx) = sync_channel::<(u64, FrameBatch)>(workers * QUEUED_PER_WORKER);
     let (done_tx, done_rx) =
         sync_channel::<(u64, anyhow::Result<Done>)>(workers * QUEUED_PER_WORKER);
-    let (spare_tx, spare_rx) = channel::<FrameBatch<'m>>();
+    let (spare_tx, spare_rx) = channel::<FrameBatch>();
     let job_rx = Arc::new(Mutex::new(job_rx));
     std::thread::scope(|scope| {
         for _ in 0..workers {

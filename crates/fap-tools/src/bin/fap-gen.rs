@@ -605,7 +605,7 @@ fn timing_tsv(trace: &fap_blend::Trace) -> String {
 /// Plans every frame that is final into the planner's batches.
 fn plan_final<'m>(
     g: &mut Generator<'m>,
-    planner: &mut frame_pipeline::Planner<'m>,
+    planner: &mut frame_pipeline::Planner,
 ) -> Result<(), Failure> {
     loop {
         let room = frame_pipeline::BATCH_FRAMES - planner.batch().len();
