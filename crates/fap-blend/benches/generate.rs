@@ -25,6 +25,30 @@ fn bench(c: &mut Criterion) {
     group.bench_function("parse_and_read_10_sentences", |b| {
         b.iter(|| ssml::parse(&text, TextOptions::default()).expect("parses"))
     });
+    // The long-text path of `fap-gen`: no trace, finished segments forgotten, frames
+    // taken as they become final (100 sentences, about 14 minutes of stream).
+    let long = ssml::parse(&SENTENCE.repeat(100), TextOptions::default()).expect("parses");
+    group.bench_function("stream_100_sentences_no_trace", |b| {
+        b.iter(|| {
+            let opts = GenOptions::default().keep_trace(false);
+            let mut g = Generator::new(&model, opts).expect("generator");
+            let mut frames = Vec::with_capacity(512);
+            let mut count = 0;
+            for u in &long.units {
+                g.push(u).expect("push");
+                while g.poll_max(&mut frames, 512) > 0 {
+                    count += frames.len();
+                    frames.clear();
+                }
+            }
+            g.end_input();
+            while g.poll_max(&mut frames, 512) > 0 {
+                count += frames.len();
+                frames.clear();
+            }
+            count
+        })
+    });
     let one = ssml::parse(SENTENCE, TextOptions::default()).expect("parses");
     group.bench_function("incremental_first_frames", |b| {
         b.iter(|| {

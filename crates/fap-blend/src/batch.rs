@@ -77,9 +77,9 @@ impl Sums {
     }
 }
 
-/// Slots of [`SumsByFap`]: every `u8`, so that a term's slot needs no bounds check (only
-/// the first [`FapId::COUNT`] are used).
-const SLOTS: usize = 256;
+/// Slots of [`SumsByFap`]: a power of two above [`FapId::COUNT`], so that a term's slot,
+/// taken modulo this, needs no bounds check (only the first `FapId::COUNT` are used).
+const SLOTS: usize = 128;
 
 /// The Eq. 3 sums of every FAP at one time, as [`Sums`] holds them for one, laid out by
 /// field (slot = `FapId::index`) so that a segment's terms are a multiply and two adds each.
@@ -121,6 +121,17 @@ impl SumsByFap {
     }
 }
 
+/// The sums [`FrameBatch::compute`] works in, kept between calls by the generator's own
+/// polling (they are back to 0 after every frame).
+#[derive(Clone, Debug)]
+pub(crate) struct BlendScratch(Box<SumsByFap>);
+
+impl BlendScratch {
+    pub(crate) fn new() -> BlendScratch {
+        BlendScratch(Box::new(SumsByFap::new()))
+    }
+}
+
 /// The terms of the segments of a batch, by field: segment `k`'s are positions
 /// `terms` of each vector, in its targets' order.
 #[derive(Clone, Debug, Default)]
@@ -133,6 +144,13 @@ struct Terms {
 }
 
 impl Terms {
+    fn reserve(&mut self, terms: usize) {
+        self.slot.reserve(terms);
+        self.alpha.reserve(terms);
+        self.target.reserve(terms);
+        self.runs.reserve(terms / 4);
+    }
+
     fn clear(&mut self) {
         self.slot.clear();
         self.alpha.clear();
@@ -275,6 +293,15 @@ impl FrameBatch {
     /// Empties the batch and starts it again at frame `first`, under a new id.
     pub(crate) fn restart(&mut self, first: u32, fps: f64, mode: BlendMode, defined: Arc<[FapId]>) {
         self.clear();
+        if self.segs.capacity() == 0 {
+            // Room for a typical first batch, so that it grows by few steps.
+            self.segs.reserve(32);
+            self.terms.reserve(32 * 12);
+            self.active.reserve(32 * 16);
+            self.active_ends.reserve(32);
+            self.additions.reserve(32 * 4);
+            self.addition_ends.reserve(32);
+        }
         self.id = LAST_BATCH_ID.fetch_add(1, Ordering::Relaxed) + 1;
         self.first = first;
         self.fps = fps;
@@ -295,7 +322,6 @@ impl FrameBatch {
         defined: &[FapId],
     ) -> bool {
         self.id != 0
-            && !self.is_empty()
             && u64::from(self.first) + self.len() as u64 == u64::from(next)
             && self.fps.to_bits() == fps.to_bits()
             && self.mode == mode
@@ -363,12 +389,36 @@ impl FrameBatch {
     /// Appends to `out` the frames at positions `range` of the batch (frame numbers
     /// `first_frame() + range`); positions past the end are ignored.
     pub fn compute(&self, range: Range<usize>, out: &mut Vec<Frame>) {
+        self.compute_with(range, out, &mut BlendScratch::new());
+    }
+
+    /// [`FrameBatch::compute`] with the sums kept from call to call.
+    pub(crate) fn compute_with(
+        &self,
+        range: Range<usize>,
+        out: &mut Vec<Frame>,
+        scratch: &mut BlendScratch,
+    ) {
         let range = range.start.min(self.len())..range.end.min(self.len());
-        let mut sums = SumsByFap::new();
         out.reserve(range.len());
         for k in range {
-            out.push(self.compute_one(k, &mut sums));
+            out.push(self.compute_one(k, &mut scratch.0));
         }
+    }
+
+    /// Forgets the frames planned so far (once they are computed) but keeps the segments,
+    /// so that the frames planned next go on in the same batch without copying them again.
+    pub(crate) fn forget_frames(&mut self) {
+        self.first += self.len() as u32;
+        self.active.clear();
+        self.active_ends.clear();
+        self.additions.clear();
+        self.addition_ends.clear();
+    }
+
+    /// The number of segments held.
+    pub(crate) fn segment_count(&self) -> usize {
+        self.segs.len()
     }
 
     /// Appends every frame of the batch to `out`.
@@ -477,7 +527,7 @@ fn add_terms(
         None => {
             for ((&i, &a), &tv) in slot.iter().zip(alpha).zip(target) {
                 let d = weight(a);
-                let i = usize::from(i);
+                let i = usize::from(i) % SLOTS;
                 num[i] += d * tv;
                 den[i] += d;
             }
@@ -485,7 +535,7 @@ fn add_terms(
         Some(peak) => {
             for ((&i, &a), &tv) in slot.iter().zip(alpha).zip(target) {
                 let d = weight(a);
-                let i = usize::from(i);
+                let i = usize::from(i) % SLOTS;
                 num[i] += d * tv;
                 den[i] += d;
                 if a > 0.0 && d != 0.0 {

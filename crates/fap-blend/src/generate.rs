@@ -44,7 +44,7 @@ use fap_format::fap::{Frame, Header, Stream};
 use fap_format::tables::expressions::ExpressionId;
 use serde::{Deserialize, Serialize};
 
-use crate::batch::{FrameBatch, Sums, Targets};
+use crate::batch::{BlendScratch, FrameBatch, Sums, Targets};
 use crate::dominance::Dominance;
 pub use crate::dominance::EPSILON;
 use crate::duration::{self, LEAD_S, TAIL_S};
@@ -589,6 +589,9 @@ pub struct Generator<'m> {
     open_silence: Option<usize>,
     /// Frames before this one are final by [`Generator::commit_frames`].
     committed: u32,
+    /// The batch [`Generator::poll_max`] plans into and computes, and its sums.
+    poll_batch: FrameBatch,
+    scratch: BlendScratch,
     /// Places no segment and gives no frame: only the timing ([`Generator::timing_only`]).
     timing_only: bool,
 }
@@ -647,6 +650,8 @@ impl<'m> Generator<'m> {
             timed_input: false,
             open_silence: None,
             committed: 0,
+            poll_batch: FrameBatch::new(),
+            scratch: BlendScratch::new(),
             timing_only: false,
         })
     }
@@ -1209,17 +1214,25 @@ impl<'m> Generator<'m> {
     pub fn poll_max(&mut self, out: &mut Vec<Frame>, max: usize) -> usize {
         /// Frames planned at a time, so that a batch stays small however many are asked.
         const PLAN_FRAMES: usize = 1024;
-        let mut batch = FrameBatch::new();
+        /// Segments the polling batch holds before it starts again empty.
+        const MAX_SEGMENTS: usize = 1024;
+        // One batch goes on from call to call, so that a segment is copied into it once,
+        // not at every call (callers often poll after each unit, a few frames at a time).
+        let mut batch = std::mem::take(&mut self.poll_batch);
+        if batch.segment_count() > MAX_SEGMENTS {
+            batch.clear();
+        }
         let mut n = 0;
         while n < max {
-            batch.clear();
             let planned = self.plan_frames(&mut batch, (max - n).min(PLAN_FRAMES));
             if planned == 0 {
                 break;
             }
-            batch.compute_all(out);
+            batch.compute_with(0..planned, out, &mut self.scratch);
+            batch.forget_frames();
             n += planned;
         }
+        self.poll_batch = batch;
         n
     }
 
