@@ -257,7 +257,7 @@ fn the_stream_is_the_same_for_any_number_of_frame_threads() {
     // Long enough for several batches of frames in flight at once, in every form.
     let long =
         "好久没有见到的老朋友又碰上了，真是太高兴了。<expression type=\"sadness\">听到一个老朋友生病过世了，真是太伤心了。</expression>"
-            .repeat(12);
+            .repeat(30);
     for format in ["fap", "json", "csv"] {
         let outs: Vec<String> = ["1", "2", "3"]
             .iter()

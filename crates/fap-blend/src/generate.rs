@@ -350,6 +350,9 @@ struct Segments<'m> {
     held: Vec<Seg<'m>>,
     /// How many of `held` are done.
     done: usize,
+    /// A segment was changed ([`Segments::at_mut`]) since the active ones were last
+    /// looked at for being done.
+    changed: bool,
 }
 
 impl<'m> Segments<'m> {
@@ -389,6 +392,7 @@ impl<'m> Segments<'m> {
     fn at_mut(&mut self, pos: usize) -> Option<&mut Seg<'m>> {
         let seg = self.held.get_mut(pos)?;
         seg.batch = (0, 0);
+        self.changed = true;
         Some(seg)
     }
 
@@ -430,6 +434,15 @@ impl std::ops::IndexMut<usize> for Segments<'_> {
 }
 
 impl Seg<'_> {
+    /// The time after which no frame can reach it (infinite while its plateau is open).
+    fn retire_at(&self) -> f64 {
+        if self.t_off.is_finite() {
+            self.t_off + self.reach_plus
+        } else {
+            f64::INFINITY
+        }
+    }
+
     fn trace(&self) -> TraceSegment {
         TraceSegment {
             kind: self.kind,
@@ -573,6 +586,8 @@ pub struct Generator<'m> {
     pending: BinaryHeap<Reverse<(OrdF64, usize)>>,
     /// Segments that may reach the next frame, in push order.
     active: Vec<usize>,
+    /// The earliest time after which one of `active` is done ([`Seg::retire_at`]).
+    retire_at: f64,
     next_frame: u32,
     /// The number of frames, once the input has ended.
     total: Option<u32>,
@@ -636,6 +651,7 @@ impl<'m> Generator<'m> {
             current_syllable: None,
             pending: BinaryHeap::new(),
             active: Vec::new(),
+            retire_at: f64::INFINITY,
             next_frame: 0,
             total: None,
             lookahead,
@@ -697,14 +713,14 @@ impl<'m> Generator<'m> {
         targets: Targets<'m>,
         intensity: Option<f64>,
     ) -> usize {
+        if self.timing_only {
+            return self.segs.skip();
+        }
         let (mut before, mut after) = (0.0f64, 0.0f64);
         for t in targets.iter() {
             let (b, a) = t.dominance.support();
             before = before.max(b);
             after = after.max(a);
-        }
-        if self.timing_only {
-            return self.segs.skip();
         }
         let idx = self.segs.push(Seg {
             kind,
@@ -1116,14 +1132,26 @@ impl<'m> Generator<'m> {
             self.pending.pop();
             let pos = self.active.partition_point(|&i| i < idx);
             self.active.insert(pos, idx);
+            self.retire_at = self.retire_at.min(self.segs[idx].retire_at());
+        }
+        // Only when some active segment may be done (its reach ended before `t`, or one
+        // was changed since) are they all looked at.
+        if !(self.segs.changed || t > self.retire_at) {
+            return;
         }
         let segs = &mut self.segs;
+        let mut retire_at = f64::INFINITY;
         self.active.retain(|&i| {
             let s = &mut segs.held[i];
             s.done = s.t_off.is_finite() && t > s.t_off + s.reach_plus;
             segs.done += usize::from(s.done);
+            if !s.done {
+                retire_at = retire_at.min(s.retire_at());
+            }
             !s.done
         });
+        segs.changed = false;
+        self.retire_at = retire_at;
     }
 
     /// Records in `batch` what frame `n` at time `t` adds after blending: blinks and head

@@ -21,7 +21,7 @@ use fap_format::fap::{Frame, FrameLines};
 use crate::convert::FrameSink;
 
 /// Frames planned into one batch before it goes to a worker.
-pub const BATCH_FRAMES: usize = 512;
+pub const BATCH_FRAMES: usize = 1024;
 
 /// Batches waiting for a worker, and results waiting for the writer, per worker at most.
 const QUEUED_PER_WORKER: usize = 2;
