@@ -361,7 +361,7 @@ struct Skin {
     pivot: u32,
 }
 
-/// The head's skin, carved behind the eyes centred at `eyes` (see [`eye_front`]).
+/// The head's skin, carved behind the eyes centred at `eyes` (see [`socket_limit`]).
 fn build_skin(eyes: &[[f32; 3]; 2]) -> Skin {
     let ys = rows();
     let (y_top, y_bot) = (ys[0], ys[ys.len() - 1]);
@@ -375,9 +375,9 @@ fn build_skin(eyes: &[[f32; 3]; 2]) -> Skin {
             let u = i as f32 / COLUMNS as f32;
             let mut p = head_point(u, y);
             if p[2] > 0.0
-                && let Some(front) = eye_front(eyes, p[0], y)
+                && let Some(limit) = socket_limit(eyes, p[0], y)
             {
-                p[2] = p[2].min(front - SOCKET_CLEARANCE);
+                p[2] = p[2].min(limit);
             }
             part.vertex(p, [u, skin_v(y, y_top, y_bot)]);
         }
@@ -507,13 +507,20 @@ const LID_HALF_WIDTH: f32 = 13.0;
 /// Radius of the cylinder (about the eye's vertical axis) the lids' free edges lie on.
 const LID_RADIUS: f32 = 13.2;
 /// How far the upper lid sheet reaches above its free edge (it stays below the brow).
-const UPPER_LID_HEIGHT: f32 = 3.8;
+const UPPER_LID_HEIGHT: f32 = 3.2;
 /// How far the lower lid sheet reaches below its free edge.
 const LOWER_LID_HEIGHT: f32 = 7.0;
 /// How far the lids' outer rows stand in front of the skin they blend into.
 const LID_LIFT: f32 = 0.3;
 /// How far the skin under the lids and behind the opening lies behind them.
 const SOCKET_CLEARANCE: f32 = 2.0;
+/// The row (0 the free edge, 1 the far row) from which a lid lies on the skin, `LID_LIFT`
+/// in front of it: from there out the skin under it needs no carving, so the skin the
+/// viewer sees around the lids keeps its shape and its shading.
+const LID_MEETS_SKIN: f32 = 0.6;
+/// The row up to which the skin under a lid stays behind the eyeball as well (what shows
+/// between the free edge and the eyeball, from the side).
+const SOCKET_EDGE: f32 = 0.3;
 
 /// The front of the head (before the eye sockets are carved) at (x, y): the z of the
 /// head surface there, found on the lathed profile.
@@ -586,55 +593,70 @@ fn lid_rows(dx: f32, up: bool) -> (f32, f32) {
 
 /// The lid's depth at `dx` from the centre of the eye at `eye`, on row `flat`, height `y`:
 /// the free edge hugs the eyeball (on a cylinder about it), and the rows blend into the
-/// skin, so that the lids read as folds of it.
+/// skin, so that the lids read as folds of it, never behind it from row
+/// [`LID_MEETS_SKIN`] out. (Toward the nose the head stands in front of the eyeball, so
+/// there the lid rises to the skin in a crease.)
 fn lid_z(eye: [f32; 3], dx: f32, flat: f32, y: f32) -> f32 {
     let hug = eye[2] + (LID_RADIUS * LID_RADIUS - dx * dx).max(0.0).sqrt();
     let skin = surface_z(eye[0] + dx, y) + LID_LIFT;
     // Toward the far row and toward the corners, the lid meets the skin it lies on.
-    let side = smoothstep(0.55, 1.0, dx.abs() / LID_HALF_WIDTH);
-    let k = smoothstep(0.0, 1.0, flat).max(side);
-    hug + (skin - hug) * k
+    let k = smoothstep(0.0, 1.0, flat).max(lid_side(dx));
+    let fold = hug + (skin - hug) * k;
+    // Where the fold would pass behind the skin, it comes up to it by row
+    // `LID_MEETS_SKIN` (it never moves back, toward the eyeball).
+    let floor = skin - 20.0 * (1.0 - smoothstep(SOCKET_EDGE, LID_MEETS_SKIN, flat));
+    fold.max(floor)
 }
 
-/// The depth of the eye (lids and eyeball) in front of the skin at (x, y), if (x, y) is
-/// inside the lid sheets' outline of either eye.
-fn eye_front(eyes: &[[f32; 3]; 2], x: f32, y: f32) -> Option<f32> {
+/// How far toward an eye's corner `dx` is, 0 in the middle part of the opening, 1 at the
+/// corner: there the lids lie on the skin too.
+fn lid_side(dx: f32) -> f32 {
+    smoothstep(0.55, 1.0, dx.abs() / LID_HALF_WIDTH)
+}
+
+/// The depth the skin at (x, y) must stay behind, if (x, y) is inside the lid sheets'
+/// outline of either eye: [`SOCKET_CLEARANCE`] behind the eyeball in the opening, behind
+/// the lids and the eyeball near the free edges, and behind the lids alone farther out,
+/// with a clearance that goes to 0 where the lids lie on the skin.
+fn socket_limit(eyes: &[[f32; 3]; 2], x: f32, y: f32) -> Option<f32> {
     eyes.iter().find_map(|&eye| {
         let (dx, dy) = (x - eye[0], y - eye[1]);
         if dx.abs() > LID_HALF_WIDTH {
             return None;
         }
+        // The eyeball's front is a dome (behind its middle past its outline), so skin
+        // triangles between points behind it stay behind it.
+        let r2 = EYE_RADIUS * EYE_RADIUS - dx * dx - dy * dy;
+        let dome = eye[2] + r2.max(0.0).sqrt();
         let (up_edge, up_span) = lid_rows(dx, true);
         let (low_edge, low_span) = lid_rows(dx, false);
-        let lid = if dy >= up_edge {
-            let flat = (dy - up_edge) / up_span;
-            if flat > 1.0 {
-                return None;
-            }
-            lid_z(eye, dx, flat, y)
+        let flat = if dy >= up_edge {
+            (dy - up_edge) / up_span
         } else if dy <= -low_edge {
-            let flat = (-dy - low_edge) / low_span;
-            if flat > 1.0 {
-                return None;
-            }
-            lid_z(eye, dx, flat, y)
+            (-dy - low_edge) / low_span
         } else {
-            f32::INFINITY
+            return Some(dome - SOCKET_CLEARANCE);
         };
-        // Behind the eyeball as well as the lids (past its outline, behind its middle):
-        // the eyeball's front is a dome, so skin triangles between points behind it stay
-        // behind it.
-        let r2 = EYE_RADIUS * EYE_RADIUS - dx * dx - dy * dy;
-        Some(lid.min(eye[2] + r2.max(0.0).sqrt()))
+        if flat > 1.0 {
+            return None;
+        }
+        let lid = lid_z(eye, dx, flat, y);
+        let front = if flat < SOCKET_EDGE {
+            lid.min(dome)
+        } else {
+            lid
+        };
+        let on_skin = smoothstep(SOCKET_EDGE, LID_MEETS_SKIN, flat.max(lid_side(dx)));
+        Some(front - SOCKET_CLEARANCE * (1.0 - on_skin))
     })
 }
 
 /// How far each lid sheet reaches past the eye's corners, lying on the skin.
 const LID_SIDE_BAND: f32 = 3.5;
-/// How far each lid sheet reaches past its far row, lying on the skin (upper, lower lid).
-/// The bands cover the skin around the carved socket, so that the carve does not tilt the
-/// shading of the skin the viewer sees (a skin triangle is about 3.5 × 2.5 units here).
-const LID_FAR_BAND: [f32; 2] = [1.2, 2.5];
+/// How far each lid sheet reaches past its far row, lying on the skin (upper, lower lid):
+/// the lower band covers skin rows next to the carved socket; the upper one is short, so
+/// that the sheet ends below the brows (which move).
+const LID_FAR_BAND: [f32; 2] = [0.3, 2.5];
 
 /// The lid sheets' texture coordinates: `s` across (0 at the left eye's inner side), `t`
 /// from the free edge (0) to the end of the far band (1); returns (dx, distance from the
@@ -1146,7 +1168,7 @@ pub fn parts() -> Result<BuiltinParts, Error> {
     // the free edge (row 0, the top of the image): dark on the upper lid, a faint shadow on
     // the lower. Painted for the left eye; the right eye's lids take it mirrored.
     let lid_tex = |up: bool, edge: [u8; 3], core: f32, fade: f32| {
-        paint(32, 32, move |s, t| {
+        paint(64, 48, move |s, t| {
             let (dx, from_edge) = lid_texel_place(s, t, up);
             let (free_edge, _) = lid_rows(dx, up);
             let [ex, ey] = EYE_CENTRES[0];
@@ -1275,4 +1297,61 @@ pub fn face() -> Result<Face, Error> {
     let parts = parts()?;
     let document = Document::parse(&parts.fdp)?;
     Face::from_parts(document, parts.meshes, parts.textures, Vec::new())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// From row `LID_MEETS_SKIN` out, and past the sheets, the lids lie on the skin and the
+    /// skin is not carved: the skin around the sheets keeps its shape and its shading.
+    #[test]
+    fn the_lids_lie_on_uncarved_skin_toward_their_outline() {
+        let eyes = [eye_centre(0), eye_centre(1)];
+        for (k, eye) in eyes.iter().enumerate() {
+            for up in [true, false] {
+                for i in -26..=26 {
+                    let dx = LID_HALF_WIDTH * i as f32 / 26.0;
+                    let (edge, span) = lid_rows(dx, up);
+                    for j in 0..=20 {
+                        let flat = LID_MEETS_SKIN + (1.0 - LID_MEETS_SKIN) * j as f32 / 20.0;
+                        let dy = edge + span * flat;
+                        let y = eye[1] + if up { dy } else { -dy };
+                        let x = eye[0] + dx;
+                        let head = surface_z(x, y);
+                        let lid = lid_z(*eye, dx, flat, y);
+                        assert!(
+                            lid >= head + LID_LIFT - 1e-3,
+                            "eye {k}, up {up}, dx {dx}, row {flat}: lid {lid}, skin {head}"
+                        );
+                        if let Some(limit) = socket_limit(&eyes, x, y) {
+                            assert!(limit >= head, "carved at dx {dx}, row {flat}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The upper lid sheets, bands included, end below the brows.
+    #[test]
+    fn the_upper_lids_end_below_the_brows() {
+        for [ex, ey] in EYE_CENTRES {
+            for i in -20..=20 {
+                let dx = (LID_HALF_WIDTH + LID_SIDE_BAND) * i as f32 / 20.0;
+                let (edge, span) = lid_rows(dx, true);
+                let top = ey + edge + span + LID_FAR_BAND[0];
+                let ax = (ex + dx).abs();
+                let brow_y = BROW_Y
+                    + BROW_ARCH
+                        * (std::f32::consts::PI * ((ax - 12.0) / 34.0).clamp(0.0, 1.0)).sin();
+                let brow_bottom = brow_y - (2.4 - 0.035 * (ax - 12.0));
+                assert!(
+                    top < brow_bottom,
+                    "at x {}: sheet top {top}, brow {brow_bottom}",
+                    ex + dx
+                );
+            }
+        }
+    }
 }
