@@ -31,6 +31,19 @@ enum Step {
     Rest(f64, Style),
 }
 
+/// Rests for `seconds` after where the input stands. A time already passed only ends the
+/// held syllable's phrase; a pause before any text comes after the duration model's lead
+/// silence.
+fn rest(g: &mut Generator<'_>, seconds: f64, style: Style) {
+    g.rest_until(0.0, style).expect("release");
+    let from = if g.segment_count() == 0 {
+        g.input_end_s().max(duration::LEAD_S)
+    } else {
+        g.input_end_s()
+    };
+    g.rest_until(from + seconds, style).expect("rest");
+}
+
 /// Feeds `steps` with rests; returns the frames and, for every step, how many frames had
 /// been polled when it was pushed.
 fn live(model: &Model, opts: GenOptions, steps: &[Step]) -> (Vec<Frame>, Vec<u32>) {
@@ -44,17 +57,7 @@ fn live(model: &Model, opts: GenOptions, steps: &[Step]) -> (Vec<Frame>, Vec<u32
                     g.push(&u).expect("push");
                 }
             }
-            Step::Rest(seconds, style) => {
-                // A time already passed only ends the held syllable's phrase; a pause before
-                // any text comes after the duration model's lead silence.
-                g.rest_until(0.0, *style).expect("release");
-                let from = if g.segment_count() == 0 {
-                    g.input_end_s().max(duration::LEAD_S)
-                } else {
-                    g.input_end_s()
-                };
-                g.rest_until(from + seconds, *style).expect("rest");
-            }
+            Step::Rest(seconds, style) => rest(&mut g, *seconds, *style),
         }
         g.poll(&mut frames);
         polled.push(g.next_frame());
@@ -81,15 +84,7 @@ fn planned(model: &Model, opts: GenOptions, steps: &[Step]) -> Vec<Frame> {
                     plan(&mut g, &mut batch);
                 }
             }
-            Step::Rest(seconds, style) => {
-                g.rest_until(0.0, *style).expect("release");
-                let from = if g.segment_count() == 0 {
-                    g.input_end_s().max(duration::LEAD_S)
-                } else {
-                    g.input_end_s()
-                };
-                g.rest_until(from + seconds, *style).expect("rest");
-            }
+            Step::Rest(seconds, style) => rest(&mut g, *seconds, *style),
         }
         plan(&mut g, &mut batch);
     }
