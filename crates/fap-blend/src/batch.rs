@@ -319,13 +319,14 @@ impl FrameBatch {
         next: u32,
         fps: f64,
         mode: BlendMode,
-        defined: &[FapId],
+        defined: &Arc<[FapId]>,
     ) -> bool {
         self.id != 0
             && u64::from(self.first) + self.len() as u64 == u64::from(next)
             && self.fps.to_bits() == fps.to_bits()
             && self.mode == mode
-            && *self.defined == *defined
+            // The generator hands out its own list: the pointers are mostly equal.
+            && (Arc::ptr_eq(&self.defined, defined) || *self.defined == **defined)
     }
 
     /// The batch's id (see the field).
@@ -549,6 +550,12 @@ fn add_terms(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_batch_can_be_shared_between_threads() {
+        fn shared<T: Send + Sync>() {}
+        shared::<FrameBatch>();
+    }
 
     #[test]
     fn rounding_and_clamping_are_the_libraries() {

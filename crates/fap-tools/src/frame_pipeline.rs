@@ -11,8 +11,8 @@
 
 use std::collections::BTreeMap;
 use std::io::Write;
+use std::sync::Mutex;
 use std::sync::mpsc::{Receiver, SyncSender, channel, sync_channel};
-use std::sync::{Arc, Mutex};
 
 use anyhow::Context as _;
 use fap_blend::FrameBatch;
@@ -109,10 +109,11 @@ where
     let (done_tx, done_rx) =
         sync_channel::<(u64, anyhow::Result<Done>)>(workers * QUEUED_PER_WORKER);
     let (spare_tx, spare_rx) = channel::<FrameBatch>();
-    let job_rx = Arc::new(Mutex::new(job_rx));
+    // The workers share the queue's receiving end; the scope outlives them.
+    let job_rx = Mutex::new(job_rx);
     std::thread::scope(|scope| {
         for _ in 0..workers {
-            let job_rx = Arc::clone(&job_rx);
+            let job_rx = &job_rx;
             let done_tx = done_tx.clone();
             let spare_tx = spare_tx.clone();
             let mut lines = lines.clone();
