@@ -1058,15 +1058,21 @@ pub fn parts() -> Result<BuiltinParts, Error> {
 
     // Mouth: cavity, teeth, tongue.
     let z0 = lip_front - 5.0;
+    // The cavity's lower edge goes down with the jaw (as the lower teeth do, through a far
+    // anchor), so that a wide-open mouth still shows the cavity, never the background.
     let mut cavity = Part::default();
-    {
+    let cavity_floor = {
         let z = z0 - 16.0;
-        let a = cavity.vertex([-24.0, ym - 22.0, z], [0.0, 0.0]);
-        let b = cavity.vertex([24.0, ym - 22.0, z], [0.0, 0.0]);
+        // Narrower below, as the open mouth is, so that the lowered corners stay behind
+        // the chin.
+        let a = cavity.vertex([-16.0, ym - 22.0, z], [0.0, 0.0]);
+        let b = cavity.vertex([16.0, ym - 22.0, z], [0.0, 0.0]);
         let c = cavity.vertex([24.0, ym + 9.0, z], [0.0, 0.0]);
         let d = cavity.vertex([-24.0, ym + 9.0, z], [0.0, 0.0]);
         cavity.quad(a, b, c, d);
-    }
+        let anchor = cavity.anchor([0.0, ym - 22.0 - 4000.0, z]);
+        vec![a, b, anchor]
+    };
     let mut upper_teeth = Part::default();
     teeth_arch(
         &mut upper_teeth,
@@ -1108,6 +1114,13 @@ pub fn parts() -> Result<BuiltinParts, Error> {
             mesh: "teeth_lower",
             vertex: lt,
             zone: lt_zone,
+            influences: vec![(3, "RaisedCosInfluenceSph", 0.5)],
+        },
+        Item {
+            name: "9.11",
+            mesh: "mouth",
+            vertex: cavity_floor[0],
+            zone: cavity_floor,
             influences: vec![(3, "RaisedCosInfluenceSph", 0.5)],
         },
         Item {
