@@ -348,3 +348,160 @@ fn no_target_pushes_the_lips_through_the_teeth() {
         -worst
     );
 }
+
+/// Folds in the skin between the lower lip and the chin that a frame makes: front-facing
+/// triangles there (below 15 % of the way from the outer lower lip's middle, 8.2, to the
+/// chin, 2.1, and within the mouth's width) that the frame, filled as fap-view fills it,
+/// turns over in the front view.
+#[derive(Clone, Copy, Debug, Default)]
+struct ChinFolds {
+    /// Folds whose upper vertex went down further than the jaw: the lip pulled down through
+    /// the skin below it (a tear under the lip).
+    pulled_down: usize,
+    /// Folds whose upper vertex went down less than the jaw, or up: the skin below a raised
+    /// lip bunched up (a crease).
+    lifted: usize,
+    /// Their projected area, in the face's square units.
+    area: f32,
+}
+
+fn chin_folds(face: &Face, d: &Deformer, frame: &Frame) -> ChinFolds {
+    let point = |name: &str| {
+        face.feature_point_position(name.parse().expect("a feature point"))
+            .unwrap_or_else(|| panic!("the face binds {name}"))
+    };
+    let (lip, chin) = (point("8.2"), point("2.1"));
+    let (left, right) = (point("8.4"), point("8.3"));
+    let centre = (left[0] + right[0]) / 2.0;
+    let half_width = 0.9 * (left[0] - right[0]).abs() / 2.0;
+    let span = lip[1] - chin[1];
+    let (bottom, top) = (chin[1] + 0.1 * span, lip[1] - 0.15 * span);
+    let mut frame = frame.clone();
+    fill::left_right(&mut frame);
+    fill::inner_outer(&mut frame, FillRules::Standard);
+    // The skin: the mesh the outer lower lip's feature point is on.
+    let skin = face
+        .points
+        .iter()
+        .find(|p| p.name == "8.2")
+        .map(|p| p.mesh)
+        .expect("8.2 is bound");
+    let rest = face.meshes[skin].positions();
+    let mut moved = Vec::new();
+    d.apply(&frame, skin, rest, &mut moved);
+    let projected =
+        |[a, b, c]: [[f32; 3]; 3]| (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    let mut folds = ChinFolds::default();
+    for t in face.meshes[skin].triangles() {
+        let was = t.map(|i| rest[i as usize]);
+        let now = t.map(|i| moved[i as usize]);
+        let [a, b, c] = was;
+        let (u, v) = (
+            [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+            [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
+        );
+        let normal = [
+            u[1] * v[2] - u[2] * v[1],
+            u[2] * v[0] - u[0] * v[2],
+            u[0] * v[1] - u[1] * v[0],
+        ];
+        let area = (normal[0].powi(2) + normal[1].powi(2) + normal[2].powi(2)).sqrt();
+        let (gx, gy) = ((a[0] + b[0] + c[0]) / 3.0, (a[1] + b[1] + c[1]) / 3.0);
+        let inside = (gx - centre).abs() < half_width && gy > bottom && gy < top;
+        // Facing the viewer at rest (its normal at least 17° from edge-on).
+        let facing = area > 1e-6 && projected(was) > 0.3 * area;
+        if !(inside && facing && projected(now) < 0.0) {
+            continue;
+        }
+        let upper = (0..3)
+            .max_by(|&i, &j| was[i][1].total_cmp(&was[j][1]))
+            .expect("three vertices");
+        // Relative to the jaw, which carries the lower lip (FAP 3 is down, in MNS).
+        let jaw = -frame.value_or_zero(FapId::OPEN_JAW)
+            * factor(FapId::OPEN_JAW, &face.fapu, UnitTable::Standard);
+        if now[upper][1] - was[upper][1] < jaw {
+            folds.pulled_down += 1;
+        } else {
+            folds.lifted += 1;
+        }
+        folds.area += -projected(now) / 2.0;
+    }
+    folds
+}
+
+/// Each expression's target (intensity 1) alone, and added to each viseme's target but
+/// b/p/m's (what the layered mode gives on a syllable's plateau; b/p/m closure holds the
+/// expression's mouth back), with the pose's name.
+fn expression_poses(model: &Model) -> Vec<(String, Frame)> {
+    let targets = |cat: &fap_blend::model::Category| -> Vec<(FapId, f32)> {
+        cat.targets
+            .iter()
+            .map(|t| (t.fap, t.target as f32))
+            .collect()
+    };
+    let mut bases: Vec<(String, Vec<(FapId, f32)>)> = vec![("alone".to_owned(), Vec::new())];
+    for (name, cat) in model.categories() {
+        if name.starts_with("viseme.") && name != "viseme.b" {
+            bases.push((name, targets(cat)));
+        }
+    }
+    let mut poses = Vec::new();
+    for (name, cat) in model.categories() {
+        if !name.starts_with("expression.") {
+            continue;
+        }
+        for (base, base_targets) in &bases {
+            let mut frame = Frame::new(0);
+            for &(fap, v) in base_targets.iter().chain(&targets(cat)) {
+                frame
+                    .set(fap, frame.value_or_zero(fap) + v)
+                    .expect("a low-level FAP");
+            }
+            poses.push((format!("{name} on {base}"), frame));
+        }
+    }
+    poses
+}
+
+/// On the built-in face, no expression folds the skin under the lower lip, alone or on any
+/// viseme. With AU26 putting most of the jaw drop in the lower lip, surprise did.
+#[test]
+fn no_expression_folds_the_skin_under_the_lower_lip_of_the_builtin_face() {
+    let face = builtin::face().expect("the built-in face");
+    let d = Deformer::new(&face, DeformOptions::default());
+    let poses = expression_poses(&Model::default_model());
+    for (name, frame) in &poses {
+        let folds = chin_folds(&face, &d, frame);
+        assert_eq!(
+            folds.pulled_down + folds.lifted,
+            0,
+            "{name} folds the skin under the lower lip: {folds:?}"
+        );
+    }
+    println!("{} poses, no fold under the lower lip", poses.len());
+}
+
+/// On Song, no expression pulls the lower lip down through the skin below it, alone or on
+/// any viseme. With AU26 putting most of the jaw drop in the lip (337 FAPU below the jaw),
+/// surprise tore the skin under the lip. Song's small lower-lip zones do crease when the
+/// lip is raised (joy's and anger's lower lip, and b/p/m's): that is counted and shown, not
+/// failed (`docs/expressions.md`).
+#[test]
+fn no_expression_pulls_the_lower_lip_through_the_skin_on_song() {
+    let Some(face) = song() else { return };
+    let d = Deformer::new(&face, DeformOptions::default());
+    let poses = expression_poses(&Model::default_model());
+    let mut creased = 0;
+    for (name, frame) in &poses {
+        let folds = chin_folds(&face, &d, frame);
+        assert_eq!(
+            folds.pulled_down, 0,
+            "{name} pulls the lower lip through the skin: {folds:?}"
+        );
+        creased += usize::from(folds.lifted > 0);
+    }
+    println!(
+        "{} poses: none pulls the lower lip through the skin; {creased} crease it",
+        poses.len()
+    );
+}
