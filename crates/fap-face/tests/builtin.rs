@@ -1,6 +1,6 @@
 //! The built-in face: it binds every feature point it places, measures its FAPU, looks
 //! like a face (rendered properties), opens its mouth under FAP 3 and closes its lids
-//! under FAP 19/20, and survives an export to .fdp + .obj and a reload.
+//! under FAP 19/20, shows its mouth cavity through a wide-open mouth, and survives an export to .fdp + .obj and a reload.
 
 use fap_face::builtin;
 use fap_face::deform::{DeformOptions, Deformer};
@@ -269,4 +269,68 @@ fn a_blink_moves_the_lids_but_not_their_bands_on_the_skin() {
         assert!(band >= 20, "{side}: {band} band vertices");
         assert!(edge_drop > 5.0, "{side}: the lid drops {edge_drop} units");
     }
+}
+
+/// A mouth opened as far as speech and an expression open it together (a surprised /a/:
+/// the jaw down about 1000 FAPU, the lower lip a little further) shows the mouth cavity, the
+/// teeth or the tongue through the lips, never the background behind the head.
+#[test]
+fn a_wide_open_mouth_shows_no_background() {
+    let face = builtin::face().expect("the built-in face");
+    let d = Deformer::new(&face, DeformOptions::default());
+    let size = 256;
+    let background = [0, 255, 0];
+    let mut r = Renderer::new(size, size).expect("size");
+    r.clear(background);
+    let proj = Projection::fit(
+        face.bounds().expect("bounds"),
+        View::FRONT,
+        size,
+        size,
+        0.05,
+    );
+    let wide = frame(&[
+        (3, 1000.0),
+        (4, -200.0),
+        (5, -110.0),
+        (8, -120.0),
+        (9, -120.0),
+        (10, -170.0),
+        (11, -170.0),
+    ]);
+    let mut pos = Vec::new();
+    for (k, (m, t)) in face.meshes.iter().zip(&face.textures).enumerate() {
+        d.apply(&wide, k, m.positions(), &mut pos);
+        let n = vertex_normals(&pos, m.triangles());
+        r.draw(m, &pos, &n, t.as_ref(), &proj);
+    }
+    // The box from the lip corners across, and from the upper lip down to the chin.
+    let at = |name: &str| {
+        let id: FeaturePointId = name.parse().expect("a feature point");
+        proj.project(face.feature_point_position(id).expect("bound"))
+    };
+    let (left, right, upper, chin) = (at("8.4"), at("8.3"), at("8.1"), at("2.1"));
+    let (x0, x1) = (
+        left[0].min(right[0]) as usize,
+        left[0].max(right[0]) as usize,
+    );
+    let (y0, y1) = (
+        upper[1].min(chin[1]) as usize,
+        upper[1].max(chin[1]) as usize,
+    );
+    let data = r.pixmap().data();
+    let mut seen = 0;
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let i = (y * size as usize + x) * 4;
+            if data[i..i + 3] == background {
+                seen += 1;
+            }
+        }
+    }
+    assert!(
+        x1 > x0 + 10 && y1 > y0 + 10,
+        "the mouth box {x0}..{x1} x {y0}..{y1}"
+    );
+    assert_eq!(seen, 0, "{seen} background pixels show through the mouth");
 }
