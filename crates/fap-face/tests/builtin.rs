@@ -1,6 +1,7 @@
 //! The built-in face: it binds every feature point it places, measures its FAPU, looks
-//! like a face (rendered properties), opens its mouth under FAP 3 and closes its lids
-//! under FAP 19/20, shows its mouth cavity through a wide-open mouth, and survives an export to .fdp + .obj and a reload.
+//! like a face (rendered properties), opens its mouth under FAP 3 (showing its cavity, not
+//! the background, when wide open) and closes its lids under FAP 19/20, and survives an
+//! export to .fdp + .obj and a reload.
 
 use fap_face::builtin;
 use fap_face::deform::{DeformOptions, Deformer};
