@@ -352,7 +352,7 @@ fn no_target_pushes_the_lips_through_the_teeth() {
 /// Folds in the skin between the lower lip and the chin that a frame makes: front-facing
 /// triangles there (below 15 % of the way from the outer lower lip's middle, 8.2, to the
 /// chin, 2.1, and within the mouth's width) that the frame, filled as fap-view fills it,
-/// turns over in the front view.
+/// turns over in the front view (by at least a twentieth of their area).
 #[derive(Clone, Copy, Debug, Default)]
 struct ChinFolds {
     /// Folds whose upper vertex went down further than the jaw: the lip pulled down through
@@ -410,7 +410,9 @@ fn chin_folds(face: &Face, d: &Deformer, frame: &Frame) -> ChinFolds {
         let inside = (gx - centre).abs() < half_width && gy > bottom && gy < top;
         // Facing the viewer at rest (its normal at least 17° from edge-on).
         let facing = area > 1e-6 && projected(was) > 0.3 * area;
-        if !(inside && facing && projected(now) < 0.0) {
+        // Turned over by a twentieth of its own area at least: a sliver that barely turns is
+        // edge-on and shows nothing.
+        if !(inside && facing && projected(now) < -0.05 * projected(was)) {
             continue;
         }
         let upper = (0..3)

@@ -10,7 +10,7 @@ use fap_format::tables::faps::{Direction, FAPS, MotionKind};
 use fap_format::{FapId, FeaturePointId};
 use glam::Vec3;
 
-use super::Falloff;
+use super::{Falloff, lip_fill};
 use crate::face::Face;
 
 /// One influence's weights over its zone, sorted by vertex.
@@ -169,11 +169,12 @@ pub(super) fn normalise(face: &Face, fields: &mut Vec<Field>) {
     }
     separate_neighbours(face, fields, &primary);
     let sources = fields.len();
+    let mut lip_shares = LipShares::default();
     for &(mesh, fap) in &groups {
         let m = members(mesh, fap);
         scale_points(face, fields, &m);
         if JAW.contains(&fap.number()) {
-            let riders = ride(face, fields, &m, mesh, fap, &primary);
+            let riders = ride(face, fields, &m, mesh, fap, &primary, &mut lip_shares);
             fields.extend(riders);
         }
     }
@@ -339,6 +340,7 @@ fn ride(
     mesh: usize,
     fap: FapId,
     primary: &[usize],
+    lip_shares: &mut LipShares,
 ) -> Vec<Field> {
     let parts: Vec<&Field> = members.iter().map(|&f| &fields[f]).collect();
     let Some(merged) = Field::merged(&parts) else {
@@ -436,7 +438,108 @@ fn ride(
             }
         }
     }
-    out.into_iter().map(|(_, f)| f).collect()
+    // Between the lower-lip points, where their faded fields fall short of the jaw.
+    let (zone, anchors) = lower_lip(face, fields, &riders, mesh, primary);
+    let shares = lip_shares.get(mesh, zone, anchors, |zone, anchors| {
+        let m = &face.meshes[mesh];
+        lip_fill::shares(m.positions(), m.triangles(), zone, anchors)
+    });
+    let current = |v: u32| -> f64 {
+        out.iter()
+            .filter(|(lower, _)| *lower)
+            .map(|(_, f)| f64::from(f.at(v)))
+            .sum()
+    };
+    let fill = lip_fill::fill(shares, current, |v| 1.0 - jaw(v));
+    let mut out: Vec<Field> = out.into_iter().map(|(_, f)| f).collect();
+    if let (Some(first), false) = (riders.iter().find(|r| r.2), fill.is_empty()) {
+        out.push(Field {
+            mesh,
+            point: first.0,
+            fap,
+            weights: fill,
+        });
+    }
+    out
+}
+
+/// Where [`lip_fill`] works on `mesh`: the vertices of the lower-lip riders' vertical
+/// fields (sorted), and its anchors: those points, and the corners and upper-lip points.
+fn lower_lip(
+    face: &Face,
+    fields: &[Field],
+    riders: &[(usize, usize, bool)],
+    mesh: usize,
+    primary: &[usize],
+) -> (Vec<u32>, lip_fill::Anchors) {
+    let control = |q: usize| face.points[q].vertex;
+    let lower: Vec<u32> = riders
+        .iter()
+        .filter(|r| r.2)
+        .map(|r| control(r.0))
+        .collect();
+    let corners = face.points.iter().enumerate().filter(|&(q, p)| {
+        primary[q] == q
+            && p.mesh == mesh
+            && p.feature_point
+                .is_some_and(|id| matches!((id.group(), id.index()), (2, 4 | 5) | (8, 3 | 4)))
+    });
+    let still: Vec<u32> = riders
+        .iter()
+        .filter(|r| !r.2)
+        .map(|r| control(r.0))
+        .chain(corners.map(|(_, p)| p.vertex))
+        .collect();
+    let mut zone: Vec<u32> = riders
+        .iter()
+        .filter(|r| r.2)
+        .flat_map(|r| fields[r.1].weights.iter().map(|w| w.0))
+        .collect();
+    zone.sort_unstable();
+    zone.dedup();
+    (zone, lip_fill::Anchors { lower, still })
+}
+
+/// One computation of [`lip_fill::shares`]: what it was asked for, and its answer.
+struct LipShare {
+    mesh: usize,
+    zone: Vec<u32>,
+    anchors: lip_fill::Anchors,
+    shares: Vec<(u32, f32)>,
+}
+
+/// The lower lip's shares of the jaw already computed: the jaw's three FAPs (open, thrust,
+/// shift) usually ask for the same.
+#[derive(Default)]
+struct LipShares(Vec<LipShare>);
+
+impl LipShares {
+    /// The shares for `mesh`, `zone` and `anchors`, computed by `compute` the first time.
+    fn get(
+        &mut self,
+        mesh: usize,
+        zone: Vec<u32>,
+        anchors: lip_fill::Anchors,
+        compute: impl FnOnce(&[u32], &lip_fill::Anchors) -> Vec<(u32, f32)>,
+    ) -> &[(u32, f32)] {
+        let found = self.0.iter().position(|e| {
+            e.mesh == mesh
+                && e.zone == zone
+                && e.anchors.lower == anchors.lower
+                && e.anchors.still == anchors.still
+        });
+        let k = found.unwrap_or_else(|| {
+            let shares = compute(&zone, &anchors);
+            self.0.push(LipShare {
+                mesh,
+                zone,
+                anchors,
+                shares,
+            });
+            self.0.len() - 1
+        });
+        &self.0[k].shares
+    }
 }
 
 /// Solves `a · x = b` (a square, with a non-zero diagonal) by Gauss-Seidel sweeps: each

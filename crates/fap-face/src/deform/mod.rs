@@ -46,7 +46,9 @@
 //! `1e38`) distorts at most within the face's own scale instead of throwing vertices to
 //! infinity.
 
+mod adjacency;
 mod fields;
+mod lip_fill;
 mod taper;
 
 use fap_format::fap::Frame;
@@ -175,15 +177,19 @@ impl Deformer {
                 continue;
             }
             let slots = &mut weights[field.mesh].slots;
+            let fap = field.fap.index() as u8;
             for &(v, w) in &field.weights {
-                match slots[v as usize].iter_mut().find(|s| s.weight == 0.0) {
-                    Some(s) => {
-                        *s = Slot {
-                            weight: w,
-                            fap: field.fap.index() as u8,
-                        }
-                    }
-                    None => dropped += 1,
+                let row = &mut slots[v as usize];
+                // In the standard mode a FAP takes one slot of a vertex, whatever number of
+                // its fields reach it (the jaw and its riders): the weights add, as the
+                // motions would, and no other FAP's field is dropped for want of a slot.
+                let same = standard
+                    .then(|| row.iter().position(|s| s.weight != 0.0 && s.fap == fap))
+                    .flatten();
+                match (same, row.iter().position(|s| s.weight == 0.0)) {
+                    (Some(i), _) => row[i].weight += w,
+                    (None, Some(i)) => row[i] = Slot { weight: w, fap },
+                    (None, None) => dropped += 1,
                 }
             }
         }

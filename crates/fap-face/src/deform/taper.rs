@@ -11,6 +11,7 @@
 //! and so is one whose control vertex touches its outside (a duplicate vertex of a seam),
 //! and one too large to measure (more than 4 million vertex pairs).
 
+use super::adjacency::Adjacency;
 use super::fields::Field;
 use crate::face::Face;
 use glam::Vec3;
@@ -18,43 +19,8 @@ use glam::Vec3;
 /// The most (zone vertex, outside vertex) distances measured for one zone.
 const MAX_PAIRS: usize = 4_000_000;
 
-/// The neighbours of every vertex of a mesh (from its triangles), compressed: the
-/// neighbours of `v` are `list[start[v]..start[v + 1]]`.
-struct Adjacency {
-    start: Vec<usize>,
-    list: Vec<u32>,
-}
-
-impl Adjacency {
-    fn new(vertices: usize, triangles: &[[u32; 3]]) -> Adjacency {
-        let mut pairs: Vec<(u32, u32)> = triangles
-            .iter()
-            .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
-            .filter(|(a, b)| a != b)
-            .flat_map(|(a, b)| [(a, b), (b, a)])
-            .collect();
-        pairs.sort_unstable();
-        pairs.dedup();
-        let mut start = vec![0usize; vertices + 1];
-        for &(a, _) in &pairs {
-            start[a as usize + 1] += 1;
-        }
-        for v in 0..vertices {
-            start[v + 1] += start[v];
-        }
-        Adjacency {
-            start,
-            list: pairs.into_iter().map(|p| p.1).collect(),
-        }
-    }
-
-    fn of(&self, v: u32) -> &[u32] {
-        let v = v as usize;
-        &self.list[self.start[v]..self.start[v + 1]]
-    }
-}
-
-fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
+/// 0 below `e0`, 1 above `e1`, and Hermite-smooth between.
+pub(super) fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
     let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
     t * t * (3.0 - 2.0 * t)
 }
