@@ -507,3 +507,63 @@ fn no_expression_pulls_the_lower_lip_through_the_skin_on_song() {
         poses.len()
     );
 }
+
+/// The jaw carries the whole lower lip between its side points (2.8 and 2.9), from its
+/// inner edge (2.3) to its outer edge (8.2), not only the feature points: on every face each
+/// of those vertices moves down by the jaw's motion, to 5 %. The middle of Song's lower lip
+/// lagged to 70 % and stood up as a notch in every open vowel; the built-in face's lip lost
+/// riders for want of slots and lagged to 94 % here (and to 21 % between 2.8 and its corner,
+/// which made an open mouth a box).
+#[test]
+fn the_jaw_carries_the_whole_lower_lip() {
+    let mut faces = vec![("built-in", builtin::face().expect("the built-in face"))];
+    faces.extend(song().map(|f| ("Song", f)));
+    for (label, face) in &faces {
+        let d = Deformer::new(face, DeformOptions::default());
+        let point = |name: &str| {
+            face.feature_point_position(name.parse().expect("a feature point"))
+                .unwrap_or_else(|| panic!("{label} binds {name}"))
+        };
+        let (inner, outer, side) = (point("2.3"), point("8.2"), point("2.8"));
+        let skin = face
+            .points
+            .iter()
+            .find(|p| p.name == "2.3")
+            .map(|p| p.mesh)
+            .expect("2.3 is bound");
+        let value = 500.0;
+        let mut frame = Frame::new(0);
+        frame.set(FapId::OPEN_JAW, value).expect("a low-level FAP");
+        let jaw = value * factor(FapId::OPEN_JAW, &face.fapu, UnitTable::Standard);
+        let rest = face.meshes[skin].positions();
+        let mut moved = Vec::new();
+        d.apply(&frame, skin, rest, &mut moved);
+        let (mut worst, mut at, mut checked) = (f32::INFINITY, [0.0f32; 3], 0);
+        for (p, q) in rest.iter().zip(&moved) {
+            let on_lip = p[0].abs() <= side[0].abs()
+                && p[1] <= inner[1] + 0.01
+                && p[1] >= outer[1] - 0.01
+                && p[2] > inner[2] - 3.0;
+            // The upper lip's vertices on the mouth line (the built-in face's slit) stay.
+            if !on_lip || (q[1] - p[1]).abs() < 1e-4 {
+                continue;
+            }
+            let share = (p[1] - q[1]) / jaw;
+            if share < worst {
+                (worst, at) = (share, *p);
+            }
+            checked += 1;
+        }
+        println!(
+            "{label}: {checked} lower-lip vertices; the least carried moves {worst:.3} of the jaw, at {at:?}"
+        );
+        assert!(
+            checked >= 10,
+            "{label}: only {checked} lower-lip vertices found"
+        );
+        assert!(
+            worst >= 0.95,
+            "{label}: a lower-lip vertex at {at:?} moves {worst:.3} of the jaw"
+        );
+    }
+}
