@@ -1,7 +1,8 @@
 //! A FAP value means the same motion on every face (the standard's meaning, the default
 //! deformation mode), measured on the deformed meshes of the built-in face and of the Song
-//! head: every bound feature point moves by value × FAPU along its FAP's direction, and each
-//! viseme opens the inner lips by the same number of MNS on both faces.
+//! head: every bound feature point moves by value × FAPU along its FAP's direction, each
+//! viseme opens the inner lips by the same number of MNS on both faces, the jaw carries the
+//! whole lower lip, and no expression tears or folds the skin under it.
 
 mod common;
 
