@@ -66,12 +66,27 @@ fn realtime(fragments: &[&str], gap: Duration, lead_s: f64) -> Vec<Event> {
         .events(true);
     let start = std::time::Instant::now();
     let (tx, rx) = live::spawn(Model::default_model(), opts).expect("spawn");
+    // Each viseme placed is told to the sender, so that the gap after a fragment runs from
+    // when the generator took it, not from when it was sent: on a loaded machine the
+    // generator's thread may start late, and a fixed gap from the send then shrank the
+    // pause between the fragments to nothing.
+    let (placed_tx, placed) = std::sync::mpsc::channel::<()>();
     let worker = std::thread::spawn(move || {
-        rx.map(|e| (e, start.elapsed().as_secs_f64()))
-            .collect::<Vec<_>>()
+        rx.map(|e| {
+            if matches!(e, Event::Viseme { .. }) {
+                // The sender may be gone (after the last fragment): nothing to tell.
+                let _ = placed_tx.send(());
+            }
+            (e, start.elapsed().as_secs_f64())
+        })
+        .collect::<Vec<_>>()
     });
     for f in fragments {
+        while placed.try_recv().is_ok() {}
         tx.send((*f).to_owned()).expect("send");
+        placed
+            .recv_timeout(Duration::from_secs(30))
+            .expect("the fragment's first viseme is placed");
         std::thread::sleep(gap);
     }
     drop(tx);
