@@ -1049,7 +1049,16 @@ pub fn parts() -> Result<BuiltinParts, Error> {
                 mesh: mesh_name,
                 vertex: edge,
                 zone,
-                influences: vec![(fap, "RaisedCosInfluenceWaveY", 0.5)],
+                // Mostly flat across (WaveY), with a fifth that falls off toward the
+                // corners (Sph): a blink then brings each column of the free edge down
+                // about as far as the opening there asks, instead of the middle's amount
+                // everywhere, which slid the lid 2 units past the lower one toward the
+                // corners and sheared it against the fixed side bands (a rectangle around
+                // each closed eye). More of the falloff leaves the corners open.
+                influences: vec![
+                    (fap, "RaisedCosInfluenceWaveY", 0.4),
+                    (fap, "RaisedCosInfluenceSph", 0.1),
+                ],
             });
             let tex = if up { "lid_upper.png" } else { "lid_lower.png" };
             eye_meshes.push((mesh_name, sheet, Some(tex), [1.0, 1.0, 1.0]));

@@ -335,3 +335,58 @@ fn a_wide_open_mouth_shows_no_background() {
     );
     assert_eq!(seen, 0, "{seen} background pixels show through the mouth");
 }
+
+/// A blink (FAP 19/20 at 1150 IRISD, the generator's) closes each eye from corner to corner,
+/// and the upper lid's free edge comes down as far as the opening asks at each column, not
+/// the same everywhere: at every column of the opening it ends at or below the lower lid's
+/// edge, and at most 1.5 units below it (the middle's 1.2, the 12 % past closed of 1150
+/// IRISD, and 0.3). A lid that came down by the middle's amount everywhere slid 2.1 units
+/// past the lower lid toward the corners and sheared against its fixed side bands there,
+/// which showed a rectangle around each closed eye.
+#[test]
+fn a_blink_closes_the_eye_along_its_opening() {
+    let face = builtin::face().expect("the built-in face");
+    let d = Deformer::new(&face, DeformOptions::default());
+    let blink = frame(&[(19, 1150.0), (20, 1150.0)]);
+    // The free edge of a sheet: for each column (x at rest), the lowest vertex of an upper
+    // sheet or the highest of a lower one, at rest and in the blink.
+    let edge = |name: &str, upper: bool| -> Vec<(f32, f32, f32)> {
+        let (k, m) = face.mesh(name).expect("a lid sheet");
+        let mut moved = Vec::new();
+        d.apply(&blink, k, m.positions(), &mut moved);
+        let mut columns: Vec<(f32, f32, f32)> = Vec::new();
+        for (p, q) in m.positions().iter().zip(&moved) {
+            match columns.iter_mut().find(|c| (c.0 - p[0]).abs() < 1e-3) {
+                Some(c) if (upper && p[1] < c.1) || (!upper && p[1] > c.1) => {
+                    *c = (p[0], p[1], q[1])
+                }
+                Some(_) => {}
+                None => columns.push((p[0], p[1], q[1])),
+            }
+        }
+        columns
+    };
+    for side in ["left", "right"] {
+        let upper = edge(&format!("lid_upper_{side}"), true);
+        let lower = edge(&format!("lid_lower_{side}"), false);
+        let mut columns = 0;
+        for &(x, rest, closed) in &upper {
+            let Some(&(_, low, _)) = lower.iter().find(|c| (c.0 - x).abs() < 1e-3) else {
+                continue;
+            };
+            if rest - low <= 0.0 {
+                continue;
+            }
+            columns += 1;
+            let past = low - closed;
+            assert!(
+                (0.0..=1.5).contains(&past),
+                "{side} eye, column x = {x}: the closed upper lid ends {past:.2} units past the lower"
+            );
+        }
+        assert!(
+            columns >= 5,
+            "{side} eye: {columns} columns of the opening found"
+        );
+    }
+}
