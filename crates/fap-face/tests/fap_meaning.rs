@@ -350,6 +350,15 @@ fn no_target_pushes_the_lips_through_the_teeth() {
     );
 }
 
+/// The mesh that feature point `name` is on (its first item's).
+fn mesh_of(face: &Face, name: &str) -> usize {
+    face.points
+        .iter()
+        .find(|p| p.name == name)
+        .map(|p| p.mesh)
+        .unwrap_or_else(|| panic!("{name} is bound"))
+}
+
 /// Folds in the skin between the lower lip and the chin that a frame makes: front-facing
 /// triangles there (below 15 % of the way from the outer lower lip's middle, 8.2, to the
 /// chin, 2.1, and within the mouth's width) that the frame, filled as fap-view fills it,
@@ -381,12 +390,7 @@ fn chin_folds(face: &Face, d: &Deformer, frame: &Frame) -> ChinFolds {
     fill::left_right(&mut frame);
     fill::inner_outer(&mut frame, FillRules::Standard);
     // The skin: the mesh the outer lower lip's feature point is on.
-    let skin = face
-        .points
-        .iter()
-        .find(|p| p.name == "8.2")
-        .map(|p| p.mesh)
-        .expect("8.2 is bound");
+    let skin = mesh_of(face, "8.2");
     let rest = face.meshes[skin].positions();
     let mut moved = Vec::new();
     d.apply(&frame, skin, rest, &mut moved);
@@ -526,12 +530,7 @@ fn the_jaw_carries_the_whole_lower_lip() {
                 .unwrap_or_else(|| panic!("{label} binds {name}"))
         };
         let (inner, outer, side) = (point("2.3"), point("8.2"), point("2.8"));
-        let skin = face
-            .points
-            .iter()
-            .find(|p| p.name == "2.3")
-            .map(|p| p.mesh)
-            .expect("2.3 is bound");
+        let skin = mesh_of(face, "2.3");
         let value = 500.0;
         let mut frame = Frame::new(0);
         frame.set(FapId::OPEN_JAW, value).expect("a low-level FAP");
