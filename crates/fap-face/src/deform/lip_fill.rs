@@ -4,14 +4,13 @@
 //! jaw's motion, through that point's own vertical field. Between the points those fields
 //! fade toward each other, so their sum falls short there: on Song the middle of the lower
 //! lip, between the inner (2.3) and outer (8.2) points, went down by 70-90 % of the jaw
-//! and stood up as a notch in every open vowel; on the built-in face the lip beyond 2.8 and
-//! 2.9 fell back to the corners within a quarter of the way, which made an open mouth a
-//! box. [`fill`] tops the riders up where they fall short, to a share of the jaw that is
-//! interpolated over the mesh between the lower-lip points (all of the jaw) and the
-//! corners and upper-lip points (none of it): inverse-square weights of the distances along
-//! the mesh's edges, so that the upper lip, across the mouth's opening, stays out of it. The
-//! share fades out beyond one lip's thickness from the nearest lower-lip point. It only
-//! adds, and never carries a vertex further than the jaw itself.
+//! and stood up as a notch in every open vowel. [`fill`] tops the riders up where they
+//! fall short, to a share of the jaw that is interpolated over the mesh between the
+//! lower-lip points (all of the jaw) and the corners and upper-lip points (none of it):
+//! inverse-square weights of the distances along the mesh's edges, so that the upper lip,
+//! across the mouth's opening, stays out of it. The share fades out between half a lip's
+//! thickness and one thickness from the nearest lower-lip point. It only adds, and never
+//! carries a vertex further than the jaw itself.
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
