@@ -35,10 +35,10 @@
 //!
 //! Weights go into Xface's 8 slots per vertex (the first slot whose weight is exactly 0;
 //! a vertex whose slots are full drops the influence). In the standard mode a FAP takes one
-//! slot of a vertex however many of its fields reach it: their weights add. A frame moves each vertex by
-//! `Σ_slots dir(fap) · (F(fap) · w)`, with F the FAP value times its FAPU and dir Xface's
-//! direction vector (the standard's direction; for the upper lids Xface adds a forward
-//! half so that the lid follows the eyeball). Eyeball (FAP 23-26) and head (FAP 48-50)
+//! slot of a vertex however many of its fields reach it: their weights add. A frame moves
+//! each vertex by `Σ_slots dir(fap) · (F(fap) · w)`, with F the FAP value times its FAPU and
+//! dir Xface's direction vector (the standard's direction; for the upper lids Xface adds a
+//! forward half so that the lid follows the eyeball). Eyeball (FAP 23-26) and head (FAP 48-50)
 //! rotations are applied after, about the eye-mesh centres and the head pivot, in the
 //! standard's angle unit (1e-5 rad).
 //!
