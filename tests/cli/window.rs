@@ -161,7 +161,11 @@ fn wait_window(display: &str, viewer: &mut Child) -> String {
             return id.to_owned();
         }
         if let Ok(Some(status)) = viewer.try_wait() {
-            panic!("fap-view ended before its window opened: {status}");
+            let mut said = String::new();
+            if let Some(mut err) = viewer.stderr.take() {
+                let _ = std::io::Read::read_to_string(&mut err, &mut said);
+            }
+            panic!("fap-view ended before its window opened: {status}: {said}");
         }
         assert!(start.elapsed() < Duration::from_secs(20), "no window");
         std::thread::sleep(Duration::from_millis(50));
