@@ -98,6 +98,9 @@ pub struct GenOptions {
     /// additions, so that memory stays flat however long the input
     /// ([`Generator::into_trace`] then has counts only).
     pub keep_trace: bool,
+    /// Keep every syllable's span and visemes for rig cue lists (default off;
+    /// [`Generator::placed_syllables`]). Memory grows by about 100 bytes a syllable.
+    pub keep_visemes: bool,
 }
 
 impl Default for GenOptions {
@@ -109,6 +112,7 @@ impl Default for GenOptions {
             blinks: true,
             head_motion: false,
             keep_trace: true,
+            keep_visemes: false,
         }
     }
 }
@@ -143,6 +147,11 @@ impl GenOptions {
     /// [`GenOptions::keep_trace`]).
     pub fn keep_trace(mut self, on: bool) -> Self {
         self.keep_trace = on;
+        self
+    }
+    /// Keeps the placed syllables and visemes, or not (see [`GenOptions::keep_visemes`]).
+    pub fn keep_visemes(mut self, on: bool) -> Self {
+        self.keep_visemes = on;
         self
     }
 }
@@ -573,6 +582,7 @@ pub struct Generator<'m> {
     syllable_names: Vec<String>,
     /// Their spans, seconds.
     syllable_spans: Vec<(f64, f64)>,
+    placed: Vec<crate::cues::PlacedSyllable>,
     /// A syllable waiting to learn whether it ends a phrase (duration model only), with
     /// its style.
     held: Option<(Syllable, Style)>,
@@ -644,6 +654,7 @@ impl<'m> Generator<'m> {
             last_end: None,
             syllable_names: Vec::new(),
             syllable_spans: Vec::new(),
+            placed: Vec::new(),
             held: None,
             held_marks: Vec::new(),
             span: None,
@@ -698,6 +709,12 @@ impl<'m> Generator<'m> {
     /// The number of frames, known once the input has ended.
     pub fn frame_count(&self) -> Option<u32> {
         self.total
+    }
+
+    /// The syllables placed so far with their visemes, when [`GenOptions::keep_visemes`] is
+    /// on (else none).
+    pub fn placed_syllables(&self) -> &[crate::cues::PlacedSyllable] {
+        &self.placed
     }
 
     /// The stream's length once the input has ended (the last frame's time), seconds.
@@ -841,6 +858,14 @@ impl<'m> Generator<'m> {
         if self.opts.keep_trace {
             self.syllable_names.push(name.to_string());
             self.syllable_spans.push((start, end));
+        }
+        if self.opts.keep_visemes {
+            self.placed.push(crate::cues::PlacedSyllable {
+                syllable: name.to_string(),
+                start,
+                end,
+                visemes: events.iter().map(|ev| (ev.viseme, ev.t_c)).collect(),
+            });
         }
         self.current_syllable = Some(name);
         for ev in events {

@@ -28,8 +28,10 @@
 #![deny(missing_docs)]
 
 pub mod batch;
+pub mod cues;
 pub mod dominance;
 pub mod duration;
+pub mod emotion;
 pub mod error;
 pub mod generate;
 pub mod live;

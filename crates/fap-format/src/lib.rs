@@ -37,6 +37,7 @@ pub mod fap;
 pub mod fba;
 pub mod fdp;
 pub mod pos;
+pub mod rig;
 pub mod tables;
 
 pub use diagnostic::{Diagnostic, Severity};

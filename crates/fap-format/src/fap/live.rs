@@ -130,6 +130,24 @@ impl<W: Write> LiveWriter<W> {
         }
     }
 
+    /// Writes one frame with more members in its jsonl object: `members` is JSON object
+    /// members, each after a comma (`,"arkit":{…}`), put before the closing brace. The
+    /// xface-frames form has no place for them and writes the frame alone.
+    ///
+    /// # Errors
+    /// I/O errors.
+    pub fn write_frame_with(&mut self, frame: &Frame, members: &str) -> io::Result<()> {
+        if self.format != LiveFormat::Jsonl || members.is_empty() {
+            return self.write_frame(frame);
+        }
+        let t = f64::from(frame.number) / self.fps;
+        let mut line = serde_json::to_vec(&LiveFrame { frame, t })?;
+        line.pop(); // the closing brace
+        line.extend_from_slice(members.as_bytes());
+        line.extend_from_slice(b"}\n");
+        self.out.write_all(&line)
+    }
+
     /// Writes an event object (jsonl only; the xface-frames form has no place for one, and
     /// it is skipped there).
     ///

@@ -1,0 +1,361 @@
+//! Mouth shapes of other rigs: the 15 Oculus (Meta) visemes, Rhubarb Lip Sync's mouth
+//! shapes A-H and X, and VRM's five vowels, each tied to the paper's 20 visemes by
+//! `data/rig/visemes.tsv`, which also gives each viseme's prototype mouth so that a frame
+//! of any stream can be read as the nearest one.
+
+use std::sync::OnceLock;
+
+use super::recipe::RecipeError;
+use crate::fap::Frame;
+use crate::tables::faps::FapId;
+
+macro_rules! named {
+    ($(#[$doc:meta])* $ty:ident { $($variant:ident => $name:literal, $what:literal;)* }) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub enum $ty {
+            $(#[doc = $what] $variant,)*
+        }
+
+        impl $ty {
+            /// All of them, in the order their rig lists them.
+            pub const ALL: &'static [$ty] = &[$($ty::$variant,)*];
+
+            /// The name the rig uses.
+            pub const fn name(self) -> &'static str {
+                match self {
+                    $($ty::$variant => $name,)*
+                }
+            }
+
+            /// The one named `name` (exactly as the rig spells it).
+            pub fn from_name(name: &str) -> Option<$ty> {
+                Self::ALL.iter().copied().find(|v| v.name() == name)
+            }
+
+            /// The place in [`Self::ALL`].
+            pub const fn index(self) -> usize {
+                self as usize
+            }
+        }
+    };
+}
+
+named! {
+    /// One of the 15 Oculus (Meta) Lipsync visemes, as TalkingHead and Ready Player Me
+    /// avatars name their morph targets (`viseme_` + [`OculusViseme::name`]).
+    OculusViseme {
+        Sil => "sil", "Silence.";
+        Pp => "PP", "p, b, m.";
+        Ff => "FF", "f, v.";
+        Th => "TH", "th (Mandarin has none).";
+        Dd => "DD", "t, d.";
+        Kk => "kk", "k, g.";
+        Ch => "CH", "tS, dZ, S.";
+        Ss => "SS", "s, z.";
+        Nn => "nn", "n, l.";
+        Rr => "RR", "r.";
+        Aa => "aa", "A:.";
+        E => "E", "e.";
+        I => "I", "ih.";
+        O => "O", "oh.";
+        U => "U", "ou.";
+    }
+}
+
+impl OculusViseme {
+    /// The number of visemes.
+    pub const COUNT: usize = 15;
+
+    /// The morph-target name avatars use: `viseme_aa`.
+    pub fn target_name(self) -> String {
+        format!("viseme_{}", self.name())
+    }
+}
+
+named! {
+    /// One of Rhubarb Lip Sync's mouth shapes: the six basic ones A-F, the extended G, H and
+    /// X (idle).
+    RhubarbShape {
+        A => "A", "Closed mouth (p, b, m).";
+        B => "B", "Slightly open, teeth together (most consonants, ee).";
+        C => "C", "Open (eh, ae).";
+        D => "D", "Wide open (aa).";
+        E => "E", "Slightly rounded (ao, er).";
+        F => "F", "Puckered (uw, ow, w).";
+        G => "G", "Upper teeth on the lower lip (f, v).";
+        H => "H", "Tongue raised behind the teeth (long l).";
+        X => "X", "Idle, at rest.";
+    }
+}
+
+named! {
+    /// One of VRM 1.0's five vowel expressions.
+    VrmVowel {
+        Aa => "aa", "a.";
+        Ih => "ih", "i.";
+        Ou => "ou", "u.";
+        Ee => "ee", "e.";
+        Oh => "oh", "o.";
+    }
+}
+
+/// The mouth features of a prototype, in FAPU: jaw (FAP 3), upper lip (mean of 4, 8, 9),
+/// lower lip (mean of 5, 10, 11), corners (mean of 6, 7), lower and upper lip protrusion
+/// (16, 17).
+pub type MouthFeatures = [f32; 6];
+
+/// The features of a frame (absent FAPs count as 0).
+pub fn mouth_features(frame: &Frame) -> MouthFeatures {
+    let v = |n: u8| FapId::new(n).map_or(0.0, |f| frame.value_or_zero(f));
+    [
+        v(3),
+        (v(4) + v(8) + v(9)) / 3.0,
+        (v(5) + v(10) + v(11)) / 3.0,
+        (v(6) + v(7)) / 2.0,
+        v(16),
+        v(17),
+    ]
+}
+
+/// One of the paper's visemes as the other rigs' shapes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VisemeRow {
+    /// The paper viseme's label (`b`, `zh`, `ai`, `sil`; fap-blend's `Viseme::label`).
+    pub viseme: String,
+    /// Its Oculus viseme.
+    pub oculus: OculusViseme,
+    /// Its Rhubarb shape.
+    pub rhubarb: RhubarbShape,
+    /// Its VRM vowel, if it is a vowel VRM has.
+    pub vrm: Option<VrmVowel>,
+    /// Its prototype mouth.
+    pub prototype: MouthFeatures,
+}
+
+/// The table of `data/rig/visemes.tsv`.
+#[derive(Clone, Debug)]
+pub struct VisemeTable {
+    rows: Vec<VisemeRow>,
+}
+
+/// The table the crate ships.
+pub const VISEME_TABLE: &str = include_str!("../../data/rig/visemes.tsv");
+
+/// The width of the soft weights of [`VisemeTable::oculus_weights`], FAPU: a frame this far
+/// (in the features' Euclidean distance) from a prototype weighs e^-½ of one on it.
+pub const SOFT_WIDTH: f32 = 60.0;
+
+impl VisemeTable {
+    /// The shipped table, parsed once.
+    pub fn standard() -> &'static VisemeTable {
+        static TABLE: OnceLock<VisemeTable> = OnceLock::new();
+        TABLE.get_or_init(|| {
+            // The shipped table is checked by the tests; it cannot fail to load.
+            VisemeTable::parse(VISEME_TABLE).unwrap_or_else(|e| panic!("data/rig/visemes.tsv: {e}"))
+        })
+    }
+
+    /// Parses a table in the shape of `data/rig/visemes.tsv`.
+    ///
+    /// # Errors
+    /// A malformed row, an unknown shape name, or no row at all.
+    pub fn parse(text: &str) -> Result<VisemeTable, RecipeError> {
+        let mut rows = Vec::new();
+        let mut header = false;
+        for (n, raw) in text.lines().enumerate() {
+            let line = n + 1;
+            let err = |message: String| RecipeError { line, message };
+            let row = raw.trim_end_matches('\r');
+            if row.trim().is_empty() || row.starts_with('#') {
+                continue;
+            }
+            let cols: Vec<&str> = row.split('\t').collect();
+            if !header {
+                let want = [
+                    "viseme", "oculus", "rhubarb", "vrm", "jaw", "upper", "lower", "stretch",
+                    "push_b", "push_t",
+                ];
+                if cols != want {
+                    return Err(err(format!("expected the header `{}`", want.join("\\t"))));
+                }
+                header = true;
+                continue;
+            }
+            let [viseme, oculus, rhubarb, vrm, features @ ..] = &cols[..] else {
+                return Err(err("expected 10 tab-separated columns".into()));
+            };
+            if features.len() != 6 {
+                return Err(err(format!(
+                    "expected 10 tab-separated columns, found {}",
+                    cols.len()
+                )));
+            }
+            let mut prototype = [0.0f32; 6];
+            for (slot, text) in prototype.iter_mut().zip(features) {
+                *slot = text
+                    .parse::<f32>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| err(format!("`{text}` is not a number")))?;
+            }
+            rows.push(VisemeRow {
+                viseme: (*viseme).to_owned(),
+                oculus: OculusViseme::from_name(oculus)
+                    .ok_or_else(|| err(format!("`{oculus}` is not an Oculus viseme")))?,
+                rhubarb: RhubarbShape::from_name(rhubarb)
+                    .ok_or_else(|| err(format!("`{rhubarb}` is not a Rhubarb shape")))?,
+                vrm: match *vrm {
+                    "-" => None,
+                    v => Some(
+                        VrmVowel::from_name(v)
+                            .ok_or_else(|| err(format!("`{v}` is not a VRM vowel")))?,
+                    ),
+                },
+                prototype,
+            });
+        }
+        if rows.is_empty() {
+            return Err(RecipeError {
+                line: 1,
+                message: "the table has no rows".into(),
+            });
+        }
+        Ok(VisemeTable { rows })
+    }
+
+    /// The rows.
+    pub fn rows(&self) -> &[VisemeRow] {
+        &self.rows
+    }
+
+    /// The row of the paper viseme labelled `label`.
+    pub fn by_label(&self, label: &str) -> Option<&VisemeRow> {
+        self.rows.iter().find(|r| r.viseme == label)
+    }
+
+    /// The row whose prototype is nearest to the frame's mouth.
+    pub fn nearest(&self, frame: &Frame) -> &VisemeRow {
+        let f = mouth_features(frame);
+        let mut best = &self.rows[0];
+        let mut best_d = f32::INFINITY;
+        for r in &self.rows {
+            let d = distance2(&f, &r.prototype);
+            if d < best_d {
+                best_d = d;
+                best = r;
+            }
+        }
+        best
+    }
+
+    /// Soft Oculus weights of a frame, summing to 1: each viseme weighs
+    /// exp(−d²/2w²) for the distance d to its nearest prototype and w = [`SOFT_WIDTH`].
+    /// `TH`, which no Mandarin viseme is, is always 0.
+    pub fn oculus_weights(&self, frame: &Frame) -> [f32; OculusViseme::COUNT] {
+        let f = mouth_features(frame);
+        let mut nearest = [f32::INFINITY; OculusViseme::COUNT];
+        for r in &self.rows {
+            let d = distance2(&f, &r.prototype);
+            let slot = &mut nearest[r.oculus.index()];
+            *slot = slot.min(d);
+        }
+        let closest = nearest.iter().copied().fold(f32::INFINITY, f32::min);
+        let mut w = [0.0f32; OculusViseme::COUNT];
+        let two_w2 = 2.0 * SOFT_WIDTH * SOFT_WIDTH;
+        for (slot, d) in w.iter_mut().zip(nearest) {
+            if d.is_finite() {
+                // Relative to the closest, so that far frames do not underflow to all 0.
+                *slot = (-(d - closest) / two_w2).exp();
+            }
+        }
+        let sum: f32 = w.iter().sum();
+        if sum > 0.0 && sum.is_finite() {
+            for x in &mut w {
+                *x /= sum;
+            }
+        } else {
+            w = [0.0; OculusViseme::COUNT];
+            w[OculusViseme::Sil.index()] = 1.0;
+        }
+        w
+    }
+}
+
+fn distance2(a: &MouthFeatures, b: &MouthFeatures) -> f32 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_table_covers_the_papers_twenty_visemes() {
+        let t = VisemeTable::standard();
+        assert_eq!(t.rows().len(), 20);
+        assert_eq!(t.by_label("b").map(|r| r.oculus), Some(OculusViseme::Pp));
+        assert_eq!(t.by_label("b").map(|r| r.rhubarb), Some(RhubarbShape::A));
+        assert_eq!(t.by_label("sil").map(|r| r.rhubarb), Some(RhubarbShape::X));
+        assert_eq!(t.by_label("u").and_then(|r| r.vrm), Some(VrmVowel::Ou));
+        assert_eq!(OculusViseme::ALL.len(), OculusViseme::COUNT);
+        assert_eq!(OculusViseme::Aa.target_name(), "viseme_aa");
+    }
+
+    #[test]
+    fn a_prototype_is_its_own_nearest_and_weighs_most() {
+        let t = VisemeTable::standard();
+        let mut f = Frame::new(0);
+        let set =
+            |f: &mut Frame, n: u8, v: f32| f.set(FapId::new(n).expect("FAP"), v).expect("low");
+        for (n, v) in [
+            (3, 620.0),
+            (4, -60.0),
+            (8, -60.0),
+            (9, -60.0),
+            (5, -40.0),
+            (10, -40.0),
+            (11, -40.0),
+            (6, 40.0),
+            (7, 40.0),
+        ] {
+            set(&mut f, n, v);
+        }
+        assert_eq!(t.nearest(&f).viseme, "a");
+        let w = t.oculus_weights(&f);
+        assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-5);
+        assert!(w[OculusViseme::Aa.index()] > 0.9, "{w:?}");
+        assert_eq!(w[OculusViseme::Th.index()], 0.0);
+        assert_eq!(t.nearest(&Frame::new(0)).viseme, "sil");
+    }
+
+    #[test]
+    fn malformed_tables_say_where() {
+        let head = "viseme\toculus\trhubarb\tvrm\tjaw\tupper\tlower\tstretch\tpush_b\tpush_t\n";
+        for (body, want) in [
+            (
+                "b\tXX\tA\t-\t0\t0\t0\t0\t0\t0\n",
+                "line 2: `XX` is not an Oculus viseme",
+            ),
+            (
+                "b\tPP\tZ\t-\t0\t0\t0\t0\t0\t0\n",
+                "line 2: `Z` is not a Rhubarb shape",
+            ),
+            (
+                "b\tPP\tA\tuu\t0\t0\t0\t0\t0\t0\n",
+                "line 2: `uu` is not a VRM vowel",
+            ),
+            (
+                "b\tPP\tA\t-\t0\tx\t0\t0\t0\t0\n",
+                "line 2: `x` is not a number",
+            ),
+            ("b\tPP\tA\t-\t0\n", "line 2: expected 10"),
+            ("", "no rows"),
+        ] {
+            let e = VisemeTable::parse(&format!("{head}{body}"))
+                .expect_err(body)
+                .to_string();
+            assert!(e.contains(want), "{e}");
+        }
+    }
+}
