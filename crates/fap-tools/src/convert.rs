@@ -29,6 +29,17 @@ pub enum Target {
     Csv,
     /// The binary MPEG-4 FBA stream (`.fba`), quantised by `--quant`.
     Fba,
+    /// Live Link Face's CSV: ARKit's 52 weights and the head and eye rotations
+    /// (`docs/rigs.md`).
+    ArkitCsv,
+    /// ARKit weights per frame as JSON, keyed by Apple's names.
+    ArkitJson,
+    /// TalkingHead's `speakAudio` lists: Oculus visemes and words with their times.
+    TalkingheadJson,
+    /// Rhubarb Lip Sync's mouth cues A-H and X.
+    RhubarbJson,
+    /// VRM 1.0 expression weights per frame.
+    VrmJson,
 }
 
 impl Target {
@@ -43,14 +54,31 @@ impl Target {
         }
     }
 
-    /// The extension of a file in this form: `json`, `csv` or `fap`.
+    /// The extension of a file in this form: `json`, `csv`, `fba` or `fap`.
     pub fn extension(self) -> &'static str {
         match self {
-            Target::Json => "json",
-            Target::Csv => "csv",
+            Target::Json
+            | Target::ArkitJson
+            | Target::TalkingheadJson
+            | Target::RhubarbJson
+            | Target::VrmJson => "json",
+            Target::Csv | Target::ArkitCsv => "csv",
             Target::Fba => "fba",
             _ => "fap",
         }
+    }
+
+    /// The rig form, for the rig targets.
+    pub fn rig(self) -> Option<crate::rig_out::RigForm> {
+        use crate::rig_out::RigForm;
+        Some(match self {
+            Target::ArkitCsv => RigForm::ArkitCsv,
+            Target::ArkitJson => RigForm::ArkitJson,
+            Target::TalkingheadJson => RigForm::TalkingHeadJson,
+            Target::RhubarbJson => RigForm::RhubarbJson,
+            Target::VrmJson => RigForm::VrmJson,
+            _ => return None,
+        })
     }
 
     /// The .fap dialect written, for .fap targets.
@@ -60,7 +88,7 @@ impl Target {
             Target::XfaceOld => Some(Dialect::XfaceOld),
             Target::Greta => Some(Dialect::Greta),
             Target::Vreng => Some(Dialect::Vreng),
-            Target::Json | Target::Csv | Target::Fba => None,
+            _ => None,
         }
     }
 }
@@ -286,10 +314,11 @@ impl Plan {
     /// always, but for the forms that keep the input as it is when nothing is cut or
     /// resampled.
     pub fn normalizes(&self) -> bool {
-        !matches!(
+        !(matches!(
             self.target,
             Target::XfaceExact | Target::Json | Target::Csv | Target::Fba
-        ) || self.frames.is_some()
+        ) || self.target.rig().is_some())
+            || self.frames.is_some()
             || self.fps.is_some()
     }
 
@@ -426,6 +455,8 @@ pub enum FrameSink<W: Write> {
     Json(fap::json::JsonWriter<W>),
     /// CSV.
     Csv(fap::csv::CsvWriter<W>),
+    /// A rig form.
+    Rig(crate::rig_out::RigSink<W>),
 }
 
 impl<W: Write> FrameSink<W> {
@@ -439,6 +470,12 @@ impl<W: Write> FrameSink<W> {
         header: &fap::Header,
         opts: WriteOptions,
     ) -> anyhow::Result<Self> {
+        if let Some(form) = target.rig() {
+            let model = fap_blend::model::Model::builtin();
+            return Ok(FrameSink::Rig(crate::rig_out::RigSink::new(
+                form, out, header.fps, model,
+            )?));
+        }
         Ok(match target {
             Target::Fba => anyhow::bail!("an .fba stream is encoded whole, not frame by frame"),
             Target::Json => FrameSink::Json(fap::json::JsonWriter::new(out, header)?),
@@ -456,6 +493,7 @@ impl<W: Write> FrameSink<W> {
             FrameSink::Fap(w, _) => w.write_frame(frame)?,
             FrameSink::Json(w) => w.write_frame(frame)?,
             FrameSink::Csv(w) => w.write_frame(frame)?,
+            FrameSink::Rig(w) => w.write_frame(frame)?,
         }
         Ok(())
     }
@@ -465,7 +503,7 @@ impl<W: Write> FrameSink<W> {
     pub fn frame_lines(&self) -> Option<fap::FrameLines> {
         match self {
             FrameSink::Fap(w, _) => Some(w.frame_lines()),
-            FrameSink::Json(_) | FrameSink::Csv(_) => None,
+            FrameSink::Json(_) | FrameSink::Csv(_) | FrameSink::Rig(_) => None,
         }
     }
 
@@ -477,7 +515,7 @@ impl<W: Write> FrameSink<W> {
     pub fn write_lines(&mut self, lines: &[u8], frames: u64) -> anyhow::Result<()> {
         match self {
             FrameSink::Fap(w, _) => w.write_lines(lines, frames)?,
-            FrameSink::Json(_) | FrameSink::Csv(_) => {
+            FrameSink::Json(_) | FrameSink::Csv(_) | FrameSink::Rig(_) => {
                 anyhow::bail!("only a .fap stream takes formatted lines")
             }
         }
@@ -500,6 +538,7 @@ impl<W: Write> FrameSink<W> {
             }
             FrameSink::Json(w) => w.finish(trailing_comments)?,
             FrameSink::Csv(w) => w.finish()?,
+            FrameSink::Rig(w) => w.finish()?,
         })
     }
 }

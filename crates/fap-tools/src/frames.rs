@@ -21,6 +21,10 @@ pub enum Form {
     Fap,
     /// The JSON export.
     Json,
+    /// Live Link Face CSV (ARKit weights).
+    LiveLink,
+    /// `arkit-json`.
+    ArkitJson,
 }
 
 /// The form of the file at `path` if it can be read frame by frame: a regular file of
@@ -39,7 +43,11 @@ pub fn streamable(path: &Path) -> Option<Form> {
     if looks_like_xml(&head) || is_fba(path, &head) {
         return None;
     }
-    Some(if looks_like_json(&head) {
+    Some(if fap_format::rig::live_link::looks_like_live_link(&head) {
+        Form::LiveLink
+    } else if fap_format::rig::json::looks_like_arkit_json(&head) {
+        Form::ArkitJson
+    } else if looks_like_json(&head) {
         Form::Json
     } else {
         Form::Fap
@@ -53,6 +61,8 @@ pub struct Outline {
     pub header: Header,
     /// The `#` lines after the last frame.
     pub trailing_comments: Vec<String>,
+    /// Notes on how the input was read (rig recordings: clamped values, held gaps).
+    pub notes: Vec<String>,
 }
 
 /// Reads `path` in `form`, giving `each` every frame in order until it returns `Ok(false)`
@@ -82,6 +92,7 @@ pub fn for_each_frame(
             Ok(Outline {
                 header: reader.header().clone(),
                 trailing_comments: reader.trailing_comments().to_vec(),
+                notes: Vec::new(),
             })
         }
         Form::Json => {
@@ -102,6 +113,19 @@ pub fn for_each_frame(
             Ok(Outline {
                 header,
                 trailing_comments: outline.trailing_comments,
+                notes: Vec::new(),
+            })
+        }
+        Form::LiveLink | Form::ArkitJson => {
+            let read = if form == Form::LiveLink {
+                crate::rig_in::read_live_link(input, each)?
+            } else {
+                crate::rig_in::read_arkit(input, each)?
+            };
+            Ok(Outline {
+                header: read.header,
+                trailing_comments: Vec::new(),
+                notes: read.notes,
             })
         }
     }

@@ -17,6 +17,8 @@ pub mod live_input;
 pub mod manual;
 pub mod output;
 pub mod plot;
+pub mod rig_in;
+pub mod rig_out;
 pub mod signals;
 pub mod speech;
 pub mod stream;

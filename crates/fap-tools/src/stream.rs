@@ -101,6 +101,8 @@ pub struct StreamArgs {
     pub encoding: TextEncoding,
     /// No warnings on standard error.
     pub quiet: bool,
+    /// Rig weights added to each jsonl frame.
+    pub rig: crate::rig_out::RigChoice,
 }
 
 /// Runs a stream from `input` to `output`; returns the exit status (1 when a fragment was
@@ -121,6 +123,14 @@ pub fn run(
         ));
     }
     let fps = args.live.generation.fps;
+    let expression_reader = if args.rig.vrm {
+        Some(
+            fap_blend::emotion::ExpressionReader::new(&model)
+                .map_err(|e| Failure::invalid(format!("the model's expressions: {e}")))?,
+        )
+    } else {
+        None
+    };
     let (text, events) = live::spawn(model, args.live).map_err(Failure::io)?;
     let reader = std::thread::Builder::new()
         .name("fap-gen-stdin".into())
@@ -137,6 +147,10 @@ pub fn run(
         // Write what is there, then flush once.
         while let Some(e) = event {
             match e {
+                Event::Frame(f) if !args.rig.is_empty() => {
+                    let members = args.rig.members(&f, expression_reader.as_ref());
+                    writer.write_frame_with(&f, &members).map_err(write_error)?;
+                }
                 Event::Frame(f) => writer.write_frame(&f).map_err(write_error)?,
                 Event::Viseme {
                     syllable,

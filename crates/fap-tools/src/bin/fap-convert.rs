@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::{CommandFactory as _, Parser};
+use clap::{CommandFactory as _, Parser, ValueEnum as _};
 use fap_format::fap::Dialect;
 use fap_format::fap::Frame;
 use fap_tools::cli::{DialectArg, parse_frame_range};
@@ -27,8 +27,8 @@ use fap_tools::{batch, convert, exit, input};
 #[derive(Parser, Debug)]
 #[command(name = "fap-convert", version, after_help = exit::HELP)]
 struct Cli {
-    /// The input: .fap, .json or .fdp; `-` reads standard input. Several inputs need
-    /// --out-dir.
+    /// The input: .fap, .json, .fba, .fdp, a Live Link Face CSV or arkit-json (ARKit
+    /// weights, read into FAPs); `-` reads standard input. Several inputs need --out-dir.
     #[arg(value_name = "INPUT", required = true)]
     inputs: Vec<PathBuf>,
 
@@ -206,6 +206,23 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         ("--comments", cli.comments),
         ("--name", cli.name.is_some()),
     ];
+    if target.rig().is_some() {
+        let fap_only = [
+            ("--values", cli.values != ValuesArg::Auto),
+            ("--comments", cli.comments),
+            ("--name", cli.name.is_some()),
+            ("--drop-high-level", cli.drop_high_level),
+            ("--fill", cli.fill.is_some()),
+        ];
+        if let Some((flag, _)) = fap_only.iter().chain(&fba_flags).find(|(_, on)| *on) {
+            return Err(Failure::io(format!(
+                "{flag} does not apply to the rig form {} (see docs/rigs.md)",
+                target
+                    .to_possible_value()
+                    .map_or_else(String::new, |v| v.get_name().to_owned())
+            )));
+        }
+    }
     let misplaced = if target == Target::Fba {
         text_flags.iter().find(|(_, on)| *on)
     } else {
@@ -304,8 +321,16 @@ fn convert_one(
             name
         )));
     }
-    let mut stream =
-        read_input_at(input, &bytes, plan.dialect).map_err(|e| read_failure(&name, e))?;
+    let mut stream = if fap_tools::rig_in::is_rig_input(&bytes) {
+        let (stream, notes) =
+            fap_tools::rig_in::read_stream(&bytes).map_err(|e| read_failure(&name, e))?;
+        for n in notes {
+            eprintln!("fap-convert: {name}: note: {n}");
+        }
+        stream
+    } else {
+        read_input_at(input, &bytes, plan.dialect).map_err(|e| read_failure(&name, e))?
+    };
     let mut report = plan
         .edit(&mut stream)
         .map_err(|e| Failure::Invalid(anyhow::anyhow!("{name}: {e}")))?;
@@ -392,6 +417,9 @@ fn convert_streamed(
     .map_err(|e| read_failure(&name, e))?;
     if !sorted {
         return Ok(None);
+    }
+    for n in &outline.notes {
+        eprintln!("fap-convert: {name}: note: {n}");
     }
     // Pass 2: write. Standard output cannot be taken back, so before it a pass writes
     // nowhere, to find a frame the form cannot hold (FAP 1/2 in Greta, say).

@@ -101,10 +101,17 @@ struct Cli {
     #[arg(long, default_value = "auto", value_name = "ENCODING", value_parser = parse_encoding)]
     encoding: TextEncoding,
 
-    /// Output form: fap, json or csv; with --stream, jsonl (the default there) or
+    /// Output form: fap, json or csv, or a rig's (arkit-csv, arkit-json, talkinghead-json,
+    /// rhubarb-json, vrm-json: docs/rigs.md); with --stream, jsonl (the default there) or
     /// xface-frames.
     #[arg(long, value_enum, value_name = "FORMAT")]
     format: Option<FormatArg>,
+
+    /// With --stream --format jsonl: add each frame's rig weights to its line, for any of
+    /// arkit, oculus and vrm (comma-separated): `"arkit":{"weights":{…},"head":[…],…}`,
+    /// `"oculus":{"viseme_sil":…}`, `"vrm":{"aa":…}`.
+    #[arg(long, value_name = "RIGS", requires = "stream", value_parser = parse_rigs, help_heading = "Streaming")]
+    rig: Option<fap_tools::rig_out::RigChoice>,
 
     /// Read text from standard input as it arrives (a line, or an SSML fragment ended by a
     /// blank line; elements may stay open across lines) and write each frame to standard
@@ -184,12 +191,40 @@ enum FormatArg {
     Jsonl,
     /// Headerless Xface mask/values line pairs (--stream).
     XfaceFrames,
+    /// Live Link Face's CSV of ARKit weights (docs/rigs.md).
+    ArkitCsv,
+    /// ARKit weights per frame as JSON.
+    ArkitJson,
+    /// TalkingHead's viseme and word lists, from the generator's own visemes.
+    TalkingheadJson,
+    /// Rhubarb Lip Sync's mouth cues, from the generator's own visemes.
+    RhubarbJson,
+    /// VRM 1.0 expression weights per frame.
+    VrmJson,
+}
+
+impl FormatArg {
+    /// The rig form's target, for the rig formats.
+    fn rig_target(self) -> Option<Target> {
+        Some(match self {
+            FormatArg::ArkitCsv => Target::ArkitCsv,
+            FormatArg::ArkitJson => Target::ArkitJson,
+            FormatArg::TalkingheadJson => Target::TalkingheadJson,
+            FormatArg::RhubarbJson => Target::RhubarbJson,
+            FormatArg::VrmJson => Target::VrmJson,
+            _ => return None,
+        })
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 enum TimingFormat {
     Crystal,
     Tsv,
+}
+
+fn parse_rigs(s: &str) -> Result<fap_tools::rig_out::RigChoice, String> {
+    fap_tools::rig_out::RigChoice::parse(s)
 }
 
 fn parse_encoding(s: &str) -> Result<TextEncoding, String> {
@@ -364,6 +399,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
     let extension = match cli.format {
         Some(FormatArg::Json) => "json",
         Some(FormatArg::Csv) => "csv",
+        Some(f) if f.rig_target().is_some() => f.rig_target().map_or("fap", Target::extension),
         _ => "fap",
     };
     let jobs = fap_tools::batch::plan(&cli.inputs, dir, |_| extension)?;
@@ -413,6 +449,11 @@ fn run_stream(cli: &Cli, model: Model) -> Result<u8, Failure> {
             )));
         }
     };
+    if cli.rig.is_some() && format != fap_format::fap::live::LiveFormat::Jsonl {
+        return Err(Failure::io(
+            "--rig needs --format jsonl (xface-frames has no place for rig weights)",
+        ));
+    }
     if cli.stream_trace && format != fap_format::fap::live::LiveFormat::Jsonl {
         return Err(Failure::io(
             "--stream-trace needs --format jsonl (xface-frames has no place for events)",
@@ -434,6 +475,7 @@ fn run_stream(cli: &Cli, model: Model) -> Result<u8, Failure> {
         format,
         encoding: cli.encoding,
         quiet: cli.quiet,
+        rig: cli.rig.unwrap_or_default(),
     };
     let input = Box::new(std::io::BufReader::new(std::io::stdin()));
     let mut stdout = std::io::stdout().lock();
@@ -450,6 +492,7 @@ fn generate_one(
 ) -> Result<(), Failure> {
     // The trace is kept only when something is written from it.
     let opts = gen_options(cli).keep_trace(cli.trace.is_some() || cli.timing_out.is_some());
+    let rig_target = cli.format.and_then(FormatArg::rig_target);
 
     let mut files: Vec<(&str, &Path)> = Vec::new();
     if let Some(p) = input {
@@ -518,7 +561,12 @@ fn generate_one(
     // Two passes, so that a stream of any length takes constant memory: one that only times
     // the input gives the frame count the header needs, then the frames are written as they
     // become final.
-    let mut timer = Generator::timing_only(model, opts).map_err(Failure::io)?;
+    let keeps_cues = matches!(
+        rig_target,
+        Some(Target::TalkingheadJson | Target::RhubarbJson)
+    );
+    let mut timer =
+        Generator::timing_only(model, opts.keep_visemes(keeps_cues)).map_err(Failure::io)?;
     let syllables = push_all(&mut timer, &feed, &mut |_| Ok(()))?;
     timer.end_input();
     let frames = timer.frame_count().unwrap_or(0);
@@ -539,11 +587,23 @@ fn generate_one(
     let target = match cli.format {
         Some(FormatArg::Json) => Target::Json,
         Some(FormatArg::Csv) => Target::Csv,
-        _ => Target::Xface,
+        Some(f) => f.rig_target().unwrap_or(Target::Xface),
+        None => Target::Xface,
     };
     let mut out = OutputSink::create(output).map_err(Failure::Io)?;
-    let sink = FrameSink::new(target, &mut out, &header, fap_write_options(target))
+    let mut sink = FrameSink::new(target, &mut out, &header, fap_write_options(target))
         .map_err(|e| Failure::Io(e.context("cannot write the stream")))?;
+    if let FrameSink::Rig(rig) = &mut sink {
+        if keeps_cues {
+            rig.set_track(fap_tools::rig_out::Track {
+                placed: timer.placed_syllables().to_vec(),
+            });
+        }
+        if let Some(m) = cli.model.as_ref().map(|_| model) {
+            rig.set_model(m)
+                .map_err(|e| Failure::invalid(format!("--model: {e}")))?;
+        }
+    }
     // Frames are planned in order on this thread, computed and formatted on `--jobs`
     // threads, and written in order by another: memory stays bounded, and the bytes are
     // the same for any number of threads.
