@@ -8,6 +8,7 @@ mod generate;
 mod hostile;
 mod manual;
 mod outputs;
+mod rig;
 mod stream;
 mod util;
 mod validate;
