@@ -46,6 +46,7 @@ enum Writer<W: Write> {
 /// mouth shape until [`RigSink::finish`].
 pub struct RigSink<W: Write> {
     writer: Writer<W>,
+    reader: fap_format::rig::ArkitReader<'static>,
     fps: f64,
     frames: u64,
     track: Option<Track>,
@@ -74,6 +75,7 @@ impl<W: Write> RigSink<W> {
         };
         Ok(RigSink {
             writer,
+            reader: ArkitMap::standard().reader(),
             fps,
             frames: 0,
             track: None,
@@ -104,15 +106,14 @@ impl<W: Write> RigSink<W> {
     pub fn write_frame(&mut self, frame: &Frame) -> anyhow::Result<()> {
         let t = f64::from(frame.number) / self.fps;
         self.frames = self.frames.max(u64::from(frame.number) + 1);
-        let map = ArkitMap::standard();
         let table = VisemeTable::standard();
         match &mut self.writer {
-            Writer::Csv(w) => w.write_row(t, &map.to_arkit(frame))?,
-            Writer::ArkitJson(w) => w.write_frame(frame.number, t, &map.to_arkit(frame))?,
+            Writer::Csv(w) => w.write_row(t, &self.reader.read(frame))?,
+            Writer::ArkitJson(w) => w.write_frame(frame.number, t, &self.reader.read(frame))?,
             Writer::Vrm(w, reader) => {
                 let vrm = VrmFrame::new(
                     &table.oculus_weights(frame),
-                    &map.to_arkit(frame),
+                    &self.reader.read(frame),
                     &reader.read(frame),
                 );
                 w.write_frame(frame.number, t, &vrm)?;

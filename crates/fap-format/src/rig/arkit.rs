@@ -224,6 +224,19 @@ impl ArkitMap {
     /// standard's rule). Head and eye rotations go to [`ArkitFrame::head`] and the eyes;
     /// the eye rotations also give the `eyeLook*` weights.
     pub fn to_arkit(&self, frame: &Frame) -> ArkitFrame {
+        self.to_arkit_with(frame, &mut self.recipes.hints())
+    }
+
+    /// A reader of consecutive frames: the same weights as [`ArkitMap::to_arkit`], found
+    /// faster where each frame is like the one before.
+    pub fn reader(&self) -> ArkitReader<'_> {
+        ArkitReader {
+            map: self,
+            hints: self.recipes.hints(),
+        }
+    }
+
+    fn to_arkit_with(&self, frame: &Frame, hints: &mut [u16]) -> ArkitFrame {
         let mut values = [0.0f32; FapId::COUNT];
         for (fap, v) in frame.low_level() {
             values[fap.index()] = v;
@@ -243,7 +256,8 @@ impl ArkitMap {
             let v = values[usize::from(fap) - 1];
             part.of(&mut out)[k] = v / unit;
         }
-        self.recipes.solve(&mut values, &mut out.weights);
+        self.recipes
+            .solve_with(&mut values, &mut out.weights, hints);
         out
     }
 
@@ -291,6 +305,20 @@ impl ArkitMap {
     /// The recipe of `shape`: the FAP values a weight of 1 stands for.
     pub fn recipe(&self, shape: ArkitShape) -> Vec<(FapId, f32)> {
         self.recipes.recipe(shape.index())
+    }
+}
+
+/// Reads consecutive frames into ARKit weights ([`ArkitMap::reader`]).
+#[derive(Debug)]
+pub struct ArkitReader<'a> {
+    map: &'a ArkitMap,
+    hints: Vec<u16>,
+}
+
+impl ArkitReader<'_> {
+    /// The rig weights of a frame, as [`ArkitMap::to_arkit`] gives them.
+    pub fn read(&mut self, frame: &Frame) -> ArkitFrame {
+        self.map.to_arkit_with(frame, &mut self.hints)
     }
 }
 

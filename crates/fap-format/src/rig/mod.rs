@@ -38,7 +38,9 @@ pub mod cues;
 pub mod json;
 pub mod live_link;
 
-pub use arkit::{ARKIT_TABLE, ArkitFrame, ArkitMap, ArkitShape, ROTATION_UNIT_RAD, Rotation};
+pub use arkit::{
+    ARKIT_TABLE, ArkitFrame, ArkitMap, ArkitReader, ArkitShape, ROTATION_UNIT_RAD, Rotation,
+};
 pub use recipe::{RecipeError, RecipeRow, Recipes};
 pub use visemes::{
     MouthFeatures, OculusViseme, RhubarbShape, SOFT_WIDTH, VISEME_TABLE, VisemeRow, VisemeTable,

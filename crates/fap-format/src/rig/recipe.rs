@@ -64,6 +64,8 @@ struct Group {
     /// Every subset of the shapes whose least-squares problem has one solution, the whole
     /// group first when it has.
     subsets: Vec<Subset>,
+    /// Every FAP the group's recipes move (by index).
+    moved_list: Vec<usize>,
 }
 
 /// A subset of a group's shapes with its least-squares solver.
@@ -71,6 +73,8 @@ struct Group {
 struct Subset {
     /// Places in the group's `shapes`.
     members: Vec<usize>,
+    /// The same, as bits.
+    mask: u32,
     /// `members.len()` rows of `primaries.len()` columns: (AᵀA)⁻¹Aᵀ.
     pseudo_inverse: Vec<f32>,
 }
@@ -263,11 +267,52 @@ impl Recipes {
     /// (which start at 0): [`PASSES`] passes over the groups, each group re-solved from what
     /// the others leave (block coordinate descent of the least-squares fit).
     pub fn solve(&self, values: &mut [f32; FapId::COUNT], weights: &mut [f32]) {
+        let mut hints = self.hints();
+        self.solve_with(values, weights, &mut hints);
+    }
+
+    /// The hints of [`Recipes::solve_with`] for a first frame.
+    pub fn hints(&self) -> Vec<u16> {
+        vec![0; self.groups.len()]
+    }
+
+    /// [`Recipes::solve`], trying first in each group the shapes that were the answer for
+    /// the frame before (`hints`, from [`Recipes::hints`] and kept between frames): the
+    /// same weights, found faster where frames follow one another.
+    pub fn solve_with(
+        &self,
+        values: &mut [f32; FapId::COUNT],
+        weights: &mut [f32],
+        hints: &mut [u16],
+    ) {
         weights.iter_mut().for_each(|w| *w = 0.0);
+        // When each FAP last changed, and when each group was last solved: a group is solved
+        // again only if another group's change reached one of its primaries since.
+        let mut clock = 1u32;
+        let mut changed_at = [0u32; FapId::COUNT];
+        let mut solved_at = [0u32; 64];
         for pass in 0..PASSES {
             let mut changed = false;
-            for g in &self.groups {
-                changed |= self.solve_group(g, values, weights, pass > 0);
+            for (i, g) in self.groups.iter().enumerate() {
+                let last = solved_at.get(i).copied().unwrap_or(0);
+                if pass > 0 && g.primaries.iter().all(|&p| changed_at[p] <= last) {
+                    continue;
+                }
+                let mut spare = 0;
+                let hint = match hints.get_mut(i) {
+                    Some(h) => h,
+                    None => &mut spare,
+                };
+                clock += 1;
+                if self.solve_group(g, values, weights, pass > 0, hint) {
+                    changed = true;
+                    for &f in &g.moved_list {
+                        changed_at[f] = clock;
+                    }
+                }
+                if let Some(at) = solved_at.get_mut(i) {
+                    *at = clock;
+                }
             }
             if !changed {
                 break;
@@ -283,12 +328,10 @@ impl Recipes {
         values: &mut [f32; FapId::COUNT],
         weights: &mut [f32],
         again: bool,
+        hint: &mut u16,
     ) -> bool {
         let m = g.primaries.len();
         let k = g.shapes.len();
-        let mut r = [0.0f32; MAX_GROUP * 4];
-        let mut w = [0.0f32; MAX_GROUP];
-        let mut best = [0.0f32; MAX_GROUP];
         if again {
             for &s in &g.shapes {
                 let x = weights[s];
@@ -299,16 +342,65 @@ impl Recipes {
                 }
             }
         }
+        let mut best = [0.0f32; MAX_GROUP];
+        if k == 1 {
+            // One shape: its projection, or 0 if that is negative.
+            let coef = &g.subsets[0].pseudo_inverse;
+            let x: f32 = coef
+                .iter()
+                .zip(&g.primaries)
+                .map(|(c, &p)| c * values[p])
+                .sum();
+            best[0] = x.max(0.0);
+        } else {
+            self.best_subset(g, values, m, k, &mut best, hint);
+        }
+        let mut changed = false;
+        for (c, &s) in g.shapes.iter().enumerate() {
+            let mut x = best[c].clamp(0.0, 1.0);
+            if let Some(cap) = self.caps[s] {
+                x = x.min(weights[cap]);
+            }
+            changed |= (x - weights[s]).abs() > 1e-4;
+            weights[s] = x;
+            if x != 0.0 {
+                for &(f, v) in &self.terms[s] {
+                    values[f] -= x * v;
+                }
+            }
+        }
+        changed
+    }
+
+    /// The non-negative least-squares weights of a group's shapes: the subset whose
+    /// unconstrained solution is non-negative and that no left-out shape would improve
+    /// (the optimality conditions of non-negative least squares). `hint` is the subset
+    /// that was the answer last time, tried first; it is updated.
+    fn best_subset(
+        &self,
+        g: &Group,
+        values: &[f32; FapId::COUNT],
+        m: usize,
+        k: usize,
+        best: &mut [f32; MAX_GROUP],
+        hint: &mut u16,
+    ) {
+        let mut r = [0.0f32; MAX_GROUP * 4];
         for (slot, &p) in r.iter_mut().zip(&g.primaries) {
             *slot = values[p];
         }
+        let r = &r[..m];
+        let mut w = [0.0f32; MAX_GROUP];
         let mut best_err = f32::INFINITY;
-        for (i, sub) in g.subsets.iter().enumerate() {
+        let first = usize::from(*hint).min(g.subsets.len() - 1);
+        let order = std::iter::once(first).chain((0..g.subsets.len()).filter(|&i| i != first));
+        for i in order {
+            let sub = &g.subsets[i];
             w[..k].fill(0.0);
             let mut ok = true;
             for (row, &member) in sub.members.iter().enumerate() {
                 let coef = &sub.pseudo_inverse[row * m..(row + 1) * m];
-                let x: f32 = coef.iter().zip(&r[..m]).map(|(c, v)| c * v).sum();
+                let x: f32 = coef.iter().zip(r).map(|(c, v)| c * v).sum();
                 if x < 0.0 {
                     ok = false;
                     break;
@@ -318,37 +410,32 @@ impl Recipes {
             if !ok {
                 continue;
             }
-            if i == 0 && sub.members.len() == k {
-                // The whole group fits with no negative weight: that is the answer.
-                best[..k].copy_from_slice(&w[..k]);
-                break;
+            // The residual, and whether a left-out shape points along it.
+            let mut residual = [0.0f32; MAX_GROUP * 4];
+            let mut err = 0.0f32;
+            for row in 0..m {
+                let a = &g.matrix[row * k..(row + 1) * k];
+                let fit: f32 = a.iter().zip(&w[..k]).map(|(x, y)| x * y).sum();
+                residual[row] = r[row] - fit;
+                err += residual[row] * residual[row];
             }
-            let err: f32 = (0..m)
-                .map(|row| {
-                    let fit: f32 = (0..k).map(|c| g.matrix[row * k + c] * w[c]).sum();
-                    (r[row] - fit).powi(2)
-                })
-                .sum();
+            let optimal = (0..k).filter(|c| sub.mask & (1 << c) == 0).all(|c| {
+                let grad: f32 = (0..m)
+                    .map(|row| g.matrix[row * k + c] * residual[row])
+                    .sum();
+                grad <= 1e-3 * (1.0 + err.sqrt())
+            });
             if err < best_err {
                 best_err = err;
                 best[..k].copy_from_slice(&w[..k]);
+                *hint = i as u16;
+            }
+            if optimal {
+                best[..k].copy_from_slice(&w[..k]);
+                *hint = i as u16;
+                return;
             }
         }
-        let mut changed = false;
-        for (c, &s) in g.shapes.iter().enumerate() {
-            let mut x = best[c].clamp(0.0, 1.0);
-            if let Some(cap) = self.caps[s] {
-                x = x.min(weights[cap]);
-            }
-            changed |= (x - weights[s]).abs() > 1e-6;
-            weights[s] = x;
-            if x != 0.0 {
-                for &(f, v) in &self.terms[s] {
-                    values[f] -= x * v;
-                }
-            }
-        }
-        changed
     }
 
     /// Adds every shape's recipe times its weight to `values`.
@@ -477,6 +564,7 @@ fn group(
             let members: Vec<usize> = (0..k).filter(|c| bits & (1 << c) != 0).collect();
             pseudo_inverse(&matrix, m, k, &members).map(|p| Subset {
                 members,
+                mask: bits,
                 pseudo_inverse: p,
             })
         })
@@ -489,11 +577,18 @@ fn group(
             ),
         });
     }
+    let mut moved_list: Vec<usize> = shapes
+        .iter()
+        .flat_map(|&s| terms[s].iter().map(|t| t.0))
+        .collect();
+    moved_list.sort_unstable();
+    moved_list.dedup();
     Ok(Group {
         shapes,
         primaries,
         matrix,
         subsets,
+        moved_list,
     })
 }
 
