@@ -48,3 +48,6 @@ mkdir -p corpus/live_rest
 # The first byte is the flags (pinyin, layered, lead); `|` cuts fragments.
 printf '\x02\x05你好。|\x0f今天天气很好，|<expression type="joy">真高兴|</expression>' > corpus/live_rest/pauses.txt
 printf '\x13ni3 hao3|\x1e|zai4 jian4' > corpus/live_rest/pinyin.txt
+mkdir -p corpus/rig_live_link corpus/rig_arkit_json
+cp ../fixtures/rig/*.csv corpus/rig_live_link/
+cp ../fixtures/rig/*.json corpus/rig_arkit_json/
