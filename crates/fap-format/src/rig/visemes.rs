@@ -174,7 +174,7 @@ impl VisemeTable {
             if !header {
                 let want = [
                     "viseme", "oculus", "rhubarb", "vrm", "jaw", "upper", "lower", "stretch",
-                    "push_b", "push_t",
+                    "push_b", "push_t", "source",
                 ];
                 if cols != want {
                     return Err(err(format!("expected the header `{}`", want.join("\\t"))));
@@ -182,14 +182,17 @@ impl VisemeTable {
                 header = true;
                 continue;
             }
-            let [viseme, oculus, rhubarb, vrm, features @ ..] = &cols[..] else {
-                return Err(err("expected 10 tab-separated columns".into()));
+            let [viseme, oculus, rhubarb, vrm, features @ .., source] = &cols[..] else {
+                return Err(err("expected 11 tab-separated columns".into()));
             };
             if features.len() != 6 {
                 return Err(err(format!(
-                    "expected 10 tab-separated columns, found {}",
+                    "expected 11 tab-separated columns, found {}",
                     cols.len()
                 )));
+            }
+            if source.trim().is_empty() {
+                return Err(err("every row needs a source".into()));
             }
             let mut prototype = [0.0f32; 6];
             for (slot, text) in prototype.iter_mut().zip(features) {
@@ -331,29 +334,35 @@ mod tests {
 
     #[test]
     fn malformed_tables_say_where() {
-        let head = "viseme\toculus\trhubarb\tvrm\tjaw\tupper\tlower\tstretch\tpush_b\tpush_t\n";
+        let head =
+            "viseme\toculus\trhubarb\tvrm\tjaw\tupper\tlower\tstretch\tpush_b\tpush_t\tsource\n";
+        let row = |rest: &str| format!("b\t{rest}\n");
         for (body, want) in [
             (
-                "b\tXX\tA\t-\t0\t0\t0\t0\t0\t0\n",
+                row("XX\tA\t-\t0\t0\t0\t0\t0\t0\ts"),
                 "line 2: `XX` is not an Oculus viseme",
             ),
             (
-                "b\tPP\tZ\t-\t0\t0\t0\t0\t0\t0\n",
+                row("PP\tZ\t-\t0\t0\t0\t0\t0\t0\ts"),
                 "line 2: `Z` is not a Rhubarb shape",
             ),
             (
-                "b\tPP\tA\tuu\t0\t0\t0\t0\t0\t0\n",
+                row("PP\tA\tuu\t0\t0\t0\t0\t0\t0\ts"),
                 "line 2: `uu` is not a VRM vowel",
             ),
             (
-                "b\tPP\tA\t-\t0\tx\t0\t0\t0\t0\n",
+                row("PP\tA\t-\t0\tx\t0\t0\t0\t0\ts"),
                 "line 2: `x` is not a number",
             ),
-            ("b\tPP\tA\t-\t0\n", "line 2: expected 10"),
-            ("", "no rows"),
+            (
+                row("PP\tA\t-\t0\t0\t0\t0\t0\t0\t "),
+                "line 2: every row needs a source",
+            ),
+            (row("PP\tA\t-\t0"), "line 2: expected 11"),
+            (String::new(), "no rows"),
         ] {
             let e = VisemeTable::parse(&format!("{head}{body}"))
-                .expect_err(body)
+                .expect_err(&body)
                 .to_string();
             assert!(e.contains(want), "{e}");
         }
