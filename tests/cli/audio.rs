@@ -491,7 +491,7 @@ fn readme_pipeline_makes_an_mp4_with_sound_of_one_length() {
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
     let mut faces: Vec<Vec<String>> = vec![vec![]];
-    if let Some(tp) = crate::util::third_party() {
+    if let Some(tp) = crate::util::third_party("") {
         let song = tp.join("crystal-ttvs/Song/song.fdp");
         faces.push(vec!["--face".into(), song.display().to_string()]);
     }

@@ -309,7 +309,7 @@ fn a_closed_pipe_is_not_an_error() {
 
 #[test]
 fn third_party_files_convert_losslessly() {
-    let Some(dir) = third_party() else { return };
+    let Some(dir) = third_party("") else { return };
     let tmp = tempfile::tempdir().expect("temp dir");
     for name in [
         "anger",
@@ -400,7 +400,7 @@ fn fdp_files_are_rewritten_losslessly_or_canonically() {
         "{}",
         r.stderr
     );
-    let Some(dir) = third_party() else { return };
+    let Some(dir) = third_party("") else { return };
     for rel in ["xface/alice/alice.fdp", "crystal-ttvs/Song/song.fdp"] {
         let src = dir.join(rel);
         let s = src.to_str().expect("utf8");

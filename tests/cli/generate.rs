@@ -93,7 +93,7 @@ fn timing_files_drive_the_stream() {
     );
     assert_eq!(bad.code, 1, "{}", bad.stderr);
     assert!(bad.stderr.contains("must match"), "{}", bad.stderr);
-    if let Some(tp) = third_party() {
+    if let Some(tp) = third_party("") {
         let demo = tp.join("crystal-ttvs/Demo/demoPutonghua.txt");
         let r = run(
             "fap-gen",
@@ -102,8 +102,6 @@ fn timing_files_drive_the_stream() {
         );
         assert_eq!(r.code, 0, "{}", r.stderr);
         assert!(r.stderr.contains("9 syllables"), "{}", r.stderr);
-    } else {
-        eprintln!("note: ../shared/third_party is absent; skipping the Crystal demo timing");
     }
 }
 

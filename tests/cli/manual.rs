@@ -109,11 +109,10 @@ fn bash_loads_the_completions_and_completes_options() {
         eprintln!("note: bash is not installed; skipping the completion load test");
         return;
     }
+    let dir = tempfile::tempdir().expect("temp dir");
     for program in PROGRAMS {
         let r = run(program, &["--print-completions", "bash"], None);
-        let script = root()
-            .join("target")
-            .join(format!("{program}-completion-test.bash"));
+        let script = dir.path().join(format!("{program}-completion-test.bash"));
         std::fs::write(&script, r.stdout_bytes).expect("write");
         // Load the script, then ask its function for the options after `--pr`.
         let probe = format!(
@@ -126,7 +125,6 @@ fn bash_loads_the_completions_and_completes_options() {
             .args(["--norc", "-c", &probe])
             .output()
             .expect("bash runs");
-        let _ = std::fs::remove_file(&script);
         let replies = String::from_utf8_lossy(&out.stdout);
         assert!(
             out.status.success(),

@@ -4,6 +4,10 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
+#[path = "../support/third_party.rs"]
+mod shared;
+pub use shared::third_party;
+
 /// What a run of a program gave.
 pub struct Run {
     pub code: i32,
@@ -92,21 +96,4 @@ pub fn rel(path: &Path) -> String {
         .unwrap_or(path)
         .display()
         .to_string()
-}
-
-/// `../shared/third_party`, or `None` with a printed note when it is absent (a user's
-/// clone). Under CI (`CI=true`) its absence is a failure.
-pub fn third_party() -> Option<PathBuf> {
-    let dir = root().join("../shared/third_party");
-    if dir.is_dir() {
-        Some(dir)
-    } else if std::env::var("CI").is_ok_and(|v| v == "true") {
-        panic!("{} is absent under CI", dir.display());
-    } else {
-        eprintln!(
-            "note: {} is absent; skipping the third-party part of this test",
-            dir.display()
-        );
-        None
-    }
 }

@@ -187,7 +187,7 @@ fn usage_errors_exit_2() {
 
 #[test]
 fn third_party_files_are_valid() {
-    let Some(dir) = third_party() else { return };
+    let Some(dir) = third_party("") else { return };
     let mut files = Vec::new();
     for sub in ["xface/faps", "crystal-ttvs/Expression", "crystal-ttvs/Fap"] {
         for e in std::fs::read_dir(dir.join(sub)).expect("folder") {
@@ -292,7 +292,7 @@ fn every_bad_fdp_and_wrl_fixture_is_rejected_at_its_position() {
 
 #[test]
 fn the_song_head_validates_against_its_meshes() {
-    let Some(dir) = third_party() else { return };
+    let Some(dir) = third_party("") else { return };
     let song = dir.join("crystal-ttvs/Song");
     let fdp = song.join("song.fdp").display().to_string();
     let r = run(

@@ -78,10 +78,7 @@ fn extreme(frames: &[fap_format::fap::Frame], faps: &[u8], min: bool) -> usize {
 
 #[test]
 fn the_xface_samples_render_on_the_built_in_face() {
-    let Some(tp) = third_party() else {
-        eprintln!("note: ../shared/third_party is absent; skipping the Xface samples");
-        return;
-    };
+    let Some(tp) = third_party("") else { return };
     let dir = tempfile::tempdir().expect("temp");
     let mut samples: Vec<_> = std::fs::read_dir(tp.join("xface/faps"))
         .expect("samples")
@@ -337,7 +334,7 @@ fn overlays_falloff_and_faces_change_the_picture() {
     );
     let nofill = pic("nofill.png", &["--no-fill"]);
     assert_eq!(nofill.len(), plain.len());
-    if let Some(tp) = third_party() {
+    if let Some(tp) = third_party("") {
         let song = tp.join("crystal-ttvs/Song/song.fdp");
         let s = pic("song.png", &["--face", song.to_str().expect("utf-8")]);
         assert!(
@@ -346,8 +343,6 @@ fn overlays_falloff_and_faces_change_the_picture() {
         );
         let lit = s.chunks(3).filter(|p| *p != [0x28, 0x2c, 0x34]).count();
         assert!(lit > 128 * 128 / 5, "the Song head is drawn ({lit})");
-    } else {
-        eprintln!("note: ../shared/third_party is absent; skipping the Song head");
     }
 }
 
@@ -560,10 +555,7 @@ fn a_progress_bar_on_terminals_and_silence_when_piped() {
 
 #[test]
 fn the_song_head_at_a_neutral_and_an_expressive_frame_front_and_side() {
-    let Some(tp) = third_party() else {
-        eprintln!("note: ../shared/third_party is absent; skipping the Song head");
-        return;
-    };
+    let Some(tp) = third_party("") else { return };
     let dir = tempfile::tempdir().expect("temp");
     let song = tp.join("crystal-ttvs/Song/song.fdp");
     let emotions = tp.join("crystal-ttvs/Expression/7_basic_emotion.fap");
@@ -640,7 +632,7 @@ fn a_frame_exports_as_obj_with_its_materials_and_textures() {
     )
     .expect("write");
     let mut faces: Vec<Vec<String>> = vec![Vec::new()];
-    if let Some(tp) = third_party() {
+    if let Some(tp) = third_party("") {
         let song = tp.join("crystal-ttvs/Song/song.fdp");
         faces.push(vec!["--face".into(), song.to_str().expect("utf-8").into()]);
     }
@@ -695,7 +687,7 @@ fn a_frame_exports_as_obj_with_its_materials_and_textures() {
 
 #[test]
 fn deform_xface_plays_the_weights_as_xface_does() {
-    let Some(tp) = third_party() else { return };
+    let Some(tp) = third_party("") else { return };
     let song = tp.join("crystal-ttvs/Song/song.fdp");
     let stream = tp.join("crystal-ttvs/Fap/7_basic_emotion.fap");
     let dir = tempfile::tempdir().expect("temp");

@@ -111,6 +111,43 @@ fn face_pixels(shot: &[[u8; 3]]) -> usize {
         .count()
 }
 
+/// Polls `probe` every 50 ms until it gives a value; panics naming `what` after `limit`.
+fn wait_for<T>(what: &str, limit: Duration, mut probe: impl FnMut() -> Option<T>) -> T {
+    let start = Instant::now();
+    loop {
+        if let Some(found) = probe() {
+            return found;
+        }
+        assert!(start.elapsed() < limit, "waited {limit:?} for {what}");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// Polls `done` every 50 ms until it holds (true) or `limit` passes (false), so the
+/// caller can report what it saw last.
+fn wait_for_or_timeout(limit: Duration, mut done: impl FnMut() -> bool) -> bool {
+    let start = Instant::now();
+    loop {
+        if done() {
+            return true;
+        }
+        if start.elapsed() >= limit {
+            return false;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// The frame number in a window title such as `fap-view: talk.fap - frame 12/300 - 0.48 s`
+/// or `fap-view: <stdin> (live) - frame 12 - 0.48 s`.
+fn frame_of(title: &str) -> Option<u32> {
+    let after = title.split(" - frame ").nth(1)?;
+    let digits = after
+        .find(|c: char| !c.is_ascii_digit())
+        .unwrap_or(after.len());
+    after[..digits].parse().ok()
+}
+
 fn xdotool(display: &str, args: &[&str]) -> String {
     let out = Command::new("xdotool")
         .args(args)
@@ -152,14 +189,10 @@ fn viewer(x: &Xvfb, args: &[&std::ffi::OsStr], stdin: Stdio) -> Child {
         .expect("fap-view starts")
 }
 
-/// Waits for a fap-view window; returns its id.
+/// Waits until a fap-view window is mapped and shows a frame number in its title;
+/// returns its id.
 fn wait_window(display: &str, viewer: &mut Child) -> String {
-    let start = Instant::now();
-    loop {
-        let ids = xdotool(display, &["search", "--name", "fap-view"]);
-        if let Some(id) = ids.lines().next() {
-            return id.to_owned();
-        }
+    wait_for("a mapped fap-view window", Duration::from_secs(20), || {
         if let Ok(Some(status)) = viewer.try_wait() {
             let mut said = String::new();
             if let Some(mut err) = viewer.stderr.take() {
@@ -167,42 +200,48 @@ fn wait_window(display: &str, viewer: &mut Child) -> String {
             }
             panic!("fap-view ended before its window opened: {status}: {said}");
         }
-        assert!(start.elapsed() < Duration::from_secs(20), "no window");
-        std::thread::sleep(Duration::from_millis(50));
-    }
+        let ids = xdotool(display, &["search", "--onlyvisible", "--name", "fap-view"]);
+        let id = ids.lines().next()?.to_owned();
+        frame_of(&xdotool(display, &["getwindowname", &id]))?;
+        Some(id)
+    })
+}
+
+/// Gives the window the keyboard focus and waits until X reports it focused.
+fn focus(display: &str, id: &str) {
+    wait_for(
+        "the window to take the focus",
+        Duration::from_secs(5),
+        || {
+            xdotool(display, &["windowfocus", id]);
+            (xdotool(display, &["getwindowfocus"]).trim() == id).then_some(())
+        },
+    );
 }
 
 /// Sends `q` to the window and waits for fap-view to end; returns its exit code.
 fn quit(display: &str, id: &str, viewer: &mut Child) -> i32 {
-    xdotool(display, &["windowfocus", id]);
-    std::thread::sleep(Duration::from_millis(100));
+    focus(display, id);
     xdotool(display, &["key", "q"]);
-    let start = Instant::now();
-    loop {
-        if let Some(s) = viewer.try_wait().expect("wait") {
-            return s.code().unwrap_or(-1);
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(10),
-            "fap-view did not quit on q"
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    wait_for("fap-view to quit on q", Duration::from_secs(10), || {
+        let status = viewer.try_wait().expect("wait")?;
+        Some(status.code().unwrap_or(-1))
+    })
 }
 
-/// Two screenshots some time apart, once the window shows the face.
+/// A screenshot once the window shows the face, and one once the picture has moved
+/// (each waited for, up to 10 s): the face pixels of both and how many pixels changed.
 fn two_moments(display: &str) -> (usize, usize, usize) {
-    let start = Instant::now();
-    let (_, _, first) = loop {
-        let shot = screenshot(display);
-        if face_pixels(&shot.2) > 20_000 || start.elapsed() > Duration::from_secs(10) {
-            break shot;
-        }
-        std::thread::sleep(Duration::from_millis(100));
-    };
-    std::thread::sleep(Duration::from_millis(700));
-    let (_, _, second) = screenshot(display);
-    let changed = first.iter().zip(&second).filter(|(a, b)| a != b).count();
+    let limit = Duration::from_secs(10);
+    let first = wait_for("the face to be drawn", limit, || {
+        let (_, _, shot) = screenshot(display);
+        (face_pixels(&shot) > 20_000).then_some(shot)
+    });
+    let (second, changed) = wait_for("the picture to move", limit, || {
+        let (_, _, shot) = screenshot(display);
+        let changed = first.iter().zip(&shot).filter(|(a, b)| a != b).count();
+        (changed > 200).then_some((shot, changed))
+    });
     (face_pixels(&first), face_pixels(&second), changed)
 }
 
@@ -229,32 +268,21 @@ fn a_stream_plays_in_a_window_and_q_quits() {
     // Keys: space pauses, → steps, Home restarts, l loops. Each key's effect is waited
     // for (up to 5 s: the machine may be busy), then checked.
     let key = |k: &str, done: &dyn Fn(&str) -> bool| {
-        xdotool(&x.display, &["windowfocus", &id]);
+        focus(&x.display, &id);
         xdotool(&x.display, &["key", k]);
-        let start = std::time::Instant::now();
-        loop {
-            std::thread::sleep(Duration::from_millis(100));
-            let title = xdotool(&x.display, &["getwindowname", &id]);
-            if done(&title) || start.elapsed() > Duration::from_secs(5) {
-                break title;
-            }
-        }
+        wait_for(
+            &format!("the effect of key {k}"),
+            Duration::from_secs(5),
+            || {
+                let title = xdotool(&x.display, &["getwindowname", &id]);
+                done(&title).then_some(title)
+            },
+        )
     };
-    let frame_of = |title: &str| -> u32 {
-        let after = title
-            .split(" - frame ")
-            .nth(1)
-            .expect("a frame in the title");
-        after
-            .split('/')
-            .next()
-            .expect("number")
-            .trim()
-            .parse()
-            .expect("a frame number")
-    };
+    let frame_of = |title: &str| frame_of(title).expect("a frame number in the title");
     let paused = key("space", &|t| t.contains("paused"));
     assert!(paused.contains("paused"), "{paused:?}");
+    // Stillness is the absence of an event: watch the title for 300 ms.
     std::thread::sleep(Duration::from_millis(300));
     let still = xdotool(&x.display, &["getwindowname", &id]);
     assert_eq!(frame_of(&still), frame_of(&paused), "paused means still");
@@ -268,13 +296,12 @@ fn a_stream_plays_in_a_window_and_q_quits() {
     assert!(key("l", &|t| t.contains("loop")).contains("loop"));
     // A smaller window is drawn at its new size.
     xdotool(&x.display, &["windowsize", &id, "200", "200"]);
-    std::thread::sleep(Duration::from_millis(500));
-    let (_, _, small) = screenshot(&x.display);
-    let small = face_pixels(&small);
-    assert!(
-        small < face1 / 2 && small > 2_000,
-        "{small} face pixels at 200x200, {face1} before"
-    );
+    let mut small = 0;
+    let redrawn = wait_for_or_timeout(Duration::from_secs(10), || {
+        small = face_pixels(&screenshot(&x.display).2);
+        small < face1 / 2 && small > 2_000
+    });
+    assert!(redrawn, "{small} face pixels at 200x200, {face1} before");
     assert_eq!(quit(&x.display, &id, &mut viewer), 0);
 }
 
@@ -424,10 +451,13 @@ fn with_audio_the_window_plays_it_or_warns_and_plays_silent() {
         Stdio::null(),
     );
     let id = wait_window(&x.display, &mut viewer);
-    std::thread::sleep(Duration::from_millis(1500));
-    // --loop starts with loop on.
-    let title = xdotool(&x.display, &["getwindowname", &id]);
-    assert!(title.contains(" - loop"), "title {title:?}");
+    // --loop starts with loop on, and the stream plays (with its audio, or silent).
+    let mut title = String::new();
+    let playing = wait_for_or_timeout(Duration::from_secs(10), || {
+        title = xdotool(&x.display, &["getwindowname", &id]);
+        title.contains(" - loop") && frame_of(&title).is_some_and(|f| f > 0)
+    });
+    assert!(playing, "title {title:?}");
     assert_eq!(quit(&x.display, &id, &mut viewer), 0);
     let mut stderr = String::new();
     std::io::Read::read_to_string(&mut viewer.stderr.take().expect("stderr"), &mut stderr)

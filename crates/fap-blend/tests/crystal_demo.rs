@@ -1,19 +1,16 @@
 //! The Crystal TTVS demo timing file from `../shared/third_party/` (skipped, with a note,
-//! when absent): its syllables parse, and every viseme event falls on its syllable's span.
-
-use std::path::Path;
+//! when absent; a failure under CI, `CI=true`): its syllables parse, and every viseme
+//! event falls on its syllable's span.
 
 use fap_blend::timing::{parse_crystal, viseme_events};
 
+#[path = "../../../tests/support/third_party.rs"]
+mod shared;
+
 /// The demo timing file's text, or `None` (with a note) when ../shared is absent.
 fn demo_timing() -> Option<String> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/third_party/crystal-ttvs/Demo/demoPutonghua.txt");
-    let text = std::fs::read_to_string(&path).ok();
-    if text.is_none() {
-        eprintln!("note: {} is absent; skipping", path.display());
-    }
-    text
+    let path = shared::third_party("crystal-ttvs/Demo/demoPutonghua.txt")?;
+    Some(std::fs::read_to_string(&path).expect("the demo timing file reads"))
 }
 
 #[test]

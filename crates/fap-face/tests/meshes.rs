@@ -67,7 +67,8 @@ fn the_grid_face_binds_its_points() {
 #[test]
 fn fapu_are_derived_when_the_file_has_none() {
     // A face whose points sit where the FAPU formulas look, and no <fapu>.
-    let dir = tempfile_dir();
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let dir = tmp.path();
     let wrl = "#VRML V2.0 utf8\nShape { geometry DEF skin IndexedFaceSet { coord Coordinate { point [\n\
         3 10 0, 3 8.4 0, 3.45 9.2 0, -3.45 9.2 0, 0 4.1 0, 0 1.1 0, 2.5 0.9 0, -2.5 0.9 0 ] }\n\
         coordIndex [ 0 1 2 -1 3 4 5 -1 5 6 7 -1 ] } }\n";
@@ -98,13 +99,6 @@ fn fapu_are_derived_when_the_file_has_none() {
         "{:?}",
         face.fapu
     );
-    let _ = std::fs::remove_dir_all(&dir);
-}
-
-fn tempfile_dir() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("fap-face-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
 }
 
 /// Every `fixtures/bad/*_err.wrl` fails with the position and kind in its `.expected`.

@@ -1,8 +1,6 @@
 //! The binary FBA stream: round trips (property tests), a stream assembled bit by bit from
 //! the syntax without the encoder, the Xface samples, and hostile input.
 
-use std::path::{Path, PathBuf};
-
 use fap_format::FapId;
 use fap_format::fap::{ExpressionFields, Fap1, Fap2, FapMask, Frame, VisemeFields};
 use fap_format::fba::{self, DecodeError, EncodeOptions, Problem};
@@ -495,24 +493,13 @@ fn symmetric_faps_are_coded_once_and_come_back_all() {
 
 // ---------------------------------------------------------------------------------------
 
-fn third_party() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/third_party");
-    if dir.is_dir() {
-        Some(dir)
-    } else if std::env::var("CI").is_ok_and(|v| v == "true") {
-        panic!("{} is absent under CI", dir.display());
-    } else {
-        eprintln!(
-            "note: {} is absent; skipping the Xface samples",
-            dir.display()
-        );
-        None
-    }
-}
+#[path = "../../../tests/support/third_party.rs"]
+mod shared;
+use shared::third_party;
 
 #[test]
 fn the_xface_samples_survive_within_half_a_step() {
-    let Some(dir) = third_party() else { return };
+    let Some(dir) = third_party("") else { return };
     let mut n = 0;
     for entry in std::fs::read_dir(dir.join("xface/faps")).expect("samples") {
         let path = entry.expect("entry").path();

@@ -1,21 +1,12 @@
-//! The two real `.fdp` files in `../shared/third_party/` (skipped, with a note, when absent).
-
-use std::path::{Path, PathBuf};
+//! The two real `.fdp` files in `../shared/third_party/` (skipped, with a note, when absent;
+//! a failure under CI, `CI=true`).
 
 use fap_format::FapId;
 use fap_format::fdp::{self, Document, InfluenceType};
 
-fn shared(rel: &str) -> Option<PathBuf> {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/third_party")
-        .join(rel);
-    if p.is_file() {
-        Some(p)
-    } else {
-        eprintln!("note: {} is absent; skipping", p.display());
-        None
-    }
-}
+#[path = "../../../tests/support/third_party.rs"]
+mod shared;
+use shared::third_party;
 
 fn kinds(doc: &Document) -> [usize; 4] {
     let mut n = [0; 4];
@@ -31,7 +22,7 @@ fn kinds(doc: &Document) -> [usize; 4] {
 
 #[test]
 fn alice_round_trips_and_has_the_documented_content() {
-    let Some(path) = shared("xface/alice/alice.fdp") else {
+    let Some(path) = third_party("xface/alice/alice.fdp") else {
         return;
     };
     let text = std::fs::read_to_string(&path).expect("read");
@@ -41,6 +32,9 @@ fn alice_round_trips_and_has_the_documented_content() {
     assert_eq!(f.entities.len(), 29);
     assert_eq!(f.items.len(), 35);
     assert_eq!(kinds(&doc), [36, 3, 4, 0], "Sph, WaveX, WaveY, WaveZ");
+    // The 35 `<indices>` lists hold 2888 vertex numbers, the largest 5819, counted outside
+    // this parser: `grep -o '<indices>[^<]*' alice.fdp | cut -d'>' -f2 | wc -w` (each list
+    // sits on one line) and `... | tr ' ' '\n' | sort -n | tail -1`.
     let total: usize = f.items.iter().map(|i| i.zone().len()).sum();
     assert_eq!(total, 2888);
     assert_eq!(f.items.iter().flat_map(|i| i.zone()).max(), Some(5819));
@@ -68,7 +62,7 @@ fn alice_round_trips_and_has_the_documented_content() {
 
 #[test]
 fn song_round_trips_in_the_tinyxml_style() {
-    let Some(path) = shared("crystal-ttvs/Song/song.fdp") else {
+    let Some(path) = third_party("crystal-ttvs/Song/song.fdp") else {
         return;
     };
     let text = std::fs::read_to_string(&path).expect("read");
@@ -100,7 +94,7 @@ fn song_round_trips_in_the_tinyxml_style() {
 
 #[test]
 fn editing_a_value_changes_only_that_value() {
-    let Some(path) = shared("crystal-ttvs/Song/song.fdp") else {
+    let Some(path) = third_party("crystal-ttvs/Song/song.fdp") else {
         return;
     };
     let text = std::fs::read_to_string(&path).expect("read");

@@ -95,13 +95,11 @@ fn writer_refuses_counts_the_reader_would_refuse() {
 /// Review: `fdp::Document::open` read the whole file before checking `max_bytes`.
 #[test]
 fn fdp_files_over_the_limit_are_refused_without_reading_them_whole() {
-    let dir = std::env::temp_dir().join(format!("fdp-limit-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let path = dir.join("big.fdp");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("big.fdp");
     std::fs::write(&path, format!("<xfdp>{}</xfdp>", " ".repeat(2000))).expect("write");
     let mut limits = fap_format::fdp::FdpLimits::default();
     limits.max_bytes = 1000;
     let err = fap_format::fdp::Document::open_with(&path, limits).expect_err("over the limit");
     assert_eq!(err.code(), "limit");
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,23 +1,15 @@
 //! Compatibility with files written by other tools, read from `../shared/third_party/`.
-//! Each test prints a note and passes when that folder is absent (a user's clone).
+//! Each test prints a note and passes when that folder is absent (a user's clone), and
+//! fails under CI (`CI=true`).
 
 use std::path::{Path, PathBuf};
 
 use fap_format::FapId;
 use fap_format::fap::{self, Dialect, ReadMode, ReadOptions, Severity, WriteOptions};
 
-fn third_party() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/third_party");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!(
-            "note: {} is absent; skipping the third-party compatibility test",
-            dir.display()
-        );
-        None
-    }
-}
+#[path = "../../../tests/support/third_party.rs"]
+mod shared;
+use shared::third_party;
 
 fn fap_files(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
@@ -49,7 +41,7 @@ const XFACE_SAMPLES: [(&str, usize); 8] = [
 
 #[test]
 fn xface_samples_round_trip_byte_for_byte() {
-    let Some(dir) = third_party() else { return };
+    let Some(dir) = third_party("") else { return };
     for (name, frames) in XFACE_SAMPLES {
         let path = dir.join(format!("xface/faps/{name}.fap"));
         let bytes = std::fs::read(&path).expect("sample present");
@@ -76,7 +68,7 @@ fn xface_samples_round_trip_byte_for_byte() {
 
 #[test]
 fn xface_sample_values_match_the_documented_facts() {
-    let Some(dir) = third_party() else { return };
+    let Some(dir) = third_party("") else { return };
     let jaw = FapId::OPEN_JAW;
     let lip = FapId::LOWER_T_MIDLIP;
     let stream = fap::Stream::open(dir.join("xface/faps/anger.fap")).expect("valid");
@@ -104,7 +96,7 @@ fn xface_sample_values_match_the_documented_facts() {
 
 #[test]
 fn every_third_party_fap_converts_to_json_and_back_losslessly() {
-    let Some(dir) = third_party() else { return };
+    let Some(dir) = third_party("") else { return };
     let files = fap_files(&dir);
     assert!(
         files.len() >= 12,
@@ -140,7 +132,7 @@ fn every_third_party_fap_converts_to_json_and_back_losslessly() {
 
 #[test]
 fn crystal_files_keep_floats_and_comment_separators() {
-    let Some(dir) = third_party() else { return };
+    let Some(dir) = third_party("") else { return };
     let path = dir.join("crystal-ttvs/Expression/7_basic_emotion.fap");
     let loaded = fap::read_with(
         std::io::BufReader::new(std::fs::File::open(path).expect("open")),

@@ -204,3 +204,124 @@ impl FdpBuilder {
         self.fdp
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fdp::{Document, write_canonical};
+
+    fn fap(name: &str) -> FapId {
+        FapId::from_name(name).expect("a FAP name of Table C-1")
+    }
+
+    #[test]
+    fn an_empty_builder_is_version_0_2_with_zero_fapu_and_placement() {
+        let fdp = FdpBuilder::default().build();
+        assert_eq!(
+            fdp.head.file.as_ref().and_then(|f| f.value("version")),
+            Some("0.2")
+        );
+        // The five FAPU are written, as 0: present, but not usable until set.
+        assert_eq!(fdp.fapu(), Fapu::default());
+        assert!(!fdp.has_fapu());
+        assert_eq!(fdp.translation(), [0.0; 3]);
+        assert_eq!(fdp.rotation(), ([0.0; 3], 0.0));
+        assert!(fdp.rest().is_none() && fdp.items.is_empty());
+    }
+
+    #[test]
+    fn what_is_built_is_what_the_written_file_reads_back() {
+        let fapu = Fapu {
+            irisd0: 1.25,
+            es0: 6.5,
+            ens0: 4.0,
+            mns0: 3.0,
+            mw0: 5.5,
+        };
+        let jaw = [(fap("open_jaw"), InfluenceType::Sph, 1.0)];
+        let lip = [
+            (fap("lower_t_midlip"), InfluenceType::Sph, 0.75),
+            (fap("open_jaw"), InfluenceType::WaveY, -0.5),
+        ];
+        let built = FdpBuilder::new()
+            .fapu(&fapu)
+            .translation([1.0, -2.0, 0.5])
+            .rotation([0.0, 1.0, 0.0], 0.25)
+            .rest_mesh("face.obj", "obj")
+            .rest_mesh("eyes.wrl", "wrl")
+            .bind("LeftEye", "eye_l", Some([3.0, 4.0, 5.0]))
+            .bind("Hair", "hair", None)
+            .point(&PointSpec {
+                name: "2.1",
+                mesh: "face",
+                vertex: 7,
+                zone: &[6, 7, 8],
+                influences: &jaw,
+            })
+            .point(&PointSpec {
+                name: "2.3",
+                mesh: "face",
+                vertex: 9,
+                zone: &[9],
+                influences: &lip,
+            })
+            .build();
+        let doc = Document::parse(&write_canonical(&built)).expect("the written file parses");
+        for fdp in [&built, doc.fdp()] {
+            assert_eq!(fdp.fapu(), fapu);
+            assert!(fdp.has_fapu());
+            assert_eq!(fdp.translation(), [1.0, -2.0, 0.5]);
+            assert_eq!(fdp.rotation(), ([0.0, 1.0, 0.0], 0.25));
+            // Both meshes and both bindings sit in the one `Rest` entity, in order.
+            assert_eq!(fdp.entities.len(), 1);
+            let rest = fdp.rest().expect("a Rest entity");
+            assert_eq!(rest.category(), "Expression");
+            let meshes: Vec<_> = rest.meshes.iter().map(|m| (m.file(), m.format())).collect();
+            assert_eq!(meshes, [("face.obj", "obj"), ("eyes.wrl", "wrl")]);
+            let binds: Vec<_> = rest
+                .binds
+                .iter()
+                .map(|b| (b.item(), b.submesh(), b.pivot()))
+                .collect();
+            assert_eq!(
+                binds,
+                [
+                    ("LeftEye", "eye_l", Some([3.0, 4.0, 5.0])),
+                    ("Hair", "hair", None)
+                ]
+            );
+            // Feature points in the order given, FAPs written as 0-based slots.
+            let points: Vec<_> = fdp
+                .items
+                .iter()
+                .map(|i| (i.name(), i.affects(), i.index(), i.zone()))
+                .collect();
+            assert_eq!(
+                points,
+                [
+                    (Some("2.1"), "face", Some(7), vec![6, 7, 8]),
+                    (Some("2.3"), "face", Some(9), vec![9]),
+                ]
+            );
+            let influences: Vec<_> = fdp.items[1]
+                .influences
+                .iter()
+                .map(|i| (i.fap(), i.kind(), i.weight()))
+                .collect();
+            assert_eq!(
+                influences,
+                [
+                    (Some(lip[0].0), Some(InfluenceType::Sph), Some(0.75)),
+                    (Some(lip[1].0), Some(InfluenceType::WaveY), Some(-0.5)),
+                ]
+            );
+            assert_eq!(
+                fdp.items[0].influences[0].fap_slot(),
+                Some(i64::from(jaw[0].0.number()) - 1)
+            );
+        }
+        // Nothing in the built face is wrong by the validator's lights.
+        let findings = crate::fdp::validate(&doc);
+        assert!(findings.is_empty(), "{findings:?}");
+    }
+}

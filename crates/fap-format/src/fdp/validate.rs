@@ -344,3 +344,106 @@ pub fn validate_with_meshes(doc: &Document, meshes: &[MeshInfo]) -> Vec<Diagnost
     out.sort_by_key(|d| (d.pos.line, d.pos.column));
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A face definition on two meshes, `face` (10 vertices) and `eye_l` (4), with one
+    /// fault of each kind the mesh check finds; line 1 is the `<xfdp>` tag.
+    const FDP: &str = "<xfdp><head><file version=\"0.2\"/>\
+<fapu ENS0=\"1\" ES0=\"1\" IRISD0=\"1\" MNS0=\"1\" MW0=\"1\"/></head>
+<source><entity alias=\"Rest\" category=\"Expression\"><mesh file=\"f.obj\" format=\"obj\"/>
+<bind item=\"LeftEye\" submesh=\"eye_l\"/><bind item=\"Hair\" submesh=\"hair\"/></entity></source>
+<fdp name=\"2.1\" index=\"9\" affects=\"face\"><indices>8 9</indices></fdp>
+<fdp name=\"2.2\" index=\"10\" affects=\"face\"><indices>9 10 11</indices></fdp>
+<fdp name=\"3.5\" index=\"0\" affects=\"nose\"><indices>0</indices></fdp>
+</xfdp>
+";
+
+    fn meshes() -> Vec<MeshInfo> {
+        [("face", 10), ("eye_l", 4)]
+            .into_iter()
+            .map(|(name, vertices)| MeshInfo {
+                name: name.to_owned(),
+                vertices,
+            })
+            .collect()
+    }
+
+    fn found(diags: &[Diagnostic]) -> Vec<(Severity, String, &'static str)> {
+        diags
+            .iter()
+            .map(|d| (d.severity, d.pos.to_string(), d.code))
+            .collect()
+    }
+
+    #[test]
+    fn every_name_and_vertex_is_checked_against_the_meshes() {
+        let doc = Document::parse(FDP).expect("parses");
+        assert!(validate(&doc).is_empty(), "{:?}", validate(&doc));
+        let diags = validate_with_meshes(&doc, &meshes());
+        use Severity::{Error as E, Warning as W};
+        assert_eq!(
+            found(&diags),
+            // A `<bind>` is placed at its tag (the second one on line 3 starts after the
+            // 38 columns of the first), an attribute at its value (`index="` takes columns
+            // 17-23 of line 5, `affects="` 27-35 of line 6), a zone index at its token
+            // (`<indices>` ends at column 51 of line 5, then `9 `).
+            [
+                (W, "3:39".to_owned(), "unknown-submesh"),
+                (E, "5:24".to_owned(), "index-out-of-range"),
+                (E, "5:54".to_owned(), "index-out-of-range"),
+                (E, "6:36".to_owned(), "unknown-mesh"),
+            ],
+            "{diags:#?}"
+        );
+        // Vertex 9 of 10 is the last one; 10 is one past it. Of the zone 9 10 11, two are
+        // past the end and the first of them is reported.
+        assert!(diags[1].message.contains("vertex 10 does not exist"));
+        assert!(diags[1].message.contains("has 10 vertices"));
+        assert!(
+            diags[2]
+                .message
+                .starts_with("2 zone indices of feature point 2.2")
+        );
+        assert!(diags[2].message.ends_with("the first is 10"));
+        // The unknown mesh's message lists the meshes there are, sorted.
+        assert!(diags[3].message.contains("(meshes: eye_l, face)"));
+    }
+
+    #[test]
+    fn the_document_findings_are_kept_and_merged_in_document_order() {
+        // No <fapu> and a weight that is no number (`validate`'s findings), and a zone
+        // index (12) past the end of `face` (10 vertices).
+        let text = "<xfdp><head/><source/>\n<fdp name=\"2.1\" index=\"0\" affects=\"face\"><indices>0 12</indices>\
+<influence fap=\"2\" type=\"RaisedCosInfluenceSph\" weight=\"x\"/></fdp></xfdp>\n";
+        let doc = Document::parse(text).expect("parses");
+        let alone = validate(&doc);
+        assert!(alone.iter().any(|d| d.code == "no-fapu"), "{alone:#?}");
+        assert!(alone.iter().any(|d| d.code == "bad-weight"), "{alone:#?}");
+        let with = validate_with_meshes(&doc, &meshes());
+        assert_eq!(with.len(), alone.len() + 1, "{with:#?}");
+        assert!(alone.iter().all(|d| with.contains(d)));
+        let zone = with
+            .iter()
+            .find(|d| d.code == "index-out-of-range")
+            .expect("the zone index 12 is reported");
+        // `<indices>` takes columns 42-50 of line 2, then `0 `, then `12`.
+        assert_eq!(zone.pos.to_string(), "2:53");
+        let order: Vec<_> = with.iter().map(|d| (d.pos.line, d.pos.column)).collect();
+        assert!(order.is_sorted(), "{order:?}");
+    }
+
+    #[test]
+    fn a_face_whose_names_and_vertices_all_exist_adds_nothing() {
+        let text = FDP
+            .replace("submesh=\"hair\"", "submesh=\"face\"")
+            .replace("index=\"10\"", "index=\"3\"")
+            .replace("9 10 11", "1 2 3")
+            .replace("affects=\"nose\"", "affects=\"eye_l\"");
+        let doc = Document::parse(&text).expect("parses");
+        assert_eq!(validate_with_meshes(&doc, &meshes()), validate(&doc));
+        assert!(validate(&doc).is_empty());
+    }
+}

@@ -281,6 +281,10 @@ mod tests {
 
     #[test]
     fn rates_map_to_espeak_speeds() {
+        // speed = 175 × rate^(1/1.35), rounded: length ∝ speed^−1.35 makes syllables last
+        // 1/rate as long. 175 × 2^0.7407 = 292.43 and 175 × 0.5^0.7407 = 104.73; a rate of
+        // 0.1 is first raised to 0.2 (53.1 words a minute), which is below eSpeak NG's
+        // slowest 80; 10 is first cut to 5 (576.5), above the fastest useful 350.
         assert_eq!(speed(1.0), 175);
         assert_eq!(speed(2.0), 292);
         assert_eq!(speed(0.5), 105);
