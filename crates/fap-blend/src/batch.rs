@@ -486,23 +486,15 @@ impl FrameBatch {
 }
 
 /// The output value of a blended `x`: `round_half_away(x).clamp(-1e6, 1e6) as f32`
-/// ([`fap_format::fap::round_half_away`]), bit for bit, clamped first (the same, since
-/// every bound is whole) so that the rounding needs no check for large values.
+/// ([`fap_format::fap::round_half_away`]), clamped first (the same, since every bound is
+/// whole; a zero keeps the sign of `x`, and NaN gives `f32::NAN`).
 #[inline]
 fn round_clamped(x: f64) -> f32 {
     let c = x.clamp(-1e6, 1e6);
     if c.is_nan() {
         return f32::NAN;
     }
-    let t = c as i64;
-    let frac = c - t as f64;
-    let r = t + i64::from(frac >= 0.5) - i64::from(frac <= -0.5);
-    // A zero result keeps the sign of the input, as `round` does.
-    if r == 0 {
-        0.0f32.copysign(c as f32)
-    } else {
-        r as f32
-    }
+    fap_format::fap::round_half_away(c) as f32
 }
 
 /// Adds the terms `range` of a segment to the sums of its layer, as [`Sums::add`] does for

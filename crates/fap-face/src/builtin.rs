@@ -15,6 +15,7 @@ use glam::Vec3;
 use crate::error::Error;
 use crate::face::Face;
 use crate::mesh::Mesh;
+use crate::smoothstep::smoothstep;
 use crate::texture::Texture;
 
 /// Mouth line (the lips' contact), y.
@@ -41,11 +42,6 @@ const RY_UP: f32 = 120.0;
 const RY_LOW: f32 = 138.0;
 const RZ: f32 = 90.0;
 const COLUMNS: usize = 80;
-
-fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
-    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
-}
 
 fn gauss(d: f32, sigma: f32) -> f32 {
     (-(d * d) / (2.0 * sigma * sigma)).exp()

@@ -42,11 +42,23 @@ pub enum Error {
         message: String,
     },
     /// The OBJ reader failed (tobj reports no position).
-    #[error("{0}")]
-    Obj(String),
+    #[error("{message}")]
+    Obj {
+        /// What failed, ending with the cause's own message when there is a cause.
+        message: String,
+        /// The cause (tobj's error, or the mesh's index error), when there is one.
+        #[source]
+        source: Option<Cause>,
+    },
     /// A texture could not be decoded.
-    #[error("{0}")]
-    Texture(String),
+    #[error("{message}")]
+    Texture {
+        /// What failed, ending with the cause's own message when there is a cause.
+        message: String,
+        /// The cause (the image decoder's error), when there is one.
+        #[source]
+        source: Option<Cause>,
+    },
     /// The face definition could not be read.
     #[error("{0}")]
     Fdp(#[from] fap_format::fdp::Error),
@@ -60,7 +72,52 @@ pub enum Error {
     },
 }
 
+/// The error of another library that an [`Error`] keeps as its source.
+pub type Cause = Box<dyn std::error::Error + Send + Sync + 'static>;
+
 impl Error {
+    /// An OBJ error with `message` and no cause.
+    pub(crate) fn obj(message: impl Into<String>) -> Error {
+        Error::Obj {
+            message: message.into(),
+            source: None,
+        }
+    }
+
+    /// An OBJ error: `context`, then the cause's message; the cause is kept as the source.
+    #[cfg(feature = "obj")]
+    pub(crate) fn obj_caused(
+        context: &str,
+        cause: impl std::error::Error + Send + Sync + 'static,
+    ) -> Error {
+        Error::Obj {
+            message: format!("{context}{cause}"),
+            source: Some(Box::new(cause)),
+        }
+    }
+
+    /// A texture error with `message` and no cause.
+    #[cfg(not(feature = "textures"))]
+    pub(crate) fn texture(message: impl Into<String>) -> Error {
+        Error::Texture {
+            message: message.into(),
+            source: None,
+        }
+    }
+
+    /// A texture error: `context`, then the cause's message; the cause is kept as the
+    /// source.
+    #[cfg(feature = "textures")]
+    pub(crate) fn texture_caused(
+        context: &str,
+        cause: impl std::error::Error + Send + Sync + 'static,
+    ) -> Error {
+        Error::Texture {
+            message: format!("{context}{cause}"),
+            source: Some(Box::new(cause)),
+        }
+    }
+
     /// True if a file could not be read (an I/O error, not invalid content), here or in
     /// the face definition or mesh it came from.
     pub fn is_io(&self) -> bool {

@@ -24,6 +24,7 @@ pub mod load;
 pub mod mesh;
 #[cfg(feature = "render")]
 pub mod render;
+mod smoothstep;
 pub mod texture;
 
 pub use error::Error;

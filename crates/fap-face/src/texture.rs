@@ -110,12 +110,12 @@ pub fn load(path: &Path, limits: MeshLimits) -> Result<Texture, Error> {
     let mut reader = reader.with_guessed_format()?;
     if reader.format().is_none() {
         reader.set_format(
-            image::ImageFormat::from_path(path).map_err(|e| Error::Texture(e.to_string()))?,
+            image::ImageFormat::from_path(path).map_err(|e| Error::texture_caused("", e))?,
         );
     }
     let img = reader
         .decode()
-        .map_err(|e| Error::Texture(format!("cannot decode the image: {e}")))?;
+        .map_err(|e| Error::texture_caused("cannot decode the image: ", e))?;
     let rgba = img.to_rgba8();
     Ok(Texture::new(rgba.width(), rgba.height(), rgba.into_raw()))
 }
@@ -126,7 +126,31 @@ pub fn load(path: &Path, limits: MeshLimits) -> Result<Texture, Error> {
 /// Always.
 #[cfg(not(feature = "textures"))]
 pub fn load(_path: &Path, _limits: MeshLimits) -> Result<Texture, Error> {
-    Err(Error::Texture(
-        "texture support is not built in (the `textures` feature is off)".to_owned(),
+    Err(Error::texture(
+        "texture support is not built in (the `textures` feature is off)",
     ))
+}
+
+#[cfg(all(test, feature = "textures"))]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_undecodable_image_keeps_the_decoder_s_error_as_its_source() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("skin.png");
+        std::fs::write(&path, b"\x89PNG\r\n\x1a\nnot a png at all").expect("write");
+        let err = load(&path, MeshLimits::default()).expect_err("not an image");
+        let Error::Texture { message, source } = &err else {
+            panic!("{err:?}");
+        };
+        let source = source.as_ref().expect("a source");
+        assert!(
+            source.downcast_ref::<image::ImageError>().is_some(),
+            "{source:?}"
+        );
+        // The message ends with the cause's, as the programs print it.
+        assert_eq!(*message, format!("cannot decode the image: {source}"));
+        assert!(std::error::Error::source(&err).is_some());
+    }
 }

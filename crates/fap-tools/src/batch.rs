@@ -40,7 +40,7 @@ pub fn plan(
     extension: impl Fn(&Path) -> &'static str,
 ) -> Result<Vec<Job>, Failure> {
     if inputs.iter().any(|p| p.as_os_str() == "-") {
-        return Err(Failure::io(
+        return Err(Failure::usage(
             "--out-dir names each output after its input, so `-` (standard input) cannot be one of the inputs",
         ));
     }
@@ -56,7 +56,7 @@ pub fn plan(
         let output = output_path(dir, input, extension(input));
         let key = output_path(&canonical_dir, input, extension(input));
         if let Some(earlier) = taken.insert(key.clone(), input) {
-            return Err(Failure::io(format!(
+            return Err(Failure::usage(format!(
                 "{} and {} would both be written to {}; convert them into different folders",
                 earlier.display(),
                 input.display(),
@@ -64,7 +64,7 @@ pub fn plan(
             )));
         }
         if input.canonicalize().is_ok_and(|p| p == key) {
-            return Err(Failure::io(format!(
+            return Err(Failure::usage(format!(
                 "the output for {} would replace the input itself; choose another --out-dir",
                 input.display()
             )));
@@ -97,7 +97,9 @@ impl Tally {
                 eprintln!("{program}: {e:#}");
                 self.invalid += 1;
             }
-            Err(Failure::Io(e)) => {
+            // A usage error that shows only at one input (a flag its kind of file does
+            // not take) is counted with the inputs that could not be handled (exit 2).
+            Err(Failure::Usage(e) | Failure::Io(e)) => {
                 eprintln!("{program}: {e:#}");
                 self.io += 1;
             }
@@ -170,13 +172,13 @@ mod tests {
         assert!(out.is_dir(), "the folder is created");
 
         let same_name = plan(&[xa.clone(), xb.clone()], &out, ext);
-        assert!(matches!(same_name, Err(Failure::Io(_))));
+        assert!(matches!(same_name, Err(Failure::Usage(_))));
 
         let stdin = plan(&[PathBuf::from("-")], &out, ext);
-        assert!(matches!(stdin, Err(Failure::Io(_))));
+        assert!(matches!(stdin, Err(Failure::Usage(_))));
 
         let onto_itself = plan(std::slice::from_ref(&xa), &a, |_: &Path| "fap");
-        assert!(matches!(onto_itself, Err(Failure::Io(_))));
+        assert!(matches!(onto_itself, Err(Failure::Usage(_))));
     }
 
     #[test]
@@ -189,9 +191,11 @@ mod tests {
         assert_eq!(t.exit_code(), exit::INVALID);
         t.record("p", Err(Failure::io("gone")));
         assert_eq!(t.exit_code(), exit::USAGE_OR_IO);
+        t.record("p", Err(Failure::usage("--name applies to FAP streams")));
+        assert_eq!(t.exit_code(), exit::USAGE_OR_IO);
         assert_eq!(
             t.summary("converted"),
-            "3 inputs: 1 converted, 2 failed (1 invalid, 1 not readable or writable)"
+            "4 inputs: 1 converted, 3 failed (1 invalid, 2 not readable or writable)"
         );
     }
 }

@@ -6,9 +6,7 @@ use std::ops::RangeInclusive;
 use std::path::Path;
 
 use clap::ValueEnum;
-use fap_format::fap::{
-    self, Dialect, Frame, LineEnding, ReadOptions, Stream, ValueFormat, WriteOptions,
-};
+use fap_format::fap::{self, Dialect, Frame, ReadOptions, Stream, ValueFormat, WriteOptions};
 
 /// The output form.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -407,14 +405,13 @@ impl Renumber {
 /// The .fap writer options for a target: its dialect, and the line layout of
 /// `xface-exact` (CRLF, trailing spaces) and Greta (trailing spaces).
 pub fn fap_write_options(target: Target) -> WriteOptions {
-    let mut opts = WriteOptions::default().dialect(target.dialect().unwrap_or_default());
-    if target == Target::XfaceExact {
-        opts = opts.line_ending(LineEnding::CrLf).trailing_space(true);
+    match target {
+        Target::XfaceExact => WriteOptions::xface_exact(),
+        Target::Greta => WriteOptions::default()
+            .dialect(Dialect::Greta)
+            .trailing_space(true),
+        other => WriteOptions::default().dialect(other.dialect().unwrap_or_default()),
     }
-    if target == Target::Greta {
-        opts = opts.trailing_space(true);
-    }
-    opts
 }
 
 /// Writes frames one at a time in any target form, so that a stream never has to be held
@@ -524,4 +521,41 @@ pub fn convert_fdp(text: &str, canonical: bool) -> Result<String, fap_format::fd
     } else {
         doc.to_string()
     })
+}
+
+#[cfg(test)]
+mod write_options_tests {
+    use super::*;
+    use fap_format::fap::LineEnding;
+
+    #[test]
+    fn each_fap_target_writes_its_dialect_with_its_line_layout() {
+        assert_eq!(
+            fap_write_options(Target::XfaceExact),
+            WriteOptions::xface_exact()
+        );
+        assert_eq!(
+            fap_write_options(Target::Greta),
+            WriteOptions::default()
+                .dialect(Dialect::Greta)
+                .trailing_space(true)
+        );
+        for (target, dialect) in [
+            (Target::Xface, Dialect::Xface),
+            (Target::XfaceOld, Dialect::XfaceOld),
+            (Target::Vreng, Dialect::Vreng),
+        ] {
+            assert_eq!(
+                fap_write_options(target),
+                WriteOptions::default().dialect(dialect)
+            );
+        }
+        // The exact layout is CRLF with a space after every token.
+        assert_eq!(
+            WriteOptions::xface_exact(),
+            WriteOptions::default()
+                .line_ending(LineEnding::CrLf)
+                .trailing_space(true)
+        );
+    }
 }

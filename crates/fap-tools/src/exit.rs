@@ -29,17 +29,27 @@ pub fn is_broken_pipe(err: &anyhow::Error) -> bool {
     })
 }
 
-/// Why a program failed: the content (exit 1) or usage and I/O (exit 2).
+/// Why a program failed: the content (exit 1), the way it was called (exit 2), or a file
+/// that could not be read or written (exit 2).
 #[derive(Debug)]
 pub enum Failure {
     /// Invalid content: exit 1.
     Invalid(anyhow::Error),
-    /// A usage or I/O error: exit 2.
+    /// A usage error (flags that do not go together, a missing argument, an output kind
+    /// that cannot hold the result): exit 2.
+    Usage(anyhow::Error),
+    /// An I/O error (a file that cannot be read or written, a program that cannot be
+    /// run): exit 2.
     Io(anyhow::Error),
 }
 
 impl Failure {
-    /// A usage or I/O failure with `message`.
+    /// A usage failure with `message`.
+    pub fn usage(message: impl std::fmt::Display) -> Failure {
+        Failure::Usage(anyhow::anyhow!("{message}"))
+    }
+
+    /// An I/O failure with `message`.
     pub fn io(message: impl std::fmt::Display) -> Failure {
         Failure::Io(anyhow::anyhow!("{message}"))
     }
@@ -57,12 +67,14 @@ pub fn run_main(program: &str, run: impl FnOnce() -> Result<u8, Failure>) -> Exi
     crate::signals::install();
     match run() {
         Ok(c) => code(c),
-        Err(Failure::Io(e) | Failure::Invalid(e)) if is_broken_pipe(&e) => code(OK),
+        Err(Failure::Io(e) | Failure::Usage(e) | Failure::Invalid(e)) if is_broken_pipe(&e) => {
+            code(OK)
+        }
         Err(Failure::Invalid(e)) => {
             eprintln!("{program}: {e:#}");
             code(INVALID)
         }
-        Err(Failure::Io(e)) => {
+        Err(Failure::Usage(e) | Failure::Io(e)) => {
             eprintln!("{program}: {e:#}");
             code(USAGE_OR_IO)
         }

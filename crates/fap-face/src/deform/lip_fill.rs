@@ -16,7 +16,7 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use super::adjacency::Adjacency;
-use super::taper::smoothstep;
+use crate::smoothstep::smoothstep;
 
 /// The most vertices a fill is computed over; a larger lip (a hostile face) is left as the
 /// riders make it.

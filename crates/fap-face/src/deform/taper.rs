@@ -14,16 +14,11 @@
 use super::adjacency::Adjacency;
 use super::fields::Field;
 use crate::face::Face;
+use crate::smoothstep::smoothstep;
 use glam::Vec3;
 
 /// The most (zone vertex, outside vertex) distances measured for one zone.
 const MAX_PAIRS: usize = 4_000_000;
-
-/// 0 below `e0`, 1 above `e1`, and Hermite-smooth between.
-pub(super) fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
-    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
-}
 
 /// The taper of every point's zone, by bound point: `(vertex, factor)` sorted by vertex,
 /// or `None` where the zone is left alone.
@@ -107,12 +102,5 @@ mod tests {
         assert_eq!(a.of(1), &[0, 2]);
         assert_eq!(a.of(2), &[0, 1, 3]);
         assert_eq!(a.of(3), &[0, 2]);
-    }
-
-    #[test]
-    fn smoothstep_is_clamped() {
-        assert_eq!(smoothstep(0.0, 2.0, -1.0), 0.0);
-        assert_eq!(smoothstep(0.0, 2.0, 3.0), 1.0);
-        assert!((smoothstep(0.0, 2.0, 1.0) - 0.5).abs() < 1e-6);
     }
 }

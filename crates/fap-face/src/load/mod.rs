@@ -85,10 +85,10 @@ pub fn load(path: &Path, limits: MeshLimits) -> Result<Loaded, Error> {
             warnings: Vec::new(),
         }),
         #[cfg(not(feature = "obj"))]
-        Some(Format::Obj) => Err(Error::Obj(
-            "OBJ support is not built in (the `obj` feature is off)".to_owned(),
+        Some(Format::Obj) => Err(Error::obj(
+            "OBJ support is not built in (the `obj` feature is off)",
         )),
-        None => Err(Error::Obj(format!(
+        None => Err(Error::obj(format!(
             "`{name}` is neither a VRML97 (.wrl) nor an OBJ (.obj) file"
         ))),
     }

@@ -40,7 +40,7 @@ pub fn from_bytes(
     };
     let (models, materials) =
         tobj::load_obj_buf(&mut std::io::BufReader::new(bytes), &options, materials)
-            .map_err(|e| Error::Obj(format!("cannot read OBJ: {e}")))?;
+            .map_err(|e| Error::obj_caused("cannot read OBJ: ", e))?;
     // A missing or broken MTL file only loses textures and colours.
     let materials = materials.unwrap_or_default();
     let mut out = Vec::new();
@@ -80,7 +80,7 @@ pub fn from_bytes(
             model.name.clone()
         };
         let mut mesh = Mesh::new(name, positions, triangles, texcoords, tex_triangles)
-            .map_err(|e| Error::Obj(format!("`{}`: {e}", model.name)))?;
+            .map_err(|e| Error::obj_caused(&format!("`{}`: ", model.name), e))?;
         if let Some(mat) = m.material_id.and_then(|i| materials.get(i)) {
             mesh.texture = mat.diffuse_texture.clone();
             if let Some(d) = mat.diffuse {

@@ -75,7 +75,9 @@ impl FrameLines {
         }
         // Below 2^24 every integer is an f32, so a whole f32 prints as that integer.
         const EXACT_INT: f32 = 16_777_216.0;
-        let r = round_half_away(v);
+        // Rounded through f64, exactly: every f32 is an f64, every whole result below 2^24
+        // is an f32, and from 2^23 on every f32 is whole already.
+        let r = number::round_half_away(f64::from(v)) as f32;
         let whole = match self.opts.values {
             ValueFormat::Integer => Some(r),
             ValueFormat::Shortest => (v == r).then_some(v),
@@ -250,13 +252,6 @@ impl FrameLines {
     }
 }
 
-/// `v.round()` for an `f32`, through [`super::number::round_half_away`]: exact, since every
-/// `f32` is an `f64` and every whole result below 2^24 is an `f32`.
-#[inline]
-fn round_half_away(v: f32) -> f32 {
-    super::number::round_half_away(f64::from(v)) as f32
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -279,37 +274,5 @@ mod tests {
         frame.comments.clear();
         lines.push_frame(&frame, &mut out).expect("writes");
         assert!(out.starts_with(b"kept\n0 0 0"));
-    }
-}
-
-#[cfg(test)]
-mod round_tests {
-    use super::round_half_away;
-
-    #[test]
-    fn rounds_as_the_library_does() {
-        let mut v = -70_000.0f32;
-        while v < 70_000.0 {
-            for x in [v, v + 0.5, v + 0.499_999_97, v + 0.25, -v - 0.5] {
-                assert_eq!(round_half_away(x).to_bits(), x.round().to_bits(), "{x}");
-            }
-            v += 0.75;
-        }
-        for x in [
-            0.0,
-            -0.0,
-            -0.4,
-            0.49999997,
-            8_388_607.5,
-            -8_388_607.5,
-            8_388_608.0,
-            1e30,
-            -1e30,
-            f32::INFINITY,
-            f32::NEG_INFINITY,
-        ] {
-            assert_eq!(round_half_away(x).to_bits(), x.round().to_bits(), "{x}");
-        }
-        assert!(round_half_away(f32::NAN).is_nan());
     }
 }

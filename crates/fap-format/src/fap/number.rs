@@ -481,6 +481,35 @@ mod round_tests {
         }
         assert!(round_half_away(f64::NAN).is_nan());
     }
+
+    /// The `.fap` line formatter rounds its `f32` values through this function.
+    #[test]
+    fn an_f32_rounded_through_it_is_the_f32_library_s() {
+        let round = |x: f32| round_half_away(f64::from(x)) as f32;
+        let mut v = -70_000.0f32;
+        while v < 70_000.0 {
+            for x in [v, v + 0.5, v + 0.499_999_97, v + 0.25, -v - 0.5] {
+                assert_eq!(round(x).to_bits(), x.round().to_bits(), "{x}");
+            }
+            v += 0.75;
+        }
+        for x in [
+            0.0,
+            -0.0,
+            -0.4,
+            0.49999997,
+            8_388_607.5,
+            -8_388_607.5,
+            8_388_608.0,
+            1e30,
+            -1e30,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+        ] {
+            assert_eq!(round(x).to_bits(), x.round().to_bits(), "{x}");
+        }
+        assert!(round(f32::NAN).is_nan());
+    }
 }
 
 #[cfg(test)]

@@ -192,7 +192,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         && name.contains(char::is_whitespace)
         && target.dialect().is_some_and(|d| d != Dialect::Greta)
     {
-        return Err(Failure::io(format!(
+        return Err(Failure::usage(format!(
             "--name `{name}` contains white space, which only the Greta form allows in a header"
         )));
     }
@@ -212,7 +212,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         fba_flags.iter().find(|(_, on)| *on)
     };
     if let Some((flag, _)) = misplaced {
-        return Err(Failure::io(if target == Target::Fba {
+        return Err(Failure::usage(if target == Target::Fba {
             format!("{flag} applies to text output, not to .fba")
         } else {
             format!("{flag} applies to .fba output (--to fba or -o X.fba)")
@@ -220,7 +220,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
     }
     let Some(dir) = &cli.out_dir else {
         let [input] = cli.inputs.as_slice() else {
-            return Err(Failure::io(
+            return Err(Failure::usage(
                 "several inputs need --out-dir DIR (one output each, named after its input)",
             ));
         };
@@ -286,20 +286,20 @@ fn convert_one(
     let (name, bytes) = input::read_all(input, MAX_INPUT_BYTES).map_err(Failure::Io)?;
     if convert::looks_like_xml(&bytes) {
         if let [first, ..] = stream_flags(cli).as_slice() {
-            return Err(Failure::Io(anyhow::anyhow!(
+            return Err(Failure::Usage(anyhow::anyhow!(
                 "{first} applies to FAP streams, but {} is a face definition (.fdp)",
                 name
             )));
         }
         if cli.name.is_some() {
-            return Err(Failure::io(format!(
+            return Err(Failure::usage(format!(
                 "--name applies to FAP streams, but {name} is a face definition (.fdp)"
             )));
         }
         return run_fdp(cli, &name, &bytes, output);
     }
     if cli.canonical {
-        return Err(Failure::Io(anyhow::anyhow!(
+        return Err(Failure::Usage(anyhow::anyhow!(
             "--canonical applies to face definitions (.fdp), but {} is a FAP stream",
             name
         )));

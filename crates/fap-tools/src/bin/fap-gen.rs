@@ -332,7 +332,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
             });
     }
     if !(cli.fps.is_finite() && (1.0..=1000.0).contains(&cli.fps)) {
-        return Err(Failure::io(format!(
+        return Err(Failure::usage(format!(
             "--fps {} is not a number from 1 to 1000",
             cli.fps
         )));
@@ -342,7 +342,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         return run_stream(cli, model);
     }
     if matches!(cli.format, Some(FormatArg::Jsonl | FormatArg::XfaceFrames)) {
-        return Err(Failure::io(
+        return Err(Failure::usage(
             "--format jsonl and xface-frames are live forms: they need --stream",
         ));
     }
@@ -351,7 +351,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
             [] => None,
             [one] => Some(one.as_path()),
             _ => {
-                return Err(Failure::io(
+                return Err(Failure::usage(
                     "several inputs need --out-dir DIR (one stream each, named after its input)",
                 ));
             }
@@ -359,7 +359,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         return generate_one(cli, &model, input, cli.output.as_deref()).map(|()| exit::OK);
     };
     if cli.inputs.is_empty() {
-        return Err(Failure::io("--out-dir needs input files"));
+        return Err(Failure::usage("--out-dir needs input files"));
     }
     let extension = match cli.format {
         Some(FormatArg::Json) => "json",
@@ -398,7 +398,7 @@ fn run_stream(cli: &Cli, model: Model) -> Result<u8, Failure> {
         [] => {}
         [one] if one.as_os_str() == "-" => {}
         _ => {
-            return Err(Failure::io(
+            return Err(Failure::usage(
                 "--stream reads standard input (give no INPUT, or -)",
             ));
         }
@@ -407,19 +407,19 @@ fn run_stream(cli: &Cli, model: Model) -> Result<u8, Failure> {
         None | Some(FormatArg::Jsonl) => fap_format::fap::live::LiveFormat::Jsonl,
         Some(FormatArg::XfaceFrames) => fap_format::fap::live::LiveFormat::XfaceFrames,
         Some(other) => {
-            return Err(Failure::io(format!(
+            return Err(Failure::usage(format!(
                 "--stream writes jsonl or xface-frames, not {}",
                 format!("{other:?}").to_lowercase()
             )));
         }
     };
     if cli.stream_trace && format != fap_format::fap::live::LiveFormat::Jsonl {
-        return Err(Failure::io(
+        return Err(Failure::usage(
             "--stream-trace needs --format jsonl (xface-frames has no place for events)",
         ));
     }
     if !(cli.lead.is_finite() && (0.0..=10.0).contains(&cli.lead)) {
-        return Err(Failure::io(format!(
+        return Err(Failure::usage(format!(
             "--lead {} is not a number of seconds from 0 to 10",
             cli.lead
         )));
@@ -470,7 +470,7 @@ fn generate_one(
             files.push((flag, p));
         }
     }
-    fap_tools::output::check_distinct(&files).map_err(Failure::io)?;
+    fap_tools::output::check_distinct(&files).map_err(Failure::usage)?;
     let text = match (&cli.text, input) {
         (Some(t), _) => Some(("--text".to_owned(), t.clone())),
         (None, Some(p)) => {
@@ -482,7 +482,7 @@ fn generate_one(
         (None, None) => None,
     };
     if text.is_none() && cli.timing.is_none() {
-        return Err(Failure::io(
+        return Err(Failure::usage(
             "give a text file (or - for standard input), --text, or --timing",
         ));
     }
@@ -508,7 +508,7 @@ fn generate_one(
             let track = (sp.track, sp.engine_s);
             (Some((name.as_str(), sp.items)), Some(track))
         }
-        (Some(_), None) => return Err(Failure::io("--audio needs a text")),
+        (Some(_), None) => return Err(Failure::usage("--audio needs a text")),
         (None, _) => (None, None),
     };
     let feed = match &speech {

@@ -332,12 +332,12 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         }
     }
     let Some(input_path) = &cli.input else {
-        return Err(Failure::io(
+        return Err(Failure::usage(
             "give a FAP stream to render (or --export-face DIR)",
         ));
     };
     if cli.to.is_some() && cli.output.is_none() {
-        return Err(Failure::io("--to says the form of -o OUT: give -o too"));
+        return Err(Failure::usage("--to says the form of -o OUT: give -o too"));
     }
     // Some frames of a file: read only as far as they go, in constant memory.
     if let Some(out) = &cli.output
@@ -353,13 +353,13 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     match fap_tools::live_input::open(input_path, MAX_INPUT_BYTES).map_err(Failure::Io)? {
         Opened::Live { name, reader } => {
             if cli.output.is_some() || cli.plotting() || cli.sheet.is_some() {
-                return Err(Failure::io(format!(
+                return Err(Failure::usage(format!(
                     "{name} is a live stream ({}): record it with --live OUT, or leave out -o to watch it",
                     reader.format().map_or("live", |f| f.name())
                 )));
             }
             if cli.frame.is_some() || cli.frames.is_some() {
-                return Err(Failure::io(format!(
+                return Err(Failure::usage(format!(
                     "{name} is a live stream: --frame and --frames choose frames of a whole stream"
                 )));
             }
@@ -370,7 +370,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         }
         Opened::Whole { name, bytes } => {
             if cli.live.is_some() {
-                return Err(Failure::io(format!(
+                return Err(Failure::usage(format!(
                     "--live records a live stream (fap-gen --stream); {name} is a whole stream: give -o OUT"
                 )));
             }

@@ -30,7 +30,7 @@ pub(crate) fn record_live(
     let kind = Kind::of(out)
         .filter(|k| matches!(k, Kind::Y4m | Kind::Mp4 | Kind::Gif | Kind::Dir))
         .ok_or_else(|| {
-            Failure::io(format!(
+            Failure::usage(format!(
                 "--live {}: a live recording is .y4m, .mp4, .gif or a folder",
                 out.display()
             ))

@@ -12,12 +12,12 @@ pub(crate) fn output_kind(cli: &Cli, out: &Path) -> Result<Kind, Failure> {
         Some(ToArg::Y4m) => Kind::Y4m,
         Some(ToArg::Mp4) => Kind::Mp4,
         None if stdout => {
-            return Err(Failure::io(
+            return Err(Failure::usage(
                 "-o - writes standard output: say in what form with --to png, gif, apng or y4m",
             ));
         }
         None => Kind::of(out).ok_or_else(|| {
-            Failure::io(format!(
+            Failure::usage(format!(
                 "{}: unknown output kind (use .png, .gif, .apng, .y4m, .mp4, .obj or a folder)",
                 out.display()
             ))
@@ -28,13 +28,13 @@ pub(crate) fn output_kind(cli: &Cli, out: &Path) -> Result<Kind, Failure> {
         && let Some(named) = Kind::of(out)
         && named != kind
     {
-        return Err(Failure::io(format!(
+        return Err(Failure::usage(format!(
             "-o {} names another form than --to: make them agree",
             out.display()
         )));
     }
     if stdout && !matches!(kind, Kind::Png | Kind::Gif | Kind::Apng | Kind::Y4m) {
-        return Err(Failure::io(
+        return Err(Failure::usage(
             "an MP4 needs a file: give -o FILE.mp4, or pipe --to y4m into an encoder",
         ));
     }
@@ -96,7 +96,7 @@ pub(crate) fn plot(cli: &Cli, frames: &[Frame], fps: f64, out: &Path) -> Result<
             .is_some_and(|e| e.eq_ignore_ascii_case("png")),
     };
     if !to_png {
-        return Err(Failure::io(format!(
+        return Err(Failure::usage(format!(
             "a plot is a PNG: give -o a .png path, not {}",
             out.display()
         )));
@@ -104,7 +104,7 @@ pub(crate) fn plot(cli: &Cli, frames: &[Frame], fps: f64, out: &Path) -> Result<
     let mut faps: Vec<FapId> = Vec::new();
     for &n in &cli.plot {
         let fap = FapId::new(n).filter(|f| f.number() >= 3).ok_or_else(|| {
-            Failure::io(format!("--plot {n}: not a low-level FAP number (3 to 68)"))
+            Failure::usage(format!("--plot {n}: not a low-level FAP number (3 to 68)"))
         })?;
         // Each FAP once, in the order first given (at most the 66 there are).
         if !faps.contains(&fap) {
@@ -229,31 +229,31 @@ pub(crate) fn check_output(
 ) -> Result<(), Failure> {
     if let Some((cols, rows)) = cli.sheet {
         if kind != Kind::Png {
-            return Err(Failure::io("--sheet makes one image: use a .png output"));
+            return Err(Failure::usage("--sheet makes one image: use a .png output"));
         }
         let area = u64::from(width * cols) * u64::from(height * rows);
         if area > MAX_SHEET_AREA {
-            return Err(Failure::io(format!(
+            return Err(Failure::usage(format!(
                 "a {cols}x{rows} sheet of {width}x{height} images is {} pixels, more than one sheet holds ({MAX_SHEET_AREA}, 8192x8192): use smaller images or fewer tiles",
                 area
             )));
         }
         if width * cols > MAX_SHEET_PIXELS || height * rows > MAX_SHEET_PIXELS {
-            return Err(Failure::io(format!(
+            return Err(Failure::usage(format!(
                 "a {cols}x{rows} sheet of {width}x{height} images is larger than {MAX_SHEET_PIXELS} pixels a side"
             )));
         }
     }
     if kind == Kind::Obj && (!cli.overlay.is_empty() || cli.size.is_some()) {
-        return Err(Failure::io(
+        return Err(Failure::usage(
             "an .obj output is a pose, not a picture: --overlay and --size do not apply",
         ));
     }
     if cli.audio.is_some() && kind != Kind::Mp4 {
-        return Err(Failure::io("--audio needs .mp4 output"));
+        return Err(Failure::usage("--audio needs .mp4 output"));
     }
     if frames > MAX_RENDERED_FRAMES {
-        return Err(Failure::io(format!(
+        return Err(Failure::usage(format!(
             "{frames} frames is more than one run renders ({MAX_RENDERED_FRAMES}); use --frames"
         )));
     }
@@ -269,7 +269,7 @@ pub(crate) fn pose(scene: &mut Scene, frame: &Frame, out: &Path) -> Result<(), F
     let stem = out
         .file_stem()
         .and_then(|s| s.to_str())
-        .ok_or_else(|| Failure::io(format!("{}: not a usable file name", out.display())))?;
+        .ok_or_else(|| Failure::usage(format!("{}: not a usable file name", out.display())))?;
     let mut meshes = scene.posed_meshes(frame);
     // Named but not decoded: the material keeps its colour only.
     let decoded: Vec<Option<&str>> = meshes

@@ -9,7 +9,7 @@ use super::*;
 pub(crate) fn watch(cli: &Cli, name: &str, stream: &Stream) -> Result<(), Failure> {
     use fap_tools::window::{self, Clip, Sound, Window};
     if cli.plotting() || cli.sheet.is_some() {
-        return Err(Failure::io(
+        return Err(Failure::usage(
             "--plot, --plot-dominance and --sheet make a picture: give -o OUT.png",
         ));
     }
@@ -92,7 +92,7 @@ pub(crate) fn watch_live(
 
 #[cfg(not(feature = "window"))]
 pub(crate) fn watch(_: &Cli, _: &str, _: &Stream) -> Result<(), Failure> {
-    Err(Failure::io(
+    Err(Failure::usage(
         "this fap-view was built without its window (feature `window`): give -o OUT",
     ))
 }
@@ -103,7 +103,7 @@ pub(crate) fn watch_live(
     _: &str,
     _: fap_format::fap::live::LiveReader<fap_tools::live_input::SendRead>,
 ) -> Result<(), Failure> {
-    Err(Failure::io(
+    Err(Failure::usage(
         "this fap-view was built without its window (feature `window`): record with --live OUT",
     ))
 }
