@@ -10,7 +10,7 @@
 //! - [`fdp`]: `.fdp` documents ([`fdp::Document`]): lossless reading and value editing,
 //!   a canonical writer, and validation.
 //! - [`Diagnostic`]: findings with severity, position ([`Pos`]) and a stable code, shared by
-//!   both formats; [`cfloat`]: numbers printed as Xface's C++ writers print them.
+//!   both formats.
 //!
 //! ```
 //! use fap_format::fap;
@@ -31,6 +31,9 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+// How the writers print numbers as Xface's C++ writers do; public only for the tests that
+// build expected documents with it.
+#[doc(hidden)]
 pub mod cfloat;
 pub mod diagnostic;
 pub mod fap;

@@ -18,7 +18,7 @@ pub struct Job {
 }
 
 /// The output path of `input` in `dir`: the input's file stem with `extension`.
-pub fn output_path(dir: &Path, input: &Path, extension: &str) -> PathBuf {
+pub(crate) fn output_path(dir: &Path, input: &Path, extension: &str) -> PathBuf {
     let mut name: OsString = input
         .file_stem()
         .map_or_else(|| OsString::from("output"), OsString::from);

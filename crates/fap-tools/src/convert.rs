@@ -130,7 +130,7 @@ pub struct Report {
 
 /// A header name the .fap forms other than Greta can hold: each white-space character of
 /// `name` replaced by `_`. `None` if `name` has none.
-pub fn name_without_spaces(name: &str) -> Option<String> {
+pub(crate) fn name_without_spaces(name: &str) -> Option<String> {
     name.contains(char::is_whitespace).then(|| {
         name.chars()
             .map(|c| if c.is_whitespace() { '_' } else { c })
@@ -139,13 +139,13 @@ pub fn name_without_spaces(name: &str) -> Option<String> {
 }
 
 /// The most frames an `.fba` input may decode to (as the text reader's limit).
-pub const MAX_FBA_FRAMES: usize = 10_000_000;
+pub(crate) const MAX_FBA_FRAMES: usize = 10_000_000;
 
 /// The largest gap between frame numbers that normalisation fills with empty frames.
-pub const MAX_GAP_FILL: u32 = 100_000;
+pub(crate) const MAX_GAP_FILL: u32 = 100_000;
 
 /// True if `bytes` look like JSON rather than .fap text.
-pub fn looks_like_json(bytes: &[u8]) -> bool {
+pub(crate) fn looks_like_json(bytes: &[u8]) -> bool {
     bytes.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{')
 }
 
@@ -175,26 +175,19 @@ impl FbaInputError {
 
 /// True if the input is an `.fba` stream: it starts with the FBA start code, or its name
 /// ends in `.fba`.
-pub fn is_fba(path: &Path, bytes: &[u8]) -> bool {
+pub(crate) fn is_fba(path: &Path, bytes: &[u8]) -> bool {
     fap_format::fba::looks_like_fba(bytes)
         || path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("fba"))
 }
 
-/// Reads the input by its content: an `.fba` stream, JSON, or .fap (strict).
+/// Reads the input by its content (an `.fba` stream, JSON, or .fap, strict), taking a
+/// `.fba` extension of `path` into account.
 ///
 /// # Errors
 /// The input is not a valid stream; the message starts with `line:col:` (or ` bit N` for
 /// `.fba`).
-pub fn read_input(bytes: &[u8], dialect: Option<Dialect>) -> anyhow::Result<Stream> {
-    read_input_at(Path::new(""), bytes, dialect)
-}
-
-/// [`read_input`], taking a `.fba` extension of `path` into account.
-///
-/// # Errors
-/// As [`read_input`].
 pub fn read_input_at(
     path: &Path,
     bytes: &[u8],
@@ -459,7 +452,7 @@ impl<W: Write> FrameSink<W> {
 
     /// For a `.fap` form, a formatter of the lines this sink writes for each frame, to run
     /// on another thread (see [`FrameSink::write_lines`]).
-    pub fn frame_lines(&self) -> Option<fap::FrameLines> {
+    pub(crate) fn frame_lines(&self) -> Option<fap::FrameLines> {
         match self {
             FrameSink::Fap(w, _) => Some(w.frame_lines()),
             FrameSink::Json(_) | FrameSink::Csv(_) => None,
@@ -471,7 +464,7 @@ impl<W: Write> FrameSink<W> {
     ///
     /// # Errors
     /// The sink is not a `.fap` form, or writing fails.
-    pub fn write_lines(&mut self, lines: &[u8], frames: u64) -> anyhow::Result<()> {
+    pub(crate) fn write_lines(&mut self, lines: &[u8], frames: u64) -> anyhow::Result<()> {
         match self {
             FrameSink::Fap(w, _) => w.write_lines(lines, frames)?,
             FrameSink::Json(_) | FrameSink::Csv(_) => {

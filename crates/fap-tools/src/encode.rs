@@ -70,7 +70,7 @@ fn rgb(p: &Pixmap) -> Vec<u8> {
 /// The picture as three full-size planes Y, U, V: BT.601 limited range, in the usual 8-bit
 /// fixed-point form (coefficients × 256, rounded), which is within one level of the exact
 /// formula and four times cheaper than it in floating point.
-pub fn yuv444(p: &Pixmap) -> Vec<u8> {
+pub(crate) fn yuv444(p: &Pixmap) -> Vec<u8> {
     let n = p.pixels().len();
     let mut planes = vec![0u8; n * 3];
     let (ys, rest) = planes.split_at_mut(n);

@@ -25,7 +25,7 @@ fn glyph(c: char) -> Option<[u8; 5]> {
 
 /// Draws `text` with its top-left corner at (x, y), each font pixel `scale` pixels wide,
 /// with a one-pixel dark outline so that it reads on any background.
-pub fn draw(pixmap: &mut Pixmap, text: &str, x: i32, y: i32, scale: u32, rgb: [u8; 3]) {
+pub(crate) fn draw(pixmap: &mut Pixmap, text: &str, x: i32, y: i32, scale: u32, rgb: [u8; 3]) {
     let s = scale.max(1) as i32;
     let (w, h) = (pixmap.width() as i32, pixmap.height() as i32);
     let data = pixmap.data_mut();

@@ -40,7 +40,7 @@ pub fn open(path: &Path) -> io::Result<Input> {
 ///
 /// # Errors
 /// Reading fails, or the input is larger than `max`.
-pub fn read_limited(input: &mut Input, max: u64) -> io::Result<Vec<u8>> {
+pub(crate) fn read_limited(input: &mut Input, max: u64) -> io::Result<Vec<u8>> {
     let mut buf = Vec::new();
     (&mut input.reader).take(max + 1).read_to_end(&mut buf)?;
     if buf.len() as u64 > max {

@@ -9,7 +9,7 @@ pub mod convert;
 pub mod diag;
 pub mod encode;
 pub mod exit;
-pub mod font;
+pub(crate) mod font;
 pub mod frame_pipeline;
 pub mod frames;
 pub mod input;

@@ -21,18 +21,6 @@ pub enum Shell {
 }
 
 impl Shell {
-    /// Every supported shell.
-    pub const ALL: [Shell; 3] = [Shell::Bash, Shell::Zsh, Shell::Fish];
-
-    /// The file name the shell expects a completion script for `program` under.
-    pub fn file_name(self, program: &str) -> String {
-        match self {
-            Shell::Bash => format!("{program}.bash"),
-            Shell::Zsh => format!("_{program}"),
-            Shell::Fish => format!("{program}.fish"),
-        }
-    }
-
     fn generator(self) -> clap_complete::Shell {
         match self {
             Shell::Bash => clap_complete::Shell::Bash,
@@ -50,7 +38,7 @@ pub const PROGRAMS: [&str; 4] = ["fap-gen", "fap-view", "fap-validate", "fap-con
 ///
 /// # Errors
 /// Rendering fails (it writes to memory, so only on a clap error).
-pub fn man_page(cmd: clap::Command) -> anyhow::Result<Vec<u8>> {
+pub(crate) fn man_page(cmd: clap::Command) -> anyhow::Result<Vec<u8>> {
     let name = cmd.get_name().to_owned();
     let man = clap_mangen::Man::new(cmd).manual("fap-toolchain");
     let mut page = Vec::new();
@@ -160,13 +148,10 @@ mod tests {
 
     #[test]
     fn completions_for_every_shell() {
-        for shell in Shell::ALL {
+        for shell in [Shell::Bash, Shell::Zsh, Shell::Fish] {
             let script = String::from_utf8(completions(sample(), shell)).expect("utf-8");
             assert!(script.contains("fap-sample"), "{shell:?}");
             assert!(script.contains("fps"), "{shell:?}");
         }
-        assert_eq!(Shell::Zsh.file_name("fap-gen"), "_fap-gen");
-        assert_eq!(Shell::Bash.file_name("fap-gen"), "fap-gen.bash");
-        assert_eq!(Shell::Fish.file_name("fap-gen"), "fap-gen.fish");
     }
 }

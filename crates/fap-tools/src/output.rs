@@ -31,7 +31,7 @@ const MAX_LINKS: usize = 40;
 ///
 /// # Errors
 /// A loop of links, or a link that cannot be read.
-pub fn destination(path: &Path) -> io::Result<Destination> {
+pub(crate) fn destination(path: &Path) -> io::Result<Destination> {
     let mut p = path.to_path_buf();
     for _ in 0..MAX_LINKS {
         match std::fs::symlink_metadata(&p) {
@@ -53,7 +53,7 @@ pub fn destination(path: &Path) -> io::Result<Destination> {
 }
 
 /// The folder a temporary file for `target` goes in.
-pub fn parent_of(target: &Path) -> PathBuf {
+pub(crate) fn parent_of(target: &Path) -> PathBuf {
     match target.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -62,7 +62,7 @@ pub fn parent_of(target: &Path) -> PathBuf {
 
 /// A builder for temporary outputs: hidden (`.fap-partial-…`) and, once renamed into
 /// place, with the mode a new file gets (0666, or 0777 for a folder, less the umask).
-pub fn temp_builder(folder: bool) -> tempfile::Builder<'static, 'static> {
+pub(crate) fn temp_builder(folder: bool) -> tempfile::Builder<'static, 'static> {
     let mut b = tempfile::Builder::new();
     b.prefix(".fap-partial-");
     #[cfg(unix)]
@@ -172,7 +172,7 @@ impl OutputSink {
 ///
 /// # Errors
 /// It cannot be opened or written.
-pub fn write_special(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+pub(crate) fn write_special(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     let mut f = std::fs::OpenOptions::new()
         .write(true)
         .open(path)

@@ -30,7 +30,7 @@ const FONT: &str = "sans-serif";
 
 /// At most this many dominance curves are drawn (the segments nearest the plotted range
 /// first); a longer trace is better cut with `--frames`.
-pub const MAX_DOMINANCE_CURVES: usize = 400;
+pub(crate) const MAX_DOMINANCE_CURVES: usize = 400;
 
 /// Up to this many segments, each dominance curve gets its own colour and legend entry;
 /// past it, curves are coloured by kind (viseme, silence, expression).

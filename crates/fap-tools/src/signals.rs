@@ -9,9 +9,6 @@ use std::sync::Mutex;
 
 static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
-/// Exit status after Ctrl-C (128 + SIGINT).
-pub const INTERRUPTED: i32 = 130;
-
 /// The signals that end a program cleanly.
 #[cfg(unix)]
 const SIGNALS: [i32; 3] = [
@@ -43,7 +40,7 @@ pub fn install() {
 }
 
 /// Removes every registered temporary file; returns how many there were.
-pub fn clean_up() -> usize {
+pub(crate) fn clean_up() -> usize {
     let files = match PENDING.lock() {
         Ok(mut g) => std::mem::take(&mut *g),
         Err(p) => std::mem::take(&mut *p.into_inner()),

@@ -17,11 +17,11 @@ use fap_format::fap::live::{LiveFormat, LiveWriter};
 use crate::exit::{self, Failure};
 
 /// The longest line read, bytes (a longer one is reported and skipped).
-pub const MAX_LINE_BYTES: usize = 1 << 20;
+pub(crate) const MAX_LINE_BYTES: usize = 1 << 20;
 
 /// Cuts lines into fragments.
 #[derive(Debug, Default)]
-pub struct Splitter {
+pub(crate) struct Splitter {
     pending: String,
     /// The line the pending fragment starts on.
     start_line: u64,
@@ -35,7 +35,7 @@ impl Splitter {
 
     /// Takes line number `line` (with its line end, if any); returns a fragment when one
     /// is complete, with the line it starts on.
-    pub fn push_line(&mut self, line: &str, number: u64) -> Option<(String, u64)> {
+    pub(crate) fn push_line(&mut self, line: &str, number: u64) -> Option<(String, u64)> {
         if self.pending.is_empty() {
             self.start_line = number;
         }

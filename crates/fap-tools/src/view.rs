@@ -49,7 +49,7 @@ pub struct Look {
 
 impl Look {
     /// The camera for a frame at time `t` seconds (the orbit turns with time).
-    pub fn camera(&self, t: f64) -> Camera {
+    pub(crate) fn camera(&self, t: f64) -> Camera {
         let view = match self.view {
             ViewArg::Front => View::FRONT,
             ViewArg::Side => View::SIDE,
@@ -135,7 +135,7 @@ fn draw_zones(pixmap: &mut Pixmap, scene: &Scene, proj: &Projection) {
 }
 
 /// `mm:ss.ff` (hundredths).
-pub fn time_code(t: f64) -> String {
+pub(crate) fn time_code(t: f64) -> String {
     let t = t.max(0.0);
     let m = (t / 60.0).floor();
     let s = t - m * 60.0;

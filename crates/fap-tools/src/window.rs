@@ -34,7 +34,7 @@ pub enum WindowError {
 }
 
 /// Whether a display is named in the environment.
-pub fn display_available() -> bool {
+pub(crate) fn display_available() -> bool {
     ["DISPLAY", "WAYLAND_DISPLAY"]
         .iter()
         .any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()))
@@ -115,7 +115,7 @@ impl Window {
     }
 
     /// Whether the window is still open (not closed by its close button).
-    pub fn is_open(&self) -> bool {
+    pub(crate) fn is_open(&self) -> bool {
         self.inner.is_open()
     }
 
@@ -129,7 +129,7 @@ impl Window {
     ///
     /// # Errors
     /// The display fails.
-    pub fn show(&mut self, p: &Pixmap) -> Result<(), WindowError> {
+    pub(crate) fn show(&mut self, p: &Pixmap) -> Result<(), WindowError> {
         self.buf.clear();
         self.buf.extend(p.pixels().iter().map(|c| {
             let c = c.demultiply();
@@ -141,7 +141,7 @@ impl Window {
     }
 
     /// Handles the window's events without drawing.
-    pub fn idle(&mut self) {
+    pub(crate) fn idle(&mut self) {
         self.inner.update();
     }
 
@@ -156,7 +156,7 @@ impl Window {
     }
 
     /// Sets the title.
-    pub fn set_title(&mut self, title: &str) {
+    pub(crate) fn set_title(&mut self, title: &str) {
         self.inner.set_title(title);
     }
 }
@@ -197,7 +197,7 @@ impl Sound {
     }
 
     /// Plays from `at_s` seconds.
-    pub fn play_from(&mut self, at_s: f64) {
+    pub(crate) fn play_from(&mut self, at_s: f64) {
         self.stop();
         if self.disabled {
             return;

@@ -5,17 +5,17 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 /// The Debian package that provides the program, for messages.
-pub const PACKAGE: &str = "espeak-ng";
+pub(crate) const PACKAGE: &str = "espeak-ng";
 
 /// The voice: Mandarin read from tone-numbered pinyin, so the syllables the front end chose
 /// (polyphones included) are said as written.
-pub const VOICE: &str = "cmn-latn-pinyin";
+pub(crate) const VOICE: &str = "cmn-latn-pinyin";
 
 /// eSpeak NG's default speed, words (here syllables) a minute.
-pub const DEFAULT_SPEED: u32 = 175;
+pub(crate) const DEFAULT_SPEED: u32 = 175;
 
 /// The speeds eSpeak NG accepts.
-pub const SPEEDS: std::ops::RangeInclusive<u32> = 80..=450;
+pub(crate) const SPEEDS: std::ops::RangeInclusive<u32> = 80..=450;
 
 /// Why speech could not be synthesized.
 #[derive(Debug, thiserror::Error)]
@@ -77,7 +77,7 @@ pub struct Clip {
 
 /// What to say: tone-numbered pinyin and a speed in words a minute.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct Request {
+pub(crate) struct Request {
     /// The text (`ba1`).
     pub text: String,
     /// Words a minute, within [`SPEEDS`].
@@ -120,7 +120,7 @@ impl Espeak {
     ///
     /// # Errors
     /// The first request the program could not say (or whose output is unusable).
-    pub fn say_all(
+    pub(crate) fn say_all(
         &self,
         requests: &[Request],
         dir: &Path,
