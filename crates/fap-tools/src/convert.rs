@@ -142,7 +142,7 @@ pub(crate) fn name_without_spaces(name: &str) -> Option<String> {
 pub(crate) const MAX_FBA_FRAMES: usize = 10_000_000;
 
 /// The largest gap between frame numbers that normalisation fills with empty frames.
-pub(crate) const MAX_GAP_FILL: u32 = 100_000;
+pub const MAX_GAP_FILL: u32 = 100_000;
 
 /// True if `bytes` look like JSON rather than .fap text.
 pub(crate) fn looks_like_json(bytes: &[u8]) -> bool {

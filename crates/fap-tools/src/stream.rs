@@ -21,7 +21,7 @@ pub(crate) const MAX_LINE_BYTES: usize = 1 << 20;
 
 /// Cuts lines into fragments.
 #[derive(Debug, Default)]
-pub(crate) struct Splitter {
+pub struct Splitter {
     pending: String,
     /// The line the pending fragment starts on.
     start_line: u64,
