@@ -6,9 +6,7 @@ use std::ops::RangeInclusive;
 use std::path::Path;
 
 use clap::ValueEnum;
-use fap_format::fap::{
-    self, Dialect, Frame, LineEnding, ReadOptions, Stream, ValueFormat, WriteOptions,
-};
+use fap_format::fap::{self, Dialect, Frame, ReadOptions, Stream, ValueFormat, WriteOptions};
 
 /// The output form.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -160,7 +158,7 @@ pub struct Report {
 
 /// A header name the .fap forms other than Greta can hold: each white-space character of
 /// `name` replaced by `_`. `None` if `name` has none.
-pub fn name_without_spaces(name: &str) -> Option<String> {
+pub(crate) fn name_without_spaces(name: &str) -> Option<String> {
     name.contains(char::is_whitespace).then(|| {
         name.chars()
             .map(|c| if c.is_whitespace() { '_' } else { c })
@@ -169,13 +167,13 @@ pub fn name_without_spaces(name: &str) -> Option<String> {
 }
 
 /// The most frames an `.fba` input may decode to (as the text reader's limit).
-pub const MAX_FBA_FRAMES: usize = 10_000_000;
+pub(crate) const MAX_FBA_FRAMES: usize = 10_000_000;
 
 /// The largest gap between frame numbers that normalisation fills with empty frames.
 pub const MAX_GAP_FILL: u32 = 100_000;
 
 /// True if `bytes` look like JSON rather than .fap text.
-pub fn looks_like_json(bytes: &[u8]) -> bool {
+pub(crate) fn looks_like_json(bytes: &[u8]) -> bool {
     bytes.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{')
 }
 
@@ -205,26 +203,19 @@ impl FbaInputError {
 
 /// True if the input is an `.fba` stream: it starts with the FBA start code, or its name
 /// ends in `.fba`.
-pub fn is_fba(path: &Path, bytes: &[u8]) -> bool {
+pub(crate) fn is_fba(path: &Path, bytes: &[u8]) -> bool {
     fap_format::fba::looks_like_fba(bytes)
         || path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("fba"))
 }
 
-/// Reads the input by its content: an `.fba` stream, JSON, or .fap (strict).
+/// Reads the input by its content (an `.fba` stream, JSON, or .fap, strict), taking a
+/// `.fba` extension of `path` into account.
 ///
 /// # Errors
 /// The input is not a valid stream; the message starts with `line:col:` (or ` bit N` for
 /// `.fba`).
-pub fn read_input(bytes: &[u8], dialect: Option<Dialect>) -> anyhow::Result<Stream> {
-    read_input_at(Path::new(""), bytes, dialect)
-}
-
-/// [`read_input`], taking a `.fba` extension of `path` into account.
-///
-/// # Errors
-/// As [`read_input`].
 pub fn read_input_at(
     path: &Path,
     bytes: &[u8],
@@ -436,14 +427,13 @@ impl Renumber {
 /// The .fap writer options for a target: its dialect, and the line layout of
 /// `xface-exact` (CRLF, trailing spaces) and Greta (trailing spaces).
 pub fn fap_write_options(target: Target) -> WriteOptions {
-    let mut opts = WriteOptions::default().dialect(target.dialect().unwrap_or_default());
-    if target == Target::XfaceExact {
-        opts = opts.line_ending(LineEnding::CrLf).trailing_space(true);
+    match target {
+        Target::XfaceExact => WriteOptions::xface_exact(),
+        Target::Greta => WriteOptions::default()
+            .dialect(Dialect::Greta)
+            .trailing_space(true),
+        other => WriteOptions::default().dialect(other.dialect().unwrap_or_default()),
     }
-    if target == Target::Greta {
-        opts = opts.trailing_space(true);
-    }
-    opts
 }
 
 /// Writes frames one at a time in any target form, so that a stream never has to be held
@@ -500,7 +490,7 @@ impl<W: Write> FrameSink<W> {
 
     /// For a `.fap` form, a formatter of the lines this sink writes for each frame, to run
     /// on another thread (see [`FrameSink::write_lines`]).
-    pub fn frame_lines(&self) -> Option<fap::FrameLines> {
+    pub(crate) fn frame_lines(&self) -> Option<fap::FrameLines> {
         match self {
             FrameSink::Fap(w, _) => Some(w.frame_lines()),
             FrameSink::Json(_) | FrameSink::Csv(_) | FrameSink::Rig(_) => None,
@@ -512,7 +502,7 @@ impl<W: Write> FrameSink<W> {
     ///
     /// # Errors
     /// The sink is not a `.fap` form, or writing fails.
-    pub fn write_lines(&mut self, lines: &[u8], frames: u64) -> anyhow::Result<()> {
+    pub(crate) fn write_lines(&mut self, lines: &[u8], frames: u64) -> anyhow::Result<()> {
         match self {
             FrameSink::Fap(w, _) => w.write_lines(lines, frames)?,
             FrameSink::Json(_) | FrameSink::Csv(_) | FrameSink::Rig(_) => {
@@ -563,4 +553,41 @@ pub fn convert_fdp(text: &str, canonical: bool) -> Result<String, fap_format::fd
     } else {
         doc.to_string()
     })
+}
+
+#[cfg(test)]
+mod write_options_tests {
+    use super::*;
+    use fap_format::fap::LineEnding;
+
+    #[test]
+    fn each_fap_target_writes_its_dialect_with_its_line_layout() {
+        assert_eq!(
+            fap_write_options(Target::XfaceExact),
+            WriteOptions::xface_exact()
+        );
+        assert_eq!(
+            fap_write_options(Target::Greta),
+            WriteOptions::default()
+                .dialect(Dialect::Greta)
+                .trailing_space(true)
+        );
+        for (target, dialect) in [
+            (Target::Xface, Dialect::Xface),
+            (Target::XfaceOld, Dialect::XfaceOld),
+            (Target::Vreng, Dialect::Vreng),
+        ] {
+            assert_eq!(
+                fap_write_options(target),
+                WriteOptions::default().dialect(dialect)
+            );
+        }
+        // The exact layout is CRLF with a space after every token.
+        assert_eq!(
+            WriteOptions::xface_exact(),
+            WriteOptions::default()
+                .line_ending(LineEnding::CrLf)
+                .trailing_space(true)
+        );
+    }
 }
