@@ -46,7 +46,7 @@ _fap__convert() {
                     return 0
                     ;;
                 --to)
-                    COMPREPLY=($(compgen -W "xface xface-exact xface-old greta vreng json csv fba" -- "${cur}"))
+                    COMPREPLY=($(compgen -W "xface xface-exact xface-old greta vreng json csv fba arkit-csv arkit-json talkinghead-json rhubarb-json vrm-json" -- "${cur}"))
                     return 0
                     ;;
                 --values)

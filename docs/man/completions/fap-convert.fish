@@ -8,7 +8,12 @@ greta\t'Greta (69-entry masks)'
 vreng\t'VREng'
 json\t'JSON (lossless; the shape is documented in the README)'
 csv\t'CSV, one row per frame'
-fba\t'The binary MPEG-4 FBA stream (`.fba`), quantised by `--quant`'"
+fba\t'The binary MPEG-4 FBA stream (`.fba`), quantised by `--quant`'
+arkit-csv\t'Live Link Face\'s CSV: ARKit\'s 52 weights and the head and eye rotations (`docs/rigs.md`)'
+arkit-json\t'ARKit weights per frame as JSON, keyed by Apple\'s names'
+talkinghead-json\t'TalkingHead\'s `speakAudio` lists: Oculus visemes and words with their times'
+rhubarb-json\t'Rhubarb Lip Sync\'s mouth cues A-H and X'
+vrm-json\t'VRM 1.0 expression weights per frame'"
 complete -c fap-convert -l values -d 'How .fap values are written' -r -f -a "auto\t'Integers if every value is whole, else exact'
 int\t'Rounded to integers'
 exact\t'The shortest decimals that read back as the same values'"

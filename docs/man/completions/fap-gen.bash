@@ -23,7 +23,7 @@ _fap__gen() {
 
     case "${cmd}" in
         fap__gen)
-            opts="-o -q -h -V --text --output --out-dir --fps --jobs --model --print-model --mode --seed --no-blink --head-motion --timing --timing-format --pinyin --encoding --format --stream --realtime --lead --stream-trace --trace --audio --espeak --timing-out --quiet --print-man --print-completions --help --version"
+            opts="-o -q -h -V --text --output --out-dir --fps --jobs --model --print-model --mode --seed --no-blink --head-motion --timing --timing-format --pinyin --encoding --format --rig --stream --realtime --lead --stream-trace --trace --audio --espeak --timing-out --quiet --print-man --print-completions --help --version"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 1 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
@@ -78,7 +78,11 @@ _fap__gen() {
                     return 0
                     ;;
                 --format)
-                    COMPREPLY=($(compgen -W "fap json csv jsonl xface-frames" -- "${cur}"))
+                    COMPREPLY=($(compgen -W "fap json csv jsonl xface-frames arkit-csv arkit-json talkinghead-json rhubarb-json vrm-json" -- "${cur}"))
+                    return 0
+                    ;;
+                --rig)
+                    COMPREPLY=($(compgen -f "${cur}"))
                     return 0
                     ;;
                 --lead)

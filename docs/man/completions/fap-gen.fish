@@ -11,11 +11,17 @@ complete -c fap-gen -l timing -d 'Syllable timing from a TTS: a Crystal TTVS syl
 complete -c fap-gen -l timing-format -d 'The timing file\'s format (default: from the extension, .tsv is TSV, else Crystal)' -r -f -a "crystal\t''
 tsv\t''"
 complete -c fap-gen -l encoding -d 'The text\'s encoding: auto (BOM, else UTF-8, else GB18030), utf-8, utf-16le, utf-16be, gb18030 (gbk)' -r
-complete -c fap-gen -l format -d 'Output form: fap, json or csv; with --stream, jsonl (the default there) or xface-frames' -r -f -a "fap\t''
+complete -c fap-gen -l format -d 'Output form: fap, json or csv, or a rig\'s (arkit-csv, arkit-json, talkinghead-json, rhubarb-json, vrm-json: docs/rigs.md); with --stream, jsonl (the default there) or xface-frames' -r -f -a "fap\t''
 json\t''
 csv\t''
 jsonl\t'One JSON object per frame and line (--stream)'
-xface-frames\t'Headerless Xface mask/values line pairs (--stream)'"
+xface-frames\t'Headerless Xface mask/values line pairs (--stream)'
+arkit-csv\t'Live Link Face\'s CSV of ARKit weights (docs/rigs.md)'
+arkit-json\t'ARKit weights per frame as JSON'
+talkinghead-json\t'TalkingHead\'s viseme and word lists, from the generator\'s own visemes'
+rhubarb-json\t'Rhubarb Lip Sync\'s mouth cues, from the generator\'s own visemes'
+vrm-json\t'VRM 1.0 expression weights per frame'"
+complete -c fap-gen -l rig -d 'With --stream --format jsonl: add each frame\'s rig weights to its line, for any of arkit, oculus and vrm (comma-separated): `"arkit":{"weights":{…},"head":[…],…}`, `"oculus":{"viseme_sil":…}`, `"vrm":{"aa":…}`' -r
 complete -c fap-gen -l lead -d 'With --realtime: text that arrives during a rest starts this long after the next frame to come (its anticipatory coarticulation before that frame is cut; from the model\'s lookahead up, nothing is cut)' -r
 complete -c fap-gen -l trace -d 'Also write the trace (segments, times, dominance parameters, additions) as JSON' -r -F
 complete -c fap-gen -l audio -d 'Also synthesize neutral Mandarin speech for the text with eSpeak NG (voice cmn-latn-pinyin) into this WAV (16-bit mono); the face is timed by the audio' -r -F

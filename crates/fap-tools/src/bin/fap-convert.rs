@@ -215,7 +215,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
             ("--fill", cli.fill.is_some()),
         ];
         if let Some((flag, _)) = fap_only.iter().chain(&fba_flags).find(|(_, on)| *on) {
-            return Err(Failure::io(format!(
+            return Err(Failure::usage(format!(
                 "{flag} does not apply to the rig form {} (see docs/rigs.md)",
                 target
                     .to_possible_value()

@@ -444,13 +444,20 @@ fn run_stream(cli: &Cli, model: Model) -> Result<u8, Failure> {
         Some(FormatArg::XfaceFrames) => fap_format::fap::live::LiveFormat::XfaceFrames,
         Some(other) => {
             return Err(Failure::usage(format!(
-                "--stream writes jsonl or xface-frames, not {}",
-                format!("{other:?}").to_lowercase()
+                "--stream writes jsonl or xface-frames, not {}{}",
+                other
+                    .to_possible_value()
+                    .map_or_else(String::new, |v| v.get_name().to_owned()),
+                if other.rig_target().is_some() {
+                    " (live lines carry rig weights with --rig arkit,oculus,vrm)"
+                } else {
+                    ""
+                }
             )));
         }
     };
     if cli.rig.is_some() && format != fap_format::fap::live::LiveFormat::Jsonl {
-        return Err(Failure::io(
+        return Err(Failure::usage(
             "--rig needs --format jsonl (xface-frames has no place for rig weights)",
         ));
     }
