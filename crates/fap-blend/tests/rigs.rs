@@ -51,15 +51,15 @@ fn round_trip_errors(g: &Generated, errors: &mut BTreeMap<u8, f32>) {
 /// have shapes of their own and come back exactly (within the CSV's rounding); the mid-lip,
 /// lid, brow and nose FAPs are shared by shapes whose recipes are Greta's AUs, which the
 /// model combines by Greta's rule (the largest, not the sum, where AUs agree), so that some
-/// combinations have no exact set of weights: the 5 ARKit brow shapes cannot give 6 brow
-/// heights, for instance.
+/// combinations have no exact set of weights (where two AUs meet often, as AU1 and AU2 in
+/// surprise, the second AU's recipe is what it adds to the first under that rule).
 fn bound(fap: u8) -> f32 {
     match fap {
-        4 | 5 | 8..=11 => 75.0,
+        4 | 5 | 8..=11 => 85.0,
         19..=22 => 50.0,
-        31..=38 => 140.0,
-        41 | 42 => 10.0,
-        61 | 62 => 60.0,
+        31..=38 => 35.0,
+        41 | 42 => 12.0,
+        61 | 62 => 30.0,
         16 | 17 => 5.0,
         _ => 2.0,
     }
