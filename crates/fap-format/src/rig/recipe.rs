@@ -44,6 +44,10 @@ pub struct RecipeRow {
 pub struct Recipes {
     /// Per shape, its recipe: `(FAP index, value)`.
     terms: Vec<Vec<(usize, f32)>>,
+    /// Every shape's recipe in one slice, `(FAP index, value)`, shape by shape.
+    flat: Vec<(u8, f32)>,
+    /// Where each shape's recipe is in `flat`.
+    spans: Vec<(u32, u32)>,
     /// Per shape, the shape its weight may not exceed.
     caps: Vec<Option<usize>>,
     /// The groups solved together, in order.
@@ -54,9 +58,20 @@ pub struct Recipes {
     read: FapMask,
 }
 
+/// A group of one shape, laid out for the common case.
+#[derive(Debug, Clone, Copy)]
+struct Single {
+    shape: usize,
+    /// Up to two primaries with their projection coefficients (`count` of them).
+    primaries: [(usize, f32); 2],
+    count: usize,
+}
+
 /// Shapes solved together from their primary FAPs.
 #[derive(Debug)]
 struct Group {
+    /// The group as a [`Single`], when it is one shape with at most two primaries.
+    single: Option<Single>,
     shapes: Vec<usize>,
     primaries: Vec<usize>,
     /// `primaries.len()` rows of `shapes.len()` columns: each shape's value at each primary.
@@ -246,6 +261,14 @@ impl Recipes {
         steps: &[(u32, usize, usize)],
     ) -> Result<Recipes, RecipeError> {
         let groups = groups(steps, &terms)?;
+        let mut flat = Vec::new();
+        let mut spans = Vec::new();
+        for t in &terms {
+            let start = flat.len() as u32;
+            // FAP indices are below 68, so they fit a byte.
+            flat.extend(t.iter().map(|&(f, v)| (f as u8, v)));
+            spans.push((start, flat.len() as u32));
+        }
         let mut touched = FapMask::EMPTY;
         let mut read = FapMask::EMPTY;
         for t in terms.iter().flatten() {
@@ -256,6 +279,8 @@ impl Recipes {
         }
         Ok(Recipes {
             terms,
+            flat,
+            spans,
             caps,
             groups,
             touched,
@@ -298,6 +323,20 @@ impl Recipes {
                 if pass > 0 && g.primaries.iter().all(|&p| changed_at[p] <= last) {
                     continue;
                 }
+                if let Some(one) = &g.single {
+                    clock += 1;
+                    if self.solve_single(one, values, weights) {
+                        changed = true;
+                        let (a, b) = self.spans[one.shape];
+                        for &(f, _) in &self.flat[a as usize..b as usize] {
+                            changed_at[usize::from(f)] = clock;
+                        }
+                    }
+                    if let Some(at) = solved_at.get_mut(i) {
+                        *at = clock;
+                    }
+                    continue;
+                }
                 let mut spare = 0;
                 let hint = match hints.get_mut(i) {
                     Some(h) => h,
@@ -320,6 +359,36 @@ impl Recipes {
         }
     }
 
+    /// Solves a group of one shape: its weight plus the projection of what is left, at
+    /// least 0 (its own recipe projects to 1), clamped and capped; true if it changed.
+    #[inline]
+    fn solve_single(
+        &self,
+        one: &Single,
+        values: &mut [f32; FapId::COUNT],
+        weights: &mut [f32],
+    ) -> bool {
+        let s = one.shape;
+        let mut proj = 0.0f32;
+        for &(f, c) in &one.primaries[..one.count] {
+            proj += c * values[f];
+        }
+        let mut x = (weights[s] + proj).clamp(0.0, 1.0);
+        if let Some(cap) = self.caps[s] {
+            x = x.min(weights[cap]);
+        }
+        let delta = x - weights[s];
+        if delta == 0.0 {
+            return false;
+        }
+        weights[s] = x;
+        let (a, b) = self.spans[s];
+        for &(f, v) in &self.flat[a as usize..b as usize] {
+            values[usize::from(f)] -= delta * v;
+        }
+        delta.abs() > 1e-3
+    }
+
     /// Solves one group from what is left of its primaries (its own weights put back
     /// first when `again`); true if a weight changed.
     fn solve_group(
@@ -332,28 +401,31 @@ impl Recipes {
     ) -> bool {
         let m = g.primaries.len();
         let k = g.shapes.len();
-        if again {
-            for &s in &g.shapes {
-                let x = weights[s];
-                if x != 0.0 {
-                    for &(f, v) in &self.terms[s] {
-                        values[f] += x * v;
-                    }
-                }
-            }
-        }
         let mut best = [0.0f32; MAX_GROUP];
         if k == 1 {
-            // One shape: its projection, or 0 if that is negative.
+            // One shape: its projection, or 0 if that is negative. Its own weight counts
+            // back in as itself (the projection of its own recipe is 1).
+            let s = g.shapes[0];
             let coef = &g.subsets[0].pseudo_inverse;
             let x: f32 = coef
                 .iter()
                 .zip(&g.primaries)
                 .map(|(c, &p)| c * values[p])
                 .sum();
-            best[0] = x.max(0.0);
+            best[0] = (weights[s] + x).max(0.0);
         } else {
-            self.best_subset(g, values, m, k, &mut best, hint);
+            // What is left of the primaries with the group's own weights put back.
+            let mut r = [0.0f32; MAX_GROUP * 4];
+            for (row, &p) in g.primaries.iter().enumerate() {
+                let own: f32 = if again {
+                    let a = &g.matrix[row * k..(row + 1) * k];
+                    a.iter().zip(&g.shapes).map(|(x, &s)| x * weights[s]).sum()
+                } else {
+                    0.0
+                };
+                r[row] = values[p] + own;
+            }
+            self.best_subset(g, &r[..m], k, &mut best, hint);
         }
         let mut changed = false;
         for (c, &s) in g.shapes.iter().enumerate() {
@@ -361,11 +433,12 @@ impl Recipes {
             if let Some(cap) = self.caps[s] {
                 x = x.min(weights[cap]);
             }
-            changed |= (x - weights[s]).abs() > 1e-4;
-            weights[s] = x;
-            if x != 0.0 {
+            let delta = x - weights[s];
+            if delta != 0.0 {
+                changed |= delta.abs() > 1e-3;
+                weights[s] = x;
                 for &(f, v) in &self.terms[s] {
-                    values[f] -= x * v;
+                    values[f] -= delta * v;
                 }
             }
         }
@@ -375,25 +448,24 @@ impl Recipes {
     /// The non-negative least-squares weights of a group's shapes: the subset whose
     /// unconstrained solution is non-negative and that no left-out shape would improve
     /// (the optimality conditions of non-negative least squares). `hint` is the subset
-    /// that was the answer last time, tried first; it is updated.
+    /// that was the answer last time, tried after the whole group; it is updated.
     fn best_subset(
         &self,
         g: &Group,
-        values: &[f32; FapId::COUNT],
-        m: usize,
+        r: &[f32],
         k: usize,
         best: &mut [f32; MAX_GROUP],
         hint: &mut u16,
     ) {
-        let mut r = [0.0f32; MAX_GROUP * 4];
-        for (slot, &p) in r.iter_mut().zip(&g.primaries) {
-            *slot = values[p];
-        }
-        let r = &r[..m];
+        let m = r.len();
         let mut w = [0.0f32; MAX_GROUP];
         let mut best_err = f32::INFINITY;
-        let first = usize::from(*hint).min(g.subsets.len() - 1);
-        let order = std::iter::once(first).chain((0..g.subsets.len()).filter(|&i| i != first));
+        // The whole group first (most frames need every shape of it), then the subset that
+        // was the answer last time, then the rest.
+        let hinted = usize::from(*hint).min(g.subsets.len() - 1);
+        let order = std::iter::once(0)
+            .chain((hinted != 0).then_some(hinted))
+            .chain((1..g.subsets.len()).filter(|&i| i != hinted));
         for i in order {
             let sub = &g.subsets[i];
             w[..k].fill(0.0);
@@ -583,7 +655,20 @@ fn group(
         .collect();
     moved_list.sort_unstable();
     moved_list.dedup();
+    let single = (shapes.len() == 1 && primaries.len() <= 2).then(|| {
+        let coef = &subsets[0].pseudo_inverse;
+        let mut p = [(0usize, 0.0f32); 2];
+        for (slot, (&f, &c)) in p.iter_mut().zip(primaries.iter().zip(coef)) {
+            *slot = (f, c);
+        }
+        Single {
+            shape: shapes[0],
+            primaries: p,
+            count: primaries.len(),
+        }
+    });
     Ok(Group {
+        single,
         shapes,
         primaries,
         matrix,
@@ -711,7 +796,7 @@ mod tests {
                 "1\ta\t3\t1\tyes\t-\t-\tt\n".to_owned(),
                 "line 1: expected the header",
             ),
-            (format!("{HEAD}"), "`a` has no recipe"),
+            (HEAD.to_string(), "`a` has no recipe"),
             (
                 format!("{HEAD}1\ta\t3\t1\tyes\t-\t-\tt\n1\tb\t3\t2\tyes\t-\t-\tt\n"),
                 "cannot be told apart",
