@@ -333,3 +333,25 @@ fn live_lines_carry_the_chosen_rigs() {
     );
     assert_eq!(r.code, 2, "{}", r.stderr);
 }
+
+#[test]
+fn fap_view_shows_a_capture_from_a_file_or_standard_input() {
+    let dir = temp();
+    let csv = std::fs::read("fixtures/rig/ba.csv")
+        .or_else(|_| std::fs::read(crate::util::root().join("fixtures/rig/ba.csv")))
+        .expect("the fixture");
+    for (input, stdin) in [("fixtures/rig/ba.csv", None), ("-", Some(csv.as_slice()))] {
+        let out = dir.path().join("frame.png");
+        let r = run(
+            "fap-view",
+            &[input, "--frame", "3", "-o", &out.to_string_lossy(), "-q"],
+            stdin,
+        );
+        assert_eq!(r.code, 0, "{input}: {}", r.stderr);
+        assert!(
+            std::fs::metadata(&out).is_ok_and(|m| m.len() > 1000),
+            "{input}: a picture"
+        );
+        std::fs::remove_file(&out).expect("removed");
+    }
+}

@@ -225,6 +225,10 @@ pub fn read_input_at(
         return fap_format::fba::decode_all(bytes, "fba", MAX_FBA_FRAMES)
             .map_err(|e| anyhow::Error::new(FbaInputError(e)));
     }
+    if crate::rig_in::is_rig_input(bytes) {
+        // A face capture (Live Link Face CSV or arkit-json); its notes are fap-convert's.
+        return crate::rig_in::read_stream(bytes).map(|(stream, _)| stream);
+    }
     if looks_like_json(bytes) {
         Ok(fap::json::from_reader(bytes)?)
     } else {

@@ -50,6 +50,7 @@ pub struct RigSink<W: Write> {
     fps: f64,
     frames: u64,
     track: Option<Track>,
+    sound_file: String,
 }
 
 impl<W: Write> RigSink<W> {
@@ -57,21 +58,15 @@ impl<W: Write> RigSink<W> {
     ///
     /// # Errors
     /// The start cannot be written, or the model's expressions cannot be told apart.
-    pub fn new(form: RigForm, mut out: W, fps: f64, model: &Model) -> anyhow::Result<RigSink<W>> {
+    pub fn new(form: RigForm, out: W, fps: f64, model: &Model) -> anyhow::Result<RigSink<W>> {
         let writer = match form {
             RigForm::ArkitCsv => Writer::Csv(LiveLinkWriter::new(out)?),
             RigForm::ArkitJson => Writer::ArkitJson(ArkitJsonWriter::new(out, fps)?),
             RigForm::VrmJson => {
                 Writer::Vrm(VrmJsonWriter::new(out, fps)?, ExpressionReader::new(model)?)
             }
-            RigForm::TalkingHeadJson => {
-                out.flush()?;
-                Writer::Oculus(out, CueBuilder::new())
-            }
-            RigForm::RhubarbJson => {
-                out.flush()?;
-                Writer::Rhubarb(out, CueBuilder::new())
-            }
+            RigForm::TalkingHeadJson => Writer::Oculus(out, CueBuilder::new()),
+            RigForm::RhubarbJson => Writer::Rhubarb(out, CueBuilder::new()),
         };
         Ok(RigSink {
             writer,
@@ -79,6 +74,7 @@ impl<W: Write> RigSink<W> {
             fps,
             frames: 0,
             track: None,
+            sound_file: String::new(),
         })
     }
 
@@ -86,6 +82,11 @@ impl<W: Write> RigSink<W> {
     /// reading each frame's mouth.
     pub fn set_track(&mut self, track: Track) {
         self.track = Some(track);
+    }
+
+    /// Names the audio the cues go with (Rhubarb's `metadata.soundFile`).
+    pub fn set_sound_file(&mut self, name: &str) {
+        name.clone_into(&mut self.sound_file);
     }
 
     /// Reads the VRM form's expressions by `model`'s instead of the built-in model's.
@@ -139,6 +140,7 @@ impl<W: Write> RigSink<W> {
     pub fn finish(self) -> anyhow::Result<W> {
         let duration = self.frames as f64 / self.fps;
         let track = self.track;
+        let sound_file = self.sound_file;
         Ok(match self.writer {
             Writer::Csv(w) => w.finish()?,
             Writer::ArkitJson(w) => w.finish()?,
@@ -158,7 +160,7 @@ impl<W: Write> RigSink<W> {
                     Some(t) => map_cues(&viseme_cues(&t.placed, duration), |r| r.rhubarb),
                     None => cues.finish(duration),
                 };
-                rig_json::write_rhubarb(out, &cues, duration, "")?
+                rig_json::write_rhubarb(out, &cues, duration, &sound_file)?
             }
         })
     }

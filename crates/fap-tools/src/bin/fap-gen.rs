@@ -606,6 +606,9 @@ fn generate_one(
                 placed: timer.placed_syllables().to_vec(),
             });
         }
+        if let Some(audio) = &cli.audio {
+            rig.set_sound_file(&audio.to_string_lossy());
+        }
         if let Some(m) = cli.model.as_ref().map(|_| model) {
             rig.set_model(m)
                 .map_err(|e| Failure::invalid(format!("--model: {e}")))?;
