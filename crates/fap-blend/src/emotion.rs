@@ -29,6 +29,8 @@ fn readable(model: &Model, fap: FapId) -> bool {
 #[derive(Debug)]
 pub struct ExpressionReader {
     recipes: Recipes,
+    /// The expressions' targets, `(FAP index, value)` each.
+    targets: Vec<Vec<(usize, f32)>>,
 }
 
 impl ExpressionReader {
@@ -53,8 +55,20 @@ impl ExpressionReader {
                 });
             }
         }
+        let targets = model
+            .expressions
+            .iter()
+            .map(|e| {
+                e.targets
+                    .iter()
+                    .filter(|t| !t.fap.is_high_level() && t.target != 0.0)
+                    .map(|t| (t.fap.index(), t.target as f32))
+                    .collect()
+            })
+            .collect();
         Ok(ExpressionReader {
             recipes: Recipes::from_rows(6, &rows)?,
+            targets,
         })
     }
 
@@ -67,6 +81,29 @@ impl ExpressionReader {
         let mut w = [0.0f32; 6];
         self.recipes.solve(&mut values, &mut w);
         w
+    }
+}
+
+impl ExpressionReader {
+    /// The frame without its expression layer: each expression's targets times its read
+    /// intensity taken off every FAP the frame holds. What is left of the mouth is the
+    /// speech, which `fap_format::rig::VisemeTable::nearest` then reads better.
+    pub fn speech_part(&self, frame: &Frame) -> Frame {
+        let emotions = self.read(frame);
+        let mut out = frame.clone();
+        for (targets, w) in self.targets.iter().zip(emotions) {
+            if w == 0.0 {
+                continue;
+            }
+            for &(f, v) in targets {
+                let fap = FapId::from_index(f);
+                if let Some(x) = out.get(fap) {
+                    // Low-level by construction: the targets hold no FAP 1 or 2.
+                    let _ = out.set(fap, x - w * v);
+                }
+            }
+        }
+        out
     }
 }
 

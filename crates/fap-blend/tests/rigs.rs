@@ -191,3 +191,80 @@ fn each_expression_drives_its_shapes() {
         );
     }
 }
+
+/// How often a frame's mouth, read by the nearest prototype as any stream's would be,
+/// names the Oculus viseme the generator's own track holds at that frame.
+fn estimate_agreement(text: &str) -> (usize, usize, usize, usize) {
+    let script = ssml::parse(text, TextOptions::default()).expect("parses");
+    let opts = GenOptions::default().keep_visemes(true).keep_trace(false);
+    let mut g = fap_blend::Generator::new(Model::builtin(), opts).expect("a generator");
+    for u in &script.units {
+        g.push(u).expect("pushed");
+    }
+    let mut frames = Vec::new();
+    g.end_input();
+    g.poll(&mut frames);
+    let duration = frames.len() as f64 / 25.0;
+    let cues = fap_blend::cues::viseme_cues(g.placed_syllables(), duration);
+    let table = VisemeTable::standard();
+    let (mut agree, mut rhubarb, mut total, mut speech) = (0, 0, 0, 0);
+    let reader = ExpressionReader::new(Model::builtin()).expect("reader");
+    for f in &frames {
+        // The track's visemes from a frame before to a frame after: the mouth reaches each
+        // shape a little before or after its part starts (coarticulation).
+        let rows: Vec<&fap_format::rig::VisemeRow> = [-1.0, 0.0, 1.0]
+            .iter()
+            .filter_map(|d| {
+                let t = (f64::from(f.number) + 0.5 + d) / 25.0;
+                cues.iter().find(|c| c.start <= t && t < c.end)
+            })
+            .filter_map(|c| fap_blend::cues::rig_row(c.value))
+            .collect();
+        if rows.is_empty() {
+            continue;
+        }
+        let read = table.nearest(f);
+        total += 1;
+        agree += usize::from(rows.iter().any(|r| r.oculus == read.oculus));
+        rhubarb += usize::from(rows.iter().any(|r| r.rhubarb == read.rhubarb));
+        let spoken = table.nearest(&reader.speech_part(f));
+        speech += usize::from(rows.iter().any(|r| r.oculus == spoken.oculus));
+    }
+    (agree, rhubarb, total, speech)
+}
+
+#[test]
+fn a_frames_mouth_mostly_names_the_viseme_the_track_holds() {
+    for (label, text) in [
+        (
+            "neutral",
+            "<speak>今天天气很好，我们一起去公园散步吧。爸爸妈妈都来了。</speak>".to_owned(),
+        ),
+        ("expressive", {
+            let path = |n: &str| {
+                Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../fixtures/paper/{n}.ssml"))
+            };
+            std::fs::read_to_string(path("joy")).expect("the fixture")
+        }),
+    ] {
+        let (a, r, t, sp) = estimate_agreement(&text);
+        let share = |n: usize| n as f64 / t as f64;
+        eprintln!(
+            "{label}: Oculus {:.0} %, Rhubarb {:.0} %, Oculus of the speech part {:.0} % of {t} frames",
+            share(a) * 100.0,
+            share(r) * 100.0,
+            share(sp) * 100.0
+        );
+        // The shares docs/rigs.md states, less a margin: coarticulated frames lie between
+        // prototypes, and an expression moves the mouth too.
+        let (oculus, rhubarb, speech) = if label == "neutral" {
+            (0.45, 0.55, 0.45)
+        } else {
+            (0.3, 0.4, 0.35)
+        };
+        assert!(
+            share(a) >= oculus && share(r) >= rhubarb && share(sp) >= speech,
+            "{label}"
+        );
+    }
+}

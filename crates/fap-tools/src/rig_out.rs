@@ -37,7 +37,7 @@ pub struct Track {
 enum Writer<W: Write> {
     Csv(LiveLinkWriter<W>),
     ArkitJson(ArkitJsonWriter<W>),
-    Vrm(VrmJsonWriter<W>, ExpressionReader),
+    Vrm(VrmJsonWriter<W>),
     Oculus(W, CueBuilder<OculusViseme>),
     Rhubarb(W, CueBuilder<RhubarbShape>),
 }
@@ -47,6 +47,7 @@ enum Writer<W: Write> {
 pub struct RigSink<W: Write> {
     writer: Writer<W>,
     reader: fap_format::rig::ArkitReader<'static>,
+    expressions: ExpressionReader,
     fps: f64,
     frames: u64,
     track: Option<Track>,
@@ -62,15 +63,14 @@ impl<W: Write> RigSink<W> {
         let writer = match form {
             RigForm::ArkitCsv => Writer::Csv(LiveLinkWriter::new(out)?),
             RigForm::ArkitJson => Writer::ArkitJson(ArkitJsonWriter::new(out, fps)?),
-            RigForm::VrmJson => {
-                Writer::Vrm(VrmJsonWriter::new(out, fps)?, ExpressionReader::new(model)?)
-            }
+            RigForm::VrmJson => Writer::Vrm(VrmJsonWriter::new(out, fps)?),
             RigForm::TalkingHeadJson => Writer::Oculus(out, CueBuilder::new()),
             RigForm::RhubarbJson => Writer::Rhubarb(out, CueBuilder::new()),
         };
         Ok(RigSink {
             writer,
             reader: ArkitMap::standard().reader(),
+            expressions: ExpressionReader::new(model)?,
             fps,
             frames: 0,
             track: None,
@@ -89,14 +89,12 @@ impl<W: Write> RigSink<W> {
         name.clone_into(&mut self.sound_file);
     }
 
-    /// Reads the VRM form's expressions by `model`'s instead of the built-in model's.
+    /// Reads the expressions by `model`'s instead of the built-in model's.
     ///
     /// # Errors
     /// The model's expressions cannot be told apart.
     pub fn set_model(&mut self, model: &Model) -> anyhow::Result<()> {
-        if let Writer::Vrm(_, reader) = &mut self.writer {
-            *reader = ExpressionReader::new(model)?;
-        }
+        self.expressions = ExpressionReader::new(model)?;
         Ok(())
     }
 
@@ -111,22 +109,25 @@ impl<W: Write> RigSink<W> {
         match &mut self.writer {
             Writer::Csv(w) => w.write_row(t, &self.reader.read(frame))?,
             Writer::ArkitJson(w) => w.write_frame(frame.number, t, &self.reader.read(frame))?,
-            Writer::Vrm(w, reader) => {
+            Writer::Vrm(w) => {
+                let speech = self.expressions.speech_part(frame);
                 let vrm = VrmFrame::new(
-                    &table.oculus_weights(frame),
+                    &table.oculus_weights(&speech),
                     &self.reader.read(frame),
-                    &reader.read(frame),
+                    &self.expressions.read(frame),
                 );
                 w.write_frame(frame.number, t, &vrm)?;
             }
             Writer::Oculus(_, cues) => {
                 if self.track.is_none() {
-                    cues.push(t, table.nearest(frame).oculus);
+                    let speech = self.expressions.speech_part(frame);
+                    cues.push(t, table.nearest(&speech).oculus);
                 }
             }
             Writer::Rhubarb(_, cues) => {
                 if self.track.is_none() {
-                    cues.push(t, table.nearest(frame).rhubarb);
+                    let speech = self.expressions.speech_part(frame);
+                    cues.push(t, table.nearest(&speech).rhubarb);
                 }
             }
         }
@@ -144,7 +145,7 @@ impl<W: Write> RigSink<W> {
         Ok(match self.writer {
             Writer::Csv(w) => w.finish()?,
             Writer::ArkitJson(w) => w.finish()?,
-            Writer::Vrm(w, _) => w.finish()?,
+            Writer::Vrm(w) => w.finish()?,
             Writer::Oculus(out, cues) => {
                 let (visemes, words) = match &track {
                     Some(t) => (
@@ -221,13 +222,17 @@ impl RigChoice {
         !(self.arkit || self.oculus || self.vrm)
     }
 
-    /// The JSON members (each after a comma) for a frame's line.
+    /// The JSON members (each after a comma) for a frame's line; `reader` reads the
+    /// expression layer (VRM's emotions, and the mouth without it for the visemes).
     pub fn members(self, frame: &Frame, reader: Option<&ExpressionReader>) -> String {
         let mut out = String::new();
         let map = ArkitMap::standard();
         let table = VisemeTable::standard();
         let rig = map.to_arkit(frame);
-        let oculus = table.oculus_weights(frame);
+        let oculus = match reader {
+            Some(r) => table.oculus_weights(&r.speech_part(frame)),
+            None => table.oculus_weights(frame),
+        };
         if self.arkit {
             out.push_str(",\"arkit\":{\"weights\":");
             rig_json::arkit_weights(&mut out, &rig);

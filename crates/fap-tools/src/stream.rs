@@ -123,7 +123,7 @@ pub fn run(
         ));
     }
     let fps = args.live.generation.fps;
-    let expression_reader = if args.rig.vrm {
+    let expression_reader = if args.rig.vrm || args.rig.oculus {
         Some(
             fap_blend::emotion::ExpressionReader::new(&model)
                 .map_err(|e| Failure::invalid(format!("the model's expressions: {e}")))?,
