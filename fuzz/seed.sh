@@ -41,6 +41,8 @@ mkdir -p corpus/obj_parse corpus/timing_parse
 cp ../fixtures/mesh/*.obj corpus/obj_parse/
 cp ../fixtures/bad-text/*.tsv corpus/timing_parse/ 2>/dev/null || true
 printf '0.3\t0.5\tni3\n0.5\t0.8\thao3\n' > corpus/timing_parse/tsv.tsv
+mkdir -p corpus/tts_timing_parse
+cp ../fixtures/timing/* corpus/tts_timing_parse/
 if [ -d ../../shared/third_party ]; then
   cp ../../shared/third_party/crystal-ttvs/Demo/demoPutonghua.txt corpus/timing_parse/
 fi

@@ -9,6 +9,7 @@ mod hostile;
 mod manual;
 mod outputs;
 mod stream;
+mod tts_timing;
 mod util;
 mod validate;
 mod view;

@@ -9,6 +9,7 @@
 //! - [`pinyin`]: tone-numbered pinyin syllables, parsed into initial, final and tone, and
 //!   decomposed into viseme segments.
 //! - [`timing`]: syllable timing files (Crystal TTVS, TSV) and the viseme events they place;
+//!   [`tts_timing`]: the timings TTS services give (ElevenLabs, Azure, edge-tts, SRT, WebVTT);
 //!   [`duration`]: the duration model when there is no timing.
 //! - [`dominance`]: the dominance function of the paper's Eq. 2 with the magnitude and
 //!   plateau extensions, and the blend of Eq. 3.
@@ -40,6 +41,7 @@ pub mod reading;
 pub mod ssml;
 pub mod text_encoding;
 pub mod timing;
+pub mod tts_timing;
 pub mod viseme;
 
 pub use batch::FrameBatch;

@@ -84,11 +84,13 @@ struct Cli {
     #[arg(long)]
     head_motion: bool,
 
-    /// Syllable timing from a TTS: a Crystal TTVS syllable file or a TSV `start end syllable`.
+    /// Syllable timing from a TTS: a Crystal TTVS syllable file, a TSV `start end syllable`,
+    /// ElevenLabs' alignment, Azure or edge-tts word events (JSON lines), SRT or WebVTT.
     #[arg(long, value_name = "FILE")]
     timing: Option<PathBuf>,
 
-    /// The timing file's format (default: from the extension, .tsv is TSV, else Crystal).
+    /// The timing file's format (default: ElevenLabs, Azure, edge-tts, SRT and WebVTT by
+    /// their content; otherwise from the extension, .tsv is TSV, else Crystal).
     #[arg(long, value_enum, value_name = "FORMAT")]
     timing_format: Option<TimingFormat>,
 
@@ -190,6 +192,11 @@ enum FormatArg {
 enum TimingFormat {
     Crystal,
     Tsv,
+    Elevenlabs,
+    Azure,
+    EdgeTts,
+    Srt,
+    Vtt,
 }
 
 fn parse_encoding(s: &str) -> Result<TextEncoding, String> {
@@ -241,17 +248,8 @@ fn prepare<'a>(cli: &Cli, script: Option<&'a (String, Script)>) -> Result<Feed<'
         return Ok(Feed::Text(name, s));
     };
     let (name, text) = read_utf8(p, "timing file")?;
-    let tsv = match cli.timing_format {
-        Some(TimingFormat::Tsv) => true,
-        Some(TimingFormat::Crystal) => false,
-        None => p.extension().is_some_and(|e| e.eq_ignore_ascii_case("tsv")),
-    };
-    let timed = if tsv {
-        timing::parse_tsv(&text)
-    } else {
-        timing::parse_crystal(&text)
-    }
-    .map_err(|e| Failure::invalid(format!("{name}:{e}")))?;
+    let timed = read_timing(cli.timing_format, p, &text)
+        .map_err(|e| Failure::invalid(format!("{name}:{e}")))?;
     let styles: Vec<Style> = match script {
         Some((tname, s)) => {
             let st: Vec<Style> = s.syllable_styles().collect();
@@ -267,6 +265,35 @@ fn prepare<'a>(cli: &Cli, script: Option<&'a (String, Script)>) -> Result<Feed<'
         None => vec![Style::default(); timed.len()],
     };
     Ok(Feed::Timed(name, timed, styles))
+}
+
+/// Reads a timing file in `format`, or in the format its content (else its extension) tells.
+fn read_timing(
+    format: Option<TimingFormat>,
+    path: &Path,
+    text: &str,
+) -> Result<Vec<timing::TimedSyllable>, timing::TimingError> {
+    use fap_blend::tts_timing::{self, ServiceFormat};
+    let service = match format {
+        Some(TimingFormat::Crystal) => return timing::parse_crystal(text),
+        Some(TimingFormat::Tsv) => return timing::parse_tsv(text),
+        Some(TimingFormat::Elevenlabs) => ServiceFormat::ElevenLabs,
+        Some(TimingFormat::Azure) => ServiceFormat::Azure,
+        Some(TimingFormat::EdgeTts) => ServiceFormat::EdgeTts,
+        Some(TimingFormat::Srt) => ServiceFormat::Srt,
+        Some(TimingFormat::Vtt) => ServiceFormat::WebVtt,
+        None => match tts_timing::detect(text)? {
+            Some(f) => f,
+            None if path
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("tsv")) =>
+            {
+                return timing::parse_tsv(text);
+            }
+            None => return timing::parse_crystal(text),
+        },
+    };
+    tts_timing::parse(text, service)
 }
 
 /// Feeds the generator everything, calling `each` after every push (to write the frames
