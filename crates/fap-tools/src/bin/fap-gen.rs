@@ -27,6 +27,7 @@ use fap_tools::{exit, input, speech};
 /// syllables; with --timing, the stream follows the TTS timing exactly.
 #[derive(Parser, Debug)]
 #[command(name = "fap-gen", version, after_help = exit::HELP)]
+#[command(group = clap::ArgGroup::new("espeak_user").args(["audio", "align"]).multiple(true))]
 struct Cli {
     /// The text or SSML file; `-` reads standard input. Several files need --out-dir.
     #[arg(value_name = "INPUT")]
@@ -46,7 +47,7 @@ struct Cli {
     #[arg(
         long,
         value_name = "DIR",
-        conflicts_with_all = ["output", "text", "timing", "trace", "audio", "timing_out"]
+        conflicts_with_all = ["output", "text", "timing", "trace", "audio", "timing_out", "align"]
     )]
     out_dir: Option<PathBuf>,
 
@@ -114,7 +115,7 @@ struct Cli {
     #[arg(
         long,
         help_heading = "Streaming",
-        conflicts_with_all = ["text", "output", "out_dir", "timing", "trace", "audio", "timing_out"]
+        conflicts_with_all = ["text", "output", "out_dir", "timing", "trace", "audio", "timing_out", "align"]
     )]
     stream: bool,
 
@@ -155,8 +156,35 @@ struct Cli {
     )]
     audio: Option<PathBuf>,
 
-    /// The eSpeak NG program (default: `espeak-ng` on PATH).
-    #[arg(long, value_name = "PATH", requires = "audio", help_heading = "Audio")]
+    /// Time the face by a recording of the text (WAV of any rate, mono or stereo, 16/24-bit
+    /// or float; other formats through ffmpeg): each syllable is found where it sounds, by
+    /// aligning the recording to eSpeak NG saying the text. The face is not made if the
+    /// alignment's confidence is below --min-confidence.
+    #[arg(
+        long,
+        value_name = "SPEECH",
+        conflicts_with_all = ["timing", "audio"],
+        help_heading = "Audio"
+    )]
+    align: Option<PathBuf>,
+
+    /// With --align: the lowest confidence (0 to 1) accepted.
+    #[arg(
+        long,
+        value_name = "C",
+        default_value_t = fap_tools::align::DEFAULT_MIN_CONFIDENCE,
+        requires = "align",
+        help_heading = "Audio"
+    )]
+    min_confidence: f64,
+
+    /// The eSpeak NG program (default: `espeak-ng` on PATH), for --audio or --align.
+    #[arg(
+        long,
+        value_name = "PATH",
+        requires = "espeak_user",
+        help_heading = "Audio"
+    )]
     espeak: Option<PathBuf>,
 
     /// Write each syllable's times as TSV `start end syllable` (seconds), as --timing reads.
@@ -239,6 +267,9 @@ enum Feed<'a> {
     Text(&'a str, &'a Script),
     Timed(String, Vec<timing::TimedSyllable>, Vec<Style>),
     Speech(&'a str, &'a [speech::Item]),
+    /// Syllables where a recording says them, and the recording's length (the stream lasts
+    /// at least as long).
+    Aligned(&'a str, &'a [speech::Item], f64),
 }
 
 /// Reads --timing (when given) and checks it against the text.
@@ -319,6 +350,21 @@ fn push_all<'m>(
                 each(g)?;
             }
             Ok(timed.len())
+        }
+        Feed::Aligned(name, items, seconds) => {
+            let n = push_all(g, &Feed::Speech(name, items), each)?;
+            let style = items
+                .iter()
+                .rev()
+                .find_map(|i| match i {
+                    speech::Item::Syllable { style, .. } => Some(*style),
+                    speech::Item::Mark { .. } => None,
+                })
+                .unwrap_or_default();
+            g.rest_until(*seconds, style)
+                .map_err(|e| Failure::invalid(format!("{name}: {e}")))?;
+            each(g)?;
+            Ok(n)
         }
         Feed::Speech(name, items) => {
             let mut n = 0;
@@ -492,6 +538,7 @@ fn generate_one(
         ("--trace", &cli.trace),
         ("--audio", &cli.audio),
         ("--timing-out", &cli.timing_out),
+        ("--align", &cli.align),
     ] {
         if let Some(p) = p {
             files.push((flag, p));
@@ -538,9 +585,15 @@ fn generate_one(
         (Some(_), None) => return Err(Failure::io("--audio needs a text")),
         (None, _) => (None, None),
     };
-    let feed = match &speech {
-        Some((name, items)) => Feed::Speech(name, items),
-        None => prepare(cli, script.as_ref())?,
+    let aligned = match (&cli.align, &script) {
+        (Some(p), Some((name, s))) => Some((name.as_str(), align_speech(cli, name, s, p)?)),
+        (Some(_), None) => return Err(Failure::io("--align needs a text")),
+        (None, _) => None,
+    };
+    let feed = match (&speech, &aligned) {
+        (Some((name, items)), _) => Feed::Speech(name, items),
+        (None, Some((name, a))) => Feed::Aligned(name, &a.items, a.recording_s),
+        (None, None) => prepare(cli, script.as_ref())?,
     };
     // Two passes, so that a stream of any length takes constant memory: one that only times
     // the input gives the frame count the header needs, then the frames are written as they
@@ -607,7 +660,17 @@ fn generate_one(
                     .map_or(String::new(), |p| p.display().to_string())
             )
         }
-        None => String::new(),
+        None => match &aligned {
+            Some((_, a)) => format!(
+                "; aligned to {} (confidence {:.2}; eSpeak NG {:.2} s)",
+                cli.align
+                    .as_deref()
+                    .map_or(String::new(), |p| p.display().to_string()),
+                a.confidence.overall,
+                a.engine_s
+            ),
+            None => String::new(),
+        },
     };
     out.commit().map_err(Failure::Io)?;
     if !cli.quiet {
@@ -670,6 +733,45 @@ fn synthesize(cli: &Cli, name: &str, script: &Script) -> Result<speech::Speech, 
         }
     }
     Ok(speech)
+}
+
+/// Aligns the recording at `path` to the script.
+fn align_speech(
+    cli: &Cli,
+    name: &str,
+    script: &Script,
+    path: &Path,
+) -> Result<fap_tools::align::Alignment, Failure> {
+    use fap_tools::align::AlignError;
+    if !(0.0..=1.0).contains(&cli.min_confidence) {
+        return Err(Failure::io(format!(
+            "--min-confidence {} is not a number from 0 to 1",
+            cli.min_confidence
+        )));
+    }
+    let engine = speech::Espeak::find(cli.espeak.as_deref()).map_err(Failure::io)?;
+    let dir = tempfile::Builder::new()
+        .prefix("fap-gen-align-")
+        .tempdir()
+        .map_err(|e| Failure::io(speech::EspeakError::Temp(e)))?;
+    fap_tools::signals::register(dir.path());
+    let jobs = std::thread::available_parallelism().map_or(2, |n| n.get().clamp(1, 8));
+    let aligned =
+        fap_tools::align::align(script, path, &engine, dir.path(), jobs, cli.min_confidence);
+    fap_tools::signals::unregister(dir.path());
+    let a = aligned.map_err(|e| match e {
+        AlignError::Io { .. } | AlignError::NeedsFfmpeg { .. } | AlignError::Espeak(_) => {
+            Failure::io(e)
+        }
+        AlignError::NoSyllables => Failure::invalid(format!("{name}: {e}")),
+        _ => Failure::invalid(e),
+    })?;
+    if !cli.quiet {
+        for (pos, w) in &a.warnings {
+            eprintln!("fap-gen: {name}:{pos}: warning: {w}");
+        }
+    }
+    Ok(a)
 }
 
 fn main() -> ExitCode {

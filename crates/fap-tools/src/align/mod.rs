@@ -1,0 +1,565 @@
+//! Forced alignment without model weights: where each syllable of a text sounds in a
+//! recording of it, so that the face can follow any voice.
+//!
+//! 1. **A reference.** eSpeak NG says the text as `fap-gen --audio` does ([`speech::speak`]),
+//!    so every syllable's sound, release and closure in the reference are known. Long
+//!    texts are said in pieces of about [`PIECE_SYLLABLES`] syllables, cut at pauses.
+//! 2. **Features.** MFCCs of both ([`features`]), each normalised over its own speech
+//!    frames; a frame is silent below [`silence_threshold_db`] of its signal.
+//! 3. **Warping.** Multiscale dynamic time warping with a silence model ([`dtw`]): the
+//!    recording's pauses sit at the reference's syllable edges and silences.
+//! 4. **Mapping.** Each reference syllable's onset, release and end are carried through the
+//!    path, then moved to the nearest edge of sound in the recording within
+//!    [`SNAP_S`]; silence inside a syllable's span is cut off it, so pauses become rests.
+//!    A stop's closure is the silence before its burst, up to [`speech::CLOSURE_S`].
+//! 5. **Confidence** ([`Confidence`]): how much closer the path's frames are than chance,
+//!    and whether the recording's speech is as long as the text's could be.
+
+pub mod dtw;
+pub mod features;
+pub mod recording;
+
+use std::path::Path;
+
+use fap_blend::ssml::{Script, Unit};
+use fap_blend::timing::{self, Sounded};
+use fap_format::Pos;
+
+use crate::speech::{self, Espeak, EspeakError, Item};
+use features::{Features, HOP_S};
+
+/// Pieces the reference is said in, syllables (each ends at the first pause after this many).
+pub const PIECE_SYLLABLES: usize = 400;
+
+/// How far a mapped onset or end moves to an edge of sound in the recording, seconds.
+pub const SNAP_S: f64 = 0.06;
+
+/// The shortest silence inside a mapped syllable that is taken for a pause after it, seconds.
+pub const PAUSE_S: f64 = 0.08;
+
+/// The confidence below which an alignment is refused, by default.
+pub const DEFAULT_MIN_CONFIDENCE: f64 = 0.5;
+
+/// Why a recording could not be aligned.
+#[derive(Debug, thiserror::Error)]
+pub enum AlignError {
+    /// The recording cannot be opened.
+    #[error("cannot read {path}: {why}")]
+    Io {
+        /// The file.
+        path: String,
+        /// Why.
+        why: String,
+    },
+    /// The recording is no audio that can be read.
+    #[error("{path}: {why}")]
+    Unreadable {
+        /// The file.
+        path: String,
+        /// Why.
+        why: String,
+    },
+    /// The recording is no WAV and ffmpeg is not on PATH.
+    #[error(
+        "{path} is not a WAV hound reads ({why}); other formats are converted by ffmpeg, which was not found on PATH: install Debian's `{package}` package (apt-get install {package}) or convert it to WAV",
+        package = recording::FFMPEG_PACKAGE
+    )]
+    NeedsFfmpeg {
+        /// The file.
+        path: String,
+        /// What hound said.
+        why: String,
+    },
+    /// eSpeak NG could not say the reference.
+    #[error(transparent)]
+    Espeak(#[from] EspeakError),
+    /// The text has no syllable.
+    #[error("the text has no syllable to align")]
+    NoSyllables,
+    /// The recording has no sound.
+    #[error("{path} has no speech: it is silent (its loudest 5 % is at {peak_db:.1} dBFS)")]
+    NoSpeech {
+        /// The file.
+        path: String,
+        /// Its loud level.
+        peak_db: f64,
+    },
+    /// The recording does not match the text well enough.
+    #[error(
+        "{path} does not sound like the text: alignment confidence {confidence:.2} is below {threshold:.2} ({why}); check that the recording says this text, or lower --min-confidence"
+    )]
+    Mismatch {
+        /// The file.
+        path: String,
+        /// The confidence found.
+        confidence: f64,
+        /// The threshold.
+        threshold: f64,
+        /// What was wrong.
+        why: String,
+    },
+}
+
+/// What the alignment's confidence is made of, each 0 to 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Confidence {
+    /// The product of the parts.
+    pub overall: f64,
+    /// 1 − (mean distance of the speech frames along the path) / (the same along the
+    /// path that aligns the recording to the reference played backwards: the same sounds in
+    /// an order no recording of the text has), scaled so that [`SPECTRAL_FULL`] counts as 1.
+    pub spectral: f64,
+    /// The recording's speech time against the text's (its reference's): 1 from half to
+    /// twice, falling to 0 at a quarter or four times.
+    pub length: f64,
+    /// The share of syllables left with a sound of at least [`MIN_SOUND_S`].
+    pub sounded: f64,
+}
+
+/// A path this much closer than the backwards reference's counts as a full match
+/// (measured: 0.23 to 0.50 for true recordings, 0.03 or less for wrong ones).
+pub const SPECTRAL_FULL: f64 = 0.25;
+
+/// A syllable with less sound than this after alignment counts as squeezed out.
+pub const MIN_SOUND_S: f64 = 0.03;
+
+/// A finished alignment.
+#[derive(Clone, Debug)]
+pub struct Alignment {
+    /// Syllables where they sound in the recording, and marks, in order (what the face
+    /// generator is fed, as for `--audio`).
+    pub items: Vec<Item>,
+    /// How sure the alignment is.
+    pub confidence: Confidence,
+    /// The recording's length, seconds.
+    pub recording_s: f64,
+    /// Fallbacks eSpeak NG took for the reference, with where in the text.
+    pub warnings: Vec<(Pos, String)>,
+    /// Seconds spent waiting for eSpeak NG.
+    pub engine_s: f64,
+}
+
+/// The reference: its features and its items, timed on its own timeline.
+#[derive(Clone, Debug, Default)]
+pub struct Reference {
+    /// Features of the reference speech.
+    pub features: Features,
+    /// Its syllables and marks.
+    pub items: Vec<Item>,
+    /// eSpeak NG's fallbacks.
+    pub warnings: Vec<(Pos, String)>,
+    /// Seconds spent in eSpeak NG.
+    pub engine_s: f64,
+}
+
+/// Says `script` with eSpeak NG, in pieces, and computes its features (bands up to
+/// `upper_hz`).
+///
+/// # Errors
+/// eSpeak NG failing.
+pub fn reference(
+    script: &Script,
+    engine: &Espeak,
+    dir: &Path,
+    jobs: usize,
+    upper_hz: f64,
+) -> Result<Reference, EspeakError> {
+    let mut out = Reference::default();
+    let mut piece: Vec<Unit> = Vec::new();
+    let mut syllables = 0;
+    let flush = |piece: &mut Vec<Unit>, out: &mut Reference| -> Result<(), EspeakError> {
+        if piece.is_empty() {
+            return Ok(());
+        }
+        let s = Script {
+            units: std::mem::take(piece),
+            warnings: Vec::new(),
+        };
+        let sp = speech::speak(&s, engine, dir, jobs)?;
+        let offset = out.features.frames.len() as f64 * HOP_S;
+        let f = features::of_samples(sp.track.samples(), sp.track.sample_rate(), upper_hz);
+        out.features.frames.extend(f.frames);
+        out.features.energy_db.extend(f.energy_db);
+        out.items
+            .extend(sp.items.into_iter().map(|it| shift(it, offset)));
+        out.warnings.extend(sp.warnings);
+        out.engine_s += sp.engine_s;
+        Ok(())
+    };
+    for u in &script.units {
+        let pause = matches!(u, Unit::Pause { .. });
+        if matches!(u, Unit::Syllable { .. }) {
+            syllables += 1;
+        }
+        piece.push(u.clone());
+        if pause && syllables >= PIECE_SYLLABLES {
+            flush(&mut piece, &mut out)?;
+            syllables = 0;
+        }
+    }
+    flush(&mut piece, &mut out)?;
+    Ok(out)
+}
+
+fn shift(item: Item, by: f64) -> Item {
+    match item {
+        Item::Syllable {
+            syllable,
+            style,
+            times,
+        } => Item::Syllable {
+            syllable,
+            style,
+            times: Sounded {
+                start_s: times.start_s + by,
+                release_s: times.release_s + by,
+                end_s: times.end_s + by,
+                closure_s: times.closure_s,
+            },
+        },
+        Item::Mark { name, t } => Item::Mark { name, t: t + by },
+    }
+}
+
+/// The `q`-quantile of `v` (0 for an empty slice).
+fn quantile(v: &[f32], q: f64) -> f32 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    let mut s = v.to_vec();
+    let k = ((s.len() - 1) as f64 * q).round() as usize;
+    let (_, x, _) = s.select_nth_unstable_by(k, f32::total_cmp);
+    *x
+}
+
+/// The level below which a frame of a signal is silent: 40 % of the way from its floor
+/// (10th percentile) to its loud level (95th percentile), and no lower than 40 dB below the
+/// loud level.
+pub fn silence_threshold_db(energy_db: &[f32]) -> f32 {
+    let floor = quantile(energy_db, 0.10);
+    let loud = quantile(energy_db, 0.95);
+    (floor + 0.4 * (loud - floor)).max(loud - 40.0)
+}
+
+/// Normalises each coefficient to mean 0 and variance 1 over the frames that sound.
+fn normalise(f: &mut [features::Frame], silent: &[bool]) {
+    let speech: Vec<usize> = (0..f.len()).filter(|&k| !silent[k]).collect();
+    let chosen: Vec<usize> = if speech.len() >= 10 {
+        speech
+    } else {
+        (0..f.len()).collect()
+    };
+    for q in 0..features::COEFFS {
+        let n = chosen.len().max(1) as f64;
+        let mean = chosen.iter().map(|&k| f64::from(f[k][q])).sum::<f64>() / n;
+        let var = chosen
+            .iter()
+            .map(|&k| (f64::from(f[k][q]) - mean).powi(2))
+            .sum::<f64>()
+            / n;
+        let sd = var.sqrt().max(1e-3);
+        for frame in f.iter_mut() {
+            frame[q] = ((f64::from(frame[q]) - mean) / sd) as f32;
+        }
+    }
+}
+
+fn frame_of(t: f64, len: usize) -> usize {
+    ((t / HOP_S).round().max(0.0) as usize).min(len.saturating_sub(1))
+}
+
+/// Aligns a recording's features to a reference and places the reference's items in the
+/// recording. `path` names the recording in messages.
+///
+/// # Errors
+/// [`AlignError::NoSyllables`], [`AlignError::NoSpeech`], or [`AlignError::Mismatch`] below
+/// `min_confidence`.
+pub fn place(
+    path: &str,
+    recording: &Features,
+    reference: &Reference,
+    min_confidence: f64,
+) -> Result<(Vec<Item>, Confidence), AlignError> {
+    let syllable_count = reference
+        .items
+        .iter()
+        .filter(|i| matches!(i, Item::Syllable { .. }))
+        .count();
+    if syllable_count == 0 || reference.features.frames.is_empty() {
+        return Err(AlignError::NoSyllables);
+    }
+    let loud = f64::from(quantile(&recording.energy_db, 0.95));
+    let rec_threshold = silence_threshold_db(&recording.energy_db);
+    let rec_silent: Vec<bool> = recording
+        .energy_db
+        .iter()
+        .map(|&e| e < rec_threshold)
+        .collect();
+    let rec_speech_frames = rec_silent.iter().filter(|s| !**s).count();
+    if recording.frames.is_empty() || loud < -60.0 || (rec_speech_frames as f64) * HOP_S < 0.1 {
+        return Err(AlignError::NoSpeech {
+            path: path.to_owned(),
+            peak_db: loud,
+        });
+    }
+    let ref_threshold = silence_threshold_db(&reference.features.energy_db);
+    let ref_silent: Vec<bool> = reference
+        .features
+        .energy_db
+        .iter()
+        .map(|&e| e < ref_threshold)
+        .collect();
+    let m = ref_silent.len();
+    let mut pausable = ref_silent.clone();
+    for it in &reference.items {
+        if let Item::Syllable { times, .. } = it {
+            for t in [times.start_s - times.closure_s, times.start_s, times.end_s] {
+                let c = frame_of(t, m);
+                for p in pausable
+                    .iter_mut()
+                    .take((c + 3).min(m))
+                    .skip(c.saturating_sub(3))
+                {
+                    *p = true;
+                }
+            }
+        }
+    }
+    let mut rec = dtw::Sequence {
+        frames: recording.frames.clone(),
+        silent: rec_silent,
+        pausable: Vec::new(),
+    };
+    rec.pausable = rec.silent.clone();
+    let mut refs = dtw::Sequence {
+        frames: reference.features.frames.clone(),
+        silent: ref_silent,
+        pausable,
+    };
+    normalise(&mut rec.frames, &rec.silent);
+    normalise(&mut refs.frames, &refs.silent);
+    let costs = dtw::Costs { silence: 1.0 };
+    let warp = dtw::align(&rec, &refs, costs);
+
+    // First and last recording frame on the path for each reference frame.
+    let mut first = vec![usize::MAX; m];
+    let mut last = vec![0usize; m];
+    for &(i, j) in &warp {
+        first[j] = first[j].min(i);
+        last[j] = last[j].max(i);
+    }
+    let n = rec.frames.len();
+    let snap = (SNAP_S / HOP_S).round() as usize;
+    let silent = &rec.silent;
+    // The nearest frame k within `snap` of `at` where silence turns to sound (`rising`) or
+    // sound to silence.
+    let edge = |at: usize, rising: bool| -> Option<usize> {
+        (0..=snap)
+            .flat_map(|d| [at.checked_sub(d), Some(at + d)])
+            .flatten()
+            .filter(|&k| k >= 1 && k < n)
+            .find(|&k| {
+                if rising {
+                    silent[k - 1] && !silent[k]
+                } else {
+                    !silent[k - 1] && silent[k]
+                }
+            })
+    };
+    let mut items = Vec::with_capacity(reference.items.len());
+    let mut prev_end = 0usize;
+    let mut squeezed = 0usize;
+    for it in &reference.items {
+        match it {
+            Item::Syllable {
+                syllable,
+                style,
+                times,
+            } => {
+                let j_on = frame_of(times.start_s, m);
+                let j_rel = frame_of(times.release_s, m);
+                let j_end = frame_of(times.end_s, m).max(j_on);
+                let mut on = first[j_on].min(n - 1);
+                let mut end = (last[j_end.saturating_sub(1).max(j_on)] + 1).min(n);
+                if let Some(k) = edge(on, true) {
+                    on = k;
+                }
+                if let Some(k) = edge(end, false) {
+                    end = k;
+                }
+                on = on.max(prev_end).min(n - 1);
+                end = end.max(on + 1).min(n);
+                // Silence at either side of the span is a pause, not the syllable.
+                while on + 1 < end && silent[on] {
+                    on += 1;
+                }
+                // A syllable holds no pause: its sound ends where a silence of at least
+                // [`PAUSE_S`] begins (the warp may hold a syllable's last frame through one).
+                let pause = (PAUSE_S / HOP_S).round() as usize;
+                if let Some(k) = (on + 1..end).find(|&k| {
+                    silent[k - 1..(k + pause).min(n)].iter().skip(1).all(|&s| s)
+                        && !silent[k - 1]
+                        && k + pause <= n
+                }) {
+                    end = k;
+                }
+                while end > on + 1 && silent[end - 1] {
+                    end -= 1;
+                }
+                let release = first[j_rel].clamp(on, end);
+                if ((end - on) as f64) * HOP_S < MIN_SOUND_S {
+                    squeezed += 1;
+                }
+                let closes = syllable.initial.is_some_and(timing::closes_before_sound);
+                let gap = (on - prev_end.min(on)) as f64 * HOP_S;
+                let closure_s = if closes {
+                    speech::CLOSURE_S.min(gap)
+                } else {
+                    0.0
+                };
+                items.push(Item::Syllable {
+                    syllable: syllable.clone(),
+                    style: *style,
+                    times: Sounded {
+                        start_s: on as f64 * HOP_S,
+                        release_s: release as f64 * HOP_S,
+                        end_s: end as f64 * HOP_S,
+                        closure_s,
+                    },
+                });
+                prev_end = end;
+            }
+            Item::Mark { name, t } => {
+                let j = frame_of(*t, m);
+                items.push(Item::Mark {
+                    name: name.clone(),
+                    t: first[j].min(n - 1).max(prev_end) as f64 * HOP_S,
+                });
+            }
+        }
+    }
+
+    let confidence = confidence(&rec, &refs, &warp, costs, syllable_count, squeezed);
+    if confidence.overall < min_confidence {
+        let mut why = Vec::new();
+        if confidence.spectral < 0.7 {
+            why.push(format!(
+                "its sounds fit the text's {:.0} % as well as a true recording's do",
+                confidence.spectral * 100.0
+            ));
+        }
+        if confidence.length < 0.7 {
+            why.push("its speech is far longer or shorter than the text's".to_owned());
+        }
+        if confidence.sounded < 0.9 {
+            why.push(format!(
+                "{squeezed} of {syllable_count} syllables find no sound of their own"
+            ));
+        }
+        if why.is_empty() {
+            why.push("several parts fall short together".to_owned());
+        }
+        return Err(AlignError::Mismatch {
+            path: path.to_owned(),
+            confidence: confidence.overall,
+            threshold: min_confidence,
+            why: why.join("; "),
+        });
+    }
+    Ok((items, confidence))
+}
+
+/// Mean distance of the speech frames matched along `path`.
+fn path_cost(rec: &dtw::Sequence, refs: &dtw::Sequence, path: &[(usize, usize)]) -> f64 {
+    let (mut sum, mut count) = (0f64, 0usize);
+    for &(i, j) in path {
+        if rec.silent[i] || refs.silent[j] {
+            continue;
+        }
+        sum += f64::from(dtw::distance(&rec.frames[i], &refs.frames[j]));
+        count += 1;
+    }
+    if count == 0 {
+        f64::INFINITY
+    } else {
+        sum / count as f64
+    }
+}
+
+/// The reference backwards: the same sounds in an order no recording of the text has, the
+/// yardstick of how well warping fits speech that does not match.
+fn reversed(s: &dtw::Sequence) -> dtw::Sequence {
+    dtw::Sequence {
+        frames: s.frames.iter().rev().copied().collect(),
+        silent: s.silent.iter().rev().copied().collect(),
+        pausable: s.pausable.iter().rev().copied().collect(),
+    }
+}
+
+/// Scores an alignment (see [`Confidence`]).
+fn confidence(
+    rec: &dtw::Sequence,
+    refs: &dtw::Sequence,
+    path: &[(usize, usize)],
+    costs: dtw::Costs,
+    syllables: usize,
+    squeezed: usize,
+) -> Confidence {
+    let fitted = path_cost(rec, refs, path);
+    let backwards = reversed(refs);
+    let null = path_cost(rec, &backwards, &dtw::align(rec, &backwards, costs));
+    let spectral = if fitted.is_finite() && null.is_finite() && null > 0.0 {
+        ((1.0 - fitted / null) / SPECTRAL_FULL).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let rec_speech = rec.silent.iter().filter(|s| !**s).count().max(1) as f64;
+    let ref_speech = refs.silent.iter().filter(|s| !**s).count().max(1) as f64;
+    let ratio = (rec_speech / ref_speech).log2().abs();
+    // 1 within a factor of 2, 0 at a factor of 4.
+    let length = (2.0 - ratio).clamp(0.0, 1.0);
+    let sounded = 1.0 - squeezed as f64 / syllables.max(1) as f64;
+    Confidence {
+        overall: spectral * length * sounded,
+        spectral,
+        length,
+        sounded,
+    }
+}
+
+/// Aligns the recording at `recording` to `script`: reads it, says the reference, warps and
+/// places. Temporary files go into `dir`.
+///
+/// # Errors
+/// See [`AlignError`].
+pub fn align(
+    script: &Script,
+    recording_path: &Path,
+    engine: &Espeak,
+    dir: &Path,
+    jobs: usize,
+    min_confidence: f64,
+) -> Result<Alignment, AlignError> {
+    if script.syllables().next().is_none() {
+        return Err(AlignError::NoSyllables);
+    }
+    let ref_rate = 22_050;
+    let rec = recording::read(recording_path, dir, &|rate| {
+        features::upper_hz(rate, ref_rate)
+    })?;
+    let upper = features::upper_hz(rec.sample_rate, ref_rate);
+    let reference = reference(script, engine, dir, jobs, upper)?;
+    let (items, confidence) = place(
+        &recording_path.display().to_string(),
+        &rec.features,
+        &reference,
+        min_confidence,
+    )?;
+    Ok(Alignment {
+        items,
+        confidence,
+        recording_s: rec.seconds,
+        warnings: reference.warnings,
+        engine_s: reference.engine_s,
+    })
+}
