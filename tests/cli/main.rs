@@ -1,5 +1,6 @@
 //! End-to-end tests of the command-line programs: each runs the real binary.
 
+mod align;
 mod audio;
 mod batch;
 mod convert;

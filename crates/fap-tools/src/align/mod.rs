@@ -34,6 +34,13 @@ pub const PIECE_SYLLABLES: usize = 400;
 /// How far a mapped onset or end moves to an edge of sound in the recording, seconds.
 pub const SNAP_S: f64 = 0.06;
 
+/// How far an onset between two sounds (no silence between them) moves to the energy's
+/// dip, seconds.
+pub const DIP_S: f64 = 0.08;
+
+/// What each frame (10 ms) away from the mapped onset costs a dip, dB.
+pub const DIP_SLOPE_DB: f64 = 0.3;
+
 /// The shortest silence inside a mapped syllable that is taken for a pause after it, seconds.
 pub const PAUSE_S: f64 = 0.08;
 
@@ -232,14 +239,17 @@ fn quantile(v: &[f32], q: f64) -> f32 {
     *x
 }
 
-/// The level below which a frame of a signal is silent: 40 % of the way from its floor
-/// (10th percentile) to its loud level (95th percentile), and no lower than 40 dB below the
-/// loud level.
+/// The level below which a frame of a signal is silent: [`FLOOR_MARGIN_DB`] above its
+/// floor (10th percentile: the noise between words), but no more than half the way from
+/// there to its loud level (95th percentile), and no lower than 40 dB below the loud level.
 pub fn silence_threshold_db(energy_db: &[f32]) -> f32 {
     let floor = quantile(energy_db, 0.10);
     let loud = quantile(energy_db, 0.95);
-    (floor + 0.4 * (loud - floor)).max(loud - 40.0)
+    (floor + FLOOR_MARGIN_DB.min(0.5 * (loud - floor))).max(loud - 40.0)
 }
+
+/// How far above a recording's noise floor sound starts, dB.
+pub const FLOOR_MARGIN_DB: f32 = 3.0;
 
 /// Normalises each coefficient to mean 0 and variance 1 over the frames that sound.
 fn normalise(f: &mut [features::Frame], silent: &[bool]) {
@@ -366,8 +376,23 @@ pub fn place(
                 }
             })
     };
+    let energy = &recording.energy_db;
+    let reach = (DIP_S / HOP_S).round() as usize;
+    // The frame of least energy within [`DIP_S`] of `at` (each frame away costs
+    // [`DIP_SLOPE_DB`]), after the previous onset.
+    let dip = |at: usize, prev_on: usize| -> usize {
+        let from = at.saturating_sub(reach).max(prev_on + 4).min(at);
+        let to = (at + reach).min(n - 1);
+        (from..=to)
+            .min_by(|&a, &b| {
+                let cost = |k: usize| f64::from(energy[k]) + DIP_SLOPE_DB * k.abs_diff(at) as f64;
+                cost(a).total_cmp(&cost(b))
+            })
+            .unwrap_or(at)
+    };
     let mut items = Vec::with_capacity(reference.items.len());
     let mut prev_end = 0usize;
+    let mut prev_on = 0usize;
     let mut squeezed = 0usize;
     for it in &reference.items {
         match it {
@@ -381,8 +406,11 @@ pub fn place(
                 let j_end = frame_of(times.end_s, m).max(j_on);
                 let mut on = first[j_on].min(n - 1);
                 let mut end = (last[j_end.saturating_sub(1).max(j_on)] + 1).min(n);
-                if let Some(k) = edge(on, true) {
-                    on = k;
+                match edge(on, true) {
+                    Some(k) => on = k,
+                    // Between two sounds with no silence, the boundary is the energy's dip.
+                    None if !silent[on] => on = dip(on, prev_on),
+                    None => {}
                 }
                 if let Some(k) = edge(end, false) {
                     end = k;
@@ -428,6 +456,7 @@ pub fn place(
                     },
                 });
                 prev_end = end;
+                prev_on = on;
             }
             Item::Mark { name, t } => {
                 let j = frame_of(*t, m);
