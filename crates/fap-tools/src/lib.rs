@@ -18,6 +18,7 @@ pub mod live_input;
 pub mod manual;
 pub mod output;
 pub mod plot;
+pub mod plot_alignment;
 pub mod signals;
 pub mod speech;
 pub mod stream;

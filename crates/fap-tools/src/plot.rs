@@ -26,7 +26,7 @@ use plotters::style::{FontStyle, register_font};
 use tiny_skia::Pixmap;
 
 /// The family name the embedded font is registered under.
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 
 /// At most this many dominance curves are drawn (the segments nearest the plotted range
 /// first); a longer trace is better cut with `--frames`.
@@ -37,7 +37,7 @@ pub const MAX_DOMINANCE_CURVES: usize = 400;
 const LABELLED_SEGMENTS: usize = 12;
 
 /// Curve colours, in order (colour-blind-safe, after Okabe and Ito, with black last).
-const COLOURS: [RGBColor; 8] = [
+pub(crate) const COLOURS: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),
@@ -161,12 +161,12 @@ impl Curves<'_> {
 }
 
 /// A drawing failure, as text (plotters' errors borrow its backend).
-fn failed(e: impl std::fmt::Display) -> anyhow::Error {
+pub(crate) fn failed(e: impl std::fmt::Display) -> anyhow::Error {
     anyhow::anyhow!("the plot could not be drawn: {e}")
 }
 
 /// Checks the size and draws into a white RGB buffer with `draw`, then makes a `Pixmap`.
-fn draw_bitmap(
+pub(crate) fn draw_bitmap(
     width: u32,
     height: u32,
     min: (u32, u32),
@@ -199,7 +199,7 @@ fn draw_bitmap(
 }
 
 /// Font sizes for a plot `height` pixels high: (title, labels).
-fn font_sizes(height: u32) -> (u32, u32) {
+pub(crate) fn font_sizes(height: u32) -> (u32, u32) {
     let label = (height / 26).clamp(11, 18);
     (label + 4, label)
 }

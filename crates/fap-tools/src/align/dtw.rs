@@ -16,8 +16,8 @@ use super::features::{COEFFS, Frame};
 /// How far each finer level may leave the coarser path, frames of that level.
 pub const RADIUS: usize = 12;
 
-/// Sequences this short or shorter are aligned whole.
-const WHOLE_LEN: usize = 600;
+/// Sequences this short or shorter are aligned whole (4 M cells at most).
+const WHOLE_LEN: usize = 2000;
 
 /// One sequence: frames, which are silent, and (for the reference) where a pause may sit.
 #[derive(Clone, Debug, Default)]
@@ -70,7 +70,34 @@ impl Sequence {
             out.silent.push(self.silent[a] && self.silent[b]);
             out.pausable.push(self.pausable[a] || self.pausable[b]);
         }
+        out.standardise();
         out
+    }
+
+    /// Brings each coefficient back to mean 0 and variance 1 over the speech frames
+    /// (averaging narrows them), so that the silence costs weigh the same at every level.
+    fn standardise(&mut self) {
+        let speech: Vec<usize> = (0..self.len()).filter(|&k| !self.silent[k]).collect();
+        if speech.len() < 2 {
+            return;
+        }
+        for q in 0..COEFFS {
+            let n = speech.len() as f64;
+            let mean = speech
+                .iter()
+                .map(|&k| f64::from(self.frames[k][q]))
+                .sum::<f64>()
+                / n;
+            let var = speech
+                .iter()
+                .map(|&k| (f64::from(self.frames[k][q]) - mean).powi(2))
+                .sum::<f64>()
+                / n;
+            let sd = var.sqrt().max(1e-3);
+            for f in &mut self.frames {
+                f[q] = ((f64::from(f[q]) - mean) / sd) as f32;
+            }
+        }
     }
 }
 

@@ -42,7 +42,13 @@ pub struct Features {
 
 /// Computes [`Features`] from samples pushed in pieces of any size.
 pub struct Extractor {
-    hop: usize,
+    /// Samples a frame, fractional: frame k starts at round(k × hop) samples, so frames
+    /// stay exactly [`HOP_S`] apart at any rate.
+    hop: f64,
+    /// Frames made so far.
+    made: u64,
+    /// The absolute sample index of `pending[0]`.
+    base: u64,
     window: Vec<f32>,
     fft: Arc<dyn RealToComplex<f32>>,
     /// Per band: its first FFT bin and weights.
@@ -76,7 +82,7 @@ impl Extractor {
     /// An extractor for samples at `sample_rate` (at least 4 kHz), bands up to `upper_hz`.
     pub fn new(sample_rate: u32, upper_hz: f64) -> Extractor {
         let rate = f64::from(sample_rate.max(4000));
-        let hop = ((rate * HOP_S).round() as usize).max(1);
+        let hop = rate * HOP_S;
         let win = ((rate * WINDOW_S).round() as usize).max(2);
         let fft_len = win.next_power_of_two();
         let fft = RealFftPlanner::<f32>::new().plan_fft_forward(fft_len);
@@ -127,6 +133,8 @@ impl Extractor {
         let scratch = fft.make_scratch_vec();
         Extractor {
             hop,
+            made: 0,
+            base: 0,
             // Half a window of silence first, so that frame k is centred at k hops.
             pending: vec![0.0; win / 2],
             window,
@@ -145,13 +153,21 @@ impl Extractor {
     pub fn push(&mut self, samples: &[f32]) {
         self.pending.extend_from_slice(samples);
         let win = self.window.len();
-        while self.pending.len() - self.start >= win {
+        loop {
+            let at = (self.made as f64 * self.hop).round() as u64;
+            self.start = (at - self.base) as usize;
+            if self.pending.len() < self.start + win {
+                break;
+            }
             self.frame();
-            self.start += self.hop;
+            self.made += 1;
         }
         if self.start > 1 << 14 {
-            self.pending.drain(..self.start);
-            self.start = 0;
+            // One sample before the next frame stays, for its pre-emphasis.
+            let drop = self.start - 1;
+            self.pending.drain(..drop);
+            self.base += drop as u64;
+            self.start = 1;
         }
     }
 

@@ -28,8 +28,10 @@ use fap_format::Pos;
 use crate::speech::{self, Espeak, EspeakError, Item};
 use features::{Features, HOP_S};
 
-/// Pieces the reference is said in, syllables (each ends at the first pause after this many).
-pub const PIECE_SYLLABLES: usize = 400;
+/// Pieces the reference is said in, syllables (each ends at the first pause after this many):
+/// about 16 minutes of speech, a track of 85 MB; eSpeak NG says each distinct syllable once a
+/// piece.
+pub const PIECE_SYLLABLES: usize = 3000;
 
 /// How far a mapped onset or end moves to an edge of sound in the recording, seconds.
 pub const SNAP_S: f64 = 0.06;
