@@ -56,3 +56,16 @@ if [ -f "$song" ]; then
 else
   echo "note: $song is absent; the Song and Xface pictures are left as they are" >&2
 fi
+
+# The alignment figure (docs/audio.md): Crystal TTVS's Putonghua demo aligned to its text by
+# `fap-gen --align` (needs espeak-ng), drawn by the project's plotting.
+demo=../shared/third_party/crystal-ttvs/Demo
+if [ -f "$demo/demoPutonghua.wav" ]; then
+  $bin/fap-gen --pinyin --text "zhei4 ge4 shi1 ge1 shi4 yi1 ge4 ce4 shi4" \
+    --align "$demo/demoPutonghua.wav" -o "$tmp/demo.fap" --timing-out "$tmp/demo.tsv" -q
+  cargo run --release -q -p fap-tools --example align_figure -- "$demo/demoPutonghua.wav" \
+    "$demo/demoPutonghua.txt" "$tmp/demo.tsv" "$tmp/demo.fap" $out/align_demo.png \
+    "demoPutonghua.wav: true onsets (black), found by --align (orange); FAP 3 below"
+else
+  echo "note: $demo is absent; the alignment figure is left as it is" >&2
+fi

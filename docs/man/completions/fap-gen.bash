@@ -23,7 +23,7 @@ _fap__gen() {
 
     case "${cmd}" in
         fap__gen)
-            opts="-o -q -h -V --text --output --out-dir --fps --jobs --model --print-model --mode --seed --no-blink --head-motion --timing --timing-format --pinyin --encoding --format --stream --realtime --lead --stream-trace --trace --audio --espeak --timing-out --quiet --print-man --print-completions --help --version"
+            opts="-o -q -h -V --text --output --out-dir --fps --jobs --model --print-model --mode --seed --no-blink --head-motion --timing --timing-format --pinyin --encoding --format --stream --realtime --lead --stream-trace --trace --audio --align --min-confidence --espeak --timing-out --quiet --print-man --print-completions --help --version"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 1 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
@@ -70,7 +70,7 @@ _fap__gen() {
                     return 0
                     ;;
                 --timing-format)
-                    COMPREPLY=($(compgen -W "crystal tsv" -- "${cur}"))
+                    COMPREPLY=($(compgen -W "crystal tsv elevenlabs azure edge-tts srt vtt" -- "${cur}"))
                     return 0
                     ;;
                 --encoding)
@@ -90,6 +90,14 @@ _fap__gen() {
                     return 0
                     ;;
                 --audio)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --align)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --min-confidence)
                     COMPREPLY=($(compgen -f "${cur}"))
                     return 0
                     ;;

@@ -7,9 +7,14 @@ complete -c fap-gen -l model -d 'A model file (TOML, the shape of the built-in o
 complete -c fap-gen -l mode -d 'How visemes and expressions are combined: `layered` adds the expression to the speech (its mouth stays visible; b/p/m still close), `paper` is the paper\'s Eq. 3' -r -f -a "paper\t''
 layered\t''"
 complete -c fap-gen -l seed -d 'Seed of blinks and head motion (same seed, same output)' -r
-complete -c fap-gen -l timing -d 'Syllable timing from a TTS: a Crystal TTVS syllable file or a TSV `start end syllable`' -r -F
-complete -c fap-gen -l timing-format -d 'The timing file\'s format (default: from the extension, .tsv is TSV, else Crystal)' -r -f -a "crystal\t''
-tsv\t''"
+complete -c fap-gen -l timing -d 'Syllable timing from a TTS: a Crystal TTVS syllable file, a TSV `start end syllable`, ElevenLabs\' alignment, Azure or edge-tts word events (JSON lines), SRT or WebVTT' -r -F
+complete -c fap-gen -l timing-format -d 'The timing file\'s format (default: ElevenLabs, Azure, edge-tts, SRT and WebVTT by their content; otherwise from the extension, .tsv is TSV, else Crystal)' -r -f -a "crystal\t''
+tsv\t''
+elevenlabs\t''
+azure\t''
+edge-tts\t''
+srt\t''
+vtt\t''"
 complete -c fap-gen -l encoding -d 'The text\'s encoding: auto (BOM, else UTF-8, else GB18030), utf-8, utf-16le, utf-16be, gb18030 (gbk)' -r
 complete -c fap-gen -l format -d 'Output form: fap, json or csv; with --stream, jsonl (the default there) or xface-frames' -r -f -a "fap\t''
 json\t''
@@ -19,7 +24,9 @@ xface-frames\t'Headerless Xface mask/values line pairs (--stream)'"
 complete -c fap-gen -l lead -d 'With --realtime: text that arrives during a rest starts this long after the next frame to come (its anticipatory coarticulation before that frame is cut; from the model\'s lookahead up, nothing is cut)' -r
 complete -c fap-gen -l trace -d 'Also write the trace (segments, times, dominance parameters, additions) as JSON' -r -F
 complete -c fap-gen -l audio -d 'Also synthesize neutral Mandarin speech for the text with eSpeak NG (voice cmn-latn-pinyin) into this WAV (16-bit mono); the face is timed by the audio' -r -F
-complete -c fap-gen -l espeak -d 'The eSpeak NG program (default: `espeak-ng` on PATH)' -r -F
+complete -c fap-gen -l align -d 'Time the face by a recording of the text (WAV of any rate, mono or stereo, 16/24-bit or float; other formats through ffmpeg): each syllable is found where it sounds, by aligning the recording to eSpeak NG saying the text. The face is not made if the alignment\'s confidence is below --min-confidence' -r -F
+complete -c fap-gen -l min-confidence -d 'With --align: the lowest confidence (0 to 1) accepted' -r
+complete -c fap-gen -l espeak -d 'The eSpeak NG program (default: `espeak-ng` on PATH), for --audio or --align' -r -F
 complete -c fap-gen -l timing-out -d 'Write each syllable\'s times as TSV `start end syllable` (seconds), as --timing reads' -r -F
 complete -c fap-gen -l print-completions -d 'Print this program\'s completion script for SHELL and exit' -r -f -a "bash\t'GNU Bash (bash-completion)'
 zsh\t'Zsh (a `_program` file for a folder on `$fpath`)'

@@ -39,12 +39,11 @@ pub struct Costs {
 
 /// Euclidean distance of two frames.
 pub fn distance(a: &Frame, b: &Frame) -> f32 {
-    let mut s = 0.0;
-    for k in 0..COEFFS {
-        let d = a[k] - b[k];
-        s += d * d;
-    }
-    s.sqrt()
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f32>()
+        .sqrt()
 }
 
 impl Sequence {
