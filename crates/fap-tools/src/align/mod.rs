@@ -594,3 +594,121 @@ pub fn align(
         engine_s: reference.engine_s,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fap_blend::ssml::Style;
+
+    /// Harmonic "syllables" of 0.2 s (each its own pitch and spectral peak, by `kinds`) with
+    /// the gap before each given, at 16 kHz; returns the samples and each syllable's span.
+    fn sounds(kinds: &[usize], gaps: &[f64]) -> (Vec<f32>, Vec<(f64, f64)>) {
+        let r = 16_000.0;
+        let mut out = Vec::new();
+        let mut spans = Vec::new();
+        for (&k, &gap) in kinds.iter().zip(gaps) {
+            out.extend(std::iter::repeat_n(0.0f32, (gap * r) as usize));
+            let start = out.len() as f64 / r;
+            let f0 = 110.0 + 25.0 * (k % 4) as f64;
+            let peak = 400.0 + 450.0 * (k % 6) as f64;
+            for i in 0..(0.2 * r) as usize {
+                let t = i as f64 / r;
+                let v: f64 = (1..30)
+                    .map(|h| {
+                        let f = f0 * f64::from(h);
+                        (-((f - peak) / 300.0).powi(2)).exp()
+                            * (2.0 * std::f64::consts::PI * f * t).sin()
+                    })
+                    .sum();
+                out.push((0.05 * v) as f32);
+            }
+            spans.push((start, out.len() as f64 / r));
+        }
+        out.extend(std::iter::repeat_n(0.0f32, 8000));
+        (out, spans)
+    }
+
+    fn reference(kinds: &[usize]) -> (Reference, Vec<(f64, f64)>) {
+        let gaps: Vec<f64> = (0..kinds.len())
+            .map(|k| if k == 0 { 0.3 } else { 0.04 })
+            .collect();
+        let (samples, spans) = sounds(kinds, &gaps);
+        let syllable = fap_blend::pinyin::parse("ma1").expect("pinyin");
+        let items = spans
+            .iter()
+            .map(|&(s, e)| Item::Syllable {
+                syllable: syllable.clone(),
+                style: Style::default(),
+                times: Sounded {
+                    start_s: s,
+                    release_s: s + 0.05,
+                    end_s: e,
+                    closure_s: 0.0,
+                },
+            })
+            .collect();
+        let r = Reference {
+            features: features::of_samples(&samples, 16_000, 7600.0),
+            items,
+            ..Reference::default()
+        };
+        (r, spans)
+    }
+
+    fn starts(items: &[Item]) -> Vec<f64> {
+        items
+            .iter()
+            .filter_map(|i| match i {
+                Item::Syllable { times, .. } => Some(times.start_s),
+                Item::Mark { .. } => None,
+            })
+            .collect()
+    }
+
+    const KINDS: [usize; 12] = [0, 1, 2, 3, 4, 5, 1, 3, 5, 0, 2, 4];
+
+    #[test]
+    fn pauses_in_the_recording_become_rests_and_onsets_are_found() {
+        let (reference, _) = reference(&KINDS);
+        // The recording pauses 0.6 s before the fifth syllable and 0.1 s elsewhere.
+        let gaps: Vec<f64> = (0..KINDS.len())
+            .map(|k| match k {
+                0 => 0.5,
+                4 => 0.6,
+                _ => 0.1,
+            })
+            .collect();
+        let (rec, truth) = sounds(&KINDS, &gaps);
+        let f = features::of_samples(&rec, 16_000, 7600.0);
+        let (items, confidence) = place("rec.wav", &f, &reference, 0.5).expect("aligned");
+        for (found, (start, _)) in starts(&items).iter().zip(&truth) {
+            assert!((found - start).abs() <= 0.02, "{found} against {start}");
+        }
+        // The pause is not part of the fourth syllable.
+        if let Item::Syllable { times, .. } = &items[3] {
+            assert!((times.end_s - truth[3].1).abs() <= 0.025, "{times:?}");
+        }
+        assert!(confidence.overall >= 0.5, "{confidence:?}");
+    }
+
+    #[test]
+    fn silence_and_the_wrong_sounds_are_refused() {
+        let (reference, _) = reference(&KINDS);
+        let quiet = features::of_samples(&vec![0.0; 32_000], 16_000, 7600.0);
+        assert!(matches!(
+            place("quiet.wav", &quiet, &reference, 0.5),
+            Err(AlignError::NoSpeech { .. })
+        ));
+        // Other sounds in another order.
+        let other: Vec<usize> = KINDS.iter().rev().map(|k| (k + 3) % 6).collect();
+        let gaps: Vec<f64> = (0..other.len())
+            .map(|k| if k == 0 { 0.3 } else { 0.05 })
+            .collect();
+        let (rec, _) = sounds(&other, &gaps);
+        let f = features::of_samples(&rec, 16_000, 7600.0);
+        match place("other.wav", &f, &reference, 0.5) {
+            Err(AlignError::Mismatch { confidence, .. }) => assert!(confidence < 0.5),
+            other => panic!("accepted: {:?}", other.map(|(_, c)| c)),
+        }
+    }
+}
