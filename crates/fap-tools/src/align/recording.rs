@@ -150,14 +150,16 @@ fn from_wav<R: std::io::Read>(
     match spec.sample_format {
         hound::SampleFormat::Float => {
             for s in reader.into_samples::<f32>() {
-                let v = s.map_err(|e| bad(e.to_string()))?;
+                let v =
+                    s.map_err(|e| bad(format!("its samples end early or cannot be read ({e})")))?;
                 push(if v.is_finite() { v } else { 0.0 }, &mut block, &mut x)?;
             }
         }
         hound::SampleFormat::Int => {
             let scale = 1.0 / (1u64 << (spec.bits_per_sample.clamp(1, 32) - 1)) as f32;
             for s in reader.into_samples::<i32>() {
-                let v = s.map_err(|e| bad(e.to_string()))?;
+                let v =
+                    s.map_err(|e| bad(format!("its samples end early or cannot be read ({e})")))?;
                 push(v as f32 * scale, &mut block, &mut x)?;
             }
         }
@@ -232,6 +234,20 @@ mod tests {
         let e = read(&p, dir.path(), &|_| 7600.0).expect_err("refused");
         let text = e.to_string();
         assert!(text.contains("x.wav"), "{text}");
+        // A WAV cut short says so.
+        let whole = dir.path().join("whole.wav");
+        let spec = hound::WavSpec {
+            channels: 1,
+            sample_rate: 16_000,
+            bits_per_sample: 16,
+            sample_format: hound::SampleFormat::Int,
+        };
+        write(&whole, spec, 0.5);
+        let bytes = std::fs::read(&whole).expect("read");
+        let cut = dir.path().join("cut.wav");
+        std::fs::write(&cut, &bytes[..bytes.len() / 2 + 1]).expect("write");
+        let e = read(&cut, dir.path(), &|_| 7600.0).expect_err("cut short");
+        assert!(e.to_string().contains("end early"), "{e}");
         let missing =
             read(&dir.path().join("none.wav"), dir.path(), &|_| 7600.0).expect_err("missing");
         assert!(matches!(missing, AlignError::Io { .. }), "{missing}");
