@@ -171,9 +171,14 @@ fn record(dir: &Path, name: &str, text: &str, voice: Voice, seed: u64) -> (PathB
     (path, truth)
 }
 
-/// Runs sox with `args` (input and output included).
+/// Runs sox with `args` (input and output included), repeatably (`-R`: the same noise and
+/// dither on every run).
 fn sox(args: &[&str]) {
-    let s = Command::new("sox").args(args).status().expect("sox runs");
+    let s = Command::new("sox")
+        .arg("-R")
+        .args(args)
+        .status()
+        .expect("sox runs");
     assert!(s.success(), "sox {args:?}");
 }
 

@@ -11,7 +11,7 @@
 //! 4. **Mapping.** Each reference syllable's onset, release and end are carried through the
 //!    path, then moved to the nearest edge of sound in the recording within
 //!    [`SNAP_S`]; silence inside a syllable's span is cut off it, so pauses become rests.
-//!    A stop's closure is the silence before its burst, up to [`speech::CLOSURE_S`].
+//!    A stop's closure is the silence before its burst, up to [`MAX_CLOSURE_S`].
 //! 5. **Confidence** ([`Confidence`]): how much closer the path's frames are than chance,
 //!    and whether the recording's speech is as long as the text's could be.
 
@@ -35,6 +35,11 @@ pub const PIECE_SYLLABLES: usize = 3000;
 
 /// How far a mapped onset or end moves to an edge of sound in the recording, seconds.
 pub const SNAP_S: f64 = 0.06;
+
+/// The longest silence before a stop's burst taken as its closure, seconds: stop closures in
+/// running speech last about 50 to 150 ms, and the lips' target sits in the middle of it, so
+/// that an onset found a little late still leaves it inside the true closure.
+pub const MAX_CLOSURE_S: f64 = 0.1;
 
 /// How far an onset between two sounds (no silence between them) moves to the energy's
 /// dip, seconds.
@@ -442,11 +447,7 @@ pub fn place(
                 }
                 let closes = syllable.initial.is_some_and(timing::closes_before_sound);
                 let gap = (on - prev_end.min(on)) as f64 * HOP_S;
-                let closure_s = if closes {
-                    speech::CLOSURE_S.min(gap)
-                } else {
-                    0.0
-                };
+                let closure_s = if closes { MAX_CLOSURE_S.min(gap) } else { 0.0 };
                 items.push(Item::Syllable {
                     syllable: syllable.clone(),
                     style: *style,
