@@ -1,5 +1,6 @@
 //! End-to-end tests of the command-line programs: each runs the real binary.
 
+mod align;
 mod audio;
 mod batch;
 mod convert;
@@ -10,6 +11,7 @@ mod manual;
 mod outputs;
 mod rig;
 mod stream;
+mod tts_timing;
 mod util;
 mod validate;
 mod view;

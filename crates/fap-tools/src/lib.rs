@@ -3,6 +3,7 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod align;
 pub mod batch;
 pub mod cli;
 pub mod convert;
@@ -17,6 +18,7 @@ pub mod live_input;
 pub mod manual;
 pub mod output;
 pub mod plot;
+pub mod plot_alignment;
 pub mod rig_in;
 pub mod rig_out;
 pub mod signals;

@@ -27,6 +27,7 @@ use fap_tools::{exit, input, speech};
 /// syllables; with --timing, the stream follows the TTS timing exactly.
 #[derive(Parser, Debug)]
 #[command(name = "fap-gen", version, after_help = exit::HELP)]
+#[command(group = clap::ArgGroup::new("espeak_user").args(["audio", "align"]).multiple(true))]
 struct Cli {
     /// The text or SSML file; `-` reads standard input. Several files need --out-dir.
     #[arg(value_name = "INPUT")]
@@ -46,7 +47,7 @@ struct Cli {
     #[arg(
         long,
         value_name = "DIR",
-        conflicts_with_all = ["output", "text", "timing", "trace", "audio", "timing_out"]
+        conflicts_with_all = ["output", "text", "timing", "trace", "audio", "timing_out", "align"]
     )]
     out_dir: Option<PathBuf>,
 
@@ -84,11 +85,13 @@ struct Cli {
     #[arg(long)]
     head_motion: bool,
 
-    /// Syllable timing from a TTS: a Crystal TTVS syllable file or a TSV `start end syllable`.
+    /// Syllable timing from a TTS: a Crystal TTVS syllable file, a TSV `start end syllable`,
+    /// ElevenLabs' alignment, Azure or edge-tts word events (JSON lines), SRT or WebVTT.
     #[arg(long, value_name = "FILE")]
     timing: Option<PathBuf>,
 
-    /// The timing file's format (default: from the extension, .tsv is TSV, else Crystal).
+    /// The timing file's format (default: ElevenLabs, Azure, edge-tts, SRT and WebVTT by
+    /// their content; otherwise from the extension, .tsv is TSV, else Crystal).
     #[arg(long, value_enum, value_name = "FORMAT")]
     timing_format: Option<TimingFormat>,
 
@@ -119,7 +122,7 @@ struct Cli {
     #[arg(
         long,
         help_heading = "Streaming",
-        conflicts_with_all = ["text", "output", "out_dir", "timing", "trace", "audio", "timing_out"]
+        conflicts_with_all = ["text", "output", "out_dir", "timing", "trace", "audio", "timing_out", "align"]
     )]
     stream: bool,
 
@@ -160,8 +163,35 @@ struct Cli {
     )]
     audio: Option<PathBuf>,
 
-    /// The eSpeak NG program (default: `espeak-ng` on PATH).
-    #[arg(long, value_name = "PATH", requires = "audio", help_heading = "Audio")]
+    /// Time the face by a recording of the text (WAV of any rate, mono or stereo, 16/24-bit
+    /// or float; other formats through ffmpeg): each syllable is found where it sounds, by
+    /// aligning the recording to eSpeak NG saying the text. The face is not made if the
+    /// alignment's confidence is below --min-confidence.
+    #[arg(
+        long,
+        value_name = "SPEECH",
+        conflicts_with_all = ["timing", "audio"],
+        help_heading = "Audio"
+    )]
+    align: Option<PathBuf>,
+
+    /// With --align: the lowest confidence (0 to 1) accepted.
+    #[arg(
+        long,
+        value_name = "C",
+        default_value_t = fap_tools::align::DEFAULT_MIN_CONFIDENCE,
+        requires = "align",
+        help_heading = "Audio"
+    )]
+    min_confidence: f64,
+
+    /// The eSpeak NG program (default: `espeak-ng` on PATH), for --audio or --align.
+    #[arg(
+        long,
+        value_name = "PATH",
+        requires = "espeak_user",
+        help_heading = "Audio"
+    )]
     espeak: Option<PathBuf>,
 
     /// Write each syllable's times as TSV `start end syllable` (seconds), as --timing reads.
@@ -221,6 +251,11 @@ impl FormatArg {
 enum TimingFormat {
     Crystal,
     Tsv,
+    Elevenlabs,
+    Azure,
+    EdgeTts,
+    Srt,
+    Vtt,
 }
 
 fn parse_rigs(s: &str) -> Result<fap_tools::rig_out::RigChoice, String> {
@@ -267,6 +302,9 @@ enum Feed<'a> {
     Text(&'a str, &'a Script),
     Timed(String, Vec<timing::TimedSyllable>, Vec<Style>),
     Speech(&'a str, &'a [speech::Item]),
+    /// Syllables where a recording says them, and the recording's length (the stream lasts
+    /// at least as long).
+    Aligned(&'a str, &'a [speech::Item], f64),
 }
 
 /// Reads --timing (when given) and checks it against the text.
@@ -276,17 +314,8 @@ fn prepare<'a>(cli: &Cli, script: Option<&'a (String, Script)>) -> Result<Feed<'
         return Ok(Feed::Text(name, s));
     };
     let (name, text) = read_utf8(p, "timing file")?;
-    let tsv = match cli.timing_format {
-        Some(TimingFormat::Tsv) => true,
-        Some(TimingFormat::Crystal) => false,
-        None => p.extension().is_some_and(|e| e.eq_ignore_ascii_case("tsv")),
-    };
-    let timed = if tsv {
-        timing::parse_tsv(&text)
-    } else {
-        timing::parse_crystal(&text)
-    }
-    .map_err(|e| Failure::invalid(format!("{name}:{e}")))?;
+    let timed = read_timing(cli.timing_format, p, &text)
+        .map_err(|e| Failure::invalid(format!("{name}:{e}")))?;
     let styles: Vec<Style> = match script {
         Some((tname, s)) => {
             let st: Vec<Style> = s.syllable_styles().collect();
@@ -302,6 +331,35 @@ fn prepare<'a>(cli: &Cli, script: Option<&'a (String, Script)>) -> Result<Feed<'
         None => vec![Style::default(); timed.len()],
     };
     Ok(Feed::Timed(name, timed, styles))
+}
+
+/// Reads a timing file in `format`, or in the format its content (else its extension) tells.
+fn read_timing(
+    format: Option<TimingFormat>,
+    path: &Path,
+    text: &str,
+) -> Result<Vec<timing::TimedSyllable>, timing::TimingError> {
+    use fap_blend::tts_timing::{self, ServiceFormat};
+    let service = match format {
+        Some(TimingFormat::Crystal) => return timing::parse_crystal(text),
+        Some(TimingFormat::Tsv) => return timing::parse_tsv(text),
+        Some(TimingFormat::Elevenlabs) => ServiceFormat::ElevenLabs,
+        Some(TimingFormat::Azure) => ServiceFormat::Azure,
+        Some(TimingFormat::EdgeTts) => ServiceFormat::EdgeTts,
+        Some(TimingFormat::Srt) => ServiceFormat::Srt,
+        Some(TimingFormat::Vtt) => ServiceFormat::WebVtt,
+        None => match tts_timing::detect(text)? {
+            Some(f) => f,
+            None if path
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("tsv")) =>
+            {
+                return timing::parse_tsv(text);
+            }
+            None => return timing::parse_crystal(text),
+        },
+    };
+    tts_timing::parse(text, service)
 }
 
 /// Feeds the generator everything, calling `each` after every push (to write the frames
@@ -327,6 +385,21 @@ fn push_all<'m>(
                 each(g)?;
             }
             Ok(timed.len())
+        }
+        Feed::Aligned(name, items, seconds) => {
+            let n = push_all(g, &Feed::Speech(name, items), each)?;
+            let style = items
+                .iter()
+                .rev()
+                .find_map(|i| match i {
+                    speech::Item::Syllable { style, .. } => Some(*style),
+                    speech::Item::Mark { .. } => None,
+                })
+                .unwrap_or_default();
+            g.rest_until(*seconds, style)
+                .map_err(|e| Failure::invalid(format!("{name}: {e}")))?;
+            each(g)?;
+            Ok(n)
         }
         Feed::Speech(name, items) => {
             let mut n = 0;
@@ -515,6 +588,7 @@ fn generate_one(
         ("--trace", &cli.trace),
         ("--audio", &cli.audio),
         ("--timing-out", &cli.timing_out),
+        ("--align", &cli.align),
     ] {
         if let Some(p) = p {
             files.push((flag, p));
@@ -561,9 +635,15 @@ fn generate_one(
         (Some(_), None) => return Err(Failure::usage("--audio needs a text")),
         (None, _) => (None, None),
     };
-    let feed = match &speech {
-        Some((name, items)) => Feed::Speech(name, items),
-        None => prepare(cli, script.as_ref())?,
+    let aligned = match (&cli.align, &script) {
+        (Some(p), Some((name, s))) => Some((name.as_str(), align_speech(cli, name, s, p)?)),
+        (Some(_), None) => return Err(Failure::io("--align needs a text")),
+        (None, _) => None,
+    };
+    let feed = match (&speech, &aligned) {
+        (Some((name, items)), _) => Feed::Speech(name, items),
+        (None, Some((name, a))) => Feed::Aligned(name, &a.items, a.recording_s),
+        (None, None) => prepare(cli, script.as_ref())?,
     };
     // Two passes, so that a stream of any length takes constant memory: one that only times
     // the input gives the frame count the header needs, then the frames are written as they
@@ -650,7 +730,17 @@ fn generate_one(
                     .map_or(String::new(), |p| p.display().to_string())
             )
         }
-        None => String::new(),
+        None => match &aligned {
+            Some((_, a)) => format!(
+                "; aligned to {} (confidence {:.2}; eSpeak NG {:.2} s)",
+                cli.align
+                    .as_deref()
+                    .map_or(String::new(), |p| p.display().to_string()),
+                a.confidence.overall,
+                a.engine_s
+            ),
+            None => String::new(),
+        },
     };
     out.commit().map_err(Failure::Io)?;
     if !cli.quiet {
@@ -713,6 +803,45 @@ fn synthesize(cli: &Cli, name: &str, script: &Script) -> Result<speech::Speech, 
         }
     }
     Ok(speech)
+}
+
+/// Aligns the recording at `path` to the script.
+fn align_speech(
+    cli: &Cli,
+    name: &str,
+    script: &Script,
+    path: &Path,
+) -> Result<fap_tools::align::Alignment, Failure> {
+    use fap_tools::align::AlignError;
+    if !(0.0..=1.0).contains(&cli.min_confidence) {
+        return Err(Failure::io(format!(
+            "--min-confidence {} is not a number from 0 to 1",
+            cli.min_confidence
+        )));
+    }
+    let engine = speech::Espeak::find(cli.espeak.as_deref()).map_err(Failure::io)?;
+    let dir = tempfile::Builder::new()
+        .prefix("fap-gen-align-")
+        .tempdir()
+        .map_err(|e| Failure::io(speech::EspeakError::Temp(e)))?;
+    fap_tools::signals::register(dir.path());
+    let jobs = std::thread::available_parallelism().map_or(2, |n| n.get().clamp(1, 8));
+    let aligned =
+        fap_tools::align::align(script, path, &engine, dir.path(), jobs, cli.min_confidence);
+    fap_tools::signals::unregister(dir.path());
+    let a = aligned.map_err(|e| match e {
+        AlignError::Io { .. } | AlignError::NeedsFfmpeg { .. } | AlignError::Espeak(_) => {
+            Failure::io(e)
+        }
+        AlignError::NoSyllables => Failure::invalid(format!("{name}: {e}")),
+        _ => Failure::invalid(e),
+    })?;
+    if !cli.quiet {
+        for (pos, w) in &a.warnings {
+            eprintln!("fap-gen: {name}:{pos}: warning: {w}");
+        }
+    }
+    Ok(a)
 }
 
 fn main() -> ExitCode {
