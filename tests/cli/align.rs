@@ -496,13 +496,13 @@ fn crystal_truth(text: &str) -> Vec<Truth> {
 
 #[test]
 fn crystal_ttvs_putonghua_demo_meets_the_goals() {
-    let Some(tp) = crate::util::third_party() else {
+    let Some(tp) = crate::util::third_party("crystal-ttvs/Demo") else {
         return;
     };
     if !have("espeak-ng", "espeak-ng") {
         return;
     }
-    let demo = tp.join("crystal-ttvs/Demo");
+    let demo = tp;
     let truth =
         crystal_truth(&std::fs::read_to_string(demo.join("demoPutonghua.txt")).expect("txt"));
     let text: Vec<&str> = truth.iter().map(|t| t.syllable.as_str()).collect();

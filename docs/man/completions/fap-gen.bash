@@ -23,7 +23,7 @@ _fap__gen() {
 
     case "${cmd}" in
         fap__gen)
-            opts="-o -q -h -V --text --output --out-dir --fps --jobs --model --print-model --mode --seed --no-blink --head-motion --timing --timing-format --pinyin --encoding --format --stream --realtime --lead --stream-trace --trace --audio --align --min-confidence --espeak --timing-out --quiet --print-man --print-completions --help --version"
+            opts="-o -q -h -V --text --output --out-dir --fps --jobs --model --print-model --mode --seed --no-blink --head-motion --timing --timing-format --pinyin --encoding --format --rig --stream --realtime --lead --stream-trace --trace --audio --align --min-confidence --espeak --timing-out --quiet --print-man --print-completions --help --version"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 1 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
