@@ -6,6 +6,7 @@ mod convert;
 mod fba;
 mod generate;
 mod hostile;
+mod inputs_kept;
 mod manual;
 mod outputs;
 mod stream;

@@ -63,11 +63,25 @@ pub fn plan(
                 output.display()
             )));
         }
-        if input.canonicalize().is_ok_and(|p| p == key) {
-            return Err(Failure::io(format!(
-                "the output for {} would replace the input itself; choose another --out-dir",
-                input.display()
-            )));
+        // Compared as files (device and inode), so a link in the folder that points at an
+        // input, or another input of the batch, is caught as well as the input itself.
+        if let Some(victim) = inputs
+            .iter()
+            .find(|i| crate::output::same_file(&output, i))
+        {
+            return Err(Failure::io(if victim == input {
+                format!(
+                    "the output for {} would replace the input itself; choose another --out-dir",
+                    input.display()
+                )
+            } else {
+                format!(
+                    "the output for {} ({}) would replace the input {}; choose another --out-dir",
+                    input.display(),
+                    output.display(),
+                    victim.display()
+                )
+            }));
         }
         jobs.push(Job {
             input: input.clone(),

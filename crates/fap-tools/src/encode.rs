@@ -206,6 +206,7 @@ impl<'a> Animation<'a> {
                         "MP4 output needs ffmpeg, which is not installed (Debian: apt-get install ffmpeg); .gif, .apng, .y4m and PNG folders need nothing"
                     );
                 }
+                crate::output::check_output(target)?;
                 let dest = destination(target)
                     .with_context(|| format!("cannot write {}", target.display()))?;
                 let temp_dir = match &dest {

@@ -24,6 +24,7 @@ pub fn open(path: &Path) -> io::Result<Input> {
         });
     }
     let file = File::open(path)?;
+    crate::output::protect_input(path);
     if file.metadata()?.is_dir() {
         return Err(io::Error::new(
             io::ErrorKind::InvalidInput,

@@ -11,6 +11,7 @@
 
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use anyhow::Context;
 
@@ -107,6 +108,7 @@ impl OutputSink {
             None => Ok(OutputSink::stdout()),
             Some(p) if p.as_os_str() == "-" => Ok(OutputSink::stdout()),
             Some(p) => {
+                check_output(p)?;
                 match destination(p).with_context(|| format!("cannot write {}", p.display()))? {
                     Destination::Special(d) => {
                         let f = std::fs::OpenOptions::new()
@@ -219,24 +221,113 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     out.commit()
 }
 
-/// The same file, as far as can be told before writing: both paths made absolute, their
-/// folders resolved (symbolic links followed) where they exist.
-fn same_file(a: &Path, b: &Path) -> bool {
-    let key = |p: &Path| -> Option<PathBuf> {
-        if let Ok(c) = p.canonicalize() {
-            return Some(c);
+/// What identifies a file that exists: its device and inode (or, where there are none,
+/// its resolved path). Symbolic links are followed, and hard links give the same key.
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum FileKey {
+    /// An existing file: device and inode.
+    Inode(u64, u64),
+    /// A file that does not exist (yet): its absolute path, with its folder resolved.
+    Path(PathBuf),
+}
+
+fn file_key(p: &Path) -> Option<FileKey> {
+    if let Ok(m) = std::fs::metadata(p) {
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::MetadataExt as _;
+            return Some(FileKey::Inode(m.dev(), m.ino()));
         }
-        let name = p.file_name()?;
-        let dir = match p.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.canonicalize().ok()?,
-            _ => std::env::current_dir().ok()?,
-        };
-        Some(dir.join(name))
+        #[cfg(not(unix))]
+        {
+            let _ = m;
+            return p.canonicalize().ok().map(FileKey::Path);
+        }
+    }
+    // Not there (or a dangling link): where writing it would put the file.
+    let target = match destination(p).ok()? {
+        Destination::File(t) | Destination::Special(t) => t,
     };
-    match (key(a), key(b)) {
+    let name = target.file_name()?;
+    let dir = match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.canonicalize().ok()?,
+        _ => std::env::current_dir().ok()?,
+    };
+    Some(FileKey::Path(dir.join(name)))
+}
+
+/// Whether `a` and `b` are the same file: compared by device and inode where both exist
+/// (through symbolic links and hard links alike), otherwise by where writing them would
+/// put the file (links followed, folders resolved). Path strings are never compared.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    match (file_key(a), file_key(b)) {
         (Some(x), Some(y)) => x == y,
         _ => a == b,
     }
+}
+
+/// The inputs of this run, as [`protect_input`] registered them: no output may be written
+/// over one.
+static INPUTS: Mutex<Vec<(u64, u64, PathBuf)>> = Mutex::new(Vec::new());
+
+/// Registers `path` as an input of this run: from now on every output (through
+/// [`OutputSink::create`], [`write_atomic`], [`check_output`]) that is the same file,
+/// however it is named, is refused. Only regular files are kept (`-`, devices and FIFOs
+/// cannot be replaced); a path that does not exist is ignored.
+pub fn protect_input(path: &Path) {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt as _;
+        if path.as_os_str() == "-" {
+            return;
+        }
+        let Ok(m) = std::fs::metadata(path) else {
+            return;
+        };
+        if !m.is_file() {
+            return;
+        }
+        let mut g = match INPUTS.lock() {
+            Ok(g) => g,
+            Err(p) => p.into_inner(),
+        };
+        if !g.iter().any(|(d, i, _)| (*d, *i) == (m.dev(), m.ino())) {
+            g.push((m.dev(), m.ino(), path.to_path_buf()));
+        }
+    }
+    #[cfg(not(unix))]
+    let _ = path;
+}
+
+/// Refuses an output at `target` that is one of the inputs [`protect_input`] registered
+/// (the same file, through symbolic or hard links), so that no program ever replaces
+/// what it reads.
+///
+/// # Errors
+/// A message naming the output and the input it would replace.
+pub fn check_output(target: &Path) -> anyhow::Result<()> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt as _;
+        let Ok(m) = std::fs::metadata(target) else {
+            return Ok(());
+        };
+        let g = match INPUTS.lock() {
+            Ok(g) => g,
+            Err(p) => p.into_inner(),
+        };
+        if let Some((_, _, input)) = g.iter().find(|(d, i, _)| (*d, *i) == (m.dev(), m.ino()))
+        {
+            anyhow::bail!(
+                "{}: is the input {} (the same file); writing it would destroy the input, so choose another output",
+                target.display(),
+                input.display()
+            );
+        }
+    }
+    #[cfg(not(unix))]
+    let _ = target;
+    Ok(())
 }
 
 /// Checks that no two of `files` (each with the flag that names it) are the same file,
@@ -282,5 +373,29 @@ mod tests {
         assert!(check_distinct(&[("-o", &a), ("--audio", &new)]).is_ok());
         let dash = Path::new("-");
         assert!(check_distinct(&[("INPUT", dash), ("-o", dash)]).is_ok());
+    }
+
+    #[test]
+    fn files_are_compared_through_links() {
+        let dir = tempfile::tempdir().expect("temp");
+        let a = dir.path().join("a.fap");
+        std::fs::write(&a, "x").expect("write");
+        let soft = dir.path().join("soft.gif");
+        let hard = dir.path().join("hard.csv");
+        std::os::unix::fs::symlink(&a, &soft).expect("symlink");
+        std::fs::hard_link(&a, &hard).expect("hard link");
+        assert!(same_file(&a, &soft));
+        assert!(same_file(&hard, &soft));
+        assert!(!same_file(&a, &dir.path().join("other.fap")));
+        // A dangling link is where writing it would create the file.
+        let dangling = dir.path().join("dangling.json");
+        std::os::unix::fs::symlink(dir.path().join("new.json"), &dangling).expect("symlink");
+        std::fs::create_dir(dir.path().join("sub")).expect("mkdir");
+        assert!(same_file(&dangling, &dir.path().join("sub/../new.json")));
+
+        protect_input(&a);
+        let e = check_output(&soft).expect_err("the input");
+        assert!(e.to_string().contains("is the input"), "{e}");
+        assert!(check_output(&dir.path().join("other.fap")).is_ok());
     }
 }

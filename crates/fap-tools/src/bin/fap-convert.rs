@@ -184,6 +184,9 @@ fn stream_flags(cli: &Cli) -> Vec<&'static str> {
 }
 
 fn run(cli: &Cli) -> Result<u8, Failure> {
+    for p in cli.inputs.iter().chain(&cli.scale_from).chain(&cli.scale_to) {
+        fap_tools::output::protect_input(p);
+    }
     let target = cli
         .to
         .or_else(|| cli.output.as_deref().and_then(Target::from_extension))

@@ -322,6 +322,9 @@ fn push_all<'m>(
 }
 
 fn run(cli: &Cli) -> Result<u8, Failure> {
+    for p in cli.inputs.iter().chain(&cli.model).chain(&cli.timing) {
+        fap_tools::output::protect_input(p);
+    }
     if cli.print_model {
         let mut out = std::io::stdout().lock();
         return out

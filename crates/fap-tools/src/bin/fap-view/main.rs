@@ -325,6 +325,12 @@ fn check_fps(name: &str, fps: f64) -> Result<(), Failure> {
 }
 
 fn run(cli: &Cli) -> Result<(), Failure> {
+    for p in [&cli.input, &cli.face, &cli.plot_dominance, &cli.audio]
+        .into_iter()
+        .flatten()
+    {
+        fap_tools::output::protect_input(p);
+    }
     if let Some(dir) = &cli.export_face {
         export(dir)?;
         if cli.input.is_none() {
