@@ -781,3 +781,44 @@ fn a_mask_cut_short_is_truncation_at_its_bit() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn the_streaming_encoder_writes_what_encode_does_in_bounded_groups() {
+    // A stream longer than a group may be: same mask, slowly changing values.
+    let n = fba::MAX_GROUP_FRAMES * 2 + 17;
+    let frames: Vec<Frame> = (0..n)
+        .map(|i| {
+            let mut f = Frame::new(i as u32 * 2);
+            f.set(FapId::OPEN_JAW, (i % 300) as f32).expect("low-level");
+            f.set(id(19), -((i % 50) as f32)).expect("low-level");
+            f
+        })
+        .collect();
+    let opts = EncodeOptions::default();
+    let whole = fba::encode(&frames, 25.0, &opts).expect("encodes");
+    let mut e = fba::Encoder::new(Vec::new(), 25.0, &opts).expect("starts");
+    for f in &frames {
+        e.write_frame(f).expect("writes");
+    }
+    let (bytes, summary) = e.finish().expect("finishes");
+    assert_eq!(bytes, whole.bytes, "the same bytes, frame by frame");
+    assert_eq!(summary.frames, n);
+    // Each group holds at most MAX_GROUP_FRAMES frames: 3 intra planes, not 1.
+    assert_eq!(summary.intra_frames, 3);
+    assert_close(&frames, &decode(&bytes).expect("decodes"), 1);
+}
+
+#[test]
+fn the_streaming_encoder_reports_a_failing_writer() {
+    struct Full;
+    impl std::io::Write for Full {
+        fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
+            Err(std::io::Error::other("disk full"))
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+    let e = fba::Encoder::new(Full, 25.0, &EncodeOptions::default());
+    assert!(matches!(e, Err(fba::WriteError::Io(_))));
+}

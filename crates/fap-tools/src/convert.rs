@@ -120,6 +120,8 @@ pub struct Report {
     pub frames: usize,
     /// Empty frames inserted to close gaps between frame numbers.
     pub gap_frames: usize,
+    /// Gaps longer than [`MAX_GAP_FILL`] frames, closed up instead of filled.
+    pub closed_gaps: usize,
     /// Values filled in by `--fill`.
     pub filled: usize,
     /// Values were not all whole numbers and were written exactly (auto mode).
@@ -223,7 +225,12 @@ impl Plan {
         let mut report = Report::default();
         self.edit_header(&mut stream.header, &mut report);
         if let Some(range) = &self.frames {
+            let mut numbers = NumberSpan::default();
+            stream.frames.iter().for_each(|f| numbers.add(f.number));
             fap::edit::select(stream, range.clone());
+            if stream.frames.is_empty() {
+                numbers.check_selection(Some(range))?;
+            }
         }
         if let Some(fps) = self.fps
             && !stream.frames.is_empty()
@@ -246,9 +253,22 @@ impl Plan {
             self.edit_frame(frame, &mut report);
         }
         if self.normalizes() {
-            report.gap_frames = fap::edit::normalize(stream, MAX_GAP_FILL);
+            // Renumbered in place; the empty frames of the gaps are only made as they are
+            // written (see `Plan::write`), so a gap costs no memory.
+            stream.frames.sort_by_key(|f| f.number);
+            let mut renumber = Renumber::default();
+            for f in &mut stream.frames {
+                if let Some((_, n)) = renumber.number(f.number) {
+                    f.number = n;
+                }
+            }
+            report.gap_frames = renumber.inserted;
+            report.closed_gaps = renumber.closed_gaps;
+            report.frames = renumber.next as usize;
+            stream.header.declared_frames = u64::from(renumber.next);
+        } else {
+            report.frames = stream.frames.len();
         }
-        report.frames = stream.frames.len();
         Ok(report)
     }
 
@@ -295,7 +315,7 @@ impl Plan {
 
     /// Whether the edits can be made a frame at a time (no resampling).
     pub fn is_per_frame(&self) -> bool {
-        self.fps.is_none() && self.target != Target::Fba
+        self.fps.is_none()
     }
 
     /// The value format for .fap output, given whether every value is whole.
@@ -324,6 +344,18 @@ impl Plan {
         integral: bool,
         report: &mut Report,
     ) -> anyhow::Result<FrameSink<&'w mut W>> {
+        if self.target == Target::Fba {
+            let mut faps = fap_format::fap::FapMask::ALL;
+            if self.drop_high_level {
+                faps.remove(fap_format::FapId::VISEME);
+                faps.remove(fap_format::FapId::EXPRESSION);
+            }
+            let sink = FrameSink::fba(out, header.fps, &self.fba.faps(faps))?;
+            if let FrameSink::Fba(e) = &sink {
+                report.fba_fps = Some(e.fps());
+            }
+            return Ok(sink);
+        }
         let opts = fap_write_options(self.target)
             .values(self.value_format(integral, report))
             .comments(self.comments)
@@ -342,31 +374,76 @@ impl Plan {
         out: &mut impl Write,
         report: &mut Report,
     ) -> anyhow::Result<()> {
-        if self.target == Target::Fba {
-            let mut faps = fap_format::fap::FapMask::ALL;
-            if self.drop_high_level {
-                faps.remove(fap_format::FapId::VISEME);
-                faps.remove(fap_format::FapId::EXPRESSION);
-            }
-            let opts = self.fba.faps(faps);
-            let encoded = fap_format::fba::encode(&stream.frames, stream.header.fps, &opts)?;
-            report.frames = encoded.frames;
-            report.fba_fps = Some(encoded.fps);
-            out.write_all(&encoded.bytes)?;
-            return Ok(());
-        }
         let mut sink = self.sink(out, &stream.header, stream.is_integral(), report)?;
-        for f in &stream.frames {
-            sink.write_frame(f)?;
-        }
+        self.for_each_written(stream, &mut |f| sink.write_frame(f))?;
         sink.finish(&stream.trailing_comments)?;
         Ok(())
+    }
+
+    /// Gives `each` the frames of `stream` (after [`Plan::edit`]) as they are written: when
+    /// the plan renumbers, with an empty frame made for every number a gap left out.
+    fn for_each_written<E>(
+        &self,
+        stream: &Stream,
+        each: &mut impl FnMut(&Frame) -> Result<(), E>,
+    ) -> Result<(), E> {
+        if !self.normalizes() {
+            return stream.frames.iter().try_for_each(each);
+        }
+        let mut next = 0u32;
+        let mut empty = Frame::new(0);
+        for f in &stream.frames {
+            for n in next..f.number {
+                empty.number = n;
+                each(&empty)?;
+            }
+            each(f)?;
+            next = f.number.saturating_add(1);
+        }
+        Ok(())
+    }
+}
+
+/// The frame numbers a stream holds (their smallest and largest), to say why a `--frames`
+/// range chose nothing.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NumberSpan {
+    span: Option<(u32, u32)>,
+}
+
+impl NumberSpan {
+    /// Counts frame number `n`.
+    pub fn add(&mut self, n: u32) {
+        self.span = Some(match self.span {
+            Some((a, b)) => (a.min(n), b.max(n)),
+            None => (n, n),
+        });
+    }
+
+    /// Refuses a `--frames` range that chose no frame of a stream that has some (a range
+    /// that chose nothing from an empty stream writes the empty stream).
+    ///
+    /// # Errors
+    /// A message naming the range and the frame numbers the stream has.
+    pub fn check_selection(
+        &self,
+        range: Option<&std::ops::RangeInclusive<u32>>,
+    ) -> anyhow::Result<()> {
+        match (range, self.span) {
+            (Some(r), Some((a, b))) => anyhow::bail!(
+                "--frames {}..{} chooses no frame: the stream's frames are numbered {a} to {b}",
+                r.start(),
+                r.end()
+            ),
+            _ => Ok(()),
+        }
     }
 }
 
 /// The renumbering of [`fap::edit::normalize`], a frame at a time, for frames that come
 /// in order: renumbered from 0, gaps of up to [`MAX_GAP_FILL`] frames filled with empty
-/// frames.
+/// frames. The empty frames are not made here but numbered ([`Renumbered::gap`]), so
+/// that a gap costs no memory: the caller writes them one at a time.
 #[derive(Debug, Default)]
 pub struct Renumber {
     first: Option<u32>,
@@ -374,33 +451,77 @@ pub struct Renumber {
     next: u32,
     /// Empty frames inserted.
     pub inserted: usize,
+    /// Gaps longer than [`MAX_GAP_FILL`] frames, closed up (not filled).
+    pub closed_gaps: usize,
+}
+
+/// One frame renumbered by [`Renumber::push`].
+#[derive(Debug)]
+pub struct Renumbered {
+    /// The numbers of the empty frames that go before it (often none).
+    pub gap: std::ops::Range<u32>,
+    /// The frame, with its new number.
+    pub frame: Frame,
+}
+
+impl Renumbered {
+    /// How many frames this makes: the gap's and the frame.
+    pub fn len(&self) -> usize {
+        self.gap.len() + 1
+    }
+
+    /// Never empty (there is always the frame); for symmetry with [`Renumbered::len`].
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// Gives `each` the gap's empty frames, then the frame, in order, stopping at the
+    /// first error.
+    ///
+    /// # Errors
+    /// The first error `each` returned.
+    pub fn for_each<E>(&self, each: &mut impl FnMut(&Frame) -> Result<(), E>) -> Result<(), E> {
+        let mut empty = Frame::new(0);
+        for n in self.gap.clone() {
+            empty.number = n;
+            each(&empty)?;
+        }
+        each(&self.frame)
+    }
 }
 
 impl Renumber {
     /// Renumbers `frame`, after the empty frames its gap needs; `None` when it comes before
     /// the frame before it (the stream must then be sorted whole).
-    pub fn push(&mut self, mut frame: Frame) -> Option<Vec<Frame>> {
-        let first = *self.first.get_or_insert(frame.number);
-        let rel = frame.number.checked_sub(first)?;
-        let mut out = Vec::new();
+    pub fn push(&mut self, mut frame: Frame) -> Option<Renumbered> {
+        let (gap, number) = self.number(frame.number)?;
+        frame.number = number;
+        Some(Renumbered { gap, frame })
+    }
+
+    /// [`Renumber::push`] for a frame number alone: the numbers of the empty frames before
+    /// it, and its new number.
+    pub fn number(&mut self, number: u32) -> Option<(std::ops::Range<u32>, u32)> {
+        let first = *self.first.get_or_insert(number);
+        let rel = number.checked_sub(first)?;
+        let mut gap = self.next..self.next;
         if let Some(p) = self.prev {
             if rel < p {
                 return None;
             }
-            let gap = rel.saturating_sub(p).saturating_sub(1);
-            if gap > 0 && gap <= MAX_GAP_FILL {
-                for _ in 0..gap {
-                    out.push(Frame::new(self.next));
-                    self.next += 1;
-                    self.inserted += 1;
-                }
+            let missing = rel.saturating_sub(p).saturating_sub(1);
+            if missing > 0 && missing <= MAX_GAP_FILL {
+                gap = self.next..self.next + missing;
+                self.next += missing;
+                self.inserted += missing as usize;
+            } else if missing > MAX_GAP_FILL {
+                self.closed_gaps += 1;
             }
         }
         self.prev = Some(rel);
-        frame.number = self.next;
+        let number = self.next;
         self.next += 1;
-        out.push(frame);
-        Some(out)
+        Some((gap, number))
     }
 }
 
@@ -426,6 +547,8 @@ pub enum FrameSink<W: Write> {
     Json(fap::json::JsonWriter<W>),
     /// CSV.
     Csv(fap::csv::CsvWriter<W>),
+    /// The binary `.fba` stream, a group of pictures held at a time.
+    Fba(fap_format::fba::Encoder<W>),
 }
 
 impl<W: Write> FrameSink<W> {
@@ -440,11 +563,23 @@ impl<W: Write> FrameSink<W> {
         opts: WriteOptions,
     ) -> anyhow::Result<Self> {
         Ok(match target {
-            Target::Fba => anyhow::bail!("an .fba stream is encoded whole, not frame by frame"),
+            Target::Fba => {
+                anyhow::bail!("an .fba stream needs its encoding options (FrameSink::fba)")
+            }
             Target::Json => FrameSink::Json(fap::json::JsonWriter::new(out, header)?),
             Target::Csv => FrameSink::Csv(fap::csv::CsvWriter::new(out, header.fps)?),
             _ => FrameSink::Fap(fap::Writer::new(out, header, opts)?, opts.comments),
         })
+    }
+
+    /// Starts an `.fba` stream at `fps` with `opts`.
+    ///
+    /// # Errors
+    /// The options or the rate cannot be coded, or writing fails.
+    pub fn fba(out: W, fps: f64, opts: &fap_format::fba::EncodeOptions) -> anyhow::Result<Self> {
+        Ok(FrameSink::Fba(fap_format::fba::Encoder::new(
+            out, fps, opts,
+        )?))
     }
 
     /// Writes one frame.
@@ -456,6 +591,7 @@ impl<W: Write> FrameSink<W> {
             FrameSink::Fap(w, _) => w.write_frame(frame)?,
             FrameSink::Json(w) => w.write_frame(frame)?,
             FrameSink::Csv(w) => w.write_frame(frame)?,
+            FrameSink::Fba(e) => e.write_frame(frame)?,
         }
         Ok(())
     }
@@ -465,7 +601,7 @@ impl<W: Write> FrameSink<W> {
     pub fn frame_lines(&self) -> Option<fap::FrameLines> {
         match self {
             FrameSink::Fap(w, _) => Some(w.frame_lines()),
-            FrameSink::Json(_) | FrameSink::Csv(_) => None,
+            FrameSink::Json(_) | FrameSink::Csv(_) | FrameSink::Fba(_) => None,
         }
     }
 
@@ -477,7 +613,7 @@ impl<W: Write> FrameSink<W> {
     pub fn write_lines(&mut self, lines: &[u8], frames: u64) -> anyhow::Result<()> {
         match self {
             FrameSink::Fap(w, _) => w.write_lines(lines, frames)?,
-            FrameSink::Json(_) | FrameSink::Csv(_) => {
+            FrameSink::Json(_) | FrameSink::Csv(_) | FrameSink::Fba(_) => {
                 anyhow::bail!("only a .fap stream takes formatted lines")
             }
         }
@@ -500,6 +636,7 @@ impl<W: Write> FrameSink<W> {
             }
             FrameSink::Json(w) => w.finish(trailing_comments)?,
             FrameSink::Csv(w) => w.finish()?,
+            FrameSink::Fba(e) => e.finish()?.0,
         })
     }
 }

@@ -1,7 +1,8 @@
 //! Reading a stream file a frame at a time, in constant memory, whatever its text form
-//! (`.fap` in any dialect, or the JSON export): what `fap-convert` and `fap-view` use for
-//! files, so that a stream of any length converts, or shows one of its frames, without
-//! being held whole. Standard input, `.fba` and `.fdp` inputs are read whole instead.
+//! (`.fap` in any dialect, the JSON export, or the binary `.fba`): what `fap-convert` and
+//! `fap-view` use for files, so that a stream of any length converts, or shows one of its
+//! frames, without being held whole. Standard input and `.fdp` inputs are read whole
+//! instead.
 
 use std::fs::File;
 use std::io::{BufReader, Read};
@@ -9,23 +10,25 @@ use std::path::Path;
 
 use fap_format::fap::{self, Dialect, Frame, Header, ReadOptions};
 
-use crate::convert::{is_fba, looks_like_json, looks_like_xml};
+use crate::convert::{FbaInputError, MAX_FBA_FRAMES, is_fba, looks_like_json, looks_like_xml};
 
 /// How much of a file is looked at to tell its form.
 const PEEK_BYTES: u64 = 64 * 1024;
 
-/// A text form that can be read frame by frame.
+/// A form that can be read frame by frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Form {
     /// `.fap` text.
     Fap,
     /// The JSON export.
     Json,
+    /// The binary MPEG-4 FBA stream.
+    Fba,
 }
 
 /// The form of the file at `path` if it can be read frame by frame: a regular file of
-/// `.fap` text or JSON. `None` for `-`, a FIFO or device, a file that cannot be opened
-/// (the whole-input path reports that), `.fba` and `.fdp`.
+/// `.fap` text, JSON or `.fba`. `None` for `-`, a FIFO or device, a file that cannot be
+/// opened (the whole-input path reports that), and `.fdp`.
 pub fn streamable(path: &Path) -> Option<Form> {
     if path.as_os_str() == "-" {
         return None;
@@ -36,7 +39,10 @@ pub fn streamable(path: &Path) -> Option<Form> {
     }
     let mut head = Vec::new();
     file.take(PEEK_BYTES).read_to_end(&mut head).ok()?;
-    if looks_like_xml(&head) || is_fba(path, &head) {
+    if is_fba(path, &head) {
+        return Some(Form::Fba);
+    }
+    if looks_like_xml(&head) {
         return None;
     }
     Some(if looks_like_json(&head) {
@@ -59,8 +65,9 @@ pub struct Outline {
 /// (stop) or an error (returned).
 ///
 /// # Errors
-/// The file cannot be read or is not a valid stream (a [`fap::Error`] or
-/// [`fap::json::JsonError`], as the whole-input reader gives them), or `each` failed.
+/// The file cannot be read or is not a valid stream (a [`fap::Error`],
+/// [`fap::json::JsonError`] or [`FbaInputError`], as the whole-input reader gives them;
+/// an `.fba` of more than [`MAX_FBA_FRAMES`] frames too), or `each` failed.
 pub fn for_each_frame(
     path: &Path,
     form: Form,
@@ -68,6 +75,7 @@ pub fn for_each_frame(
     each: &mut dyn FnMut(Frame) -> anyhow::Result<bool>,
 ) -> anyhow::Result<Outline> {
     let file = File::open(path).map_err(fap::Error::Io)?;
+    crate::output::protect_input(path);
     let input = BufReader::with_capacity(256 * 1024, file);
     match form {
         Form::Fap => {
@@ -82,6 +90,29 @@ pub fn for_each_frame(
             Ok(Outline {
                 header: reader.header().clone(),
                 trailing_comments: reader.trailing_comments().to_vec(),
+            })
+        }
+        Form::Fba => {
+            let fba = |e| anyhow::Error::new(FbaInputError(e));
+            let mut decoder = fap_format::fba::Decoder::new(input).map_err(fba)?;
+            let mut count = 0usize;
+            while let Some(f) = decoder.next_frame().map_err(fba)? {
+                if count >= MAX_FBA_FRAMES {
+                    return Err(fba(fap_format::fba::DecodeError::at(
+                        decoder.position(),
+                        fap_format::fba::Problem::TooManySkipped(count as u64),
+                    )));
+                }
+                count += 1;
+                if !each(f)? {
+                    break;
+                }
+            }
+            // As the whole-input reader names and times it.
+            let fps = decoder.fps().unwrap_or(25.0);
+            Ok(Outline {
+                header: Header::new("fba", fps, count as u64),
+                trailing_comments: Vec::new(),
             })
         }
         Form::Json => {

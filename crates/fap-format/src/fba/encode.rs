@@ -12,9 +12,9 @@
 //! `fap_mask_type` 2, so that the decoder copies it back (see [`super::interpolate`]): the
 //! decoded stream is the same, with fewer values coded.
 
-use super::arith::{Encoder, Model};
+use super::arith::{Encoder as Ac, Model};
 use super::bits::BitWriter;
-use super::error::EncodeError;
+use super::error::{EncodeError, WriteError};
 use super::interpolate::{self, GroupSet, Interpolation};
 use super::syntax::{self, BLEND_MAX, END, EXPRESSION_MAX, MAGIC, PLANE_START, Ranges, VISEME_MAX};
 use crate::FapId;
@@ -169,16 +169,53 @@ fn high_level(
     Ok((vis, expr))
 }
 
-/// Splits the frames into groups, quantising in closed loop.
-fn plan(frames: &[Frame], opts: &EncodeOptions) -> Result<Vec<Group>, EncodeError> {
-    let quant = u32::from(opts.fap_quant);
-    let widest = syntax::field_bound(syntax::MAX_RANGE_FIELD, quant);
-    let mut groups: Vec<Group> = Vec::new();
-    // The reconstructed quantised values of the previous frame.
-    let mut recon = [0i64; FapId::COUNT];
-    let mut prev_number: Option<u32> = None;
-    for (index, frame) in frames.iter().enumerate() {
-        let skip = match prev_number {
+/// The most frames a group holds before a new one starts with an intra plane, so that the
+/// encoder holds at most this many frames (about 600 bytes each) however long the stream:
+/// a group's ranges are declared in its intra plane, so it is written only when it ends.
+pub const MAX_GROUP_FRAMES: usize = 4096;
+
+/// Splits frames into groups as they come, quantising in closed loop: each group is given
+/// back when the frame after it starts a new one.
+struct Planner {
+    opts: EncodeOptions,
+    quant: u32,
+    widest: u32,
+    /// The group being filled.
+    group: Option<Group>,
+    /// The reconstructed quantised values of the previous frame.
+    recon: [i64; FapId::COUNT],
+    prev_number: Option<u32>,
+    /// Frames pushed.
+    index: usize,
+}
+
+impl Planner {
+    fn new(opts: &EncodeOptions) -> Planner {
+        let quant = u32::from(opts.fap_quant);
+        Planner {
+            opts: *opts,
+            quant,
+            widest: syntax::field_bound(syntax::MAX_RANGE_FIELD, quant),
+            group: None,
+            recon: [0; FapId::COUNT],
+            prev_number: None,
+            index: 0,
+        }
+    }
+
+    /// The group, finished (the FAPs it sends chosen).
+    fn close(&self, mut g: Group) -> Group {
+        if self.opts.interpolate {
+            (g.sent, g.interpolated) = choose_sent(g.mask, g.same);
+        }
+        g
+    }
+
+    /// Adds `frame`; gives back the group it ended, if it starts a new one.
+    fn push(&mut self, frame: &Frame) -> Result<Option<Group>, EncodeError> {
+        let (opts, quant, widest) = (self.opts, self.quant, self.widest);
+        let index = self.index;
+        let skip = match self.prev_number {
             None => frame.number,
             Some(p) if frame.number > p => frame.number - p - 1,
             Some(_) => {
@@ -188,7 +225,6 @@ fn plan(frames: &[Frame], opts: &EncodeOptions) -> Result<Vec<Group>, EncodeErro
                 });
             }
         };
-        prev_number = Some(frame.number);
         let mask = frame.mask().intersection(opts.faps);
         let (vis, expr) = high_level(frame, mask, quant)?;
         let mut values = [0f64; FapId::COUNT];
@@ -210,8 +246,10 @@ fn plan(frames: &[Frame], opts: &EncodeOptions) -> Result<Vec<Group>, EncodeErro
             vis,
             expr,
         };
-        let predicted = groups.last().is_some_and(|g| {
+        let recon = &mut self.recon;
+        let predicted = self.group.as_ref().is_some_and(|g| {
             g.mask == mask
+                && g.frames.len() < MAX_GROUP_FRAMES
                 && (opts.intra_every == 0 || (g.frames.len() as u32) < opts.intra_every)
                 && mask.iter().filter(|f| !f.is_high_level()).all(|f| {
                     let s = syntax::step(f, quant);
@@ -219,8 +257,8 @@ fn plan(frames: &[Frame], opts: &EncodeOptions) -> Result<Vec<Group>, EncodeErro
                     d.unsigned_abs() <= u64::from(widest)
                 })
         });
-        if predicted {
-            let g = groups.last_mut().expect("a group");
+        let mut ended = None;
+        if let (true, Some(g)) = (predicted, self.group.as_mut()) {
             for f in mask.iter().filter(|f| !f.is_high_level()) {
                 let s = syntax::step(f, quant);
                 let d = syntax::quantize(values[f.index()] - recon[f.index()] as f64 * s, s);
@@ -229,7 +267,7 @@ fn plan(frames: &[Frame], opts: &EncodeOptions) -> Result<Vec<Group>, EncodeErro
                 need(&mut g.need_p[f.index()], d);
             }
             if opts.interpolate {
-                g.same &= same_pairs(mask, &recon);
+                g.same &= same_pairs(mask, recon);
             }
             g.frames.push(coded);
         } else {
@@ -242,6 +280,7 @@ fn plan(frames: &[Frame], opts: &EncodeOptions) -> Result<Vec<Group>, EncodeErro
                 need_i: [[0; 2]; FapId::COUNT],
                 need_p: [[0; 2]; FapId::COUNT],
             };
+            let mut next = *recon;
             for f in mask.iter().filter(|f| !f.is_high_level()) {
                 let s = syntax::step(f, quant);
                 let q = syntax::quantize(values[f.index()], s);
@@ -254,22 +293,25 @@ fn plan(frames: &[Frame], opts: &EncodeOptions) -> Result<Vec<Group>, EncodeErro
                     });
                 }
                 coded.low[f.index()] = q;
-                recon[f.index()] = q;
+                next[f.index()] = q;
                 need(&mut g.need_i[f.index()], q);
             }
+            *recon = next;
             if opts.interpolate {
-                g.same &= same_pairs(mask, &recon);
+                g.same &= same_pairs(mask, recon);
             }
             g.frames.push(coded);
-            groups.push(g);
+            ended = self.group.replace(g).map(|g| self.close(g));
         }
+        self.prev_number = Some(frame.number);
+        self.index += 1;
+        Ok(ended)
     }
-    if opts.interpolate {
-        for g in &mut groups {
-            (g.sent, g.interpolated) = choose_sent(g.mask, g.same);
-        }
+
+    /// The last group, finished.
+    fn finish(&mut self) -> Option<Group> {
+        self.group.take().map(|g| self.close(g))
     }
-    Ok(groups)
 }
 
 const _: () = assert!(interpolate::PAIRS <= 64, "a pair's bit fits a u64");
@@ -427,7 +469,7 @@ fn write_group(
             }
         }
         if let Some(v) = c.vis {
-            let mut e = Encoder::new();
+            let mut e = Ac::new();
             if intra {
                 e.encode_uniform(out, v[0] as usize, VISEME_MAX as usize + 1);
                 e.encode_uniform(out, v[1] as usize, VISEME_MAX as usize + 1);
@@ -445,7 +487,7 @@ fn write_group(
             prev_vis = Some(v);
         }
         if let Some(x) = c.expr {
-            let mut e = Encoder::new();
+            let mut e = Ac::new();
             let limits = [EXPRESSION_MAX, bq, EXPRESSION_MAX, bq];
             if intra {
                 for i in 0..4 {
@@ -464,7 +506,7 @@ fn write_group(
             prev_expr = Some(x);
         }
         if !low_faps.is_empty() {
-            let mut e = Encoder::new();
+            let mut e = Ac::new();
             for (j, f) in low_faps.iter().enumerate() {
                 let v = c.low[f.index()];
                 if intra {
@@ -531,6 +573,120 @@ fn ranges_for(g: &Group, quant: u32, tight: bool) -> (Ranges, [bool; 4]) {
     (r, flags)
 }
 
+/// One group's bytes: the shorter of its two codings (default or tight ranges).
+fn best_coding(g: &Group, quant: u32, rate: (u32, u32, bool)) -> Vec<u8> {
+    let mut best: Option<Vec<u8>> = None;
+    for tight in [false, true] {
+        let (ranges, flags) = ranges_for(g, quant, tight);
+        let mut w = BitWriter::new();
+        write_group(g, quant, rate, &ranges, flags, &mut w);
+        let b = w.into_bytes();
+        if best.as_ref().is_none_or(|x| b.len() < x.len()) {
+            best = Some(b);
+        }
+    }
+    best.unwrap_or_default()
+}
+
+/// Encodes frames one at a time into a writer, holding at most one group of pictures
+/// ([`MAX_GROUP_FRAMES`] frames), so that a stream of any length is encoded in bounded
+/// memory; [`encode`] is this into a `Vec`.
+///
+/// ```
+/// use fap_format::fap::Frame;
+/// use fap_format::{FapId, fba};
+/// let mut e = fba::Encoder::new(Vec::new(), 25.0, &fba::EncodeOptions::default())?;
+/// let mut f = Frame::new(0);
+/// f.put(FapId::OPEN_JAW, 100.0);
+/// e.write_frame(&f)?;
+/// let (bytes, summary) = e.finish()?;
+/// assert!(bytes.starts_with(&fba::MAGIC));
+/// assert_eq!(summary.frames, 1);
+/// # Ok::<(), fba::WriteError>(())
+/// ```
+pub struct Encoder<W: std::io::Write> {
+    out: W,
+    planner: Planner,
+    quant: u32,
+    rate: (u32, u32, bool),
+    frames: usize,
+    intra_frames: usize,
+}
+
+/// What [`Encoder::finish`] wrote.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Summary {
+    /// The frame rate the stream carries (the nearest the fields can say).
+    pub fps: f64,
+    /// Frames coded.
+    pub frames: usize,
+    /// Intra planes among them.
+    pub intra_frames: usize,
+}
+
+impl<W: std::io::Write> Encoder<W> {
+    /// Starts a stream at `fps` into `out` (its start code is written).
+    ///
+    /// # Errors
+    /// Bad options ([`EncodeError::Quant`], [`EncodeError::FrameRate`]), or writing fails.
+    pub fn new(mut out: W, fps: f64, opts: &EncodeOptions) -> Result<Encoder<W>, WriteError> {
+        if !(1..=31).contains(&opts.fap_quant) {
+            return Err(EncodeError::Quant(u32::from(opts.fap_quant)).into());
+        }
+        let rate = syntax::rate_fields(fps).ok_or(EncodeError::FrameRate(fps))?;
+        out.write_all(&MAGIC)?;
+        Ok(Encoder {
+            out,
+            planner: Planner::new(opts),
+            quant: u32::from(opts.fap_quant),
+            rate,
+            frames: 0,
+            intra_frames: 0,
+        })
+    }
+
+    /// The frame rate the stream carries (the nearest the fields can say).
+    pub fn fps(&self) -> f64 {
+        syntax::rate_of(self.rate.0, self.rate.1, self.rate.2)
+    }
+
+    fn write(&mut self, g: &Group) -> Result<(), WriteError> {
+        self.out.write_all(&best_coding(g, self.quant, self.rate))?;
+        self.intra_frames += 1;
+        Ok(())
+    }
+
+    /// Adds a frame (frames must come in increasing order of number).
+    ///
+    /// # Errors
+    /// See [`EncodeError`]; writing fails.
+    pub fn write_frame(&mut self, frame: &Frame) -> Result<(), WriteError> {
+        if let Some(g) = self.planner.push(frame)? {
+            self.write(&g)?;
+        }
+        self.frames += 1;
+        Ok(())
+    }
+
+    /// Writes the last group and the end code, and gives back the writer.
+    ///
+    /// # Errors
+    /// Writing fails.
+    pub fn finish(mut self) -> Result<(W, Summary), WriteError> {
+        if let Some(g) = self.planner.finish() {
+            self.write(&g)?;
+        }
+        self.out.write_all(&[0, 0, 1, END])?;
+        self.out.flush()?;
+        let summary = Summary {
+            fps: self.fps(),
+            frames: self.frames,
+            intra_frames: self.intra_frames,
+        };
+        Ok((self.out, summary))
+    }
+}
+
 /// Encodes `frames` at `fps`.
 ///
 /// # Errors
@@ -542,26 +698,24 @@ pub fn encode(frames: &[Frame], fps: f64, opts: &EncodeOptions) -> Result<Encode
     }
     let quant = u32::from(opts.fap_quant);
     let rate = syntax::rate_fields(fps).ok_or(EncodeError::FrameRate(fps))?;
-    let groups = plan(frames, opts)?;
+    let mut planner = Planner::new(opts);
     let mut bytes = MAGIC.to_vec();
-    for g in &groups {
-        let mut best: Option<Vec<u8>> = None;
-        for tight in [false, true] {
-            let (ranges, flags) = ranges_for(g, quant, tight);
-            let mut w = BitWriter::new();
-            write_group(g, quant, rate, &ranges, flags, &mut w);
-            let b = w.into_bytes();
-            if best.as_ref().is_none_or(|x| b.len() < x.len()) {
-                best = Some(b);
-            }
+    let mut intra_frames = 0;
+    for f in frames {
+        if let Some(g) = planner.push(f)? {
+            bytes.extend(best_coding(&g, quant, rate));
+            intra_frames += 1;
         }
-        bytes.extend(best.unwrap_or_default());
+    }
+    if let Some(g) = planner.finish() {
+        bytes.extend(best_coding(&g, quant, rate));
+        intra_frames += 1;
     }
     bytes.extend([0, 0, 1, END]);
     Ok(Encoded {
         bytes,
         fps: syntax::rate_of(rate.0, rate.1, rate.2),
         frames: frames.len(),
-        intra_frames: groups.len(),
+        intra_frames,
     })
 }

@@ -182,3 +182,16 @@ pub enum EncodeError {
         limit: f64,
     },
 }
+
+/// Why [`super::Encoder`] could not write a frame: the frames (see [`EncodeError`]), or
+/// the writer.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum WriteError {
+    /// The frames cannot be encoded.
+    #[error(transparent)]
+    Encode(#[from] EncodeError),
+    /// Writing failed.
+    #[error("cannot write: {0}")]
+    Io(#[from] std::io::Error),
+}

@@ -19,8 +19,8 @@ mod interpolate;
 mod syntax;
 
 pub use decode::Decoder;
-pub use encode::{EncodeOptions, Encoded, encode};
-pub use error::{DecodeError, EncodeError, Problem};
+pub use encode::{EncodeOptions, Encoded, Encoder, MAX_GROUP_FRAMES, Summary, encode};
+pub use error::{DecodeError, EncodeError, Problem, WriteError};
 pub use syntax::{MAGIC, step};
 
 use crate::fap::{Header, Stream};

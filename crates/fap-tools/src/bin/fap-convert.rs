@@ -112,7 +112,7 @@ struct Cli {
     quant: Option<u8>,
 
     /// For .fba output: an intra plane at least every N frames (default: only where needed).
-    #[arg(long, value_name = "N", help_heading = "Output")]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..), help_heading = "Output")]
     intra_every: Option<u32>,
 
     /// For .fba output: code every FAP, also those a decoder copies from an identical
@@ -149,10 +149,12 @@ fn parse_name(text: &str) -> Result<String, String> {
 }
 
 fn parse_fps(text: &str) -> Result<f64, String> {
+    // The rates the other programs play and encode (fap-view refuses the rest).
+    let (min, max) = (fap_tools::encode::MIN_FPS, fap_tools::encode::MAX_FPS);
     match text.parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 && v <= 1000.0 => Ok(v),
+        Ok(v) if v.is_finite() && (min..=max).contains(&v) => Ok(v),
         _ => Err(format!(
-            "`{text}` is not a frame rate (a number above 0, at most 1000)"
+            "`{text}` is not a frame rate (a number from {min} to {max})"
         )),
     }
 }
@@ -184,7 +186,12 @@ fn stream_flags(cli: &Cli) -> Vec<&'static str> {
 }
 
 fn run(cli: &Cli) -> Result<u8, Failure> {
-    for p in cli.inputs.iter().chain(&cli.scale_from).chain(&cli.scale_to) {
+    for p in cli
+        .inputs
+        .iter()
+        .chain(&cli.scale_from)
+        .chain(&cli.scale_to)
+    {
         fap_tools::output::protect_input(p);
     }
     let target = cli
@@ -282,9 +289,9 @@ fn convert_one(
     if plan.is_per_frame()
         && !cli.canonical
         && let Some(form) = fap_tools::frames::streamable(input)
-        && let Some(report) = convert_streamed(&plan, input, form, output)?
+        && let Some((report, in_fps)) = convert_streamed(&plan, input, form, output)?
     {
-        return notes(&input.display().to_string(), &report, None);
+        return notes(&input.display().to_string(), &report, Some(in_fps));
     }
     let (name, bytes) = input::read_all(input, MAX_INPUT_BYTES).map_err(Failure::Io)?;
     if convert::looks_like_xml(&bytes) {
@@ -368,7 +375,7 @@ fn convert_streamed(
     input: &Path,
     form: fap_tools::frames::Form,
     output: Option<&Path>,
-) -> Result<Option<Report>, Failure> {
+) -> Result<Option<(Report, f64)>, Failure> {
     use fap_tools::frames::for_each_frame;
     let name = input.display().to_string();
     let keep = |f: &Frame| plan.frames.as_ref().is_none_or(|r| r.contains(&f.number));
@@ -376,7 +383,9 @@ fn convert_streamed(
     let mut scratch = Report::default();
     let mut renumber = convert::Renumber::default();
     let (mut count, mut integral, mut sorted) = (0usize, true, true);
+    let mut numbers = convert::NumberSpan::default();
     let outline = for_each_frame(input, form, plan.dialect, &mut |mut f| {
+        numbers.add(f.number);
         if !keep(&f) {
             return Ok(true);
         }
@@ -395,6 +404,11 @@ fn convert_streamed(
     .map_err(|e| read_failure(&name, e))?;
     if !sorted {
         return Ok(None);
+    }
+    if count == 0 {
+        numbers
+            .check_selection(plan.frames.as_ref())
+            .map_err(|e| Failure::invalid(format!("{name}: {e}")))?;
     }
     // Pass 2: write. Standard output cannot be taken back, so before it a pass writes
     // nowhere, to find a frame the form cannot hold (FAP 1/2 in Greta, say).
@@ -421,7 +435,7 @@ fn convert_streamed(
     pass.write(&mut out, &mut report)?;
     out.commit().map_err(Failure::Io)?;
     report.frames = count;
-    Ok(Some(report))
+    Ok(Some((report, header.fps)))
 }
 
 /// The writing pass of [`convert_streamed`].
@@ -461,13 +475,14 @@ impl Pass<'_> {
                         .push(f)
                         .ok_or_else(|| anyhow::anyhow!("the input changed between two reads"))?
                 } else {
-                    vec![f]
-                };
-                for f in &frames {
-                    if let Err(e) = sink.write_frame(f) {
-                        write_error = Some(e);
-                        return Ok(false);
+                    convert::Renumbered {
+                        gap: 0..0,
+                        frame: f,
                     }
+                };
+                if let Err(e) = frames.for_each(&mut |f| sink.write_frame(f)) {
+                    write_error = Some(e);
+                    return Ok(false);
                 }
                 written += frames.len();
                 Ok(true)
@@ -486,6 +501,7 @@ impl Pass<'_> {
             .map_err(write_failure)?;
         report.filled += filled;
         report.gap_frames = renumber.inserted;
+        report.closed_gaps = renumber.closed_gaps;
         Ok(())
     }
 }
@@ -508,6 +524,13 @@ fn notes(name: &str, report: &Report, in_fps: Option<f64>) -> Result<(), Failure
         eprintln!(
             "fap-convert: {name}: note: {} empty frames were inserted where frame numbers had gaps",
             report.gap_frames
+        );
+    }
+    if report.closed_gaps > 0 {
+        eprintln!(
+            "fap-convert: {name}: warning: {} gaps between frame numbers were longer than {} frames and were closed up, not filled: the frames after them play earlier than numbered",
+            report.closed_gaps,
+            convert::MAX_GAP_FILL
         );
     }
     Ok(())

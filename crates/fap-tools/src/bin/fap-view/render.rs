@@ -179,12 +179,7 @@ fn read_trace(path: &Path) -> Result<fap_blend::Trace, Failure> {
 
 /// Checks the `--audio` file with hound before it is muxed, and warns when its length and
 /// the video's differ by more than a frame (the MP4 ends with the shorter of the two).
-pub(crate) fn check_audio(
-    path: &Path,
-    video_s: f64,
-    fps: f64,
-    quiet: bool,
-) -> Result<f64, Failure> {
+pub(crate) fn check_audio(path: &Path, video_s: f64, fps: f64) -> Result<f64, Failure> {
     let reader = hound::WavReader::open(path).map_err(|e| match e {
         hound::Error::IoError(io) => Failure::io(format!(
             "{}: cannot read the audio file: {io}",
@@ -204,9 +199,21 @@ pub(crate) fn check_audio(
             spec.sample_rate
         )));
     }
+    // The header's length is data: the samples must be in the file.
+    let claimed = u64::from(reader.duration())
+        * u64::from(spec.channels)
+        * u64::from(spec.bits_per_sample).div_ceil(8);
+    let file_bytes = std::fs::metadata(path).map_or(u64::MAX, |m| m.len());
+    if claimed > file_bytes {
+        return Err(Failure::invalid(format!(
+            "{}: the WAV's data chunk claims {claimed} bytes of samples, but the file has {file_bytes} bytes in all",
+            path.display()
+        )));
+    }
     let audio_s = f64::from(reader.duration()) / f64::from(spec.sample_rate);
     let gap = audio_s - video_s;
-    if !quiet && gap.abs() > 1.0 / fps {
+    // A warning, shown with -q too (it hides progress only).
+    if gap.abs() > 1.0 / fps {
         let cut = if gap > 0.0 {
             format!("the audio's last {gap:.2} s is cut")
         } else {
@@ -515,7 +522,9 @@ pub(crate) fn read_chosen(
     .map_err(|e| {
         let io = e
             .downcast_ref::<fap_format::fap::Error>()
-            .is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_)));
+            .is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_)))
+            || e.downcast_ref::<fap_tools::convert::FbaInputError>()
+                .is_some_and(fap_tools::convert::FbaInputError::is_io);
         if io {
             Failure::io(format!("{name}: {e}"))
         } else {
@@ -553,7 +562,7 @@ pub(crate) fn render_frames(
     let (width, height) = cli.size.unwrap_or((512, 512));
     check_output(cli, kind, (width, height), frames.len())?;
     if let Some(a) = &cli.audio {
-        check_audio(a, frames.len() as f64 / fps, fps, cli.quiet)?;
+        check_audio(a, frames.len() as f64 / fps, fps)?;
     }
     let mut scene = make_scene(cli)?;
     let look = make_look(cli, (width, height));
