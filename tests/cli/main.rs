@@ -2,7 +2,9 @@
 
 mod audio;
 mod batch;
+mod bounded;
 mod convert;
+mod external;
 mod fba;
 mod generate;
 mod hostile;

@@ -125,20 +125,92 @@ pub enum Animation<'a> {
     Apng(png::Writer<&'a mut OutputSink>),
     /// Y4M.
     Y4m(&'a mut OutputSink),
-    /// ffmpeg reading raw RGB on its standard input, its temporary output, the target.
-    Mp4(std::process::Child, PathBuf, Destination),
+    /// ffmpeg reading raw RGB on its standard input.
+    Mp4(Box<Ffmpeg>),
     /// The temporary folder, the target folder, the next frame number.
     Dir(tempfile::TempDir, PathBuf, u32),
 }
 
-/// Whether `ffmpeg` can be run.
+/// A running ffmpeg: its input written on a thread, its standard error read on another,
+/// its temporary output and the target.
+pub struct Ffmpeg {
+    child: std::process::Child,
+    feed: Option<crate::program::Feeder>,
+    stderr: Option<crate::program::Stderr>,
+    temp: PathBuf,
+    target: Destination,
+}
+
+/// How long ffmpeg may take to read one frame, or to end after its last frame (unless
+/// [`crate::program::TIME_LIMIT_ENV`] says otherwise).
+pub const FFMPEG_TIME_LIMIT: std::time::Duration = std::time::Duration::from_secs(120);
+
+impl Ffmpeg {
+    fn limit() -> std::time::Duration {
+        crate::program::time_limit(FFMPEG_TIME_LIMIT)
+    }
+
+    /// Prints what ffmpeg said on standard error (escaped), if anything.
+    fn report_stderr(&mut self) {
+        if let Some(err) = self.stderr.take() {
+            let text = err.take(crate::program::STDERR_GRACE);
+            let text = crate::program::escape_controls(String::from_utf8_lossy(&text).trim_end());
+            for line in text.lines().filter(|l| !l.trim().is_empty()) {
+                eprintln!("ffmpeg: {line}");
+            }
+        }
+    }
+
+    /// Stops ffmpeg after a failure and removes its temporary file.
+    fn stop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+        let _ = std::fs::remove_file(&self.temp);
+        crate::signals::unregister(&self.temp);
+    }
+
+    /// The error for a write that failed: the time limit, or how ffmpeg ended.
+    fn feed_failure(&mut self, e: crate::program::FeedError) -> anyhow::Error {
+        let timed_out = matches!(e, crate::program::FeedError::TimedOut(_));
+        let status = if timed_out {
+            self.stop();
+            "it was stopped".to_owned()
+        } else {
+            match crate::program::wait_for(&mut self.child, Ffmpeg::limit()) {
+                Ok(Some(s)) => format!("it ended with {s}"),
+                Ok(None) => "it was stopped".to_owned(),
+                Err(w) => w.to_string(),
+            }
+        };
+        self.report_stderr();
+        if timed_out {
+            anyhow::anyhow!(
+                "ffmpeg stopped reading frames ({e}, the time limit; {} sets another); {status}",
+                crate::program::TIME_LIMIT_ENV
+            )
+        } else {
+            // Not our reader going away: ffmpeg failed. Say how, without the broken pipe
+            // (which the programs treat as success).
+            anyhow::anyhow!(
+                "ffmpeg stopped reading frames ({e}); {status} (its message, if any, is above)"
+            )
+        }
+    }
+}
+
+/// Whether `ffmpeg` can be run (it must say its version within the time limit).
 pub fn have_ffmpeg() -> bool {
-    Command::new("ffmpeg")
+    let Ok(mut child) = Command::new("ffmpeg")
         .arg("-version")
+        .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success())
+        .spawn()
+    else {
+        return false;
+    };
+    crate::program::wait_for(&mut child, Ffmpeg::limit())
+        .is_ok_and(|s| s.is_some_and(|s| s.success()))
 }
 
 impl<'a> Animation<'a> {
@@ -243,10 +315,10 @@ impl<'a> Animation<'a> {
                     cmd.args(["-c:a", "aac", "-shortest"]);
                 }
                 cmd.args(["-f", "mp4"]).arg(&temp);
-                let child = match cmd
+                let mut child = match cmd
                     .stdin(Stdio::piped())
                     .stdout(Stdio::null())
-                    .stderr(Stdio::inherit())
+                    .stderr(Stdio::piped())
                     .spawn()
                 {
                     Ok(c) => c,
@@ -256,7 +328,24 @@ impl<'a> Animation<'a> {
                         return Err(anyhow::Error::from(e).context("cannot start ffmpeg"));
                     }
                 };
-                Animation::Mp4(child, temp, dest)
+                let stderr = child.stderr.take().map(crate::program::Stderr::read);
+                let feed = child.stdin.take().map(crate::program::Feeder::new);
+                let mut run = Box::new(Ffmpeg {
+                    child,
+                    feed: None,
+                    stderr,
+                    temp,
+                    target: dest,
+                });
+                match feed {
+                    Some(Ok(f)) => run.feed = Some(f),
+                    Some(Err(e)) => {
+                        run.stop();
+                        return Err(anyhow::Error::from(e).context("cannot feed ffmpeg"));
+                    }
+                    None => {}
+                }
+                Animation::Mp4(run)
             }
             Kind::Dir => {
                 if target.exists()
@@ -314,21 +403,14 @@ impl<'a> Animation<'a> {
                 out.write_all(b"FRAME\n").context("Y4M")?;
                 out.write_all(&planes).context("Y4M")?;
             }
-            Animation::Mp4(child, ..) => {
-                let stdin = child
-                    .stdin
+            Animation::Mp4(run) => {
+                let feed = run
+                    .feed
                     .as_mut()
                     .ok_or_else(|| anyhow::anyhow!("ffmpeg's input is closed"))?;
-                if let Err(e) = stdin.write_all(&rgb(p)) {
-                    // Not our reader going away: ffmpeg failed. Say how, without the
-                    // broken pipe (which the programs treat as success).
-                    drop(child.stdin.take());
-                    let status = child
-                        .wait()
-                        .map_or_else(|w| w.to_string(), |s| s.to_string());
-                    anyhow::bail!(
-                        "ffmpeg stopped reading frames ({e}); it ended with {status} (its message, if any, is above)"
-                    );
+                if let Err(e) = feed.write(rgb(p), Ffmpeg::limit()) {
+                    run.feed = None;
+                    return Err(run.feed_failure(e));
                 }
             }
             Animation::Dir(dir, _, n) => {
@@ -353,10 +435,22 @@ impl<'a> Animation<'a> {
             }
             Animation::Apng(w) => w.finish().context("APNG")?,
             Animation::Y4m(_) => {}
-            Animation::Mp4(mut child, temp, target) => {
-                drop(child.stdin.take());
-                let done = match child.wait() {
-                    Ok(s) if s.success() => match &target {
+            Animation::Mp4(mut run) => {
+                if let Some(feed) = run.feed.take()
+                    && let Err(e) = feed.close(Ffmpeg::limit())
+                {
+                    return Err(run.feed_failure(e));
+                }
+                let limit = Ffmpeg::limit();
+                let waited = crate::program::wait_for(&mut run.child, limit);
+                run.report_stderr();
+                let Ffmpeg { temp, target, .. } = *run;
+                let done = match waited {
+                    Ok(None) => Err(anyhow::anyhow!(
+                        "ffmpeg did not end within {limit:.0?} of its last frame (the time limit; {} sets another); it was stopped",
+                        crate::program::TIME_LIMIT_ENV
+                    )),
+                    Ok(Some(s)) if s.success() => match &target {
                         Destination::File(t) => std::fs::rename(&temp, t)
                             .with_context(|| format!("cannot write {}", t.display())),
                         Destination::Special(d) => std::fs::read(&temp)
@@ -366,7 +460,7 @@ impl<'a> Animation<'a> {
                                 let _ = std::fs::remove_file(&temp);
                             }),
                     },
-                    Ok(s) => Err(anyhow::anyhow!(
+                    Ok(Some(s)) => Err(anyhow::anyhow!(
                         "ffmpeg failed ({s}); its message, if any, is above"
                     )),
                     Err(e) => Err(anyhow::Error::from(e).context("ffmpeg")),
@@ -399,11 +493,10 @@ impl<'a> Animation<'a> {
     /// [`OutputSink`], which removes the in-file kinds' temporary file).
     pub fn abort(self) {
         match self {
-            Animation::Mp4(mut child, temp, _) => {
-                let _ = child.kill();
-                let _ = child.wait();
-                let _ = std::fs::remove_file(&temp);
-                crate::signals::unregister(&temp);
+            Animation::Mp4(mut run) => {
+                run.feed = None;
+                run.stop();
+                run.report_stderr();
             }
             Animation::Dir(dir, ..) => crate::signals::unregister(dir.path()),
             _ => {}

@@ -17,6 +17,7 @@ pub mod live_input;
 pub mod manual;
 pub mod output;
 pub mod plot;
+pub mod program;
 pub mod signals;
 pub mod speech;
 pub mod stream;

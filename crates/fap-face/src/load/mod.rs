@@ -44,18 +44,44 @@ pub struct Loaded {
     pub warnings: Vec<Diagnostic>,
 }
 
-/// Fails if the file at `path` is larger than `limits.max_bytes`, before reading it.
-pub(crate) fn check_size(path: &Path, limits: MeshLimits) -> Result<(), Error> {
-    if std::fs::metadata(path)?.len() > limits.max_bytes as u64 {
-        return Err(Error::Limit {
-            pos: fap_format::Pos::new(1, 1, 0),
-            message: format!(
-                "the file is larger than {} bytes (limit max_bytes)",
-                limits.max_bytes
-            ),
-        });
+/// Reads the file at `path` whole, up to `limits.max_bytes`: the bytes are counted as
+/// they come, so a file whose size says nothing (a device such as `/dev/zero`, a FIFO, a
+/// file that grows) is bounded too. A NUL byte ends the reading at once: no mesh text has
+/// one, and binary data (or a link to `/dev/zero`) is refused without being held.
+///
+/// # Errors
+/// I/O errors, more than `limits.max_bytes` bytes ([`Error::Limit`]), or a NUL byte
+/// ([`Error::Syntax`], at its line and column).
+pub(crate) fn read_bounded(path: &Path, limits: MeshLimits) -> Result<Vec<u8>, Error> {
+    use std::io::Read as _;
+    const CHUNK: usize = 64 * 1024;
+    let max = limits.max_bytes;
+    let mut file = std::fs::File::open(path)?;
+    let mut bytes = Vec::new();
+    let mut chunk = vec![0u8; CHUNK];
+    loop {
+        let n = match file.read(&mut chunk) {
+            Ok(0) => return Ok(bytes),
+            Ok(n) => n,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e.into()),
+        };
+        if let Some(k) = chunk[..n].iter().position(|&b| b == 0) {
+            bytes.extend_from_slice(&chunk[..k]);
+            let text = String::from_utf8_lossy(&bytes);
+            return Err(Error::Syntax {
+                pos: fap_format::pos::position_of(&text, text.len()),
+                message: "binary data (a NUL byte): not a mesh file".to_owned(),
+            });
+        }
+        if bytes.len() + n > max {
+            return Err(Error::Limit {
+                pos: fap_format::Pos::new(1, 1, 0),
+                message: format!("the file is larger than {max} bytes (limit max_bytes)"),
+            });
+        }
+        bytes.extend_from_slice(&chunk[..n]);
     }
-    Ok(())
 }
 
 /// Reads the meshes of a file by its extension.
@@ -70,8 +96,7 @@ pub fn load(path: &Path, limits: MeshLimits) -> Result<Loaded, Error> {
         .to_owned();
     match Format::from_path(path) {
         Some(Format::Vrml) => {
-            check_size(path, limits)?;
-            let bytes = std::fs::read(path)?;
+            let bytes = read_bounded(path, limits)?;
             let text = String::from_utf8_lossy(&bytes);
             let scene = vrml::parse(&text, &name, limits)?;
             Ok(Loaded {

@@ -14,10 +14,14 @@ use crate::mesh::Mesh;
 /// column: binary data, numbers out of range, faces of fewer than 3 corners, indices that
 /// point nowhere), and tobj's own errors.
 pub fn load(path: &Path, limits: MeshLimits) -> Result<Vec<Mesh>, Error> {
-    super::check_size(path, limits)?;
-    let bytes = std::fs::read(path)?;
+    let bytes = super::read_bounded(path, limits)?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    from_bytes(&bytes, limits, |mtl| tobj::load_mtl(dir.join(mtl)))
+    from_bytes(&bytes, limits, |mtl| {
+        // Bounded as the mesh is: tobj would read a line of any length.
+        let text = super::read_bounded(&dir.join(mtl), limits)
+            .map_err(|_| tobj::LoadError::OpenFileFailed)?;
+        tobj::load_mtl_buf(&mut text.as_slice())
+    })
 }
 
 /// Reads the meshes of OBJ text held in memory; `mtllib` files are read with `materials`

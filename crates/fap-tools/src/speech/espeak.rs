@@ -55,6 +55,19 @@ pub enum EspeakError {
         /// Why.
         why: String,
     },
+    /// The program did not end within its time limit (it was stopped).
+    #[error(
+        "{program} did not finish saying `{text}` within {limit:.0?} (the time limit; {env} sets another); it was stopped",
+        env = crate::program::TIME_LIMIT_ENV
+    )]
+    TimedOut {
+        /// The program.
+        program: String,
+        /// What it was asked to say.
+        text: String,
+        /// The limit.
+        limit: std::time::Duration,
+    },
     /// A temporary file could not be made.
     #[error("cannot make a temporary folder for the audio: {0}")]
     Temp(std::io::Error),
@@ -91,7 +104,18 @@ impl Espeak {
     /// [`EspeakError::NotFound`].
     pub fn find(explicit: Option<&Path>) -> Result<Espeak, EspeakError> {
         if let Some(p) = explicit {
-            return if p.is_file() {
+            // A bare name (`--espeak espeak-ng`) is looked for on PATH, as a shell would.
+            if p.components().count() == 1 && !p.exists() {
+                return on_path(p.as_os_str()).ok_or_else(|| {
+                    EspeakError::NotFound(p.display().to_string(), " on PATH".into())
+                });
+            }
+            return if p.is_dir() {
+                Err(EspeakError::NotFound(
+                    p.display().to_string(),
+                    " (it is a folder, not the program)".into(),
+                ))
+            } else if p.is_file() {
                 Ok(Espeak {
                     program: p.to_path_buf(),
                 })
@@ -102,11 +126,7 @@ impl Espeak {
                 ))
             };
         }
-        let path = std::env::var_os("PATH").unwrap_or_default();
-        std::env::split_paths(&path)
-            .map(|dir| dir.join("espeak-ng"))
-            .find(|p| is_executable(p))
-            .map(|program| Espeak { program })
+        on_path("espeak-ng".as_ref())
             .ok_or_else(|| EspeakError::NotFound("espeak-ng".into(), " on PATH".into()))
     }
 
@@ -131,7 +151,7 @@ impl Espeak {
             let mut running = Vec::with_capacity(chunk.len());
             for (k, r) in chunk.iter().enumerate() {
                 let wav = dir.join(format!("{}.wav", chunk_index * jobs.max(1) + k));
-                let child = Command::new(&self.program)
+                let mut child = Command::new(&self.program)
                     .args(["-v", VOICE, "-z", "-s", &r.speed.to_string(), "-w"])
                     .arg(&wav)
                     .arg("--")
@@ -144,22 +164,46 @@ impl Espeak {
                         program: self.program.display().to_string(),
                         source,
                     })?;
-                running.push((r, wav, child));
+                let stderr = child.stderr.take().map(crate::program::Stderr::read);
+                running.push((r, wav, child, stderr));
             }
-            for (r, wav, child) in running {
-                let out = child
-                    .wait_with_output()
-                    .map_err(|source| EspeakError::Start {
+            let limit = crate::program::time_limit(ESPEAK_TIME_LIMIT);
+            let mut running = running.into_iter();
+            while let Some((r, wav, mut child, stderr)) = running.next() {
+                let waited = crate::program::wait_for(&mut child, limit);
+                let waited = match waited {
+                    Ok(Some(status)) => Ok(status),
+                    Ok(None) => Err(EspeakError::TimedOut {
+                        program: self.program.display().to_string(),
+                        text: r.text.clone(),
+                        limit,
+                    }),
+                    Err(source) => Err(EspeakError::Start {
                         program: self.program.display().to_string(),
                         source,
-                    })?;
-                if !out.status.success() {
-                    let text = String::from_utf8_lossy(&out.stderr);
-                    let first = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("");
+                    }),
+                };
+                let status = match waited {
+                    Ok(s) => s,
+                    Err(e) => {
+                        // The others of the chunk are not waited for.
+                        for (_, _, mut c, _) in running {
+                            let _ = c.kill();
+                            let _ = c.wait();
+                        }
+                        return Err(e);
+                    }
+                };
+                if !status.success() {
+                    // A child of the program may hold its standard error: not waited for long.
+                    let stderr = stderr
+                        .map(|e| e.take(crate::program::STDERR_GRACE))
+                        .unwrap_or_default();
+                    let first = crate::program::first_line(&stderr);
                     return Err(EspeakError::Failed {
                         program: self.program.display().to_string(),
                         text: r.text.clone(),
-                        status: out.status.to_string(),
+                        status: status.to_string(),
                         message: if first.is_empty() {
                             String::new()
                         } else {
@@ -179,13 +223,44 @@ impl Espeak {
     }
 }
 
+/// How long eSpeak NG may take to say one syllable (unless
+/// [`crate::program::TIME_LIMIT_ENV`] says otherwise): it takes milliseconds.
+pub const ESPEAK_TIME_LIMIT: std::time::Duration = std::time::Duration::from_secs(30);
+
+/// The sample rates a clip may have (eSpeak NG writes 22,050 a second); a rate outside
+/// them would make a syllable last minutes, or nothing.
+pub const SAMPLE_RATES: std::ops::RangeInclusive<u32> = 8_000..=192_000;
+
+/// The program found on PATH as `name`, if it is an executable file there.
+fn on_path(name: &std::ffi::OsStr) -> Option<Espeak> {
+    let path = std::env::var_os("PATH").unwrap_or_default();
+    std::env::split_paths(&path)
+        .map(|dir| dir.join(name))
+        .find(|p| is_executable(p))
+        .map(|program| Espeak { program })
+}
+
 /// The longest clip read back, samples (a syllable is well under a second; this is 30 s at
 /// 48 kHz), so a misbehaving program cannot make us allocate without bound.
 const MAX_CLIP_SAMPLES: u32 = 48_000 * 30;
 
 fn read_clip(path: &Path) -> Result<Clip, String> {
+    // Not a FIFO, device or folder left at the path: opening one could wait for ever.
+    match std::fs::symlink_metadata(path) {
+        Ok(m) if m.is_file() => {}
+        Ok(_) => return Err("it is not a regular file (a FIFO, a device or a link?)".into()),
+        Err(e) => return Err(e.to_string()),
+    }
     let reader = hound::WavReader::open(path).map_err(|e| e.to_string())?;
     let spec = reader.spec();
+    if !SAMPLE_RATES.contains(&spec.sample_rate) {
+        return Err(format!(
+            "{} samples a second; expected {} to {}",
+            spec.sample_rate,
+            SAMPLE_RATES.start(),
+            SAMPLE_RATES.end()
+        ));
+    }
     if spec.channels != 1
         || spec.bits_per_sample != 16
         || spec.sample_format != hound::SampleFormat::Int
