@@ -40,7 +40,12 @@ fn fap_convert_never_replaces_its_input() {
     let dir = tempfile::tempdir().expect("temp");
     let (input, bytes) = stream_in(dir.path());
     let i = input.display().to_string();
-    refused("fap-convert", &[&i, "--to", "fba", "-o", &i], &input, &bytes);
+    refused(
+        "fap-convert",
+        &[&i, "--to", "fba", "-o", &i],
+        &input,
+        &bytes,
+    );
     let link = dir.path().join("link.json");
     std::os::unix::fs::symlink(&input, &link).expect("symlink");
     let l = link.display().to_string();
@@ -107,7 +112,12 @@ fn fap_view_never_replaces_its_input() {
     let mtl_link = dir.path().join("x.mtl");
     std::os::unix::fs::symlink(&input, &mtl_link).expect("symlink");
     let obj = dir.path().join("x.obj").display().to_string();
-    refused("fap-view", &[&i, "--frame", "0", "-o", &obj], &input, &bytes);
+    refused(
+        "fap-view",
+        &[&i, "--frame", "0", "-o", &obj],
+        &input,
+        &bytes,
+    );
 }
 
 #[test]

@@ -7,6 +7,7 @@ mod convert;
 mod external;
 mod fba;
 mod generate;
+mod honest;
 mod hostile;
 mod inputs_kept;
 mod manual;

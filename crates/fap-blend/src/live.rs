@@ -42,6 +42,11 @@ pub const DEFAULT_LEAD_S: f64 = 0.2;
 /// Events waiting for the reader before the worker blocks.
 const EVENT_QUEUE: usize = 1024;
 
+/// The most frames the worker takes from the generator before it hands them on, so that a
+/// long run of frames made final at once (a run of pauses ended by a syllable, or by the
+/// end of the input) goes through in constant memory.
+const POLL_FRAMES: usize = 256;
+
 /// How a live session runs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
@@ -131,6 +136,9 @@ pub enum Event {
     Warning(TextWarning),
     /// A fragment that could not be read; it is skipped and the session goes on.
     Rejected(TextError),
+    /// An element still open when the input ended (the error is at its start tag): its
+    /// text was read and said, and the element ends with the input.
+    Unclosed(TextError),
 }
 
 /// The live machine without threads: fragments in, events out.
@@ -216,6 +224,13 @@ impl<'m> Session<'m> {
         out.extend(self.frames.drain(..).map(Event::Frame));
     }
 
+    /// Appends at most `max` of the frames that are final now; returns how many.
+    pub fn poll_max(&mut self, out: &mut Vec<Event>, max: usize) -> usize {
+        let got = self.generator.poll_max(&mut self.frames, max);
+        out.extend(self.frames.drain(..).map(Event::Frame));
+        got
+    }
+
     /// Appends frame [`Generator::next_frame`] if it is final; returns whether it was.
     pub fn poll_one(&mut self, out: &mut Vec<Event>) -> bool {
         let got = self.generator.poll_max(&mut self.frames, 1) == 1;
@@ -223,11 +238,11 @@ impl<'m> Session<'m> {
         got
     }
 
-    /// Ends the input: an element still open is reported as [`Event::Rejected`] (and
+    /// Ends the input: an element still open is reported as [`Event::Unclosed`] (and
     /// closed), and every frame that is left becomes final (`poll` gives them).
     pub fn end_input(&mut self, out: &mut Vec<Event>) {
         if let Err(e) = self.reader.finish() {
-            out.push(Event::Rejected(e));
+            out.push(Event::Unclosed(e));
         }
         self.flush_rest(out);
         self.generator.end_input();
@@ -352,6 +367,20 @@ fn send_all(events: &mut Vec<Event>, tx: &SyncSender<Event>) -> bool {
     events.drain(..).all(|e| tx.send(e).is_ok())
 }
 
+/// Sends `events`, then every frame that is final, [`POLL_FRAMES`] at a time; false when
+/// the reader has gone.
+fn send_final(s: &mut Session<'_>, events: &mut Vec<Event>, tx: &SyncSender<Event>) -> bool {
+    loop {
+        let got = s.poll_max(events, POLL_FRAMES);
+        if !send_all(events, tx) {
+            return false;
+        }
+        if got < POLL_FRAMES {
+            return true;
+        }
+    }
+}
+
 fn run(
     model: &Model,
     opts: LiveOptions,
@@ -363,14 +392,12 @@ fn run(
     if !opts.realtime {
         for fragment in text {
             s.push_text(&fragment, &mut out)?;
-            s.poll(&mut out);
-            if !send_all(&mut out, events) {
+            if !send_final(&mut s, &mut out, events) {
                 return Ok(());
             }
         }
         s.end_input(&mut out);
-        s.poll(&mut out);
-        send_all(&mut out, events);
+        send_final(&mut s, &mut out, events);
         return Ok(());
     }
     let t0 = Instant::now();

@@ -323,6 +323,11 @@ fn describe(rest: &str) -> String {
     }
 }
 
+/// A character XML 1.0 allows in a document (its `Char` production).
+fn is_xml_char(c: char) -> bool {
+    matches!(c, '\t' | '\n' | '\r' | '\u{20}'..='\u{D7FF}' | '\u{E000}'..='\u{FFFD}' | '\u{10000}'..)
+}
+
 /// Resolves entity and character references in `raw` (which starts at `pos`).
 fn resolve(raw: &str, pos: Pos) -> Result<Cow<'_, str>, TextError> {
     if !raw.contains('&') {
@@ -334,7 +339,14 @@ fn resolve(raw: &str, pos: Pos) -> Result<Cow<'_, str>, TextError> {
         out.push_str(&rest[..i]);
         let here = advance(pos, &raw[..raw.len() - rest.len() + i]);
         let after = &rest[i + 1..];
-        let Some(end) = after.find(';').filter(|&e| e <= 10) else {
+        // A character reference may be long (`&#99999999999;`): it is then out of range,
+        // which is said as such.
+        let numeric = |e: usize| {
+            after.starts_with('#')
+                && e <= 40
+                && after[1..e].bytes().all(|b| b.is_ascii_alphanumeric())
+        };
+        let Some(end) = after.find(';').filter(|&e| e <= 10 || numeric(e)) else {
             return Err(TextError::new(
                 here,
                 "a `&` must start a reference such as `&amp;` (write `&amp;` for a literal &)",
@@ -355,7 +367,19 @@ fn resolve(raw: &str, pos: Pos) -> Result<Cow<'_, str>, TextError> {
                 } else {
                     None
                 };
-                code.and_then(char::from_u32)
+                if name.starts_with('#') {
+                    let Some(c) = code.and_then(char::from_u32).filter(|&c| is_xml_char(c)) else {
+                        return Err(TextError::new(
+                            here,
+                            format!(
+                                "`&{name};` is not a character XML allows (&#x9;, &#xA;, &#xD;, and &#x20; to &#x10FFFF; but for &#xFFFE;, &#xFFFF; and the surrogates)"
+                            ),
+                        ));
+                    };
+                    Some(c)
+                } else {
+                    None
+                }
             }
         };
         let Some(c) = c else {
@@ -396,6 +420,26 @@ mod tests {
         ));
         let t = tokens("<expression type='joy' intensity=\"0.8\"/>").expect("valid");
         assert!(matches!(&t[0], Token::Start { empty: true, attrs, .. } if attrs.len() == 2));
+    }
+
+    #[test]
+    fn character_references_out_of_range_are_named_so() {
+        for bad in [
+            "&#0;",
+            "&#99999999999;",
+            "&#x110000;",
+            "&#xFFFE;",
+            "&#xD800;",
+        ] {
+            let e = tokens(&format!("a{bad}")).expect_err(bad);
+            assert!(
+                e.message.contains("is not a character XML allows"),
+                "{bad}: {}",
+                e.message
+            );
+            assert_eq!((e.pos.line, e.pos.column), (1, 2), "{bad}");
+        }
+        assert!(tokens("&#x4F60;&#9;&#x10FFFF;").is_ok());
     }
 
     #[test]

@@ -479,8 +479,11 @@ impl<'l> FragmentReader<'l> {
                             }
                         }
                         "phoneme" => {
-                            let ph = attr("ph").ok_or_else(|| {
-                                TextError::new(pos, "`<phoneme>` needs `ph=\"ni3 hao3\"`")
+                            let ph = attr("ph").filter(|p| !p.trim().is_empty()).ok_or_else(|| {
+                                TextError::new(
+                                    pos,
+                                    "`<phoneme>` needs `ph=\"ni3 hao3\"` (the reading that replaces its text; an empty one would say nothing)",
+                                )
                             })?;
                             if let Some(a) = attr("alphabet")
                                 && !matches!(a.as_str(), "x-pinyin" | "pinyin")

@@ -102,9 +102,67 @@ pub fn decode(bytes: &[u8], encoding: TextEncoding) -> Result<String, DecodeErro
     }
 }
 
+/// Where automatic detection gave up on UTF-8 and read the bytes as GB18030 instead.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Fallback {
+    /// Byte offset of the first byte that is not UTF-8.
+    pub offset: usize,
+    /// Its line, 1-based.
+    pub line: u32,
+    /// Its column in characters, 1-based.
+    pub column: u32,
+}
+
+/// [`decode`], also saying where [`TextEncoding::Auto`] fell back from UTF-8 to GB18030
+/// (`None` when it did not), so that the caller can say so: text that is UTF-8 but for
+/// one stray byte reads as something else entirely in GB18030.
+///
+/// # Errors
+/// As [`decode`].
+pub fn decode_noting(
+    bytes: &[u8],
+    encoding: TextEncoding,
+) -> Result<(String, Option<Fallback>), DecodeError> {
+    if encoding != TextEncoding::Auto || Encoding::for_bom(bytes).is_some() {
+        return decode(bytes, encoding).map(|t| (t, None));
+    }
+    match std::str::from_utf8(bytes) {
+        Ok(_) => decode(bytes, encoding).map(|t| (t, None)),
+        Err(e) => {
+            let text = decode(bytes, encoding)?;
+            let good = std::str::from_utf8(&bytes[..e.valid_up_to()]).unwrap_or_default();
+            let at = DecodeError::after(good, "UTF-8", e.valid_up_to());
+            Ok((
+                text,
+                Some(Fallback {
+                    offset: at.offset,
+                    line: at.line,
+                    column: at.column,
+                }),
+            ))
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_fallback_to_gb18030_is_noted() {
+        // UTF-8 `你好` and a line end, then one pair that is not UTF-8: all of it is valid
+        // GB18030, and reads as something else.
+        let mut bytes = "你好\n".as_bytes().to_vec();
+        bytes.extend([0xB0, 0xA1]);
+        let (text, note) = decode_noting(&bytes, TextEncoding::Auto).expect("GB18030 reads it");
+        assert!(!text.starts_with("你好"), "{text}");
+        let note = note.expect("noted");
+        assert_eq!((note.line, note.column, note.offset), (2, 1, 7));
+        let (_, none) = decode_noting("你好".as_bytes(), TextEncoding::Auto).expect("UTF-8");
+        assert!(none.is_none());
+        let (_, named) = decode_noting(&bytes, TextEncoding::Gb18030).expect("named");
+        assert!(named.is_none(), "a named encoding is no fallback");
+    }
 
     #[test]
     fn boms_utf8_and_gb18030() {

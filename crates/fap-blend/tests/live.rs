@@ -51,9 +51,18 @@ fn a_bad_fragment_is_rejected_and_the_rest_goes_on() {
             _ => None,
         })
         .collect();
-    assert_eq!(rejected.len(), 2, "{rejected:?}");
+    assert_eq!(rejected.len(), 1, "{rejected:?}");
     assert!(rejected[0].starts_with("2:1: break time"), "{rejected:?}");
-    assert!(rejected[1].contains("never closed"), "{rejected:?}");
+    // The element never closed was said: it is not a rejected fragment.
+    let unclosed: Vec<String> = events
+        .iter()
+        .filter_map(|e| match e {
+            Event::Unclosed(e) => Some(e.to_string()),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(unclosed.len(), 1, "{unclosed:?}");
+    assert!(unclosed[0].contains("never closed"), "{unclosed:?}");
     assert!(frames(&events).len() > 30);
 }
 

@@ -65,10 +65,7 @@ pub fn plan(
         }
         // Compared as files (device and inode), so a link in the folder that points at an
         // input, or another input of the batch, is caught as well as the input itself.
-        if let Some(victim) = inputs
-            .iter()
-            .find(|i| crate::output::same_file(&output, i))
-        {
+        if let Some(victim) = inputs.iter().find(|i| crate::output::same_file(&output, i)) {
             return Err(Failure::io(if victim == input {
                 format!(
                     "the output for {} would replace the input itself; choose another --out-dir",

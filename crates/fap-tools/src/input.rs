@@ -18,6 +18,7 @@ pub struct Input {
 /// The file cannot be opened.
 pub fn open(path: &Path) -> io::Result<Input> {
     if path.as_os_str() == "-" {
+        stdin_is_open()?;
         return Ok(Input {
             name: "<stdin>".to_owned(),
             reader: Box::new(BufReader::with_capacity(64 * 1024, io::stdin())),
@@ -35,6 +36,46 @@ pub fn open(path: &Path) -> io::Result<Input> {
         name: path.display().to_string(),
         reader: Box::new(BufReader::with_capacity(64 * 1024, file)),
     })
+}
+
+/// Fails with EBADF when standard input was closed (`<&-`), which would otherwise read as
+/// empty text (see [`closed_at_start`]).
+///
+/// # Errors
+/// Standard input is not open.
+pub fn stdin_is_open() -> io::Result<()> {
+    if closed_at_start(0) {
+        return Err(io::Error::from_raw_os_error(EBADF));
+    }
+    Ok(())
+}
+
+/// `EBADF`, "Bad file descriptor": what reading or writing a closed descriptor gives.
+pub const EBADF: i32 = 9;
+
+/// Whether standard descriptor `fd` (0, 1 or 2) was closed when the program started.
+///
+/// The Rust runtime opens `/dev/null` on a standard descriptor that is closed at start,
+/// read-write; a shell's `</dev/null` or `>/dev/null` opens it read-only or write-only. So
+/// `/dev/null` opened read-write there is a closed descriptor (Linux, through `/proc`;
+/// elsewhere this says `false`).
+pub fn closed_at_start(fd: u32) -> bool {
+    if !cfg!(target_os = "linux") {
+        return false;
+    }
+    let null = std::fs::read_link(format!("/proc/self/fd/{fd}"))
+        .is_ok_and(|p| p == Path::new("/dev/null"));
+    if !null {
+        return false;
+    }
+    let Ok(info) = std::fs::read_to_string(format!("/proc/self/fdinfo/{fd}")) else {
+        return false;
+    };
+    info.lines()
+        .find_map(|l| l.strip_prefix("flags:"))
+        .and_then(|f| u32::from_str_radix(f.trim(), 8).ok())
+        // O_ACCMODE 3, O_RDWR 2.
+        .is_some_and(|flags| flags & 3 == 2)
 }
 
 /// Reads all of an input into memory, up to `max` bytes.

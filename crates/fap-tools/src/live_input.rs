@@ -67,6 +67,7 @@ pub fn is_live_file(path: &Path) -> bool {
 /// The input cannot be opened or read, or is larger than `max`; the message names it.
 pub fn open(path: &Path, max: u64) -> anyhow::Result<Opened> {
     let (name, mut reader): (String, SendRead) = if path.as_os_str() == "-" {
+        crate::input::stdin_is_open().map_err(|e| anyhow::anyhow!("<stdin>: cannot read: {e}"))?;
         (
             "<stdin>".to_owned(),
             Box::new(BufReader::with_capacity(64 * 1024, io::stdin())),

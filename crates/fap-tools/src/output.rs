@@ -80,6 +80,19 @@ pub fn temp_builder(folder: bool) -> tempfile::Builder<'static, 'static> {
     b
 }
 
+/// Fails with EBADF when standard output was closed (`>&-`): writes to it would then go
+/// nowhere without a word (the Rust runtime opens `/dev/null` in its place), and the
+/// program would report success for output that went nowhere.
+///
+/// # Errors
+/// Standard output is not open.
+pub fn stdout_is_open() -> io::Result<()> {
+    if crate::input::closed_at_start(1) {
+        return Err(io::Error::from_raw_os_error(crate::input::EBADF));
+    }
+    Ok(())
+}
+
 /// Where output goes.
 pub enum OutputSink {
     /// Standard output, written as the output is produced (every program checks its input
@@ -105,8 +118,8 @@ impl OutputSink {
     /// The temporary file cannot be created (e.g. the folder does not exist).
     pub fn create(path: Option<&Path>) -> anyhow::Result<OutputSink> {
         match path {
-            None => Ok(OutputSink::stdout()),
-            Some(p) if p.as_os_str() == "-" => Ok(OutputSink::stdout()),
+            None => OutputSink::stdout(),
+            Some(p) if p.as_os_str() == "-" => OutputSink::stdout(),
             Some(p) => {
                 check_output(p)?;
                 match destination(p).with_context(|| format!("cannot write {}", p.display()))? {
@@ -136,8 +149,12 @@ impl OutputSink {
         }
     }
 
-    fn stdout() -> OutputSink {
-        OutputSink::Stdout(BufWriter::with_capacity(64 * 1024, io::stdout()))
+    fn stdout() -> anyhow::Result<OutputSink> {
+        stdout_is_open().context("cannot write to standard output")?;
+        Ok(OutputSink::Stdout(BufWriter::with_capacity(
+            64 * 1024,
+            io::stdout(),
+        )))
     }
 
     /// Flushes, and for a file renames the temporary file over the target.
@@ -316,8 +333,7 @@ pub fn check_output(target: &Path) -> anyhow::Result<()> {
             Ok(g) => g,
             Err(p) => p.into_inner(),
         };
-        if let Some((_, _, input)) = g.iter().find(|(d, i, _)| (*d, *i) == (m.dev(), m.ino()))
-        {
+        if let Some((_, _, input)) = g.iter().find(|(d, i, _)| (*d, *i) == (m.dev(), m.ino())) {
             anyhow::bail!(
                 "{}: is the input {} (the same file); writing it would destroy the input, so choose another output",
                 target.display(),

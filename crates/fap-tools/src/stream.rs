@@ -19,10 +19,17 @@ use crate::exit::{self, Failure};
 /// The longest line read, bytes (a longer one is reported and skipped).
 pub const MAX_LINE_BYTES: usize = 1 << 20;
 
+/// The most bytes of blank lines held for the next fragment: a longer run goes on as a
+/// fragment of its own (nothing to say; its lines still count), so that a run of blank
+/// lines of any length takes constant memory, and linear time.
+const MAX_BLANK_BYTES: usize = 64 * 1024;
+
 /// Cuts lines into fragments.
 #[derive(Debug, Default)]
 pub struct Splitter {
     pending: String,
+    /// `pending` is white space only (so no line has to look at it again).
+    blank: bool,
     /// The line the pending fragment starts on.
     start_line: u64,
 }
@@ -38,12 +45,18 @@ impl Splitter {
     pub fn push_line(&mut self, line: &str, number: u64) -> Option<(String, u64)> {
         if self.pending.is_empty() {
             self.start_line = number;
+            self.blank = true;
         }
         if line.trim().is_empty() {
             // A blank line ends a run; alone it is nothing to say.
             self.pending.push_str(line);
+            if self.blank && self.pending.len() >= MAX_BLANK_BYTES {
+                self.blank = false;
+                return Some((std::mem::take(&mut self.pending), self.start_line));
+            }
             return self.take();
         }
+        self.blank = false;
         self.pending.push_str(line);
         if ends_inside_tag(&self.pending) && self.pending.len() < MAX_LINE_BYTES {
             return None;
@@ -57,7 +70,8 @@ impl Splitter {
     }
 
     fn take(&mut self) -> Option<(String, u64)> {
-        if self.pending.trim().is_empty() {
+        if self.blank || self.pending.trim().is_empty() {
+            self.blank = true;
             // Blank lines still count for positions: they go with the next fragment.
             return None;
         }
@@ -158,13 +172,17 @@ pub fn run(
                     })
                     .map_err(write_error)?,
                 Event::Warning(w) => {
-                    if !args.quiet {
-                        eprintln!("fap-gen: <stdin>:{}: warning: {}", w.pos, w.message);
-                    }
+                    eprintln!("fap-gen: <stdin>:{}: warning: {}", w.pos, w.message);
                 }
                 Event::Rejected(e) => {
                     rejected += 1;
                     eprintln!("fap-gen: <stdin>:{e} (this text was skipped)");
+                }
+                Event::Unclosed(e) => {
+                    rejected += 1;
+                    eprintln!(
+                        "fap-gen: <stdin>:{e} (its text was said; the element ends with the input)"
+                    );
                 }
             }
             event = events.try_next();
@@ -326,6 +344,22 @@ mod tests {
         );
         assert_eq!(got[3].1, 4);
         assert_eq!(got[4].1, 6);
+    }
+
+    #[test]
+    fn a_long_run_of_blank_lines_is_held_in_bounded_pieces() {
+        let text = format!("{}你好\n", "\n".repeat(200_000));
+        let got = split(&text);
+        assert!(got.len() > 1, "the run went on in pieces");
+        assert!(got.iter().all(|(t, _)| t.len() <= MAX_BLANK_BYTES + 1));
+        let joined: String = got.iter().map(|(t, _)| t.as_str()).collect();
+        assert_eq!(joined, text, "every line still counts");
+        // Each piece starts on the line after the one before.
+        let mut line = 1;
+        for (t, start) in &got {
+            assert_eq!(*start, line);
+            line += t.matches('\n').count() as u64;
+        }
     }
 
     #[test]

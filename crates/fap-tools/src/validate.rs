@@ -264,15 +264,37 @@ fn check_fba(opened: input::Input, report: &mut FileReport) -> Vec<Diagnostic> {
         Err(e) => return vec![to_diag(e, report)],
     };
     let mut diags = Vec::new();
+    // The rate each intra plane may set again: a stream plays at one.
+    let mut rate: Option<f64> = None;
+    let mut changes: Vec<(usize, u64, f64, f64)> = Vec::new();
     loop {
         match decoder.next_frame() {
-            Ok(Some(_)) => report.frames += 1,
+            Ok(Some(_)) => {
+                if let (Some(was), Some(now)) = (rate, decoder.fps())
+                    && now != was
+                {
+                    changes.push((report.frames, decoder.position(), was, now));
+                }
+                rate = decoder.fps().or(rate);
+                report.frames += 1;
+            }
             Ok(None) => break,
             Err(e) => {
                 diags.push(to_diag(e, report));
                 break;
             }
         }
+    }
+    if let Some(&(frame, bit, was, now)) = changes.first() {
+        diags.push(Diagnostic {
+            severity: Severity::Warning,
+            pos: Pos::default(),
+            code: "fba-rate-change",
+            message: format!(
+                "frame {frame} (by bit {bit}): the frame rate changes from {was} to {now} fps ({} change(s) in all); readers play a stream at one rate",
+                changes.len()
+            ),
+        });
     }
     report.content = match decoder.fps() {
         Some(fps) => format!(

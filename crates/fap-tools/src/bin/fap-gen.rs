@@ -201,7 +201,11 @@ fn parse_encoding(s: &str) -> Result<TextEncoding, String> {
 const MAX_INPUT_BYTES: u64 = 16 << 20;
 
 fn read_utf8(path: &Path, what: &str) -> Result<(String, String), Failure> {
-    let (name, bytes) = input::read_all(path, MAX_INPUT_BYTES).map_err(Failure::Io)?;
+    let (name, mut bytes) = input::read_all(path, MAX_INPUT_BYTES).map_err(Failure::Io)?;
+    // A byte-order mark is no text (as in text files): positions count from after it.
+    if bytes.starts_with(b"\xef\xbb\xbf") {
+        bytes.drain(..3);
+    }
     let text = String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
         let (line, column) = input::utf8_position(e.as_bytes(), at);
@@ -326,6 +330,9 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         fap_tools::output::protect_input(p);
     }
     if cli.print_model {
+        fap_tools::output::stdout_is_open().map_err(|e| {
+            Failure::Io(anyhow::Error::from(e).context("cannot write to standard output"))
+        })?;
         let mut out = std::io::stdout().lock();
         return out
             .write_all(fap_blend::model::DEFAULT_MODEL.as_bytes())
@@ -339,6 +346,20 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
             "--fps {} is not a number from 1 to 1000",
             cli.fps
         )));
+    }
+    // clap's `requires` lets these through when --text is given (it conflicts with
+    // --stream): an option that cannot act says so.
+    if !cli.stream {
+        for (flag, on) in [
+            ("--realtime", cli.realtime),
+            ("--stream-trace", cli.stream_trace),
+        ] {
+            if on {
+                return Err(Failure::io(format!(
+                    "{flag} applies to --stream (live generation), which is not given"
+                )));
+            }
+        }
     }
     let model = load_model(cli.model.as_deref())?;
     if cli.stream {
@@ -438,6 +459,11 @@ fn run_stream(cli: &Cli, model: Model) -> Result<u8, Failure> {
         encoding: cli.encoding,
         quiet: cli.quiet,
     };
+    fap_tools::input::stdin_is_open()
+        .map_err(|e| Failure::Io(anyhow::Error::from(e).context("cannot read standard input")))?;
+    fap_tools::output::stdout_is_open().map_err(|e| {
+        Failure::Io(anyhow::Error::from(e).context("cannot write to standard output"))
+    })?;
     let input = Box::new(std::io::BufReader::new(std::io::stdin()));
     let mut stdout = std::io::stdout().lock();
     fap_tools::stream::run(model, args, input, &mut stdout)
@@ -478,8 +504,14 @@ fn generate_one(
         (Some(t), _) => Some(("--text".to_owned(), t.clone())),
         (None, Some(p)) => {
             let (name, bytes) = input::read_all(p, MAX_INPUT_BYTES).map_err(Failure::Io)?;
-            let t = text_encoding::decode(&bytes, cli.encoding)
+            let (t, fallback) = text_encoding::decode_noting(&bytes, cli.encoding)
                 .map_err(|e| Failure::invalid(format!("{name}:{e}")))?;
+            if let Some(f) = fallback {
+                eprintln!(
+                    "fap-gen: {name}:{}:{}: warning: the text is not UTF-8 from here on (byte {}), so all of it was read as GB18030; give --encoding utf-8 or gb18030 to choose",
+                    f.line, f.column, f.offset
+                );
+            }
             Some((name, t))
         }
         (None, None) => None,
@@ -493,10 +525,9 @@ fn generate_one(
         Some((name, t)) => {
             let s = ssml::parse(&t, TextOptions::pinyin(cli.pinyin))
                 .map_err(|e| Failure::invalid(format!("{name}:{e}")))?;
-            if !cli.quiet {
-                for w in &s.warnings {
-                    eprintln!("fap-gen: {name}:{}: warning: {}", w.pos, w.message);
-                }
+            // Warnings are shown with -q too: it hides the summary only.
+            for w in &s.warnings {
+                eprintln!("fap-gen: {name}:{}: warning: {}", w.pos, w.message);
             }
             Some((name, s))
         }
@@ -640,10 +671,8 @@ fn synthesize(cli: &Cli, name: &str, script: &Script) -> Result<speech::Speech, 
     let said = speech::speak(script, &engine, dir.path(), jobs);
     fap_tools::signals::unregister(dir.path());
     let speech = said.map_err(Failure::io)?;
-    if !cli.quiet {
-        for (pos, w) in &speech.warnings {
-            eprintln!("fap-gen: {name}:{pos}: warning: {w}");
-        }
+    for (pos, w) in &speech.warnings {
+        eprintln!("fap-gen: {name}:{pos}: warning: {w}");
     }
     Ok(speech)
 }

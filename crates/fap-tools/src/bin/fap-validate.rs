@@ -5,6 +5,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use anyhow::Context as _;
 use clap::{CommandFactory as _, Parser, ValueEnum};
 use fap_format::{Diagnostic, Severity};
 use fap_tools::cli::DialectArg;
@@ -99,6 +100,7 @@ fn run(cli: &Cli) -> anyhow::Result<u8> {
         strict: cli.strict,
         mesh_dir: cli.mesh.clone(),
     };
+    fap_tools::output::stdout_is_open().context("cannot write to standard output")?;
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let mut worst = exit::OK;

@@ -245,23 +245,22 @@ fn load_face(cli: &Cli) -> Result<Face, Failure> {
             Failure::invalid(format!("{}: {e}", p.display()))
         }
     })?;
-    if !cli.quiet {
-        for d in face
-            .diagnostics
-            .iter()
-            .filter(|d| d.severity == fap_format::Severity::Error || d.code == "texture")
-        {
-            let mut line = Vec::new();
-            let _ = fap_tools::diag::print(&mut line, &p.display().to_string(), d);
-            let text = String::from_utf8_lossy(&line);
-            if d.code == "texture" {
-                eprint!(
-                    "fap-view: {}",
-                    text.replacen(": warning: ", ": warning: drawn untextured: ", 1)
-                );
-            } else {
-                eprint!("fap-view: {text}");
-            }
+    // Shown with -q too: it hides progress only.
+    for d in face
+        .diagnostics
+        .iter()
+        .filter(|d| d.severity == fap_format::Severity::Error || d.code == "texture")
+    {
+        let mut line = Vec::new();
+        let _ = fap_tools::diag::print(&mut line, &p.display().to_string(), d);
+        let text = String::from_utf8_lossy(&line);
+        if d.code == "texture" {
+            eprint!(
+                "fap-view: {}",
+                text.replacen(": warning: ", ": warning: drawn untextured: ", 1)
+            );
+        } else {
+            eprint!("fap-view: {text}");
         }
     }
     Ok(face)
@@ -375,12 +374,20 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             }
         }
         Opened::Whole { name, bytes } => {
+            let read = convert::read_input_at(input_path, &bytes, None);
             if cli.live.is_some() {
-                return Err(Failure::io(format!(
-                    "--live records a live stream (fap-gen --stream); {name} is a whole stream: give -o OUT"
-                )));
+                // Only what is a whole stream is called one: anything else is invalid
+                // content, as it is with -o.
+                return Err(match read {
+                    Ok(_) => Failure::io(format!(
+                        "--live records a live stream (fap-gen --stream); {name} is a whole stream: give -o OUT"
+                    )),
+                    Err(e) => Failure::invalid(format!(
+                        "{name}: neither a live stream (jsonl or xface-frames) nor a whole one:{e}"
+                    )),
+                });
             }
-            let stream = convert::read_input_at(input_path, &bytes, None).map_err(|e| {
+            let mut stream = read.map_err(|e| {
                 let io = e
                     .downcast_ref::<convert::FbaInputError>()
                     .is_some_and(convert::FbaInputError::is_io);
@@ -390,11 +397,36 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                     Failure::invalid(format!("{name}:{e}"))
                 }
             })?;
+            in_order(&name, &mut stream);
             match &cli.output {
                 Some(out) => render_to(cli, &name, &stream, out),
                 None => watch(cli, &name, &stream),
             }
         }
+    }
+}
+
+/// Frames are shown one after the other at the stream's rate: frames out of order are put
+/// in order of number, and gaps between numbers (which play as if closed up) are said.
+fn in_order(name: &str, stream: &mut Stream) {
+    let frames = &mut stream.frames;
+    if frames.windows(2).any(|w| w[1].number < w[0].number) {
+        frames.sort_by_key(|f| f.number);
+        eprintln!(
+            "fap-view: {name}: warning: the frames are not in order of number; they are shown in that order"
+        );
+    }
+    let gaps: Vec<(u32, u32)> = frames
+        .windows(2)
+        .filter(|w| w[1].number > w[0].number.saturating_add(1))
+        .map(|w| (w[0].number, w[1].number))
+        .collect();
+    if let Some((a, b)) = gaps.first() {
+        let missing: u64 = gaps.iter().map(|(a, b)| u64::from(b - a - 1)).sum();
+        eprintln!(
+            "fap-view: {name}: warning: {} gap(s) in the frame numbers ({missing} frames missing, the first from {a} to {b}) are shown as if closed up; fap-convert fills them with empty frames",
+            gaps.len()
+        );
     }
 }
 

@@ -65,18 +65,42 @@ pub(crate) fn record_live(
     };
     let mut anim =
         Animation::start(kind, size, fps, 0, out, file.as_mut(), None).map_err(Failure::Io)?;
+    // Frames are recorded one after the other: a number that jumps or runs backwards is
+    // counted and said at the end.
+    let mut previous: Option<u32> = None;
+    let mut jumps = 0usize;
+    let mut first_jump: Option<(u32, u32)> = None;
     let mut push = |f: &Frame, anim: &mut Animation<'_>| -> Result<(), Failure> {
+        if let Some(p) = previous
+            && f.number != p.wrapping_add(1)
+        {
+            jumps += 1;
+            first_jump.get_or_insert((p, f.number));
+        }
+        previous = Some(f.number);
         view::render(&mut scene, f, f64::from(f.number) / fps, &look)
             .and_then(|pm| anim.push(&pm))
             .map_err(Failure::Io)
     };
     let mut result = pending.iter().try_for_each(|f| push(f, &mut anim));
+    let mut recorded = pending.len();
+    // A line that is not valid (often the last, cut off by a producer that died in the
+    // middle of writing it) ends the recording there: what came before it is kept.
+    let mut bad_line = None;
     if result.is_ok() && !ended {
         result = (|| {
-            while let Some(f) = next_live_frame(&mut reader, name)? {
-                push(&f, &mut anim)?;
+            loop {
+                match next_live_frame(&mut reader, name) {
+                    Ok(Some(f)) => push(&f, &mut anim)?,
+                    Ok(None) => return Ok(()),
+                    Err(Failure::Invalid(e)) => {
+                        bad_line = Some(e);
+                        return Ok(());
+                    }
+                    Err(e) => return Err(e),
+                }
+                recorded += 1;
             }
-            Ok(())
         })();
     }
     if let Err(e) = result {
@@ -88,5 +112,16 @@ pub(crate) fn record_live(
         f.commit().map_err(Failure::Io)?;
     }
     note_bad_vertices(cli, &scene);
-    Ok(())
+    if let Some((a, b)) = first_jump {
+        eprintln!(
+            "fap-view: {name}: warning: the frame numbers jump or run backwards {jumps} time(s) (the first from {a} to {b}); the frames were recorded one after the other"
+        );
+    }
+    match bad_line {
+        Some(e) => Err(Failure::invalid(format!(
+            "{e:#}; the recording ends before it: {} holds the {recorded} frames that came first",
+            out.display()
+        ))),
+        None => Ok(()),
+    }
 }
