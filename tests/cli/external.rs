@@ -215,3 +215,17 @@ fn an_ffmpeg_that_never_says_its_version_is_stopped() {
     assert!(err.contains("ffmpeg"), "{err}");
     assert!(took < Duration::from_secs(30), "{took:?}");
 }
+
+#[test]
+fn a_flood_on_a_programs_stderr_is_not_passed_on() {
+    let dir = tempfile::tempdir().expect("temp");
+    let out = dir.path().join("out");
+    std::fs::create_dir(&out).expect("mkdir");
+    let fake = fake_program(
+        dir.path(),
+        "espeak-ng",
+        "head -c 5000000 /dev/zero | tr '\\000' a >&2; exit 1",
+    );
+    let err = espeak_fails(&fake, &out, "failed to say");
+    assert!(err.len() < 2000, "{} bytes of message", err.len());
+}

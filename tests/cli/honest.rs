@@ -329,3 +329,29 @@ fn an_fba_whose_rate_changes_gets_a_warning() {
     );
     assert!(r.stdout.contains("1 warning"), "{}", r.stdout);
 }
+
+#[test]
+fn live_diagnostics_come_out_in_input_order() {
+    let mut input = Vec::new();
+    for k in 0..20 {
+        if k % 2 == 0 {
+            input.extend_from_slice(format!("你好hello{k}\n").as_bytes());
+        } else {
+            input.extend_from_slice(b"\xff\xfe\n");
+        }
+    }
+    let r = run("fap-gen", &["--stream"], Some(&input));
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    let lines: Vec<u32> = r
+        .stderr
+        .lines()
+        .filter_map(|l| l.strip_prefix("fap-gen: <stdin>:"))
+        .filter_map(|l| l.split(':').next()?.parse().ok())
+        .collect();
+    assert_eq!(lines.len(), 20, "{}", r.stderr);
+    assert!(
+        lines.windows(2).all(|w| w[0] < w[1]),
+        "{lines:?}\n{}",
+        r.stderr
+    );
+}

@@ -278,11 +278,20 @@ impl<'m> Session<'m> {
     }
 }
 
+/// What the push side sends the worker.
+#[derive(Debug)]
+enum Input {
+    /// A fragment of text.
+    Text(String),
+    /// A fragment the caller could not read itself.
+    Rejected(TextError),
+}
+
 /// The push side of a live session: text fragments (a line, or an SSML fragment).
 /// Dropping it ends the input.
 #[derive(Debug)]
 pub struct TextSender {
-    tx: mpsc::Sender<String>,
+    tx: mpsc::Sender<Input>,
 }
 
 /// The session has stopped (its reader went away or generation failed).
@@ -296,7 +305,17 @@ impl TextSender {
     /// # Errors
     /// The session has stopped.
     pub fn send(&self, fragment: String) -> Result<(), Stopped> {
-        self.tx.send(fragment).map_err(|_| Stopped)
+        self.tx.send(Input::Text(fragment)).map_err(|_| Stopped)
+    }
+
+    /// Reports a fragment the caller could not read (a line that is not UTF-8, say): it
+    /// comes out as [`Event::Rejected`] in its place among the events of the text around
+    /// it, so that messages stay in input order.
+    ///
+    /// # Errors
+    /// The session has stopped.
+    pub fn reject(&self, error: TextError) -> Result<(), Stopped> {
+        self.tx.send(Input::Rejected(error)).map_err(|_| Stopped)
     }
 }
 
@@ -347,7 +366,7 @@ impl LiveFrames {
 pub fn spawn(model: Model, opts: LiveOptions) -> Result<(TextSender, LiveFrames), GenError> {
     // Fail here, not in the worker, on bad options.
     Session::new(&model, opts)?;
-    let (text_tx, text_rx) = mpsc::channel::<String>();
+    let (text_tx, text_rx) = mpsc::channel::<Input>();
     let (event_tx, event_rx) = mpsc::sync_channel::<Event>(EVENT_QUEUE);
     let worker = std::thread::Builder::new()
         .name("fap-live".into())
@@ -384,14 +403,17 @@ fn send_final(s: &mut Session<'_>, events: &mut Vec<Event>, tx: &SyncSender<Even
 fn run(
     model: &Model,
     opts: LiveOptions,
-    text: &Receiver<String>,
+    text: &Receiver<Input>,
     events: &SyncSender<Event>,
 ) -> Result<(), GenError> {
     let mut s = Session::new(model, opts)?;
     let mut out = Vec::new();
     if !opts.realtime {
-        for fragment in text {
-            s.push_text(&fragment, &mut out)?;
+        for input in text {
+            match input {
+                Input::Text(fragment) => s.push_text(&fragment, &mut out)?,
+                Input::Rejected(e) => out.push(Event::Rejected(e)),
+            }
             if !send_final(&mut s, &mut out, events) {
                 return Ok(());
             }
@@ -408,8 +430,11 @@ fn run(
         let due = t0 + Duration::from_secs_f64(f64::from(n) * frame_s);
         if open {
             match text.recv_timeout(due.saturating_duration_since(Instant::now())) {
-                Ok(fragment) => {
-                    s.push_text(&fragment, &mut out)?;
+                Ok(input) => {
+                    match input {
+                        Input::Text(fragment) => s.push_text(&fragment, &mut out)?,
+                        Input::Rejected(e) => out.push(Event::Rejected(e)),
+                    }
                     if !send_all(&mut out, events) {
                         return Ok(());
                     }

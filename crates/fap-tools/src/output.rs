@@ -238,6 +238,52 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     out.commit()
 }
 
+/// Several files written all or nothing (an `.obj` with its `.mtl` and textures, an
+/// exported face): each is written whole into a temporary file beside its target as it is
+/// added, and only [`FileSet::commit`] renames them all into place. If anything fails
+/// before that (a full disk, say), dropping the set removes every temporary file, and no
+/// target is touched.
+#[derive(Default)]
+pub struct FileSet {
+    pending: Vec<OutputSink>,
+}
+
+impl FileSet {
+    /// An empty set.
+    pub fn new() -> FileSet {
+        FileSet::default()
+    }
+
+    /// Writes `bytes` for `path` (into its temporary file, flushed to the disk, so that a
+    /// full disk shows here).
+    ///
+    /// # Errors
+    /// `path` is an input, or the temporary file cannot be created or written.
+    pub fn add(&mut self, path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+        let mut out = OutputSink::create(Some(path))?;
+        out.write_all(bytes)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        if let OutputSink::File { temp, target } = &mut out {
+            temp.flush()
+                .and_then(|()| temp.get_ref().as_file().sync_all())
+                .with_context(|| format!("cannot write {}", target.display()))?;
+        }
+        self.pending.push(out);
+        Ok(())
+    }
+
+    /// Renames every file into place, in the order added.
+    ///
+    /// # Errors
+    /// A rename fails (the files renamed before it stay).
+    pub fn commit(self) -> anyhow::Result<()> {
+        for out in self.pending {
+            out.commit()?;
+        }
+        Ok(())
+    }
+}
+
 /// What identifies a file that exists: its device and inode (or, where there are none,
 /// its resolved path). Symbolic links are followed, and hard links give the same key.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -389,6 +435,28 @@ mod tests {
         assert!(check_distinct(&[("-o", &a), ("--audio", &new)]).is_ok());
         let dash = Path::new("-");
         assert!(check_distinct(&[("INPUT", dash), ("-o", dash)]).is_ok());
+    }
+
+    #[test]
+    fn a_file_set_is_written_all_or_nothing() {
+        let dir = tempfile::tempdir().expect("temp");
+        let a = dir.path().join("a.obj");
+        let b = dir.path().join("b.mtl");
+        let mut set = FileSet::new();
+        set.add(&a, b"a").expect("a");
+        set.add(&b, b"b").expect("b");
+        // A failure (here a folder that is not there) before the commit: nothing is left.
+        let err = set.add(&dir.path().join("missing/c.png"), b"c");
+        assert!(err.is_err());
+        drop(set);
+        let left: Vec<_> = std::fs::read_dir(dir.path()).expect("dir").collect();
+        assert!(left.is_empty(), "{left:?}");
+        let mut set = FileSet::new();
+        set.add(&a, b"a").expect("a");
+        set.add(&b, b"b").expect("b");
+        set.commit().expect("commit");
+        assert_eq!(std::fs::read(&a).expect("a"), b"a");
+        assert_eq!(std::fs::read(&b).expect("b"), b"b");
     }
 
     #[test]

@@ -9,9 +9,11 @@
 
 use std::io::{self, BufRead, Write};
 
+use fap_blend::error::TextError;
 use fap_blend::live::{self, Event, LiveOptions};
 use fap_blend::model::Model;
 use fap_blend::text_encoding::{self, TextEncoding};
+use fap_format::Pos;
 use fap_format::fap::live::{LiveFormat, LiveWriter};
 
 use crate::exit::{self, Failure};
@@ -195,30 +197,30 @@ pub fn run(
     events
         .finish()
         .map_err(|e| Failure::invalid(format!("<stdin>: {e}")))?;
-    let (bad_lines, read_error) = input_result;
+    let read_error = input_result;
     if let Some(e) = read_error {
         return Err(Failure::Io(
             anyhow::Error::from(e).context("cannot read standard input"),
         ));
     }
-    Ok(if rejected + bad_lines > 0 {
+    Ok(if rejected > 0 {
         exit::INVALID
     } else {
         exit::OK
     })
 }
 
-/// Reads lines, cuts them into fragments and sends them; returns the number of lines that
-/// could not be decoded (each reported) and a read error, if reading failed.
+/// Reads lines, cuts them into fragments and sends them (a line that cannot be decoded is
+/// sent as rejected, so that its message comes out in input order); returns a read error,
+/// if reading failed.
 fn read_fragments(
     mut input: Box<dyn BufRead + Send>,
     encoding: TextEncoding,
     text: &live::TextSender,
-) -> (usize, Option<io::Error>) {
+) -> Option<io::Error> {
     let mut splitter = Splitter::new();
     let mut buf = Vec::new();
     let mut number = 0u64;
-    let mut bad = 0usize;
     loop {
         buf.clear();
         let n = match io::Read::take(&mut input, MAX_LINE_BYTES as u64 + 1)
@@ -226,21 +228,25 @@ fn read_fragments(
         {
             Ok(n) => n,
             Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
-            Err(e) => return (bad, Some(e)),
+            Err(e) => return Some(e),
         };
         if n == 0 {
             break;
         }
         number += 1;
         if buf.len() - usize::from(buf.ends_with(b"\n")) > MAX_LINE_BYTES {
-            eprintln!(
-                "fap-gen: <stdin>:{number}:1: a line longer than {MAX_LINE_BYTES} bytes (skipped)"
+            // Through the session, so that it comes out in input order.
+            let e = TextError::new(
+                Pos::new(number_u32(number), 1, 0),
+                format!("a line longer than {MAX_LINE_BYTES} bytes"),
             );
-            bad += 1;
+            if text.reject(e).is_err() {
+                return None;
+            }
             if !buf.ends_with(b"\n")
                 && let Err(e) = skip_line(&mut input)
             {
-                return (bad, Some(e));
+                return Some(e);
             }
             // A line end stands for it, so that the positions after it stay right.
             buf.clear();
@@ -249,15 +255,24 @@ fn read_fragments(
         let line = match decode_line(&buf, encoding) {
             Ok(l) => l,
             Err(column) => {
-                eprintln!(
-                    "fap-gen: <stdin>:{number}:{column}: the line is not {} (skipped)",
-                    if encoding == TextEncoding::Gb18030 {
-                        "GB18030"
-                    } else {
-                        "UTF-8"
-                    }
+                let e = TextError::new(
+                    Pos::new(
+                        number_u32(number),
+                        u32::try_from(column).unwrap_or(u32::MAX),
+                        0,
+                    ),
+                    format!(
+                        "the line is not {}",
+                        if encoding == TextEncoding::Gb18030 {
+                            "GB18030"
+                        } else {
+                            "UTF-8"
+                        }
+                    ),
                 );
-                bad += 1;
+                if text.reject(e).is_err() {
+                    return None;
+                }
                 // Keep positions right for the lines after it.
                 "\n".to_owned()
             }
@@ -265,13 +280,18 @@ fn read_fragments(
         if let Some((fragment, _)) = splitter.push_line(&line, number)
             && text.send(fragment).is_err()
         {
-            return (bad, None);
+            return None;
         }
     }
     if let Some((fragment, _)) = splitter.finish() {
         let _ = text.send(fragment);
     }
-    (bad, None)
+    None
+}
+
+/// A line number as positions hold it.
+fn number_u32(n: u64) -> u32 {
+    u32::try_from(n).unwrap_or(u32::MAX)
 }
 
 /// Decodes one line; on failure, the 1-based column where it stops being valid.

@@ -173,26 +173,23 @@ pub struct Sound {
     /// When the player was started, and from where in the sound.
     started: Option<(Instant, f64)>,
     disabled: bool,
-    quiet: bool,
 }
 
 impl Sound {
     /// Sound from `wav`, `length_s` seconds long.
-    pub fn new(wav: &Path, length_s: f64, quiet: bool) -> Sound {
+    pub fn new(wav: &Path, length_s: f64) -> Sound {
         Sound {
             wav: wav.to_path_buf(),
             length_s,
             child: None,
             started: None,
             disabled: false,
-            quiet,
         }
     }
 
     fn warn(&mut self, why: &str) {
-        if !self.quiet {
-            eprintln!("fap-view: warning: {why}; playing silent");
-        }
+        // A warning is shown with -q too (it hides progress only).
+        eprintln!("fap-view: warning: {why}; playing silent");
         self.disabled = true;
     }
 

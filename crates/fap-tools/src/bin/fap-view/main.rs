@@ -273,17 +273,22 @@ fn export(dir: &Path) -> Result<(), Failure> {
         .map_err(|e| Failure::io(format!("cannot create {}: {e}", dir.display())))?;
     let obj = fap_face::export::obj(&parts.meshes, "builtin.mtl");
     let mtl = fap_face::export::mtl(&parts.meshes);
-    write_atomic(&dir.join("builtin.obj"), obj.as_bytes()).map_err(Failure::Io)?;
-    write_atomic(&dir.join("builtin.mtl"), mtl.as_bytes()).map_err(Failure::Io)?;
-    write_atomic(&dir.join("builtin.fdp"), parts.fdp.as_bytes()).map_err(Failure::Io)?;
+    // All or nothing: the textures and the .mtl before the .obj and .fdp that name them.
+    let mut set = fap_tools::output::FileSet::new();
     for (m, t) in parts.meshes.iter().zip(&parts.textures) {
         if let (Some(name), Some(t)) = (&m.texture, t) {
             let png = fap_face::export::png(t)
                 .map_err(|e| Failure::io(format!("cannot encode {name}: {e}")))?;
-            write_atomic(&dir.join(name), &png).map_err(Failure::Io)?;
+            set.add(&dir.join(name), &png).map_err(Failure::Io)?;
         }
     }
-    Ok(())
+    set.add(&dir.join("builtin.mtl"), mtl.as_bytes())
+        .map_err(Failure::Io)?;
+    set.add(&dir.join("builtin.obj"), obj.as_bytes())
+        .map_err(Failure::Io)?;
+    set.add(&dir.join("builtin.fdp"), parts.fdp.as_bytes())
+        .map_err(Failure::Io)?;
+    set.commit().map_err(Failure::Io)
 }
 
 /// The face with the deformation `--deform` and `--xface-falloff` choose.

@@ -1,6 +1,7 @@
 //! Rendering a whole stream, or the frames chosen from it, into a file or standard output.
 
 use super::*;
+use fap_tools::output::FileSet;
 
 /// The kind of output `out` is: `--to`, or its extension.
 pub(crate) fn output_kind(cli: &Cli, out: &Path) -> Result<Kind, Failure> {
@@ -177,9 +178,15 @@ fn read_trace(path: &Path) -> Result<fap_blend::Trace, Failure> {
     })
 }
 
-/// Checks the `--audio` file with hound before it is muxed, and warns when its length and
-/// the video's differ by more than a frame (the MP4 ends with the shorter of the two).
-pub(crate) fn check_audio(path: &Path, video_s: f64, fps: f64) -> Result<f64, Failure> {
+/// Checks the `--audio` file with hound before it is muxed (`muxed`) or played beside the
+/// window, and warns when its length and the video's differ by more than a frame, saying
+/// what happens to the difference there (the MP4 ends with the shorter of the two).
+pub(crate) fn check_audio(
+    path: &Path,
+    video_s: f64,
+    fps: f64,
+    muxed: bool,
+) -> Result<f64, Failure> {
     let reader = hound::WavReader::open(path).map_err(|e| match e {
         hound::Error::IoError(io) => Failure::io(format!(
             "{}: cannot read the audio file: {io}",
@@ -214,10 +221,13 @@ pub(crate) fn check_audio(path: &Path, video_s: f64, fps: f64) -> Result<f64, Fa
     let gap = audio_s - video_s;
     // A warning, shown with -q too (it hides progress only).
     if gap.abs() > 1.0 / fps {
-        let cut = if gap > 0.0 {
-            format!("the audio's last {gap:.2} s is cut")
-        } else {
-            format!("the video's last {:.2} s is cut", -gap)
+        // The MP4 (ffmpeg -shortest) ends with the shorter; the window plays both from the
+        // start and cuts nothing.
+        let cut = match (muxed, gap > 0.0) {
+            (true, true) => format!("the audio's last {gap:.2} s is cut"),
+            (true, false) => format!("the video's last {:.2} s is cut", -gap),
+            (false, true) => format!("the sound goes on {gap:.2} s after the last frame"),
+            (false, false) => format!("the last {:.2} s of the video is silent", -gap),
         };
         eprintln!(
             "fap-view: warning: {} lasts {audio_s:.2} s and the video {video_s:.2} s; {cut}",
@@ -268,8 +278,8 @@ pub(crate) fn check_output(
 }
 
 /// An `.obj`: the first chosen frame's deformed meshes, with `<stem>.mtl` and the face's
-/// textures as PNG beside it (each file written whole; the `.obj` last, so that it never
-/// names files that are not there). Texture coordinates as OBJ means them (t = 0 at the
+/// textures as PNG beside it, all or nothing ([`FileSet`]; the `.obj` renamed last, so
+/// that it never names files that are not there). Texture coordinates as OBJ means them (t = 0 at the
 /// image's bottom), for Blender and other modellers.
 pub(crate) fn pose(scene: &mut Scene, frame: &Frame, out: &Path) -> Result<(), Failure> {
     let dir = out.parent().unwrap_or(Path::new(""));
@@ -285,6 +295,7 @@ pub(crate) fn pose(scene: &mut Scene, frame: &Frame, out: &Path) -> Result<(), F
         .map(|(m, t)| t.as_ref().and(m.texture.as_deref()))
         .collect();
     let files = texture_files(stem, &decoded);
+    let mut set = FileSet::new();
     let mut written: Vec<&str> = Vec::new();
     for ((m, t), file) in meshes.iter_mut().zip(&scene.face().textures).zip(&files) {
         m.texture = None;
@@ -294,16 +305,18 @@ pub(crate) fn pose(scene: &mut Scene, frame: &Frame, out: &Path) -> Result<(), F
         if !written.contains(&file.as_str()) {
             let png = fap_face::export::png(t)
                 .map_err(|e| Failure::io(format!("cannot encode {file}: {e}")))?;
-            write_atomic(&dir.join(file), &png).map_err(Failure::Io)?;
+            set.add(&dir.join(file), &png).map_err(Failure::Io)?;
             written.push(file);
         }
         m.texture = Some(file.clone());
     }
     let mtl_name = format!("{stem}.mtl");
     let mtl = fap_face::export::mtl(&meshes);
-    write_atomic(&dir.join(&mtl_name), mtl.as_bytes()).map_err(Failure::Io)?;
+    set.add(&dir.join(&mtl_name), mtl.as_bytes())
+        .map_err(Failure::Io)?;
     let obj = fap_face::export::obj_with(&meshes, &mtl_name, fap_face::export::UvOrigin::Bottom);
-    write_atomic(out, obj.as_bytes()).map_err(Failure::Io)
+    set.add(out, obj.as_bytes()).map_err(Failure::Io)?;
+    set.commit().map_err(Failure::Io)
 }
 
 /// The PNG file each texture of a pose export goes to: `<stem>_<texture stem>.png`, so that
@@ -562,7 +575,7 @@ pub(crate) fn render_frames(
     let (width, height) = cli.size.unwrap_or((512, 512));
     check_output(cli, kind, (width, height), frames.len())?;
     if let Some(a) = &cli.audio {
-        check_audio(a, frames.len() as f64 / fps, fps)?;
+        check_audio(a, frames.len() as f64 / fps, fps, true)?;
     }
     let mut scene = make_scene(cli)?;
     let look = make_look(cli, (width, height));

@@ -18,8 +18,8 @@ pub(crate) fn watch(cli: &Cli, name: &str, stream: &Stream) -> Result<(), Failur
     check_fps(name, fps)?;
     let sound = match cli.audio.as_deref() {
         Some(a) => {
-            let length_s = check_audio(a, frames.len() as f64 / fps, fps)?;
-            Some(Sound::new(a, length_s, cli.quiet))
+            let length_s = check_audio(a, frames.len() as f64 / fps, fps, false)?;
+            Some(Sound::new(a, length_s))
         }
         None => None,
     };
