@@ -548,7 +548,7 @@ pub enum FrameSink<W: Write> {
     /// CSV.
     Csv(fap::csv::CsvWriter<W>),
     /// The binary `.fba` stream, a group of pictures held at a time.
-    Fba(fap_format::fba::Encoder<W>),
+    Fba(Box<fap_format::fba::Encoder<W>>),
 }
 
 impl<W: Write> FrameSink<W> {
@@ -577,9 +577,8 @@ impl<W: Write> FrameSink<W> {
     /// # Errors
     /// The options or the rate cannot be coded, or writing fails.
     pub fn fba(out: W, fps: f64, opts: &fap_format::fba::EncodeOptions) -> anyhow::Result<Self> {
-        Ok(FrameSink::Fba(fap_format::fba::Encoder::new(
-            out, fps, opts,
-        )?))
+        let encoder = fap_format::fba::Encoder::new(out, fps, opts)?;
+        Ok(FrameSink::Fba(Box::new(encoder)))
     }
 
     /// Writes one frame.
@@ -636,7 +635,7 @@ impl<W: Write> FrameSink<W> {
             }
             FrameSink::Json(w) => w.finish(trailing_comments)?,
             FrameSink::Csv(w) => w.finish()?,
-            FrameSink::Fba(e) => e.finish()?.0,
+            FrameSink::Fba(e) => (*e).finish()?.0,
         })
     }
 }
