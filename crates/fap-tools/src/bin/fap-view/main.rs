@@ -269,8 +269,19 @@ fn load_face(cli: &Cli) -> Result<Face, Failure> {
 fn export(dir: &Path) -> Result<(), Failure> {
     let parts = fap_face::builtin::parts()
         .map_err(|e| Failure::invalid(format!("the built-in face: {e}")))?;
+    let made = !dir.exists();
     std::fs::create_dir_all(dir)
         .map_err(|e| Failure::io(format!("cannot create {}: {e}", dir.display())))?;
+    let written = export_files(dir, &parts);
+    if written.is_err() && made {
+        // Nothing was renamed into it: the folder this run made goes too.
+        let _ = std::fs::remove_dir(dir);
+    }
+    written
+}
+
+/// The files of `--export-face`, all or nothing.
+fn export_files(dir: &Path, parts: &fap_face::builtin::BuiltinParts) -> Result<(), Failure> {
     let obj = fap_face::export::obj(&parts.meshes, "builtin.mtl");
     let mtl = fap_face::export::mtl(&parts.meshes);
     // All or nothing: the textures and the .mtl before the .obj and .fdp that name them.
