@@ -212,7 +212,7 @@ fn an_ffmpeg_that_never_says_its_version_is_stopped() {
         Some(&bin_dir),
     );
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("ffmpeg"), "{err}");
+    assert!(err.contains("ffmpeg did not say its version"), "{err}");
     assert!(took < Duration::from_secs(30), "{took:?}");
 }
 

@@ -200,17 +200,32 @@ impl Ffmpeg {
 
 /// Whether `ffmpeg` can be run (it must say its version within the time limit).
 pub fn have_ffmpeg() -> bool {
-    let Ok(mut child) = Command::new("ffmpeg")
+    ffmpeg_answers().is_ok()
+}
+
+/// Runs `ffmpeg -version`; why it cannot be used, if it cannot.
+fn ffmpeg_answers() -> Result<(), String> {
+    let mut child = Command::new("ffmpeg")
         .arg("-version")
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
-    else {
-        return false;
-    };
-    crate::program::wait_for(&mut child, Ffmpeg::limit())
-        .is_ok_and(|s| s.is_some_and(|s| s.success()))
+        .map_err(|_| {
+            "MP4 output needs ffmpeg, which is not installed (Debian: apt-get install ffmpeg); .gif, .apng, .y4m and PNG folders need nothing".to_owned()
+        })?;
+    let limit = Ffmpeg::limit();
+    match crate::program::wait_for(&mut child, limit) {
+        Ok(Some(s)) if s.success() => Ok(()),
+        Ok(Some(s)) => Err(format!(
+            "ffmpeg -version failed ({s}); MP4 output needs a working ffmpeg"
+        )),
+        Ok(None) => Err(format!(
+            "ffmpeg did not say its version within {limit:.0?} (the time limit; {} sets another); it was stopped",
+            crate::program::TIME_LIMIT_ENV
+        )),
+        Err(e) => Err(format!("cannot run ffmpeg: {e}")),
+    }
 }
 
 impl<'a> Animation<'a> {
@@ -273,11 +288,7 @@ impl<'a> Animation<'a> {
                 Animation::Y4m(out)
             }
             Kind::Mp4 => {
-                if !have_ffmpeg() {
-                    anyhow::bail!(
-                        "MP4 output needs ffmpeg, which is not installed (Debian: apt-get install ffmpeg); .gif, .apng, .y4m and PNG folders need nothing"
-                    );
-                }
+                ffmpeg_answers().map_err(anyhow::Error::msg)?;
                 crate::output::check_output(target)?;
                 let dest = destination(target)
                     .with_context(|| format!("cannot write {}", target.display()))?;
