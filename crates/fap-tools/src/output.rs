@@ -380,6 +380,12 @@ pub fn check_output(target: &Path) -> anyhow::Result<()> {
             Err(p) => p.into_inner(),
         };
         if let Some((_, _, input)) = g.iter().find(|(d, i, _)| (*d, *i) == (m.dev(), m.ino())) {
+            if input == target {
+                anyhow::bail!(
+                    "{}: is the input; writing it would destroy the input, so choose another output",
+                    target.display()
+                );
+            }
             anyhow::bail!(
                 "{}: is the input {} (the same file); writing it would destroy the input, so choose another output",
                 target.display(),
