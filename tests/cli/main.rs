@@ -12,6 +12,7 @@ mod hostile;
 mod inputs_kept;
 mod manual;
 mod outputs;
+mod rig;
 mod stream;
 mod util;
 mod validate;

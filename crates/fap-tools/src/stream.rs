@@ -19,7 +19,7 @@ use fap_format::fap::live::{LiveFormat, LiveWriter};
 use crate::exit::{self, Failure};
 
 /// The longest line read, bytes (a longer one is reported and skipped).
-pub const MAX_LINE_BYTES: usize = 1 << 20;
+pub(crate) const MAX_LINE_BYTES: usize = 1 << 20;
 
 /// The most bytes of blank lines held for the next fragment: a longer run goes on as a
 /// fragment of its own (nothing to say; its lines still count), so that a run of blank
@@ -44,7 +44,7 @@ impl Splitter {
 
     /// Takes line number `line` (with its line end, if any); returns a fragment when one
     /// is complete, with the line it starts on.
-    pub fn push_line(&mut self, line: &str, number: u64) -> Option<(String, u64)> {
+    pub(crate) fn push_line(&mut self, line: &str, number: u64) -> Option<(String, u64)> {
         if self.pending.is_empty() {
             self.start_line = number;
             self.blank = true;
@@ -117,6 +117,8 @@ pub struct StreamArgs {
     pub encoding: TextEncoding,
     /// No warnings on standard error.
     pub quiet: bool,
+    /// Rig weights added to each jsonl frame.
+    pub rig: crate::rig_out::RigChoice,
 }
 
 /// Runs a stream from `input` to `output`; returns the exit status (1 when a fragment was
@@ -137,6 +139,14 @@ pub fn run(
         ));
     }
     let fps = args.live.generation.fps;
+    let expression_reader = if args.rig.vrm {
+        Some(
+            fap_blend::emotion::ExpressionReader::new(&model)
+                .map_err(|e| Failure::invalid(format!("the model's expressions: {e}")))?,
+        )
+    } else {
+        None
+    };
     let (text, events) = live::spawn(model, args.live).map_err(Failure::io)?;
     let reader = std::thread::Builder::new()
         .name("fap-gen-stdin".into())
@@ -153,6 +163,10 @@ pub fn run(
         // Write what is there, then flush once.
         while let Some(e) = event {
             match e {
+                Event::Frame(f) if !args.rig.is_empty() => {
+                    let members = args.rig.members(&f, expression_reader.as_ref());
+                    writer.write_frame_with(&f, &members).map_err(write_error)?;
+                }
                 Event::Frame(f) => writer.write_frame(&f).map_err(write_error)?,
                 Event::Viseme {
                     syllable,

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::{CommandFactory as _, Parser};
+use clap::{CommandFactory as _, Parser, ValueEnum as _};
 use fap_format::fap::Dialect;
 use fap_format::fap::Frame;
 use fap_tools::cli::{DialectArg, parse_frame_range};
@@ -27,8 +27,8 @@ use fap_tools::{batch, convert, exit, input};
 #[derive(Parser, Debug)]
 #[command(name = "fap-convert", version, after_help = exit::HELP)]
 struct Cli {
-    /// The input: .fap, .json or .fdp; `-` reads standard input. Several inputs need
-    /// --out-dir.
+    /// The input: .fap, .json, .fba, .fdp, a Live Link Face CSV or arkit-json (ARKit
+    /// weights, read into FAPs); `-` reads standard input. Several inputs need --out-dir.
     #[arg(value_name = "INPUT", required = true)]
     inputs: Vec<PathBuf>,
 
@@ -202,7 +202,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         && name.contains(char::is_whitespace)
         && target.dialect().is_some_and(|d| d != Dialect::Greta)
     {
-        return Err(Failure::io(format!(
+        return Err(Failure::usage(format!(
             "--name `{name}` contains white space, which only the Greta form allows in a header"
         )));
     }
@@ -216,13 +216,30 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         ("--comments", cli.comments),
         ("--name", cli.name.is_some()),
     ];
+    if target.rig().is_some() {
+        let fap_only = [
+            ("--values", cli.values != ValuesArg::Auto),
+            ("--comments", cli.comments),
+            ("--name", cli.name.is_some()),
+            ("--drop-high-level", cli.drop_high_level),
+            ("--fill", cli.fill.is_some()),
+        ];
+        if let Some((flag, _)) = fap_only.iter().chain(&fba_flags).find(|(_, on)| *on) {
+            return Err(Failure::usage(format!(
+                "{flag} does not apply to the rig form {} (see docs/rigs.md)",
+                target
+                    .to_possible_value()
+                    .map_or_else(String::new, |v| v.get_name().to_owned())
+            )));
+        }
+    }
     let misplaced = if target == Target::Fba {
         text_flags.iter().find(|(_, on)| *on)
     } else {
         fba_flags.iter().find(|(_, on)| *on)
     };
     if let Some((flag, _)) = misplaced {
-        return Err(Failure::io(if target == Target::Fba {
+        return Err(Failure::usage(if target == Target::Fba {
             format!("{flag} applies to text output, not to .fba")
         } else {
             format!("{flag} applies to .fba output (--to fba or -o X.fba)")
@@ -230,7 +247,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
     }
     let Some(dir) = &cli.out_dir else {
         let [input] = cli.inputs.as_slice() else {
-            return Err(Failure::io(
+            return Err(Failure::usage(
                 "several inputs need --out-dir DIR (one output each, named after its input)",
             ));
         };
@@ -296,26 +313,34 @@ fn convert_one(
     let (name, bytes) = input::read_all(input, MAX_INPUT_BYTES).map_err(Failure::Io)?;
     if convert::looks_like_xml(&bytes) {
         if let [first, ..] = stream_flags(cli).as_slice() {
-            return Err(Failure::Io(anyhow::anyhow!(
+            return Err(Failure::Usage(anyhow::anyhow!(
                 "{first} applies to FAP streams, but {} is a face definition (.fdp)",
                 name
             )));
         }
         if cli.name.is_some() {
-            return Err(Failure::io(format!(
+            return Err(Failure::usage(format!(
                 "--name applies to FAP streams, but {name} is a face definition (.fdp)"
             )));
         }
         return run_fdp(cli, &name, &bytes, output);
     }
     if cli.canonical {
-        return Err(Failure::Io(anyhow::anyhow!(
+        return Err(Failure::Usage(anyhow::anyhow!(
             "--canonical applies to face definitions (.fdp), but {} is a FAP stream",
             name
         )));
     }
-    let mut stream =
-        read_input_at(input, &bytes, plan.dialect).map_err(|e| read_failure(&name, e))?;
+    let mut stream = if fap_tools::rig_in::is_rig_input(&bytes) {
+        let (stream, notes) =
+            fap_tools::rig_in::read_stream(&bytes).map_err(|e| read_failure(&name, e))?;
+        for n in notes {
+            eprintln!("fap-convert: {name}: note: {n}");
+        }
+        stream
+    } else {
+        read_input_at(input, &bytes, plan.dialect).map_err(|e| read_failure(&name, e))?
+    };
     let mut report = plan
         .edit(&mut stream)
         .map_err(|e| Failure::Invalid(anyhow::anyhow!("{name}: {e}")))?;
@@ -404,6 +429,9 @@ fn convert_streamed(
     .map_err(|e| read_failure(&name, e))?;
     if !sorted {
         return Ok(None);
+    }
+    for n in &outline.notes {
+        eprintln!("fap-convert: {name}: note: {n}");
     }
     if count == 0 {
         numbers

@@ -101,10 +101,17 @@ struct Cli {
     #[arg(long, default_value = "auto", value_name = "ENCODING", value_parser = parse_encoding)]
     encoding: TextEncoding,
 
-    /// Output form: fap, json or csv; with --stream, jsonl (the default there) or
+    /// Output form: fap, json or csv, or a rig's (arkit-csv, arkit-json, talkinghead-json,
+    /// rhubarb-json, vrm-json: docs/rigs.md); with --stream, jsonl (the default there) or
     /// xface-frames.
     #[arg(long, value_enum, value_name = "FORMAT")]
     format: Option<FormatArg>,
+
+    /// With --stream --format jsonl: add each frame's rig weights to its line, for any of
+    /// arkit, oculus and vrm (comma-separated): `"arkit":{"weights":{…},"head":[…],…}`,
+    /// `"oculus":{"viseme_sil":…}`, `"vrm":{"aa":…}`.
+    #[arg(long, value_name = "RIGS", requires = "stream", value_parser = parse_rigs, help_heading = "Streaming")]
+    rig: Option<fap_tools::rig_out::RigChoice>,
 
     /// Read text from standard input as it arrives (a line, or an SSML fragment ended by a
     /// blank line; elements may stay open across lines) and write each frame to standard
@@ -184,12 +191,40 @@ enum FormatArg {
     Jsonl,
     /// Headerless Xface mask/values line pairs (--stream).
     XfaceFrames,
+    /// Live Link Face's CSV of ARKit weights (docs/rigs.md).
+    ArkitCsv,
+    /// ARKit weights per frame as JSON.
+    ArkitJson,
+    /// TalkingHead's viseme and word lists, from the generator's own visemes.
+    TalkingheadJson,
+    /// Rhubarb Lip Sync's mouth cues, from the generator's own visemes.
+    RhubarbJson,
+    /// VRM 1.0 expression weights per frame.
+    VrmJson,
+}
+
+impl FormatArg {
+    /// The rig form's target, for the rig formats.
+    fn rig_target(self) -> Option<Target> {
+        Some(match self {
+            FormatArg::ArkitCsv => Target::ArkitCsv,
+            FormatArg::ArkitJson => Target::ArkitJson,
+            FormatArg::TalkingheadJson => Target::TalkingheadJson,
+            FormatArg::RhubarbJson => Target::RhubarbJson,
+            FormatArg::VrmJson => Target::VrmJson,
+            _ => return None,
+        })
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 enum TimingFormat {
     Crystal,
     Tsv,
+}
+
+fn parse_rigs(s: &str) -> Result<fap_tools::rig_out::RigChoice, String> {
+    fap_tools::rig_out::RigChoice::parse(s)
 }
 
 fn parse_encoding(s: &str) -> Result<TextEncoding, String> {
@@ -342,7 +377,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
             });
     }
     if !(cli.fps.is_finite() && (1.0..=1000.0).contains(&cli.fps)) {
-        return Err(Failure::io(format!(
+        return Err(Failure::usage(format!(
             "--fps {} is not a number from 1 to 1000",
             cli.fps
         )));
@@ -355,7 +390,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
             ("--stream-trace", cli.stream_trace),
         ] {
             if on {
-                return Err(Failure::io(format!(
+                return Err(Failure::usage(format!(
                     "{flag} applies to --stream (live generation), which is not given"
                 )));
             }
@@ -366,7 +401,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         return run_stream(cli, model);
     }
     if matches!(cli.format, Some(FormatArg::Jsonl | FormatArg::XfaceFrames)) {
-        return Err(Failure::io(
+        return Err(Failure::usage(
             "--format jsonl and xface-frames are live forms: they need --stream",
         ));
     }
@@ -375,7 +410,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
             [] => None,
             [one] => Some(one.as_path()),
             _ => {
-                return Err(Failure::io(
+                return Err(Failure::usage(
                     "several inputs need --out-dir DIR (one stream each, named after its input)",
                 ));
             }
@@ -383,11 +418,12 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         return generate_one(cli, &model, input, cli.output.as_deref()).map(|()| exit::OK);
     };
     if cli.inputs.is_empty() {
-        return Err(Failure::io("--out-dir needs input files"));
+        return Err(Failure::usage("--out-dir needs input files"));
     }
     let extension = match cli.format {
         Some(FormatArg::Json) => "json",
         Some(FormatArg::Csv) => "csv",
+        Some(f) if f.rig_target().is_some() => f.rig_target().map_or("fap", Target::extension),
         _ => "fap",
     };
     let jobs = fap_tools::batch::plan(&cli.inputs, dir, |_| extension)?;
@@ -422,7 +458,7 @@ fn run_stream(cli: &Cli, model: Model) -> Result<u8, Failure> {
         [] => {}
         [one] if one.as_os_str() == "-" => {}
         _ => {
-            return Err(Failure::io(
+            return Err(Failure::usage(
                 "--stream reads standard input (give no INPUT, or -)",
             ));
         }
@@ -431,19 +467,31 @@ fn run_stream(cli: &Cli, model: Model) -> Result<u8, Failure> {
         None | Some(FormatArg::Jsonl) => fap_format::fap::live::LiveFormat::Jsonl,
         Some(FormatArg::XfaceFrames) => fap_format::fap::live::LiveFormat::XfaceFrames,
         Some(other) => {
-            return Err(Failure::io(format!(
-                "--stream writes jsonl or xface-frames, not {}",
-                format!("{other:?}").to_lowercase()
+            return Err(Failure::usage(format!(
+                "--stream writes jsonl or xface-frames, not {}{}",
+                other
+                    .to_possible_value()
+                    .map_or_else(String::new, |v| v.get_name().to_owned()),
+                if other.rig_target().is_some() {
+                    " (live lines carry rig weights with --rig arkit,oculus,vrm)"
+                } else {
+                    ""
+                }
             )));
         }
     };
+    if cli.rig.is_some() && format != fap_format::fap::live::LiveFormat::Jsonl {
+        return Err(Failure::usage(
+            "--rig needs --format jsonl (xface-frames has no place for rig weights)",
+        ));
+    }
     if cli.stream_trace && format != fap_format::fap::live::LiveFormat::Jsonl {
-        return Err(Failure::io(
+        return Err(Failure::usage(
             "--stream-trace needs --format jsonl (xface-frames has no place for events)",
         ));
     }
     if !(cli.lead.is_finite() && (0.0..=10.0).contains(&cli.lead)) {
-        return Err(Failure::io(format!(
+        return Err(Failure::usage(format!(
             "--lead {} is not a number of seconds from 0 to 10",
             cli.lead
         )));
@@ -458,6 +506,7 @@ fn run_stream(cli: &Cli, model: Model) -> Result<u8, Failure> {
         format,
         encoding: cli.encoding,
         quiet: cli.quiet,
+        rig: cli.rig.unwrap_or_default(),
     };
     fap_tools::input::stdin_is_open()
         .map_err(|e| Failure::Io(anyhow::Error::from(e).context("cannot read standard input")))?;
@@ -479,6 +528,7 @@ fn generate_one(
 ) -> Result<(), Failure> {
     // The trace is kept only when something is written from it.
     let opts = gen_options(cli).keep_trace(cli.trace.is_some() || cli.timing_out.is_some());
+    let rig_target = cli.format.and_then(FormatArg::rig_target);
 
     let mut files: Vec<(&str, &Path)> = Vec::new();
     if let Some(p) = input {
@@ -499,7 +549,7 @@ fn generate_one(
             files.push((flag, p));
         }
     }
-    fap_tools::output::check_distinct(&files).map_err(Failure::io)?;
+    fap_tools::output::check_distinct(&files).map_err(Failure::usage)?;
     let text = match (&cli.text, input) {
         (Some(t), _) => Some(("--text".to_owned(), t.clone())),
         (None, Some(p)) => {
@@ -517,7 +567,7 @@ fn generate_one(
         (None, None) => None,
     };
     if text.is_none() && cli.timing.is_none() {
-        return Err(Failure::io(
+        return Err(Failure::usage(
             "give a text file (or - for standard input), --text, or --timing",
         ));
     }
@@ -542,7 +592,7 @@ fn generate_one(
             let track = (sp.track, sp.engine_s);
             (Some((name.as_str(), sp.items)), Some(track))
         }
-        (Some(_), None) => return Err(Failure::io("--audio needs a text")),
+        (Some(_), None) => return Err(Failure::usage("--audio needs a text")),
         (None, _) => (None, None),
     };
     let feed = match &speech {
@@ -552,7 +602,12 @@ fn generate_one(
     // Two passes, so that a stream of any length takes constant memory: one that only times
     // the input gives the frame count the header needs, then the frames are written as they
     // become final.
-    let mut timer = Generator::timing_only(model, opts).map_err(Failure::io)?;
+    let keeps_cues = matches!(
+        rig_target,
+        Some(Target::TalkingheadJson | Target::RhubarbJson)
+    );
+    let mut timer =
+        Generator::timing_only(model, opts.keep_visemes(keeps_cues)).map_err(Failure::io)?;
     let syllables = push_all(&mut timer, &feed, &mut |_| Ok(()))?;
     timer.end_input();
     let frames = timer.frame_count().unwrap_or(0);
@@ -573,11 +628,23 @@ fn generate_one(
     let target = match cli.format {
         Some(FormatArg::Json) => Target::Json,
         Some(FormatArg::Csv) => Target::Csv,
-        _ => Target::Xface,
+        Some(f) => f.rig_target().unwrap_or(Target::Xface),
+        None => Target::Xface,
     };
     let mut out = OutputSink::create(output).map_err(Failure::Io)?;
-    let sink = FrameSink::new(target, &mut out, &header, fap_write_options(target))
+    let mut sink = FrameSink::new(target, &mut out, &header, fap_write_options(target))
         .map_err(|e| Failure::Io(e.context("cannot write the stream")))?;
+    if let FrameSink::Rig(rig) = &mut sink {
+        if keeps_cues {
+            rig.set_track(fap_tools::rig_out::Track {
+                placed: timer.placed_syllables().to_vec(),
+            });
+        }
+        if let Some(m) = cli.model.as_ref().map(|_| model) {
+            rig.set_model(m)
+                .map_err(|e| Failure::invalid(format!("--model: {e}")))?;
+        }
+    }
     // Frames are planned in order on this thread, computed and formatted on `--jobs`
     // threads, and written in order by another: memory stays bounded, and the bytes are
     // the same for any number of threads.

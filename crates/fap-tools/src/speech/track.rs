@@ -3,15 +3,15 @@
 //! in level without clipping, written as 16-bit PCM WAV with hound.
 
 /// Length of one envelope window, seconds.
-pub const WINDOW_S: f64 = 0.005;
+pub(crate) const WINDOW_S: f64 = 0.005;
 
 /// The sound of a clip starts and ends where its envelope crosses this share of its
 /// loudest window (about −26 dB).
-pub const SOUND_THRESHOLD: f64 = 0.05;
+pub(crate) const SOUND_THRESHOLD: f64 = 0.05;
 
 /// A vowel is under way where the envelope first reaches this share of the loudest
 /// window (−6 dB): the end of a nasal, liquid or fricative initial.
-pub const VOWEL_THRESHOLD: f64 = 0.5;
+pub(crate) const VOWEL_THRESHOLD: f64 = 0.5;
 
 /// Length of the raised-cosine fade at each edge of a clip, seconds.
 pub const FADE_S: f64 = 0.005;
