@@ -597,7 +597,7 @@ fn best_coding(g: &Group, quant: u32, rate: (u32, u32, bool)) -> Vec<u8> {
 /// use fap_format::{FapId, fba};
 /// let mut e = fba::Encoder::new(Vec::new(), 25.0, &fba::EncodeOptions::default())?;
 /// let mut f = Frame::new(0);
-/// f.put(FapId::OPEN_JAW, 100.0);
+/// f.set(FapId::OPEN_JAW, 100.0).expect("a low-level FAP");
 /// e.write_frame(&f)?;
 /// let (bytes, summary) = e.finish()?;
 /// assert!(bytes.starts_with(&fba::MAGIC));
