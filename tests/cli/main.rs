@@ -3,10 +3,14 @@
 mod align;
 mod audio;
 mod batch;
+mod bounded;
 mod convert;
+mod external;
 mod fba;
 mod generate;
+mod honest;
 mod hostile;
+mod inputs_kept;
 mod manual;
 mod outputs;
 mod rig;

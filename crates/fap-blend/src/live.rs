@@ -42,6 +42,11 @@ pub const DEFAULT_LEAD_S: f64 = 0.2;
 /// Events waiting for the reader before the worker blocks.
 const EVENT_QUEUE: usize = 1024;
 
+/// The most frames the worker takes from the generator before it hands them on, so that a
+/// long run of frames made final at once (a run of pauses ended by a syllable, or by the
+/// end of the input) goes through in constant memory.
+const POLL_FRAMES: usize = 256;
+
 /// How a live session runs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
@@ -131,6 +136,9 @@ pub enum Event {
     Warning(TextWarning),
     /// A fragment that could not be read; it is skipped and the session goes on.
     Rejected(TextError),
+    /// An element still open when the input ended (the error is at its start tag): its
+    /// text was read and said, and the element ends with the input.
+    Unclosed(TextError),
 }
 
 /// The live machine without threads: fragments in, events out.
@@ -216,6 +224,13 @@ impl<'m> Session<'m> {
         out.extend(self.frames.drain(..).map(Event::Frame));
     }
 
+    /// Appends at most `max` of the frames that are final now; returns how many.
+    pub fn poll_max(&mut self, out: &mut Vec<Event>, max: usize) -> usize {
+        let got = self.generator.poll_max(&mut self.frames, max);
+        out.extend(self.frames.drain(..).map(Event::Frame));
+        got
+    }
+
     /// Appends frame [`Generator::next_frame`] if it is final; returns whether it was.
     pub fn poll_one(&mut self, out: &mut Vec<Event>) -> bool {
         let got = self.generator.poll_max(&mut self.frames, 1) == 1;
@@ -223,11 +238,11 @@ impl<'m> Session<'m> {
         got
     }
 
-    /// Ends the input: an element still open is reported as [`Event::Rejected`] (and
+    /// Ends the input: an element still open is reported as [`Event::Unclosed`] (and
     /// closed), and every frame that is left becomes final (`poll` gives them).
     pub fn end_input(&mut self, out: &mut Vec<Event>) {
         if let Err(e) = self.reader.finish() {
-            out.push(Event::Rejected(e));
+            out.push(Event::Unclosed(e));
         }
         self.flush_rest(out);
         self.generator.end_input();
@@ -263,11 +278,20 @@ impl<'m> Session<'m> {
     }
 }
 
+/// What the push side sends the worker.
+#[derive(Debug)]
+enum Input {
+    /// A fragment of text.
+    Text(String),
+    /// A fragment the caller could not read itself.
+    Rejected(TextError),
+}
+
 /// The push side of a live session: text fragments (a line, or an SSML fragment).
 /// Dropping it ends the input.
 #[derive(Debug)]
 pub struct TextSender {
-    tx: mpsc::Sender<String>,
+    tx: mpsc::Sender<Input>,
 }
 
 /// The session has stopped (its reader went away or generation failed).
@@ -281,7 +305,17 @@ impl TextSender {
     /// # Errors
     /// The session has stopped.
     pub fn send(&self, fragment: String) -> Result<(), Stopped> {
-        self.tx.send(fragment).map_err(|_| Stopped)
+        self.tx.send(Input::Text(fragment)).map_err(|_| Stopped)
+    }
+
+    /// Reports a fragment the caller could not read (a line that is not UTF-8, say): it
+    /// comes out as [`Event::Rejected`] in its place among the events of the text around
+    /// it, so that messages stay in input order.
+    ///
+    /// # Errors
+    /// The session has stopped.
+    pub fn reject(&self, error: TextError) -> Result<(), Stopped> {
+        self.tx.send(Input::Rejected(error)).map_err(|_| Stopped)
     }
 }
 
@@ -332,7 +366,7 @@ impl LiveFrames {
 pub fn spawn(model: Model, opts: LiveOptions) -> Result<(TextSender, LiveFrames), GenError> {
     // Fail here, not in the worker, on bad options.
     Session::new(&model, opts)?;
-    let (text_tx, text_rx) = mpsc::channel::<String>();
+    let (text_tx, text_rx) = mpsc::channel::<Input>();
     let (event_tx, event_rx) = mpsc::sync_channel::<Event>(EVENT_QUEUE);
     let worker = std::thread::Builder::new()
         .name("fap-live".into())
@@ -352,25 +386,40 @@ fn send_all(events: &mut Vec<Event>, tx: &SyncSender<Event>) -> bool {
     events.drain(..).all(|e| tx.send(e).is_ok())
 }
 
+/// Sends `events`, then every frame that is final, [`POLL_FRAMES`] at a time; false when
+/// the reader has gone.
+fn send_final(s: &mut Session<'_>, events: &mut Vec<Event>, tx: &SyncSender<Event>) -> bool {
+    loop {
+        let got = s.poll_max(events, POLL_FRAMES);
+        if !send_all(events, tx) {
+            return false;
+        }
+        if got < POLL_FRAMES {
+            return true;
+        }
+    }
+}
+
 fn run(
     model: &Model,
     opts: LiveOptions,
-    text: &Receiver<String>,
+    text: &Receiver<Input>,
     events: &SyncSender<Event>,
 ) -> Result<(), GenError> {
     let mut s = Session::new(model, opts)?;
     let mut out = Vec::new();
     if !opts.realtime {
-        for fragment in text {
-            s.push_text(&fragment, &mut out)?;
-            s.poll(&mut out);
-            if !send_all(&mut out, events) {
+        for input in text {
+            match input {
+                Input::Text(fragment) => s.push_text(&fragment, &mut out)?,
+                Input::Rejected(e) => out.push(Event::Rejected(e)),
+            }
+            if !send_final(&mut s, &mut out, events) {
                 return Ok(());
             }
         }
         s.end_input(&mut out);
-        s.poll(&mut out);
-        send_all(&mut out, events);
+        send_final(&mut s, &mut out, events);
         return Ok(());
     }
     let t0 = Instant::now();
@@ -381,8 +430,11 @@ fn run(
         let due = t0 + Duration::from_secs_f64(f64::from(n) * frame_s);
         if open {
             match text.recv_timeout(due.saturating_duration_since(Instant::now())) {
-                Ok(fragment) => {
-                    s.push_text(&fragment, &mut out)?;
+                Ok(input) => {
+                    match input {
+                        Input::Text(fragment) => s.push_text(&fragment, &mut out)?,
+                        Input::Rejected(e) => out.push(Event::Rejected(e)),
+                    }
                     if !send_all(&mut out, events) {
                         return Ok(());
                     }

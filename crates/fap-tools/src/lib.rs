@@ -19,6 +19,7 @@ pub mod manual;
 pub mod output;
 pub mod plot;
 pub mod plot_alignment;
+pub mod program;
 pub mod rig_in;
 pub mod rig_out;
 pub mod signals;

@@ -11,6 +11,7 @@
 
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use anyhow::Context;
 
@@ -79,6 +80,19 @@ pub(crate) fn temp_builder(folder: bool) -> tempfile::Builder<'static, 'static> 
     b
 }
 
+/// Fails with EBADF when standard output was closed (`>&-`): writes to it would then go
+/// nowhere without a word (the Rust runtime opens `/dev/null` in its place), and the
+/// program would report success for output that went nowhere.
+///
+/// # Errors
+/// Standard output is not open.
+pub fn stdout_is_open() -> io::Result<()> {
+    if crate::input::closed_at_start(1) {
+        return Err(io::Error::from_raw_os_error(crate::input::EBADF));
+    }
+    Ok(())
+}
+
 /// Where output goes.
 pub enum OutputSink {
     /// Standard output, written as the output is produced (every program checks its input
@@ -104,9 +118,10 @@ impl OutputSink {
     /// The temporary file cannot be created (e.g. the folder does not exist).
     pub fn create(path: Option<&Path>) -> anyhow::Result<OutputSink> {
         match path {
-            None => Ok(OutputSink::stdout()),
-            Some(p) if p.as_os_str() == "-" => Ok(OutputSink::stdout()),
+            None => OutputSink::stdout(),
+            Some(p) if p.as_os_str() == "-" => OutputSink::stdout(),
             Some(p) => {
+                check_output(p)?;
                 match destination(p).with_context(|| format!("cannot write {}", p.display()))? {
                     Destination::Special(d) => {
                         let f = std::fs::OpenOptions::new()
@@ -134,8 +149,12 @@ impl OutputSink {
         }
     }
 
-    fn stdout() -> OutputSink {
-        OutputSink::Stdout(BufWriter::with_capacity(64 * 1024, io::stdout()))
+    fn stdout() -> anyhow::Result<OutputSink> {
+        stdout_is_open().context("cannot write to standard output")?;
+        Ok(OutputSink::Stdout(BufWriter::with_capacity(
+            64 * 1024,
+            io::stdout(),
+        )))
     }
 
     /// Flushes, and for a file renames the temporary file over the target.
@@ -219,24 +238,164 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     out.commit()
 }
 
-/// The same file, as far as can be told before writing: both paths made absolute, their
-/// folders resolved (symbolic links followed) where they exist.
-fn same_file(a: &Path, b: &Path) -> bool {
-    let key = |p: &Path| -> Option<PathBuf> {
-        if let Ok(c) = p.canonicalize() {
-            return Some(c);
+/// Several files written all or nothing (an `.obj` with its `.mtl` and textures, an
+/// exported face): each is written whole into a temporary file beside its target as it is
+/// added, and only [`FileSet::commit`] renames them all into place. If anything fails
+/// before that (a full disk, say), dropping the set removes every temporary file, and no
+/// target is touched.
+#[derive(Default)]
+pub struct FileSet {
+    pending: Vec<OutputSink>,
+}
+
+impl FileSet {
+    /// An empty set.
+    pub fn new() -> FileSet {
+        FileSet::default()
+    }
+
+    /// Writes `bytes` for `path` (into its temporary file, flushed to the disk, so that a
+    /// full disk shows here).
+    ///
+    /// # Errors
+    /// `path` is an input, or the temporary file cannot be created or written.
+    pub fn add(&mut self, path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+        let mut out = OutputSink::create(Some(path))?;
+        out.write_all(bytes)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        if let OutputSink::File { temp, target } = &mut out {
+            temp.flush()
+                .and_then(|()| temp.get_ref().as_file().sync_all())
+                .with_context(|| format!("cannot write {}", target.display()))?;
         }
-        let name = p.file_name()?;
-        let dir = match p.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.canonicalize().ok()?,
-            _ => std::env::current_dir().ok()?,
-        };
-        Some(dir.join(name))
+        self.pending.push(out);
+        Ok(())
+    }
+
+    /// Renames every file into place, in the order added.
+    ///
+    /// # Errors
+    /// A rename fails (the files renamed before it stay).
+    pub fn commit(self) -> anyhow::Result<()> {
+        for out in self.pending {
+            out.commit()?;
+        }
+        Ok(())
+    }
+}
+
+/// What identifies a file that exists: its device and inode (or, where there are none,
+/// its resolved path). Symbolic links are followed, and hard links give the same key.
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum FileKey {
+    /// An existing file: device and inode.
+    Inode(u64, u64),
+    /// A file that does not exist (yet): its absolute path, with its folder resolved.
+    Path(PathBuf),
+}
+
+fn file_key(p: &Path) -> Option<FileKey> {
+    if let Ok(m) = std::fs::metadata(p) {
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::MetadataExt as _;
+            return Some(FileKey::Inode(m.dev(), m.ino()));
+        }
+        #[cfg(not(unix))]
+        {
+            let _ = m;
+            return p.canonicalize().ok().map(FileKey::Path);
+        }
+    }
+    // Not there (or a dangling link): where writing it would put the file.
+    let target = match destination(p).ok()? {
+        Destination::File(t) | Destination::Special(t) => t,
     };
-    match (key(a), key(b)) {
+    let name = target.file_name()?;
+    let dir = match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.canonicalize().ok()?,
+        _ => std::env::current_dir().ok()?,
+    };
+    Some(FileKey::Path(dir.join(name)))
+}
+
+/// Whether `a` and `b` are the same file: compared by device and inode where both exist
+/// (through symbolic links and hard links alike), otherwise by where writing them would
+/// put the file (links followed, folders resolved). Path strings are never compared.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    match (file_key(a), file_key(b)) {
         (Some(x), Some(y)) => x == y,
         _ => a == b,
     }
+}
+
+/// The inputs of this run, as [`protect_input`] registered them: no output may be written
+/// over one.
+static INPUTS: Mutex<Vec<(u64, u64, PathBuf)>> = Mutex::new(Vec::new());
+
+/// Registers `path` as an input of this run: from now on every output (through
+/// [`OutputSink::create`], [`write_atomic`], [`check_output`]) that is the same file,
+/// however it is named, is refused. Only regular files are kept (`-`, devices and FIFOs
+/// cannot be replaced); a path that does not exist is ignored.
+pub fn protect_input(path: &Path) {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt as _;
+        if path.as_os_str() == "-" {
+            return;
+        }
+        let Ok(m) = std::fs::metadata(path) else {
+            return;
+        };
+        if !m.is_file() {
+            return;
+        }
+        let mut g = match INPUTS.lock() {
+            Ok(g) => g,
+            Err(p) => p.into_inner(),
+        };
+        if !g.iter().any(|(d, i, _)| (*d, *i) == (m.dev(), m.ino())) {
+            g.push((m.dev(), m.ino(), path.to_path_buf()));
+        }
+    }
+    #[cfg(not(unix))]
+    let _ = path;
+}
+
+/// Refuses an output at `target` that is one of the inputs [`protect_input`] registered
+/// (the same file, through symbolic or hard links), so that no program ever replaces
+/// what it reads.
+///
+/// # Errors
+/// A message naming the output and the input it would replace.
+pub fn check_output(target: &Path) -> anyhow::Result<()> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt as _;
+        let Ok(m) = std::fs::metadata(target) else {
+            return Ok(());
+        };
+        let g = match INPUTS.lock() {
+            Ok(g) => g,
+            Err(p) => p.into_inner(),
+        };
+        if let Some((_, _, input)) = g.iter().find(|(d, i, _)| (*d, *i) == (m.dev(), m.ino())) {
+            if input == target {
+                anyhow::bail!(
+                    "{}: is the input; writing it would destroy the input, so choose another output",
+                    target.display()
+                );
+            }
+            anyhow::bail!(
+                "{}: is the input {} (the same file); writing it would destroy the input, so choose another output",
+                target.display(),
+                input.display()
+            );
+        }
+    }
+    #[cfg(not(unix))]
+    let _ = target;
+    Ok(())
 }
 
 /// Checks that no two of `files` (each with the flag that names it) are the same file,
@@ -282,5 +441,51 @@ mod tests {
         assert!(check_distinct(&[("-o", &a), ("--audio", &new)]).is_ok());
         let dash = Path::new("-");
         assert!(check_distinct(&[("INPUT", dash), ("-o", dash)]).is_ok());
+    }
+
+    #[test]
+    fn a_file_set_is_written_all_or_nothing() {
+        let dir = tempfile::tempdir().expect("temp");
+        let a = dir.path().join("a.obj");
+        let b = dir.path().join("b.mtl");
+        let mut set = FileSet::new();
+        set.add(&a, b"a").expect("a");
+        set.add(&b, b"b").expect("b");
+        // A failure (here a folder that is not there) before the commit: nothing is left.
+        let err = set.add(&dir.path().join("missing/c.png"), b"c");
+        assert!(err.is_err());
+        drop(set);
+        let left: Vec<_> = std::fs::read_dir(dir.path()).expect("dir").collect();
+        assert!(left.is_empty(), "{left:?}");
+        let mut set = FileSet::new();
+        set.add(&a, b"a").expect("a");
+        set.add(&b, b"b").expect("b");
+        set.commit().expect("commit");
+        assert_eq!(std::fs::read(&a).expect("a"), b"a");
+        assert_eq!(std::fs::read(&b).expect("b"), b"b");
+    }
+
+    #[test]
+    fn files_are_compared_through_links() {
+        let dir = tempfile::tempdir().expect("temp");
+        let a = dir.path().join("a.fap");
+        std::fs::write(&a, "x").expect("write");
+        let soft = dir.path().join("soft.gif");
+        let hard = dir.path().join("hard.csv");
+        std::os::unix::fs::symlink(&a, &soft).expect("symlink");
+        std::fs::hard_link(&a, &hard).expect("hard link");
+        assert!(same_file(&a, &soft));
+        assert!(same_file(&hard, &soft));
+        assert!(!same_file(&a, &dir.path().join("other.fap")));
+        // A dangling link is where writing it would create the file.
+        let dangling = dir.path().join("dangling.json");
+        std::os::unix::fs::symlink(dir.path().join("new.json"), &dangling).expect("symlink");
+        std::fs::create_dir(dir.path().join("sub")).expect("mkdir");
+        assert!(same_file(&dangling, &dir.path().join("sub/../new.json")));
+
+        protect_input(&a);
+        let e = check_output(&soft).expect_err("the input");
+        assert!(e.to_string().contains("is the input"), "{e}");
+        assert!(check_output(&dir.path().join("other.fap")).is_ok());
     }
 }

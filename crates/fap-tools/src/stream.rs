@@ -9,9 +9,11 @@
 
 use std::io::{self, BufRead, Write};
 
+use fap_blend::error::TextError;
 use fap_blend::live::{self, Event, LiveOptions};
 use fap_blend::model::Model;
 use fap_blend::text_encoding::{self, TextEncoding};
+use fap_format::Pos;
 use fap_format::fap::live::{LiveFormat, LiveWriter};
 
 use crate::exit::{self, Failure};
@@ -19,10 +21,17 @@ use crate::exit::{self, Failure};
 /// The longest line read, bytes (a longer one is reported and skipped).
 pub(crate) const MAX_LINE_BYTES: usize = 1 << 20;
 
+/// The most bytes of blank lines held for the next fragment: a longer run goes on as a
+/// fragment of its own (nothing to say; its lines still count), so that a run of blank
+/// lines of any length takes constant memory, and linear time.
+const MAX_BLANK_BYTES: usize = 64 * 1024;
+
 /// Cuts lines into fragments.
 #[derive(Debug, Default)]
 pub struct Splitter {
     pending: String,
+    /// `pending` is white space only (so no line has to look at it again).
+    blank: bool,
     /// The line the pending fragment starts on.
     start_line: u64,
 }
@@ -38,12 +47,18 @@ impl Splitter {
     pub(crate) fn push_line(&mut self, line: &str, number: u64) -> Option<(String, u64)> {
         if self.pending.is_empty() {
             self.start_line = number;
+            self.blank = true;
         }
         if line.trim().is_empty() {
             // A blank line ends a run; alone it is nothing to say.
             self.pending.push_str(line);
+            if self.blank && self.pending.len() >= MAX_BLANK_BYTES {
+                self.blank = false;
+                return Some((std::mem::take(&mut self.pending), self.start_line));
+            }
             return self.take();
         }
+        self.blank = false;
         self.pending.push_str(line);
         if ends_inside_tag(&self.pending) && self.pending.len() < MAX_LINE_BYTES {
             return None;
@@ -57,7 +72,8 @@ impl Splitter {
     }
 
     fn take(&mut self) -> Option<(String, u64)> {
-        if self.pending.trim().is_empty() {
+        if self.blank || self.pending.trim().is_empty() {
+            self.blank = true;
             // Blank lines still count for positions: they go with the next fragment.
             return None;
         }
@@ -172,13 +188,17 @@ pub fn run(
                     })
                     .map_err(write_error)?,
                 Event::Warning(w) => {
-                    if !args.quiet {
-                        eprintln!("fap-gen: <stdin>:{}: warning: {}", w.pos, w.message);
-                    }
+                    eprintln!("fap-gen: <stdin>:{}: warning: {}", w.pos, w.message);
                 }
                 Event::Rejected(e) => {
                     rejected += 1;
                     eprintln!("fap-gen: <stdin>:{e} (this text was skipped)");
+                }
+                Event::Unclosed(e) => {
+                    rejected += 1;
+                    eprintln!(
+                        "fap-gen: <stdin>:{e} (its text was said; the element ends with the input)"
+                    );
                 }
             }
             event = events.try_next();
@@ -191,30 +211,30 @@ pub fn run(
     events
         .finish()
         .map_err(|e| Failure::invalid(format!("<stdin>: {e}")))?;
-    let (bad_lines, read_error) = input_result;
+    let read_error = input_result;
     if let Some(e) = read_error {
         return Err(Failure::Io(
             anyhow::Error::from(e).context("cannot read standard input"),
         ));
     }
-    Ok(if rejected + bad_lines > 0 {
+    Ok(if rejected > 0 {
         exit::INVALID
     } else {
         exit::OK
     })
 }
 
-/// Reads lines, cuts them into fragments and sends them; returns the number of lines that
-/// could not be decoded (each reported) and a read error, if reading failed.
+/// Reads lines, cuts them into fragments and sends them (a line that cannot be decoded is
+/// sent as rejected, so that its message comes out in input order); returns a read error,
+/// if reading failed.
 fn read_fragments(
     mut input: Box<dyn BufRead + Send>,
     encoding: TextEncoding,
     text: &live::TextSender,
-) -> (usize, Option<io::Error>) {
+) -> Option<io::Error> {
     let mut splitter = Splitter::new();
     let mut buf = Vec::new();
     let mut number = 0u64;
-    let mut bad = 0usize;
     loop {
         buf.clear();
         let n = match io::Read::take(&mut input, MAX_LINE_BYTES as u64 + 1)
@@ -222,21 +242,25 @@ fn read_fragments(
         {
             Ok(n) => n,
             Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
-            Err(e) => return (bad, Some(e)),
+            Err(e) => return Some(e),
         };
         if n == 0 {
             break;
         }
         number += 1;
         if buf.len() - usize::from(buf.ends_with(b"\n")) > MAX_LINE_BYTES {
-            eprintln!(
-                "fap-gen: <stdin>:{number}:1: a line longer than {MAX_LINE_BYTES} bytes (skipped)"
+            // Through the session, so that it comes out in input order.
+            let e = TextError::new(
+                Pos::new(number_u32(number), 1, 0),
+                format!("a line longer than {MAX_LINE_BYTES} bytes"),
             );
-            bad += 1;
+            if text.reject(e).is_err() {
+                return None;
+            }
             if !buf.ends_with(b"\n")
                 && let Err(e) = skip_line(&mut input)
             {
-                return (bad, Some(e));
+                return Some(e);
             }
             // A line end stands for it, so that the positions after it stay right.
             buf.clear();
@@ -245,15 +269,24 @@ fn read_fragments(
         let line = match decode_line(&buf, encoding) {
             Ok(l) => l,
             Err(column) => {
-                eprintln!(
-                    "fap-gen: <stdin>:{number}:{column}: the line is not {} (skipped)",
-                    if encoding == TextEncoding::Gb18030 {
-                        "GB18030"
-                    } else {
-                        "UTF-8"
-                    }
+                let e = TextError::new(
+                    Pos::new(
+                        number_u32(number),
+                        u32::try_from(column).unwrap_or(u32::MAX),
+                        0,
+                    ),
+                    format!(
+                        "the line is not {}",
+                        if encoding == TextEncoding::Gb18030 {
+                            "GB18030"
+                        } else {
+                            "UTF-8"
+                        }
+                    ),
                 );
-                bad += 1;
+                if text.reject(e).is_err() {
+                    return None;
+                }
                 // Keep positions right for the lines after it.
                 "\n".to_owned()
             }
@@ -261,13 +294,18 @@ fn read_fragments(
         if let Some((fragment, _)) = splitter.push_line(&line, number)
             && text.send(fragment).is_err()
         {
-            return (bad, None);
+            return None;
         }
     }
     if let Some((fragment, _)) = splitter.finish() {
         let _ = text.send(fragment);
     }
-    (bad, None)
+    None
+}
+
+/// A line number as positions hold it.
+fn number_u32(n: u64) -> u32 {
+    u32::try_from(n).unwrap_or(u32::MAX)
 }
 
 /// Decodes one line; on failure, the 1-based column where it stops being valid.
@@ -340,6 +378,22 @@ mod tests {
         );
         assert_eq!(got[3].1, 4);
         assert_eq!(got[4].1, 6);
+    }
+
+    #[test]
+    fn a_long_run_of_blank_lines_is_held_in_bounded_pieces() {
+        let text = format!("{}你好\n", "\n".repeat(200_000));
+        let got = split(&text);
+        assert!(got.len() > 1, "the run went on in pieces");
+        assert!(got.iter().all(|(t, _)| t.len() <= MAX_BLANK_BYTES + 1));
+        let joined: String = got.iter().map(|(t, _)| t.as_str()).collect();
+        assert_eq!(joined, text, "every line still counts");
+        // Each piece starts on the line after the one before.
+        let mut line = 1;
+        for (t, start) in &got {
+            assert_eq!(*start, line);
+            line += t.matches('\n').count() as u64;
+        }
     }
 
     #[test]

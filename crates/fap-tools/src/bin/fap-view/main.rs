@@ -245,23 +245,22 @@ fn load_face(cli: &Cli) -> Result<Face, Failure> {
             Failure::invalid(format!("{}: {e}", p.display()))
         }
     })?;
-    if !cli.quiet {
-        for d in face
-            .diagnostics
-            .iter()
-            .filter(|d| d.severity == fap_format::Severity::Error || d.code == "texture")
-        {
-            let mut line = Vec::new();
-            let _ = fap_tools::diag::print(&mut line, &p.display().to_string(), d);
-            let text = String::from_utf8_lossy(&line);
-            if d.code == "texture" {
-                eprint!(
-                    "fap-view: {}",
-                    text.replacen(": warning: ", ": warning: drawn untextured: ", 1)
-                );
-            } else {
-                eprint!("fap-view: {text}");
-            }
+    // Shown with -q too: it hides progress only.
+    for d in face
+        .diagnostics
+        .iter()
+        .filter(|d| d.severity == fap_format::Severity::Error || d.code == "texture")
+    {
+        let mut line = Vec::new();
+        let _ = fap_tools::diag::print(&mut line, &p.display().to_string(), d);
+        let text = String::from_utf8_lossy(&line);
+        if d.code == "texture" {
+            eprint!(
+                "fap-view: {}",
+                text.replacen(": warning: ", ": warning: drawn untextured: ", 1)
+            );
+        } else {
+            eprint!("fap-view: {text}");
         }
     }
     Ok(face)
@@ -270,21 +269,37 @@ fn load_face(cli: &Cli) -> Result<Face, Failure> {
 fn export(dir: &Path) -> Result<(), Failure> {
     let parts = fap_face::builtin::parts()
         .map_err(|e| Failure::invalid(format!("the built-in face: {e}")))?;
+    let made = !dir.exists();
     std::fs::create_dir_all(dir)
         .map_err(|e| Failure::io(format!("cannot create {}: {e}", dir.display())))?;
+    let written = export_files(dir, &parts);
+    if written.is_err() && made {
+        // Nothing was renamed into it: the folder this run made goes too.
+        let _ = std::fs::remove_dir(dir);
+    }
+    written
+}
+
+/// The files of `--export-face`, all or nothing.
+fn export_files(dir: &Path, parts: &fap_face::builtin::BuiltinParts) -> Result<(), Failure> {
     let obj = fap_face::export::obj(&parts.meshes, "builtin.mtl");
     let mtl = fap_face::export::mtl(&parts.meshes);
-    write_atomic(&dir.join("builtin.obj"), obj.as_bytes()).map_err(Failure::Io)?;
-    write_atomic(&dir.join("builtin.mtl"), mtl.as_bytes()).map_err(Failure::Io)?;
-    write_atomic(&dir.join("builtin.fdp"), parts.fdp.as_bytes()).map_err(Failure::Io)?;
+    // All or nothing: the textures and the .mtl before the .obj and .fdp that name them.
+    let mut set = fap_tools::output::FileSet::new();
     for (m, t) in parts.meshes.iter().zip(&parts.textures) {
         if let (Some(name), Some(t)) = (&m.texture, t) {
             let png = fap_face::export::png(t)
                 .map_err(|e| Failure::io(format!("cannot encode {name}: {e}")))?;
-            write_atomic(&dir.join(name), &png).map_err(Failure::Io)?;
+            set.add(&dir.join(name), &png).map_err(Failure::Io)?;
         }
     }
-    Ok(())
+    set.add(&dir.join("builtin.mtl"), mtl.as_bytes())
+        .map_err(Failure::Io)?;
+    set.add(&dir.join("builtin.obj"), obj.as_bytes())
+        .map_err(Failure::Io)?;
+    set.add(&dir.join("builtin.fdp"), parts.fdp.as_bytes())
+        .map_err(Failure::Io)?;
+    set.commit().map_err(Failure::Io)
 }
 
 /// The face with the deformation `--deform` and `--xface-falloff` choose.
@@ -325,6 +340,12 @@ fn check_fps(name: &str, fps: f64) -> Result<(), Failure> {
 }
 
 fn run(cli: &Cli) -> Result<(), Failure> {
+    for p in [&cli.input, &cli.face, &cli.plot_dominance, &cli.audio]
+        .into_iter()
+        .flatten()
+    {
+        fap_tools::output::protect_input(p);
+    }
     if let Some(dir) = &cli.export_face {
         export(dir)?;
         if cli.input.is_none() {
@@ -369,12 +390,20 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             }
         }
         Opened::Whole { name, bytes } => {
+            let read = convert::read_input_at(input_path, &bytes, None);
             if cli.live.is_some() {
-                return Err(Failure::usage(format!(
-                    "--live records a live stream (fap-gen --stream); {name} is a whole stream: give -o OUT"
-                )));
+                // Only what is a whole stream is called one: anything else is invalid
+                // content, as it is with -o.
+                return Err(match read {
+                    Ok(_) => Failure::usage(format!(
+                        "--live records a live stream (fap-gen --stream); {name} is a whole stream: give -o OUT"
+                    )),
+                    Err(e) => Failure::invalid(format!(
+                        "{name}: neither a live stream (jsonl or xface-frames) nor a whole one:{e}"
+                    )),
+                });
             }
-            let stream = convert::read_input_at(input_path, &bytes, None).map_err(|e| {
+            let mut stream = read.map_err(|e| {
                 let io = e
                     .downcast_ref::<convert::FbaInputError>()
                     .is_some_and(convert::FbaInputError::is_io);
@@ -384,11 +413,36 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                     Failure::invalid(format!("{name}:{e}"))
                 }
             })?;
+            in_order(&name, &mut stream);
             match &cli.output {
                 Some(out) => render_to(cli, &name, &stream, out),
                 None => watch(cli, &name, &stream),
             }
         }
+    }
+}
+
+/// Frames are shown one after the other at the stream's rate: frames out of order are put
+/// in order of number, and gaps between numbers (which play as if closed up) are said.
+fn in_order(name: &str, stream: &mut Stream) {
+    let frames = &mut stream.frames;
+    if frames.windows(2).any(|w| w[1].number < w[0].number) {
+        frames.sort_by_key(|f| f.number);
+        eprintln!(
+            "fap-view: {name}: warning: the frames are not in order of number; they are shown in that order"
+        );
+    }
+    let gaps: Vec<(u32, u32)> = frames
+        .windows(2)
+        .filter(|w| w[1].number > w[0].number.saturating_add(1))
+        .map(|w| (w[0].number, w[1].number))
+        .collect();
+    if let Some((a, b)) = gaps.first() {
+        let missing: u64 = gaps.iter().map(|(a, b)| u64::from(b - a - 1)).sum();
+        eprintln!(
+            "fap-view: {name}: warning: {} gap(s) in the frame numbers ({missing} frames missing, the first from {a} to {b}) are shown as if closed up; fap-convert fills them with empty frames",
+            gaps.len()
+        );
     }
 }
 
