@@ -106,7 +106,8 @@ impl<W: Write> LiveLinkWriter<W> {
     }
 }
 
-/// `t` seconds as `HH:MM:SS:FF.fff` at [`TIMECODE_FPS`] (negative times as 0).
+/// `t` seconds as `HH:MM:SS:FF.fff` at [`TIMECODE_FPS`] (negative times as 0). A timecode is
+/// a time of day: past 24 hours it starts again from 00, and the reader counts the day.
 pub fn format_timecode(t: f64) -> String {
     let t = if t.is_finite() && t > 0.0 { t } else { 0.0 };
     // Thousandths of a frame, rounded once so that the parts carry.
@@ -115,7 +116,7 @@ pub fn format_timecode(t: f64) -> String {
     let (seconds, sub) = (ticks / frames_per_second, ticks % frames_per_second);
     format!(
         "{:02}:{:02}:{:02}:{:02}.{:03}",
-        seconds / 3600,
+        seconds / 3600 % 24,
         seconds / 60 % 60,
         seconds % 60,
         sub / 1000,
@@ -541,6 +542,25 @@ mod tests {
         assert_eq!(row.frame.weight(ArkitShape::EyeBlinkLeft), 1.0);
         r.next_row().expect("row").expect("row");
         assert_eq!(r.clamped(), 2);
+    }
+
+    #[test]
+    fn a_recording_longer_than_a_day_reads_back_in_order() {
+        // Found by the rig_live_link fuzz target: the writer gave hour 24, which no
+        // timecode has.
+        assert_eq!(format_timecode(86_401.0), "00:00:01:00.000");
+        let mut w = LiveLinkWriter::new(Vec::new()).expect("header");
+        for t in [86_399.9, 86_400.1, 86_400.2] {
+            w.write_row(t, &ArkitFrame::default()).expect("row");
+        }
+        let text = w.finish().expect("done");
+        let mut r = LiveLinkReader::new(&text[..]).expect("header");
+        let mut times = Vec::new();
+        while let Some(row) = r.next_row().expect("rows read back") {
+            times.push(row.t);
+        }
+        assert_eq!(times.len(), 3);
+        assert!((times[1] - 0.2).abs() < 1e-3 && (times[2] - 0.3).abs() < 1e-3, "{times:?}");
     }
 
     #[test]
