@@ -132,6 +132,7 @@ pub fn parse_crystal(text: &str) -> Result<Vec<TimedSyllable>, TimingError> {
         }
         let pause = seconds(line, cols[1], "the pause")?;
         let duration = seconds(line, cols[2], "the duration")?;
+        check_crystal_fields(line, &cols)?;
         let (tone_col, tone) = cols[4];
         if !matches!(tone, "0" | "1" | "2" | "3" | "4" | "5") {
             return Err(TimingError {
@@ -151,6 +152,54 @@ pub fn parse_crystal(text: &str) -> Result<Vec<TimedSyllable>, TimingError> {
         });
     }
     Ok(out)
+}
+
+/// Checks the Crystal TTVS fields the generator does not use, so that a file that is not one
+/// is refused rather than half read: the prosodic word boundary flag (0 or 1), the stressed
+/// flag (0 or 1) and P, A, D (numbers), each where the line has it, and no more than nine
+/// columns.
+fn check_crystal_fields(line: u32, cols: &[(u32, &str)]) -> Result<(), TimingError> {
+    let bad = |(column, text): (u32, &str), what: &str| TimingError {
+        line,
+        column,
+        message: format!(
+            "{what} `{}` is not {}",
+            text.escape_debug(),
+            if what.ends_with("flag") {
+                "0 or 1"
+            } else {
+                "a number"
+            }
+        ),
+    };
+    if cols.len() > 9 {
+        return Err(TimingError {
+            line,
+            column: cols[9].0,
+            message: format!(
+                "{} columns; a Crystal TTVS line has at most 9: pinyin pause duration boundary tone stressed P A D",
+                cols.len()
+            ),
+        });
+    }
+    for (i, what) in [
+        (3, "the prosodic word boundary flag"),
+        (5, "the stressed flag"),
+    ] {
+        if let Some(&c) = cols.get(i)
+            && !matches!(c.1, "0" | "1")
+        {
+            return Err(bad(c, what));
+        }
+    }
+    for (i, what) in [(6, "P"), (7, "A"), (8, "D")] {
+        if let Some(&c) = cols.get(i)
+            && !c.1.parse::<f64>().is_ok_and(f64::is_finite)
+        {
+            return Err(bad(c, what));
+        }
+    }
+    Ok(())
 }
 
 /// Reads a `start end syllable` TSV (seconds, tone-numbered pinyin).
@@ -391,6 +440,35 @@ pub fn viseme_events(syllables: &[TimedSyllable]) -> Vec<VisemeEvent> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn crystal_fields_not_read_are_still_checked() {
+        let good = "zhei 0.000000 0.291000 1 4 1 0.0 0.0 0.0\nge 0.3 0.232 1 4\n";
+        assert_eq!(parse_crystal(good).expect("a Crystal file").len(), 2);
+        for (text, want) in [
+            (
+                "ge 0.3 0.2 2 4 1 0 0 0\n",
+                (1, 12, "the prosodic word boundary flag `2` is not 0 or 1"),
+            ),
+            (
+                "ge 0.3 0.2 1 4 yes 0 0 0\n",
+                (1, 16, "the stressed flag `yes` is not 0 or 1"),
+            ),
+            ("ge 0.3 0.2 1 4 1 0 x 0\n", (1, 20, "A `x` is not a number")),
+            (
+                "ge 0.3 0.2 1 4 1 0 0 inf\n",
+                (1, 22, "D `inf` is not a number"),
+            ),
+            (
+                "ge 0.3 0.2 1 4 1 0 0 0 9\n",
+                (1, 24, "10 columns; a Crystal TTVS line has at most 9"),
+            ),
+        ] {
+            let e = parse_crystal(text).expect_err(text);
+            assert_eq!((e.line, e.column), (want.0, want.1), "{text}: {e:?}");
+            assert!(e.message.starts_with(want.2), "{text}: {}", e.message);
+        }
+    }
 
     fn sounded(text: &str, times: Sounded) -> Vec<(&'static str, f64)> {
         let s = pinyin::parse(text).expect("syllable");

@@ -560,7 +560,10 @@ mod tests {
             times.push(row.t);
         }
         assert_eq!(times.len(), 3);
-        assert!((times[1] - 0.2).abs() < 1e-3 && (times[2] - 0.3).abs() < 1e-3, "{times:?}");
+        assert!(
+            (times[1] - 0.2).abs() < 1e-3 && (times[2] - 0.3).abs() < 1e-3,
+            "{times:?}"
+        );
     }
 
     #[test]
