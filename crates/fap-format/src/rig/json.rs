@@ -39,45 +39,29 @@ fn time(out: &mut String, t: f64) {
     number(out, t);
 }
 
-/// Writes `arkit-json` a frame at a time.
+/// A document whose last member is an array of frames, written a frame at a time:
+/// `…,"frames":[` + `{"frame":N,"t":T,…}` per frame + `]}`.
 #[derive(Debug)]
-pub struct ArkitJsonWriter<W: Write> {
+struct FrameArray<W: Write> {
     out: W,
     first: bool,
     line: String,
 }
 
-impl<W: Write> ArkitJsonWriter<W> {
-    /// Starts the document.
-    ///
-    /// # Errors
-    /// I/O errors.
-    pub fn new(mut out: W, fps: f64) -> io::Result<ArkitJsonWriter<W>> {
-        let mut head = String::from("{\"format\":\"arkit-json\",\"fps\":");
-        number(&mut head, fps);
-        head.push_str(",\"shapes\":[");
-        for (i, s) in ArkitShape::ALL.iter().enumerate() {
-            if i > 0 {
-                head.push(',');
-            }
-            head.push('"');
-            head.push_str(s.name());
-            head.push('"');
-        }
-        head.push_str("],\"frames\":[");
+impl<W: Write> FrameArray<W> {
+    /// Writes `head`, which ends with `"frames":[`.
+    fn new(mut out: W, head: &str) -> io::Result<FrameArray<W>> {
         out.write_all(head.as_bytes())?;
-        Ok(ArkitJsonWriter {
+        Ok(FrameArray {
             out,
             first: true,
             line: String::new(),
         })
     }
 
-    /// Writes frame `number` at `t` seconds.
-    ///
-    /// # Errors
-    /// I/O errors.
-    pub fn write_frame(&mut self, number: u32, t: f64, frame: &ArkitFrame) -> io::Result<()> {
+    /// Writes frame `number` at `t` seconds; `members` adds the rest of its members, each
+    /// after a comma.
+    fn frame(&mut self, number: u32, t: f64, members: impl FnOnce(&mut String)) -> io::Result<()> {
         let l = &mut self.line;
         l.clear();
         if !self.first {
@@ -88,46 +72,96 @@ impl<W: Write> ArkitJsonWriter<W> {
         l.push_str(&number.to_string());
         l.push_str(",\"t\":");
         time(l, t);
-        l.push_str(",\"weights\":");
-        arkit_weights(l, frame);
-        for (key, r) in [
-            ("head", &frame.head),
-            ("leftEye", &frame.left_eye),
-            ("rightEye", &frame.right_eye),
-        ] {
-            l.push_str(",\"");
-            l.push_str(key);
-            l.push_str("\":");
-            rotation(l, r);
-        }
+        members(l);
         l.push('}');
         self.out.write_all(l.as_bytes())
     }
 
-    /// Ends the document, flushes and gives the output back.
-    ///
-    /// # Errors
-    /// I/O errors.
-    pub fn finish(mut self) -> io::Result<W> {
+    fn finish(mut self) -> io::Result<W> {
         self.out.write_all(b"\n]}\n")?;
         self.out.flush()?;
         Ok(self.out)
     }
 }
 
-/// `{"eyeBlinkLeft":0.1,…}` with all 52 shapes.
-pub fn arkit_weights(out: &mut String, frame: &ArkitFrame) {
+/// `"a","b",…`.
+fn quoted_list<'a>(names: impl Iterator<Item = &'a str>) -> String {
+    names
+        .map(|n| format!("\"{n}\""))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// Writes `arkit-json` a frame at a time.
+#[derive(Debug)]
+pub struct ArkitJsonWriter<W: Write>(FrameArray<W>);
+
+impl<W: Write> ArkitJsonWriter<W> {
+    /// Starts the document.
+    ///
+    /// # Errors
+    /// I/O errors.
+    pub fn new(out: W, fps: f64) -> io::Result<ArkitJsonWriter<W>> {
+        let mut head = String::from("{\"format\":\"arkit-json\",\"fps\":");
+        number(&mut head, fps);
+        head.push_str(&format!(
+            ",\"shapes\":[{}],\"frames\":[",
+            quoted_list(ArkitShape::ALL.iter().map(|s| s.name()))
+        ));
+        FrameArray::new(out, &head).map(ArkitJsonWriter)
+    }
+
+    /// Writes frame `number` at `t` seconds.
+    ///
+    /// # Errors
+    /// I/O errors.
+    pub fn write_frame(&mut self, number: u32, t: f64, frame: &ArkitFrame) -> io::Result<()> {
+        self.0.frame(number, t, |l| {
+            l.push_str(",\"weights\":");
+            arkit_weights(l, frame);
+            for (key, r) in [
+                ("head", &frame.head),
+                ("leftEye", &frame.left_eye),
+                ("rightEye", &frame.right_eye),
+            ] {
+                l.push_str(",\"");
+                l.push_str(key);
+                l.push_str("\":");
+                rotation(l, r);
+            }
+        })
+    }
+
+    /// Ends the document, flushes and gives the output back.
+    ///
+    /// # Errors
+    /// I/O errors.
+    pub fn finish(self) -> io::Result<W> {
+        self.0.finish()
+    }
+}
+
+/// `{"name":weight,…}`.
+fn weight_map<'a>(out: &mut String, entries: impl Iterator<Item = (&'a str, f32)>) {
     out.push('{');
-    for (i, s) in ArkitShape::ALL.iter().enumerate() {
+    for (i, (name, w)) in entries.enumerate() {
         if i > 0 {
             out.push(',');
         }
         out.push('"');
-        out.push_str(s.name());
+        out.push_str(name);
         out.push_str("\":");
-        number(out, f64::from(frame.weights[i]));
+        number(out, f64::from(w));
     }
     out.push('}');
+}
+
+/// `{"eyeBlinkLeft":0.1,…}` with all 52 shapes.
+pub fn arkit_weights(out: &mut String, frame: &ArkitFrame) {
+    weight_map(
+        out,
+        ArkitShape::ALL.iter().map(|s| (s.name(), frame.weight(*s))),
+    );
 }
 
 fn rotation(out: &mut String, r: &Rotation) {
@@ -143,69 +177,52 @@ fn rotation(out: &mut String, r: &Rotation) {
 
 /// `{"viseme_sil":0.9,…}` with the 15 Oculus visemes under their morph-target names.
 pub fn oculus_weights(out: &mut String, weights: &[f32; OculusViseme::COUNT]) {
-    out.push('{');
-    for (i, v) in OculusViseme::ALL.iter().enumerate() {
-        if i > 0 {
-            out.push(',');
-        }
-        out.push('"');
-        out.push_str(&v.target_name());
-        out.push_str("\":");
-        number(out, f64::from(weights[i]));
-    }
-    out.push('}');
+    let names: Vec<String> = OculusViseme::ALL.iter().map(|v| v.target_name()).collect();
+    weight_map(
+        out,
+        names
+            .iter()
+            .map(String::as_str)
+            .zip(weights.iter().copied()),
+    );
 }
 
 /// `{"aa":0.1,…}` with every VRM expression.
 pub fn vrm_weights(out: &mut String, frame: &VrmFrame) {
-    out.push('{');
-    for (i, e) in VrmExpression::ALL.iter().enumerate() {
-        if i > 0 {
-            out.push(',');
-        }
-        out.push('"');
-        out.push_str(e.name());
-        out.push_str("\":");
-        number(out, f64::from(frame.weights[i]));
-    }
-    out.push('}');
+    weight_map(
+        out,
+        VrmExpression::ALL
+            .iter()
+            .map(|e| (e.name(), frame.weight(*e))),
+    );
 }
 
 /// Writes `vrm-json` a frame at a time.
 #[derive(Debug)]
-pub struct VrmJsonWriter<W: Write> {
-    out: W,
-    first: bool,
-    line: String,
-}
+pub struct VrmJsonWriter<W: Write>(FrameArray<W>);
 
 impl<W: Write> VrmJsonWriter<W> {
     /// Starts the document.
     ///
     /// # Errors
     /// I/O errors.
-    pub fn new(mut out: W, fps: f64) -> io::Result<VrmJsonWriter<W>> {
+    pub fn new(out: W, fps: f64) -> io::Result<VrmJsonWriter<W>> {
         let mut head = String::from("{\"format\":\"vrm-json\",\"fps\":");
         number(&mut head, fps);
         let list = |custom: bool| {
-            VrmExpression::ALL
-                .iter()
-                .filter(|e| e.is_custom() == custom)
-                .map(|e| format!("\"{}\"", e.name()))
-                .collect::<Vec<_>>()
-                .join(",")
+            quoted_list(
+                VrmExpression::ALL
+                    .iter()
+                    .filter(|e| e.is_custom() == custom)
+                    .map(|e| e.name()),
+            )
         };
         head.push_str(&format!(
             ",\"expressions\":[{}],\"custom\":[{}],\"frames\":[",
             list(false),
             list(true)
         ));
-        out.write_all(head.as_bytes())?;
-        Ok(VrmJsonWriter {
-            out,
-            first: true,
-            line: String::new(),
-        })
+        FrameArray::new(out, &head).map(VrmJsonWriter)
     }
 
     /// Writes frame `number` at `t` seconds.
@@ -213,30 +230,18 @@ impl<W: Write> VrmJsonWriter<W> {
     /// # Errors
     /// I/O errors.
     pub fn write_frame(&mut self, number: u32, t: f64, frame: &VrmFrame) -> io::Result<()> {
-        let l = &mut self.line;
-        l.clear();
-        if !self.first {
-            l.push(',');
-        }
-        self.first = false;
-        l.push_str("\n{\"frame\":");
-        l.push_str(&number.to_string());
-        l.push_str(",\"t\":");
-        time(l, t);
-        l.push_str(",\"weights\":");
-        vrm_weights(l, frame);
-        l.push('}');
-        self.out.write_all(l.as_bytes())
+        self.0.frame(number, t, |l| {
+            l.push_str(",\"weights\":");
+            vrm_weights(l, frame);
+        })
     }
 
     /// Ends the document, flushes and gives the output back.
     ///
     /// # Errors
     /// I/O errors.
-    pub fn finish(mut self) -> io::Result<W> {
-        self.out.write_all(b"\n]}\n")?;
-        self.out.flush()?;
-        Ok(self.out)
+    pub fn finish(self) -> io::Result<W> {
+        self.0.finish()
     }
 }
 

@@ -22,6 +22,30 @@ pub struct RecipeError {
     pub message: String,
 }
 
+/// The rows of a tab-separated data table after its `header` line, each with its line
+/// (1-based): blank lines and `#` comments are skipped, a CR before the LF is dropped.
+///
+/// # Errors
+/// The first row that is not a comment is not `header`, or there is none.
+pub(crate) fn data_rows<'a>(
+    text: &'a str,
+    header: &[&str],
+) -> Result<Vec<(usize, Vec<&'a str>)>, RecipeError> {
+    let mut rows = text
+        .lines()
+        .enumerate()
+        .map(|(n, raw)| (n + 1, raw.trim_end_matches('\r')))
+        .filter(|(_, row)| !row.trim().is_empty() && !row.starts_with('#'))
+        .map(|(line, row)| (line, row.split('\t').collect::<Vec<&str>>()));
+    match rows.next() {
+        Some((_, cols)) if cols == header => Ok(rows.collect()),
+        found => Err(RecipeError {
+            line: found.map_or(1, |f| f.0),
+            message: format!("expected the header `{}`", header.join("\\t")),
+        }),
+    }
+}
+
 /// One row of a recipe table.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RecipeRow {
@@ -107,25 +131,11 @@ impl Recipes {
         let mut caps: Vec<Option<usize>> = vec![None; names.len()];
         let mut steps: Vec<(u32, usize, usize)> = Vec::new(); // (step, shape, fap) primaries
         let mut step_of: Vec<Option<u32>> = vec![None; names.len()];
-        let mut header = false;
-        for (n, raw) in text.lines().enumerate() {
-            let line = n + 1;
+        let header = [
+            "step", "shape", "fap", "value", "primary", "au", "cap", "source",
+        ];
+        for (line, cols) in data_rows(text, &header)? {
             let err = |message: String| RecipeError { line, message };
-            let row = raw.trim_end_matches('\r');
-            if row.trim().is_empty() || row.starts_with('#') {
-                continue;
-            }
-            let cols: Vec<&str> = row.split('\t').collect();
-            if !header {
-                let want = [
-                    "step", "shape", "fap", "value", "primary", "au", "cap", "source",
-                ];
-                if cols != want {
-                    return Err(err(format!("expected the header `{}`", want.join("\\t"))));
-                }
-                header = true;
-                continue;
-            }
             let [step, shape, fap, value, primary, _au, cap, source] = cols[..] else {
                 return Err(err(format!(
                     "expected 8 tab-separated columns, found {}",
@@ -181,12 +191,6 @@ impl Recipes {
             if primary {
                 steps.push((step, s, fap.index()));
             }
-        }
-        if !header {
-            return Err(RecipeError {
-                line: 1,
-                message: "the table has no header".into(),
-            });
         }
         if let Some(missing) = terms.iter().position(Vec::is_empty) {
             return Err(RecipeError {

@@ -162,26 +162,12 @@ impl VisemeTable {
     /// A malformed row, an unknown shape name, or no row at all.
     pub fn parse(text: &str) -> Result<VisemeTable, RecipeError> {
         let mut rows = Vec::new();
-        let mut header = false;
-        for (n, raw) in text.lines().enumerate() {
-            let line = n + 1;
+        let header = [
+            "viseme", "oculus", "rhubarb", "vrm", "jaw", "upper", "lower", "stretch", "push_b",
+            "push_t", "source",
+        ];
+        for (line, cols) in super::recipe::data_rows(text, &header)? {
             let err = |message: String| RecipeError { line, message };
-            let row = raw.trim_end_matches('\r');
-            if row.trim().is_empty() || row.starts_with('#') {
-                continue;
-            }
-            let cols: Vec<&str> = row.split('\t').collect();
-            if !header {
-                let want = [
-                    "viseme", "oculus", "rhubarb", "vrm", "jaw", "upper", "lower", "stretch",
-                    "push_b", "push_t", "source",
-                ];
-                if cols != want {
-                    return Err(err(format!("expected the header `{}`", want.join("\\t"))));
-                }
-                header = true;
-                continue;
-            }
             let [viseme, oculus, rhubarb, vrm, features @ .., source] = &cols[..] else {
                 return Err(err("expected 11 tab-separated columns".into()));
             };
