@@ -9,7 +9,8 @@
 //! is missing reads as 0 and is reported in [`LiveLinkReader::missing`]; an unknown column
 //! is an error. Weights outside [0, 1] and rotations outside [-1, 1] are clamped and
 //! counted ([`LiveLinkReader::clamped`]); a value that is not a finite number is an error.
-//! Rows are read one at a time, each at most [`MAX_ROW_BYTES`].
+//! Rows are read one at a time, each at most [`MAX_ROW_BYTES`]; they must come in time
+//! order, less than [`MAX_STEP_S`] apart, and may cross midnight.
 
 use std::io::{self, BufRead, Write};
 
@@ -33,6 +34,10 @@ pub const ROTATION_COLUMNS: [&str; 9] = [
     "RightEyePitch",
     "RightEyeRoll",
 ];
+
+/// Two rows must be less than this far apart, seconds: timecodes are times of day, and a
+/// step back of more than half a day is read as crossing midnight.
+pub const MAX_STEP_S: f64 = 12.0 * 3600.0;
 
 /// The value of `BlendShapeCount`: 52 shapes and 9 rotations.
 pub const BLEND_SHAPE_COUNT: u32 = 61;
@@ -403,7 +408,7 @@ impl<R: BufRead> LiveLinkReader<R> {
         let day_t = t.unwrap_or(0.0);
         let mut absolute = day_t + self.day_offset;
         if let Some(prev) = self.previous {
-            if absolute <= prev && prev - absolute > 12.0 * 3600.0 {
+            if absolute <= prev && prev - absolute > MAX_STEP_S {
                 // Across midnight.
                 self.day_offset += 86_400.0;
                 absolute += 86_400.0;
@@ -415,6 +420,17 @@ impl<R: BufRead> LiveLinkReader<R> {
                         "the timecode goes back or stands still ({} after {}); rows must come in time order",
                         format_timecode(day_t),
                         format_timecode(prev % 86_400.0)
+                    ),
+                ));
+            }
+            if absolute - prev >= MAX_STEP_S {
+                // A step of half a day or more could as well be one back; no capture has one.
+                return Err(self.at(
+                    1,
+                    format!(
+                        "the timecode jumps from {} to {}, half a day or more; rows must be less than 12 hours apart",
+                        format_timecode(prev % 86_400.0),
+                        format_timecode(day_t)
                     ),
                 ));
             }
@@ -542,6 +558,20 @@ mod tests {
         assert_eq!(row.frame.weight(ArkitShape::EyeBlinkLeft), 1.0);
         r.next_row().expect("row").expect("row");
         assert_eq!(r.clamped(), 2);
+    }
+
+    #[test]
+    fn a_jump_of_half_a_day_is_refused() {
+        // Found by the rig_live_link fuzz target: 01:00 to 21:00 was read as 20 hours on,
+        // which, written back as times of day, reads as 4 hours back across midnight.
+        let text = "Timecode,JawOpen\n01:00:00:00,0\n21:00:00:00,0\n";
+        let mut r = LiveLinkReader::new(text.as_bytes()).expect("header");
+        r.next_row().expect("row");
+        let e = r.next_row().expect_err("a jump").to_string();
+        assert!(
+            e.starts_with("3:1: the timecode jumps from 01:00:00:00.000"),
+            "{e}"
+        );
     }
 
     #[test]
