@@ -355,3 +355,35 @@ fn fap_view_shows_a_capture_from_a_file_or_standard_input() {
         std::fs::remove_file(&out).expect("removed");
     }
 }
+
+#[test]
+fn rhubarb_cues_name_the_audio_they_go_with() {
+    if std::process::Command::new("espeak-ng")
+        .arg("--version")
+        .output()
+        .is_err()
+    {
+        eprintln!("note: espeak-ng is not installed; skipping");
+        return;
+    }
+    let dir = temp();
+    let (wav, cues) = (dir.path().join("ba.wav"), dir.path().join("ba.json"));
+    let r = run(
+        "fap-gen",
+        &[
+            "--text",
+            "爸爸",
+            "--audio",
+            &wav.to_string_lossy(),
+            "--format",
+            "rhubarb-json",
+            "-o",
+            &cues.to_string_lossy(),
+            "-q",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let doc = json(&std::fs::read(&cues).expect("the cues"));
+    assert_eq!(doc["metadata"]["soundFile"], wav.to_string_lossy().as_ref());
+}

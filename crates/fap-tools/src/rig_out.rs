@@ -234,15 +234,8 @@ impl RigChoice {
             None => table.oculus_weights(frame),
         };
         if self.arkit {
-            out.push_str(",\"arkit\":{\"weights\":");
-            rig_json::arkit_weights(&mut out, &rig);
-            for (key, r) in [
-                ("head", rig.head),
-                ("leftEye", rig.left_eye),
-                ("rightEye", rig.right_eye),
-            ] {
-                out.push_str(&format!(",\"{key}\":[{},{},{}]", r[0], r[1], r[2]));
-            }
+            out.push_str(",\"arkit\":{");
+            rig_json::arkit_members(&mut out, &rig);
             out.push('}');
         }
         if self.oculus {

@@ -4,7 +4,7 @@
 use std::sync::OnceLock;
 
 use super::recipe::{RecipeError, Recipes};
-use crate::fap::Frame;
+use crate::fap::{FapMask, Frame};
 use crate::tables::faps::FapId;
 
 macro_rules! shapes {
@@ -193,6 +193,8 @@ fn au_per_unit() -> f32 {
 #[derive(Debug)]
 pub struct ArkitMap {
     recipes: Recipes,
+    /// The FAPs a recipe or a rotation moves: what [`ArkitMap::to_fap`] writes.
+    expressible: FapMask,
 }
 
 /// The table the crate ships.
@@ -214,8 +216,16 @@ impl ArkitMap {
     /// The table is malformed, names a shape ARKit does not have, or leaves one out.
     pub fn from_table(text: &str) -> Result<ArkitMap, RecipeError> {
         let names: Vec<&str> = ArkitShape::ALL.iter().map(|s| s.name()).collect();
+        let recipes = Recipes::parse(text, &names)?;
+        let mut expressible = FapMask::EMPTY;
+        for f in FapId::low_level() {
+            if recipes.touches(f) || ROTATIONS.iter().any(|r| r.0 == f.number()) {
+                expressible.insert(f);
+            }
+        }
         Ok(ArkitMap {
-            recipes: Recipes::parse(text, &names)?,
+            recipes,
+            expressible,
         })
     }
 
@@ -289,9 +299,7 @@ impl ArkitMap {
 
     /// The FAPs this mapping can move: those of every recipe, and the rotations.
     pub fn expressible(&self) -> impl Iterator<Item = FapId> + '_ {
-        let rotations: Vec<u8> = ROTATIONS.iter().map(|r| r.0).collect();
-        FapId::low_level()
-            .filter(move |f| self.recipes.touches(*f) || rotations.contains(&f.number()))
+        self.expressible.iter()
     }
 
     /// The FAPs this mapping reads a weight from (a primary FAP of some shape), and the

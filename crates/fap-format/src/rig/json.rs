@@ -117,18 +117,8 @@ impl<W: Write> ArkitJsonWriter<W> {
     /// I/O errors.
     pub fn write_frame(&mut self, number: u32, t: f64, frame: &ArkitFrame) -> io::Result<()> {
         self.0.frame(number, t, |l| {
-            l.push_str(",\"weights\":");
-            arkit_weights(l, frame);
-            for (key, r) in [
-                ("head", &frame.head),
-                ("leftEye", &frame.left_eye),
-                ("rightEye", &frame.right_eye),
-            ] {
-                l.push_str(",\"");
-                l.push_str(key);
-                l.push_str("\":");
-                rotation(l, r);
-            }
+            l.push(',');
+            arkit_members(l, frame);
         })
     }
 
@@ -138,6 +128,23 @@ impl<W: Write> ArkitJsonWriter<W> {
     /// I/O errors.
     pub fn finish(self) -> io::Result<W> {
         self.0.finish()
+    }
+}
+
+/// `"weights":{…},"head":[yaw,pitch,roll],"leftEye":[…],"rightEye":[…]`: an ARKit frame's
+/// members, as arkit-json frames and live lines (`"arkit":{…}`) carry them.
+pub fn arkit_members(out: &mut String, frame: &ArkitFrame) {
+    out.push_str("\"weights\":");
+    arkit_weights(out, frame);
+    for (key, r) in [
+        ("head", &frame.head),
+        ("leftEye", &frame.left_eye),
+        ("rightEye", &frame.right_eye),
+    ] {
+        out.push_str(",\"");
+        out.push_str(key);
+        out.push_str("\":");
+        rotation(out, r);
     }
 }
 
@@ -177,12 +184,11 @@ fn rotation(out: &mut String, r: &Rotation) {
 
 /// `{"viseme_sil":0.9,…}` with the 15 Oculus visemes under their morph-target names.
 pub fn oculus_weights(out: &mut String, weights: &[f32; OculusViseme::COUNT]) {
-    let names: Vec<String> = OculusViseme::ALL.iter().map(|v| v.target_name()).collect();
     weight_map(
         out,
-        names
+        OculusViseme::ALL
             .iter()
-            .map(String::as_str)
+            .map(|v| v.target_name())
             .zip(weights.iter().copied()),
     );
 }

@@ -68,8 +68,24 @@ impl OculusViseme {
     pub const COUNT: usize = 15;
 
     /// The morph-target name avatars use: `viseme_aa`.
-    pub fn target_name(self) -> String {
-        format!("viseme_{}", self.name())
+    pub const fn target_name(self) -> &'static str {
+        match self {
+            OculusViseme::Sil => "viseme_sil",
+            OculusViseme::Pp => "viseme_PP",
+            OculusViseme::Ff => "viseme_FF",
+            OculusViseme::Th => "viseme_TH",
+            OculusViseme::Dd => "viseme_DD",
+            OculusViseme::Kk => "viseme_kk",
+            OculusViseme::Ch => "viseme_CH",
+            OculusViseme::Ss => "viseme_SS",
+            OculusViseme::Nn => "viseme_nn",
+            OculusViseme::Rr => "viseme_RR",
+            OculusViseme::Aa => "viseme_aa",
+            OculusViseme::E => "viseme_E",
+            OculusViseme::I => "viseme_I",
+            OculusViseme::O => "viseme_O",
+            OculusViseme::U => "viseme_U",
+        }
     }
 }
 
@@ -288,7 +304,9 @@ mod tests {
         assert_eq!(t.by_label("sil").map(|r| r.rhubarb), Some(RhubarbShape::X));
         assert_eq!(t.by_label("u").and_then(|r| r.vrm), Some(VrmVowel::Ou));
         assert_eq!(OculusViseme::ALL.len(), OculusViseme::COUNT);
-        assert_eq!(OculusViseme::Aa.target_name(), "viseme_aa");
+        for v in OculusViseme::ALL {
+            assert_eq!(v.target_name(), format!("viseme_{}", v.name()));
+        }
     }
 
     #[test]

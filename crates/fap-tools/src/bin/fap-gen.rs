@@ -496,8 +496,8 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
     let extension = match cli.format {
         Some(FormatArg::Json) => "json",
         Some(FormatArg::Csv) => "csv",
-        Some(f) if f.rig_target().is_some() => f.rig_target().map_or("fap", Target::extension),
-        _ => "fap",
+        Some(f) => f.rig_target().map_or("fap", Target::extension),
+        None => "fap",
     };
     let jobs = fap_tools::batch::plan(&cli.inputs, dir, |_| extension)?;
     let mut tally = fap_tools::batch::Tally::default();
