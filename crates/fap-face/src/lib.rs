@@ -19,6 +19,7 @@ pub mod deform;
 pub mod error;
 pub mod export;
 pub mod face;
+pub mod inspect;
 pub mod limits;
 pub mod load;
 pub mod mesh;
