@@ -19,4 +19,5 @@ mod tts_timing;
 mod util;
 mod validate;
 mod view;
+mod web;
 mod window;

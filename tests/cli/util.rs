@@ -22,6 +22,7 @@ pub fn bin(name: &str) -> PathBuf {
         "fap-convert" => PathBuf::from(env!("CARGO_BIN_EXE_fap-convert")),
         "fap-gen" => PathBuf::from(env!("CARGO_BIN_EXE_fap-gen")),
         "fap-view" => PathBuf::from(env!("CARGO_BIN_EXE_fap-view")),
+        "fap-serve" => PathBuf::from(env!("CARGO_BIN_EXE_fap-serve")),
         other => panic!("unknown program {other}"),
     }
 }

@@ -22,6 +22,7 @@ pub mod plot_alignment;
 pub mod program;
 pub mod rig_in;
 pub mod rig_out;
+pub mod serve;
 pub mod signals;
 pub mod speech;
 pub mod stream;

@@ -30,8 +30,14 @@ impl Shell {
     }
 }
 
-/// The four programs, for the man pages' SEE ALSO.
-pub const PROGRAMS: [&str; 4] = ["fap-gen", "fap-view", "fap-validate", "fap-convert"];
+/// The five programs, for the man pages' SEE ALSO.
+pub const PROGRAMS: [&str; 5] = [
+    "fap-gen",
+    "fap-view",
+    "fap-validate",
+    "fap-convert",
+    "fap-serve",
+];
 
 /// The man page (roff, section 1) of `cmd`: name, synopsis, description, options (by
 /// heading), exit status, see also, version.

@@ -1,0 +1,379 @@
+//! `fap-serve` and the web player: what the server answers, and (in Debian's Chromium, driven
+//! by playwright-core) the page playing a baked GLB and following a live session.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::path::{Path, PathBuf};
+use std::process::{Child, ChildStdin, Command, Stdio};
+
+use crate::util::{bin, root, run};
+
+fn ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| v == "true")
+}
+
+/// True if node, the web folder's npm packages and Chromium are all here; under CI their
+/// absence is a failure (`.ci/run` installs them).
+pub fn have_browser_tools() -> bool {
+    let node = Command::new("node").arg("--version").output().is_ok();
+    let packages = root().join("web/node_modules/playwright-core").is_dir()
+        && root().join("web/node_modules/three").is_dir();
+    let chromium =
+        Path::new(&std::env::var("CHROMIUM").unwrap_or_else(|_| "/usr/bin/chromium".into()))
+            .exists();
+    let all = node && packages && chromium;
+    if !all {
+        assert!(
+            !ci(),
+            "the browser test needs node, `npm ci` in web/ and Chromium (Debian package chromium) under CI"
+        );
+        eprintln!(
+            "note: skipping the browser test (node: {node}, web/node_modules: {packages}, chromium: {chromium})"
+        );
+    }
+    all
+}
+
+/// A running `fap-serve`, stopped when dropped.
+pub struct Serve {
+    child: Child,
+    /// Its live input, when started with `--live`.
+    pub stdin: Option<ChildStdin>,
+    /// `http://127.0.0.1:PORT/`.
+    pub url: String,
+}
+
+impl Drop for Serve {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Starts `fap-serve ARGS --addr 127.0.0.1:0` and waits for the address it prints.
+pub fn serve(args: &[&str]) -> Serve {
+    let mut child = Command::new(bin("fap-serve"))
+        .args(args)
+        .args(["--addr", "127.0.0.1:0"])
+        .current_dir(root())
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("fap-serve starts");
+    let stdin = child.stdin.take();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().expect("stdout"))
+        .read_line(&mut first)
+        .expect("fap-serve prints its address");
+    assert!(
+        first.starts_with("http://127.0.0.1:"),
+        "fap-serve printed {first:?}"
+    );
+    Serve {
+        child,
+        stdin,
+        url: first.trim().to_owned(),
+    }
+}
+
+/// A raw HTTP/1.0 request to `url`'s host: the status code and the body.
+fn request(url: &str, method: &str, path: &str) -> (u16, Vec<u8>) {
+    let host = url.trim_start_matches("http://").trim_end_matches('/');
+    let mut stream = TcpStream::connect(host).expect("connect");
+    write!(stream, "{method} {path} HTTP/1.0\r\nHost: {host}\r\n\r\n").expect("send");
+    let mut reply = Vec::new();
+    stream.read_to_end(&mut reply).expect("read");
+    let head_end = reply
+        .windows(4)
+        .position(|w| w == b"\r\n\r\n")
+        .expect("a complete reply");
+    let head = String::from_utf8_lossy(&reply[..head_end]).into_owned();
+    let status = head
+        .split(' ')
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .expect("a status code");
+    (status, reply[head_end + 4..].to_vec())
+}
+
+#[test]
+fn serves_the_player_its_files_and_nothing_else() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let glb = dir.path().join("my avatar.glb");
+    std::fs::write(&glb, b"glTF-not-really").expect("write");
+    let glb_arg = glb.to_str().expect("utf-8");
+    let server = serve(&[glb_arg]);
+
+    let (status, body) = request(&server.url, "GET", "/");
+    assert_eq!(status, 200);
+    assert!(String::from_utf8_lossy(&body).contains("player.js"));
+    let (status, _) = request(
+        &server.url,
+        "GET",
+        "/node_modules/three/build/three.module.js",
+    );
+    assert!(
+        status == 200 || !root().join("web/node_modules").is_dir(),
+        "three.js: {status}"
+    );
+
+    let (status, body) = request(&server.url, "GET", "/media.json");
+    assert_eq!(status, 200);
+    let media: serde_json::Value = serde_json::from_slice(&body).expect("json");
+    assert_eq!(media["glb"], "media/my_avatar.glb");
+    assert_eq!(media["audio"], serde_json::Value::Null);
+    assert_eq!(media["live"], false);
+    let (status, body) = request(&server.url, "GET", "/media/my_avatar.glb");
+    assert_eq!(
+        (status, body.as_slice()),
+        (200, b"glTF-not-really".as_slice())
+    );
+
+    for outside in [
+        "/../Cargo.toml",
+        "/web/../Cargo.toml",
+        "/.gitignore",
+        "/%2e%2e/Cargo.toml",
+        "/nope.js",
+    ] {
+        assert_eq!(request(&server.url, "GET", outside).0, 404, "{outside}");
+    }
+    assert_eq!(request(&server.url, "POST", "/").0, 405);
+    // No live session was asked for.
+    assert_eq!(request(&server.url, "GET", "/live").0, 400);
+}
+
+#[test]
+fn refuses_a_folder_without_the_player_and_unreadable_files() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let empty = dir.path().to_str().expect("utf-8");
+    let r = run(
+        "fap-serve",
+        &["--web", empty, "--addr", "127.0.0.1:0"],
+        None,
+    );
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("has no index.html"), "{}", r.stderr);
+
+    let missing = dir.path().join("missing.glb");
+    let r = run(
+        "fap-serve",
+        &[missing.to_str().expect("utf-8"), "--addr", "127.0.0.1:0"],
+        None,
+    );
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("cannot read") && r.stderr.contains("missing.glb"),
+        "{}",
+        r.stderr
+    );
+}
+
+/// Runs one of web/'s node scripts; its exit status and output.
+pub fn node(script: &str, args: &[&str]) -> (i32, String, String) {
+    let out = Command::new("node")
+        .arg(root().join(script))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("node runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// `fap-view --export-face` of the built-in face, as a GLB in `dir`.
+fn builtin_glb(dir: &Path) -> PathBuf {
+    let glb = dir.join("builtin.glb");
+    let r = run(
+        "fap-view",
+        &["--export-face", glb.to_str().expect("utf-8")],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    glb
+}
+
+#[test]
+fn page_follows_a_live_session() {
+    if !have_browser_tools() {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("tempdir");
+    let glb = builtin_glb(dir.path());
+    let mut server = serve(&[glb.to_str().expect("utf-8"), "--live"]);
+    let url = format!("{}?bare=1", server.url);
+    let expect = r#"{"jawOpen":0.625,"mouthSmileLeft":0.25}"#;
+    let mut check = Command::new("node")
+        .arg(root().join("web/tests/live.mjs"))
+        .args([url.as_str(), expect])
+        .current_dir(root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("node runs");
+    let mut out = BufReader::new(check.stdout.take().expect("stdout"));
+    let mut line = String::new();
+    out.read_line(&mut line).expect("the page connects");
+    assert_eq!(line.trim(), "open", "the page did not connect");
+    // Two frames, as fap-gen --stream --rig arkit writes them: the second is what shows.
+    let stdin = server.stdin.as_mut().expect("live input");
+    for (frame, w) in [(0, 0.1), (1, 0.625)] {
+        writeln!(
+            stdin,
+            r#"{{"frame":{frame},"t":{t},"faps":{{}},"arkit":{{"weights":{{"jawOpen":{w},"mouthSmileLeft":0.25}},"head":[0,0,0],"leftEye":[0,0,0],"rightEye":[0,0,0]}}}}"#,
+            t = f64::from(frame) * 0.04
+        )
+        .expect("write a live line");
+    }
+    stdin.flush().expect("flush");
+    let mut rest = String::new();
+    out.read_to_string(&mut rest).expect("read");
+    let status = check.wait().expect("node ends");
+    let mut err = String::new();
+    check
+        .stderr
+        .take()
+        .expect("stderr")
+        .read_to_string(&mut err)
+        .expect("read");
+    assert!(status.success(), "the page showed {rest}\n{err}");
+}
+
+/// An RGB image read from a PNG.
+struct Rgb {
+    width: usize,
+    height: usize,
+    pixels: Vec<[u8; 3]>,
+}
+
+fn read_png(path: &Path) -> Rgb {
+    let decoder = png::Decoder::new(BufReader::new(std::fs::File::open(path).expect("open png")));
+    let mut reader = decoder.read_info().expect("a PNG");
+    let mut buf = vec![0; reader.output_buffer_size().expect("size")];
+    let info = reader.next_frame(&mut buf).expect("a frame");
+    let channels = info.color_type.samples();
+    assert_eq!(info.bit_depth, png::BitDepth::Eight, "{}", path.display());
+    let pixels = buf[..info.buffer_size()]
+        .chunks_exact(channels)
+        .map(|p| {
+            if channels >= 3 {
+                [p[0], p[1], p[2]]
+            } else {
+                [p[0]; 3]
+            }
+        })
+        .collect();
+    Rgb {
+        width: info.width as usize,
+        height: info.height as usize,
+        pixels,
+    }
+}
+
+fn luma(p: [u8; 3]) -> f64 {
+    0.299 * f64::from(p[0]) + 0.587 * f64::from(p[1]) + 0.114 * f64::from(p[2])
+}
+
+/// The mouth's opening seen in a front view, in pixels: in each of the five middle columns,
+/// the longest run of pixels darker than half the face's median brightness (the inside of the
+/// mouth, between the teeth or the lips) in the lower 45 % of the image; the median of the five.
+/// Closed lips give 0 or a line a pixel or two thick.
+fn mouth_opening(image: &Rgb) -> f64 {
+    let background = image.pixels[0];
+    let at = |x: usize, y: usize| image.pixels[y * image.width + x];
+    let cx = image.width / 2;
+    let mut face: Vec<f64> = (0..image.height)
+        .map(|y| at(cx, y))
+        .filter(|p| *p != background)
+        .map(luma)
+        .collect();
+    assert!(!face.is_empty(), "no face in the middle column");
+    face.sort_by(f64::total_cmp);
+    let dark = face[face.len() / 2] * 0.5;
+    let mut runs: Vec<f64> = (cx - 2..=cx + 2)
+        .map(|x| {
+            let (mut best, mut run) = (0, 0);
+            for y in image.height * 55 / 100..image.height * 95 / 100 {
+                let p = at(x, y);
+                if p != background && luma(p) < dark {
+                    run += 1;
+                    best = best.max(run);
+                } else {
+                    run = 0;
+                }
+            }
+            f64::from(best)
+        })
+        .collect();
+    runs.sort_by(f64::total_cmp);
+    runs[2]
+}
+
+#[test]
+fn page_shows_a_baked_frame_as_fap_view_renders_it() {
+    if !have_browser_tools() {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("tempdir");
+    let p = |name: &str| dir.path().join(name).to_str().expect("utf-8").to_owned();
+    // "啊" ends on a wide-open jaw; frame 0 is the rest before the first syllable.
+    let r = run(
+        "fap-gen",
+        &["--text", "妈妈你好啊", "-o", &p("s.fap")],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let r = run("fap-view", &[&p("s.fap"), "-o", &p("s.glb")], None);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let server = serve(&[&p("s.glb")]);
+    let mut seen = Vec::new();
+    for frame in [0_u32, 33] {
+        let view = p(&format!("view{frame}.png"));
+        let r = run(
+            "fap-view",
+            &[
+                &p("s.fap"),
+                "--frame",
+                &frame.to_string(),
+                "--size",
+                "512x512",
+                "-o",
+                &view,
+            ],
+            None,
+        );
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        let page = p(&format!("page{frame}.png"));
+        let url = format!("{}?bare=1", server.url);
+        let seek = format!("{}", f64::from(frame) / 25.0);
+        let (code, out, err) = node(
+            "web/tools/screenshot.mjs",
+            &[&url, &page, "--size", "512x512", "--seek", &seek],
+        );
+        assert_eq!(code, 0, "{out}\n{err}");
+        let state: serde_json::Value = serde_json::from_str(out.trim()).expect("the state");
+        assert!((state["time"].as_f64().expect("time") - f64::from(frame) / 25.0).abs() < 1e-6);
+        seen.push((
+            frame,
+            mouth_opening(&read_png(Path::new(&view))),
+            mouth_opening(&read_png(Path::new(&page))),
+        ));
+    }
+    eprintln!(
+        "frame, mouth opening in fap-view's render and in the page (pixels of 512): {seen:?}"
+    );
+    let (_, rest_view, rest_page) = seen[0];
+    let (_, open_view, open_page) = seen[1];
+    // The measure tells the two frames apart, in both renders…
+    assert!(rest_view <= 3.0 && rest_page <= 3.0, "{seen:?}");
+    assert!(open_view >= 20.0, "{seen:?}");
+    // …and the page opens the mouth as far as fap-view does: within 3 pixels or 10 %.
+    assert!(
+        (open_page - open_view).abs() <= (0.1 * open_view).max(3.0),
+        "{seen:?}"
+    );
+}
