@@ -258,6 +258,33 @@ impl Deformer {
     /// Deforms mesh `mesh` of the face for `frame`: writes `rest` moved by the frame into
     /// `out` (resized to fit). `rest` is the mesh's rest positions.
     pub fn apply(&self, frame: &Frame, mesh: usize, rest: &[[f32; 3]], out: &mut Vec<[f32; 3]>) {
+        self.translate(frame, mesh, rest, out);
+        for (k, eye) in self.eyes.iter().enumerate() {
+            if let Some((m, c)) = eye
+                && *m == mesh
+            {
+                let (yaw, pitch) = self.eye_angles(frame, k);
+                if yaw != 0.0 || pitch != 0.0 {
+                    turn(out, *c, yaw_pitch_roll(yaw, pitch, 0.0));
+                }
+            }
+        }
+        let (yaw, pitch, roll) = self.head_angles(frame);
+        if pitch != 0.0 || yaw != 0.0 || roll != 0.0 {
+            turn(out, self.head_pivot, yaw_pitch_roll(yaw, pitch, roll));
+        }
+    }
+
+    /// The first step of [`Deformer::apply`]: `rest` moved by the frame's translation
+    /// fields only, before the eyes and the head turn. It is linear in the FAP values
+    /// (each FAP adds its own field times [`Deformer::motion`]).
+    pub fn translate(
+        &self,
+        frame: &Frame,
+        mesh: usize,
+        rest: &[[f32; 3]],
+        out: &mut Vec<[f32; 3]>,
+    ) {
         out.clear();
         out.extend_from_slice(rest);
         if let Some(w) = self.weights.get(mesh) {
@@ -280,25 +307,63 @@ impl Deformer {
                 *p = q.to_array();
             }
         }
+    }
+
+    /// The value of `fap` in `frame` as the deformer uses it: in model units (radians for
+    /// angles), 0 when absent or not finite, clamped to the face's size (±π for angles).
+    pub fn motion(&self, frame: &Frame, fap: FapId) -> f32 {
+        self.scaled(frame, fap)
+    }
+
+    /// The model units (radians for angles) one unit of `fap`'s value stands for on this
+    /// face, before clamping.
+    pub fn factor(&self, fap: FapId) -> f32 {
+        self.factors[fap.index()]
+    }
+
+    /// The meshes turned as the left and right eyes (FAPs 23/25 and 24/26), each with the
+    /// centre it turns about.
+    pub fn eyes(&self) -> [Option<(usize, [f32; 3])>; 2] {
+        self.eyes
+    }
+
+    /// The point every mesh turns about for FAPs 48-50.
+    pub fn head_pivot(&self) -> [f32; 3] {
+        self.head_pivot
+    }
+
+    /// The (yaw, pitch) of eye `k` (0 left, 1 right), radians.
+    fn eye_angles(&self, frame: &Frame, k: usize) -> (f32, f32) {
         let angle = |n: u8| FapId::new(n).map_or(0.0, |f| self.scaled(frame, f));
-        for (k, eye) in self.eyes.iter().enumerate() {
-            if let Some((m, c)) = eye
-                && *m == mesh
-            {
-                let (yaw, pitch) = if k == 0 {
-                    (angle(23), angle(25))
-                } else {
-                    (angle(24), angle(26))
-                };
-                if yaw != 0.0 || pitch != 0.0 {
-                    turn(out, *c, yaw_pitch_roll(yaw, pitch, 0.0));
-                }
-            }
+        if k == 0 {
+            (angle(23), angle(25))
+        } else {
+            (angle(24), angle(26))
         }
-        let (pitch, yaw, roll) = (angle(48), angle(49), angle(50));
-        if pitch != 0.0 || yaw != 0.0 || roll != 0.0 {
-            turn(out, self.head_pivot, yaw_pitch_roll(yaw, pitch, roll));
-        }
+    }
+
+    /// The head's (yaw, pitch, roll), radians.
+    fn head_angles(&self, frame: &Frame) -> (f32, f32, f32) {
+        let angle = |n: u8| FapId::new(n).map_or(0.0, |f| self.scaled(frame, f));
+        (angle(49), angle(48), angle(50))
+    }
+
+    /// The turn of eye `k` (0 left, 1 right) for `frame`, about its centre, as a unit
+    /// quaternion `[x, y, z, w]` (the rotation [`Deformer::apply`] applies).
+    pub fn eye_rotation(&self, frame: &Frame, k: usize) -> [f32; 4] {
+        let (yaw, pitch) = self.eye_angles(frame, k);
+        glam::Quat::from_euler(EulerRot::YXZ, yaw, pitch, 0.0)
+            .normalize()
+            .to_array()
+    }
+
+    /// The head's turn for `frame`, about [`Deformer::head_pivot`], as a unit quaternion
+    /// `[x, y, z, w]` (the rotation [`Deformer::apply`] applies).
+    pub fn head_rotation(&self, frame: &Frame) -> [f32; 4] {
+        let (yaw, pitch, roll) = self.head_angles(frame);
+        glam::Quat::from_euler(EulerRot::YXZ, yaw, pitch, roll)
+            .normalize()
+            .to_array()
     }
 }
 

@@ -44,6 +44,6 @@ pub use arkit::{
 pub use recipe::{RecipeError, RecipeRow, Recipes};
 pub use visemes::{
     MouthFeatures, OculusViseme, RhubarbShape, SOFT_WIDTH, VISEME_TABLE, VisemeRow, VisemeTable,
-    VrmVowel, mouth_features,
+    VrmVowel, mouth_features, mouth_frame,
 };
 pub use vrm::{Emotions, VrmExpression, VrmFrame};

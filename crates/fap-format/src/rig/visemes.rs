@@ -134,6 +134,29 @@ pub fn mouth_features(frame: &Frame) -> MouthFeatures {
     ]
 }
 
+/// A frame (numbered `number`) with the mouth `features`: FAP 3 the jaw; 4, 8 and 9 each the
+/// upper lip; 5, 10 and 11 the lower lip; 6 and 7 the corners; 16 and 17 the protrusions.
+/// Its [`mouth_features`] are `features`; the other FAPs are absent (the outer lip follows
+/// the inner by the standard's fill).
+pub fn mouth_frame(features: &MouthFeatures, number: u32) -> Frame {
+    let [jaw, upper, lower, stretch, push_b, push_t] = *features;
+    let mut frame = Frame::new(number);
+    for (faps, v) in [
+        (&[3u8][..], jaw),
+        (&[4, 8, 9], upper),
+        (&[5, 10, 11], lower),
+        (&[6, 7], stretch),
+        (&[16], push_b),
+        (&[17], push_t),
+    ] {
+        for fap in faps.iter().filter_map(|&n| FapId::new(n)) {
+            // Low-level FAPs only: `set` cannot fail here.
+            let _ = frame.set(fap, v);
+        }
+    }
+    frame
+}
+
 /// One of the paper's visemes as the other rigs' shapes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VisemeRow {
@@ -239,6 +262,12 @@ impl VisemeTable {
         self.rows.iter().find(|r| r.viseme == label)
     }
 
+    /// The first row of Oculus viseme `v` (the paper viseme the table lists first for it),
+    /// or `None` for one that no row has (`TH`: Mandarin has no such viseme).
+    pub fn first_of(&self, v: OculusViseme) -> Option<&VisemeRow> {
+        self.rows.iter().find(|r| r.oculus == v)
+    }
+
     /// The row whose prototype is nearest to the frame's mouth.
     pub fn nearest(&self, frame: &Frame) -> &VisemeRow {
         let f = mouth_features(frame);
@@ -294,6 +323,20 @@ fn distance2(a: &MouthFeatures, b: &MouthFeatures) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_mouth_frame_has_its_features() {
+        let table = VisemeTable::standard();
+        for row in table.rows() {
+            assert_eq!(
+                mouth_features(&mouth_frame(&row.prototype, 0)),
+                row.prototype
+            );
+        }
+        assert!(table.first_of(OculusViseme::Th).is_none());
+        let aa = table.first_of(OculusViseme::Aa).expect("a row");
+        assert_eq!(aa.viseme, "a");
+    }
 
     #[test]
     fn the_table_covers_the_papers_twenty_visemes() {
