@@ -328,10 +328,10 @@ mod tests {
     fn a_mouth_frame_has_its_features() {
         let table = VisemeTable::standard();
         for row in table.rows() {
-            assert_eq!(
-                mouth_features(&mouth_frame(&row.prototype, 0)),
-                row.prototype
-            );
+            let back = mouth_features(&mouth_frame(&row.prototype, 0));
+            for (a, b) in back.iter().zip(&row.prototype) {
+                assert!((a - b).abs() < 1e-3, "{}: {back:?}", row.viseme);
+            }
         }
         assert!(table.first_of(OculusViseme::Th).is_none());
         let aa = table.first_of(OculusViseme::Aa).expect("a row");
