@@ -11,9 +11,13 @@
 //! - [`deform`]: FAP-driven deformation (Xface raised cosine, the paper's lip RBF, eye and
 //!   head rotations).
 //! - [`render`] (feature `render`): a CPU software renderer on tiny-skia.
+//! - [`avatar`] (feature `gltf`): a face as a glTF 2.0 avatar (GLB) with ARKit, Oculus and
+//!   FAP morph targets, and streams baked into its animation.
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+#[cfg(feature = "gltf")]
+pub mod avatar;
 pub mod builtin;
 pub mod deform;
 pub mod error;
