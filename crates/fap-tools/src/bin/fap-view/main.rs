@@ -22,6 +22,7 @@ use fap_tools::plot;
 use fap_tools::view::{self, Look, OverlayArg, ViewArg};
 use fap_tools::{convert, exit};
 
+mod glb;
 mod record;
 mod render;
 mod watch;
@@ -40,7 +41,8 @@ use watch::{watch, watch_live};
 ///
 /// OUT by extension: .png (one frame, or a sheet with --sheet), .gif and .apng (animation
 /// at the stream's frame rate), .y4m, .mp4 (through ffmpeg, with --audio muxed in), .obj
-/// (the frame's deformed meshes), or a folder (numbered PNGs). With --plot, OUT is a PNG of
+/// (the frame's deformed meshes), .glb (the face as a glTF avatar with the stream baked
+/// into its animation), or a folder (numbered PNGs). With --plot, OUT is a PNG of
 /// the chosen FAPs over time; with --plot-dominance, the paper's Fig. 6.
 #[derive(Parser, Debug)]
 #[command(name = "fap-view", version, after_help = exit::HELP)]
@@ -77,9 +79,20 @@ struct Cli {
     #[arg(long, value_name = "FDP")]
     face: Option<PathBuf>,
 
-    /// Write the built-in face as builtin.fdp + builtin.obj (+ .mtl, textures) into DIR.
-    #[arg(long, value_name = "DIR")]
+    /// Write the face as OUT.glb, or the built-in face into the folder OUT.
+    ///
+    /// OUT.glb is a glTF 2.0 avatar of the --face (default: the built-in one): its meshes,
+    /// materials and PNG textures, eye and head nodes at their pivots, and morph targets
+    /// named for the 52 ARKit shapes and the 15 Oculus visemes (see --morphs). Any other
+    /// OUT is a folder that gets builtin.fdp + builtin.obj (+ .mtl, textures).
+    #[arg(long, value_name = "OUT")]
     export_face: Option<PathBuf>,
+
+    /// The morph targets of a GLB: `rig` (ARKit and Oculus, the default of
+    /// --export-face) or `fap` (those and one per translational FAP, which a baked
+    /// -o OUT.glb always has).
+    #[arg(long, value_enum, value_name = "SET")]
+    morphs: Option<MorphsArg>,
 
     /// Render this frame (index in the stream, from 0).
     #[arg(long, value_name = "N", conflicts_with = "frames")]
@@ -159,6 +172,15 @@ enum ToArg {
     Y4m,
     /// H.264 MP4 through ffmpeg (a file only).
     Mp4,
+}
+
+/// `--morphs`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum MorphsArg {
+    /// The 52 ARKit shapes and the 15 Oculus visemes.
+    Rig,
+    /// Those, and one target per translational FAP.
+    Fap,
 }
 
 /// `--deform`.
@@ -302,18 +324,22 @@ fn export_files(dir: &Path, parts: &fap_face::builtin::BuiltinParts) -> Result<(
     set.commit().map_err(Failure::Io)
 }
 
-/// The face with the deformation `--deform` and `--xface-falloff` choose.
-fn make_scene(cli: &Cli) -> Result<Scene, Failure> {
+/// The deformation `--deform` and `--xface-falloff` choose.
+fn deform_options(cli: &Cli) -> DeformOptions {
     // Xface's player uses its raised cosine everywhere: `--deform xface` is that player.
     let falloff = if cli.xface_falloff || cli.deform == DeformArg::Xface {
         Falloff::Xface
     } else {
         Falloff::Paper
     };
-    let opts = DeformOptions::default()
+    DeformOptions::default()
         .falloff(falloff)
-        .mode(cli.deform.into());
-    Scene::new(load_face(cli)?, opts)
+        .mode(cli.deform.into())
+}
+
+/// The face with the deformation `--deform` and `--xface-falloff` choose.
+fn make_scene(cli: &Cli) -> Result<Scene, Failure> {
+    Scene::new(load_face(cli)?, deform_options(cli))
         .map(|s| s.with_fill(!cli.no_fill))
         .map_err(|e| Failure::Invalid(e.into()))
 }
@@ -346,15 +372,28 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     {
         fap_tools::output::protect_input(p);
     }
-    if let Some(dir) = &cli.export_face {
-        export(dir)?;
+    let glb_out = [&cli.export_face, &cli.output]
+        .into_iter()
+        .flatten()
+        .any(|p| glb::is_glb(p));
+    if cli.morphs.is_some() && !glb_out {
+        return Err(Failure::usage(
+            "--morphs chooses the targets of a GLB: give --export-face OUT.glb or -o OUT.glb",
+        ));
+    }
+    if let Some(out) = &cli.export_face {
+        if glb::is_glb(out) {
+            glb::export_glb(cli, out)?;
+        } else {
+            export(out)?;
+        }
         if cli.input.is_none() {
             return Ok(());
         }
     }
     let Some(input_path) = &cli.input else {
         return Err(Failure::usage(
-            "give a FAP stream to render (or --export-face DIR)",
+            "give a FAP stream to render (or --export-face OUT)",
         ));
     };
     if cli.to.is_some() && cli.output.is_none() {

@@ -19,7 +19,7 @@ pub(crate) fn output_kind(cli: &Cli, out: &Path) -> Result<Kind, Failure> {
         }
         None => Kind::of(out).ok_or_else(|| {
             Failure::usage(format!(
-                "{}: unknown output kind (use .png, .gif, .apng, .y4m, .mp4, .obj or a folder)",
+                "{}: unknown output kind (use .png, .gif, .apng, .y4m, .mp4, .obj, .glb or a folder)",
                 out.display()
             ))
         })?,
@@ -570,6 +570,9 @@ pub(crate) fn render_frames(
     let time = |k: usize| (f64::from(first) + k as f64) / fps;
     if cli.plotting() {
         return plot(cli, frames, fps, out);
+    }
+    if super::glb::is_glb(out) {
+        return super::glb::bake(cli, name, fps, first, frames, out);
     }
     let kind = output_kind(cli, out)?;
     let (width, height) = cli.size.unwrap_or((512, 512));
