@@ -23,7 +23,7 @@ _fap__view() {
 
     case "${cmd}" in
         fap__view)
-            opts="-o -q -h -V --output --to --live --jobs --loop --face --export-face --frame --frames --size --view --sheet --overlay --plot --plot-dominance --audio --background --no-fill --xface-falloff --deform --quiet --print-man --print-completions --help --version"
+            opts="-o -q -h -V --output --to --live --jobs --loop --face --export-face --morphs --frame --frames --size --view --sheet --overlay --plot --plot-dominance --audio --background --no-fill --xface-falloff --deform --quiet --print-man --print-completions --help --version"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 1 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
@@ -55,6 +55,10 @@ _fap__view() {
                     ;;
                 --export-face)
                     COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --morphs)
+                    COMPREPLY=($(compgen -W "rig fap" -- "${cur}"))
                     return 0
                     ;;
                 --frame)

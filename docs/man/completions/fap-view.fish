@@ -7,7 +7,9 @@ mp4\t'H.264 MP4 through ffmpeg (a file only)'"
 complete -c fap-view -l live -d 'Record a live stream (jsonl or xface-frames, as `fap-gen --stream` writes it) into OUT as it arrives: .y4m, .mp4 (through ffmpeg), .gif or a folder of PNGs. The recording is complete when the stream ends' -r -F
 complete -c fap-view -l jobs -d 'Threads rendering an animation (default: every core)' -r
 complete -c fap-view -l face -d 'A face definition (.fdp) with its meshes; default: the built-in face' -r -F
-complete -c fap-view -l export-face -d 'Write the built-in face as builtin.fdp + builtin.obj (+ .mtl, textures) into DIR' -r -F
+complete -c fap-view -l export-face -d 'Write the face as OUT.glb, or the built-in face into the folder OUT' -r -F
+complete -c fap-view -l morphs -d 'The morph targets of a GLB: `rig` (ARKit and Oculus, the default of --export-face) or `fap` (those and one per translational FAP, which a baked -o OUT.glb always has)' -r -f -a "rig\t'The 52 ARKit shapes and the 15 Oculus visemes'
+fap\t'Those, and one target per translational FAP'"
 complete -c fap-view -l frame -d 'Render this frame (index in the stream, from 0)' -r
 complete -c fap-view -l frames -d 'Render frames A..B (indices, both included)' -r
 complete -c fap-view -l size -d 'Image size (default 512x512; 900x360 for --plot)' -r
