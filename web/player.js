@@ -34,10 +34,14 @@ stage.appendChild(renderer.domElement);
 
 const scene = new THREE.Scene();
 scene.background = new THREE.Color().setRGB(40 / 255, 44 / 255, 52 / 255, THREE.SRGBColorSpace);
-scene.add(new THREE.HemisphereLight(0xffffff, 0x444444, 1.6));
-const key = new THREE.DirectionalLight(0xffffff, 1.8);
-key.position.set(0.3, 0.5, 1);
-scene.add(key);
+// fap-view's lights, seen from the front: an ambient quarter, a key from the upper left front
+// and a dimmer fill from the right (a Lambert surface takes π times a light's intensity).
+scene.add(new THREE.AmbientLight(0xffffff, 0.25 * Math.PI));
+for (const [x, y, z, share] of [[-0.45, 0.55, 0.7, 0.65], [0.6, 0.1, 0.8, 0.3]]) {
+  const light = new THREE.DirectionalLight(0xffffff, share * Math.PI);
+  light.position.set(x, y, z);
+  scene.add(light);
+}
 
 // A front view, orthographic like fap-view's renders, fitted to the avatar at rest.
 const camera = new THREE.OrthographicCamera(-1, 1, 1, -1, 0.001, 1000);
@@ -93,15 +97,22 @@ async function loadAvatar(url, label) {
   model.traverse((o) => { if (o.isMesh && o.morphTargetDictionary) morphMeshes.push(o); });
   const names = new Set(morphMeshes.flatMap((m) => Object.keys(m.morphTargetDictionary)));
 
-  // Framed as fap-view frames a face: the cube around the rest pose (morph targets left out),
-  // with 3 % of the window's smaller side to spare.
+  // Framed as fap-view frames a face: the cube around the drawn vertices at rest (morph
+  // targets, and vertices only degenerate triangles use, left out), with 3 % of the smaller side to spare.
   model.updateMatrixWorld(true);
   const box = new THREE.Box3();
   const p = new THREE.Vector3();
   model.traverse((o) => {
     const position = o.isMesh ? o.geometry.attributes.position : null;
     if (!position) return;
-    for (let i = 0; i < position.count; i++) box.expandByPoint(p.fromBufferAttribute(position, i).applyMatrix4(o.matrixWorld));
+    const index = o.geometry.index;
+    const corner = (k) => (index ? index.getX(k) : k);
+    const count = index ? index.count : position.count;
+    for (let k = 0; k + 2 < count; k += 3) {
+      const [a, b, c] = [corner(k), corner(k + 1), corner(k + 2)];
+      if (a === b || b === c || a === c) continue; // degenerate: nothing is drawn
+      for (const i of [a, b, c]) box.expandByPoint(p.fromBufferAttribute(position, i).applyMatrix4(o.matrixWorld));
+    }
   });
   const size = box.getSize(new THREE.Vector3());
   const side = Math.max(size.x, size.y, size.z, 1e-6);

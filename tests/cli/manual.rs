@@ -5,7 +5,13 @@ use std::path::PathBuf;
 
 use crate::util::{root, run};
 
-const PROGRAMS: [&str; 4] = ["fap-gen", "fap-view", "fap-validate", "fap-convert"];
+const PROGRAMS: [&str; 5] = [
+    "fap-gen",
+    "fap-view",
+    "fap-validate",
+    "fap-convert",
+    "fap-serve",
+];
 
 /// (flag arguments, file under docs/man) for every shipped file of `program`.
 fn shipped(program: &str) -> Vec<(Vec<String>, PathBuf)> {

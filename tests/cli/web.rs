@@ -278,11 +278,23 @@ fn luma(p: [u8; 3]) -> f64 {
     0.299 * f64::from(p[0]) + 0.587 * f64::from(p[1]) + 0.114 * f64::from(p[2])
 }
 
+/// The row of the lips in a front view of a face at rest: in the middle column, below the
+/// image's middle, the pixel that is reddest against its green.
+fn lip_row(image: &Rgb) -> usize {
+    let cx = image.width / 2;
+    (image.height / 2..image.height)
+        .max_by_key(|&y| {
+            let p = image.pixels[y * image.width + cx];
+            i32::from(p[0]) - i32::from(p[1])
+        })
+        .expect("rows")
+}
+
 /// The mouth's opening seen in a front view, in pixels: in each of the five middle columns,
 /// the longest run of pixels darker than half the face's median brightness (the inside of the
-/// mouth, between the teeth or the lips) in the lower 45 % of the image; the median of the five.
-/// Closed lips give 0 or a line a pixel or two thick.
-fn mouth_opening(image: &Rgb) -> f64 {
+/// mouth, between the teeth or the lips) in the rows from 4 % of the height above the lips at
+/// rest (`lips`) to 12 % below; the median of the five. Closed lips give 0.
+fn mouth_opening(image: &Rgb, lips: usize) -> f64 {
     let background = image.pixels[0];
     let at = |x: usize, y: usize| image.pixels[y * image.width + x];
     let cx = image.width / 2;
@@ -294,10 +306,12 @@ fn mouth_opening(image: &Rgb) -> f64 {
     assert!(!face.is_empty(), "no face in the middle column");
     face.sort_by(f64::total_cmp);
     let dark = face[face.len() / 2] * 0.5;
+    let rows = lips.saturating_sub(image.height * 4 / 100)
+        ..(lips + image.height * 12 / 100).min(image.height);
     let mut runs: Vec<f64> = (cx - 2..=cx + 2)
         .map(|x| {
             let (mut best, mut run) = (0, 0);
-            for y in image.height * 55 / 100..image.height * 95 / 100 {
+            for y in rows.clone() {
                 let p = at(x, y);
                 if p != background && luma(p) < dark {
                     run += 1;
@@ -331,6 +345,8 @@ fn page_shows_a_baked_frame_as_fap_view_renders_it() {
     assert_eq!(r.code, 0, "{}", r.stderr);
     let server = serve(&[&p("s.glb")]);
     let mut seen = Vec::new();
+    // The lips' row, from fap-view's render of the rest frame (the first).
+    let mut lips = None;
     for frame in [0_u32, 33] {
         let view = p(&format!("view{frame}.png"));
         let r = run(
@@ -357,10 +373,12 @@ fn page_shows_a_baked_frame_as_fap_view_renders_it() {
         assert_eq!(code, 0, "{out}\n{err}");
         let state: serde_json::Value = serde_json::from_str(out.trim()).expect("the state");
         assert!((state["time"].as_f64().expect("time") - f64::from(frame) / 25.0).abs() < 1e-6);
+        let (view, page) = (read_png(Path::new(&view)), read_png(Path::new(&page)));
+        let lips = *lips.get_or_insert_with(|| lip_row(&view));
         seen.push((
             frame,
-            mouth_opening(&read_png(Path::new(&view))),
-            mouth_opening(&read_png(Path::new(&page))),
+            mouth_opening(&view, lips),
+            mouth_opening(&page, lips),
         ));
     }
     eprintln!(
@@ -368,12 +386,15 @@ fn page_shows_a_baked_frame_as_fap_view_renders_it() {
     );
     let (_, rest_view, rest_page) = seen[0];
     let (_, open_view, open_page) = seen[1];
-    // The measure tells the two frames apart, in both renders…
-    assert!(rest_view <= 3.0 && rest_page <= 3.0, "{seen:?}");
-    assert!(open_view >= 20.0, "{seen:?}");
-    // …and the page opens the mouth as far as fap-view does: within 3 pixels or 10 %.
+    // The measure tells the two frames apart, in both renders (closed lips leave at most a
+    // seam a few pixels thick)…
+    assert!(rest_view <= 6.0 && rest_page <= 6.0, "{seen:?}");
     assert!(
-        (open_page - open_view).abs() <= (0.1 * open_view).max(3.0),
+        open_view >= 20.0 && open_view >= 3.0 * rest_view.max(1.0),
         "{seen:?}"
     );
+    // …and the page opens the mouth as far as fap-view does: within 3 pixels or 10 %.
+    for (page, view) in [(rest_page, rest_view), (open_page, open_view)] {
+        assert!((page - view).abs() <= (0.1 * view).max(3.0), "{seen:?}");
+    }
 }

@@ -250,7 +250,9 @@ pub(super) fn write(avatar: &Avatar, bake: Option<&Bake<'_>>) -> Result<Vec<u8>,
                 }
             }
             _ => {
-                let d = mesh.diffuse;
+                // fap-view draws a mesh's colour as it is, as a display (sRGB) value; a
+                // glTF colour factor is linear, so a player shows the same colour.
+                let d = mesh.diffuse.map(srgb_to_linear);
                 material.pbr_metallic_roughness.base_color_factor =
                     PbrBaseColorFactor([d[0], d[1], d[2], 1.0]);
             }
@@ -616,4 +618,14 @@ fn animation(
         name: Some("fap".to_owned()),
         samplers,
     });
+}
+
+/// The linear value of an sRGB component (IEC 61966-2-1), clamped to 0..1.
+fn srgb_to_linear(c: f32) -> f32 {
+    let c = c.clamp(0.0, 1.0);
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
 }
