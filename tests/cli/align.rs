@@ -109,6 +109,18 @@ fn syllables(text: &str) -> Vec<(String, bool)> {
 /// Says `text` a syllable at a time in `voice`, with gaps, closures before stops and pauses
 /// at punctuation of lengths drawn from `seed`; returns the WAV and where each syllable is.
 fn record(dir: &Path, name: &str, text: &str, voice: Voice, seed: u64) -> (PathBuf, Vec<Truth>) {
+    record_pausing(dir, name, text, voice, seed, (0.3, 0.55))
+}
+
+/// [`record`] with pauses at punctuation from `pauses.0` to `pauses.1` seconds.
+fn record_pausing(
+    dir: &Path,
+    name: &str,
+    text: &str,
+    voice: Voice,
+    seed: u64,
+    pauses: (f64, f64),
+) -> (PathBuf, Vec<Truth>) {
     let mut rng = Lcg(seed);
     let mut out: Vec<i16> = Vec::new();
     let mut truth = Vec::new();
@@ -162,7 +174,11 @@ fn record(dir: &Path, name: &str, text: &str, voice: Voice, seed: u64) -> (PathB
         });
         prev_end = end;
         if pause {
-            silence(&mut out, 0.3 + 0.25 * rng.next(), rate);
+            silence(
+                &mut out,
+                pauses.0 + (pauses.1 - pauses.0) * rng.next(),
+                rate,
+            );
         }
     }
     silence(&mut out, 0.4, rate);
@@ -464,14 +480,54 @@ fn aligned_onsets_meet_the_goals_on_every_recording() {
         );
         assert!(median <= 40.0, "{name}: median {median} ms");
         assert!(p90 <= 80.0, "{name}: 90th percentile {p90} ms");
-        // The goal is every closure; one miss a recording is what is measured today (the
-        // table in docs/audio.md shows where), more is a regression.
         assert!(
-            inside + 1 >= closures,
+            inside == closures,
             "{name}: b/p/m closures {inside} of {closures}"
         );
         assert!(found.confidence >= 0.5, "{name}");
     }
+}
+
+#[test]
+fn a_repeated_phrase_is_aligned_to_its_own_repetition() {
+    if !have("espeak-ng", "espeak-ng") {
+        return;
+    }
+    // The same phrase 16 times over (about 50 s: long enough for the multiscale search's
+    // coarse levels), with pauses from 0.1 s to 1.6 s where eSpeak NG's reference has one
+    // length: a path that slipped would give a repetition's syllables to the next one.
+    const PHRASE: &str = "ma1 ma5 pao3 bu4 hui2 jia1,";
+    const TIMES: usize = 16;
+    let text = vec![PHRASE; TIMES].join(" ");
+    let dir = tempfile::tempdir().expect("temp");
+    let d = dir.path();
+    let v = Voice {
+        variant: "m3",
+        speed: 170,
+        pitch: 45,
+    };
+    let (wav, truth) = record_pausing(d, "repeated", &text, v, 11, (0.1, 1.6));
+    let found = align(d, &text, &wav).unwrap_or_else(|(c, e)| panic!("exit {c}: {e}"));
+    let per = truth.len() / TIMES;
+    let (median, p90, worst, inside, closures) = score(&truth, &found);
+    println!(
+        "repeated phrase ({TIMES} times, {} syllables): median {median:.0} ms, 90th pct {p90:.0} ms, worst {worst:.0} ms, closures {inside} of {closures}",
+        truth.len()
+    );
+    for (k, (t, (s, f))) in truth.iter().zip(&found.onsets).enumerate() {
+        let rep = k / per;
+        let from = truth[rep * per].onset - 0.1;
+        let to = truth
+            .get((rep + 1) * per)
+            .map_or(f64::INFINITY, |n| n.onset);
+        assert!(
+            (from..to).contains(f),
+            "{s} of repetition {rep} found at {f:.3}, outside its repetition {from:.3}..{to:.3} (true onset {:.3})",
+            t.onset
+        );
+    }
+    assert!(median <= 40.0 && p90 <= 80.0, "{median} {p90}");
+    assert_eq!(inside, closures);
 }
 
 /// Crystal TTVS's syllable file: (syllable, start) with the pauses before each.

@@ -330,6 +330,12 @@ pub fn closes_before_sound(initial: &str) -> bool {
     )
 }
 
+/// True for the nasal initials, which close the mouth while they sound (a murmur through the
+/// nose) up to the vowel's release: their viseme belongs in that murmur.
+pub fn closes_in_murmur(initial: &str) -> bool {
+    matches!(initial, "m" | "n")
+}
+
 /// Places the visemes of a syllable from where it sounds: a stop's or affricate's viseme
 /// in the middle of its closure (the `closure_s` of silence before the burst), another
 /// initial's in the middle of `start_s..release_s` (a nasal's murmur, a fricative's noise),

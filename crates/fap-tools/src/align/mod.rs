@@ -11,7 +11,9 @@
 //! 4. **Mapping.** Each reference syllable's onset, release and end are carried through the
 //!    path, then moved to the nearest edge of sound in the recording within
 //!    [`SNAP_S`]; silence inside a syllable's span is cut off it, so pauses become rests.
-//!    A stop's closure is the silence before its burst, up to [`MAX_CLOSURE_S`].
+//!    A stop's closure is the silence before its burst, up to [`MAX_CLOSURE_S`]; a nasal's
+//!    onset found at an energy dip is no earlier than its reference murmur's length before
+//!    its release, so that its closure (the murmur) is not timed from the syllable before.
 //! 5. **Confidence** ([`Confidence`]): how much closer the path's frames are than chance,
 //!    and whether the recording's speech is as long as the text's could be.
 
@@ -397,6 +399,10 @@ pub fn place(
             })
             .unwrap_or(at)
     };
+    // The recording's tempo against the reference's: its speech time over theirs (within a
+    // factor of 2; the confidence refuses more).
+    let speech = |s: &[bool]| s.iter().filter(|s| !**s).count().max(1) as f64;
+    let tempo = (speech(&rec.silent) / speech(&refs.silent)).clamp(0.5, 2.0);
     let mut items = Vec::with_capacity(reference.items.len());
     let mut prev_end = 0usize;
     let mut prev_on = 0usize;
@@ -413,10 +419,14 @@ pub fn place(
                 let j_end = frame_of(times.end_s, m).max(j_on);
                 let mut on = first[j_on].min(n - 1);
                 let mut end = (last[j_end.saturating_sub(1).max(j_on)] + 1).min(n);
+                let mut at_dip = false;
                 match edge(on, true) {
                     Some(k) => on = k,
                     // Between two sounds with no silence, the boundary is the energy's dip.
-                    None if !silent[on] => on = dip(on, prev_on),
+                    None if !silent[on] => {
+                        on = dip(on, prev_on);
+                        at_dip = true;
+                    }
                     None => {}
                 }
                 if let Some(k) = edge(end, false) {
@@ -440,6 +450,23 @@ pub fn place(
                 }
                 while end > on + 1 && silent[end - 1] {
                     end -= 1;
+                }
+                // A dip is the weakest of the aligned boundaries: the quiet tail of the
+                // syllable before dips as well. A nasal's closure (its murmur, the mouth shut)
+                // ends at the release, which the path finds by the vowel's rise, and lasts
+                // about as long as the reference's at the recording's tempo: so its onset, and
+                // the closure timed from it, are no earlier than that before the release
+                // (an m's lips close in its murmur, not in the syllable before). Fricatives'
+                // noise varies too much in length to be bounded this way.
+                let lead_s = times.release_s - times.start_s;
+                if at_dip
+                    && syllable.initial.is_some_and(timing::closes_in_murmur)
+                    && lead_s >= timing::MIN_SOUNDED_INITIAL_S
+                {
+                    let lead = (lead_s * tempo / HOP_S).round() as usize;
+                    on = on
+                        .max(first[j_rel].saturating_sub(lead))
+                        .min(end.saturating_sub(1));
                 }
                 let release = first[j_rel].clamp(on, end);
                 if ((end - on) as f64) * HOP_S < MIN_SOUND_S {
