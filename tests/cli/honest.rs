@@ -193,6 +193,77 @@ fn options_that_cannot_act_are_refused() {
     }
 }
 
+/// One rule for frame rates (`fap_format::FrameRate`): every program given, reading or
+/// inferring a rate outside 0.001 to 1000 frames a second refuses it with the same words.
+#[test]
+fn every_program_refuses_the_same_frame_rates_the_same_way() {
+    let said = "the frame rate 1e-300 is not from 0.001 to 1000 frames a second";
+    for (program, args) in [
+        (
+            "fap-convert",
+            vec!["fixtures/fap/xface_001.fap", "--fps", "1e-300"],
+        ),
+        ("fap-gen", vec!["--text", "你好", "--fps", "1e-300"]),
+        ("fap-gen", vec!["--stream", "--fps", "1e-300"]),
+    ] {
+        let r = run(program, &args, None);
+        assert_eq!(r.code, 2, "{program} {args:?}: {}", r.stderr);
+        assert!(r.stderr.contains(said), "{program} {args:?}: {}", r.stderr);
+        assert!(r.stdout.is_empty(), "{program} {args:?}");
+    }
+    // A stream at that rate is read (a .fap header holds any positive rate), but not played.
+    let dir = tempfile::tempdir().expect("temp");
+    let mask = "0 0 1".to_owned() + &" 0".repeat(65);
+    let slow = dir.path().join("slow.fap");
+    std::fs::write(
+        &slow,
+        format!("2.1 slow 1e-300 2\n{mask}\n0 10\n{mask}\n1 20\n"),
+    )
+    .expect("write");
+    let gif = dir.path().join("a.gif");
+    let r = run(
+        "fap-view",
+        &[
+            slow.to_str().expect("utf-8"),
+            "-o",
+            gif.to_str().expect("utf-8"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains(said), "{}", r.stderr);
+    assert!(!gif.exists());
+    // Both bounds are in, for the generator as for the converter; words are refused too.
+    for fps in ["0.001", "1000"] {
+        let r = run(
+            "fap-gen",
+            &["--text", "你", "--fps", fps, "-o", "/dev/null"],
+            None,
+        );
+        assert_eq!(r.code, 0, "{fps}: {}", r.stderr);
+        let r = run(
+            "fap-convert",
+            &[
+                "fixtures/fap/xface_001.fap",
+                "--fps",
+                fps,
+                "-o",
+                "/dev/null",
+            ],
+            None,
+        );
+        assert_eq!(r.code, 0, "{fps}: {}", r.stderr);
+    }
+    let r = run("fap-gen", &["--text", "你", "--fps", "fast"], None);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr
+            .contains("`fast` is not a number (a frame rate is a number from 0.001 to 1000"),
+        "{}",
+        r.stderr
+    );
+}
+
 #[test]
 fn quiet_hides_the_summary_not_the_warnings() {
     let r = run("fap-gen", &["--text", "你好hello", "-q"], None);

@@ -83,7 +83,8 @@ pub enum BlendMode {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 pub struct GenOptions {
-    /// Frames per second (default 25).
+    /// Frames per second (default 25), a [`fap_format::FrameRate`] ([`Generator::new`]
+    /// checks it).
     pub fps: f64,
     /// Blending mode (default layered).
     pub mode: BlendMode,
@@ -159,9 +160,9 @@ impl GenOptions {
 /// Input the generator cannot take.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum GenError {
-    /// The frame rate is not a positive number up to 1000.
-    #[error("the frame rate {0} is not a number from 1 to 1000")]
-    Fps(f64),
+    /// The frame rate is not a [`fap_format::FrameRate`].
+    #[error(transparent)]
+    Fps(#[from] fap_format::FrameRateError),
     /// A timed syllable starts before the previous one ended, or ends before it starts.
     #[error(
         "the syllable `{syllable}` at {start_s} s to {end_s} s overlaps what came before (which ends at {cursor_s} s) or ends before it starts"
@@ -625,11 +626,9 @@ impl<'m> Generator<'m> {
     /// A generator with `model` and `opts`.
     ///
     /// # Errors
-    /// The frame rate is not between 1 and 1000.
+    /// [`GenError::Fps`]: the frame rate is not a [`fap_format::FrameRate`].
     pub fn new(model: &'m Model, opts: GenOptions) -> Result<Generator<'m>, GenError> {
-        if !(opts.fps.is_finite() && (1.0..=1000.0).contains(&opts.fps)) {
-            return Err(GenError::Fps(opts.fps));
-        }
+        fap_format::FrameRate::new(opts.fps)?;
         let mut lookahead: f64 = 0.0;
         let mut defined = [false; FapId::COUNT];
         for (_, c) in model.categories() {

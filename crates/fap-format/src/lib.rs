@@ -9,6 +9,8 @@
 //!   functions ([`fap::scale`], [`fap::fill`], [`fap::resample`]).
 //! - [`fdp`]: `.fdp` documents ([`fdp::Document`]): lossless reading and value editing,
 //!   a canonical writer, and validation.
+//! - [`FrameRate`]: the frame rates the programs take, play and encode (0.001 to 1000 a
+//!   second), one validated type.
 //! - [`Diagnostic`]: findings with severity, position ([`Pos`]) and a stable code, shared by
 //!   both formats.
 //!
@@ -39,11 +41,13 @@ pub mod diagnostic;
 pub mod fap;
 pub mod fba;
 pub mod fdp;
+pub mod frame_rate;
 pub mod pos;
 pub mod rig;
 pub mod tables;
 
 pub use diagnostic::{Diagnostic, Severity};
+pub use frame_rate::{FrameRate, FrameRateError};
 pub use pos::Pos;
 pub use tables::faps::FapId;
 pub use tables::fapu::{Fapu, FapuKind};

@@ -121,7 +121,7 @@ pub struct Plan {
     /// Input frames to keep.
     pub frames: Option<RangeInclusive<u32>>,
     /// A new frame rate.
-    pub fps: Option<f64>,
+    pub fps: Option<fap_format::FrameRate>,
     /// Fill in missing symmetric FAPs.
     pub fill: Option<FillArg>,
     /// Value formatting for .fap targets.
@@ -255,7 +255,7 @@ impl Plan {
                 numbers.check_selection(Some(range))?;
             }
         }
-        if let Some(fps) = self.fps
+        if let Some(fps) = self.fps.map(fap_format::FrameRate::get)
             && !stream.frames.is_empty()
         {
             let in_fps = stream.header.fps;

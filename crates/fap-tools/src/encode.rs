@@ -247,11 +247,7 @@ impl<'a> Animation<'a> {
         let need_out = |out: Option<&'a mut OutputSink>| {
             out.ok_or_else(|| anyhow::anyhow!("internal: no output for {}", target.display()))
         };
-        if !(fps.is_finite() && (MIN_FPS..=MAX_FPS).contains(&fps)) {
-            anyhow::bail!(
-                "the frame rate {fps} is not from {MIN_FPS} to {MAX_FPS} frames a second"
-            );
-        }
+        fap_format::FrameRate::new(fps)?;
         Ok(match kind {
             Kind::Png => anyhow::bail!("a .png holds one image, not an animation"),
             Kind::Obj => anyhow::bail!("an .obj holds one pose, not an animation"),
@@ -514,13 +510,6 @@ impl<'a> Animation<'a> {
         }
     }
 }
-
-/// The slowest frame rate an animation is encoded at (Y4M and APNG carry it in
-/// thousandths).
-pub const MIN_FPS: f64 = 0.001;
-
-/// The fastest.
-pub const MAX_FPS: f64 = 1000.0;
 
 /// A frame rate as a fraction (25 -> 25/1, 29.97 -> 2997/100).
 fn fps_fraction(fps: f64) -> (u32, u32) {

@@ -1,7 +1,7 @@
 complete -c fap-gen -l text -d 'The text itself, instead of a file' -r
 complete -c fap-gen -s o -l output -d 'Write the stream here instead of standard output' -r -F
 complete -c fap-gen -l out-dir -d 'Generate a stream for every input into DIR (created if missing), each named `<input\'s stem>.<format\'s extension>`. A bad input is reported and the others still generated; the exit status is the worst outcome' -r -F
-complete -c fap-gen -l fps -d 'Frames per second' -r
+complete -c fap-gen -l fps -d 'Frames per second, from 0.001 to 1000' -r
 complete -c fap-gen -l jobs -d 'Threads computing and formatting frames (default: every core). The output is the same for any number' -r
 complete -c fap-gen -l model -d 'A model file (TOML, the shape of the built-in one: `--print-model`)' -r -F
 complete -c fap-gen -l mode -d 'How visemes and expressions are combined: `layered` adds the expression to the speech (its mouth stays visible; b/p/m still close), `paper` is the paper\'s Eq. 3' -r -f -a "paper\t''

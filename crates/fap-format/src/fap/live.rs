@@ -337,7 +337,7 @@ impl<R: BufRead> LiveReader<R> {
             && t > 0.0
         {
             let fps = f64::from(f.frame) / t;
-            self.fps = (fps.is_finite() && (0.001..=1000.0).contains(&fps)).then_some(fps);
+            self.fps = crate::FrameRate::new(fps).ok().map(crate::FrameRate::get);
         }
         let mut frame = Frame::new(f.frame);
         for (FapKey(fap), Finite(v)) in f.faps {

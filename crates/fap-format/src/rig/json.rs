@@ -464,12 +464,8 @@ impl<'de> Visitor<'de> for Doc<'_, '_> {
                 }
                 "fps" => {
                     let fps: f64 = map.next_value()?;
-                    if !(fps.is_finite() && fps > 0.0 && fps <= 1000.0) {
-                        return Err(de::Error::custom(format!(
-                            "fps {fps} is not a frame rate (above 0, at most 1000)"
-                        )));
-                    }
-                    self.0.fps = Some(fps);
+                    let fps = crate::FrameRate::new(fps).map_err(de::Error::custom)?;
+                    self.0.fps = Some(fps.get());
                 }
                 "shapes" => {
                     let names: Vec<String> = map.next_value()?;

@@ -85,8 +85,8 @@ struct Cli {
     frames: Option<std::ops::RangeInclusive<u32>>,
 
     /// Resample to this frame rate (linear for FAP values, nearest frame for FAP 1/2).
-    #[arg(long, value_parser = parse_fps, value_name = "FPS", help_heading = "Editing")]
-    fps: Option<f64>,
+    #[arg(long, value_name = "FPS", help_heading = "Editing")]
+    fps: Option<fap_format::FrameRate>,
 
     /// Re-express the values for another face: with --scale-to, each value is scaled by
     /// the ratio of the two faces' FAPU so the motion keeps its size in model units.
@@ -146,17 +146,6 @@ fn parse_name(text: &str) -> Result<String, String> {
         ));
     }
     Ok(text.to_owned())
-}
-
-fn parse_fps(text: &str) -> Result<f64, String> {
-    // The rates the other programs play and encode (fap-view refuses the rest).
-    let (min, max) = (fap_tools::encode::MIN_FPS, fap_tools::encode::MAX_FPS);
-    match text.parse::<f64>() {
-        Ok(v) if v.is_finite() && (min..=max).contains(&v) => Ok(v),
-        _ => Err(format!(
-            "`{text}` is not a frame rate (a number from {min} to {max})"
-        )),
-    }
 }
 
 /// The largest input read into memory.
@@ -662,7 +651,7 @@ mod tests {
             "3..9",
         ])
         .expect("valid");
-        assert_eq!(cli.fps, Some(50.0));
+        assert_eq!(cli.fps.map(fap_format::FrameRate::get), Some(50.0));
         assert_eq!(cli.fill, Some(FillArg::Standard));
         assert_eq!(cli.frames, Some(3..=9));
         let cli =

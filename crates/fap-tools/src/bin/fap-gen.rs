@@ -11,6 +11,7 @@ use fap_blend::model::Model;
 use fap_blend::ssml::{self, Script, Style, TextOptions};
 use fap_blend::text_encoding::{self, TextEncoding};
 use fap_blend::timing;
+use fap_format::FrameRate;
 use fap_tools::convert::{FrameSink, Target, fap_write_options};
 use fap_tools::exit::Failure;
 use fap_tools::frame_pipeline::{self, RunError};
@@ -51,9 +52,9 @@ struct Cli {
     )]
     out_dir: Option<PathBuf>,
 
-    /// Frames per second.
-    #[arg(long, default_value_t = 25.0, value_name = "FPS")]
-    fps: f64,
+    /// Frames per second, from 0.001 to 1000.
+    #[arg(long, default_value = "25", value_name = "FPS")]
+    fps: FrameRate,
 
     /// Threads computing and formatting frames (default: every core). The output is the
     /// same for any number.
@@ -449,12 +450,6 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
                 Failure::Io(anyhow::Error::from(e).context("cannot write to standard output"))
             });
     }
-    if !(cli.fps.is_finite() && (1.0..=1000.0).contains(&cli.fps)) {
-        return Err(Failure::usage(format!(
-            "--fps {} is not a number from 1 to 1000",
-            cli.fps
-        )));
-    }
     // clap's `requires` lets these through when --text is given (it conflicts with
     // --stream): an option that cannot act says so.
     if !cli.stream {
@@ -515,7 +510,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
 
 fn gen_options(cli: &Cli) -> GenOptions {
     GenOptions::default()
-        .fps(cli.fps)
+        .fps(cli.fps.get())
         .mode(match cli.mode {
             ModeArg::Paper => BlendMode::Paper,
             ModeArg::Layered => BlendMode::Layered,
@@ -694,7 +689,7 @@ fn generate_one(
     let mut audio = None;
     if let (Some(path), Some((mut track, engine_s))) = (&cli.audio, track) {
         // As long as the video of the stream: `frames` frames of 1/fps each.
-        track.set_length(f64::from(frames) / cli.fps);
+        track.set_length(f64::from(frames) / cli.fps.get());
         track.normalise();
         let wav = track
             .to_wav()
@@ -704,7 +699,7 @@ fn generate_one(
             .map_err(|e| Failure::io(format!("cannot write {}: {e}", path.display())))?;
         audio = Some((out, engine_s, track.seconds()));
     }
-    let header = fap_format::fap::Header::new(STREAM_NAME, cli.fps, u64::from(frames));
+    let header = fap_format::fap::Header::new(STREAM_NAME, cli.fps.get(), u64::from(frames));
     let target = match cli.format {
         Some(FormatArg::Json) => Target::Json,
         Some(FormatArg::Csv) => Target::Csv,

@@ -329,14 +329,11 @@ fn make_look(cli: &Cli, (width, height): (u32, u32)) -> Look {
 }
 
 fn check_fps(name: &str, fps: f64) -> Result<(), Failure> {
-    if fps.is_finite() && (encode::MIN_FPS..=encode::MAX_FPS).contains(&fps) {
-        return Ok(());
-    }
-    Err(Failure::invalid(format!(
-        "{name}: the frame rate {fps} cannot be played or encoded; it must be from {} to {} frames a second (fap-convert --fps changes it)",
-        encode::MIN_FPS,
-        encode::MAX_FPS
-    )))
+    fap_format::FrameRate::new(fps).map(drop).map_err(|e| {
+        Failure::invalid(format!(
+            "{name}: {e} (the rates played and encoded; fap-convert --fps changes it)"
+        ))
+    })
 }
 
 fn run(cli: &Cli) -> Result<(), Failure> {
