@@ -408,6 +408,153 @@ fn wav(path: &Path, seconds: f32) {
     std::fs::write(path, b).expect("write wav");
 }
 
+/// Durations ffprobe reads from `mp4`: (the file's, the video's, the audio's), seconds.
+fn probed(mp4: &Path) -> (f64, f64, f64) {
+    let out = std::process::Command::new("ffprobe")
+        .args([
+            "-v",
+            "error",
+            "-show_entries",
+            "format=duration:stream=codec_type,duration",
+            "-of",
+            "default=nw=1",
+        ])
+        .arg(mp4)
+        .output()
+        .expect("ffprobe runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    // Lines come as codec_type=…, duration=… for each stream, then the format's duration.
+    let (mut kind, mut video, mut audio, mut file) = ("", None, None, None);
+    for l in text.lines() {
+        if let Some(k) = l.strip_prefix("codec_type=") {
+            kind = if k == "video" { "video" } else { "audio" };
+        } else if let Some(v) = l.strip_prefix("duration=") {
+            let v: f64 = v.parse().unwrap_or_else(|_| panic!("{text}"));
+            match (kind, video, audio) {
+                ("video", None, _) => video = Some(v),
+                ("audio", _, None) => audio = Some(v),
+                _ => file = Some(v),
+            }
+            kind = "";
+        }
+    }
+    match (file, video, audio) {
+        (Some(f), Some(v), Some(a)) => (f, v, a),
+        _ => panic!("ffprobe: {text}"),
+    }
+}
+
+/// The number before ` s` after `after` in `text`.
+fn seconds_after(text: &str, after: &str) -> f64 {
+    let rest = text
+        .split(after)
+        .nth(1)
+        .unwrap_or_else(|| panic!("{after:?} in {text}"));
+    rest.split(" s")
+        .next()
+        .and_then(|n| n.trim().parse().ok())
+        .unwrap_or_else(|| panic!("{text}"))
+}
+
+/// The MP4 length warning says what ffmpeg wrote: ffprobe's durations of MP4s whose sound is
+/// shorter and longer than their video (issue #31).
+#[test]
+fn the_mp4_length_warning_is_what_ffprobe_measures() {
+    if !fap_tools::encode::have_ffmpeg() {
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "ffmpeg (Debian package ffmpeg) is missing under CI"
+        );
+        eprintln!("note: ffmpeg is not installed; skipping the MP4 length check");
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp");
+    let fap = dir.path().join("g.fap");
+    let r = run(
+        "fap-gen",
+        &[
+            "--text",
+            "你好，今天天气很好。",
+            "-q",
+            "-o",
+            fap.to_str().expect("utf-8"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let frame_s = 1.0 / 25.0;
+    const AAC_FRAME_S: f64 = 1024.0 / 8000.0;
+    for audio_s in [0.5f32, 1.0, 2.0, 5.0] {
+        let w = dir.path().join(format!("a{audio_s}.wav"));
+        wav(&w, audio_s);
+        let mp4 = dir.path().join(format!("a{audio_s}.mp4"));
+        let r = run(
+            "fap-view",
+            &[
+                fap.to_str().expect("utf-8"),
+                "-o",
+                mp4.to_str().expect("utf-8"),
+                "--size",
+                "32x32",
+                "--audio",
+                w.to_str().expect("utf-8"),
+            ],
+            None,
+        );
+        assert_eq!(r.code, 0, "{audio_s} s: {}", r.stderr);
+        let said_audio = seconds_after(&r.stderr, "lasts ");
+        let said_video = seconds_after(&r.stderr, "and the video ");
+        let (file, video, audio) = probed(&mp4);
+        let near = |a: f64, b: f64, within: f64| (a - b).abs() <= within;
+        assert!(near(said_audio, f64::from(audio_s), 0.01), "{}", r.stderr);
+        // Every frame is kept: the file and its video last as long as the stream.
+        assert!(
+            near(video, said_video, frame_s),
+            "{audio_s} s: video {video}: {}",
+            r.stderr
+        );
+        assert!(
+            near(file, said_video, frame_s),
+            "{audio_s} s: file {file}: {}",
+            r.stderr
+        );
+        if said_audio > said_video {
+            let cut = seconds_after(&r.stderr, "the audio's last ");
+            assert!(
+                r.stderr.contains("the MP4 lasts as long as the video"),
+                "{}",
+                r.stderr
+            );
+            // ffprobe's audio ends with the video (to an AAC frame: 128 ms at 8 kHz).
+            assert!(
+                near(audio, video, AAC_FRAME_S),
+                "{audio_s} s: audio {audio}, video {video}"
+            );
+            assert!(
+                near(cut, said_audio - audio, AAC_FRAME_S),
+                "{audio_s} s: {}",
+                r.stderr
+            );
+        } else {
+            let silent = seconds_after(&r.stderr, "and its last ");
+            assert!(
+                r.stderr.contains("the MP4 keeps all of the video"),
+                "{}",
+                r.stderr
+            );
+            assert!(
+                near(audio, said_audio, AAC_FRAME_S),
+                "{audio_s} s: audio {audio}"
+            );
+            assert!(
+                near(silent, file - audio, AAC_FRAME_S),
+                "{audio_s} s: {}",
+                r.stderr
+            );
+        }
+    }
+}
+
 #[test]
 fn mp4_with_audio_and_without_ffmpeg() {
     let dir = tempfile::tempdir().expect("temp");
@@ -453,7 +600,7 @@ fn mp4_with_audio_and_without_ffmpeg() {
         None,
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
-    // 1.5 s of audio for a stream of about 1.3 s: said, and which one is cut.
+    // 1.5 s of audio for a stream of about 1.3 s: said, and what is cut.
     assert!(
         r.stderr.contains("warning:") && r.stderr.contains("the audio's last"),
         "{}",

@@ -319,7 +319,14 @@ impl<'a> Animation<'a> {
                 }
                 cmd.args(["-c:v", "libx264", "-pix_fmt", "yuv420p"]);
                 if audio.is_some() {
-                    cmd.args(["-c:a", "aac", "-shortest"]);
+                    // As long as the video, exactly: a longer sound is cut at its last
+                    // frame, a shorter one leaves the rest silent. (`-shortest` cuts
+                    // neither predictably: ffmpeg 5.1 kept 2.8 s of a 3 s video for 1 s of
+                    // sound, and closed its input early for 0.5 s.)
+                    cmd.args(["-c:a", "aac"]);
+                    if frames > 0 {
+                        cmd.args(["-t", &format!("{}", f64::from(frames) / fps)]);
+                    }
                 }
                 cmd.args(["-f", "mp4"]).arg(&temp);
                 let mut child = match cmd

@@ -180,7 +180,8 @@ fn read_trace(path: &Path) -> Result<fap_blend::Trace, Failure> {
 
 /// Checks the `--audio` file with hound before it is muxed (`muxed`) or played beside the
 /// window, and warns when its length and the video's differ by more than a frame, saying
-/// what happens to the difference there (the MP4 ends with the shorter of the two).
+/// what happens to the difference there (the MP4 lasts as long as the video: a longer sound
+/// is cut at the last frame, a shorter one leaves the video's end silent).
 pub(crate) fn check_audio(
     path: &Path,
     video_s: f64,
@@ -221,11 +222,16 @@ pub(crate) fn check_audio(
     let gap = audio_s - video_s;
     // A warning, shown with -q too (it hides progress only).
     if gap.abs() > 1.0 / fps {
-        // The MP4 (ffmpeg -shortest) ends with the shorter; the window plays both from the
-        // start and cuts nothing.
+        // The MP4 (ffmpeg -t, the video's length) keeps every frame; the window plays both
+        // from the start and cuts nothing.
         let cut = match (muxed, gap > 0.0) {
-            (true, true) => format!("the audio's last {gap:.2} s is cut"),
-            (true, false) => format!("the video's last {:.2} s is cut", -gap),
+            (true, true) => format!(
+                "the MP4 lasts as long as the video, and the audio's last {gap:.2} s is cut"
+            ),
+            (true, false) => format!(
+                "the MP4 keeps all of the video, and its last {:.2} s is silent",
+                -gap
+            ),
             (false, true) => format!("the sound goes on {gap:.2} s after the last frame"),
             (false, false) => format!("the last {:.2} s of the video is silent", -gap),
         };
