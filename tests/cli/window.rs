@@ -469,3 +469,60 @@ fn with_audio_the_window_plays_it_or_warns_and_plays_silent() {
         "{stderr}"
     );
 }
+
+#[test]
+fn a_live_window_says_when_frame_numbers_jump_or_run_backwards() {
+    let Some(x) = xvfb() else { return };
+    // Frames 0 to 3, a jump ahead to 20, then back to 10: shown as they come, then said, in
+    // the words a recording uses.
+    let mut lines = String::new();
+    for n in [0u32, 1, 2, 3, 20, 21, 10, 11] {
+        lines += &format!(
+            "{{\"frame\":{n},\"t\":{},\"faps\":{{\"3\":{}}}}}\n",
+            f64::from(n) / 25.0,
+            n * 10
+        );
+    }
+    let mut viewer = viewer(&x, &["-".as_ref()], Stdio::piped());
+    let mut input = viewer.stdin.take().expect("stdin");
+    input.write_all(lines.as_bytes()).expect("write");
+    drop(input);
+    let id = wait_window(&x.display, &mut viewer);
+    wait_for("the stream to end", Duration::from_secs(10), || {
+        xdotool(&x.display, &["getwindowname", &id])
+            .contains(" - ended")
+            .then_some(())
+    });
+    assert_eq!(quit(&x.display, &id, &mut viewer), 0);
+    let mut said = String::new();
+    let mut err = viewer.stderr.take().expect("stderr");
+    std::io::Read::read_to_string(&mut err, &mut said).expect("stderr");
+    assert!(
+        said.contains(
+            "<stdin>: warning: the frame numbers jump or run backwards 2 time(s) (the first from 3 to 20); the frames were shown one after the other"
+        ),
+        "{said}"
+    );
+    // A recording of the same lines says it in the same words.
+    let dir = tempfile::tempdir().expect("temp");
+    let y4m = dir.path().join("live.y4m");
+    let r = run(
+        "fap-view",
+        &[
+            "-",
+            "--live",
+            y4m.to_str().expect("utf-8"),
+            "--size",
+            "32x32",
+        ],
+        Some(lines.as_bytes()),
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stderr.contains(
+            "<stdin>: warning: the frame numbers jump or run backwards 2 time(s) (the first from 3 to 20); the frames were recorded one after the other"
+        ),
+        "{}",
+        r.stderr
+    );
+}

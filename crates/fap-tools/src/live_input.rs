@@ -112,6 +112,45 @@ pub fn open(path: &Path, max: u64) -> anyhow::Result<Opened> {
     }
 }
 
+/// The frame numbers of a live stream as they arrive: where they jump (skip numbers) or run
+/// backwards, which a live stream cannot undo, so that every live path (recording, the
+/// window) says so in the same words.
+#[derive(Clone, Debug, Default)]
+pub struct Numbering {
+    previous: Option<u32>,
+    jumps: usize,
+    first: Option<(u32, u32)>,
+}
+
+impl Numbering {
+    /// Notes the next frame's number.
+    pub fn see(&mut self, number: u32) {
+        if let Some(p) = self.previous
+            && number != p.wrapping_add(1)
+        {
+            self.jumps += 1;
+            self.first.get_or_insert((p, number));
+        }
+        self.previous = Some(number);
+    }
+
+    /// How many times the numbers jumped or ran backwards.
+    pub fn jumps(&self) -> usize {
+        self.jumps
+    }
+
+    /// The warning for `name`, if the numbers ever jumped or ran backwards; `shown` says what
+    /// was done with the frames (`recorded one after the other`).
+    pub fn warning(&self, name: &str, shown: &str) -> Option<String> {
+        self.first.map(|(a, b)| {
+            format!(
+                "{name}: warning: the frame numbers jump or run backwards {} time(s) (the first from {a} to {b}); the frames were {shown}",
+                self.jumps
+            )
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -136,5 +175,25 @@ mod tests {
         assert_eq!(live_format_of(b"2.1 name 25 10\n"), None);
         assert_eq!(live_format_of(b"\xff\xfe"), None);
         assert_eq!(live_format_of(b""), None);
+    }
+
+    #[test]
+    fn numbering_counts_jumps_and_steps_back() {
+        let mut n = Numbering::default();
+        for k in [0, 1, 2, 3] {
+            n.see(k);
+        }
+        assert_eq!(n.jumps(), 0);
+        assert_eq!(n.warning("s", "shown"), None);
+        for k in [7, 8, 2, 3] {
+            n.see(k);
+        }
+        assert_eq!(n.jumps(), 2);
+        assert_eq!(
+            n.warning("s", "shown").as_deref(),
+            Some(
+                "s: warning: the frame numbers jump or run backwards 2 time(s) (the first from 3 to 7); the frames were shown"
+            )
+        );
     }
 }

@@ -67,17 +67,9 @@ pub(crate) fn record_live(
         Animation::start(kind, size, fps, 0, out, file.as_mut(), None).map_err(Failure::Io)?;
     // Frames are recorded one after the other: a number that jumps or runs backwards is
     // counted and said at the end.
-    let mut previous: Option<u32> = None;
-    let mut jumps = 0usize;
-    let mut first_jump: Option<(u32, u32)> = None;
+    let mut numbering = fap_tools::live_input::Numbering::default();
     let mut push = |f: &Frame, anim: &mut Animation<'_>| -> Result<(), Failure> {
-        if let Some(p) = previous
-            && f.number != p.wrapping_add(1)
-        {
-            jumps += 1;
-            first_jump.get_or_insert((p, f.number));
-        }
-        previous = Some(f.number);
+        numbering.see(f.number);
         view::render(&mut scene, f, f64::from(f.number) / fps, &look)
             .and_then(|pm| anim.push(&pm))
             .map_err(Failure::Io)
@@ -112,10 +104,8 @@ pub(crate) fn record_live(
         f.commit().map_err(Failure::Io)?;
     }
     note_bad_vertices(cli, &scene);
-    if let Some((a, b)) = first_jump {
-        eprintln!(
-            "fap-view: {name}: warning: the frame numbers jump or run backwards {jumps} time(s) (the first from {a} to {b}); the frames were recorded one after the other"
-        );
+    if let Some(w) = numbering.warning(name, "recorded one after the other") {
+        eprintln!("fap-view: {w}");
     }
     match bad_line {
         Some(e) => Err(Failure::invalid(format!(

@@ -61,11 +61,22 @@ pub(crate) fn watch_live(
     let mut win = Window::open(&format!("fap-view: {name} (live)"), size).map_err(Failure::io)?;
     let (tx, rx) = std::sync::mpsc::channel();
     let shown = name.to_owned();
+    // Numbers that jump or run backwards are shown as they come, and said when the window
+    // closes (as a recording says them when it ends).
+    let numbering = std::sync::Arc::new(std::sync::Mutex::new(
+        fap_tools::live_input::Numbering::default(),
+    ));
+    let seen = std::sync::Arc::clone(&numbering);
     std::thread::spawn(move || {
         let mut reader = reader;
         while let Some(item) = reader.next() {
             let msg = match item {
-                Ok(Item::Frame(f)) => LiveMsg::Frame(f, reader.fps().unwrap_or(25.0)),
+                Ok(Item::Frame(f)) => {
+                    if let Ok(mut n) = seen.lock() {
+                        n.see(f.number);
+                    }
+                    LiveMsg::Frame(f, reader.fps().unwrap_or(25.0))
+                }
                 Ok(Item::Event(_)) => continue,
                 Err(e) => LiveMsg::Error(format!("{shown}:{e}")),
             };
@@ -84,6 +95,13 @@ pub(crate) fn watch_live(
     })
     .map_err(Failure::Io)?;
     note_bad_vertices(cli, &scene);
+    if let Some(w) = numbering
+        .lock()
+        .ok()
+        .and_then(|n| n.warning(name, "shown one after the other"))
+    {
+        eprintln!("fap-view: {w}");
+    }
     match error {
         Some(e) => Err(Failure::invalid(e)),
         None => Ok(()),
