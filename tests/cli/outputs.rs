@@ -164,3 +164,49 @@ fn a_failing_ffmpeg_is_a_failure() {
     assert!(err.contains("ffmpeg"), "{err}");
     assert!(!mp4.exists());
 }
+
+/// A disk that fills in the middle of a set of files (here a file-size limit, `ulimit -f`,
+/// with SIGXFSZ ignored so that a write fails as on a full disk): the `.obj` and its `.mtl`
+/// and textures, and `--export-face`, leave nothing, although the small files fit (issue
+/// #31).
+#[test]
+fn a_set_of_files_that_cannot_all_be_written_leaves_none() {
+    let dir = tempfile::tempdir().expect("temp");
+    let obj_dir = dir.path().join("obj");
+    let face_dir = dir.path().join("face");
+    std::fs::create_dir(&obj_dir).expect("mkdir");
+    for args in [
+        vec![
+            "fixtures/fap/xface_001.fap".to_owned(),
+            "--frame".into(),
+            "0".into(),
+            "-o".into(),
+            obj_dir.join("x.obj").display().to_string(),
+        ],
+        vec!["--export-face".into(), face_dir.display().to_string()],
+    ] {
+        // 200 blocks (100 or 200 KiB): the textures and the .mtl fit, the .obj (800 KiB) not.
+        let out = std::process::Command::new("sh")
+            .arg("-c")
+            .arg("trap '' XFSZ; ulimit -f 200 && exec \"$0\" \"$@\"")
+            .arg(crate::util::bin("fap-view"))
+            .args(&args)
+            .current_dir(crate::util::root())
+            .output()
+            .expect("sh runs");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains("cannot write"), "{args:?}: {stderr}");
+        let left: Vec<_> = std::fs::read_dir(&obj_dir)
+            .expect("dir")
+            .filter_map(Result::ok)
+            .map(|e| e.file_name())
+            .collect();
+        assert!(left.is_empty(), "{args:?} left {left:?}");
+        assert!(
+            !face_dir.exists() || std::fs::read_dir(&face_dir).expect("dir").next().is_none(),
+            "{args:?} left files in {}",
+            face_dir.display()
+        );
+    }
+}

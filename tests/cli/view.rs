@@ -555,6 +555,48 @@ fn the_mp4_length_warning_is_what_ffprobe_measures() {
     }
 }
 
+/// A WAV whose data chunk claims 4 GB but holds 1 s is refused (exit 1, nothing written),
+/// not taken for a sound of 97,391 s (issue #31).
+#[test]
+fn a_wav_that_claims_more_samples_than_it_holds_is_refused() {
+    if !fap_tools::encode::have_ffmpeg() {
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "ffmpeg (Debian package ffmpeg) is missing under CI"
+        );
+        eprintln!("note: ffmpeg is not installed; skipping the WAV length check");
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp");
+    let w = dir.path().join("big.wav");
+    wav(&w, 1.0);
+    let mut bytes = std::fs::read(&w).expect("read");
+    bytes[40..44].copy_from_slice(&0xFFFF_FF00u32.to_le_bytes());
+    std::fs::write(&w, &bytes).expect("write");
+    let mp4 = dir.path().join("x.mp4");
+    let r = run(
+        "fap-view",
+        &[
+            "fixtures/fap/xface_001.fap",
+            "-o",
+            mp4.to_str().expect("utf-8"),
+            "--audio",
+            w.to_str().expect("utf-8"),
+            "--size",
+            "16x16",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(
+        r.stderr
+            .contains("the WAV's data chunk claims 4294967040 bytes of samples"),
+        "{}",
+        r.stderr
+    );
+    assert!(!mp4.exists());
+}
+
 #[test]
 fn mp4_with_audio_and_without_ffmpeg() {
     let dir = tempfile::tempdir().expect("temp");

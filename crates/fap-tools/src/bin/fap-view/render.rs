@@ -179,15 +179,17 @@ fn read_trace(path: &Path) -> Result<fap_blend::Trace, Failure> {
 }
 
 /// Checks the `--audio` file with hound before it is muxed (`muxed`) or played beside the
-/// window, and warns when its length and the video's differ by more than a frame, saying
-/// what happens to the difference there (the MP4 lasts as long as the video: a longer sound
-/// is cut at the last frame, a shorter one leaves the video's end silent).
+/// window; returns its length and, when its length and the video's differ by more than a
+/// frame, the warning that says what happens to the difference there (the MP4 lasts as
+/// long as the video: a longer sound is cut at the last frame, a shorter one leaves the
+/// video's end silent). The caller prints it once the MP4 is written (it describes that
+/// file), or at once for the window.
 pub(crate) fn check_audio(
     path: &Path,
     video_s: f64,
     fps: f64,
     muxed: bool,
-) -> Result<f64, Failure> {
+) -> Result<(f64, Option<String>), Failure> {
     let reader = hound::WavReader::open(path).map_err(|e| match e {
         hound::Error::IoError(io) => Failure::io(format!(
             "{}: cannot read the audio file: {io}",
@@ -221,6 +223,7 @@ pub(crate) fn check_audio(
     let audio_s = f64::from(reader.duration()) / f64::from(spec.sample_rate);
     let gap = audio_s - video_s;
     // A warning, shown with -q too (it hides progress only).
+    let mut warning = None;
     if gap.abs() > 1.0 / fps {
         // The MP4 (ffmpeg -t, the video's length) keeps every frame; the window plays both
         // from the start and cuts nothing.
@@ -235,12 +238,12 @@ pub(crate) fn check_audio(
             (false, true) => format!("the sound goes on {gap:.2} s after the last frame"),
             (false, false) => format!("the last {:.2} s of the video is silent", -gap),
         };
-        eprintln!(
+        warning = Some(format!(
             "fap-view: warning: {} lasts {audio_s:.2} s and the video {video_s:.2} s; {cut}",
             path.display()
-        );
+        ));
     }
-    Ok(audio_s)
+    Ok((audio_s, warning))
 }
 
 /// The flags that only some outputs take, checked before anything is rendered.
@@ -580,9 +583,10 @@ pub(crate) fn render_frames(
     let kind = output_kind(cli, out)?;
     let (width, height) = cli.size.unwrap_or((512, 512));
     check_output(cli, kind, (width, height), frames.len())?;
-    if let Some(a) = &cli.audio {
-        check_audio(a, frames.len() as f64 / fps, fps, true)?;
-    }
+    let audio_warning = match &cli.audio {
+        Some(a) => check_audio(a, frames.len() as f64 / fps, fps, true)?.1,
+        None => None,
+    };
     let mut scene = make_scene(cli)?;
     let look = make_look(cli, (width, height));
     if kind == Kind::Png {
@@ -592,6 +596,9 @@ pub(crate) fn render_frames(
     } else {
         check_fps(name, fps)?;
         animate(cli, &mut scene, &look, (kind, fps), frames, time, out)?;
+    }
+    if let Some(w) = audio_warning {
+        eprintln!("{w}");
     }
     note_bad_vertices(cli, &scene);
     Ok(())

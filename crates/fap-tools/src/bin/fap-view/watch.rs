@@ -18,7 +18,10 @@ pub(crate) fn watch(cli: &Cli, name: &str, stream: &Stream) -> Result<(), Failur
     check_fps(name, fps)?;
     let sound = match cli.audio.as_deref() {
         Some(a) => {
-            let length_s = check_audio(a, frames.len() as f64 / fps, fps, false)?;
+            let (length_s, warning) = check_audio(a, frames.len() as f64 / fps, fps, false)?;
+            if let Some(w) = warning {
+                eprintln!("{w}");
+            }
             Some(Sound::new(a, length_s))
         }
         None => None,
