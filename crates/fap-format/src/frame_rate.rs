@@ -12,7 +12,7 @@ use std::str::FromStr;
 /// (so 0.001 is the slowest), and 1000 frames a second is a frame a millisecond, finer than
 /// any face moves. A `.fap` header may hold any positive rate (the reader takes it, and
 /// `fap-convert --fps` brings it into range); the `.fba` bitstream's own fields hold rates
-/// below 256 (`fba::rate_fields`).
+/// below 256, which the `.fba` encoder checks itself.
 ///
 /// ```
 /// use fap_format::FrameRate;

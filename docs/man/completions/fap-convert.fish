@@ -23,7 +23,7 @@ xface-old\t'Older Xface and Crystal TTVS: FAP 1/2 as one number each'
 greta\t'Greta: 69-entry masks, names with spaces, integers'
 vreng\t'VREng: versions 2.0/2.1, frames may be numbered from 1'"
 complete -c fap-convert -l frames -d 'Keep only input frames A..B (both included; A.. and ..B are open)' -r
-complete -c fap-convert -l fps -d 'Resample to this frame rate (linear for FAP values, nearest frame for FAP 1/2)' -r
+complete -c fap-convert -l fps -d 'Resample to this frame rate, 0.001 to 1000 (linear; FAP 1/2: nearest frame)' -r
 complete -c fap-convert -l scale-from -d 'Re-express the values for another face: with --scale-to, each value is scaled by the ratio of the two faces\' FAPU so the motion keeps its size in model units' -r -F
 complete -c fap-convert -l scale-to -d 'The face to re-express the values for (see --scale-from)' -r -F
 complete -c fap-convert -l quant -d 'For .fba output: fap_quant, 1 to 31 (each FAP\'s step is its QP times this)' -r

@@ -84,7 +84,7 @@ struct Cli {
     #[arg(long, value_parser = parse_frame_range, value_name = "A..B", help_heading = "Editing")]
     frames: Option<std::ops::RangeInclusive<u32>>,
 
-    /// Resample to this frame rate (linear for FAP values, nearest frame for FAP 1/2).
+    /// Resample to this frame rate, 0.001 to 1000 (linear; FAP 1/2: nearest frame).
     #[arg(long, value_name = "FPS", help_heading = "Editing")]
     fps: Option<fap_format::FrameRate>,
 
