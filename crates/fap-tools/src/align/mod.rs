@@ -739,4 +739,73 @@ mod tests {
             other => panic!("accepted: {:?}", other.map(|(_, c)| c)),
         }
     }
+
+    /// Features of runs of frames: (frame, energy dB, count) each.
+    fn runs(parts: &[(features::Frame, f32, usize)]) -> Features {
+        let mut f = Features::default();
+        for &(frame, db, count) in parts {
+            for k in 0..count {
+                // A little movement, so that no coefficient is constant.
+                let wobble = 0.05 * (k % 3) as f32;
+                f.frames.push(frame.map(|c| c + wobble));
+                f.energy_db.push(db);
+            }
+        }
+        f
+    }
+
+    #[test]
+    fn a_nasal_after_a_quiet_tail_keeps_its_lips_in_its_murmur() {
+        const A: features::Frame = [3.0, 0.0, 0.0, 0.0];
+        const M: features::Frame = [0.0, 3.0, 0.0, 0.0];
+        const V: features::Frame = [0.0, 0.0, 3.0, 0.0];
+        const Q: features::Frame = [0.0; 4];
+        // The reference: silence, a syllable, then `ma1` straight after it (a murmur of
+        // 60 ms, its vowel), silence.
+        let features = runs(&[
+            (Q, -100.0, 30),
+            (A, -20.0, 20),
+            (M, -30.0, 6),
+            (V, -20.0, 20),
+            (Q, -100.0, 30),
+        ]);
+        let ma = fap_blend::pinyin::parse("ma1").expect("pinyin");
+        let ta = fap_blend::pinyin::parse("ta1").expect("pinyin");
+        let item =
+            |syllable: &fap_blend::pinyin::Syllable, start_s, release_s, end_s| Item::Syllable {
+                syllable: syllable.clone(),
+                style: Style::default(),
+                times: Sounded {
+                    start_s,
+                    release_s,
+                    end_s,
+                    closure_s: 0.0,
+                },
+            };
+        let reference = Reference {
+            features,
+            items: vec![item(&ta, 0.30, 0.35, 0.50), item(&ma, 0.50, 0.56, 0.76)],
+            ..Reference::default()
+        };
+        // The recording: the first syllable ends in a quiet tail of 130 ms that sounds like
+        // the murmur (the path gives it to `ma1`), then the murmur and the vowel, with no
+        // silence anywhere between: the onset is the energy's dip, which lies in the tail.
+        let recording = runs(&[
+            (Q, -100.0, 30),
+            (A, -20.0, 20),
+            (M, -42.0, 13),
+            (M, -30.0, 6),
+            (V, -20.0, 20),
+            (Q, -100.0, 30),
+        ]);
+        let (items, _) = place("rec.wav", &recording, &reference, 0.0).expect("placed");
+        let Item::Syllable { times, .. } = &items[1] else {
+            panic!("{items:?}")
+        };
+        // The true murmur is frames 63 to 69 (0.63 s to 0.69 s).
+        let lips = 0.5 * (times.start_s + times.release_s);
+        assert!((0.63..=0.69).contains(&lips), "{times:?}");
+        assert!((times.start_s - 0.63).abs() <= 0.03, "{times:?}");
+        assert!((times.release_s - 0.69).abs() <= 0.02, "{times:?}");
+    }
 }
