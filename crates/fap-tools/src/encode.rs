@@ -247,11 +247,7 @@ impl<'a> Animation<'a> {
         let need_out = |out: Option<&'a mut OutputSink>| {
             out.ok_or_else(|| anyhow::anyhow!("internal: no output for {}", target.display()))
         };
-        if !(fps.is_finite() && (MIN_FPS..=MAX_FPS).contains(&fps)) {
-            anyhow::bail!(
-                "the frame rate {fps} is not from {MIN_FPS} to {MAX_FPS} frames a second"
-            );
-        }
+        fap_format::FrameRate::new(fps)?;
         Ok(match kind {
             Kind::Png => anyhow::bail!("a .png holds one image, not an animation"),
             Kind::Obj => anyhow::bail!("an .obj holds one pose, not an animation"),
@@ -323,7 +319,14 @@ impl<'a> Animation<'a> {
                 }
                 cmd.args(["-c:v", "libx264", "-pix_fmt", "yuv420p"]);
                 if audio.is_some() {
-                    cmd.args(["-c:a", "aac", "-shortest"]);
+                    // As long as the video, exactly: a longer sound is cut at its last
+                    // frame, a shorter one leaves the rest silent. (`-shortest` cuts
+                    // neither predictably: ffmpeg 5.1 kept 2.8 s of a 3 s video for 1 s of
+                    // sound, and closed its input early for 0.5 s.)
+                    cmd.args(["-c:a", "aac"]);
+                    if frames > 0 {
+                        cmd.args(["-t", &format!("{}", f64::from(frames) / fps)]);
+                    }
                 }
                 cmd.args(["-f", "mp4"]).arg(&temp);
                 let mut child = match cmd
@@ -514,13 +517,6 @@ impl<'a> Animation<'a> {
         }
     }
 }
-
-/// The slowest frame rate an animation is encoded at (Y4M and APNG carry it in
-/// thousandths).
-pub const MIN_FPS: f64 = 0.001;
-
-/// The fastest.
-pub const MAX_FPS: f64 = 1000.0;
 
 /// A frame rate as a fraction (25 -> 25/1, 29.97 -> 2997/100).
 fn fps_fraction(fps: f64) -> (u32, u32) {
