@@ -195,6 +195,37 @@ mod tests {
     }
 
     #[test]
+    fn the_gltf_crate_reads_and_validates_what_is_written() {
+        let face = crate::builtin::face().expect("the built-in face");
+        let avatar = Avatar::new(&face, AvatarOptions::default().morphs(MorphSet::Faps));
+        let mut bake = avatar.bake().expect("FAP targets");
+        let mut f = Frame::new(0);
+        f.set(FapId::OPEN_JAW, 300.0).expect("low level");
+        bake.push(0.0, &f).expect("first");
+        f.set(FapId::new(49).expect("yaw"), 20000.0).expect("low level");
+        bake.push(0.04, &f).expect("second");
+        let glb = avatar.to_glb(Some(&bake)).expect("written");
+        let gltf = gltf::Gltf::from_slice(&glb).expect("a valid glTF");
+        let names: Vec<&str> = gltf.nodes().filter_map(|n| n.name()).collect();
+        for n in ["head", "LeftEye", "RightEye", "skin"] {
+            assert!(names.contains(&n), "{names:?}");
+        }
+        let skin = gltf.meshes().find(|m| m.name() == Some("skin")).expect("skin");
+        let targets = skin.primitives().next().expect("a primitive").morph_targets().count();
+        assert_eq!(targets, avatar.targets().len());
+        // Every target is sparse, dense, or the shared zero; at least one of each kind.
+        let sparse = gltf
+            .accessors()
+            .filter(|a| a.sparse().is_some_and(|s| s.count() > 1))
+            .count();
+        assert!(sparse > 0);
+        let anim = gltf.animations().next().expect("the bake");
+        assert_eq!(anim.name(), Some("fap"));
+        // One weights channel per mesh node, the head's turn and each eye's.
+        assert_eq!(anim.channels().count(), gltf.meshes().count() + 3);
+    }
+
+    #[test]
     fn a_bake_refuses_times_that_do_not_increase() {
         let face = crate::builtin::face().expect("the built-in face");
         let avatar = Avatar::new(&face, AvatarOptions::default().morphs(MorphSet::Faps));
