@@ -202,7 +202,8 @@ mod tests {
         let mut f = Frame::new(0);
         f.set(FapId::OPEN_JAW, 300.0).expect("low level");
         bake.push(0.0, &f).expect("first");
-        f.set(FapId::new(49).expect("yaw"), 20000.0).expect("low level");
+        f.set(FapId::new(49).expect("yaw"), 20000.0)
+            .expect("low level");
         bake.push(0.04, &f).expect("second");
         let glb = avatar.to_glb(Some(&bake)).expect("written");
         let gltf = gltf::Gltf::from_slice(&glb).expect("a valid glTF");
@@ -210,8 +211,16 @@ mod tests {
         for n in ["head", "LeftEye", "RightEye", "skin"] {
             assert!(names.contains(&n), "{names:?}");
         }
-        let skin = gltf.meshes().find(|m| m.name() == Some("skin")).expect("skin");
-        let targets = skin.primitives().next().expect("a primitive").morph_targets().count();
+        let skin = gltf
+            .meshes()
+            .find(|m| m.name() == Some("skin"))
+            .expect("skin");
+        let targets = skin
+            .primitives()
+            .next()
+            .expect("a primitive")
+            .morph_targets()
+            .count();
         assert_eq!(targets, avatar.targets().len());
         // Every target is sparse, dense, or the shared zero; at least one of each kind.
         let sparse = gltf
