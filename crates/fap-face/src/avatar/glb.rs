@@ -486,51 +486,55 @@ fn morph_targets(
     };
     let mut zero: Option<Index<json::Accessor>> = None;
     let mut dense = vec![[0.0f32; 3]; count];
-    let mut out = Vec::with_capacity(avatar.targets().len());
-    for moves in &avatar.targets.moves {
-        let moves = &moves[k];
-        let positions = if moves.is_empty() {
-            *zero.get_or_insert_with(|| sparse(root, bin, &[0], &[[0.0; 3]]))
+    // One target's changes on this mesh as an accessor: sparse or dense, whichever is
+    // smaller, or the shared zero.
+    let mut changes = |root: &mut Root, bin: &mut Bin, moves: &[(u32, [f32; 3])]| {
+        if moves.is_empty() {
+            return *zero.get_or_insert_with(|| sparse(root, bin, &[0], &[[0.0; 3]]));
+        }
+        for &(v, d) in moves {
+            dense[v as usize] = d;
+        }
+        for (j, &v) in lay.source.iter().enumerate().skip(n) {
+            dense[j] = dense[v as usize];
+        }
+        let moved: Vec<u32> = (0..count as u32)
+            .filter(|&j| dense[j as usize] != [0.0; 3])
+            .collect();
+        let sparse_size = moved.len() * (index_size + 12);
+        let a = if sparse_size < count * 12 {
+            let values: Vec<[f32; 3]> = moved.iter().map(|&j| dense[j as usize]).collect();
+            sparse(root, bin, &moved, &values)
         } else {
-            for &(v, d) in moves {
-                dense[v as usize] = d;
-            }
-            for (j, &v) in lay.source.iter().enumerate().skip(n) {
-                dense[j] = dense[v as usize];
-            }
-            let moved: Vec<u32> = (0..count as u32)
-                .filter(|&j| dense[j as usize] != [0.0; 3])
-                .collect();
-            let sparse_size = moved.len() * (index_size + 12);
-            let a = if sparse_size < count * 12 {
-                let values: Vec<[f32; 3]> = moved.iter().map(|&j| dense[j as usize]).collect();
-                sparse(root, bin, &moved, &values)
-            } else {
-                let view = bin.view(
-                    root,
-                    &f32_bytes(dense.iter().flatten().copied()),
-                    Some(BufferTarget::ArrayBuffer),
-                );
-                root.push(accessor(
-                    Some(view),
-                    count,
-                    ComponentType::F32,
-                    Type::Vec3,
-                    Some(bounds3(dense.iter().copied())),
-                ))
-            };
-            for &j in &moved {
-                dense[j as usize] = [0.0; 3];
-            }
-            a
+            let view = bin.view(
+                root,
+                &f32_bytes(dense.iter().flatten().copied()),
+                Some(BufferTarget::ArrayBuffer),
+            );
+            root.push(accessor(
+                Some(view),
+                count,
+                ComponentType::F32,
+                Type::Vec3,
+                Some(bounds3(dense.iter().copied())),
+            ))
         };
-        out.push(MorphTarget {
-            positions: Some(positions),
-            normals: None,
+        for &j in &moved {
+            dense[j as usize] = [0.0; 3];
+        }
+        a
+    };
+    avatar
+        .targets
+        .moves
+        .iter()
+        .zip(&avatar.targets.normals)
+        .map(|(moves, normals)| MorphTarget {
+            positions: Some(changes(root, bin, &moves[k])),
+            normals: Some(changes(root, bin, &normals[k])),
             tangents: None,
-        });
-    }
-    out
+        })
+        .collect()
 }
 
 /// The bake's animation: one weights channel per mesh node (all sharing the keyframes'

@@ -10,6 +10,7 @@ use glam::Vec3;
 
 use crate::deform::Deformer;
 use crate::face::Face;
+use crate::mesh::vertex_normals_into;
 
 /// The FAP value (in the FAP's own unit) that a weight of 1 of a FAP target stands for:
 /// 1024 units, one whole FAPU distance (the mouth-nose separation for FAP 3, the mouth
@@ -23,6 +24,10 @@ pub const TH_STAND_IN: &str = "d";
 /// A displacement smaller than this share of the face's bounding diagonal (in every
 /// coordinate) is left out of a target: such a vertex does not move.
 pub const NEGLIGIBLE_SHARE: f32 = 1e-6;
+
+/// A change of a unit normal smaller than this (in every coordinate) is left out of a
+/// target's normals.
+pub const NEGLIGIBLE_NORMAL: f32 = 1e-4;
 
 /// Which morph targets an avatar has.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -66,6 +71,9 @@ pub(super) struct Targets {
     pub list: Vec<Target>,
     /// `moves[target][mesh]`.
     pub moves: Vec<Vec<Moves>>,
+    /// `normals[target][mesh]`: how the unit vertex normals change (the renderer's
+    /// normals of the target's pose minus the rest's).
+    pub normals: Vec<Vec<Moves>>,
     /// For each target, the model units one weight stands for (FAP targets; 0 otherwise).
     pub per_weight: Vec<f32>,
 }
@@ -97,7 +105,8 @@ pub(super) fn compute(face: &Face, deformer: &Deformer, morphs: MorphSet, fill: 
         Vec3::from(hi).distance(Vec3::from(lo)) * NEGLIGIBLE_SHARE
     });
     let mut posed = Vec::new();
-    let mut displace = |frame: &Frame, translations_only: bool| -> Vec<Moves> {
+    let mut turned = Vec::new();
+    let mut displace = |frame: &Frame, translations_only: bool| -> (Vec<Moves>, Vec<Moves>) {
         face.meshes
             .iter()
             .enumerate()
@@ -108,7 +117,7 @@ pub(super) fn compute(face: &Face, deformer: &Deformer, morphs: MorphSet, fill: 
                 } else {
                     deformer.apply(frame, k, rest, &mut posed);
                 }
-                posed
+                let moves: Moves = posed
                     .iter()
                     .zip(rest)
                     .enumerate()
@@ -118,20 +127,39 @@ pub(super) fn compute(face: &Face, deformer: &Deformer, morphs: MorphSet, fill: 
                             d.iter().any(|c| c.abs() > eps) && d.iter().all(|c| c.is_finite());
                         moved.then_some((v as u32, d))
                     })
-                    .collect()
+                    .collect();
+                if moves.is_empty() {
+                    return (moves, Vec::new());
+                }
+                vertex_normals_into(&posed, mesh.triangles(), &mut turned);
+                let normals: Moves = turned
+                    .iter()
+                    .zip(mesh.normals())
+                    .enumerate()
+                    .filter_map(|(v, (n, r))| {
+                        let d = [n[0] - r[0], n[1] - r[1], n[2] - r[2]];
+                        d.iter()
+                            .any(|c| c.abs() > NEGLIGIBLE_NORMAL)
+                            .then_some((v as u32, d))
+                    })
+                    .collect();
+                (moves, normals)
             })
-            .collect()
+            .unzip()
     };
     let mut out = Targets {
         list: Vec::new(),
         moves: Vec::new(),
+        normals: Vec::new(),
         per_weight: Vec::new(),
     };
     let mut rig_target = |out: &mut Targets, name: &str, kind, mut frame: Frame| {
         if fill {
             fill_frame(&mut frame);
         }
-        out.moves.push(displace(&frame, false));
+        let (moves, normals) = displace(&frame, false);
+        out.moves.push(moves);
+        out.normals.push(normals);
         out.list.push(Target {
             name: name.to_owned(),
             kind,
@@ -159,12 +187,13 @@ pub(super) fn compute(face: &Face, deformer: &Deformer, morphs: MorphSet, fill: 
             let mut frame = Frame::new(0);
             // A low-level FAP: `set` cannot fail.
             let _ = frame.set(fap, FAP_VALUE_PER_WEIGHT);
-            let moves = displace(&frame, true);
+            let (moves, normals) = displace(&frame, true);
             let rotation = fap.info().motion == MotionKind::Rotation;
             if rotation && moves.iter().all(Vec::is_empty) {
                 continue;
             }
             out.moves.push(moves);
+            out.normals.push(normals);
             out.list.push(Target {
                 name: format!("fap_{}_{}", fap.number(), fap.name()),
                 kind: TargetKind::Fap(fap),
