@@ -10,6 +10,9 @@ pub enum Error {
     /// A bake needs the FAP targets ([`super::MorphSet::Faps`]).
     #[error("a baked animation drives the FAP targets: the avatar was made without them")]
     NoFapTargets,
+    /// The bake given is of another avatar.
+    #[error("the bake is of another avatar")]
+    ForeignBake,
     /// A bake holds no frame.
     #[error("there is no frame to bake")]
     NoFrames,

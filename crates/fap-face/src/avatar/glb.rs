@@ -153,7 +153,7 @@ fn layout(mesh: &Mesh, textured: bool) -> Layout {
 pub(super) fn write(avatar: &Avatar, bake: Option<&Bake<'_>>) -> Result<Vec<u8>, Error> {
     if let Some(b) = bake {
         if !std::ptr::eq(b.avatar(), avatar) {
-            return Err(Error::NoFapTargets);
+            return Err(Error::ForeignBake);
         }
         if b.is_empty() {
             return Err(Error::NoFrames);

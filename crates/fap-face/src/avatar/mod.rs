@@ -250,5 +250,7 @@ mod tests {
         ));
         assert!(bake.push(f64::NAN, &f).is_err());
         assert_eq!(bake.len(), 2);
+        let other = avatar.clone();
+        assert!(matches!(other.to_glb(Some(&bake)), Err(Error::ForeignBake)));
     }
 }
