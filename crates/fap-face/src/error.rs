@@ -62,6 +62,10 @@ pub enum Error {
     /// The face definition could not be read.
     #[error("{0}")]
     Fdp(#[from] fap_format::fdp::Error),
+    /// A glTF head could not be loaded.
+    #[cfg(feature = "gltf")]
+    #[error("{0}")]
+    Gltf(#[from] crate::load::gltf::GlbError),
     /// A mesh the face definition needs could not be loaded.
     #[error("{file}: {source}")]
     Mesh {

@@ -140,7 +140,7 @@ pub struct Deformer {
 }
 
 /// Turns the points about `pivot` by `m`.
-fn turn(points: &mut [[f32; 3]], pivot: [f32; 3], m: Mat3) {
+pub(crate) fn turn(points: &mut [[f32; 3]], pivot: [f32; 3], m: Mat3) {
     let pivot = Vec3::from(pivot);
     for p in points {
         *p = (pivot + m * (Vec3::from(*p) - pivot)).to_array();
@@ -150,7 +150,7 @@ fn turn(points: &mut [[f32; 3]], pivot: [f32; 3], m: Mat3) {
 /// The standard's rotations, right-handed about the model axes (x to the face's left, y up,
 /// z out of the face): yaw about y, then pitch about x, then roll about z, applied in the
 /// order roll, pitch, yaw (as `Mat3::from_euler(YXZ, ..)` composes them).
-fn yaw_pitch_roll(yaw: f32, pitch: f32, roll: f32) -> Mat3 {
+pub(crate) fn yaw_pitch_roll(yaw: f32, pitch: f32, roll: f32) -> Mat3 {
     Mat3::from_euler(EulerRot::YXZ, yaw, pitch, roll)
 }
 

@@ -1,5 +1,8 @@
-//! Reading mesh files: VRML97 (`.wrl`, `.WRL`) and OBJ (`.obj`, with the `obj` feature).
+//! Reading mesh files: VRML97 (`.wrl`, `.WRL`) and OBJ (`.obj`, with the `obj` feature), and
+//! glTF heads with morph targets ([`gltf`], with the `gltf` feature).
 
+#[cfg(feature = "gltf")]
+pub mod gltf;
 #[cfg(feature = "obj")]
 pub mod obj;
 mod obj_check;

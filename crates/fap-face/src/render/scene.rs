@@ -56,6 +56,16 @@ impl Camera {
 #[error("the face has no vertices to draw")]
 pub struct EmptyFace;
 
+/// What moves the face's vertices.
+#[derive(Clone, Debug)]
+enum Driver {
+    /// The `.fdp`'s feature points and zones.
+    Fdp(Deformer),
+    /// A glTF head's morph targets.
+    #[cfg(feature = "gltf")]
+    Morphs(Box<crate::load::gltf::MorphRig>),
+}
+
 /// A face ready to show FAP frames.
 ///
 /// Each frame is filled by the standard's left/right and inner/outer rules (unless
@@ -82,7 +92,7 @@ pub struct EmptyFace;
 /// ```
 pub struct Scene {
     face: Face,
-    deformer: Deformer,
+    driver: Driver,
     cube: ([f32; 3], [f32; 3]),
     fill: bool,
     /// The last frame after filling.
@@ -102,15 +112,29 @@ impl Scene {
     /// # Errors
     /// The face has no vertices.
     pub fn new(face: Face, opts: DeformOptions) -> Result<Scene, EmptyFace> {
+        let deformer = Deformer::new(&face, opts);
+        Scene::with_driver(face, Driver::Fdp(deformer))
+    }
+
+    /// A scene for a glTF head ([`crate::load::gltf::Head::into_face`]), its morph targets
+    /// driven by `rig`, with the standard's fill on.
+    ///
+    /// # Errors
+    /// The face has no vertices.
+    #[cfg(feature = "gltf")]
+    pub fn with_rig(face: Face, rig: crate::load::gltf::MorphRig) -> Result<Scene, EmptyFace> {
+        Scene::with_driver(face, Driver::Morphs(Box::new(rig)))
+    }
+
+    fn with_driver(face: Face, driver: Driver) -> Result<Scene, EmptyFace> {
         let (lo, hi) = face.bounds().ok_or(EmptyFace)?;
         let (lo, hi) = (Vec3::from(lo), Vec3::from(hi));
         let c = lo.midpoint(hi);
         let r = Vec3::splat((hi - lo).max_element() / 2.0);
-        let deformer = Deformer::new(&face, opts);
         let posed = vec![Vec::new(); face.meshes.len()];
         Ok(Scene {
             face,
-            deformer,
+            driver,
             cube: ((c - r).to_array(), (c + r).to_array()),
             fill: true,
             filled: Frame::new(0),
@@ -133,7 +157,7 @@ impl Scene {
     pub fn worker(&self) -> Scene {
         Scene {
             face: self.face.clone(),
-            deformer: self.deformer.clone(),
+            driver: self.driver.clone(),
             cube: self.cube,
             fill: self.fill,
             filled: Frame::new(0),
@@ -176,9 +200,17 @@ impl Scene {
         } else {
             frame
         };
+        #[cfg(feature = "gltf")]
+        if let Driver::Morphs(rig) = &mut self.driver {
+            rig.read(frame);
+        }
         for (k, (mesh, out)) in self.face.meshes.iter().zip(&mut self.posed).enumerate() {
             let rest = mesh.positions();
-            self.deformer.apply(frame, k, rest, out);
+            match &self.driver {
+                Driver::Fdp(d) => d.apply(frame, k, rest, out),
+                #[cfg(feature = "gltf")]
+                Driver::Morphs(rig) => rig.apply(k, rest, out),
+            }
             for (p, rest) in out.iter_mut().zip(rest) {
                 if !p.iter().all(|v| v.is_finite()) {
                     *p = *rest;

@@ -1,0 +1,520 @@
+//! Accessor data read from the real bytes: every buffer, view and accessor range is checked
+//! before anything is allocated, so a declared size never allocates more than the file
+//! holds.
+
+use std::borrow::Cow;
+
+use gltf::accessor::{DataType, Dimensions};
+use gltf::buffer::Source;
+
+use super::container::data_uri;
+use super::error::{GlbError, Kind};
+
+/// The bytes of every buffer of the document, in its order.
+pub(crate) struct Buffers<'a> {
+    data: Vec<Cow<'a, [u8]>>,
+}
+
+impl<'a> Buffers<'a> {
+    /// Resolves the buffers: the GLB BIN chunk, or `data:` URIs.
+    ///
+    /// # Errors
+    /// A buffer names an external file, a BIN chunk that is not there, or declares more
+    /// bytes than its data holds.
+    pub(crate) fn resolve(doc: &gltf::Document, bin: Option<&'a [u8]>) -> Result<Self, GlbError> {
+        let mut data = Vec::new();
+        for b in doc.buffers() {
+            let path = format!("buffers[{}]", b.index());
+            let bytes: Cow<'a, [u8]> = match b.source() {
+                Source::Bin => Cow::Borrowed(bin.ok_or_else(|| {
+                    GlbError::at(
+                        Kind::Truncated,
+                        &path,
+                        "the buffer is the GLB's BIN chunk, but the file has none".to_owned(),
+                    )
+                })?),
+                Source::Uri(uri) => match data_uri(uri) {
+                    Some(bytes) => Cow::Owned(
+                        bytes.map_err(|e| GlbError::at(e.kind(), &path, e.message().to_owned()))?,
+                    ),
+                    None => {
+                        return Err(GlbError::at(
+                            Kind::Unsupported,
+                            &path,
+                            format!(
+                                "the buffer is the external file {uri:?}: only GLB files and data: URIs are read (pack the head into one .glb)"
+                            ),
+                        ));
+                    }
+                },
+            };
+            if b.length() > bytes.len() {
+                return Err(GlbError::at(
+                    Kind::Range,
+                    &path,
+                    format!(
+                        "the buffer declares {} bytes, but its data holds {}",
+                        b.length(),
+                        bytes.len()
+                    ),
+                ));
+            }
+            data.push(bytes);
+        }
+        Ok(Buffers { data })
+    }
+
+    /// The bytes of a buffer view.
+    ///
+    /// # Errors
+    /// The view reaches past its buffer.
+    pub(crate) fn view(&self, view: &gltf::buffer::View) -> Result<&[u8], GlbError> {
+        let buffer = self
+            .data
+            .get(view.buffer().index())
+            .map(|b| &b[..])
+            .unwrap_or_default();
+        view.offset()
+            .checked_add(view.length())
+            .and_then(|end| buffer.get(view.offset()..end))
+            .ok_or_else(|| {
+                GlbError::at(
+                    Kind::Range,
+                    format!("bufferViews[{}]", view.index()),
+                    format!(
+                        "the view's bytes {}..{} run past buffer {}'s {} bytes",
+                        view.offset(),
+                        view.offset().saturating_add(view.length()),
+                        view.buffer().index(),
+                        buffer.len()
+                    ),
+                )
+            })
+    }
+}
+
+/// How many bytes one component of `t` takes.
+fn component_size(t: DataType) -> usize {
+    match t {
+        DataType::I8 | DataType::U8 => 1,
+        DataType::I16 | DataType::U16 => 2,
+        DataType::U32 | DataType::F32 => 4,
+    }
+}
+
+fn kind_name(t: DataType, d: Dimensions) -> String {
+    format!("{t:?} {d:?}")
+}
+
+/// The bytes of `count` elements of `size` bytes, `stride` apart, from `offset` in `bytes`;
+/// `what` names them in the error.
+fn strided<'b>(
+    bytes: &'b [u8],
+    offset: usize,
+    stride: usize,
+    size: usize,
+    count: usize,
+    path: &str,
+    what: &str,
+) -> Result<&'b [u8], GlbError> {
+    if stride < size {
+        return Err(GlbError::at(
+            Kind::Invalid,
+            path,
+            format!("the {what}' byte stride {stride} is smaller than an element ({size} bytes)"),
+        ));
+    }
+    let needed = match count {
+        0 => Some(0),
+        n => (n - 1)
+            .checked_mul(stride)
+            .and_then(|x| x.checked_add(size)),
+    };
+    needed
+        .and_then(|n| offset.checked_add(n))
+        .and_then(|end| bytes.get(offset..end))
+        .ok_or_else(|| {
+            GlbError::at(
+                Kind::Range,
+                path,
+                format!(
+                    "{count} {what} of {size} bytes from byte {offset} need more than the {} bytes of their buffer view",
+                    bytes.len()
+                ),
+            )
+        })
+}
+
+/// An accessor's dense elements (its buffer view), checked, as raw element slices.
+struct Dense<'b> {
+    bytes: &'b [u8],
+    stride: usize,
+    size: usize,
+    count: usize,
+}
+
+impl<'b> Dense<'b> {
+    fn element(&self, i: usize) -> &'b [u8] {
+        // In range: `strided` checked (count - 1) · stride + size.
+        &self.bytes[i * self.stride..i * self.stride + self.size]
+    }
+}
+
+fn dense<'b>(
+    acc: &gltf::Accessor,
+    buffers: &'b Buffers,
+    path: &str,
+) -> Result<Option<Dense<'b>>, GlbError> {
+    let Some(view) = acc.view() else {
+        return Ok(None);
+    };
+    let bytes = buffers.view(&view)?;
+    let size = acc.size();
+    let stride = view.stride().unwrap_or(size);
+    let count = acc.count();
+    let bytes = strided(bytes, acc.offset(), stride, size, count, path, "elements")?;
+    Ok(Some(Dense {
+        bytes,
+        stride,
+        size,
+        count,
+    }))
+}
+
+/// The sparse substitutions of an accessor: `(index, element bytes)`, indices checked
+/// against the accessor's count.
+fn sparse<'b>(
+    acc: &gltf::Accessor,
+    buffers: &'b Buffers,
+    path: &str,
+) -> Result<Vec<(u32, &'b [u8])>, GlbError> {
+    let Some(s) = acc.sparse() else {
+        return Ok(Vec::new());
+    };
+    let n = s.count();
+    let iv = s.indices();
+    let isize = match iv.index_type() {
+        gltf::accessor::sparse::IndexType::U8 => 1,
+        gltf::accessor::sparse::IndexType::U16 => 2,
+        gltf::accessor::sparse::IndexType::U32 => 4,
+    };
+    let ibytes = strided(
+        buffers.view(&iv.view())?,
+        iv.offset(),
+        isize,
+        isize,
+        n,
+        path,
+        "sparse indices",
+    )?;
+    let vv = s.values();
+    let size = acc.size();
+    let vbytes = strided(
+        buffers.view(&vv.view())?,
+        vv.offset(),
+        size,
+        size,
+        n,
+        path,
+        "sparse values",
+    )?;
+    // Both slices hold n elements: the allocation is bounded by the file.
+    let mut out = Vec::with_capacity(n);
+    for k in 0..n {
+        let ib = &ibytes[k * isize..(k + 1) * isize];
+        let index = match isize {
+            1 => u32::from(ib[0]),
+            2 => u32::from(u16::from_le_bytes([ib[0], ib[1]])),
+            _ => u32::from_le_bytes([ib[0], ib[1], ib[2], ib[3]]),
+        };
+        if index as usize >= acc.count() {
+            return Err(GlbError::at(
+                Kind::Range,
+                path,
+                format!(
+                    "sparse index {index} is past the accessor's {} elements",
+                    acc.count()
+                ),
+            ));
+        }
+        out.push((index, &vbytes[k * size..(k + 1) * size]));
+    }
+    Ok(out)
+}
+
+fn f32_at(b: &[u8], k: usize) -> f32 {
+    f32::from_le_bytes([b[4 * k], b[4 * k + 1], b[4 * k + 2], b[4 * k + 3]])
+}
+
+fn vec3(b: &[u8]) -> [f32; 3] {
+    [f32_at(b, 0), f32_at(b, 1), f32_at(b, 2)]
+}
+
+fn expect(
+    acc: &gltf::Accessor,
+    path: &str,
+    what: &str,
+    ok: impl Fn(DataType, Dimensions, bool) -> bool,
+    expected: &str,
+) -> Result<(), GlbError> {
+    if ok(acc.data_type(), acc.dimensions(), acc.normalized()) {
+        return Ok(());
+    }
+    Err(GlbError::at(
+        Kind::Unsupported,
+        path,
+        format!(
+            "{what} is {}{}: expected {expected}",
+            kind_name(acc.data_type(), acc.dimensions()),
+            if acc.normalized() { " normalized" } else { "" }
+        ),
+    ))
+}
+
+/// Reads a `FLOAT VEC3` accessor (positions) densely, sparse substitutions applied; at
+/// most `max` elements.
+///
+/// # Errors
+/// Another type, a range past the data, more than `max` elements, a value that is not
+/// finite, or no buffer view (positions must be stored).
+pub(crate) fn positions(
+    acc: &gltf::Accessor,
+    buffers: &Buffers,
+    path: &str,
+    max: usize,
+) -> Result<Vec<[f32; 3]>, GlbError> {
+    expect(
+        acc,
+        path,
+        "POSITION",
+        |t, d, _| t == DataType::F32 && d == Dimensions::Vec3,
+        "FLOAT VEC3",
+    )?;
+    if acc.count() > max {
+        return Err(GlbError::at(
+            Kind::Limit,
+            path,
+            format!(
+                "{} vertices in one primitive; the limit is {max}",
+                acc.count()
+            ),
+        ));
+    }
+    let Some(d) = dense(acc, buffers, path)? else {
+        return Err(GlbError::at(
+            Kind::Unsupported,
+            path,
+            "POSITION has no buffer view: the vertices are not stored".to_owned(),
+        ));
+    };
+    let mut out: Vec<[f32; 3]> = (0..d.count).map(|i| vec3(d.element(i))).collect();
+    for (i, b) in sparse(acc, buffers, path)? {
+        out[i as usize] = vec3(b);
+    }
+    if let Some(i) = out.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
+        return Err(GlbError::at(
+            Kind::NonFinite,
+            path,
+            format!("vertex {i} is at {:?}: positions must be finite", out[i]),
+        ));
+    }
+    Ok(out)
+}
+
+/// A morph target's displacements: the vertices it moves and by how much (zero
+/// displacements left out).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct Displacements {
+    /// The vertices moved, ascending.
+    pub indices: Vec<u32>,
+    /// Their displacements.
+    pub deltas: Vec<[f32; 3]>,
+}
+
+/// Reads a morph target's `POSITION` displacements (`FLOAT VEC3`, dense or sparse, or
+/// sparse over nothing) for a primitive of `vertices` vertices. `budget` is what is left of
+/// the elements the whole file may read; it is charged with every element read.
+///
+/// # Errors
+/// Another type, a count other than `vertices`, a range past the data, a value that is not
+/// finite, or the budget used up.
+pub(crate) fn displacements(
+    acc: &gltf::Accessor,
+    buffers: &Buffers,
+    path: &str,
+    vertices: usize,
+    budget: &mut usize,
+) -> Result<Displacements, GlbError> {
+    expect(
+        acc,
+        path,
+        "the morph target's POSITION",
+        |t, d, _| t == DataType::F32 && d == Dimensions::Vec3,
+        "FLOAT VEC3",
+    )?;
+    if acc.count() != vertices {
+        return Err(GlbError::at(
+            Kind::Invalid,
+            path,
+            format!(
+                "the morph target has {} displacements for {vertices} vertices",
+                acc.count()
+            ),
+        ));
+    }
+    let base = dense(acc, buffers, path)?;
+    let subs = sparse(acc, buffers, path)?;
+    let read = base.as_ref().map_or(0, |d| d.count) + subs.len();
+    *budget = budget.checked_sub(read).ok_or_else(|| {
+        GlbError::at(
+            Kind::Limit,
+            path,
+            "the file's morph targets and vertices hold more elements than the limit (max_elements)"
+                .to_owned(),
+        )
+    })?;
+    let mut out = Displacements::default();
+    let mut push = |i: u32, d: [f32; 3]| -> Result<(), GlbError> {
+        if !d.iter().all(|v| v.is_finite()) {
+            return Err(GlbError::at(
+                Kind::NonFinite,
+                path,
+                format!("the displacement of vertex {i} is {d:?}: it must be finite"),
+            ));
+        }
+        if d != [0.0; 3] {
+            out.indices.push(i);
+            out.deltas.push(d);
+        }
+        Ok(())
+    };
+    match base {
+        Some(d) => {
+            let mut subs = subs.into_iter().peekable();
+            for i in 0..d.count {
+                let mut v = vec3(d.element(i));
+                // Sparse indices are increasing (glTF §3.6.2.3); a repeat takes the last.
+                while let Some((_, b)) = subs.next_if(|(k, _)| *k as usize == i) {
+                    v = vec3(b);
+                }
+                push(i as u32, v)?;
+            }
+        }
+        None => {
+            let mut subs = subs;
+            subs.sort_by_key(|(i, _)| *i);
+            subs.dedup_by_key(|(i, _)| *i);
+            for (i, b) in subs {
+                push(i, vec3(b))?;
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Reads triangle-list indices (`SCALAR` of unsigned bytes, shorts or ints), each checked
+/// against `vertices`.
+///
+/// # Errors
+/// Another type, a range past the data, or an index past the vertices.
+pub(crate) fn indices(
+    acc: &gltf::Accessor,
+    buffers: &Buffers,
+    path: &str,
+    vertices: usize,
+) -> Result<Vec<u32>, GlbError> {
+    expect(
+        acc,
+        path,
+        "the indices",
+        |t, d, n| {
+            !n && d == Dimensions::Scalar
+                && matches!(t, DataType::U8 | DataType::U16 | DataType::U32)
+        },
+        "UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT SCALAR",
+    )?;
+    let size = component_size(acc.data_type());
+    let read = |b: &[u8]| match size {
+        1 => u32::from(b[0]),
+        2 => u32::from(u16::from_le_bytes([b[0], b[1]])),
+        _ => u32::from_le_bytes([b[0], b[1], b[2], b[3]]),
+    };
+    let Some(d) = dense(acc, buffers, path)? else {
+        return Err(GlbError::at(
+            Kind::Unsupported,
+            path,
+            "the indices have no buffer view".to_owned(),
+        ));
+    };
+    let mut out: Vec<u32> = (0..d.count).map(|i| read(d.element(i))).collect();
+    for (i, b) in sparse(acc, buffers, path)? {
+        out[i as usize] = read(b);
+    }
+    if let Some(&bad) = out.iter().find(|&&i| i as usize >= vertices) {
+        return Err(GlbError::at(
+            Kind::Range,
+            path,
+            format!("index {bad} is past the primitive's {vertices} vertices"),
+        ));
+    }
+    Ok(out)
+}
+
+/// Reads texture coordinates (`VEC2` of floats, or of normalized unsigned bytes or shorts)
+/// for `vertices` vertices.
+///
+/// # Errors
+/// Another type or count, a range past the data, or a value that is not finite.
+pub(crate) fn texcoords(
+    acc: &gltf::Accessor,
+    buffers: &Buffers,
+    path: &str,
+    vertices: usize,
+) -> Result<Vec<[f32; 2]>, GlbError> {
+    expect(
+        acc,
+        path,
+        "TEXCOORD",
+        |t, d, n| {
+            d == Dimensions::Vec2
+                && (t == DataType::F32 || (n && matches!(t, DataType::U8 | DataType::U16)))
+        },
+        "FLOAT VEC2, or normalized UNSIGNED_BYTE or UNSIGNED_SHORT VEC2",
+    )?;
+    if acc.count() != vertices {
+        return Err(GlbError::at(
+            Kind::Invalid,
+            path,
+            format!(
+                "{} texture coordinates for {vertices} vertices",
+                acc.count()
+            ),
+        ));
+    }
+    let t = acc.data_type();
+    let read = |b: &[u8]| -> [f32; 2] {
+        match t {
+            DataType::U8 => [f32::from(b[0]) / 255.0, f32::from(b[1]) / 255.0],
+            DataType::U16 => [
+                f32::from(u16::from_le_bytes([b[0], b[1]])) / 65535.0,
+                f32::from(u16::from_le_bytes([b[2], b[3]])) / 65535.0,
+            ],
+            _ => [f32_at(b, 0), f32_at(b, 1)],
+        }
+    };
+    let Some(d) = dense(acc, buffers, path)? else {
+        return Ok(vec![[0.0; 2]; 0]);
+    };
+    let mut out: Vec<[f32; 2]> = (0..d.count).map(|i| read(d.element(i))).collect();
+    for (i, b) in sparse(acc, buffers, path)? {
+        out[i as usize] = read(b);
+    }
+    if out.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(GlbError::at(
+            Kind::NonFinite,
+            path,
+            "a texture coordinate is not finite".to_owned(),
+        ));
+    }
+    Ok(out)
+}
