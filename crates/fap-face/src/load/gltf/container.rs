@@ -209,7 +209,7 @@ mod tests {
         assert!(c.bin.is_none());
         assert_eq!(split(&glb[..20]).expect_err("cut").kind(), Kind::Truncated);
         let mut long = glb.clone();
-        long[20..24].copy_from_slice(&4000u32.to_le_bytes());
+        long[12..16].copy_from_slice(&4000u32.to_le_bytes());
         assert_eq!(split(&long).expect_err("chunk").kind(), Kind::Truncated);
         let mut magic = glb.clone();
         magic[0] = b'x';
