@@ -53,3 +53,5 @@ printf '\x13ni3 hao3|\x1e|zai4 jian4' > corpus/live_rest/pinyin.txt
 mkdir -p corpus/rig_live_link corpus/rig_arkit_json
 cp ../fixtures/rig/*.csv corpus/rig_live_link/
 cp ../fixtures/rig/*.json corpus/rig_arkit_json/
+mkdir -p corpus/glb_load
+cp ../fixtures/glb/*.glb corpus/glb_load/

@@ -8,6 +8,7 @@ mod convert;
 mod external;
 mod fba;
 mod generate;
+mod glb_head;
 mod honest;
 mod hostile;
 mod inputs_kept;

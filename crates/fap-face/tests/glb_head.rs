@@ -261,8 +261,7 @@ fn frames_pose_the_targets_head_and_eyes_as_computed_by_hand() {
     assert!(scene.stats().drawn > 10, "{:?}", scene.stats());
 }
 
-#[test]
-fn a_viseme_head_is_driven_by_its_oculus_targets() {
+fn viseme_glb() -> Vec<u8> {
     let (positions, indices) = grid(3);
     let n = positions.len();
     let mesh = MeshSpec {
@@ -276,7 +275,12 @@ fn a_viseme_head_is_driven_by_its_oculus_targets() {
     };
     let mut node = NodeSpec::new("Wolf3D_Head");
     node.mesh = Some(0);
-    let glb = build(&[mesh], &[node], &[0], None).to_bytes();
+    build(&[mesh], &[node], &[0], None).to_bytes()
+}
+
+#[test]
+fn a_viseme_head_is_driven_by_its_oculus_targets() {
+    let glb = viseme_glb();
     let (face, rig) = gltf::from_slice(&glb, GlbOptions::default())
         .expect("a head")
         .into_face()
@@ -295,8 +299,7 @@ fn a_viseme_head_is_driven_by_its_oculus_targets() {
     );
 }
 
-#[test]
-fn a_vrm0_head_is_driven_through_its_blend_shape_groups() {
+fn vrm0_glb() -> Vec<u8> {
     let (positions, indices) = grid(3);
     let n = positions.len();
     let mesh = MeshSpec {
@@ -316,7 +319,12 @@ fn a_vrm0_head_is_driven_through_its_blend_shape_groups() {
         "{\"extensionsUsed\":[\"VRM\"],\"extensions\":{\"VRM\":{\"blendShapeMaster\":{\"blendShapeGroups\":[{\"name\":\"A\",\"presetName\":\"a\",\"binds\":[{\"mesh\":0,\"index\":0,\"weight\":100}]}]}}},\"asset\"",
         1,
     );
-    let head = gltf::from_slice(&glb.to_bytes(), GlbOptions::default()).expect("a head");
+    glb.to_bytes()
+}
+
+#[test]
+fn a_vrm0_head_is_driven_through_its_blend_shape_groups() {
+    let head = gltf::from_slice(&vrm0_glb(), GlbOptions::default()).expect("a head");
     let (face, rig) = head.into_face().expect("a face");
     assert_eq!(rig.family(), Family::Vrm);
     let rest = face.meshes[0].positions()[0];
@@ -410,8 +418,7 @@ fn bad_heads_are_refused_with_their_kind() {
     assert_eq!(kind(&g.to_bytes()), Kind::NoTargets);
 }
 
-#[test]
-fn an_embedded_png_is_the_texture() {
+fn textured_glb() -> Vec<u8> {
     let mut png = Vec::new();
     let img = image::RgbaImage::from_fn(2, 2, |x, _| {
         image::Rgba([if x == 0 { 255 } else { 0 }, 0, 0, 255])
@@ -430,11 +437,40 @@ fn an_embedded_png_is_the_texture() {
     };
     let mut node = NodeSpec::new("Head");
     node.mesh = Some(0);
-    let g = build(&[mesh], &[node], &[0], Some(&png));
-    let head = gltf::from_slice(&g.to_bytes(), GlbOptions::default()).expect("a head");
+    build(&[mesh], &[node], &[0], Some(&png)).to_bytes()
+}
+
+#[test]
+fn an_embedded_png_is_the_texture() {
+    let head = gltf::from_slice(&textured_glb(), GlbOptions::default()).expect("a head");
     let t = head.textures[0].as_ref().expect("a texture");
     assert_eq!((t.width, t.height), (2, 2));
     assert_eq!(&t.rgba[..4], &[255, 0, 0, 255]);
     assert_eq!(head.meshes[0].texcoords().len(), 4);
     assert!(head.warnings.is_empty(), "{:?}", head.warnings);
+}
+
+/// `fixtures/glb/`: the heads above, for the programs' tests and the fuzzer's seeds. They
+/// are rewritten with `UPDATE_FIXTURES=1`.
+#[test]
+fn the_glb_fixtures_are_the_heads_built_here() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/glb");
+    let update = std::env::var_os("UPDATE_FIXTURES").is_some();
+    for (name, bytes) in [
+        ("head_001.glb", head_glb()),
+        ("visemes_001.glb", viseme_glb()),
+        ("vrm0_001.glb", vrm0_glb()),
+        ("textured_001.glb", textured_glb()),
+    ] {
+        let path = dir.join(name);
+        if update {
+            std::fs::create_dir_all(&dir).expect("fixtures/glb");
+            std::fs::write(&path, &bytes).expect("write");
+        }
+        let on_disk = std::fs::read(&path).unwrap_or_default();
+        assert!(
+            on_disk == bytes,
+            "{name} is out of date: UPDATE_FIXTURES=1 cargo test -p fap-face --test glb_head"
+        );
+    }
 }

@@ -165,9 +165,12 @@ pub fn from_slice(bytes: &[u8], opts: GlbOptions) -> Result<Head, GlbError> {
     } else if bytes.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{') {
         (bytes, None)
     } else {
+        let start = String::from_utf8_lossy(&bytes[..bytes.len().min(4)]).into_owned();
         return Err(GlbError::new(
             Kind::Magic,
-            "neither a GLB file (it would start with \"glTF\") nor glTF JSON".to_owned(),
+            format!(
+                "the file starts with {start:?}: not a GLB file (whose magic is \"glTF\") nor glTF JSON"
+            ),
         ));
     };
     let root = gltf::json::Root::from_slice(json).map_err(|e| {

@@ -22,6 +22,7 @@ use fap_tools::plot;
 use fap_tools::view::{self, Look, OverlayArg, ViewArg};
 use fap_tools::{convert, exit};
 
+mod glb_face;
 mod record;
 mod render;
 mod watch;
@@ -73,8 +74,9 @@ struct Cli {
     #[arg(long = "loop", conflicts_with_all = ["output", "live"])]
     looping: bool,
 
-    /// A face definition (.fdp) with its meshes; default: the built-in face.
-    #[arg(long, value_name = "FDP")]
+    /// A face definition (.fdp) with its meshes, or a glTF head (.glb) with morph targets
+    /// named for ARKit, Oculus visemes or VRM; default: the built-in face.
+    #[arg(long, value_name = "FACE")]
     face: Option<PathBuf>,
 
     /// Write the built-in face as builtin.fdp + builtin.obj (+ .mtl, textures) into DIR.
@@ -304,6 +306,9 @@ fn export_files(dir: &Path, parts: &fap_face::builtin::BuiltinParts) -> Result<(
 
 /// The face with the deformation `--deform` and `--xface-falloff` choose.
 fn make_scene(cli: &Cli) -> Result<Scene, Failure> {
+    if let Some(p) = cli.face.as_deref().filter(|p| glb_face::is_gltf(p)) {
+        return glb_face::scene(p).map(|s| s.with_fill(!cli.no_fill));
+    }
     // Xface's player uses its raised cosine everywhere: `--deform xface` is that player.
     let falloff = if cli.xface_falloff || cli.deform == DeformArg::Xface {
         Falloff::Xface
