@@ -179,6 +179,8 @@ fn bad_heads_exit_1_with_the_file_and_what_was_expected() {
             "-o",
             &png.display().to_string(),
         ]);
+        // Shown with --nocapture: docs/gltf.md quotes these lines.
+        eprint!("{}", r.stderr);
         assert_eq!(r.code, 1, "{name}: {}", r.stderr);
         assert!(
             r.stderr

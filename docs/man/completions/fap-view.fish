@@ -6,7 +6,7 @@ y4m\t'YUV4MPEG2 video (4:4:4), for piping into a player or encoder'
 mp4\t'H.264 MP4 through ffmpeg (a file only)'"
 complete -c fap-view -l live -d 'Record a live stream (jsonl or xface-frames, as `fap-gen --stream` writes it) into OUT as it arrives: .y4m, .mp4 (through ffmpeg), .gif or a folder of PNGs. The recording is complete when the stream ends' -r -F
 complete -c fap-view -l jobs -d 'Threads rendering an animation (default: every core)' -r
-complete -c fap-view -l face -d 'A face definition (.fdp) with its meshes; default: the built-in face' -r -F
+complete -c fap-view -l face -d 'A face definition (.fdp) with its meshes, or a glTF head (.glb) with morph targets named for ARKit, Oculus visemes or VRM; default: the built-in face' -r -F
 complete -c fap-view -l export-face -d 'Write the built-in face as builtin.fdp + builtin.obj (+ .mtl, textures) into DIR' -r -F
 complete -c fap-view -l frame -d 'Render this frame (index in the stream, from 0)' -r
 complete -c fap-view -l frames -d 'Render frames A..B (indices, both included)' -r
