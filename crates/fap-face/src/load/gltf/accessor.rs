@@ -389,6 +389,12 @@ pub(crate) fn displacements(
         Ok(())
     };
     match base {
+        Some(d) if subs.is_empty() => {
+            // The common case, one tight pass: every element of `d.bytes` is in range.
+            for (i, e) in d.bytes.chunks(d.stride).take(d.count).enumerate() {
+                push(i as u32, vec3(e))?;
+            }
+        }
         Some(d) => {
             let mut subs = subs.into_iter().peekable();
             for i in 0..d.count {

@@ -329,11 +329,10 @@ fn read_mesh(
                     }
                 }
             }
-            let deltas = d
-                .deltas
-                .iter()
-                .map(|v| (linear * Vec3::from(*v)).to_array())
-                .collect();
+            let mut deltas = d.deltas;
+            for v in &mut deltas {
+                *v = (linear * Vec3::from(*v)).to_array();
+            }
             targets.push(Target {
                 name,
                 drivers,
@@ -373,7 +372,7 @@ fn read_mesh(
             m.diffuse = [factor[0], factor[1], factor[2]].map(|c| c.clamp(0.0, 1.0));
         }
         if texture.is_some() {
-            m.texture = Some(format!("{name}.png", name = m.name()));
+            m.texture = texture_name(&prim);
         }
         if let Some(side) = eye {
             g.head.eyes[side].push(g.head.meshes.len());
@@ -383,6 +382,26 @@ fn read_mesh(
         g.head.targets.push(targets);
     }
     Ok(())
+}
+
+/// The name a primitive's texture is known by (an OBJ export names its PNG after it): the
+/// image's own name when it is a plain word, else `image<N>`.
+fn texture_name(prim: &gltf::Primitive) -> Option<String> {
+    let info = prim
+        .material()
+        .pbr_metallic_roughness()
+        .base_color_texture()?;
+    let image = info.texture().source();
+    let plain = |n: &&str| {
+        !n.is_empty()
+            && n.len() <= 64
+            && n.chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    };
+    Some(match image.name().filter(plain) {
+        Some(n) => format!("{n}.png"),
+        None => format!("image{}.png", image.index()),
+    })
 }
 
 /// Triangles of a list, strip or fan (`corners` are checked indices); a flipped transform

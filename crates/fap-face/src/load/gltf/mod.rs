@@ -231,8 +231,8 @@ impl Head {
     /// # Errors
     /// None in practice: the face definition made for the head always parses; a failure
     /// would be a [`crate::Error::Fdp`].
-    pub fn into_face(self) -> Result<(Face, MorphRig), crate::Error> {
-        let rig = MorphRig::new(&self);
+    pub fn into_face(mut self) -> Result<(Face, MorphRig), crate::Error> {
+        let rig = MorphRig::take(&mut self);
         let mut builder = FdpBuilder::new();
         for m in &self.meshes {
             builder = builder.rest_mesh(m.name(), "glb");

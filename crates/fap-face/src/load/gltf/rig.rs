@@ -149,6 +149,12 @@ const VRM_VOWELS: [VrmExpression; 5] = [
 impl MorphRig {
     /// The rig of a loaded head.
     pub fn new(head: &Head) -> MorphRig {
+        MorphRig::take(&mut head.clone())
+    }
+
+    /// The rig of a loaded head, taking the targets' displacements out of it (its
+    /// `targets` keep their names and drivers).
+    pub(crate) fn take(head: &mut Head) -> MorphRig {
         let mut present = [false; SHAPES];
         for t in head.targets.iter().flatten() {
             for (s, _) in &t.drivers {
@@ -195,10 +201,10 @@ impl MorphRig {
         };
         let meshes = head
             .targets
-            .iter()
+            .iter_mut()
             .map(|targets| {
                 targets
-                    .iter()
+                    .iter_mut()
                     .filter_map(|t| {
                         let slots: Vec<(usize, f32)> = t
                             .drivers
@@ -208,8 +214,8 @@ impl MorphRig {
                             .collect();
                         (!slots.is_empty() && !t.indices.is_empty()).then(|| Played {
                             slots,
-                            indices: t.indices.clone(),
-                            deltas: t.deltas.clone(),
+                            indices: std::mem::take(&mut t.indices),
+                            deltas: std::mem::take(&mut t.deltas),
                         })
                     })
                     .collect()
