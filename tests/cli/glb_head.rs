@@ -213,3 +213,65 @@ fn bad_heads_exit_1_with_the_file_and_what_was_expected() {
     assert_eq!(r.code, 2, "{}", r.stderr);
     assert!(root().join(HEAD).exists());
 }
+
+/// The vertex positions of an OBJ, in file order.
+fn obj_vertices(path: &Path) -> Vec<[f64; 3]> {
+    std::fs::read_to_string(path)
+        .expect("obj")
+        .lines()
+        .filter_map(|l| l.strip_prefix("v "))
+        .map(|l| {
+            let v: Vec<f64> = l
+                .split_whitespace()
+                .map(|x| x.parse().expect("a number"))
+                .collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect()
+}
+
+#[test]
+fn the_glb_fap_view_writes_is_driven_as_fap_view_draws_its_face() {
+    let dir = tempfile::tempdir().expect("temp");
+    let path = |n: &str| dir.path().join(n).display().to_string();
+    let glb = path("builtin.glb");
+    let r = view(&["--export-face", &glb]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    // A generated sentence with head motion, blinks and the joy expression.
+    let fap = path("joy.fap");
+    let r = run(
+        "fap-gen",
+        &["fixtures/paper/joy.ssml", "--head-motion", "-o", &fap],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let rest = path("rest.obj");
+    assert_eq!(view(&[&fap, "--frame", "0", "-o", &rest]).code, 0);
+    let rest = obj_vertices(Path::new(&rest));
+    let (lo, hi) = rest.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| {
+        (lo.min(p[1]), hi.max(p[1]))
+    });
+    let height = hi - lo;
+    for frame in ["20", "40", "60", "90"] {
+        let (a, b) = (
+            path(&format!("glb{frame}.obj")),
+            path(&format!("fdp{frame}.obj")),
+        );
+        let r = view(&[&fap, "--face", &glb, "--frame", frame, "-o", &a]);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        // All 52 ARKit shapes are there: nothing to say.
+        assert!(!r.stderr.contains("note:"), "{}", r.stderr);
+        assert_eq!(view(&[&fap, "--frame", frame, "-o", &b]).code, 0);
+        let (a, b) = (obj_vertices(Path::new(&a)), obj_vertices(Path::new(&b)));
+        assert_eq!(a.len(), b.len());
+        let worst = a
+            .iter()
+            .zip(&b)
+            .map(|(p, q)| {
+                ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+            })
+            .fold(0.0, f64::max);
+        // Within 1 % of the head's height at every vertex (0.17 % at worst when measured).
+        assert!(worst < 0.01 * height, "frame {frame}: {worst} of {height}");
+    }
+}
