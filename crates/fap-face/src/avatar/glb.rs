@@ -25,7 +25,7 @@ struct Bin {
 impl Bin {
     /// Appends `bytes` as a new buffer view (4-byte aligned).
     fn view(&mut self, root: &mut Root, bytes: &[u8], target: Option<BufferTarget>) -> Index<View> {
-        while self.data.len() % 4 != 0 {
+        while !self.data.len().is_multiple_of(4) {
             self.data.push(0);
         }
         let offset = self.data.len();

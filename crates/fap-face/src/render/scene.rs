@@ -60,7 +60,7 @@ pub struct EmptyFace;
 #[derive(Clone, Debug)]
 enum Driver {
     /// The `.fdp`'s feature points and zones.
-    Fdp(Deformer),
+    Fdp(Box<Deformer>),
     /// A glTF head's morph targets.
     #[cfg(feature = "gltf")]
     Morphs(Box<crate::load::gltf::MorphRig>),
@@ -113,7 +113,7 @@ impl Scene {
     /// The face has no vertices.
     pub fn new(face: Face, opts: DeformOptions) -> Result<Scene, EmptyFace> {
         let deformer = Deformer::new(&face, opts);
-        Scene::with_driver(face, Driver::Fdp(deformer))
+        Scene::with_driver(face, Driver::Fdp(Box::new(deformer)))
     }
 
     /// A scene for a glTF head ([`crate::load::gltf::Head::into_face`]), its morph targets

@@ -90,7 +90,7 @@ pub fn build(meshes: &[MeshSpec], nodes: &[NodeSpec], roots: &[usize], png: Opti
     let mut views = Vec::new();
     let mut accessors = Vec::new();
     let mut view = |bin: &mut Vec<u8>, bytes: Vec<u8>| -> usize {
-        while bin.len() % 4 != 0 {
+        while !bin.len().is_multiple_of(4) {
             bin.push(0);
         }
         views.push(format!(
@@ -194,7 +194,7 @@ pub fn build(meshes: &[MeshSpec], nodes: &[NodeSpec], roots: &[usize], png: Opti
             ",\"images\":[{{\"bufferView\":{v},\"mimeType\":\"image/png\"}}],\"textures\":[{{\"source\":0}}],\"materials\":[{{\"pbrMetallicRoughness\":{{\"baseColorTexture\":{{\"index\":0}}}}}}]"
         );
     }
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     let node_json: Vec<String> = nodes
@@ -241,7 +241,7 @@ impl Glb {
     /// The file's bytes.
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut json = self.json.clone().into_bytes();
-        while json.len() % 4 != 0 {
+        while !json.len().is_multiple_of(4) {
             json.push(b' ');
         }
         let total = 12 + 8 + json.len() + 8 + self.bin.len();
