@@ -4,7 +4,8 @@
 //! - [`Mesh`]: a triangle mesh with validated indices, per-corner texture coordinates,
 //!   texture name and colour.
 //! - [`load`]: reading `.wrl` (a VRML97 reader with line and column errors) and `.obj`
-//!   (tobj).
+//!   (tobj); with the feature `gltf`, glTF heads whose ARKit, Oculus or VRM morph targets
+//!   FAP frames drive (`load::gltf`, rendered by `render::Scene::with_rig`).
 //! - [`texture`]: TGA, BMP and PNG images.
 //! - [`Face`]: an `.fdp` with its Rest meshes loaded and every feature point bound to a
 //!   vertex and an influence zone, with FAPU from the file or derived from the points.
