@@ -9,6 +9,7 @@ mod external;
 mod fba;
 mod generate;
 mod glb;
+mod glb_head;
 mod honest;
 mod hostile;
 mod inputs_kept;

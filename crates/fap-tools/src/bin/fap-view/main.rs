@@ -23,6 +23,7 @@ use fap_tools::view::{self, Look, OverlayArg, ViewArg};
 use fap_tools::{convert, exit};
 
 mod glb;
+mod glb_face;
 mod record;
 mod render;
 mod watch;
@@ -75,8 +76,9 @@ struct Cli {
     #[arg(long = "loop", conflicts_with_all = ["output", "live"])]
     looping: bool,
 
-    /// A face definition (.fdp) with its meshes; default: the built-in face.
-    #[arg(long, value_name = "FDP")]
+    /// A face definition (.fdp) with its meshes, or a glTF head (.glb) with morph targets
+    /// named for ARKit, Oculus visemes or VRM; default: the built-in face.
+    #[arg(long, value_name = "FACE")]
     face: Option<PathBuf>,
 
     /// Write the face as OUT.glb, or the built-in face into the folder OUT.
@@ -256,6 +258,12 @@ const MAX_SHEET_PIXELS: u32 = 16_384;
 const MAX_SHEET_AREA: u64 = 8192 * 8192;
 
 fn load_face(cli: &Cli) -> Result<Face, Failure> {
+    if let Some(p) = cli.face.as_deref().filter(|p| glb_face::is_gltf(p)) {
+        return Err(Failure::usage(format!(
+            "{}: a glTF head is rendered through its morph targets; --export-face and -o OUT.glb take a face definition (.fdp) or the built-in face",
+            p.display()
+        )));
+    }
     let Some(p) = &cli.face else {
         return fap_face::builtin::face()
             .map_err(|e| Failure::invalid(format!("the built-in face: {e}")));
@@ -337,8 +345,12 @@ fn deform_options(cli: &Cli) -> DeformOptions {
         .mode(cli.deform.into())
 }
 
-/// The face with the deformation `--deform` and `--xface-falloff` choose.
+/// The face with the deformation `--deform` and `--xface-falloff` choose, or a glTF head
+/// driven by its morph targets.
 fn make_scene(cli: &Cli) -> Result<Scene, Failure> {
+    if let Some(p) = cli.face.as_deref().filter(|p| glb_face::is_gltf(p)) {
+        return glb_face::scene(p).map(|s| s.with_fill(!cli.no_fill));
+    }
     Scene::new(load_face(cli)?, deform_options(cli))
         .map(|s| s.with_fill(!cli.no_fill))
         .map_err(|e| Failure::Invalid(e.into()))
