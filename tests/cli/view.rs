@@ -242,6 +242,25 @@ fn the_export_validates_and_the_snapshots_hold() {
         None,
     );
     assert_eq!(v.code, 0, "{}", v.stdout);
+    // The files are the ones fap-face's own test pins, byte for byte.
+    let pinned =
+        std::fs::read_to_string(root().join("fixtures/snapshots/builtin_export.txt")).expect("pin");
+    for line in pinned.lines() {
+        let mut fields = line.split(' ');
+        let (name, size, hash) = (fields.next(), fields.next(), fields.next());
+        let (Some(name), Some(size), Some(hash)) = (name, size, hash) else {
+            panic!("a line of builtin_export.txt: {line}");
+        };
+        let bytes = std::fs::read(face.join(name)).expect("an exported file");
+        let fnv = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+        });
+        assert_eq!(
+            (bytes.len().to_string(), format!("{fnv:016x}")),
+            (size.to_owned(), hash.to_owned()),
+            "{name}"
+        );
+    }
     // One snapshot per view, 96x96, of the neutral face: the renders still match.
     let neutral = root().join("fixtures/fap/xface_001.fap");
     for view in ["front", "side", "three-quarter"] {
