@@ -64,3 +64,11 @@ fn the_hash_tells_outputs_apart() {
     assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
     assert_eq!(fnv1a64(b"foobar"), 0x8594_4171_f739_67e8);
 }
+
+#[test]
+fn the_built_definition_is_what_its_text_parses_to() {
+    let parts = builtin::parts().expect("the built-in face's parts");
+    assert_eq!(parts.fdp, parts.document.source());
+    let parsed = fap_format::fdp::Document::parse(&parts.fdp).expect("the text parses");
+    assert_eq!(parts.document.fdp(), parsed.fdp());
+}

@@ -320,6 +320,28 @@ mod tests {
                 Some(i64::from(jaw[0].0.number()) - 1)
             );
         }
+        // A document made from the built definition is what parsing its text gives,
+        // positions included, and its text is the canonical one but for the title.
+        let made = Document::from_fdp(&built, "Made by a test").expect("a valid title");
+        let reparsed = Document::parse(made.source()).expect("the made text parses");
+        assert_eq!(made.fdp(), reparsed.fdp());
+        // So edits land where they would in the parsed document.
+        let (mut a, mut b) = (made.clone(), reparsed.clone());
+        for d in [&mut a, &mut b] {
+            d.set_fapu(crate::FapuKind::Mw, 9.25).expect("MW0");
+            d.set_indices(0, &[8, 2]).expect("indices");
+            d.set_influence_weight(1, 1, 0.125).expect("weight");
+        }
+        assert_eq!(a.to_string(), b.to_string());
+        assert_ne!(a.to_string(), made.to_string());
+        let canonical = Document::from_fdp(&built, crate::fdp::XFACEED_TITLE).expect("title");
+        assert_eq!(canonical.fdp(), doc.fdp());
+        assert_eq!(
+            made.source(),
+            write_canonical(&built).replacen(crate::fdp::XFACEED_TITLE, "Made by a test", 1)
+        );
+        assert!(Document::from_fdp(&built, "a -- b").is_err());
+        assert!(Document::from_fdp(&built, "ends in -").is_err());
         // Nothing in the built face is wrong by the validator's lights.
         let findings = crate::fdp::validate(&doc);
         assert!(findings.is_empty(), "{findings:?}");

@@ -8,25 +8,120 @@
 //! by category then alias; bindings are written only under `Rest` entities, sorted by
 //! submesh, without `None` items, with pivots only for eyes; indices are sorted, without
 //! duplicates, each followed by a space; `<indices>` is left out when empty.
+//!
+//! The writer builds, beside the text, the typed view of what it writes, with every
+//! position in that text: [`super::Document::from_fdp`] is a document made in code that
+//! needs no parse of its own text.
 
 use std::fmt::Write as _;
 
 use super::escape_attr;
-use super::model::{Attrs, Fdp};
+use super::model::{Attr, Attrs, Bind, Entity, Fdp, Head, IndexToken, Influence, Item, Mesh};
 use crate::cfloat::format_exact_g6 as format_g6;
+use crate::pos::{LineIndex, Pos};
+
+/// The first comment of the files XFaceEd writes, which [`write_canonical`] writes too.
+pub const XFACEED_TITLE: &str = "XFaceEd generated MPEG-4 FDP specification file";
 
 /// One attribute to write: name and text.
 type Pair = (&'static str, String);
 
-fn element(out: &mut String, indent: usize, name: &str, mut attrs: Vec<Pair>, close: bool) {
-    attrs.sort_by(|a, b| a.0.cmp(b.0));
-    out.push_str(&" ".repeat(indent));
-    out.push('<');
-    out.push_str(name);
-    for (k, v) in attrs {
-        let _ = write!(out, " {k}=\"{}\"", escape_attr(&v));
+/// The text being written and where its elements went. Positions are byte offsets
+/// (`Pos::offset`) until [`Canonical::finish`] gives them their lines and columns.
+struct Canonical {
+    out: String,
+}
+
+/// A position known by its byte offset only, until [`Canonical::finish`].
+fn at(offset: usize) -> Pos {
+    Pos::new(0, 0, offset as u64)
+}
+
+impl Canonical {
+    /// Writes one element with its attributes, sorted by name, and gives them as the
+    /// parser would read them back.
+    fn element(&mut self, indent: usize, name: &str, mut attrs: Vec<Pair>, close: bool) -> Attrs {
+        attrs.sort_by(|a, b| a.0.cmp(b.0));
+        self.out.push_str(&" ".repeat(indent));
+        let pos = at(self.out.len());
+        self.out.push('<');
+        self.out.push_str(name);
+        let mut list = Vec::with_capacity(attrs.len());
+        for (k, v) in attrs {
+            let _ = write!(self.out, " {k}=\"");
+            let start = self.out.len();
+            self.out.push_str(&escape_attr(&v));
+            list.push(Attr {
+                name: k.to_owned(),
+                // XML reads tabs and line breaks in an attribute as spaces.
+                value: v.replace(['\t', '\n', '\r'], " "),
+                span: start..self.out.len(),
+                pos: at(start),
+            });
+            self.out.push('"');
+        }
+        self.out.push_str(if close { "/>\n" } else { ">\n" });
+        Attrs { pos, list }
     }
-    out.push_str(if close { "/>\n" } else { ">\n" });
+
+    fn push(&mut self, text: &str) {
+        self.out.push_str(text);
+    }
+
+    /// The text, and the view with every position as line, column and offset.
+    fn finish(self, mut view: Fdp) -> (String, Fdp) {
+        let text = self.out;
+        let lines = LineIndex::new(&text);
+        let pos = |p: &mut Pos| *p = lines.pos(&text, usize::try_from(p.offset).unwrap_or(0));
+        let attrs = |a: &mut Attrs| {
+            pos(&mut a.pos);
+            for attr in &mut a.list {
+                pos(&mut attr.pos);
+            }
+        };
+        let head = &mut view.head;
+        pos(&mut head.pos);
+        for a in [
+            &mut head.file,
+            &mut head.fapu,
+            &mut head.translation,
+            &mut head.rotation,
+        ]
+        .into_iter()
+        .flatten()
+        {
+            attrs(a);
+        }
+        pos(&mut view.source_pos);
+        for e in &mut view.entities {
+            attrs(&mut e.attrs);
+            for m in &mut e.meshes {
+                attrs(&mut m.attrs);
+            }
+            for b in &mut e.binds {
+                attrs(&mut b.attrs);
+            }
+        }
+        for item in &mut view.items {
+            attrs(&mut item.attrs);
+            // An `<indices>` line is ASCII from its first index on: columns follow bytes.
+            if let Some(first) = item.indices.first().map(|t| t.pos) {
+                let first = lines.pos(&text, usize::try_from(first.offset).unwrap_or(0));
+                for t in &mut item.indices {
+                    let ahead = t.pos.offset - first.offset;
+                    t.pos = Pos::new(
+                        first.line,
+                        first.column + u32::try_from(ahead).unwrap_or(u32::MAX),
+                        t.pos.offset,
+                    );
+                }
+            }
+            for inf in &mut item.influences {
+                attrs(&mut inf.attrs);
+            }
+        }
+        (text, view)
+    }
 }
 
 /// A number attribute: reformatted as `%g` when it is a number, kept as written otherwise.
@@ -43,61 +138,71 @@ fn num(attrs: Option<&Attrs>, name: &str) -> String {
 
 /// Writes `fdp` in the canonical layout.
 pub fn write_canonical(fdp: &Fdp) -> String {
-    let mut out = String::new();
-    out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"no\" ?>\n<xfdp>\n\n");
-    out.push_str("  <!--XFaceEd generated MPEG-4 FDP specification file-->\n\n");
-    out.push_str("  <!--Header information for the model-->\n\n");
-    out.push_str("  <head>\n");
-    out.push_str("    <!--Version of the FDP specification file (this file)-->\n");
-    element(
-        &mut out,
-        4,
-        "file",
-        vec![("version", "0.2".to_owned())],
-        true,
-    );
-    out.push_str("    <!--FAPU (Facial Animation Parameter Units) for the model-->\n");
+    canonical(fdp, XFACEED_TITLE).0
+}
+
+/// Writes `fdp` in the canonical layout with `title` as its first comment (which the
+/// caller has checked to be a valid XML comment), and gives the typed view of that text.
+pub(crate) fn canonical(fdp: &Fdp, title: &str) -> (String, Fdp) {
+    let mut w = Canonical { out: String::new() };
+    let mut view = Fdp::default();
+    w.push("<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"no\" ?>\n<xfdp>\n\n");
+    let _ = write!(w.out, "  <!--{title}-->\n\n");
+    w.push("  <!--Header information for the model-->\n\n");
+    w.push("  ");
+    let mut head = Head {
+        pos: at(w.out.len()),
+        ..Head::default()
+    };
+    w.push("<head>\n");
+    w.push("    <!--Version of the FDP specification file (this file)-->\n");
+    head.file = Some(w.element(4, "file", vec![("version", "0.2".to_owned())], true));
+    w.push("    <!--FAPU (Facial Animation Parameter Units) for the model-->\n");
     let fapu = fdp.head.fapu.as_ref();
-    element(
-        &mut out,
-        4,
-        "fapu",
-        ["ENS0", "ES0", "IRISD0", "MNS0", "MW0"]
-            .iter()
-            .map(|n| (*n, num(fapu, n)))
-            .collect(),
-        true,
+    head.fapu = Some(
+        w.element(
+            4,
+            "fapu",
+            ["ENS0", "ES0", "IRISD0", "MNS0", "MW0"]
+                .iter()
+                .map(|n| (*n, num(fapu, n)))
+                .collect(),
+            true,
+        ),
     );
-    out.push_str("    <!--Global Translation info for the whole face-->\n");
+    w.push("    <!--Global Translation info for the whole face-->\n");
     let tr = fdp.head.translation.as_ref();
-    element(
-        &mut out,
+    head.translation = Some(w.element(
         4,
         "translation",
         ["x", "y", "z"].iter().map(|n| (*n, num(tr, n))).collect(),
         true,
-    );
-    out.push_str("    <!--Global Rotation info for the whole face-->\n");
+    ));
+    w.push("    <!--Global Rotation info for the whole face-->\n");
     let rot = fdp.head.rotation.as_ref();
-    element(
-        &mut out,
-        4,
-        "rotation",
-        ["axis_angle", "axis_x", "axis_y", "axis_z"]
-            .iter()
-            .map(|n| (*n, num(rot, n)))
-            .collect(),
-        true,
+    head.rotation = Some(
+        w.element(
+            4,
+            "rotation",
+            ["axis_angle", "axis_x", "axis_y", "axis_z"]
+                .iter()
+                .map(|n| (*n, num(rot, n)))
+                .collect(),
+            true,
+        ),
     );
-    out.push_str("  </head>\n\n");
-    out.push_str("  <!--3D model files (mesh) configuration-->\n\n");
+    view.head = head;
+    w.push("  </head>\n\n");
+    w.push("  <!--3D model files (mesh) configuration-->\n\n");
 
     let mut entities: Vec<_> = fdp.entities.iter().collect();
     entities.sort_by(|a, b| (a.category(), a.alias()).cmp(&(b.category(), b.alias())));
+    w.push("  ");
+    view.source_pos = at(w.out.len());
     if entities.is_empty() {
-        out.push_str("  <source/>\n");
+        w.push("<source/>\n");
     } else {
-        out.push_str("  <source>\n");
+        w.push("<source>\n");
         for e in entities {
             let attrs = vec![
                 ("alias", e.alias().to_owned()),
@@ -110,13 +215,19 @@ pub fn write_canonical(fdp: &Fdp) -> String {
             };
             binds.sort_by(|a, b| a.submesh().cmp(b.submesh()));
             if e.meshes.is_empty() && binds.is_empty() {
-                element(&mut out, 4, "entity", attrs, true);
+                let attrs = w.element(4, "entity", attrs, true);
+                view.entities.push(Entity {
+                    attrs,
+                    ..Entity::default()
+                });
                 continue;
             }
-            element(&mut out, 4, "entity", attrs, false);
+            let mut entity = Entity {
+                attrs: w.element(4, "entity", attrs, false),
+                ..Entity::default()
+            };
             for m in &e.meshes {
-                element(
-                    &mut out,
+                let attrs = w.element(
                     6,
                     "mesh",
                     vec![
@@ -125,6 +236,7 @@ pub fn write_canonical(fdp: &Fdp) -> String {
                     ],
                     true,
                 );
+                entity.meshes.push(Mesh { attrs });
             }
             for b in binds {
                 let mut a = vec![
@@ -139,15 +251,17 @@ pub fn write_canonical(fdp: &Fdp) -> String {
                         ("pivotZ", format_g6(p[2])),
                     ]);
                 }
-                element(&mut out, 6, "bind", a, true);
+                let attrs = w.element(6, "bind", a, true);
+                entity.binds.push(Bind { attrs });
             }
-            out.push_str("    </entity>\n");
+            view.entities.push(entity);
+            w.push("    </entity>\n");
         }
-        out.push_str("  </source>\n");
+        w.push("  </source>\n");
     }
 
     for item in &fdp.items {
-        out.push('\n');
+        w.push("\n");
         let attrs = vec![
             ("affects", item.affects().to_owned()),
             (
@@ -159,16 +273,32 @@ pub fn write_canonical(fdp: &Fdp) -> String {
         ];
         let zone = item.zone();
         if zone.is_empty() && item.influences.is_empty() {
-            element(&mut out, 2, "fdp", attrs, true);
+            let attrs = w.element(2, "fdp", attrs, true);
+            view.items.push(Item {
+                attrs,
+                ..Item::default()
+            });
             continue;
         }
-        element(&mut out, 2, "fdp", attrs, false);
+        let mut written = Item {
+            attrs: w.element(2, "fdp", attrs, false),
+            ..Item::default()
+        };
         if !zone.is_empty() {
-            out.push_str("    <indices>");
+            w.push("    <indices>");
+            let start = w.out.len();
             for i in zone {
-                let _ = write!(out, "{i} ");
+                let text = i.to_string();
+                written.indices.push(IndexToken {
+                    value: Some(i),
+                    pos: at(w.out.len()),
+                    text: text.clone(),
+                });
+                w.push(&text);
+                w.push(" ");
             }
-            out.push_str("</indices>\n");
+            written.indices_span = Some(start..w.out.len());
+            w.push("</indices>\n");
         }
         for inf in &item.influences {
             let fap = inf.fap_slot().map_or_else(
@@ -180,16 +310,17 @@ pub fn write_canonical(fdp: &Fdp) -> String {
                 format_g6,
             );
             let kind = inf.attrs.value("type").unwrap_or("").to_owned();
-            element(
-                &mut out,
+            let attrs = w.element(
                 4,
                 "influence",
                 vec![("fap", fap), ("type", kind), ("weight", weight)],
                 true,
             );
+            written.influences.push(Influence { attrs });
         }
-        out.push_str("  </fdp>\n");
+        view.items.push(written);
+        w.push("  </fdp>\n");
     }
-    out.push_str("\n</xfdp>\n");
-    out
+    w.push("\n</xfdp>\n");
+    w.finish(view)
 }

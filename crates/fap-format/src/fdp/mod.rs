@@ -23,7 +23,7 @@ use std::fmt;
 use std::ops::Range;
 
 pub use builder::{FdpBuilder, PointSpec};
-pub use canonical::write_canonical;
+pub use canonical::{XFACEED_TITLE, write_canonical};
 pub use error::{EditError, Error, LimitKind, StructureError};
 pub use model::{
     Attr, Attrs, Bind, Entity, Fdp, Head, IndexToken, Influence, InfluenceType, Item, Mesh,
@@ -126,6 +126,32 @@ impl Document {
             }
         })?;
         Document::parse_with(&text, limits)
+    }
+
+    /// A document made in code: `fdp` in the canonical layout (as [`write_canonical`]
+    /// writes it) with `title` as the file's first comment in place of XFaceEd's
+    /// ([`XFACEED_TITLE`]), and the typed view of that text, every position included: what
+    /// [`Document::parse`] of the text would give, built without parsing it.
+    ///
+    /// # Errors
+    /// [`Error::Syntax`] if `title` cannot be an XML comment (it holds `--` or ends with
+    /// `-`).
+    pub fn from_fdp(fdp: &Fdp, title: &str) -> Result<Document, Error> {
+        if title.contains("--") || title.ends_with('-') {
+            return Err(Error::Syntax {
+                pos: Pos::new(4, 7, 0),
+                message: format!(
+                    "the title {title:?} cannot be an XML comment (it holds \"--\" or ends with \"-\")"
+                ),
+            });
+        }
+        let (source, fdp) = canonical::canonical(fdp, title);
+        Ok(Document {
+            lines: parse::LineIndex::new(&source),
+            source,
+            fdp,
+            edits: Vec::new(),
+        })
     }
 
     /// The typed view (reflecting edits).

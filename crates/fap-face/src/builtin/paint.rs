@@ -1,0 +1,199 @@
+//! The face's textures, painted by code: the skin (hair, brows, lips, nostrils, blush on
+//! the head's surface), the eye (sclera, iris, pupil) and the two lid textures (the skin
+//! they lie on, with the lash line).
+
+use super::head::{brow_line_y, front_at, gauss, head_point, phi, skin_heights, skin_y};
+use super::lids::{LID_HALF_WIDTH, lid_rows, lid_texel_place};
+use super::{EYE_CENTRES, EYE_RADIUS, IRIS_RADIUS, MOUTH_HALF_WIDTH, MOUTH_Y};
+use crate::smoothstep::smoothstep;
+use crate::texture::Texture;
+
+/// The face's textures, each named by the file the export writes it to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum TextureId {
+    /// The head's skin.
+    Skin,
+    /// An eyeball (both share it).
+    Eye,
+    /// An upper lid (the right eye's lid takes it mirrored).
+    LidUpper,
+    /// A lower lid.
+    LidLower,
+}
+
+impl TextureId {
+    /// The file the export writes the texture to, and the meshes name.
+    pub(super) fn file_name(self) -> &'static str {
+        match self {
+            TextureId::Skin => "skin.png",
+            TextureId::Eye => "eye.png",
+            TextureId::LidUpper => "lid_upper.png",
+            TextureId::LidLower => "lid_lower.png",
+        }
+    }
+}
+
+/// The four textures, painted.
+pub(super) struct Textures {
+    skin: Texture,
+    eye: Texture,
+    lid_upper: Texture,
+    lid_lower: Texture,
+}
+
+impl Textures {
+    /// Paints them all.
+    pub(super) fn paint() -> Textures {
+        let (y_top, y_bot) = skin_heights();
+        Textures {
+            skin: paint(512, 384, |s, t| skin_colour(s, skin_y(t, y_top, y_bot))),
+            eye: eye(),
+            lid_upper: lid(true, [45, 30, 28], 0.6, 1.6),
+            lid_lower: lid(false, [170, 120, 105], 0.3, 0.9),
+        }
+    }
+
+    /// The texture `id`.
+    pub(super) fn get(&self, id: TextureId) -> &Texture {
+        match id {
+            TextureId::Skin => &self.skin,
+            TextureId::Eye => &self.eye,
+            TextureId::LidUpper => &self.lid_upper,
+            TextureId::LidLower => &self.lid_lower,
+        }
+    }
+}
+
+fn rgb(r: u8, g: u8, b: u8) -> [u8; 4] {
+    [r, g, b, 255]
+}
+
+/// The colour of the skin at a surface point (u, y).
+fn skin_colour(u: f32, y: f32) -> [u8; 4] {
+    let p = head_point(u, y);
+    let (x, z) = (p[0], p[2]);
+    let ax = x.abs();
+    let front = phi(u).cos();
+    // Hair: above a hairline that is high on the forehead and drops toward the nape.
+    let hairline = if front > 0.3 {
+        66.0 - 26.0 * smoothstep(1.0, 0.3, front) - 10.0 * smoothstep(20.0, 50.0, ax)
+    } else {
+        30.0 - 75.0 * smoothstep(0.3, -1.0, front)
+    };
+    if y > hairline {
+        return rgb(58, 40, 30);
+    }
+    // Brows.
+    let brow_y = brow_line_y(ax);
+    if front > 0.5 && (12.0..=47.0).contains(&ax) && (y - brow_y).abs() < 2.4 - 0.035 * (ax - 12.0)
+    {
+        return rgb(62, 44, 36);
+    }
+    // Lips: upper 5 and lower 6 units thick in the middle, thinning to the corners, with a
+    // dark line where they meet.
+    let lw = MOUTH_HALF_WIDTH + 1.0;
+    if front > 0.5 && ax < lw {
+        let k = (1.0 - (ax / lw).powi(2)).max(0.0).sqrt();
+        let dy = y - MOUTH_Y;
+        if dy.abs() < 1.2 {
+            return rgb(120, 62, 62);
+        }
+        if (dy >= 0.0 && dy < 1.0 + 4.0 * k) || (dy < 0.0 && -dy < 1.0 + 5.0 * k) {
+            return rgb(214, 146, 138);
+        }
+    }
+    // Nostrils: shadows that fade into the skin, darkest in the middle.
+    let skin = bare_skin(x, y, z, front);
+    let k = if front > 0.8 {
+        smoothstep(0.2, 0.9, gauss(ax - 6.0, 2.4) * gauss(y + 26.0, 1.6))
+    } else {
+        0.0
+    };
+    let nostril = [110.0, 62.0, 56.0];
+    let c = |i: usize| (f32::from(skin[i]) + (nostril[i] - f32::from(skin[i])) * k) as u8;
+    rgb(c(0), c(1), c(2))
+}
+
+/// The skin's own colour (blush and shading, no hair, brows, lips or nostrils) at (x, y, z)
+/// with `front` the cosine of the angle from the front.
+fn bare_skin(x: f32, y: f32, z: f32, front: f32) -> [u8; 4] {
+    let ax = x.abs();
+    let base = [232.0, 188.0, 160.0];
+    let blush = 0.35 * gauss(ax - 40.0, 12.0) * gauss(y + 10.0, 10.0) * front.max(0.0);
+    let shade = 1.0 - 0.08 * smoothstep(0.0, -1.0, z / 90.0);
+    let c = |i: usize, target: f32| {
+        ((base[i] * (1.0 - blush) + target * blush) * shade).clamp(0.0, 255.0) as u8
+    };
+    rgb(c(0, 225.0), c(1, 120.0), c(2, 120.0))
+}
+
+fn paint(width: u32, height: u32, f: impl Fn(f32, f32) -> [u8; 4] + Sync) -> Texture {
+    let (w, h) = (width as usize, height as usize);
+    let mut rgba = vec![0u8; w * h * 4];
+    let fill = |first_row: usize, band: &mut [u8]| {
+        for (k, out) in band.chunks_exact_mut(4).enumerate() {
+            let (px, py) = (k % w, first_row + k / w);
+            let s = (px as f32 + 0.5) / width as f32;
+            let t = (py as f32 + 0.5) / height as f32;
+            out.copy_from_slice(&f(s, t));
+        }
+    };
+    // The skin (512×256, a few exponentials a texel) is painted in bands on every core:
+    // it is the largest serial step of starting on the built-in face. Each texel is a
+    // pure function of its position, so the picture does not depend on the split.
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if w * h < 2_048 || threads < 2 || h < 2 {
+        fill(0, &mut rgba);
+    } else {
+        let rows = h.div_ceil(threads.min(h));
+        std::thread::scope(|scope| {
+            for (b, band) in rgba.chunks_mut(rows * w * 4).enumerate() {
+                let fill = &fill;
+                scope.spawn(move || fill(b * rows, band));
+            }
+        });
+    }
+    Texture::new(width, height, rgba)
+}
+
+/// The eye: the pupil and the iris about the front pole (v = 0), the sclera beyond.
+fn eye() -> Texture {
+    paint(96, 64, |_, t| {
+        let theta = t * std::f32::consts::PI;
+        let iris = (IRIS_RADIUS / EYE_RADIUS).asin();
+        if theta < iris * 0.42 {
+            rgb(15, 12, 12)
+        } else if theta < iris {
+            let k = theta / iris;
+            rgb(
+                (55.0 + 35.0 * k) as u8,
+                (38.0 + 24.0 * k) as u8,
+                (28.0 + 12.0 * k) as u8,
+            )
+        } else {
+            rgb(232, 228, 222)
+        }
+    })
+}
+
+/// A lid (`up` for the upper one): the skin it lies on (so that it blends into it), with
+/// the lash line along the free edge (row 0, the top of the image) in colour `edge`, full
+/// up to `core` from the edge and fading out by `fade`: dark on the upper lid, a faint
+/// shadow on the lower. Painted for the left eye; the right eye's lids take it mirrored.
+fn lid(up: bool, edge: [u8; 3], core: f32, fade: f32) -> Texture {
+    paint(64, 48, move |s, t| {
+        let (dx, from_edge) = lid_texel_place(s, t, up);
+        let (free_edge, _) = lid_rows(dx, up);
+        let [ex, ey] = EYE_CENTRES[0];
+        let y = ey + if up { 1.0 } else { -1.0 } * (free_edge + from_edge);
+        let (u, p) = front_at(ex + dx, y);
+        let skin = bare_skin(p[0], y, p[2], phi(u).cos());
+        let k = smoothstep(fade, core, from_edge)
+            * smoothstep(LID_HALF_WIDTH + 0.5, LID_HALF_WIDTH - 1.0, dx.abs());
+        let c = |i: usize| {
+            let (a, b) = (f32::from(skin[i]), f32::from(edge[i]));
+            (a + (b - a) * k) as u8
+        };
+        rgb(c(0), c(1), c(2))
+    })
+}
