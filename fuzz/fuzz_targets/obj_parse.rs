@@ -1,13 +1,13 @@
-//! Any bytes through the OBJ reader (its own check, then tobj): no panic; a refusal names a
-//! line and column inside the input, or is tobj's; every mesh returned has valid indices and
-//! finite positions.
+//! Any bytes through the OBJ reader: no panic; a refusal names a line and column inside the
+//! input (or is a limit or an index error of a mesh); every mesh returned has valid indices
+//! and finite positions.
 #![no_main]
 use fap_face::MeshLimits;
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let mut limits = MeshLimits::default();
     limits.max_vertices = 100_000;
-    let no_materials = |_: &std::path::Path| Err(tobj::LoadError::OpenFileFailed);
+    let no_materials = |_: &std::path::Path| None;
     match fap_face::load::obj::from_bytes(data, limits, no_materials) {
         Ok(meshes) => {
             for m in &meshes {

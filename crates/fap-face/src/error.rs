@@ -41,12 +41,13 @@ pub enum Error {
         /// Which limit.
         message: String,
     },
-    /// The OBJ reader failed (tobj reports no position).
+    /// A mesh could not be read or made (OBJ support left out, an unknown mesh format, a
+    /// mesh whose indices point nowhere).
     #[error("{message}")]
     Obj {
         /// What failed, ending with the cause's own message when there is a cause.
         message: String,
-        /// The cause (tobj's error, or the mesh's index error), when there is one.
+        /// The cause (the mesh's index error), when there is one.
         #[source]
         source: Option<Cause>,
     },

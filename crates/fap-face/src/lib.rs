@@ -3,8 +3,8 @@
 //!
 //! - [`Mesh`]: a triangle mesh with validated indices, per-corner texture coordinates,
 //!   texture name and colour.
-//! - [`load`]: reading `.wrl` (a VRML97 reader with line and column errors) and `.obj`
-//!   (tobj).
+//! - [`load`]: reading `.wrl` (a VRML97 reader) and `.obj` (an OBJ and MTL reader), both
+//!   with line and column errors.
 //! - [`texture`]: TGA, BMP and PNG images.
 //! - [`Face`]: an `.fdp` with its Rest meshes loaded and every feature point bound to a
 //!   vertex and an influence zone, with FAPU from the file or derived from the points.

@@ -1,8 +1,11 @@
 //! Reading mesh files: VRML97 (`.wrl`, `.WRL`) and OBJ (`.obj`, with the `obj` feature).
 
 #[cfg(feature = "obj")]
+mod mtl;
+#[cfg(feature = "obj")]
 pub mod obj;
-mod obj_check;
+#[cfg(feature = "obj")]
+mod obj_syntax;
 pub mod vrml;
 mod vrml_syntax;
 

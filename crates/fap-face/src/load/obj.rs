@@ -1,8 +1,18 @@
-//! OBJ meshes, read with tobj: one [`Mesh`] per object or group, triangulated, with
-//! per-corner texture coordinates and the `map_Kd` texture of its material.
+//! OBJ meshes: one [`Mesh`] per object or group (and per material change within one),
+//! triangulated as a fan, with per-corner texture coordinates and the `map_Kd` texture and
+//! `Kd` colour of its material (from its MTL library, [`super::mtl`]).
+//!
+//! The text is read once, by [`super::obj_syntax`], so every error has a line and a
+//! column. Each mesh holds the vertices its faces use, in the order they first use them,
+//! and the texture coordinates likewise; a corner without a texture coordinate, in a file
+//! that has some, takes the previous corner's (the first one's, the file's first). These
+//! are the rules of tobj, which read OBJ here before, so meshes keep their vertex numbers.
 
+use std::collections::HashMap;
 use std::path::Path;
 
+use super::mtl::{self, Material};
+use super::obj_syntax::{self, Corner, Statement};
 use crate::error::Error;
 use crate::limits::MeshLimits;
 use crate::mesh::Mesh;
@@ -10,88 +20,310 @@ use crate::mesh::Mesh;
 /// Reads the meshes of an OBJ file (and its MTL materials, when present).
 ///
 /// # Errors
-/// I/O errors, a file over the size limit, text that is not valid OBJ (with its line and
-/// column: binary data, numbers out of range, faces of fewer than 3 corners, indices that
-/// point nowhere), and tobj's own errors.
+/// I/O errors, a file over the size limit, and text that is not valid OBJ (with its line
+/// and column: binary data, numbers out of range, faces of fewer than 3 corners, indices
+/// that point nowhere); a mesh over the vertex limit.
 pub fn load(path: &Path, limits: MeshLimits) -> Result<Vec<Mesh>, Error> {
     let bytes = super::read_bounded(path, limits)?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    // A material library is bounded as the mesh is.
     from_bytes(&bytes, limits, |mtl| {
-        // Bounded as the mesh is: tobj would read a line of any length.
-        let text = super::read_bounded(&dir.join(mtl), limits)
-            .map_err(|_| tobj::LoadError::OpenFileFailed)?;
-        tobj::load_mtl_buf(&mut text.as_slice())
+        super::read_bounded(&dir.join(mtl), limits).ok()
     })
 }
 
-/// Reads the meshes of OBJ text held in memory; `mtllib` files are read with `materials`
-/// (given the name the OBJ uses).
+/// Reads the meshes of OBJ text held in memory; the bytes of each `mtllib` file come from
+/// `materials` (given the name the OBJ uses), `None` when it cannot be read. A missing or
+/// broken library only loses textures and colours.
 ///
 /// # Errors
 /// As [`load`], without the I/O.
 pub fn from_bytes(
     bytes: &[u8],
     limits: MeshLimits,
-    materials: impl Fn(&Path) -> tobj::MTLLoadResult,
+    materials: impl Fn(&Path) -> Option<Vec<u8>>,
 ) -> Result<Vec<Mesh>, Error> {
-    // tobj reports no positions and accepts some broken files: check the text first.
-    super::obj_check::check(bytes)?;
-    let options = tobj::LoadOptions {
-        triangulate: true,
-        single_index: false,
-        ignore_points: true,
-        ignore_lines: true,
+    let mut reader = Reader {
+        limits,
+        positions: Vec::new(),
+        texcoords: Vec::new(),
+        materials: Vec::new(),
+        meshes: Vec::new(),
+        object: Object {
+            name: "unnamed_object".to_owned(),
+            material: None,
+            faces: Vec::new(),
+        },
     };
-    let (models, materials) =
-        tobj::load_obj_buf(&mut std::io::BufReader::new(bytes), &options, materials)
-            .map_err(|e| Error::obj_caused("cannot read OBJ: ", e))?;
-    // A missing or broken MTL file only loses textures and colours.
-    let materials = materials.unwrap_or_default();
-    let mut out = Vec::new();
-    for model in models {
-        let m = &model.mesh;
-        let positions: Vec<[f32; 3]> = m
-            .positions
-            .chunks_exact(3)
-            .map(|c| [c[0], c[1], c[2]])
-            .collect();
-        if positions.len() > limits.max_vertices {
+    obj_syntax::parse(bytes, |statement| reader.statement(statement, &materials))?;
+    // The last object ends with the file, faces or not.
+    reader.end_object()?;
+    Ok(reader.meshes)
+}
+
+/// What an object holds until it ends.
+enum Entry {
+    /// A face's corners.
+    Face(Vec<Corner>),
+    /// A polyline: no triangles.
+    Line,
+}
+
+/// The object being read.
+struct Object {
+    name: String,
+    /// Its material, an index into [`Reader::materials`].
+    material: Option<usize>,
+    faces: Vec<Entry>,
+}
+
+/// The state of one file's reading.
+struct Reader {
+    limits: MeshLimits,
+    positions: Vec<[f32; 3]>,
+    texcoords: Vec<[f32; 2]>,
+    /// Every library's materials, in the order read.
+    materials: Vec<Material>,
+    meshes: Vec<Mesh>,
+    object: Object,
+}
+
+impl Reader {
+    fn statement(
+        &mut self,
+        statement: Statement<'_>,
+        libraries: &impl Fn(&Path) -> Option<Vec<u8>>,
+    ) -> Result<(), Error> {
+        match statement {
+            Statement::Vertex(p) => self.positions.push(p),
+            Statement::TexCoord(t) => self.texcoords.push(t),
+            Statement::Normal => {}
+            Statement::Face(corners) => self.object.faces.push(Entry::Face(corners)),
+            Statement::Line => self.object.faces.push(Entry::Line),
+            Statement::Object(name) => {
+                if !self.object.faces.is_empty() {
+                    self.end_object()?;
+                }
+                self.object.name = if name.is_empty() {
+                    "unnamed_object".to_owned()
+                } else {
+                    name.to_owned()
+                };
+            }
+            Statement::MaterialLibrary(file) => {
+                if let Some(library) = libraries(Path::new(file)).and_then(|b| mtl::parse(&b)) {
+                    self.materials.extend(library);
+                }
+            }
+            Statement::UseMaterial(name) => {
+                // The last material of that name wins; a material change within an
+                // object starts a mesh of the same name.
+                let material = self.materials.iter().rposition(|m| m.name == name);
+                if material != self.object.material && !self.object.faces.is_empty() {
+                    self.end_object()?;
+                }
+                self.object.material = material;
+            }
+        }
+        Ok(())
+    }
+
+    /// Makes the current object's faces a mesh; the object's name and material stay.
+    fn end_object(&mut self) -> Result<(), Error> {
+        let faces = std::mem::take(&mut self.object.faces);
+        let name = self.object.name.clone();
+        let mut built = Built::default();
+        let with_texcoords = !self.texcoords.is_empty();
+        for entry in &faces {
+            let Entry::Face(corners) = entry else {
+                continue;
+            };
+            // A fan about the first corner.
+            let (first, mut previous) = (corners[0], corners[1]);
+            for &corner in &corners[2..] {
+                for c in [first, previous, corner] {
+                    built.corner(
+                        c,
+                        &self.positions,
+                        with_texcoords.then_some(&self.texcoords),
+                    );
+                }
+                previous = corner;
+            }
+        }
+        if built.positions.len() > self.limits.max_vertices {
             return Err(Error::Limit {
                 pos: fap_format::Pos::new(1, 1, 0),
                 message: format!(
-                    "more than {} vertices in `{}` (limit max_vertices)",
-                    limits.max_vertices, model.name
+                    "more than {} vertices in `{name}` (limit max_vertices)",
+                    self.limits.max_vertices
                 ),
             });
         }
-        let triangles: Vec<[u32; 3]> = m
-            .indices
-            .chunks_exact(3)
-            .map(|c| [c[0], c[1], c[2]])
-            .collect();
-        let texcoords: Vec<[f32; 2]> = m.texcoords.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
-        let tex_triangles: Vec<[u32; 3]> = if m.texcoord_indices.len() == m.indices.len() {
-            m.texcoord_indices
-                .chunks_exact(3)
-                .map(|c| [c[0], c[1], c[2]])
-                .collect()
+        let triangles = triples(&built.indices);
+        let tex_triangles = if built.texcoord_indices.len() == built.indices.len() {
+            triples(&built.texcoord_indices)
         } else {
             Vec::new()
         };
-        let name = if model.name.is_empty() {
-            "base_mesh".to_owned()
-        } else {
-            model.name.clone()
-        };
-        let mut mesh = Mesh::new(name, positions, triangles, texcoords, tex_triangles)
-            .map_err(|e| Error::obj_caused(&format!("`{}`: ", model.name), e))?;
-        if let Some(mat) = m.material_id.and_then(|i| materials.get(i)) {
-            mesh.texture = mat.diffuse_texture.clone();
-            if let Some(d) = mat.diffuse {
+        let mut mesh = Mesh::new(
+            name.clone(),
+            built.positions,
+            triangles,
+            built.texcoords,
+            tex_triangles,
+        )
+        .map_err(|e| Error::obj_caused(&format!("`{name}`: "), e))?;
+        if let Some(material) = self.object.material.and_then(|i| self.materials.get(i)) {
+            mesh.texture.clone_from(&material.diffuse_texture);
+            if let Some(d) = material.diffuse {
                 mesh.diffuse = d;
             }
         }
-        out.push(mesh);
+        self.meshes.push(mesh);
+        Ok(())
     }
-    Ok(out)
+}
+
+/// Consecutive triples.
+fn triples(indices: &[u32]) -> Vec<[u32; 3]> {
+    indices
+        .chunks_exact(3)
+        .map(|c| [c[0], c[1], c[2]])
+        .collect()
+}
+
+/// One mesh as its corners arrive: the vertices and texture coordinates it uses, in the
+/// order of first use.
+#[derive(Default)]
+struct Built {
+    /// The file's position index to the mesh's.
+    position_map: HashMap<usize, u32>,
+    positions: Vec<[f32; 3]>,
+    indices: Vec<u32>,
+    /// The file's texture-coordinate index to the mesh's.
+    texcoord_map: HashMap<usize, u32>,
+    texcoords: Vec<[f32; 2]>,
+    texcoord_indices: Vec<u32>,
+}
+
+impl Built {
+    /// Adds one triangle corner; `texcoords` are the file's, when it has any. Corner
+    /// indices were checked when read, and the arrays only grow since.
+    fn corner(&mut self, c: Corner, positions: &[[f32; 3]], texcoords: Option<&Vec<[f32; 2]>>) {
+        let index = match self.position_map.get(&c.v) {
+            Some(&i) => i,
+            None => {
+                let next = self.positions.len() as u32;
+                self.positions
+                    .push(positions.get(c.v).copied().unwrap_or_default());
+                self.position_map.insert(c.v, next);
+                next
+            }
+        };
+        self.indices.push(index);
+        let Some(texcoords) = texcoords else {
+            return;
+        };
+        let tex = match (c.vt, self.texcoord_indices.last()) {
+            // No texture coordinate: the previous corner's, or the file's first.
+            (None, Some(&last)) => last,
+            (vt, _) => {
+                let vt = vt.unwrap_or(0);
+                match self.texcoord_map.get(&vt) {
+                    Some(&i) => i,
+                    None => {
+                        let next = self.texcoords.len() as u32;
+                        self.texcoords
+                            .push(texcoords.get(vt).copied().unwrap_or_default());
+                        self.texcoord_map.insert(vt, next);
+                        next
+                    }
+                }
+            }
+        };
+        self.texcoord_indices.push(tex);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read(text: &str, mtl: &'static str) -> Vec<Mesh> {
+        from_bytes(text.as_bytes(), MeshLimits::default(), |_| {
+            Some(mtl.as_bytes().to_vec())
+        })
+        .expect(text)
+    }
+
+    #[test]
+    fn objects_groups_and_materials_make_meshes() {
+        let meshes = read(
+            "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 1\n\
+             o first\nusemtl red\nf 1/1 2/2 3/2 4/1\nusemtl blue\nf 4 3 1\n\
+             g second\nf -1 -2 -3\n",
+            "newmtl red\nKd 1 0 0\nmap_Kd red.png\nnewmtl blue\nKd 0 0 1\n",
+        );
+        let names: Vec<_> = meshes.iter().map(Mesh::name).collect();
+        assert_eq!(names, ["first", "first", "second"]);
+        // The quad as a fan; vertices in the order the corners first use them.
+        assert_eq!(meshes[0].triangles(), [[0, 1, 2], [0, 2, 3]]);
+        assert_eq!(
+            meshes[0].positions(),
+            [
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [1.0, 1.0, 0.0],
+                [0.0, 1.0, 0.0]
+            ]
+        );
+        assert_eq!(meshes[0].tex_triangles(), [[0, 1, 1], [0, 1, 0]]);
+        assert_eq!(meshes[0].texture.as_deref(), Some("red.png"));
+        assert_eq!(meshes[0].diffuse, [1.0, 0.0, 0.0]);
+        // A material change in an object: a mesh of the same name, its own vertices; the
+        // corners without texture coordinates take the previous one's (the file's first).
+        assert_eq!(
+            meshes[1].positions(),
+            [[0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [0.0, 0.0, 0.0]]
+        );
+        assert_eq!(meshes[1].tex_triangles(), [[0, 0, 0]]);
+        assert_eq!(meshes[1].texture, None);
+        assert_eq!(meshes[1].diffuse, [0.0, 0.0, 1.0]);
+        // The material goes on into the next group.
+        assert_eq!(meshes[2].diffuse, [0.0, 0.0, 1.0]);
+        assert_eq!(meshes[2].triangles(), [[0, 1, 2]]);
+    }
+
+    #[test]
+    fn a_file_without_objects_is_one_unnamed_mesh_and_a_broken_library_only_loses_materials() {
+        let meshes = read(
+            "mtllib m.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+            "newmtl red\nKd 1 0\n",
+        );
+        assert_eq!(meshes.len(), 1);
+        assert_eq!(meshes[0].name(), "unnamed_object");
+        assert_eq!(meshes[0].texture, None);
+        assert_eq!(meshes[0].tex_triangles(), [] as [[u32; 3]; 0]);
+        // An object's faces end it; an object without faces merges into the next name.
+        let meshes = read("v 0 0 0\nv 1 0 0\nv 0 1 0\no a\no b\nf 1 2 3\no\n", "");
+        let names: Vec<_> = meshes.iter().map(Mesh::name).collect();
+        assert_eq!(names, ["b", "unnamed_object"]);
+        assert_eq!(meshes[1].vertex_count(), 0);
+    }
+
+    #[test]
+    fn a_mesh_over_the_vertex_limit_is_refused() {
+        let limits = MeshLimits {
+            max_vertices: 2,
+            ..MeshLimits::default()
+        };
+        let e = from_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", limits, |_| None)
+            .expect_err("three vertices");
+        assert!(
+            e.to_string()
+                .contains("more than 2 vertices in `unnamed_object`"),
+            "{e}"
+        );
+    }
 }
