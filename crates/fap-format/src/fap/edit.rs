@@ -3,7 +3,7 @@
 use std::ops::RangeInclusive;
 
 use super::frame::Frame;
-use super::reader::Stream;
+use super::stream::Stream;
 
 /// Keeps the frames whose numbers are in `range`, in their order.
 pub fn select(stream: &mut Stream, range: RangeInclusive<u32>) {

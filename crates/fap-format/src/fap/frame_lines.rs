@@ -7,7 +7,7 @@ use super::error::{Error, UsageError};
 use super::frame::{Fap1, Fap2, FapMask, Frame};
 use super::header::is_forbidden_control;
 use super::number;
-use super::writer::{ValueFormat, WriteOptions};
+use super::write_options::{ValueFormat, WriteOptions};
 use crate::tables::faps::FapId;
 
 /// Formats frames as the lines of a `.fap` stream with a given [`WriteOptions`] and

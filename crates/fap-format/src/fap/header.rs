@@ -30,6 +30,12 @@ impl Header {
     }
 }
 
+impl Default for Header {
+    fn default() -> Self {
+        Header::new("stream", 25.0, 0)
+    }
+}
+
 /// True if `version` is what the reader accepts as a version: a finite decimal number
 /// without letters (so `2.1`, not `2.1e0`, `inf` or `v2`).
 pub(crate) fn is_valid_version(version: &str) -> bool {

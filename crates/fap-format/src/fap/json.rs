@@ -31,7 +31,7 @@ use serde::{Deserialize, Serialize};
 
 use super::frame::{ExpressionFields, Fap1, Fap2, Frame, VisemeFields};
 use super::header::Header;
-use super::reader::Stream;
+use super::stream::Stream;
 use crate::tables::faps::FapId;
 
 /// A JSON number for a FAP value: an integer when the value is whole.

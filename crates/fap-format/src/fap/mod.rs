@@ -13,6 +13,8 @@ mod limits;
 mod lines;
 mod number;
 mod reader;
+mod stream;
+mod write_options;
 mod writer;
 
 pub mod csv;
@@ -34,5 +36,7 @@ pub use frame_lines::FrameLines;
 pub use header::Header;
 pub use limits::Limits;
 pub use number::round_half_away;
-pub use reader::{Loaded, ReadMode, ReadOptions, Reader, Stream, read, read_with};
-pub use writer::{LineEnding, ValueFormat, WriteOptions, Writer, write};
+pub use reader::{Loaded, ReadMode, ReadOptions, Reader, read, read_with};
+pub use stream::Stream;
+pub use write_options::{LineEnding, ValueFormat, WriteOptions};
+pub use writer::{Writer, write};

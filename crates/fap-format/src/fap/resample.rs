@@ -1,7 +1,7 @@
 //! Changing a stream's frame rate.
 
 use super::frame::Frame;
-use super::reader::Stream;
+use super::stream::Stream;
 
 /// The most frames [`resample`] produces (the reader's default `max_frames`).
 pub const MAX_FRAMES: u64 = 10_000_000;
