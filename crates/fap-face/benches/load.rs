@@ -1,7 +1,9 @@
 //! `load`: loading a face (parse the VRML mesh and the .fdp, bind the feature points), and
 //! computing its deformation weights (`Deformer::new`) in both modes.
 //! Measures the Crystal TTVS "Song" head from ../shared/third_party when it is there, and
-//! the project's small grid face and the built-in face always.
+//! the project's small grid face and the built-in face always; and making the built-in face
+//! (`builtin_parts`: geometry, textures and its `.fdp` document) and reading its exported
+//! OBJ (`builtin_obj`: 830 KB, 11 meshes, from memory).
 
 use std::path::Path;
 
@@ -71,6 +73,21 @@ fn bench(c: &mut Criterion) {
             song.display()
         );
     }
+    group.bench_function("builtin_parts", |b| {
+        b.iter(|| builtin::parts().expect("the built-in face").meshes.len())
+    });
+    let parts = builtin::parts().expect("the built-in face");
+    let obj = fap_face::export::obj(&parts.meshes, "builtin.mtl");
+    let mtl = fap_face::export::mtl(&parts.meshes);
+    group.bench_function("builtin_obj", |b| {
+        b.iter(|| {
+            load::obj::from_bytes(obj.as_bytes(), MeshLimits::default(), |_| {
+                Some(mtl.clone().into_bytes())
+            })
+            .expect("reads")
+            .len()
+        })
+    });
     group.finish();
     deformers(c, "builtin", &builtin::face().expect("the built-in face"));
     let song = root.join("../shared/third_party/crystal-ttvs/Song/song.fdp");
