@@ -4,8 +4,11 @@
 #[cfg(feature = "gltf")]
 pub mod gltf;
 #[cfg(feature = "obj")]
+mod mtl;
+#[cfg(feature = "obj")]
 pub mod obj;
-mod obj_check;
+#[cfg(feature = "obj")]
+mod obj_syntax;
 pub mod vrml;
 mod vrml_syntax;
 
