@@ -341,48 +341,59 @@ fn pose(stream: &Path, frame: usize, face: &[String], dir: &Path) -> Vec<(String
 }
 
 /// The largest distance between the GLB's vertices and the OBJ's, over every vertex of
-/// every mesh. A vertex the GLB adds for a texture seam is a copy of one of the mesh's;
-/// it is held to the nearest OBJ vertex among those with its rest position.
+/// every mesh. GLB vertices are matched to OBJ vertices by their rest positions (to float
+/// rounding): the GLB leaves out the vertices no drawn triangle uses, and adds copies of a
+/// vertex for texture seams; among OBJ vertices at one rest position, the nearest counts.
 fn max_error(
     glb: &[(String, Vec<[f32; 3]>)],
     rest: &[(String, Vec<[f32; 3]>)],
     obj: &[(String, Vec<[f32; 3]>)],
+    obj_rest: &[(String, Vec<[f32; 3]>)],
 ) -> f32 {
     let dist = |a: [f32; 3], b: [f32; 3]| {
         ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
     };
+    let find = |list: &'_ [(String, Vec<[f32; 3]>)], name: &str| -> Vec<[f32; 3]> {
+        list.iter()
+            .find(|(n, _)| n == name)
+            .unwrap_or_else(|| panic!("no object {name}"))
+            .1
+            .clone()
+    };
+    const CELL: f32 = 1e-2;
+    let cell = |p: [f32; 3]| p.map(|c| (c / CELL).floor() as i64);
     let mut worst = 0.0f32;
     for (name, verts) in glb {
-        let (_, posed) = obj
-            .iter()
-            .find(|(n, _)| n == name)
-            .unwrap_or_else(|| panic!("the OBJ has no object {name}"));
-        let rest_glb = &rest[rest.iter().position(|(n, _)| n == name).expect("rest mesh")].1;
-        assert!(
-            verts.len() >= posed.len(),
-            "{name}: every vertex is in the GLB"
-        );
+        let posed = find(obj, name);
+        let at_rest = find(obj_rest, name);
+        let rest_glb = find(rest, name);
+        let mut grid: HashMap<[i64; 3], Vec<usize>> = HashMap::new();
+        for (i, p) in at_rest.iter().enumerate() {
+            grid.entry(cell(*p)).or_default().push(i);
+        }
         for (j, v) in verts.iter().enumerate() {
-            let e = if j < posed.len() {
-                dist(*v, posed[j])
-            } else {
-                // The copy of a vertex: the same rest position (to float rounding).
-                let r = rest_glb[j];
-                let best = rest_glb[..posed.len()]
-                    .iter()
-                    .enumerate()
-                    .map(|(i, q)| (dist(r, *q), i))
-                    .fold((f32::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a });
-                let near: Vec<usize> = rest_glb[..posed.len()]
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, q)| dist(r, **q) <= best.0 + 1e-4)
-                    .map(|(i, _)| i)
-                    .collect();
-                near.iter()
-                    .map(|&i| dist(*v, posed[i]))
-                    .fold(f32::INFINITY, f32::min)
-            };
+            let r = rest_glb[j];
+            let c = cell(r);
+            let mut near: Vec<(f32, usize)> = Vec::new();
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    for dz in -1..=1 {
+                        if let Some(list) = grid.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) {
+                            near.extend(list.iter().map(|&i| (dist(r, at_rest[i]), i)));
+                        }
+                    }
+                }
+            }
+            let best = near.iter().map(|n| n.0).fold(f32::INFINITY, f32::min);
+            assert!(
+                best < 1e-3,
+                "{name}: GLB vertex {j} is at no OBJ vertex's rest position"
+            );
+            let e = near
+                .iter()
+                .filter(|n| n.0 <= best + 1e-4)
+                .map(|&(_, i)| dist(*v, posed[i]))
+                .fold(f32::INFINITY, f32::min);
             worst = worst.max(e);
         }
     }
@@ -507,14 +518,14 @@ fn a_baked_glb_shows_what_fap_view_shows_at_every_frame() {
             let obj = pose(&stream, frame, &face, dir.path());
             let time = (frame as f64 / 25.0) as f32;
             let posed = evaluate(&glb, Some(time), &HashMap::new());
-            let e = max_error(&posed, &rest, &obj) / height;
+            let e = max_error(&posed, &rest, &obj, &rest_obj) / height;
             eprintln!("{label}: frame {frame}: max vertex error {e:.2e} of the head's height");
             assert!(e < 0.01, "{label}: frame {frame}: {e} of the head's height");
             worst = worst.max(e);
         }
         // The frames did move the face: the measure can fail.
         let open = pose(&stream, 1, &face, dir.path());
-        let moved = max_error(&rest, &rest, &open) / height;
+        let moved = max_error(&rest, &rest, &open, &rest_obj) / height;
         assert!(moved > 0.02, "{label}: frame 1 moves the face ({moved})");
         eprintln!("{label}: the baked GLB is within {worst:.2e} of the head's height");
     }
@@ -597,7 +608,7 @@ fn rig_targets_are_fap_view_s_own_deformation_of_their_recipes() {
             let obj = pose(&stream, k, &face, dir.path());
             let manual: HashMap<&str, f32> = on.iter().copied().collect();
             let posed = evaluate(&glb, None, &manual);
-            let e = max_error(&posed, &rest, &obj) / height;
+            let e = max_error(&posed, &rest, &obj, &rest_face) / height;
             eprintln!("{label}: {on:?}: max vertex error {e:.2e} of the head's height");
             errors.push(e);
         }
@@ -605,7 +616,7 @@ fn rig_targets_are_fap_view_s_own_deformation_of_their_recipes() {
         assert!(errors[0] < 1e-4, "{label}: {errors:?}");
         assert!(errors[1] < 0.01, "{label}: {errors:?}");
         let obj = pose(&stream, 0, &face, dir.path());
-        let moved = max_error(&rest, &rest, &obj) / height;
+        let moved = max_error(&rest, &rest, &obj, &rest_face) / height;
         assert!(moved > 0.02, "{label}: the shapes move the face ({moved})");
     }
 }

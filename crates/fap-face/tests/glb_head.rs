@@ -386,6 +386,11 @@ fn bad_heads_are_refused_with_their_kind() {
     let mut g = small();
     g.bin[0..4].copy_from_slice(&f32::NAN.to_le_bytes());
     assert_eq!(kind(&g.to_bytes()), Kind::NonFinite);
+    // Finite but past any head (found by the glb_load fuzz target: such a vertex plus a
+    // displacement overflowed to infinity when posed).
+    let mut g = small();
+    g.bin[0..4].copy_from_slice(&3.0e38f32.to_le_bytes());
+    assert_eq!(kind(&g.to_bytes()), Kind::NonFinite);
     let mut g = small();
     g.json = g.json.replace(",\"targets\":[{\"POSITION\":2}]", "");
     assert_eq!(kind(&g.to_bytes()), Kind::NoTargets);

@@ -105,14 +105,42 @@ struct Layout {
     indices: Vec<u32>,
 }
 
+/// The glTF vertices and triangles of `mesh`. Triangles with a repeated corner draw nothing
+/// and are left out, and so are the vertices only they use (the built-in face's far
+/// anchors, which would otherwise stretch every player's bounds and framing far below the
+/// head). The vertices some triangle draws keep their order; a vertex whose corners give it
+/// two texture coordinates gets a copy for each further one, after them.
 fn layout(mesh: &Mesh, textured: bool) -> Layout {
     let n = mesh.vertex_count();
-    let mut source: Vec<u32> = (0..n as u32).collect();
+    let drawn = |t: &[u32; 3]| t[0] != t[1] && t[1] != t[2] && t[0] != t[2];
+    let mut kept: Vec<Option<u32>> = vec![None; n];
+    let mut source: Vec<u32> = Vec::with_capacity(n);
+    for t in mesh.triangles().iter().filter(|t| drawn(t)) {
+        for &v in t {
+            let slot = &mut kept[v as usize];
+            if slot.is_none() {
+                *slot = Some(v);
+            }
+        }
+    }
+    for (v, slot) in kept.iter_mut().enumerate() {
+        if slot.is_some() {
+            *slot = Some(source.len() as u32);
+            source.push(v as u32);
+        }
+    }
+    let glb = |v: u32| kept[v as usize].unwrap_or(0);
     if !textured {
         return Layout {
+            indices: mesh
+                .triangles()
+                .iter()
+                .filter(|t| drawn(t))
+                .flatten()
+                .map(|&v| glb(v))
+                .collect(),
             source,
             uv: None,
-            indices: mesh.triangles().iter().flatten().copied().collect(),
         };
     }
     let texcoords = mesh.texcoords();
@@ -120,13 +148,16 @@ fn layout(mesh: &Mesh, textured: bool) -> Layout {
     let mut copies: HashMap<(u32, u32), u32> = HashMap::new();
     let mut indices = Vec::with_capacity(mesh.triangles().len() * 3);
     for (tri, uvs) in mesh.triangles().iter().zip(mesh.tex_triangles()) {
+        if !drawn(tri) {
+            continue;
+        }
         for (&v, &t) in tri.iter().zip(uvs) {
             let index = match first[v as usize] {
                 None => {
                     first[v as usize] = Some(t);
-                    v
+                    glb(v)
                 }
-                Some(t0) if t0 == t || texcoords[t0 as usize] == texcoords[t as usize] => v,
+                Some(t0) if t0 == t || texcoords[t0 as usize] == texcoords[t as usize] => glb(v),
                 Some(_) => *copies.entry((v, t)).or_insert_with(|| {
                     source.push(v);
                     (source.len() - 1) as u32
@@ -135,9 +166,10 @@ fn layout(mesh: &Mesh, textured: bool) -> Layout {
             indices.push(index);
         }
     }
-    let mut uv: Vec<[f32; 2]> = first
+    let kept_count = source.len() - copies.len();
+    let mut uv: Vec<[f32; 2]> = source[..kept_count]
         .iter()
-        .map(|t| t.map_or([0.0, 0.0], |t| texcoords[t as usize]))
+        .map(|&v| first[v as usize].map_or([0.0, 0.0], |t| texcoords[t as usize]))
         .collect();
     let mut extra: Vec<(u32, u32)> = copies.into_iter().map(|((_, t), i)| (i, t)).collect();
     extra.sort_unstable();
@@ -188,7 +220,12 @@ pub(super) fn write(avatar: &Avatar, bake: Option<&Bake<'_>>) -> Result<Vec<u8>,
     let mut mesh_nodes: Vec<Index<json::Node>> = Vec::new();
 
     for (k, mesh) in avatar.meshes.iter().enumerate() {
-        if mesh.triangles().is_empty() || mesh.vertex_count() == 0 {
+        // A mesh draws something when one of its triangles has three distinct corners.
+        if !mesh
+            .triangles()
+            .iter()
+            .any(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
+        {
             continue;
         }
         let texture = avatar.textures.get(k).and_then(Option::as_ref);
@@ -487,6 +524,7 @@ fn morph_targets(
         root.push(a)
     };
     let mut zero: Option<Index<json::Accessor>> = None;
+    let mut by_vertex = vec![[0.0f32; 3]; n];
     let mut dense = vec![[0.0f32; 3]; count];
     // One target's changes on this mesh as an accessor: sparse or dense, whichever is
     // smaller, or the shared zero.
@@ -495,10 +533,13 @@ fn morph_targets(
             return *zero.get_or_insert_with(|| sparse(root, bin, &[0], &[[0.0; 3]]));
         }
         for &(v, d) in moves {
-            dense[v as usize] = d;
+            by_vertex[v as usize] = d;
         }
-        for (j, &v) in lay.source.iter().enumerate().skip(n) {
-            dense[j] = dense[v as usize];
+        for (j, &v) in lay.source.iter().enumerate() {
+            dense[j] = by_vertex[v as usize];
+        }
+        for &(v, _) in moves {
+            by_vertex[v as usize] = [0.0; 3];
         }
         let moved: Vec<u32> = (0..count as u32)
             .filter(|&j| dense[j as usize] != [0.0; 3])

@@ -333,6 +333,16 @@ fn read_mesh(
             for v in &mut deltas {
                 *v = (linear * Vec3::from(*v)).to_array();
             }
+            if let Some(i) = deltas.iter().position(|d| !within_reach(d)) {
+                return Err(GlbError::at(
+                    Kind::NonFinite,
+                    &path,
+                    format!(
+                        "morph target {k} moves a vertex by {:?} once its node's transform is applied: displacements must be finite and within ±{MAX_COORDINATE:e}",
+                        deltas[i]
+                    ),
+                ));
+            }
             targets.push(Target {
                 name,
                 drivers,
@@ -344,14 +354,14 @@ fn read_mesh(
             .iter()
             .map(|p| world.transform_point3(Vec3::from(*p)).to_array())
             .collect();
-        if let Some(i) = positions
-            .iter()
-            .position(|p| !p.iter().all(|v| v.is_finite()))
-        {
+        if let Some(i) = positions.iter().position(|p| !within_reach(p)) {
             return Err(GlbError::at(
                 Kind::NonFinite,
                 &ppath,
-                format!("vertex {i} is not finite once its node's transform is applied"),
+                format!(
+                    "vertex {i} is at {:?} once its node's transform is applied: positions must be finite and within ±{MAX_COORDINATE:e}",
+                    positions[i]
+                ),
             ));
         }
         let (texture, uv) = material(g, buffers, &prim, &path, n);
@@ -402,6 +412,16 @@ fn texture_name(prim: &gltf::Primitive) -> Option<String> {
         Some(n) => format!("{n}.png"),
         None => format!("image{}.png", image.index()),
     })
+}
+
+/// The largest coordinate a head's vertex or a morph target's displacement may have, in
+/// any unit (a billion millimetres is a thousand kilometres). Bounded so, the sum of every
+/// target at full weight stays far inside `f32`, and a posed head is finite.
+pub(crate) const MAX_COORDINATE: f32 = 1e9;
+
+/// True if every coordinate of `p` is finite and within [`MAX_COORDINATE`].
+fn within_reach(p: &[f32; 3]) -> bool {
+    p.iter().all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE)
 }
 
 /// Triangles of a list, strip or fan (`corners` are checked indices); a flipped transform
