@@ -245,13 +245,51 @@ fn the_glb_fap_view_writes_is_driven_as_fap_view_draws_its_face() {
         None,
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
-    let rest = path("rest.obj");
-    assert_eq!(view(&[&fap, "--frame", "0", "-o", &rest]).code, 0);
-    let rest = obj_vertices(Path::new(&rest));
-    let (lo, hi) = rest.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| {
+    // Rest poses of both, to pair their vertices: the GLB leaves out the built-in face's far
+    // anchors (vertices no drawn triangle uses) and may add copies at texture seams, so a
+    // GLB vertex is paired with the face's vertex at its rest position.
+    let (rest_glb, rest_fdp) = (path("rest_glb.obj"), path("rest_fdp.obj"));
+    assert_eq!(
+        view(&[&fap, "--face", &glb, "--frame", "0", "-o", &rest_glb]).code,
+        0
+    );
+    assert_eq!(view(&[&fap, "--frame", "0", "-o", &rest_fdp]).code, 0);
+    let (rest_glb, rest_fdp) = (
+        obj_vertices(Path::new(&rest_glb)),
+        obj_vertices(Path::new(&rest_fdp)),
+    );
+    let (lo, hi) = rest_glb.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| {
         (lo.min(p[1]), hi.max(p[1]))
     });
     let height = hi - lo;
+    let dist = |p: [f64; 3], q: [f64; 3]| {
+        ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+    };
+    let cell = |p: [f64; 3]| p.map(|c| (c / 0.01).floor() as i64);
+    let mut grid: std::collections::HashMap<[i64; 3], Vec<usize>> = Default::default();
+    for (i, p) in rest_fdp.iter().enumerate() {
+        grid.entry(cell(*p)).or_default().push(i);
+    }
+    let partners: Vec<Vec<usize>> = rest_glb
+        .iter()
+        .map(|r| {
+            let c = cell(*r);
+            let mut near = Vec::new();
+            for d in 0..27 {
+                let key = [c[0] + d % 3 - 1, c[1] + d / 3 % 3 - 1, c[2] + d / 9 - 1];
+                for &i in grid.get(&key).map_or(&[][..], Vec::as_slice) {
+                    if dist(*r, rest_fdp[i]) < 1e-3 {
+                        near.push(i);
+                    }
+                }
+            }
+            assert!(
+                !near.is_empty(),
+                "a GLB vertex at {r:?} is at no vertex of the face"
+            );
+            near
+        })
+        .collect();
     for frame in ["20", "40", "60", "90"] {
         let (a, b) = (
             path(&format!("glb{frame}.obj")),
@@ -263,15 +301,21 @@ fn the_glb_fap_view_writes_is_driven_as_fap_view_draws_its_face() {
         assert!(!r.stderr.contains("note:"), "{}", r.stderr);
         assert_eq!(view(&[&fap, "--frame", frame, "-o", &b]).code, 0);
         let (a, b) = (obj_vertices(Path::new(&a)), obj_vertices(Path::new(&b)));
-        assert_eq!(a.len(), b.len());
+        assert_eq!(a.len(), rest_glb.len());
         let worst = a
             .iter()
-            .zip(&b)
-            .map(|(p, q)| {
-                ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+            .zip(&partners)
+            .map(|(p, near)| {
+                near.iter()
+                    .map(|&i| dist(*p, b[i]))
+                    .fold(f64::MAX, f64::min)
             })
             .fold(0.0, f64::max);
-        // Within 1 % of the head's height at every vertex (0.17 % at worst when measured).
+        // Within 1 % of the head's height at every vertex.
+        eprintln!(
+            "frame {frame}: worst vertex {:.3} % of the head's height",
+            100.0 * worst / height
+        );
         assert!(worst < 0.01 * height, "frame {frame}: {worst} of {height}");
     }
 }
