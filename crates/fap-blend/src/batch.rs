@@ -3,8 +3,8 @@
 //!
 //! [`Generator::plan_frames`] does the part of each frame that must go in order (which
 //! segments reach it, blinks, head motion, the trace's record of them) and gives a
-//! [`FrameBatch`]; [`FrameBatch::compute`] does the rest (Eq. 3 over those segments, the
-//! layers, the additions, rounding). The frames are the ones [`Generator::poll`] gives, bit
+//! [`FrameBatch`]; [`FrameBatch::compute`] does the rest (Eq. 3 over those segments and the
+//! layers, through [`crate::blend`]; the additions; rounding). The frames are the ones [`Generator::poll`] gives, bit
 //! for bit: `poll` is planning and computing in turn.
 //!
 //! [`Generator`]: crate::generate::Generator
@@ -18,108 +18,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use fap_format::FapId;
 use fap_format::fap::{FapMask, Frame};
 
+use crate::blend::{BlendMode, Layer, SumsByFap};
 use crate::dominance::{FapTarget, LN_INV_EPSILON};
-use crate::generate::{BlendMode, CLOSURE_FAPS};
-
-/// The Eq. 3 sums of one FAP at one time: speech numerator and denominator, face numerator
-/// and denominator (in paper mode everything goes to the first pair), and the strongest
-/// b/p/m dominance relative to its own magnitude.
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct Sums {
-    speech_num: f64,
-    speech_den: f64,
-    face_num: f64,
-    face_den: f64,
-    bpm_peak: f64,
-}
-
-impl Sums {
-    /// Adds a segment's dominance `d` (of magnitude `alpha`) and target.
-    pub(crate) fn add(
-        &mut self,
-        mode: BlendMode,
-        speech: bool,
-        bpm: bool,
-        d: f64,
-        target: f64,
-        alpha: f64,
-    ) {
-        if d == 0.0 {
-            return;
-        }
-        if speech || mode == BlendMode::Paper {
-            self.speech_num += d * target;
-            self.speech_den += d;
-            if bpm && alpha > 0.0 {
-                self.bpm_peak = self.bpm_peak.max(d / alpha);
-            }
-        } else {
-            self.face_num += d * target;
-            self.face_den += d;
-        }
-    }
-
-    pub(crate) fn combine(&self, mode: BlendMode, fap: FapId) -> f64 {
-        let v = (self.speech_den > 0.0).then(|| self.speech_num / self.speech_den);
-        let e = (self.face_den > 0.0).then(|| self.face_num / self.face_den);
-        match (mode, v, e) {
-            (_, None, None) => 0.0,
-            (BlendMode::Paper, Some(v), _) | (_, Some(v), None) => v,
-            (_, None, Some(e)) => e,
-            (BlendMode::Layered, Some(v), Some(e)) => {
-                if CLOSURE_FAPS.contains(&fap) {
-                    v + e * (1.0 - (2.0 * self.bpm_peak).clamp(0.0, 1.0))
-                } else {
-                    v + e
-                }
-            }
-        }
-    }
-}
-
-/// Slots of [`SumsByFap`]: a power of two above [`FapId::COUNT`], so that a term's slot,
-/// taken modulo this, needs no bounds check (only the first `FapId::COUNT` are used).
-const SLOTS: usize = 128;
-
-/// The Eq. 3 sums of every FAP at one time, as [`Sums`] holds them for one, laid out by
-/// field (slot = `FapId::index`) so that a segment's terms are a multiply and two adds each.
-#[derive(Clone, Debug)]
-struct SumsByFap {
-    /// Numerators: `[0]` the speech layer (everything in paper mode), `[1]` the face layer.
-    num: [[f64; SLOTS]; 2],
-    /// Denominators, by layer as `num`.
-    den: [[f64; SLOTS]; 2],
-    /// The strongest b/p/m dominance relative to its magnitude.
-    bpm_peak: [f64; SLOTS],
-}
-
-impl SumsByFap {
-    fn new() -> SumsByFap {
-        SumsByFap {
-            num: [[0.0; SLOTS]; 2],
-            den: [[0.0; SLOTS]; 2],
-            bpm_peak: [0.0; SLOTS],
-        }
-    }
-
-    /// The sums of slot `i`, which are set to 0 for the next frame.
-    fn take(&mut self, i: usize) -> Sums {
-        let i = i % SLOTS;
-        let sums = Sums {
-            speech_num: self.num[0][i],
-            speech_den: self.den[0][i],
-            face_num: self.num[1][i],
-            face_den: self.den[1][i],
-            bpm_peak: self.bpm_peak[i],
-        };
-        for layer in 0..2 {
-            self.num[layer][i] = 0.0;
-            self.den[layer][i] = 0.0;
-        }
-        self.bpm_peak[i] = 0.0;
-        sums
-    }
-}
 
 /// The sums [`FrameBatch::compute`] works in, kept between calls by the generator's own
 /// polling (they are back to 0 after every frame).
@@ -211,8 +111,8 @@ impl std::ops::Deref for Targets<'_> {
 struct BatchSeg {
     t_on: f64,
     t_off: f64,
-    /// 0 for the speech layer (everything in paper mode), 1 for the face layer.
-    layer: usize,
+    /// Its layer ([`BlendMode::layer`]).
+    layer: Layer,
     /// A b/p/m viseme.
     bpm: bool,
     terms: Range<u32>,
@@ -334,12 +234,12 @@ impl FrameBatch {
         self.id
     }
 
-    /// Adds a segment with plateau `[t_on, t_off]` in `layer` (0 speech, 1 face; `bpm` for
-    /// a b/p/m viseme); returns its position for [`FrameBatch::push_active`].
+    /// Adds a segment with plateau `[t_on, t_off]` in `layer` (`bpm` for a b/p/m viseme);
+    /// returns its position for [`FrameBatch::push_active`].
     pub(crate) fn push_seg(
         &mut self,
         (t_on, t_off): (f64, f64),
-        layer: usize,
+        layer: Layer,
         bpm: bool,
         targets: &[FapTarget],
     ) -> u32 {
@@ -347,7 +247,7 @@ impl FrameBatch {
         self.segs.push(BatchSeg {
             t_on,
             t_off,
-            layer: layer.min(1),
+            layer,
             bpm,
             terms,
             runs_minus,
@@ -438,11 +338,17 @@ impl FrameBatch {
         let terms = &self.terms;
         for &pos in &self.active[Self::span(&self.active_ends, k)] {
             let s = &self.segs[pos as usize];
-            let (num, den) = (&mut sums.num[s.layer], &mut sums.den[s.layer]);
-            let bpm_peak = (s.bpm && s.layer == 0).then_some(&mut sums.bpm_peak);
+            let add = |sums: &mut SumsByFap, run: Range<usize>, e: Option<f64>| {
+                let (slot, alpha, target) = (
+                    &terms.slot[run.clone()],
+                    &terms.alpha[run.clone()],
+                    &terms.target[run],
+                );
+                sums.add_terms(s.layer, s.bpm, slot, alpha, target, e);
+            };
             let range = s.terms.start as usize..s.terms.end as usize;
             if t >= s.t_on && t <= s.t_off {
-                add_terms(terms, range, None, num, den, bpm_peak);
+                add(sums, range, None);
                 continue;
             }
             // exp(−θ·Δt) once for each run of equal θ: the value `Dominance::cut_at` gives.
@@ -452,7 +358,6 @@ impl FrameBatch {
             } else {
                 (t - s.t_off, &s.runs_plus)
             };
-            let mut bpm_peak = bpm_peak;
             let mut at = range.start;
             for &(end, theta) in &terms.runs[runs.start as usize..runs.end as usize] {
                 let run = at..end as usize;
@@ -464,7 +369,7 @@ impl FrameBatch {
                 }
                 let e = (-x).exp();
                 if e != 0.0 {
-                    add_terms(terms, run, Some(e), num, den, bpm_peak.as_deref_mut());
+                    add(sums, run, Some(e));
                 }
             }
         }
@@ -472,7 +377,7 @@ impl FrameBatch {
         // sums sets them to 0 for the next frame.
         let mut values = [0.0f64; FapId::COUNT];
         for f in self.defined.iter() {
-            values[f.index()] = sums.take(f.index()).combine(self.mode, *f);
+            values[f.index()] = sums.take(f.index()).value(self.mode, *f);
         }
         for &(slot, v) in &self.additions[Self::span(&self.addition_ends, k)] {
             values[usize::from(slot)] += v;
@@ -495,48 +400,6 @@ fn round_clamped(x: f64) -> f32 {
         return f32::NAN;
     }
     fap_format::fap::round_half_away(c) as f32
-}
-
-/// Adds the terms `range` of a segment to the sums of its layer, as [`Sums::add`] does for
-/// each: dominance α, or α·`e` off the plateau. A term of dominance 0 adds nothing (a sum
-/// is never −0, so adding ±0 leaves it as it is), so none is tested for it.
-#[inline]
-fn add_terms(
-    terms: &Terms,
-    range: Range<usize>,
-    e: Option<f64>,
-    num: &mut [f64; SLOTS],
-    den: &mut [f64; SLOTS],
-    bpm_peak: Option<&mut [f64; SLOTS]>,
-) {
-    let slot = &terms.slot[range.clone()];
-    let alpha = &terms.alpha[range.clone()];
-    let target = &terms.target[range];
-    let weight = |a: f64| match e {
-        Some(e) => a * e,
-        None => a,
-    };
-    match bpm_peak {
-        None => {
-            for ((&i, &a), &tv) in slot.iter().zip(alpha).zip(target) {
-                let d = weight(a);
-                let i = usize::from(i) % SLOTS;
-                num[i] += d * tv;
-                den[i] += d;
-            }
-        }
-        Some(peak) => {
-            for ((&i, &a), &tv) in slot.iter().zip(alpha).zip(target) {
-                let d = weight(a);
-                let i = usize::from(i) % SLOTS;
-                num[i] += d * tv;
-                den[i] += d;
-                if a > 0.0 && d != 0.0 {
-                    peak[i] = peak[i].max(d / a);
-                }
-            }
-        }
-    }
 }
 
 #[cfg(test)]

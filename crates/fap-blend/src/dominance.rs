@@ -11,6 +11,8 @@
 //! F_p(t) = Σ_i D_ip(t) · T_ip / Σ_i D_ip(t)     over the segments that define p
 //! ```
 //!
+//! This module holds Eq. 2; Eq. 3 and the combination of its layers are [`crate::blend`]'s.
+//!
 //! The paper's form is α = 1 and t_on = t_off = t_c. The magnitude α (Cohen and Massaro's
 //! original) lets b/p/m dominate their neighbours so that the lips close; the plateau lets
 //! an expression hold its target between attainment and release.
@@ -113,68 +115,9 @@ pub struct FapTarget {
     pub dominance: Dominance,
 }
 
-/// One segment: a viseme occurrence, a silence, the neutral face, or an expression span.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Segment {
-    /// Start of the plateau, seconds.
-    pub t_on: f64,
-    /// End of the plateau, seconds (equal to `t_on` for visemes).
-    pub t_off: f64,
-    /// The FAPs this segment defines.
-    pub targets: Vec<FapTarget>,
-}
-
-/// Eq. 3 for one FAP at time `t`: the dominance-weighted mean of the targets of the
-/// segments that define it. `None` when no segment defines it, or all dominances are 0.
-pub fn blend(segments: &[Segment], fap: FapId, t: f64) -> Option<f64> {
-    let (mut num, mut den) = (0.0, 0.0);
-    for s in segments {
-        for ft in s.targets.iter().filter(|ft| ft.fap == fap) {
-            let d = ft.dominance.at(s.t_on, s.t_off, t);
-            num += d * ft.target;
-            den += d;
-        }
-    }
-    (den > 0.0 && den.is_finite()).then(|| num / den)
-}
-
-/// Eq. 3 for every FAP at time `t` (slot = `FapId::index`).
-pub fn blend_all(segments: &[Segment], t: f64) -> [Option<f64>; FapId::COUNT] {
-    let mut num = [0.0f64; FapId::COUNT];
-    let mut den = [0.0f64; FapId::COUNT];
-    for s in segments {
-        for ft in &s.targets {
-            let d = ft.dominance.at(s.t_on, s.t_off, t);
-            num[ft.fap.index()] += d * ft.target;
-            den[ft.fap.index()] += d;
-        }
-    }
-    std::array::from_fn(|i| (den[i] > 0.0 && den[i].is_finite()).then(|| num[i] / den[i]))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn jaw() -> FapId {
-        FapId::OPEN_JAW
-    }
-
-    fn seg(t: f64, target: f64, alpha: f64) -> Segment {
-        Segment {
-            t_on: t,
-            t_off: t,
-            targets: vec![FapTarget {
-                fap: jaw(),
-                target,
-                dominance: Dominance {
-                    alpha,
-                    theta_minus: 10.0,
-                    theta_plus: 10.0,
-                },
-            }],
-        }
-    }
 
     #[test]
     fn dominance_has_a_plateau_and_exponential_flanks() {
@@ -207,50 +150,5 @@ mod tests {
         assert_eq!(d.cut_at(1.0, 1.0, 1.0 - before - 1e-9), 0.0);
         assert_eq!(d.cut_at(1.0, 1.0, 1.0 + after + 1e-9), 0.0);
         assert!(d.cut_at(1.0, 1.0, 1.0 + after - 2e-6) >= 3.0 * EPSILON * 0.99);
-    }
-
-    #[test]
-    fn eq3_is_the_dominance_weighted_mean() {
-        let s = [seg(0.0, 0.0, 1.0), seg(0.2, 100.0, 1.0)];
-        // Halfway, equal dominance: the mean.
-        assert!((blend(&s, jaw(), 0.1).expect("defined") - 50.0).abs() < 1e-9);
-        // At a target time the other segment still pulls: exp(-2) / (1 + exp(-2)).
-        let w = (-2.0f64).exp();
-        assert!((blend(&s, jaw(), 0.2).expect("defined") - 100.0 / (1.0 + w)).abs() < 1e-9);
-        assert_eq!(blend_all(&s, 0.1)[jaw().index()], blend(&s, jaw(), 0.1));
-        assert_eq!(
-            blend(&s, FapId::LOWER_T_MIDLIP, 0.1),
-            None,
-            "no segment defines FAP 4"
-        );
-    }
-
-    #[test]
-    fn a_large_magnitude_wins_at_its_target() {
-        // A b/p/m-like closure (target 0, α 20) between two open vowels (target 300).
-        let s = [
-            seg(0.0, 300.0, 1.0),
-            seg(0.1, 0.0, 20.0),
-            seg(0.2, 300.0, 1.0),
-        ];
-        let at_closure = blend(&s, jaw(), 0.1).expect("defined");
-        assert!(at_closure < 300.0 * 0.05, "{at_closure}");
-        let paper = [
-            seg(0.0, 300.0, 1.0),
-            seg(0.1, 0.0, 1.0),
-            seg(0.2, 300.0, 1.0),
-        ];
-        assert!(
-            blend(&paper, jaw(), 0.1).expect("defined") > 50.0,
-            "with α = 1 the lips do not close"
-        );
-    }
-
-    #[test]
-    fn far_from_every_segment_the_blend_stays_defined_or_says_so() {
-        let s = [seg(0.0, 10.0, 1.0)];
-        // 50 s away, exp(-500) is tiny but not zero: a lone segment still defines the value.
-        assert_eq!(blend(&s, jaw(), 50.0), Some(10.0));
-        assert_eq!(blend(&s, jaw(), 1e6), None, "all dominance underflowed");
     }
 }

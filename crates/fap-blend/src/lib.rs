@@ -12,7 +12,7 @@
 //!   [`tts_timing`]: the timings TTS services give (ElevenLabs, Azure, edge-tts, SRT, WebVTT);
 //!   [`duration`]: the duration model when there is no timing.
 //! - [`dominance`]: the dominance function of the paper's Eq. 2 with the magnitude and
-//!   plateau extensions, and the blend of Eq. 3.
+//!   plateau extensions; [`blend`]: the blend of Eq. 3 and the rule that adds its layers.
 //! - [`model`]: targets and rates of the 28 segment kinds (the default is embedded).
 //! - [`mod@generate`]: the incremental generator, blinks, head motion, and the trace;
 //!   [`batch`]: runs of its frames planned in order and computed apart, on any thread.
@@ -29,6 +29,7 @@
 #![deny(missing_docs)]
 
 pub mod batch;
+pub mod blend;
 pub mod cues;
 pub mod dominance;
 pub mod duration;
@@ -47,5 +48,6 @@ pub mod tts_timing;
 pub mod viseme;
 
 pub use batch::FrameBatch;
+pub use blend::BlendMode;
 pub use error::{TextError, TextWarning};
-pub use generate::{BlendMode, GenOptions, Generated, Generator, Trace, generate};
+pub use generate::{GenOptions, Generated, Generator, Trace, generate};

@@ -11,7 +11,7 @@ use fap_format::tables::expressions::ExpressionId;
 use super::blink::{Blinks, SplitMix};
 use super::segments::{Seg, Segments};
 use super::trace::{SegmentKind, Trace, TraceMark, TraceSegment, TraceSyllable};
-use super::{BlendMode, EPSILON, GenError, GenOptions, Generated, MAX_DURATION_S};
+use super::{EPSILON, GenError, GenOptions, Generated, MAX_DURATION_S};
 use crate::batch::{BlendScratch, FrameBatch, Targets};
 use crate::duration::{self, LEAD_S, TAIL_S};
 use crate::model::Model;
@@ -710,7 +710,7 @@ impl<'m> Generator<'m> {
             for &i in &self.active {
                 let s = &mut self.segs.held[i];
                 if s.batch.0 != id {
-                    let layer = usize::from(!(s.kind.is_speech() || mode == BlendMode::Paper));
+                    let layer = mode.layer(s.kind.is_speech());
                     let pos = batch.push_seg((s.t_on, s.t_off), layer, s.bpm, &s.targets);
                     s.batch = (id, pos);
                 }

@@ -21,16 +21,9 @@
 //! magnitude. That bounds how far a segment reaches, hence the lookahead of incremental
 //! generation, and keeps the cost per frame independent of the utterance length.
 //!
-//! Modes:
-//! - [`BlendMode::Paper`]: Eq. 3 over all segments that define a FAP.
-//! - [`BlendMode::Layered`]: Eq. 3 separately over the speech segments (visemes, silences) and
-//!   over the face segments (neutral, expressions). A FAP defined by one layer takes that
-//!   layer's value. A FAP defined by both takes the speech value plus the face value, except
-//!   the vertical lip FAPs 3, 4, 5, 8, 9, 10, 11, where the face value is scaled by
-//!   (1 − c), c twice the strongest b/p/m dominance there relative to its own magnitude, at
-//!   most 1 (so 1 while that dominance is above half its peak, the frames around the b/p/m's
-//!   target time, then fading with its flanks): under a smile or a surprised jaw, b/p/m
-//!   still close the lips fully.
+//! The segments are blended by Eq. 3 in the [`BlendMode`] of [`GenOptions::mode`]: one sum
+//! over all of them (paper), or speech and face apart and then added (layered, the
+//! default); [`crate::blend`] defines both.
 //!
 //! After blending, blinks (FAP 19-22) and optional head motion (FAP 48-50) are added; the
 
@@ -43,10 +36,11 @@ mod trace;
 
 use fap_format::fap::Stream;
 
+pub use crate::blend::{BlendMode, CLOSURE_FAPS};
 pub use crate::dominance::EPSILON;
 pub use error::GenError;
 pub use generator::Generator;
-pub use options::{BlendMode, CLOSURE_FAPS, GenOptions};
+pub use options::GenOptions;
 pub use trace::{SegmentKind, Trace, TraceMark, TraceSegment, TraceSyllable, TraceTarget};
 
 use crate::model::Model;

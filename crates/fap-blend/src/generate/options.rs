@@ -1,30 +1,6 @@
-//! Generation options, and the blending modes they choose between.
+//! Generation options.
 
-use fap_format::FapId;
-use serde::{Deserialize, Serialize};
-
-/// The vertical lip FAPs whose face-layer value yields to b/p/m closure in layered mode.
-pub const CLOSURE_FAPS: [FapId; 7] = [
-    FapId::OPEN_JAW,
-    FapId::LOWER_T_MIDLIP,
-    FapId::RAISE_B_MIDLIP,
-    FapId::LOWER_T_LIP_LM,
-    FapId::LOWER_T_LIP_RM,
-    FapId::RAISE_B_LIP_LM,
-    FapId::RAISE_B_LIP_RM,
-];
-
-/// How visemes and expressions are combined.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum BlendMode {
-    /// The paper: one Eq. 3 over all segments.
-    Paper,
-    /// Speech and face blended apart, then added with the closure rule. Default: the
-    /// expression's mouth stays visible through speech (see `docs/model.md`).
-    #[default]
-    Layered,
-}
+use crate::blend::BlendMode;
 
 /// Generation options.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -7,7 +7,7 @@ use fap_format::FapId;
 use serde::{Deserialize, Serialize};
 
 use super::BlendMode;
-use crate::batch::Sums;
+use crate::blend::Sums;
 use crate::dominance::Dominance;
 
 /// What a segment is.
@@ -125,14 +125,18 @@ impl Trace {
                     theta_plus: p.theta_plus,
                 }
                 .cut_at(s.t_on, s.t_off, t);
-                sums.entry(fap)
-                    .or_default()
-                    .add(self.mode, speech, bpm, d, p.target, p.alpha);
+                sums.entry(fap).or_default().add(
+                    self.mode.layer(speech),
+                    bpm,
+                    d,
+                    p.target,
+                    p.alpha,
+                );
             }
         }
         let mut out: BTreeMap<FapId, f64> = sums
             .into_iter()
-            .map(|(f, s)| (f, s.combine(self.mode, f)))
+            .map(|(f, s)| (f, s.value(self.mode, f)))
             .collect();
         for (&fap, list) in &self.additive {
             if let Ok(i) = list.binary_search_by_key(&n, |e| e.0) {
