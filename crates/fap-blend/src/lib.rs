@@ -16,6 +16,8 @@
 //! - [`model`]: targets and rates of the 28 segment kinds (the default is embedded).
 //! - [`mod@generate`]: the incremental generator, blinks, head motion, and the trace;
 //!   [`batch`]: runs of its frames planned in order and computed apart, on any thread.
+//! - [`feed`]: a generator fed a script, a timing file's syllables, or syllables where
+//!   they sound in audio.
 //! - [`live`]: text pushed as it arrives, frames out as they are final or in real time.
 //!
 //! ```
@@ -35,6 +37,7 @@ pub mod dominance;
 pub mod duration;
 pub mod emotion;
 pub mod error;
+pub mod feed;
 pub mod generate;
 pub mod live;
 pub mod markup;

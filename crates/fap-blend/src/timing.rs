@@ -252,6 +252,19 @@ pub fn parse_tsv(text: &str) -> Result<Vec<TimedSyllable>, TimingError> {
     Ok(out)
 }
 
+/// Writes syllables `(start_s, end_s, syllable)` as the TSV [`parse_tsv`] reads: a comment
+/// line naming the columns, then one line per syllable, times to 0.1 ms (what
+/// `fap-gen --timing-out` writes from a trace's syllables).
+pub fn write_tsv<'s>(syllables: impl IntoIterator<Item = (f64, f64, &'s str)>) -> String {
+    use std::fmt::Write as _;
+    let mut text = String::from("# start_s\tend_s\tsyllable (fap-gen --timing-out)\n");
+    for (start, end, syllable) in syllables {
+        // Writing to a String cannot fail.
+        let _ = writeln!(text, "{start:.4}\t{end:.4}\t{syllable}");
+    }
+    text
+}
+
 /// A viseme placed in time.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct VisemeEvent {
@@ -562,6 +575,25 @@ mod tests {
         assert!(
             (e[3].t_c - 0.58).abs() < 1e-9 && (e[4].t_c - 0.68).abs() < 1e-9,
             "{e:?}"
+        );
+    }
+
+    #[test]
+    fn written_tsv_reads_back() {
+        let text = write_tsv([(0.1, 0.35, "ni3"), (0.35, 0.600_04, "hao3")]);
+        assert_eq!(
+            text,
+            "# start_s\tend_s\tsyllable (fap-gen --timing-out)\n0.1000\t0.3500\tni3\n0.3500\t0.6000\thao3\n"
+        );
+        let back = parse_tsv(&text).expect("valid");
+        assert_eq!(
+            back.iter()
+                .map(|t| (t.start_s, t.end_s, t.syllable.to_string(), t.line))
+                .collect::<Vec<_>>(),
+            [
+                (0.1, 0.35, "ni3".to_owned(), 2),
+                (0.35, 0.6, "hao3".to_owned(), 3)
+            ]
         );
     }
 

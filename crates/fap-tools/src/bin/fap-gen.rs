@@ -6,9 +6,10 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{CommandFactory as _, Parser, ValueEnum};
+use fap_blend::feed::{Feed, FeedError};
 use fap_blend::generate::{BlendMode, GenOptions, Generator, STREAM_NAME};
 use fap_blend::model::Model;
-use fap_blend::ssml::{self, Script, Style, TextOptions};
+use fap_blend::ssml::{self, Script, TextOptions};
 use fap_blend::text_encoding::{self, TextEncoding};
 use fap_blend::timing;
 use fap_format::FrameRate;
@@ -301,41 +302,26 @@ fn load_model(path: Option<&Path>) -> Result<Model, Failure> {
     })
 }
 
-/// What the generator is fed: the text's units, timed syllables (from --timing, with the
-/// text's styles when there is a text), or the syllables where eSpeak NG said them.
-enum Feed<'a> {
-    Text(&'a str, &'a Script),
-    Timed(String, Vec<timing::TimedSyllable>, Vec<Style>),
-    Speech(&'a str, &'a [speech::Item]),
-    /// Syllables where a recording says them, and the recording's length (the stream lasts
-    /// at least as long).
-    Aligned(&'a str, &'a [speech::Item], f64),
-}
+/// What the generator is fed, and the name of the file it came from (for messages).
+type NamedFeed<'a> = (String, Feed<'a>);
 
 /// Reads --timing (when given) and checks it against the text.
-fn prepare<'a>(cli: &Cli, script: Option<&'a (String, Script)>) -> Result<Feed<'a>, Failure> {
+fn prepare<'a>(cli: &Cli, script: Option<&'a (String, Script)>) -> Result<NamedFeed<'a>, Failure> {
     let Some(p) = &cli.timing else {
         let (name, s) = script.ok_or_else(|| Failure::io("no text"))?;
-        return Ok(Feed::Text(name, s));
+        return Ok((name.clone(), Feed::Text(s)));
     };
     let (name, text) = read_utf8(p, "timing file")?;
     let timed = read_timing(cli.timing_format, p, &text)
         .map_err(|e| Failure::invalid(format!("{name}:{e}")))?;
-    let styles: Vec<Style> = match script {
-        Some((tname, s)) => {
-            let st: Vec<Style> = s.syllable_styles().collect();
-            if st.len() != timed.len() {
-                return Err(Failure::invalid(format!(
-                    "{tname} has {} syllables but {name} times {}; they must match",
-                    st.len(),
-                    timed.len()
-                )));
-            }
-            st
-        }
-        None => vec![Style::default(); timed.len()],
-    };
-    Ok(Feed::Timed(name, timed, styles))
+    let feed = Feed::timed(timed, script.map(|(_, s)| s)).map_err(|e| {
+        let tname = script.map_or("", |(t, _)| t.as_str());
+        Failure::invalid(format!(
+            "{tname} has {} syllables but {name} times {}; they must match",
+            e.text, e.timing
+        ))
+    })?;
+    Ok((name, feed))
 }
 
 /// Reads a timing file in `format`, or in the format its content (else its extension) tells.
@@ -368,70 +354,18 @@ fn read_timing(
 }
 
 /// Feeds the generator everything, calling `each` after every push (to write the frames
-/// that became final). Returns the number of syllables.
+/// that became final); a refusal names the input and its place. Returns the number of
+/// syllables.
 fn push_all<'m>(
     g: &mut Generator<'m>,
-    feed: &Feed<'_>,
+    (name, feed): &NamedFeed<'_>,
     each: &mut dyn FnMut(&mut Generator<'m>) -> Result<(), Failure>,
 ) -> Result<usize, Failure> {
-    match feed {
-        Feed::Text(name, s) => {
-            for u in &s.units {
-                g.push(u)
-                    .map_err(|e| Failure::invalid(format!("{name}:{}: {e}", u.pos())))?;
-                each(g)?;
-            }
-            Ok(s.syllables().count())
-        }
-        Feed::Timed(name, timed, styles) => {
-            for (s, style) in timed.iter().zip(styles) {
-                g.push_timed(&s.syllable, s.start_s, s.end_s, *style)
-                    .map_err(|e| Failure::invalid(format!("{name}:{}:1: {e}", s.line)))?;
-                each(g)?;
-            }
-            Ok(timed.len())
-        }
-        Feed::Aligned(name, items, seconds) => {
-            let n = push_all(g, &Feed::Speech(name, items), each)?;
-            let style = items
-                .iter()
-                .rev()
-                .find_map(|i| match i {
-                    speech::Item::Syllable { style, .. } => Some(*style),
-                    speech::Item::Mark { .. } => None,
-                })
-                .unwrap_or_default();
-            g.rest_until(*seconds, style)
-                .map_err(|e| Failure::invalid(format!("{name}: {e}")))?;
-            each(g)?;
-            Ok(n)
-        }
-        Feed::Speech(name, items) => {
-            let mut n = 0;
-            for item in *items {
-                match item {
-                    speech::Item::Syllable {
-                        syllable,
-                        style,
-                        times,
-                    } => {
-                        g.push_sounded(syllable, *times, *style)
-                            .map_err(|e| Failure::invalid(format!("{name}: {e}")))?;
-                        n += 1;
-                    }
-                    speech::Item::Mark { name: mark, t: _ } => {
-                        g.push(&fap_blend::ssml::Unit::Mark {
-                            name: mark.clone(),
-                            pos: fap_format::Pos::default(),
-                        })
-                        .map_err(|e| Failure::invalid(format!("{name}: {e}")))?;
-                    }
-                }
-                each(g)?;
-            }
-            Ok(n)
-        }
-    }
+    feed.push_all(g, each).map_err(|e| match e {
+        FeedError::Stopped(f) => f,
+        FeedError::Refused { pos: Some(_), .. } => Failure::invalid(format!("{name}:{e}")),
+        FeedError::Refused { pos: None, .. } => Failure::invalid(format!("{name}: {e}")),
+    })
 }
 
 fn run(cli: &Cli) -> Result<u8, Failure> {
@@ -670,8 +604,14 @@ fn generate_one(
         (None, _) => None,
     };
     let feed = match (&speech, &aligned) {
-        (Some((name, items)), _) => Feed::Speech(name, items),
-        (None, Some((name, a))) => Feed::Aligned(name, &a.items, a.recording_s),
+        (Some((name, items)), _) => (name.to_string(), Feed::Sounded(items)),
+        (None, Some((name, a))) => (
+            name.to_string(),
+            Feed::Recorded {
+                items: &a.items,
+                recording_s: a.recording_s,
+            },
+        ),
         (None, None) => prepare(cli, script.as_ref())?,
     };
     // Two passes, so that a stream of any length takes constant memory: one that only times
@@ -747,7 +687,13 @@ fn generate_one(
         write_atomic(p, &json).map_err(Failure::Io)?;
     }
     if let Some(p) = &cli.timing_out {
-        write_atomic(p, timing_tsv(&trace).as_bytes()).map_err(Failure::Io)?;
+        let tsv = timing::write_tsv(
+            trace
+                .syllables
+                .iter()
+                .map(|s| (s.start, s.end, s.syllable.as_str())),
+        );
+        write_atomic(p, tsv.as_bytes()).map_err(Failure::Io)?;
     }
     let audio_note = match audio {
         Some((wav, engine_s, seconds)) => {
@@ -780,15 +726,6 @@ fn generate_one(
         );
     }
     Ok(())
-}
-
-/// The trace's syllables as TSV `start end syllable`, as `--timing` reads it.
-fn timing_tsv(trace: &fap_blend::Trace) -> String {
-    let mut text = String::from("# start_s\tend_s\tsyllable (fap-gen --timing-out)\n");
-    for s in &trace.syllables {
-        text.push_str(&format!("{:.4}\t{:.4}\t{}\n", s.start, s.end, s.syllable));
-    }
-    text
 }
 
 /// Plans every frame that is final into the planner's batches.

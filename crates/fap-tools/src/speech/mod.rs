@@ -23,7 +23,7 @@ use std::collections::BTreeMap;
 
 use fap_blend::duration::{self, LEAD_S};
 use fap_blend::pinyin::Syllable;
-use fap_blend::ssml::{Script, Style, Unit};
+use fap_blend::ssml::{Script, Unit};
 use fap_blend::timing::{self, Sounded};
 use fap_format::Pos;
 
@@ -33,26 +33,9 @@ pub use track::Track;
 /// The silence left for a stop's closure between two syllables, seconds (at rate 1).
 pub const CLOSURE_S: f64 = 0.06;
 
-/// One item of the speech, in order: what the face generator is fed.
-#[derive(Clone, Debug)]
-pub enum Item {
-    /// A syllable, where it sounds.
-    Syllable {
-        /// The syllable (as the face says it).
-        syllable: Syllable,
-        /// Its style.
-        style: Style,
-        /// Its times in the track.
-        times: Sounded,
-    },
-    /// An SSML `<mark>` at `t` seconds.
-    Mark {
-        /// Its name.
-        name: String,
-        /// Seconds.
-        t: f64,
-    },
-}
+/// One item of the speech, in order: what the face generator is fed
+/// ([`fap_blend::feed::Feed::Sounded`]).
+pub use fap_blend::feed::SoundedItem as Item;
 
 /// Speech for a script: the track (not yet normalised or padded) and the timed items.
 #[derive(Clone, Debug)]
