@@ -19,8 +19,8 @@
 //!   peak, the frames around the b/p/m's target time, then fading with its flanks): under a
 //!   smile or a surprised jaw, b/p/m still close the lips fully.
 //!
-//! [`Sums`] holds one FAP's sums; [`SumsByFap`] holds every FAP's, laid out for the
-//! generator's inner loop, and gives them back as [`Sums`] to combine.
+//! [`Sums`] holds one FAP's sums; the generator's batches hold every FAP's, laid out for
+//! their inner loop, and give them back as [`Sums`] to combine.
 
 use fap_format::FapId;
 use serde::{Deserialize, Serialize};
