@@ -26,6 +26,11 @@
 //! default); [`crate::blend`] defines both.
 //!
 //! After blending, blinks (FAP 19-22) and optional head motion (FAP 48-50) are added; the
+//! trace lists them per frame. Output values are rounded to integers.
+//!
+//! The modules, private and re-exported here: `options` ([`GenOptions`]), `error`
+//! ([`GenError`]), `trace` ([`Trace`] and its parts), `segments` (the placed segments),
+//! `blink` (seeded blinks) and `generator` ([`Generator`]).
 
 mod blink;
 mod error;
