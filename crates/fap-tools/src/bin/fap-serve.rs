@@ -14,7 +14,7 @@ use fap_tools::serve::{ServeOptions, Server};
 /// and drives any ARKit-rigged GLB from a live `fap-gen --stream --rig arkit` session.
 ///
 /// Open the printed address in a browser. Files can also be dropped on the page.
-/// `fap-gen TEXT --stream --rig arkit --realtime | fap-serve --live avatar.glb` relays each
+/// `fap-gen --stream --rig arkit --realtime < dialog.txt | fap-serve --live avatar.glb` relays each
 /// frame line from standard input to every page connected at /live; a page plays the frames
 /// at their own times ("t"), so paced (`--realtime`) and unpaced sessions look the same.
 /// The server answers only GET and HEAD, for files in the player's folder and the files
