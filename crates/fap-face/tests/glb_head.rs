@@ -386,6 +386,12 @@ fn bad_heads_are_refused_with_their_kind() {
     let mut g = small();
     g.bin[0..4].copy_from_slice(&f32::NAN.to_le_bytes());
     assert_eq!(kind(&g.to_bytes()), Kind::NonFinite);
+    // A primitive naming an accessor that is not there (found by the glb_load fuzz target:
+    // the gltf crate's own validation panicked on it).
+    let mut g = small();
+    g.json = g.json.replacen("\"POSITION\":0", "\"POSITION\":99", 1);
+    assert!(g.json.contains("\"POSITION\":99"));
+    assert_eq!(kind(&g.to_bytes()), Kind::Range);
     // Finite but past any head (found by the glb_load fuzz target: such a vertex plus a
     // displacement overflowed to infinity when posed).
     let mut g = small();

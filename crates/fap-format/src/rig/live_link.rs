@@ -130,7 +130,9 @@ pub fn format_timecode(t: f64) -> String {
 }
 
 /// Parses `HH:MM:SS:FF` with an optional fraction of a frame (`.fff`) into seconds of the
-/// day; `None` if it is not one.
+/// day; `None` if it is not one. A finer fraction is rounded to thousandths of a frame, the
+/// resolution [`format_timecode`] writes, so that rows read as distinct stay distinct when
+/// written back.
 pub fn parse_timecode(text: &str) -> Option<f64> {
     let mut parts = text.trim().split(':');
     let (h, m, s, f) = (parts.next()?, parts.next()?, parts.next()?, parts.next()?);
@@ -154,7 +156,9 @@ pub fn parse_timecode(text: &str) -> Option<f64> {
     } else {
         format!("0.{frac}").parse::<f64>().ok()?
     };
-    Some(f64::from(h * 3600 + m * 60 + s) + (f64::from(ff) + frac) / TIMECODE_FPS)
+    let seconds = f64::from(h * 3600 + m * 60 + s);
+    let thousandths = (frac * 1000.0).round();
+    Some(seconds + (f64::from(ff) + thousandths / 1000.0) / TIMECODE_FPS)
 }
 
 /// A Live Link Face CSV that cannot be read.
@@ -503,6 +507,18 @@ fn read_row<R: BufRead>(input: &mut R, buf: &mut Vec<u8>) -> io::Result<bool> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_finer_fraction_reads_at_the_written_resolution() {
+        // Found by the rig_live_link fuzz target: two rows 1e-5 frames apart read as distinct
+        // but were written back as the same timecode, which the reader refuses.
+        let a = parse_timecode("00:00:00:04.800").expect("a timecode");
+        let b = parse_timecode("00:00:00:04.80001").expect("a timecode");
+        assert_eq!(a, b);
+        assert_eq!(format_timecode(b), "00:00:00:04.800");
+        let c = parse_timecode("00:00:00:04.8006").expect("a timecode");
+        assert_eq!(format_timecode(c), "00:00:00:04.801");
+    }
 
     #[test]
     fn timecodes_round_trip() {

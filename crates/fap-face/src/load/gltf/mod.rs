@@ -183,6 +183,7 @@ pub fn from_slice(bytes: &[u8], opts: GlbOptions) -> Result<Head, GlbError> {
             ),
         )
     })?;
+    primitive_references(&root)?;
     let doc = gltf::Document::from_json(root).map_err(|e| match e {
         gltf::Error::Validation(list) => {
             let shown: Vec<String> = list
@@ -209,6 +210,37 @@ pub fn from_slice(bytes: &[u8], opts: GlbOptions) -> Result<Head, GlbError> {
     let buffers = accessor::Buffers::resolve(&doc, bin)?;
     let binds = vrm::binds(json, &doc);
     build::head(&doc, &buffers, &binds, opts)
+}
+
+/// Checks that every accessor a primitive names exists, before the gltf crate validates the
+/// document: its check of POSITION's bounds indexes the accessor list unguarded and panics on
+/// a missing one (gltf-json 1.4.1; found by the glb_load fuzz target).
+fn primitive_references(root: &gltf::json::Root) -> Result<(), GlbError> {
+    let count = root.accessors.len();
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            let named = prim
+                .attributes
+                .values()
+                .chain(prim.indices.as_ref())
+                .chain(prim.targets.iter().flatten().flat_map(|t| {
+                    t.positions.iter().chain(&t.normals).chain(&t.tangents)
+                }));
+            for index in named {
+                if index.value() >= count {
+                    return Err(GlbError::at(
+                        Kind::Range,
+                        format!("meshes[{m}].primitives[{p}]"),
+                        format!(
+                            "names accessor {}, but the file has {count}",
+                            index.value()
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 impl Head {
