@@ -392,6 +392,12 @@ fn bad_heads_are_refused_with_their_kind() {
     g.json = g.json.replacen("\"POSITION\":0", "\"POSITION\":99", 1);
     assert!(g.json.contains("\"POSITION\":99"));
     assert_eq!(kind(&g.to_bytes()), Kind::Range);
+    // An image in a buffer view with no MIME type (the gltf crate's Image::source
+    // panicked on it; found by the glb_load fuzz target).
+    let mut g = small();
+    assert!(g.json.starts_with('{') && !g.json.contains("\"images\""));
+    g.json = g.json.replacen('{', "{\"images\":[{\"bufferView\":0}],", 1);
+    assert_eq!(kind(&g.to_bytes()), Kind::Invalid);
     // Finite but past any head (found by the glb_load fuzz target: such a vertex plus a
     // displacement overflowed to infinity when posed).
     let mut g = small();

@@ -183,7 +183,7 @@ pub fn from_slice(bytes: &[u8], opts: GlbOptions) -> Result<Head, GlbError> {
             ),
         )
     })?;
-    primitive_references(&root)?;
+    references(&root)?;
     let doc = gltf::Document::from_json(root).map_err(|e| match e {
         gltf::Error::Validation(list) => {
             let shown: Vec<String> = list
@@ -212,29 +212,39 @@ pub fn from_slice(bytes: &[u8], opts: GlbOptions) -> Result<Head, GlbError> {
     build::head(&doc, &buffers, &binds, opts)
 }
 
-/// Checks that every accessor a primitive names exists, before the gltf crate validates the
-/// document: its check of POSITION's bounds indexes the accessor list unguarded and panics on
-/// a missing one (gltf-json 1.4.1; found by the glb_load fuzz target).
-fn primitive_references(root: &gltf::json::Root) -> Result<(), GlbError> {
+/// Checks what the gltf crate (1.4.1) takes for granted and panics on, before it validates
+/// the document (both found by the glb_load fuzz target): every accessor a primitive names
+/// exists (its check of POSITION's bounds indexes the list unguarded), and every image has
+/// a buffer view with a MIME type, or a URI (`Image::source` unwraps them).
+fn references(root: &gltf::json::Root) -> Result<(), GlbError> {
+    for (i, image) in root.images.iter().enumerate() {
+        let stored = match &image.buffer_view {
+            Some(view) => view.value() < root.buffer_views.len() && image.mime_type.is_some(),
+            None => image.uri.is_some(),
+        };
+        if !stored {
+            return Err(GlbError::at(
+                Kind::Invalid,
+                format!("images[{i}]"),
+                "an image needs a bufferView that exists and a mimeType, or a uri".to_owned(),
+            ));
+        }
+    }
     let count = root.accessors.len();
     for (m, mesh) in root.meshes.iter().enumerate() {
         for (p, prim) in mesh.primitives.iter().enumerate() {
-            let named = prim
-                .attributes
-                .values()
-                .chain(prim.indices.as_ref())
-                .chain(prim.targets.iter().flatten().flat_map(|t| {
-                    t.positions.iter().chain(&t.normals).chain(&t.tangents)
-                }));
+            let named = prim.attributes.values().chain(prim.indices.as_ref()).chain(
+                prim.targets
+                    .iter()
+                    .flatten()
+                    .flat_map(|t| t.positions.iter().chain(&t.normals).chain(&t.tangents)),
+            );
             for index in named {
                 if index.value() >= count {
                     return Err(GlbError::at(
                         Kind::Range,
                         format!("meshes[{m}].primitives[{p}]"),
-                        format!(
-                            "names accessor {}, but the file has {count}",
-                            index.value()
-                        ),
+                        format!("names accessor {}, but the file has {count}", index.value()),
                     ));
                 }
             }
