@@ -287,9 +287,17 @@ function connectLive(url) {
 
 // ---------------------------------------------------------------- drawing
 
+// The clock and the audio as the last frame was drawn.
+const drawn = { clock: 0, audio: null };
+
 function draw() {
-  if (avatar?.mixer && live.frames.length === 0 && live.start === null) {
-    avatar.mixer.setTime(Math.min(now(), Math.max(0, avatar.duration)));
+  drawn.clock = now();
+  drawn.audio = audio ? audio.currentTime : null;
+  if (avatar?.mixer && live.start === null) {
+    // A play-once action that reached its end pauses itself; reset, it follows the clock
+    // back (a scrub after the end).
+    avatar.action.reset();
+    avatar.mixer.setTime(Math.min(drawn.clock, Math.max(0, avatar.duration)));
   }
   if (avatar && live.start !== null) {
     // Frames play at their own times: the last one due is shown.
@@ -299,7 +307,7 @@ function draw() {
     if (due) applyLiveFrame(due);
   }
   renderer.render(scene, camera);
-  root.dataset.time = now().toFixed(4);
+  root.dataset.time = drawn.clock.toFixed(4);
 }
 
 function loop() {
@@ -388,8 +396,14 @@ window.fapPlayer = {
     playing: clock.playing,
     morphTargets: avatar?.morphNames ?? [],
     animations: avatar?.mixer ? 1 : 0,
+    clip: avatar?.duration ?? 0,
     audio: audio ? audio.duration : null,
     liveFrames: live.applied,
+    // The last drawn frame: its animation time, the clock it was drawn at and the audio's
+    // time then (for tests that the animation keeps to the audio).
+    animationTime: avatar?.action ? avatar.action.time : null,
+    drawnClock: drawn.clock,
+    drawnAudio: drawn.audio,
   }),
   /** The morph-target weights shown now, by target name (the first mesh that has each). */
   weights: () => {

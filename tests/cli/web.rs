@@ -398,3 +398,41 @@ fn page_shows_a_baked_frame_as_fap_view_renders_it() {
         assert!((page - view).abs() <= (0.1 * view).max(3.0), "{seen:?}");
     }
 }
+
+#[test]
+fn page_plays_files_given_to_it_in_step_with_their_audio() {
+    if !have_browser_tools() {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("tempdir");
+    let p = |name: &str| dir.path().join(name).to_str().expect("utf-8").to_owned();
+    let r = run(
+        "fap-gen",
+        &["--text", "妈妈你好啊", "-o", &p("s.fap")],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let r = run("fap-view", &[&p("s.fap"), "-o", &p("s.glb")], None);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    // Eight seconds of a quiet tone (longer than the animation, so that the audio still plays
+    // when the test pauses it on a slow machine): any sound the browser can play.
+    let spec = hound::WavSpec {
+        channels: 1,
+        sample_rate: 16_000,
+        bits_per_sample: 16,
+        sample_format: hound::SampleFormat::Int,
+    };
+    let mut wav = hound::WavWriter::create(p("s.wav"), spec).expect("wav");
+    for i in 0..128_000 {
+        let s = (f64::from(i) * 440.0 * std::f64::consts::TAU / 16_000.0).sin() * 3000.0;
+        wav.write_sample(s as i16).expect("sample");
+    }
+    wav.finalize().expect("wav");
+    // Nothing given to the server: the files go in through the page's own file input.
+    let server = serve(&[]);
+    let (code, out, err) = node(
+        "web/tests/player.mjs",
+        &[&server.url, &p("s.glb"), &p("s.wav")],
+    );
+    assert_eq!(code, 0, "{out}\n{err}");
+}
