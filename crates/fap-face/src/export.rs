@@ -99,7 +99,7 @@ pub fn png(t: &crate::texture::Texture) -> Result<Vec<u8>, image::ImageError> {
     let mut out = std::io::Cursor::new(Vec::new());
     image::write_buffer_with_format(
         &mut out,
-        &t.rgba,
+        &t.rgba[..],
         t.width,
         t.height,
         image::ExtendedColorType::Rgba8,

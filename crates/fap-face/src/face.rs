@@ -176,6 +176,9 @@ impl Face {
                 meshes.push(mesh);
             }
         }
+        // A texture that several meshes name is decoded once and shared.
+        let mut decoded: std::collections::HashMap<PathBuf, Result<Texture, String>> =
+            std::collections::HashMap::new();
         let textures = meshes
             .iter()
             .zip(&mesh_dirs)
@@ -184,7 +187,14 @@ impl Face {
                 if !opts.textures {
                     return None;
                 }
-                match texture::load(&mdir.join(name), opts.limits) {
+                let path = mdir.join(name);
+                let loaded = decoded
+                    .entry(path)
+                    .or_insert_with_key(|path| {
+                        texture::load(path, opts.limits).map_err(|e| e.to_string())
+                    })
+                    .clone();
+                match loaded {
                     Ok(t) => Some(t),
                     Err(e) => {
                         diagnostics.push(Diagnostic {

@@ -2,6 +2,7 @@
 //! the top.
 
 use std::path::Path;
+use std::sync::Arc;
 
 use crate::error::Error;
 use crate::limits::MeshLimits;
@@ -10,16 +11,16 @@ use crate::limits::MeshLimits;
 /// testing, as cut-out textures such as eyelash and hair cards are authored for).
 pub const ALPHA_CUTOFF: u8 = 128;
 
-/// An RGBA image, rows top to bottom, 4 bytes per pixel (not premultiplied).
+/// An RGBA image, rows top to bottom, 4 bytes per pixel (not premultiplied). Its texels are
+/// shared: a clone (a texture that several meshes use) costs no copy.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Texture {
     /// Width in pixels.
     pub width: u32,
     /// Height in pixels.
     pub height: u32,
-    /// `width × height × 4` bytes. Whether it has holes is found once, by
-    /// [`Texture::new`]: after changing alpha values here, make the texture anew.
-    pub rgba: Vec<u8>,
+    /// `width × height × 4` bytes (whether it has holes is found once, by [`Texture::new`]).
+    pub rgba: Arc<[u8]>,
     /// Whether some texel's alpha is below [`ALPHA_CUTOFF`] (found by [`Texture::new`]).
     cutout: bool,
 }
@@ -32,7 +33,7 @@ impl Texture {
         Texture {
             width,
             height,
-            rgba,
+            rgba: rgba.into(),
             cutout,
         }
     }
