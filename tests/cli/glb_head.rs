@@ -6,7 +6,7 @@ mod glb_builder;
 
 use std::path::Path;
 
-use glb_builder::{MeshSpec, NodeSpec, Prim, build, grid};
+use glb_builder::{MeshSpec, NodeSpec, Prim, build, grid, small, two_primitives};
 
 use crate::util::{root, run};
 
@@ -87,40 +87,6 @@ fn viseme_vrm_and_textured_heads_render() {
     }
 }
 
-/// The one-target head the failures start from.
-fn small() -> glb_builder::Glb {
-    let (positions, indices) = grid(2);
-    let mesh = MeshSpec {
-        prims: vec![Prim {
-            positions,
-            indices,
-            targets: vec![vec![[0.0, -0.1, 0.0]; 4]],
-            uv: None,
-        }],
-        target_names: vec!["jawOpen".to_owned()],
-    };
-    let mut node = NodeSpec::new("Head");
-    node.mesh = Some(0);
-    build(&[mesh], &[node], &[0], None)
-}
-
-fn two_primitives() -> Vec<u8> {
-    let (positions, indices) = grid(2);
-    let prim = |targets| Prim {
-        positions: positions.clone(),
-        indices: indices.clone(),
-        targets,
-        uv: None,
-    };
-    let mesh = MeshSpec {
-        prims: vec![prim(vec![vec![[0.0, -0.1, 0.0]; 4]]), prim(Vec::new())],
-        target_names: vec!["jawOpen".to_owned()],
-    };
-    let mut node = NodeSpec::new("Head");
-    node.mesh = Some(0);
-    build(&[mesh], &[node], &[0], None).to_bytes()
-}
-
 #[test]
 fn bad_heads_exit_1_with_the_file_and_what_was_expected() {
     let good = small().to_bytes();
@@ -156,7 +122,7 @@ fn bad_heads_exit_1_with_the_file_and_what_was_expected() {
         ),
         (
             "targets",
-            two_primitives(),
+            two_primitives().to_bytes(),
             "primitive 0 has 1 morph targets but primitive 1 has 0",
         ),
         ("nonfinite", nan.to_bytes(), "positions must be finite"),

@@ -12,7 +12,7 @@ use fap_format::fap::Frame;
 use fap_format::fap::fill::{self, FillRules};
 use fap_format::rig::{ArkitMap, ArkitShape, OculusViseme};
 use glam::{Mat3, Mat4, Quat, Vec3};
-use glb_builder::{MeshSpec, NodeSpec, Place, Prim, build, grid};
+use glb_builder::{MeshSpec, NodeSpec, Place, Prim, build, grid, small, two_primitives};
 
 fn fap(n: u8) -> FapId {
     FapId::new(n).expect("a FAP")
@@ -335,23 +335,6 @@ fn a_vrm0_head_is_driven_through_its_blend_shape_groups() {
     assert!(y < rest[1] - 0.05, "the aa group opens: {y} vs {}", rest[1]);
 }
 
-/// The one-target, one-primitive head the failures start from.
-fn small() -> glb_builder::Glb {
-    let (positions, indices) = grid(2);
-    let mesh = MeshSpec {
-        prims: vec![Prim {
-            positions,
-            indices,
-            targets: vec![vec![[0.0, -0.1, 0.0]; 4]],
-            uv: None,
-        }],
-        target_names: vec!["jawOpen".to_owned()],
-    };
-    let mut node = NodeSpec::new("Head");
-    node.mesh = Some(0);
-    build(&[mesh], &[node], &[0], None)
-}
-
 fn kind(bytes: &[u8]) -> Kind {
     gltf::from_slice(bytes, GlbOptions::default())
         .expect_err("a bad head")
@@ -407,32 +390,45 @@ fn bad_heads_are_refused_with_their_kind() {
     g.json = g.json.replace(",\"targets\":[{\"POSITION\":2}]", "");
     assert_eq!(kind(&g.to_bytes()), Kind::NoTargets);
     // Two primitives, one with a target and one without.
-    let (positions, indices) = grid(2);
-    let mesh = MeshSpec {
-        prims: vec![
-            Prim {
-                positions: positions.clone(),
-                indices: indices.clone(),
-                targets: vec![vec![[0.0, -0.1, 0.0]; 4]],
-                uv: None,
-            },
-            Prim {
-                positions,
-                indices,
-                targets: Vec::new(),
-                uv: None,
-            },
-        ],
-        target_names: vec!["jawOpen".to_owned()],
-    };
-    let mut node = NodeSpec::new("Head");
-    node.mesh = Some(0);
-    let g = build(&[mesh], &[node], &[0], None);
+    let g = two_primitives();
     assert_eq!(kind(&g.to_bytes()), Kind::TargetCount);
     // Unknown names only: nothing could drive it.
     let mut g = small();
     g.json = g.json.replace("\"jawOpen\"", "\"Key 1\"");
     assert_eq!(kind(&g.to_bytes()), Kind::NoTargets);
+}
+
+#[test]
+fn a_mesh_many_nodes_draw_is_counted_for_each_against_max_elements() {
+    // One small mesh (4 vertices, 6 corners, 4 displacements) drawn by 50 nodes: 700
+    // elements, past a budget of 600, and within one of 800.
+    let (positions, indices) = grid(2);
+    let mesh = MeshSpec {
+        prims: vec![Prim {
+            positions,
+            indices,
+            targets: vec![vec![[0.0, -0.1, 0.0]; 4]],
+            uv: None,
+        }],
+        target_names: vec!["jawOpen".to_owned()],
+    };
+    let mut nodes: Vec<NodeSpec> = (0..50)
+        .map(|i| {
+            let mut n = NodeSpec::new(&format!("part{i}"));
+            n.mesh = Some(0);
+            n
+        })
+        .collect();
+    let mut root = NodeSpec::new("Head");
+    root.children = (0..50).collect();
+    nodes.push(root);
+    let bytes = build(&[mesh], &nodes, &[50], None).to_bytes();
+    let tight = GlbOptions::default().max_elements(600);
+    let err = gltf::from_slice(&bytes, tight).expect_err("past the budget");
+    assert_eq!(err.kind(), Kind::Limit, "{err}");
+    let head =
+        gltf::from_slice(&bytes, GlbOptions::default().max_elements(800)).expect("within it");
+    assert_eq!(head.meshes.len(), 50);
 }
 
 fn textured_glb() -> Vec<u8> {

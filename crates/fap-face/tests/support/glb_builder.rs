@@ -278,3 +278,39 @@ pub fn grid(n: usize) -> (Vec<[f32; 3]>, Vec<u32>) {
     }
     (p, t)
 }
+
+/// The one-target, one-primitive head (a 2 × 2 grid with `jawOpen`) that the tests of bad
+/// heads break in their own ways.
+pub fn small() -> Glb {
+    let (positions, indices) = grid(2);
+    let mesh = MeshSpec {
+        prims: vec![Prim {
+            positions,
+            indices,
+            targets: vec![vec![[0.0, -0.1, 0.0]; 4]],
+            uv: None,
+        }],
+        target_names: vec!["jawOpen".to_owned()],
+    };
+    let mut node = NodeSpec::new("Head");
+    node.mesh = Some(0);
+    build(&[mesh], &[node], &[0], None)
+}
+
+/// A mesh of two primitives, one with a morph target and one without (which glTF forbids).
+pub fn two_primitives() -> Glb {
+    let (positions, indices) = grid(2);
+    let prim = |targets| Prim {
+        positions: positions.clone(),
+        indices: indices.clone(),
+        targets,
+        uv: None,
+    };
+    let mesh = MeshSpec {
+        prims: vec![prim(vec![vec![[0.0, -0.1, 0.0]; 4]]), prim(Vec::new())],
+        target_names: vec!["jawOpen".to_owned()],
+    };
+    let mut node = NodeSpec::new("Head");
+    node.mesh = Some(0);
+    build(&[mesh], &[node], &[0], None)
+}

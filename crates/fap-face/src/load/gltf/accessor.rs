@@ -321,6 +321,24 @@ pub(crate) fn positions(
     Ok(out)
 }
 
+/// Takes `amount` elements from what is left of the file's `budget` (`max_elements`): the
+/// vertices, triangle corners and morph-target displacements of every primitive a node
+/// draws, counted again for each node that draws a mesh.
+///
+/// # Errors
+/// The budget is used up.
+pub(super) fn spend(budget: &mut usize, amount: usize, path: &str) -> Result<(), GlbError> {
+    *budget = budget.checked_sub(amount).ok_or_else(|| {
+        GlbError::at(
+            Kind::Limit,
+            path,
+            "the file's vertices, triangles and morph targets hold more elements than the limit (max_elements)"
+                .to_owned(),
+        )
+    })?;
+    Ok(())
+}
+
 /// A morph target's displacements: the vertices it moves and by how much (zero
 /// displacements left out).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -365,14 +383,7 @@ pub(crate) fn displacements(
     let base = dense(acc, buffers, path)?;
     let subs = sparse(acc, buffers, path)?;
     let read = base.as_ref().map_or(0, |d| d.count) + subs.len();
-    *budget = budget.checked_sub(read).ok_or_else(|| {
-        GlbError::at(
-            Kind::Limit,
-            path,
-            "the file's morph targets and vertices hold more elements than the limit (max_elements)"
-                .to_owned(),
-        )
-    })?;
+    spend(budget, read, path)?;
     let mut out = Displacements::default();
     let mut push = |i: u32, d: [f32; 3]| -> Result<(), GlbError> {
         if !d.iter().all(|v| v.is_finite()) {

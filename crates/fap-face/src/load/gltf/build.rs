@@ -287,19 +287,18 @@ fn read_mesh(
             ));
         };
         let ppath = format!("accessors[{}]", pos.index());
-        g.budget = g.budget.checked_sub(pos.count()).ok_or_else(|| {
-            GlbError::at(
-                Kind::Limit,
-                &ppath,
-                "the file's vertices and morph targets hold more elements than the limit (max_elements)"
-                    .to_owned(),
-            )
-        })?;
+        accessor::spend(&mut g.budget, pos.count(), &ppath)?;
         let local = accessor::positions(&pos, buffers, &ppath, g.opts.limits.max_vertices)?;
         let n = local.len();
         let corners = match prim.indices() {
             Some(acc) => {
                 let ipath = format!("accessors[{}]", acc.index());
+                // A strip or fan makes three corners of each index.
+                let kept = match mode {
+                    Mode::Triangles => acc.count(),
+                    _ => acc.count().saturating_mul(3),
+                };
+                accessor::spend(&mut g.budget, kept, &ipath)?;
                 accessor::indices(&acc, buffers, &ipath, n)?
             }
             // In range: n is at most max_vertices, far below u32::MAX.

@@ -48,8 +48,9 @@ pub struct GlbOptions {
     /// File size, vertices per primitive, node depth and texture size.
     /// Default: [`MeshLimits::default`].
     pub limits: MeshLimits,
-    /// The most vertices and morph-target displacements read from the whole file, which
-    /// bounds the memory a file whose accessors share bytes can make the loader use.
+    /// The most vertices, triangle corners and morph-target displacements read from the
+    /// whole file (each node that draws a mesh counts it again), which bounds the memory a
+    /// file whose accessors or meshes are shared can make the loader use.
     /// Default: 16,777,216 (a 20,000-vertex head with 52 dense targets reads 1,060,000).
     pub max_elements: usize,
     /// Decode the base-colour textures. Default: true.
