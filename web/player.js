@@ -168,7 +168,14 @@ async function loadAudio(url, label) {
     audio.addEventListener('loadedmetadata', resolve, { once: true });
     audio.addEventListener('error', () => reject(new Error(`cannot decode ${label}`)), { once: true });
   });
-  audio.addEventListener('ended', () => { clock.playing = false; updateControls(); });
+  // Sound shorter than the animation: the page's own clock goes on from the sound's end.
+  audio.addEventListener('ended', () => {
+    if (clock.playing) {
+      clock.offset = audio.duration;
+      clock.startedAt = performance.now();
+    }
+    updateControls();
+  });
   updateControls();
 }
 
@@ -190,7 +197,11 @@ function seek(t) {
   const target = Math.min(Math.max(0, t), d);
   clock.offset = target;
   clock.startedAt = performance.now();
-  if (audio) audio.currentTime = target;
+  if (audio) {
+    audio.currentTime = target;
+    // Back inside the sound while playing: it plays again from there.
+    if (clock.playing && audio.paused && target < audio.duration) audio.play().catch(() => {});
+  }
   draw();
   updateControls();
 }
@@ -201,7 +212,8 @@ async function play() {
   clock.offset = now();
   clock.startedAt = performance.now();
   clock.playing = true;
-  if (audio) {
+  // Past the sound's end the page's own clock carries on alone.
+  if (audio && clock.offset < audio.duration) {
     audio.currentTime = clock.offset;
     try { await audio.play(); } catch (err) { setStatus(`Audio cannot play: ${err.message}`); }
   }
@@ -262,6 +274,10 @@ function applyLiveFrame(frame) {
 function onLiveLine(text) {
   let msg;
   try { msg = JSON.parse(text); } catch { return; }
+  if (msg?.event === 'end') {
+    liveBadge.textContent = '○ live: ended';
+    return;
+  }
   if (typeof msg?.frame !== 'number' || typeof msg.t !== 'number') return;
   // A session that starts again (time back to the start) restarts the clock.
   if (msg.t < live.lastT) { live.frames.length = 0; live.start = null; }
@@ -386,6 +402,8 @@ async function start() {
 }
 
 window.fapPlayer = {
+  /** The audio element (for scripts that control the sound's clock). */
+  audio: () => audio,
   seek,
   play,
   pause,

@@ -12,29 +12,13 @@ use std::process::Command;
 
 use fap_tools::speech::track;
 
-use crate::util::run;
+use crate::util::{have, run};
 
 /// The sentence: b, p and m initials, stops, and two pauses.
 const TEXT: &str = "ba4 ba5 mai3 le5 yi4 ben3 xin1 shu1, ma1 ma5 pao3 bu4 hui2 jia1, peng2 you5 men5 dou1 hen3 gao1 xing4.";
 
 /// Another sentence, for the recording that does not match.
 const OTHER: &str = "ta1 zuo2 tian1 qu4 le5 shang4 hai3, jin1 tian1 zao3 shang4 hui2 lai2 le5.";
-
-fn ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| v == "true")
-}
-
-fn have(program: &str, package: &str) -> bool {
-    let found = Command::new(program).arg("--version").output().is_ok();
-    if !found {
-        assert!(
-            !ci(),
-            "{program} (Debian package {package}) is missing under CI"
-        );
-        eprintln!("note: {program} is not installed; skipping the part of this test that needs it");
-    }
-    found
-}
 
 /// A voice of eSpeak NG's Mandarin pinyin reader.
 #[derive(Clone, Copy)]

@@ -5,14 +5,10 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::util::{bin, run};
+use crate::util::{bin, ci, run};
 
 /// The sentence: b, p and m initials before open vowels.
 const BPM: &str = "爸爸买面包，妈妈怕跑步。";
-
-fn ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| v == "true")
-}
 
 /// True if eSpeak NG is on PATH; under CI its absence is a failure.
 fn have_espeak() -> bool {

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::util::{bin, root, run};
+use crate::util::{bin, ci, root, run};
 
 /// Twenty small SSML inputs in `dir`, each a different sentence and expression.
 fn corpus(dir: &Path) -> Vec<PathBuf> {
@@ -279,10 +279,6 @@ fn path_with_programs() -> String {
     let programs = bin("fap-gen").parent().expect("bin dir").to_path_buf();
     let old = std::env::var("PATH").unwrap_or_default();
     format!("{}:{old}", programs.display())
-}
-
-fn ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| v == "true")
 }
 
 #[test]

@@ -6,7 +6,7 @@ mod glb_builder;
 
 use std::path::Path;
 
-use glb_builder::{MeshSpec, NodeSpec, Prim, build, grid, small, two_primitives};
+use glb_builder::{small, two_primitives};
 
 use crate::util::{root, run};
 

@@ -166,7 +166,7 @@ fn an_interrupt_removes_what_was_being_written() {
     }
 }
 
-/// Options that used to be skipped silently or said the wrong thing (issue #14, round 2).
+/// Options that used to be skipped silently or said the wrong thing.
 #[test]
 fn options_either_work_or_say_why_not() {
     let dir = tempfile::tempdir().expect("temp");

@@ -358,12 +358,7 @@ fn fap_view_shows_a_capture_from_a_file_or_standard_input() {
 
 #[test]
 fn rhubarb_cues_name_the_audio_they_go_with() {
-    if std::process::Command::new("espeak-ng")
-        .arg("--version")
-        .output()
-        .is_err()
-    {
-        eprintln!("note: espeak-ng is not installed; skipping");
+    if !crate::util::have("espeak-ng", "espeak-ng") {
         return;
     }
     let dir = temp();

@@ -98,3 +98,22 @@ pub fn rel(path: &Path) -> String {
         .display()
         .to_string()
 }
+
+/// True under CI (`CI=true`), where a missing tool is a failure, not a skip.
+pub fn ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| v == "true")
+}
+
+/// True if `program` runs (`program --version`); its absence is a printed skip, or a failure
+/// under CI (`.ci/run` installs the Debian `package`).
+pub fn have(program: &str, package: &str) -> bool {
+    let found = Command::new(program).arg("--version").output().is_ok();
+    if !found {
+        assert!(
+            !ci(),
+            "{program} (Debian package {package}) is missing under CI"
+        );
+        eprintln!("note: {program} is not installed; skipping the part of this test that needs it");
+    }
+    found
+}

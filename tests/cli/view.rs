@@ -476,7 +476,7 @@ fn seconds_after(text: &str, after: &str) -> f64 {
 }
 
 /// The MP4 length warning says what ffmpeg wrote: ffprobe's durations of MP4s whose sound is
-/// shorter and longer than their video (issue #31).
+/// shorter and longer than their video.
 #[test]
 fn the_mp4_length_warning_is_what_ffprobe_measures() {
     if !fap_tools::encode::have_ffmpeg() {
@@ -575,7 +575,7 @@ fn the_mp4_length_warning_is_what_ffprobe_measures() {
 }
 
 /// A WAV whose data chunk claims 4 GB but holds 1 s is refused (exit 1, nothing written),
-/// not taken for a sound of 97,391 s (issue #31).
+/// not taken for a sound of 97,391 s.
 #[test]
 fn a_wav_that_claims_more_samples_than_it_holds_is_refused() {
     if !fap_tools::encode::have_ffmpeg() {

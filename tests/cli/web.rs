@@ -6,11 +6,7 @@ use std::net::TcpStream;
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
 
-use crate::util::{bin, root, run};
-
-fn ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| v == "true")
-}
+use crate::util::{bin, ci, root, run};
 
 /// True if node, the web folder's npm packages and Chromium are all here; under CI their
 /// absence is a failure (`.ci/run` installs them).
@@ -97,26 +93,56 @@ fn request(url: &str, method: &str, path: &str) -> (u16, Vec<u8>) {
     (status, reply[head_end + 4..].to_vec())
 }
 
+/// A player's folder for tests that need no browser: the page and a stand-in for three.js
+/// (which `npm ci` installs), so that they run in a clone without the npm packages.
+fn stub_web(dir: &Path) -> PathBuf {
+    let web = dir.join("web");
+    std::fs::create_dir_all(web.join("node_modules/three/build")).expect("mkdir");
+    std::fs::copy(root().join("web/index.html"), web.join("index.html")).expect("copy");
+    std::fs::write(
+        web.join("node_modules/three/build/three.module.js"),
+        b"export const REVISION = 'stub';\n",
+    )
+    .expect("write");
+    web
+}
+
+/// A raw HTTP/1.0 request with `headers` (each "Name: value").
+fn request_with(url: &str, path: &str, headers: &[&str]) -> u16 {
+    let host = url.trim_start_matches("http://").trim_end_matches('/');
+    let mut stream = TcpStream::connect(host).expect("connect");
+    let extra: String = headers.iter().map(|h| format!("{h}\r\n")).collect();
+    write!(stream, "GET {path} HTTP/1.1\r\nHost: {host}\r\n{extra}\r\n").expect("send");
+    let mut head = String::new();
+    BufReader::new(stream).read_line(&mut head).expect("read");
+    head.split(' ')
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .expect("a status code")
+}
+
 #[test]
 fn serves_the_player_its_files_and_nothing_else() {
     let dir = tempfile::tempdir().expect("tempdir");
+    let web = stub_web(dir.path());
     let glb = dir.path().join("my avatar.glb");
     std::fs::write(&glb, b"glTF-not-really").expect("write");
+    // A link inside the folder that leads out of it.
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(root().join("crates"), web.join("leak")).expect("symlink");
     let glb_arg = glb.to_str().expect("utf-8");
-    let server = serve(&[glb_arg]);
+    let server = serve(&[glb_arg, "--web", web.to_str().expect("utf-8")]);
 
     let (status, body) = request(&server.url, "GET", "/");
     assert_eq!(status, 200);
     assert!(String::from_utf8_lossy(&body).contains("player.js"));
-    let (status, _) = request(
+    let (status, body) = request(
         &server.url,
         "GET",
         "/node_modules/three/build/three.module.js",
     );
-    assert!(
-        status == 200 || !root().join("web/node_modules").is_dir(),
-        "three.js: {status}"
-    );
+    assert_eq!(status, 200, "three.js");
+    assert!(String::from_utf8_lossy(&body).contains("REVISION"));
 
     let (status, body) = request(&server.url, "GET", "/media.json");
     assert_eq!(status, 200);
@@ -136,12 +162,39 @@ fn serves_the_player_its_files_and_nothing_else() {
         "/.gitignore",
         "/%2e%2e/Cargo.toml",
         "/nope.js",
+        "/leak/fap-face/Cargo.toml",
     ] {
         assert_eq!(request(&server.url, "GET", outside).0, 404, "{outside}");
     }
     assert_eq!(request(&server.url, "POST", "/").0, 405);
     // No live session was asked for.
     assert_eq!(request(&server.url, "GET", "/live").0, 400);
+}
+
+#[test]
+fn a_live_session_that_ended_turns_new_pages_away() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let web = stub_web(dir.path());
+    let mut server = serve(&["--live", "--web", web.to_str().expect("utf-8")]);
+    let upgrade = [
+        "Connection: Upgrade",
+        "Upgrade: websocket",
+        "Sec-WebSocket-Version: 13",
+        "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==",
+    ];
+    assert_eq!(request_with(&server.url, "/live", &upgrade), 101);
+    // The live input ends: the server says so to new pages (it goes on serving files).
+    drop(server.stdin.take());
+    let mut status = 0;
+    for _ in 0..200 {
+        status = request_with(&server.url, "/live", &upgrade);
+        if status == 410 {
+            break;
+        }
+        std::thread::yield_now();
+    }
+    assert_eq!(status, 410);
+    assert_eq!(request(&server.url, "GET", "/").0, 200);
 }
 
 #[test]
@@ -156,17 +209,27 @@ fn refuses_a_folder_without_the_player_and_unreadable_files() {
     assert_eq!(r.code, 2, "{}", r.stderr);
     assert!(r.stderr.contains("has no index.html"), "{}", r.stderr);
 
+    let web = stub_web(dir.path());
+    let web = web.to_str().expect("utf-8");
     let missing = dir.path().join("missing.glb");
-    let r = run(
-        "fap-serve",
-        &[missing.to_str().expect("utf-8"), "--addr", "127.0.0.1:0"],
-        None,
-    );
-    assert_eq!(r.code, 2, "{}", r.stderr);
+    // A folder is not a file either.
+    for bad in [missing.to_str().expect("utf-8"), empty] {
+        let r = run(
+            "fap-serve",
+            &[bad, "--web", web, "--addr", "127.0.0.1:0"],
+            None,
+        );
+        assert_eq!(r.code, 2, "{}", r.stderr);
+        assert!(r.stderr.contains("cannot read"), "{}", r.stderr);
+    }
     assert!(
-        r.stderr.contains("cannot read") && r.stderr.contains("missing.glb"),
-        "{}",
-        r.stderr
+        run(
+            "fap-serve",
+            &[missing.to_str().expect("utf-8"), "--addr", "127.0.0.1:0"],
+            None
+        )
+        .stderr
+        .contains("missing.glb")
     );
 }
 
@@ -204,12 +267,41 @@ fn page_follows_a_live_session() {
     }
     let dir = tempfile::tempdir().expect("tempdir");
     let glb = builtin_glb(dir.path());
+    // A real session: fap-gen's own frame lines, up to the frame whose jaw is open widest
+    // (so the page's last frame is that one).
+    let session = run(
+        "fap-gen",
+        &["--stream", "--rig", "arkit"],
+        Some("<expression type=\"joy\">你好啊</expression>\n".as_bytes()),
+    );
+    assert_eq!(session.code, 0, "{}", session.stderr);
+    let frames: Vec<(&str, serde_json::Value)> = session
+        .stdout
+        .lines()
+        .filter_map(|l| Some((l, serde_json::from_str::<serde_json::Value>(l).ok()?)))
+        .filter(|(_, v)| v.get("frame").is_some())
+        .collect();
+    let jaw = |v: &serde_json::Value| v["arkit"]["weights"]["jawOpen"].as_f64().expect("jawOpen");
+    let widest = (0..frames.len())
+        .max_by(|&a, &b| jaw(&frames[a].1).total_cmp(&jaw(&frames[b].1)))
+        .expect("frames");
+    let last = &frames[widest].1["arkit"]["weights"];
+    assert!(
+        jaw(&frames[widest].1) > 0.2,
+        "the session opens the jaw: {last}"
+    );
+    let expect = serde_json::json!({
+        "jawOpen": last["jawOpen"],
+        "mouthSmileLeft": last["mouthSmileLeft"],
+        "mouthSmileRight": last["mouthSmileRight"],
+        "cheekSquintLeft": last["cheekSquintLeft"],
+    })
+    .to_string();
     let mut server = serve(&[glb.to_str().expect("utf-8"), "--live"]);
     let url = format!("{}?bare=1", server.url);
-    let expect = r#"{"jawOpen":0.625,"mouthSmileLeft":0.25}"#;
     let mut check = Command::new("node")
         .arg(root().join("web/tests/live.mjs"))
-        .args([url.as_str(), expect])
+        .args([url.as_str(), expect.as_str()])
         .current_dir(root())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -219,15 +311,9 @@ fn page_follows_a_live_session() {
     let mut line = String::new();
     out.read_line(&mut line).expect("the page connects");
     assert_eq!(line.trim(), "open", "the page did not connect");
-    // Two frames, as fap-gen --stream --rig arkit writes them: the second is what shows.
     let stdin = server.stdin.as_mut().expect("live input");
-    for (frame, w) in [(0, 0.1), (1, 0.625)] {
-        writeln!(
-            stdin,
-            r#"{{"frame":{frame},"t":{t},"faps":{{}},"arkit":{{"weights":{{"jawOpen":{w},"mouthSmileLeft":0.25}},"head":[0,0,0],"leftEye":[0,0,0],"rightEye":[0,0,0]}}}}"#,
-            t = f64::from(frame) * 0.04
-        )
-        .expect("write a live line");
+    for (text, _) in &frames[..=widest] {
+        writeln!(stdin, "{text}").expect("write a live line");
     }
     stdin.flush().expect("flush");
     let mut rest = String::new();
@@ -422,17 +508,21 @@ fn page_plays_files_given_to_it_in_step_with_their_audio() {
         bits_per_sample: 16,
         sample_format: hound::SampleFormat::Int,
     };
-    let mut wav = hound::WavWriter::create(p("s.wav"), spec).expect("wav");
-    for i in 0..128_000 {
-        let s = (f64::from(i) * 440.0 * std::f64::consts::TAU / 16_000.0).sin() * 3000.0;
-        wav.write_sample(s as i16).expect("sample");
+    // And half a second of it, shorter than the animation (1.8 s).
+    for (name, samples) in [("s.wav", 128_000), ("short.wav", 8_000)] {
+        let mut wav = hound::WavWriter::create(p(name), spec).expect("wav");
+        for i in 0..samples {
+            let s = (f64::from(i) * 440.0 * std::f64::consts::TAU / 16_000.0).sin() * 3000.0;
+            wav.write_sample(s as i16).expect("sample");
+        }
+        wav.finalize().expect("wav");
     }
-    wav.finalize().expect("wav");
     // Nothing given to the server: the files go in through the page's own file input.
     let server = serve(&[]);
     let (code, out, err) = node(
         "web/tests/player.mjs",
-        &[&server.url, &p("s.glb"), &p("s.wav")],
+        &[&server.url, &p("s.glb"), &p("s.wav"), &p("short.wav")],
     );
+    eprintln!("what the page showed: {out}");
     assert_eq!(code, 0, "{out}\n{err}");
 }

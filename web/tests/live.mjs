@@ -3,7 +3,7 @@
 // waits until the avatar shows the weights given as JSON in EXPECT (within 1e-3), and prints
 // the weights it saw. Exit status 0 on a match, 1 on a timeout, 2 on a usage error.
 // Usage: node web/tests/live.mjs URL EXPECT_JSON
-import { chromium } from 'playwright-core';
+import { launch } from '../tools/browser.mjs';
 
 const [url, expectJson] = process.argv.slice(2);
 if (!url || !expectJson) {
@@ -11,13 +11,7 @@ if (!url || !expectJson) {
   process.exit(2);
 }
 const expected = JSON.parse(expectJson);
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-  headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--enable-unsafe-swiftshader', '--use-angle=swiftshader',
-    '--disable-background-networking', '--disable-component-update', '--disable-sync',
-    '--no-first-run', '--disable-quic'],
-});
+const browser = await launch();
 let status = 0;
 try {
   const page = await browser.newPage({ viewport: { width: 320, height: 320 } });

@@ -3,21 +3,17 @@
 // drop zone's path), plays, pauses and scrubs, and checks that the animation keeps to the
 // audio's clock. Prints what it measured as JSON; exit 0 when every check holds, 1 when one
 // fails, 2 on a usage error.
-// Usage: node web/tests/player.mjs URL GLB WAV
-import { chromium } from 'playwright-core';
+// With SHORT_WAV (sound shorter than the animation), also checks that the animation plays on
+// to its end after the sound stops.
+// Usage: node web/tests/player.mjs URL GLB WAV [SHORT_WAV]
+import { launch } from '../tools/browser.mjs';
 
-const [url, glb, wav] = process.argv.slice(2);
+const [url, glb, wav, shortWav] = process.argv.slice(2);
 if (!url || !glb || !wav) {
-  console.error('usage: node player.mjs URL GLB WAV');
+  console.error('usage: node player.mjs URL GLB WAV [SHORT_WAV]');
   process.exit(2);
 }
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-  headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--enable-unsafe-swiftshader', '--use-angle=swiftshader',
-    '--disable-background-networking', '--disable-component-update', '--disable-sync',
-    '--no-first-run', '--disable-quic', '--autoplay-policy=no-user-gesture-required'],
-});
+const browser = await launch();
 const failures = [];
 const check = (ok, what) => { if (!ok) failures.push(what); };
 const seen = {};
@@ -69,10 +65,52 @@ try {
   check(Math.abs(seen.scrubbed.time - 0.25) < 1e-3, 'the slider sets the clock');
   check(Math.abs(seen.scrubbed.animationTime - 0.25) < 1e-3, 'the slider moves the animation');
   check(Math.abs(seen.scrubbed.drawnAudio - 0.25) < 0.05, 'the slider moves the audio');
+
+  // The sound's clock, slowed to half speed from outside: the face follows the sound, not
+  // the wall clock.
+  seen.halfSpeed = await page.evaluate(async () => {
+    const p = window.fapPlayer;
+    p.seek(0);
+    p.audio().playbackRate = 0.5;
+    await p.play();
+    const wall0 = performance.now();
+    const t0 = p.state().time;
+    await new Promise((r) => {
+      const step = () => (performance.now() - wall0 >= 800 ? r() : requestAnimationFrame(step));
+      requestAnimationFrame(step);
+    });
+    await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+    const s = p.state();
+    p.pause();
+    p.audio().playbackRate = 1;
+    return { wall: (performance.now() - wall0) / 1000, advanced: s.drawnClock - t0, s };
+  });
+  check(seen.halfSpeed.advanced > 0.1 && seen.halfSpeed.advanced < 0.75 * seen.halfSpeed.wall,
+    'at half the sound\'s speed the face moves at about half the wall clock\'s');
+  check(Math.abs(seen.halfSpeed.s.animationTime - Math.min(seen.halfSpeed.s.drawnClock, seen.halfSpeed.s.clip)) < 1e-3,
+    'the drawn animation is at the sound\'s time');
+
+  if (shortWav) {
+    // Sound shorter than the animation: the clock goes on from the sound's end to the
+    // animation's, and stops there.
+    await page.setInputFiles('#files', [glb, shortWav]);
+    await page.waitForFunction(() => window.fapPlayer.state().audio > 0
+      && window.fapPlayer.state().audio < window.fapPlayer.state().clip, null, { timeout: 20000 });
+    await page.click('#play');
+    await page.waitForFunction(() => {
+      const s = window.fapPlayer.state();
+      return !s.playing && s.time > s.audio;
+    }, null, { timeout: 20000 });
+    seen.short = await page.evaluate(() => window.fapPlayer.state());
+    check(Math.abs(seen.short.time - seen.short.clip) < 1e-3, 'played on to the animation\'s end');
+    check(Math.abs(seen.short.animationTime - seen.short.clip) < 1e-3, 'the face is at its last frame');
+  }
 } finally {
   await browser.close();
 }
-for (const k of Object.keys(seen)) if (seen[k] && seen[k].morphTargets) seen[k].morphTargets = seen[k].morphTargets.length;
+for (const v of Object.values(seen)) {
+  for (const st of [v, v?.s]) if (st && Array.isArray(st.morphTargets)) st.morphTargets = st.morphTargets.length;
+}
 console.log(JSON.stringify(seen));
 if (failures.length) console.error(failures.join('\n'));
 process.exit(failures.length ? 1 : 0);

@@ -4,7 +4,7 @@
 // Prints the player's state as JSON on standard output. Exit status: 0 when the page is
 // ready, 1 when it reports an error (its status line goes to standard error), 2 on a usage
 // error or when Chromium cannot be started. CHROMIUM overrides /usr/bin/chromium.
-import { chromium } from 'playwright-core';
+import { launch } from './browser.mjs';
 
 const args = process.argv.slice(2);
 const positional = [];
@@ -27,13 +27,7 @@ const [url, out] = positional;
 
 let browser;
 try {
-  browser = await chromium.launch({
-    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-    headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--enable-unsafe-swiftshader', '--use-angle=swiftshader',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync',
-      '--no-first-run', '--disable-quic'],
-  });
+  browser = await launch();
 } catch (err) {
   console.error(`cannot start Chromium: ${err.message} (Debian package: chromium)`);
   process.exit(2);

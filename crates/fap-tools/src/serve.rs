@@ -2,23 +2,38 @@
 //! and a live session's frame lines over a WebSocket at `/live`.
 //!
 //! Only `GET` (and `HEAD`) of files inside the player's folder are answered, by paths made of
-//! plain name characters (no `..`, no hidden files), so the server never shows anything
-//! outside that folder but the files named on its command line.
+//! plain name characters (no `..`, no hidden files) that lead, links followed, to a regular
+//! file inside that folder; so the server never shows anything outside it but the files
+//! named on its command line. A few worker threads answer requests, so that one client that
+//! stops reading holds up only its own.
 
 use std::io::{BufRead, Read as _};
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
-use std::sync::mpsc::{Receiver, SyncSender, TrySendError, sync_channel};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TrySendError, sync_channel};
 use std::sync::{Arc, Mutex};
+use std::time::Duration;
 
 use anyhow::Context as _;
+use fap_format::fap::live::MAX_LINE_BYTES;
 
-/// The longest live line relayed; longer ones are skipped with a note (fap-gen's own frame
-/// lines are a few kilobytes).
-pub const MAX_LIVE_LINE: usize = 1 << 20;
+/// The longest live line relayed, the frame lines' own limit; longer ones are skipped with a
+/// note (fap-gen's frame lines are a few kilobytes).
+pub const MAX_LIVE_LINE: usize = MAX_LINE_BYTES;
 
-/// Frame lines queued for one page; a page that falls this far behind loses the oldest.
-const CLIENT_QUEUE: usize = 4096;
+/// Frame lines queued for one page (a few kilobytes each); a page that falls this far
+/// behind loses lines, not its connection.
+const CLIENT_QUEUE: usize = 256;
+
+/// The most pages following the live session at once; more are turned away (503).
+pub const MAX_LIVE_PAGES: usize = 32;
+
+/// Threads answering requests.
+const WORKERS: usize = 4;
+
+/// How often a quiet live connection is checked for a page that went away.
+const PING_EVERY: Duration = Duration::from_secs(5);
 
 /// What the server offers.
 #[derive(Clone, Debug)]
@@ -33,13 +48,21 @@ pub struct ServeOptions {
     pub live: bool,
 }
 
-/// A page's share of the live lines.
-type Clients = Arc<Mutex<Vec<SyncSender<Arc<str>>>>>;
+/// The live session's pages, and whether the session has ended.
+#[derive(Default)]
+struct Live {
+    /// Each page's share of the lines.
+    pages: Mutex<Vec<SyncSender<Arc<str>>>>,
+    /// The input ended: pages were told, and new ones are turned away.
+    ended: AtomicBool,
+}
+
+type Clients = Arc<Live>;
 
 /// A bound server, ready to run.
 pub struct Server {
-    http: tiny_http::Server,
-    opts: ServeOptions,
+    http: Arc<tiny_http::Server>,
+    opts: Arc<ServeOptions>,
     clients: Clients,
 }
 
@@ -59,7 +82,14 @@ impl Server {
     /// # Errors
     /// The folder lacks the page or three.js (`npm ci` was not run), a given file cannot be
     /// read, or the address cannot be bound.
-    pub fn bind(addr: SocketAddr, opts: ServeOptions) -> anyhow::Result<Server> {
+    pub fn bind(addr: SocketAddr, mut opts: ServeOptions) -> anyhow::Result<Server> {
+        for file in opts.glb.iter().chain(&opts.audio) {
+            let meta = std::fs::metadata(file)
+                .with_context(|| format!("cannot read {}", file.display()))?;
+            if !meta.is_file() {
+                anyhow::bail!("cannot read {}: not a regular file", file.display());
+            }
+        }
         let index = opts.web_dir.join("index.html");
         if !index.is_file() {
             anyhow::bail!(
@@ -76,15 +106,15 @@ impl Server {
                 opts.web_dir.display()
             );
         }
-        for file in opts.glb.iter().chain(&opts.audio) {
-            std::fs::File::open(file).with_context(|| format!("cannot read {}", file.display()))?;
-        }
+        // Served paths are checked against the folder itself, links followed.
+        opts.web_dir = std::fs::canonicalize(&opts.web_dir)
+            .with_context(|| format!("cannot read {}", opts.web_dir.display()))?;
         let http = tiny_http::Server::http(addr)
             .map_err(|e| anyhow::anyhow!("cannot listen on {addr}: {e}"))?;
         Ok(Server {
-            http,
-            opts,
-            clients: Arc::new(Mutex::new(Vec::new())),
+            http: Arc::new(http),
+            opts: Arc::new(opts),
+            clients: Arc::default(),
         })
     }
 
@@ -104,15 +134,30 @@ impl Server {
         std::thread::spawn(move || on_end(relay_lines(input, &clients)));
     }
 
-    /// Answers requests until the process ends.
+    /// Answers requests, on [`WORKERS`] threads, until the process ends.
     pub fn run(self) {
-        for request in self.http.incoming_requests() {
-            respond(request, &self.opts, &self.clients);
+        let workers: Vec<_> = (0..WORKERS)
+            .map(|_| {
+                let (http, opts, clients) = (
+                    Arc::clone(&self.http),
+                    Arc::clone(&self.opts),
+                    Arc::clone(&self.clients),
+                );
+                std::thread::spawn(move || {
+                    for request in http.incoming_requests() {
+                        respond(request, &opts, &clients);
+                    }
+                })
+            })
+            .collect();
+        for w in workers {
+            let _ = w.join();
         }
     }
 }
 
-/// Sends each line of `input` to every client; returns the counts when it ends.
+/// Sends each line of `input` to every page; when it ends, tells them, closes their
+/// connections and turns new ones away. Returns the counts.
 fn relay_lines(mut input: impl BufRead, clients: &Clients) -> LiveCounts {
     let mut counts = LiveCounts::default();
     let mut line = Vec::new();
@@ -128,14 +173,8 @@ fn relay_lines(mut input: impl BufRead, clients: &Clients) -> LiveCounts {
         if n > MAX_LIVE_LINE && line.last() != Some(&b'\n') {
             // The rest of an overlong line, up to its end, is skipped too.
             counts.skipped += 1;
-            let mut rest = Vec::new();
-            loop {
-                rest.clear();
-                match (&mut input).take(1 << 16).read_until(b'\n', &mut rest) {
-                    Ok(0) | Err(_) => break,
-                    Ok(_) if rest.last() == Some(&b'\n') => break,
-                    Ok(_) => {}
-                }
+            if crate::stream::skip_line(&mut input).is_err() {
+                break;
             }
             continue;
         }
@@ -151,11 +190,18 @@ fn relay_lines(mut input: impl BufRead, clients: &Clients) -> LiveCounts {
         counts.relayed += 1;
     }
     broadcast(clients, Arc::from(r#"{"event":"end"}"#));
+    clients.ended.store(true, Ordering::SeqCst);
+    // The pages' senders dropped: each page's loop sends what is queued, then closes.
+    if let Ok(mut pages) = clients.pages.lock() {
+        pages.clear();
+    }
     counts
 }
 
 fn broadcast(clients: &Clients, line: Arc<str>) {
-    let Ok(mut list) = clients.lock() else { return };
+    let Ok(mut list) = clients.pages.lock() else {
+        return;
+    };
     list.retain(|tx| match tx.try_send(Arc::clone(&line)) {
         // A page too far behind loses this line, not its place.
         Ok(()) | Err(TrySendError::Full(_)) => true,
@@ -243,6 +289,11 @@ fn media_list(opts: &ServeOptions) -> String {
     .to_string()
 }
 
+/// True if `file`, links followed, is inside the (canonical) folder `root`.
+fn inside(root: &Path, file: &Path) -> bool {
+    std::fs::canonicalize(file).is_ok_and(|f| f.starts_with(root))
+}
+
 fn respond(request: tiny_http::Request, opts: &ServeOptions, clients: &Clients) {
     let method = request.method().clone();
     if !matches!(method, tiny_http::Method::Get | tiny_http::Method::Head) {
@@ -277,6 +328,7 @@ fn respond(request: tiny_http::Request, opts: &ServeOptions, clients: &Clients) 
         Some(f) => Some(f.clone()),
         None => resolve(&opts.web_dir, &url),
     };
+    let file = file.filter(|f| given.is_some() || inside(&opts.web_dir, f));
     let Some(file) = file else {
         let _ = request.respond(text_response(404, "not found\n"));
         return;
@@ -313,25 +365,44 @@ fn accept_live(request: tiny_http::Request, opts: &ServeOptions, clients: &Clien
         let _ = request.respond(text_response(400, why));
         return;
     };
+    if clients.ended.load(Ordering::SeqCst) {
+        let _ = request.respond(text_response(410, "the live session has ended\n"));
+        return;
+    }
+    let Ok(mut pages) = clients.pages.lock() else {
+        return;
+    };
+    if pages.len() >= MAX_LIVE_PAGES {
+        drop(pages);
+        let _ = request.respond(text_response(
+            503,
+            "too many pages follow the live session already\n",
+        ));
+        return;
+    }
     let accept = tungstenite::handshake::derive_accept_key(key.as_bytes());
     let response = tiny_http::Response::empty(tiny_http::StatusCode(101))
         .with_header(header("Sec-WebSocket-Accept", &accept));
-    let stream = request.upgrade("websocket", response);
     let (tx, rx) = sync_channel(CLIENT_QUEUE);
-    if let Ok(mut list) = clients.lock() {
-        list.push(tx);
-    }
+    pages.push(tx);
+    drop(pages);
+    let stream = request.upgrade("websocket", response);
     std::thread::spawn(move || send_lines(stream, rx));
 }
 
 fn send_lines(stream: Box<dyn tiny_http::ReadWrite + Send>, lines: Receiver<Arc<str>>) {
     let mut socket =
         tungstenite::WebSocket::from_raw_socket(stream, tungstenite::protocol::Role::Server, None);
-    for line in lines {
-        if socket
-            .send(tungstenite::Message::text(line.as_ref()))
-            .is_err()
-        {
+    loop {
+        let sent = match lines.recv_timeout(PING_EVERY) {
+            Ok(line) => socket.send(tungstenite::Message::text(line.as_ref())),
+            // Quiet: a ping finds a page that went away.
+            Err(RecvTimeoutError::Timeout) => {
+                socket.send(tungstenite::Message::Ping(Vec::new().into()))
+            }
+            Err(RecvTimeoutError::Disconnected) => break,
+        };
+        if sent.is_err() {
             return;
         }
     }
@@ -376,19 +447,24 @@ mod tests {
 
     #[test]
     fn relays_lines_and_skips_overlong_ones() {
-        let clients: Clients = Arc::new(Mutex::new(Vec::new()));
+        let clients: Clients = Arc::default();
         let (tx, rx) = sync_channel(16);
-        clients.lock().expect("lock").push(tx);
+        clients.pages.lock().expect("lock").push(tx);
         let long = "x".repeat(MAX_LIVE_LINE + 10);
-        let input = format!("{{\"frame\":0}}\n\n{long}\n{{\"frame\":1}}\r\n\u{0}\n");
-        let counts = relay_lines(std::io::Cursor::new(input.into_bytes()), &clients);
+        let mut input =
+            format!("{{\"frame\":0}}\n\n{long}\n{{\"frame\":1}}\r\n\u{0}\n").into_bytes();
+        input.extend_from_slice(b"\xff not UTF-8\n");
+        let counts = relay_lines(std::io::Cursor::new(input), &clients);
         assert_eq!(
             counts,
             LiveCounts {
                 relayed: 3,
-                skipped: 1
+                skipped: 2
             }
         );
+        // The end closes every page's connection and turns new pages away.
+        assert!(clients.ended.load(Ordering::SeqCst));
+        assert!(clients.pages.lock().expect("lock").is_empty());
         let got: Vec<String> = rx.try_iter().map(|s| s.to_string()).collect();
         assert_eq!(
             got,

@@ -322,7 +322,7 @@ fn decode_line(bytes: &[u8], encoding: TextEncoding) -> Result<String, u64> {
 }
 
 /// Reads and drops the rest of the current line, a buffer at a time (never holding it).
-fn skip_line(input: &mut dyn BufRead) -> io::Result<()> {
+pub(crate) fn skip_line(input: &mut dyn BufRead) -> io::Result<()> {
     loop {
         let buf = match input.fill_buf() {
             Ok(b) => b,

@@ -26,7 +26,7 @@ struct Cli {
     #[arg(value_name = "GLB")]
     glb: Option<PathBuf>,
 
-    /// The audio the page plays in step with the avatar's animation (.wav, .mp3, .ogg).
+    /// The audio the page plays in step with the avatar's animation (.wav, .mp3, .ogg, .flac).
     #[arg(long, value_name = "FILE")]
     audio: Option<PathBuf>,
 
@@ -79,8 +79,9 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         server.relay(std::io::BufReader::new(std::io::stdin()), |counts| {
             let skipped = if counts.skipped > 0 {
                 format!(
-                    ", {} skipped (longer than 1 MiB or not UTF-8)",
-                    counts.skipped
+                    ", {} skipped (longer than {} MiB or not UTF-8)",
+                    counts.skipped,
+                    fap_tools::serve::MAX_LIVE_LINE >> 20
                 )
             } else {
                 String::new()
