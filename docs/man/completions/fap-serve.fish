@@ -1,4 +1,4 @@
-complete -c fap-serve -l audio -d 'The audio the page plays in step with the avatar\'s animation (.wav, .mp3, .ogg)' -r -F
+complete -c fap-serve -l audio -d 'The audio the page plays in step with the avatar\'s animation (.wav, .mp3, .ogg, .flac)' -r -F
 complete -c fap-serve -l addr -d 'The address to listen on (port 0 picks a free port)' -r
 complete -c fap-serve -l web -d 'The player\'s folder (index.html, player.js, node_modules/three after `npm ci`); by default `web/` in the current folder, else the repository\'s' -r -F
 complete -c fap-serve -l print-completions -d 'Print this program\'s completion script for SHELL and exit' -r -f -a "bash\t'GNU Bash (bash-completion)'
