@@ -528,6 +528,8 @@ fn a_baked_glb_shows_what_fap_view_shows_at_every_frame() {
         let moved = max_error(&rest, &rest, &open, &rest_obj) / height;
         assert!(moved > 0.02, "{label}: frame 1 moves the face ({moved})");
         eprintln!("{label}: the baked GLB is within {worst:.2e} of the head's height");
+        // What docs/gltf.md reports (8.3e-7 and 1.6e-7): float rounding, not just under 1 %.
+        assert!(worst < 1e-5, "{label}: {worst}");
     }
 }
 
@@ -613,8 +615,8 @@ fn rig_targets_are_fap_view_s_own_deformation_of_their_recipes() {
             errors.push(e);
         }
         // Translations add exactly; a half eye turn is a chord, not an arc: within 1 %.
-        assert!(errors[0] < 1e-4, "{label}: {errors:?}");
-        assert!(errors[1] < 0.01, "{label}: {errors:?}");
+        assert!(errors[0] < 1e-5, "{label}: {errors:?}");
+        assert!(errors[1] < 5e-3, "{label}: {errors:?}");
         let obj = pose(&stream, 0, &face, dir.path());
         let moved = max_error(&rest, &rest, &obj, &rest_face) / height;
         assert!(moved > 0.02, "{label}: the shapes move the face ({moved})");

@@ -285,3 +285,24 @@ fn the_glb_fap_view_writes_is_driven_as_fap_view_draws_its_face() {
         assert!(worst < 0.01 * height, "frame {frame}: {worst} of {height}");
     }
 }
+
+#[test]
+fn a_glb_head_is_not_exported_or_baked_again() {
+    let dir = tempfile::tempdir().expect("temp");
+    let out = dir.path().join("out.glb");
+    let out = out.to_str().expect("utf-8");
+    for args in [
+        vec![STREAM, "--face", HEAD, "-o", out],
+        vec!["--face", HEAD, "--export-face", out],
+    ] {
+        let r = view(&args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(
+            r.stderr
+                .contains("a glTF head is rendered through its morph targets"),
+            "{}",
+            r.stderr
+        );
+        assert!(!Path::new(out).exists(), "{args:?} wrote {out}");
+    }
+}

@@ -9,7 +9,7 @@ use fap_face::load::gltf::{self, Family, GlbOptions, Kind, Shape};
 use fap_face::render::{Camera, Scene, View};
 use fap_format::FapId;
 use fap_format::fap::Frame;
-use fap_format::fap::fill::{self, FillRules};
+use fap_format::fap::fill;
 use fap_format::rig::{ArkitMap, ArkitShape, OculusViseme};
 use glam::{Mat3, Mat4, Quat, Vec3};
 use glb_builder::{MeshSpec, NodeSpec, Place, Prim, build, grid, small, two_primitives};
@@ -209,8 +209,7 @@ fn frames_pose_the_targets_head_and_eyes_as_computed_by_hand() {
 
     // The weights, from the same mapping, of the frame as the scene fills it.
     let mut filled = frame.clone();
-    fill::left_right(&mut filled);
-    fill::inner_outer(&mut filled, FillRules::Standard);
+    fill::standard(&mut filled);
     let w = ArkitMap::standard().to_arkit(&filled);
     let (jaw, smile, blink) = (
         w.weight(ArkitShape::JawOpen),
@@ -396,6 +395,58 @@ fn bad_heads_are_refused_with_their_kind() {
     let mut g = small();
     g.json = g.json.replace("\"jawOpen\"", "\"Key 1\"");
     assert_eq!(kind(&g.to_bytes()), Kind::NoTargets);
+}
+
+/// `small()` with its morph target stored sparse, substituting vertices `indices` (u16).
+fn sparse_target(indices: &[u16]) -> Vec<u8> {
+    let mut g = small();
+    let mut json: serde_json::Value = serde_json::from_str(&g.json).expect("json");
+    let views = json["bufferViews"].as_array().expect("views").len();
+    let at = g.bin.len();
+    for i in indices {
+        g.bin.extend_from_slice(&i.to_le_bytes());
+    }
+    while !g.bin.len().is_multiple_of(4) {
+        g.bin.push(0);
+    }
+    let values_at = g.bin.len();
+    for _ in indices {
+        for c in [0.0f32, -0.1, 0.0] {
+            g.bin.extend_from_slice(&c.to_le_bytes());
+        }
+    }
+    let views_json = json["bufferViews"].as_array_mut().expect("views");
+    views_json
+        .push(serde_json::json!({"buffer": 0, "byteOffset": at, "byteLength": 2 * indices.len()}));
+    views_json.push(
+        serde_json::json!({"buffer": 0, "byteOffset": values_at, "byteLength": 12 * indices.len()}),
+    );
+    let accessors = json["accessors"].as_array_mut().expect("accessors");
+    accessors.push(serde_json::json!({
+        "componentType": 5126, "count": 4, "type": "VEC3",
+        "sparse": {
+            "count": indices.len(),
+            "indices": {"bufferView": views, "componentType": 5123},
+            "values": {"bufferView": views + 1}
+        }
+    }));
+    let sparse = accessors.len() - 1;
+    json["meshes"][0]["primitives"][0]["targets"][0]["POSITION"] = sparse.into();
+    json["buffers"][0]["byteLength"] = g.bin.len().into();
+    g.json = json.to_string();
+    g.to_bytes()
+}
+
+#[test]
+fn sparse_indices_must_strictly_increase() {
+    let head = gltf::from_slice(&sparse_target(&[1, 3]), GlbOptions::default()).expect("a head");
+    assert_eq!(head.targets[0][0].indices, [1, 3]);
+    for bad in [&[3u16, 1][..], &[2, 2]] {
+        let err = gltf::from_slice(&sparse_target(bad), GlbOptions::default())
+            .expect_err("indices that do not increase");
+        assert_eq!(err.kind(), Kind::Invalid, "{bad:?}: {err}");
+        assert!(err.to_string().contains("strictly increase"), "{err}");
+    }
 }
 
 #[test]

@@ -2,7 +2,7 @@
 
 use fap_format::fap::Frame;
 
-use super::targets::{TargetKind, fill_frame};
+use super::targets::TargetKind;
 use super::{Avatar, Error};
 
 /// Keyframes of one animation of an [`Avatar`]: at each frame's time, the weight of every
@@ -78,7 +78,7 @@ impl<'a> Bake<'a> {
         }
         let frame = if self.avatar.fill {
             self.filled.clone_from(frame);
-            fill_frame(&mut self.filled);
+            fap_format::fap::fill::standard(&mut self.filled);
             &self.filled
         } else {
             frame

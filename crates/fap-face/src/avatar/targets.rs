@@ -3,7 +3,7 @@
 
 use fap_format::FapId;
 use fap_format::fap::Frame;
-use fap_format::fap::fill::{self, FillRules};
+use fap_format::fap::fill;
 use fap_format::rig::{ArkitFrame, ArkitMap, ArkitShape, OculusViseme, VisemeTable, mouth_frame};
 use fap_format::tables::faps::MotionKind;
 use glam::Vec3;
@@ -78,12 +78,6 @@ pub(super) struct Targets {
     pub per_weight: Vec<f32>,
 }
 
-/// The standard's fill, as the renderer applies it to every frame.
-pub(super) fn fill_frame(frame: &mut Frame) {
-    fill::left_right(frame);
-    fill::inner_outer(frame, FillRules::Standard);
-}
-
 /// The frame an ARKit shape's weight of 1 stands for.
 fn arkit_frame(shape: ArkitShape) -> Frame {
     let mut rig = ArkitFrame::default();
@@ -155,7 +149,7 @@ pub(super) fn compute(face: &Face, deformer: &Deformer, morphs: MorphSet, fill: 
     };
     let mut rig_target = |out: &mut Targets, name: &str, kind, mut frame: Frame| {
         if fill {
-            fill_frame(&mut frame);
+            fill::standard(&mut frame);
         }
         let (moves, normals) = displace(&frame, false);
         out.moves.push(moves);

@@ -239,10 +239,10 @@ impl Deformer {
         }
     }
 
-    /// The value of a FAP in model units (radians for angles), 0 when absent or not
-    /// finite, clamped to the face's size (±π for angles): bad values never throw vertices
-    /// out of the picture.
-    fn scaled(&self, frame: &Frame, fap: FapId) -> f32 {
+    /// The value of `fap` in `frame` as the deformer uses it: in model units (radians for
+    /// angles), 0 when absent or not finite, clamped to the face's size (±π for angles), so
+    /// that bad values never throw vertices out of the picture.
+    pub fn motion(&self, frame: &Frame, fap: FapId) -> f32 {
         let v = frame.value_or_zero(fap) * self.factors[fap.index()];
         if !v.is_finite() {
             return 0.0;
@@ -292,7 +292,7 @@ impl Deformer {
             let moves: [(f32, Vec3); FapId::COUNT] = std::array::from_fn(|i| {
                 let fap = FapId::from_index(i);
                 (
-                    self.scaled(frame, fap),
+                    self.motion(frame, fap),
                     Vec3::from(fap.info().xface_direction),
                 )
             });
@@ -309,18 +309,6 @@ impl Deformer {
         }
     }
 
-    /// The value of `fap` in `frame` as the deformer uses it: in model units (radians for
-    /// angles), 0 when absent or not finite, clamped to the face's size (±π for angles).
-    pub fn motion(&self, frame: &Frame, fap: FapId) -> f32 {
-        self.scaled(frame, fap)
-    }
-
-    /// The model units (radians for angles) one unit of `fap`'s value stands for on this
-    /// face, before clamping.
-    pub fn factor(&self, fap: FapId) -> f32 {
-        self.factors[fap.index()]
-    }
-
     /// The meshes turned as the left and right eyes (FAPs 23/25 and 24/26), each with the
     /// centre it turns about.
     pub fn eyes(&self) -> [Option<(usize, [f32; 3])>; 2] {
@@ -334,18 +322,12 @@ impl Deformer {
 
     /// The (yaw, pitch) of eye `k` (0 left, 1 right), radians.
     fn eye_angles(&self, frame: &Frame, k: usize) -> (f32, f32) {
-        let angle = |n: u8| FapId::new(n).map_or(0.0, |f| self.scaled(frame, f));
-        if k == 0 {
-            (angle(23), angle(25))
-        } else {
-            (angle(24), angle(26))
-        }
+        eye_angles(|f| self.motion(frame, f), k)
     }
 
     /// The head's (yaw, pitch, roll), radians.
     fn head_angles(&self, frame: &Frame) -> (f32, f32, f32) {
-        let angle = |n: u8| FapId::new(n).map_or(0.0, |f| self.scaled(frame, f));
-        (angle(49), angle(48), angle(50))
+        head_angles(|f| self.motion(frame, f))
     }
 
     /// The turn of eye `k` (0 left, 1 right) for `frame`, about its centre, as a unit
@@ -365,6 +347,24 @@ impl Deformer {
             .normalize()
             .to_array()
     }
+}
+
+/// Eye `k`'s (yaw, pitch), radians, from `angle` (a FAP's turn): FAPs 23 and 25 for the left
+/// eye, 24 and 26 for the right. The one home of that mapping, for the deformer and the rig
+/// of a glTF head.
+pub(crate) fn eye_angles(angle: impl Fn(FapId) -> f32, k: usize) -> (f32, f32) {
+    let at = |n: u8| FapId::new(n).map_or(0.0, &angle);
+    if k == 0 {
+        (at(23), at(25))
+    } else {
+        (at(24), at(26))
+    }
+}
+
+/// The head's (yaw, pitch, roll), radians, from `angle` (a FAP's turn): FAPs 49, 48, 50.
+pub(crate) fn head_angles(angle: impl Fn(FapId) -> f32) -> (f32, f32, f32) {
+    let at = |n: u8| FapId::new(n).map_or(0.0, &angle);
+    (at(49), at(48), at(50))
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 //! into images seen by a [`Camera`].
 
 use fap_format::fap::Frame;
-use fap_format::fap::fill::{self, FillRules};
+use fap_format::fap::fill;
 use glam::Vec3;
 use tiny_skia::Pixmap;
 
@@ -194,8 +194,7 @@ impl Scene {
     pub fn pose(&mut self, frame: &Frame) -> &[Vec<[f32; 3]>] {
         let frame = if self.fill {
             self.filled.clone_from(frame);
-            fill::left_right(&mut self.filled);
-            fill::inner_outer(&mut self.filled, FillRules::Standard);
+            fill::standard(&mut self.filled);
             &self.filled
         } else {
             frame

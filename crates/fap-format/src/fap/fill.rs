@@ -47,6 +47,12 @@ pub fn inner_outer(frame: &mut Frame, rules: FillRules) -> usize {
     filled
 }
 
+/// The standard decoder's whole fill, as a renderer applies it to every frame: left/right,
+/// then inner/outer by [`FillRules::Standard`]. Returns how many values were filled in.
+pub fn standard(frame: &mut Frame) -> usize {
+    left_right(frame) + inner_outer(frame, FillRules::Standard)
+}
+
 /// Copies a present left/right FAP to its missing other side (standard decoder rule; Xface
 /// does not do this). Returns how many values were filled in.
 pub fn left_right(frame: &mut Frame) -> usize {

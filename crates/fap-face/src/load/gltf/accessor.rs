@@ -93,15 +93,6 @@ impl<'a> Buffers<'a> {
     }
 }
 
-/// How many bytes one component of `t` takes.
-fn component_size(t: DataType) -> usize {
-    match t {
-        DataType::I8 | DataType::U8 => 1,
-        DataType::I16 | DataType::U16 => 2,
-        DataType::U32 | DataType::F32 => 4,
-    }
-}
-
 fn kind_name(t: DataType, d: Dimensions) -> String {
     format!("{t:?} {d:?}")
 }
@@ -219,14 +210,21 @@ fn sparse<'b>(
         "sparse values",
     )?;
     // Both slices hold n elements: the allocation is bounded by the file.
-    let mut out = Vec::with_capacity(n);
+    let mut out: Vec<(u32, &[u8])> = Vec::with_capacity(n);
     for k in 0..n {
-        let ib = &ibytes[k * isize..(k + 1) * isize];
-        let index = match isize {
-            1 => u32::from(ib[0]),
-            2 => u32::from(u16::from_le_bytes([ib[0], ib[1]])),
-            _ => u32::from_le_bytes([ib[0], ib[1], ib[2], ib[3]]),
-        };
+        let index = index_at(&ibytes[k * isize..(k + 1) * isize]);
+        // glTF §3.6.2.3: the indices strictly increase.
+        if let Some(&(before, _)) = out.last()
+            && index <= before
+        {
+            return Err(GlbError::at(
+                Kind::Invalid,
+                path,
+                format!(
+                    "sparse index {index} follows {before}: sparse indices must strictly increase"
+                ),
+            ));
+        }
         if index as usize >= acc.count() {
             return Err(GlbError::at(
                 Kind::Range,
@@ -240,6 +238,15 @@ fn sparse<'b>(
         out.push((index, &vbytes[k * size..(k + 1) * size]));
     }
     Ok(out)
+}
+
+/// A little-endian unsigned index of 1, 2 or 4 bytes.
+fn index_at(b: &[u8]) -> u32 {
+    match b.len() {
+        1 => u32::from(b[0]),
+        2 => u32::from(u16::from_le_bytes([b[0], b[1]])),
+        _ => u32::from_le_bytes([b[0], b[1], b[2], b[3]]),
+    }
 }
 
 fn f32_at(b: &[u8], k: usize) -> f32 {
@@ -407,20 +414,17 @@ pub(crate) fn displacements(
             }
         }
         Some(d) => {
+            // Sparse indices strictly increase (checked by `sparse`).
             let mut subs = subs.into_iter().peekable();
             for i in 0..d.count {
-                let mut v = vec3(d.element(i));
-                // Sparse indices are increasing (glTF §3.6.2.3); a repeat takes the last.
-                while let Some((_, b)) = subs.next_if(|(k, _)| *k as usize == i) {
-                    v = vec3(b);
-                }
+                let v = match subs.next_if(|(k, _)| *k as usize == i) {
+                    Some((_, b)) => vec3(b),
+                    None => vec3(d.element(i)),
+                };
                 push(i as u32, v)?;
             }
         }
         None => {
-            let mut subs = subs;
-            subs.sort_by_key(|(i, _)| *i);
-            subs.dedup_by_key(|(i, _)| *i);
             for (i, b) in subs {
                 push(i, vec3(b))?;
             }
@@ -450,12 +454,7 @@ pub(crate) fn indices(
         },
         "UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT SCALAR",
     )?;
-    let size = component_size(acc.data_type());
-    let read = |b: &[u8]| match size {
-        1 => u32::from(b[0]),
-        2 => u32::from(u16::from_le_bytes([b[0], b[1]])),
-        _ => u32::from_le_bytes([b[0], b[1], b[2], b[3]]),
-    };
+    let read = index_at;
     let Some(d) = dense(acc, buffers, path)? else {
         return Err(GlbError::at(
             Kind::Unsupported,

@@ -29,7 +29,7 @@ mod vrm;
 
 use std::path::Path;
 
-use fap_format::fdp::{Document, FdpBuilder, write_canonical};
+use fap_format::fdp::{Document, FdpBuilder};
 use fap_format::{Diagnostic, Pos, Severity};
 
 pub use error::{GlbError, Kind};
@@ -280,7 +280,7 @@ impl Head {
         for m in &self.meshes {
             builder = builder.rest_mesh(m.name(), "glb");
         }
-        let document = Document::parse(&write_canonical(&builder.build()))?;
+        let document = Document::from_fdp(&builder.build(), fap_format::fdp::XFACEED_TITLE)?;
         let diagnostics = self
             .warnings
             .iter()

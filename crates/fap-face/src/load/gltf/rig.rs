@@ -147,11 +147,6 @@ const VRM_VOWELS: [VrmExpression; 5] = [
 ];
 
 impl MorphRig {
-    /// The rig of a loaded head.
-    pub fn new(head: &Head) -> MorphRig {
-        MorphRig::take(&mut head.clone())
-    }
-
     /// The rig of a loaded head, taking the targets' displacements out of it (its
     /// `targets` keep their names and drivers).
     pub(crate) fn take(head: &mut Head) -> MorphRig {
@@ -312,8 +307,9 @@ impl MorphRig {
                 *w = 0.0;
             }
         }
-        let angle = |n: u8| {
-            let v = FapId::new(n).map_or(0.0, |f| frame.value_or_zero(f)) * ANGLE_UNIT_RAD;
+        // In radians, as the deformer takes them: 0 when not finite, within ±π.
+        let angle = |f: FapId| {
+            let v = frame.value_or_zero(f) * ANGLE_UNIT_RAD;
             if v.is_finite() {
                 v.clamp(-std::f32::consts::PI, std::f32::consts::PI)
             } else {
@@ -323,11 +319,12 @@ impl MorphRig {
         let turn_of = |yaw: f32, pitch: f32, roll: f32| {
             (yaw != 0.0 || pitch != 0.0 || roll != 0.0).then(|| yaw_pitch_roll(yaw, pitch, roll))
         };
-        self.head_turn = turn_of(angle(49), angle(48), angle(50));
-        self.eye_turns = [
-            turn_of(angle(23), angle(25), 0.0),
-            turn_of(angle(24), angle(26), 0.0),
-        ];
+        let (yaw, pitch, roll) = crate::deform::head_angles(angle);
+        self.head_turn = turn_of(yaw, pitch, roll);
+        self.eye_turns = [0, 1].map(|k| {
+            let (yaw, pitch) = crate::deform::eye_angles(angle, k);
+            turn_of(yaw, pitch, 0.0)
+        });
     }
 
     /// Poses mesh `mesh` for the frame last [`MorphRig::read`]: `rest` (its rest positions)
