@@ -227,7 +227,12 @@ fn evaluate(
         .collect();
     let mut weights: HashMap<usize, Vec<f32>> = HashMap::new();
     if let Some(time) = time {
-        let anim = &glb.json["animations"][0];
+        let anim = glb.json["animations"]
+            .as_array()
+            .expect("animations")
+            .iter()
+            .find(|a| a["name"] == "fap")
+            .expect("the animation fap-view bakes");
         for ch in anim["channels"].as_array().expect("channels") {
             let s = &anim["samplers"][ch["sampler"].as_u64().expect("sampler") as usize];
             assert_eq!(s["interpolation"], "LINEAR");
@@ -238,6 +243,10 @@ fn evaluate(
                 "rotation" => {
                     let q = sample(&times, &values, 4, time, true);
                     local[node].r = [q[0], q[1], q[2], q[3]];
+                }
+                "translation" => {
+                    let v = sample(&times, &values, 3, time, false);
+                    local[node].t = [v[0], v[1], v[2]];
                 }
                 "weights" => {
                     let n = values.len() / times.len();
@@ -533,6 +542,85 @@ fn a_baked_glb_shows_what_fap_view_shows_at_every_frame() {
     }
 }
 
+/// The largest distance between two lists of meshes whose vertices pair by order (a
+/// GLB and fap-view's OBJ of the same GLB read as a head).
+fn max_error_in_order(a: &[(String, Vec<[f32; 3]>)], b: &[(String, Vec<[f32; 3]>)]) -> f32 {
+    assert_eq!(a.len(), b.len(), "the same meshes");
+    let mut worst = 0.0f32;
+    for ((na, va), (nb, vb)) in a.iter().zip(b) {
+        assert_eq!(va.len(), vb.len(), "{na} / {nb}: the same vertices");
+        for (p, q) in va.iter().zip(vb) {
+            let d = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt();
+            worst = worst.max(d);
+        }
+    }
+    worst
+}
+
+#[test]
+fn a_stream_baked_onto_a_glb_head_shows_what_fap_view_shows_of_that_head() {
+    let dir = tempfile::tempdir().expect("temp");
+    let stream = expressive_stream(dir.path());
+    for (label, face) in faces() {
+        // The face as a user's ARKit + Oculus head, then the stream baked onto that file.
+        let head = dir.path().join("head.glb");
+        let head_s = head.to_str().expect("utf-8");
+        let r = view(&["--export-face", head_s], &face);
+        assert_eq!(r.code, 0, "{label}: {}", r.stderr);
+        let baked = dir.path().join("head_baked.glb");
+        let as_head = vec!["--face".to_owned(), head_s.to_owned()];
+        let r = view(
+            &[
+                stream.to_str().expect("utf-8"),
+                "-o",
+                baked.to_str().expect("utf-8"),
+            ],
+            &as_head,
+        );
+        assert_eq!(r.code, 0, "{label}: {}", r.stderr);
+        let original = std::fs::read(&head).expect("head");
+        let glb = Glb::read(&baked);
+        let before = Glb::read(&head);
+        // The file as it was, with the animation's data after its own.
+        assert_eq!(&glb.bin[..before.bin.len()], &before.bin[..], "{label}");
+        assert_eq!(glb.json["meshes"], before.json["meshes"], "{label}");
+        assert_eq!(glb.json["images"], before.json["images"], "{label}");
+        assert!(
+            std::fs::read(&head).expect("head") == original,
+            "input untouched"
+        );
+        let anim = &glb.json["animations"][0];
+        let paths: Vec<&str> = anim["channels"]
+            .as_array()
+            .expect("channels")
+            .iter()
+            .map(|c| c["target"]["path"].as_str().expect("path"))
+            .collect();
+        assert_eq!(
+            paths.iter().filter(|p| **p == "rotation").count(),
+            3,
+            "{paths:?}"
+        );
+        assert!(paths.contains(&"weights"), "{paths:?}");
+        let rest_obj = pose(&stream, 0, &as_head, dir.path());
+        let height = head_height(&rest_obj);
+        let mut worst = 0.0f32;
+        for frame in 0..5 {
+            let obj = pose(&stream, frame, &as_head, dir.path());
+            let time = (frame as f64 / 25.0) as f32;
+            let posed = evaluate(&glb, Some(time), &HashMap::new());
+            let e = max_error_in_order(&posed, &obj) / height;
+            eprintln!("{label}: frame {frame}: max vertex error {e:.2e} of the head's height");
+            worst = worst.max(e);
+        }
+        let open = pose(&stream, 1, &as_head, dir.path());
+        let moved = max_error_in_order(&rest_obj, &open) / height;
+        assert!(moved > 0.02, "{label}: frame 1 moves the face ({moved})");
+        eprintln!("{label}: the head baked is within {worst:.2e} of the head's height");
+        assert!(worst < 1e-5, "{label}: {worst}");
+    }
+}
+
 #[test]
 fn rig_targets_are_fap_view_s_own_deformation_of_their_recipes() {
     let dir = tempfile::tempdir().expect("temp");
@@ -678,18 +766,65 @@ fn every_glb_passes_the_khronos_validator() {
             files.push(out.clone());
         }
     }
-    let paths: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+    // Streams baked onto GLB heads users bring: the one fap-view writes (checked with the
+    // others), and the ARKit, viseme, VRM 0.x and textured test heads, whose own files the
+    // validator faults (targets without bounds, VRM 0.x's extension name): a bake must add
+    // no fault of its own to theirs.
+    let own_head = dir.path().join("builtin_rig.glb");
+    let baked_own = dir.path().join("own_head_baked.glb");
+    bake_onto(&stream, &own_head, &baked_own);
+    files.push(baked_own);
+    let mut pairs = Vec::new();
+    for h in ["head_001", "visemes_001", "vrm0_001", "textured_001"] {
+        let head = root().join(format!("fixtures/glb/{h}.glb"));
+        let out = dir.path().join(format!("{h}_baked.glb"));
+        bake_onto(&stream, &head, &out);
+        pairs.push((head, out));
+    }
+    let mut paths: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+    paths.extend(pairs.iter().flat_map(|(a, b)| [a.as_path(), b.as_path()]));
     let Some((code, report)) = validate(&paths) else {
         return;
     };
     eprintln!("{report}");
-    assert_eq!(code, 0, "{report}");
     for f in &files {
         assert!(
             report.contains(&format!("{}: 0 errors, 0 warnings", f.display())),
             "{report}"
         );
     }
+    for (head, baked) in &pairs {
+        let faults = |f: &Path| -> Vec<String> {
+            let header = format!("{}: ", f.display());
+            report
+                .lines()
+                .skip_while(|l| !l.starts_with(&header))
+                .skip(1)
+                .take_while(|l| l.starts_with("  "))
+                .filter(|l| l.starts_with("  error") || l.starts_with("  warning"))
+                .map(str::to_owned)
+                .collect()
+        };
+        assert_eq!(faults(baked), faults(head), "{}: {report}", baked.display());
+    }
+    // The validator did fault the test heads: the comparison can fail.
+    assert_eq!(code, 1, "{report}");
+}
+
+/// `fap-view STREAM --face HEAD -o OUT` succeeds.
+fn bake_onto(stream: &Path, head: &Path, out: &Path) {
+    let r = run(
+        "fap-view",
+        &[
+            stream.to_str().expect("utf-8"),
+            "--face",
+            head.to_str().expect("utf-8"),
+            "-o",
+            out.to_str().expect("utf-8"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}: {}", head.display(), r.stderr);
 }
 
 #[test]

@@ -287,22 +287,30 @@ fn the_glb_fap_view_writes_is_driven_as_fap_view_draws_its_face() {
 }
 
 #[test]
-fn a_glb_head_is_not_exported_or_baked_again() {
+fn a_glb_head_is_not_exported_again_and_keeps_its_own_targets() {
     let dir = tempfile::tempdir().expect("temp");
     let out = dir.path().join("out.glb");
     let out = out.to_str().expect("utf-8");
-    for args in [
-        vec![STREAM, "--face", HEAD, "-o", out],
-        vec!["--face", HEAD, "--export-face", out],
+    for (args, says) in [
+        (
+            vec!["--face", HEAD, "--export-face", out],
+            "a glTF head is its own avatar",
+        ),
+        (
+            vec![STREAM, "--face", HEAD, "--morphs", "fap", "-o", out],
+            "keeps its own morph targets",
+        ),
     ] {
         let r = view(&args);
         assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
-        assert!(
-            r.stderr
-                .contains("a glTF head is rendered through its morph targets"),
-            "{}",
-            r.stderr
-        );
+        assert!(r.stderr.contains(says), "{}", r.stderr);
         assert!(!Path::new(out).exists(), "{args:?} wrote {out}");
     }
+    // A bad head is refused before anything is written.
+    let bad = dir.path().join("bad.glb");
+    std::fs::write(&bad, b"glTF\x02\0\0\0").expect("write");
+    let r = view(&[STREAM, "--face", bad.to_str().expect("utf-8"), "-o", out]);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("bad.glb"), "{}", r.stderr);
+    assert!(!Path::new(out).exists());
 }

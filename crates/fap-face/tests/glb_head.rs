@@ -5,6 +5,8 @@
 #[path = "support/glb_builder.rs"]
 mod glb_builder;
 
+use ::gltf as gltf_crate;
+use fap_face::avatar::{Error as AvatarError, HeadBake};
 use fap_face::load::gltf::{self, Family, GlbOptions, Kind, Shape};
 use fap_face::render::{Camera, Scene, View};
 use fap_format::FapId;
@@ -537,4 +539,305 @@ fn the_glb_fixtures_are_the_heads_built_here() {
             "{name} is out of date: UPDATE_FIXTURES=1 cargo test -p fap-face --test glb_head"
         );
     }
+}
+
+// ------------------------------------------------------------ streams baked onto a head
+
+/// [`head_glb`] with the neck scaled evenly (0.5, a matrix), so that every turn is a
+/// rotation of a node's own; the skin's node is named `head_name` (not `Head`: then the
+/// scene's roots take the head's turn) and the armature is a matrix when `armature_matrix`.
+fn even_head_glb(head_name: &str, armature_matrix: bool) -> glb_builder::Glb {
+    let (skin, _) = skin();
+    let t = transforms();
+    let q = Quat::from_rotation_y(std::f32::consts::FRAC_PI_2);
+    let mut props = NodeSpec::new("Props");
+    props.place = Place::Trs([9.0, 9.0, 9.0], [0.0, 0.0, 0.0, 1.0], [1.0; 3]);
+    let mut armature = NodeSpec::new("Armature");
+    armature.children = vec![2];
+    armature.place = if armature_matrix {
+        Place::Matrix(t.armature.to_cols_array())
+    } else {
+        Place::Trs([0.0, 1.5, -3.0], [q.x, q.y, q.z, q.w], [2.0; 3])
+    };
+    let mut neck = NodeSpec::new("Neck");
+    neck.children = vec![3];
+    neck.place = Place::Matrix(
+        Mat4::from_scale_rotation_translation(
+            Vec3::splat(0.5),
+            Quat::IDENTITY,
+            Vec3::new(0.0, 0.25, 0.0),
+        )
+        .to_cols_array(),
+    );
+    let mut head = NodeSpec::new(head_name);
+    head.mesh = Some(0);
+    head.children = vec![4, 5];
+    let mut left = NodeSpec::new("EyeLeft");
+    left.mesh = Some(1);
+    left.place = Place::Trs([0.5, 0.5, 0.2], [0.0, 0.0, 0.0, 1.0], [1.0; 3]);
+    let mut right = NodeSpec::new("EyeRight");
+    right.mesh = Some(1);
+    right.place = Place::Trs([-0.5, 0.5, 0.2], [0.0, 0.0, 0.0, 1.0], [1.0; 3]);
+    build(
+        &[skin, eye()],
+        &[props, armature, neck, head, left, right],
+        &[0, 1],
+        None,
+    )
+}
+
+/// Frames that move everything: rest; jaw, smile and blink; the head turned three ways;
+/// the eyes turned, and the head with them.
+fn moving_frames() -> Vec<Frame> {
+    let set = |list: &[(u8, f32)]| {
+        let mut f = Frame::new(0);
+        for &(n, v) in list {
+            f.set(fap(n), v).expect("a FAP");
+        }
+        f
+    };
+    vec![
+        set(&[]),
+        set(&[(3, 512.0), (12, 200.0), (19, 600.0)]),
+        set(&[(3, 200.0), (48, 12_000.0), (49, -25_000.0), (50, 8_000.0)]),
+        set(&[
+            (23, -30_000.0),
+            (24, 20_000.0),
+            (25, 10_000.0),
+            (26, -15_000.0),
+            (49, 15_000.0),
+        ]),
+    ]
+}
+
+/// Every mesh's vertices at keyframe `k` of the file's `fap` animation, evaluated from its
+/// nodes, accessors and channels with the gltf crate and glam (not the bake's code), in
+/// the order the loader walks the scene. `other` is the data of buffer 1 (a `data:` URI).
+fn baked_pose(bytes: &[u8], k: usize, other: Option<&[u8]>) -> Vec<Vec<Vec3>> {
+    use gltf_crate::animation::util::ReadOutputs;
+    let g = gltf_crate::Gltf::from_slice(bytes).expect("a valid glTF");
+    let blob = g.blob.as_deref().expect("a binary chunk");
+    let data = |b: gltf_crate::Buffer| if b.index() == 0 { Some(blob) } else { other };
+    let anim = g
+        .animations()
+        .find(|a| a.name() == Some("fap"))
+        .expect("the bake");
+    let mut trs: Vec<(Vec3, Quat, Vec3)> = g
+        .nodes()
+        .map(|n| {
+            let (t, r, s) = n.transform().decomposed();
+            (Vec3::from(t), Quat::from_array(r), Vec3::from(s))
+        })
+        .collect();
+    let mut weights = std::collections::HashMap::new();
+    for ch in anim.channels() {
+        let node = ch.target().node().index();
+        let reader = ch.reader(data);
+        let frames = reader.read_inputs().expect("times").count();
+        match reader.read_outputs().expect("values") {
+            ReadOutputs::Translations(mut t) => trs[node].0 = Vec3::from(t.nth(k).expect("k")),
+            ReadOutputs::Rotations(r) => {
+                trs[node].1 = Quat::from_array(r.into_f32().nth(k).expect("k"));
+            }
+            ReadOutputs::MorphTargetWeights(w) => {
+                let all: Vec<f32> = w.into_f32().collect();
+                let n = all.len() / frames;
+                weights.insert(node, all[k * n..(k + 1) * n].to_vec());
+            }
+            ReadOutputs::Scales(_) => panic!("a bake does not scale"),
+        }
+    }
+    let roots: Vec<usize> = g
+        .default_scene()
+        .expect("a scene")
+        .nodes()
+        .map(|n| n.index())
+        .collect();
+    let nodes: Vec<gltf_crate::Node> = g.nodes().collect();
+    let mut out = Vec::new();
+    let mut stack: Vec<(usize, Mat4)> = roots.iter().rev().map(|&n| (n, Mat4::IDENTITY)).collect();
+    while let Some((n, above)) = stack.pop() {
+        let (t, r, s) = trs[n];
+        let world = above * Mat4::from_scale_rotation_translation(s, r, t);
+        if let Some(mesh) = nodes[n].mesh() {
+            for prim in mesh.primitives() {
+                let reader = prim.reader(data);
+                let mut pos: Vec<Vec3> = reader
+                    .read_positions()
+                    .expect("positions")
+                    .map(Vec3::from)
+                    .collect();
+                let w = weights.get(&n).cloned().unwrap_or_default();
+                for (target, wt) in reader.read_morph_targets().zip(&w) {
+                    for (p, d) in pos.iter_mut().zip(target.0.expect("displacements")) {
+                        *p += *wt * Vec3::from(d);
+                    }
+                }
+                out.push(pos.iter().map(|p| world.transform_point3(*p)).collect());
+            }
+        }
+        for c in nodes[n].children().collect::<Vec<_>>().into_iter().rev() {
+            stack.push((c.index(), world));
+        }
+    }
+    out
+}
+
+/// The scene's pose of each frame (the renderer's), next to the baked file's.
+fn check_bake(label: &str, head_bytes: &[u8], other: Option<&[u8]>) -> Vec<u8> {
+    let mut bake = HeadBake::new(head_bytes, GlbOptions::default()).expect("a head");
+    let frames = moving_frames();
+    for (k, f) in frames.iter().enumerate() {
+        bake.push(k as f64 / 25.0, f).expect("increasing");
+    }
+    assert!(bake.warnings().is_empty(), "{label}: {:?}", bake.warnings());
+    let glb = bake.to_glb().expect("written");
+    let head = gltf::from_slice(head_bytes, GlbOptions::default()).expect("a head");
+    let (face, rig) = head.into_face().expect("a face");
+    let mut scene = Scene::with_rig(face, rig).expect("vertices");
+    let rest = scene.pose(&frames[0]).to_vec();
+    for (k, f) in frames.iter().enumerate() {
+        let want = scene.pose(f).to_vec();
+        let got = baked_pose(&glb, k, other);
+        assert_eq!(got.len(), want.len(), "{label}: meshes");
+        for (m, (g, w)) in got.iter().zip(&want).enumerate() {
+            for (i, (g, w)) in g.iter().zip(w).enumerate() {
+                close(*w, *g, &format!("{label}: frame {k}, mesh {m}, vertex {i}"));
+            }
+        }
+        if k > 0 {
+            let moved = want[0]
+                .iter()
+                .zip(&rest[0])
+                .map(|(a, b)| (Vec3::from(*a) - Vec3::from(*b)).length())
+                .fold(0.0f32, f32::max);
+            assert!(moved > 0.05, "{label}: frame {k} moves the skin ({moved})");
+        }
+    }
+    glb
+}
+
+#[test]
+fn a_stream_baked_onto_a_head_poses_it_as_the_renderer_does() {
+    // A `Head` node takes the head's turn; the eyes turn about their bounds' middle, off
+    // their nodes' origins, so their nodes also move.
+    let glb = check_bake("Head node", &even_head_glb("Head", false).to_bytes(), None);
+    let json = json_of(&glb);
+    let channels = json["animations"][0]["channels"]
+        .as_array()
+        .expect("channels");
+    let on = |node: u64, path: &str| {
+        channels
+            .iter()
+            .any(|c| c["target"]["node"] == node && c["target"]["path"] == path)
+    };
+    assert!(on(3, "rotation") && on(3, "weights"), "{channels:?}");
+    assert!(on(4, "rotation") && on(4, "translation"), "{channels:?}");
+    assert!(!on(1, "rotation"), "the armature stays");
+    // No `Head`: every root turns, the armature's matrix is written as TRS.
+    let glb = check_bake("roots", &even_head_glb("Face", true).to_bytes(), None);
+    let json = json_of(&glb);
+    let armature = &json["nodes"][1];
+    assert!(armature.get("matrix").is_none(), "{armature}");
+    assert!(armature.get("rotation").is_some(), "{armature}");
+    let channels = json["animations"][0]["channels"]
+        .as_array()
+        .expect("channels");
+    assert!(
+        channels
+            .iter()
+            .any(|c| c["target"]["node"] == 1 && c["target"]["path"] == "rotation")
+    );
+}
+
+#[test]
+fn a_gltf_head_with_a_data_uri_gets_a_binary_chunk_and_keeps_its_buffer() {
+    let built = even_head_glb("Head", false);
+    let uri = format!(
+        "data:application/octet-stream;base64,{}",
+        base64(&built.bin)
+    );
+    let mut json: serde_json::Value = serde_json::from_str(&built.json).expect("JSON");
+    json["buffers"][0]["uri"] = serde_json::Value::from(uri.clone());
+    let text = json.to_string();
+    let glb = check_bake("data URI", text.as_bytes(), Some(&built.bin));
+    let out = json_of(&glb);
+    let buffers = out["buffers"].as_array().expect("buffers");
+    assert_eq!(buffers.len(), 2);
+    assert!(buffers[0].get("uri").is_none(), "the binary chunk first");
+    assert_eq!(buffers[1]["uri"], serde_json::Value::from(uri));
+    let views = json["bufferViews"].as_array().expect("views").len();
+    for v in &out["bufferViews"].as_array().expect("views")[..views] {
+        assert_eq!(v["buffer"], 1, "the head's own views point at its buffer");
+    }
+}
+
+#[test]
+fn a_baked_head_baked_again_keeps_its_first_animation_and_data() {
+    let first = check_bake("first", &even_head_glb("Head", false).to_bytes(), None);
+    let second = check_bake("again", &first, None);
+    let (a, b) = (json_of(&first), json_of(&second));
+    let anims = b["animations"].as_array().expect("animations");
+    assert_eq!(anims.len(), 2);
+    assert_eq!(anims[0], a["animations"][0]);
+    let bin = |g: &[u8]| {
+        gltf_crate::Gltf::from_slice(g)
+            .expect("valid")
+            .blob
+            .expect("blob")
+    };
+    let (ba, bb) = (bin(&first), bin(&second));
+    assert_eq!(&bb[..ba.len()], &ba[..]);
+}
+
+#[test]
+fn a_head_under_an_uneven_scale_is_warned_and_bad_bakes_are_refused() {
+    let mut bake = HeadBake::new(&head_glb(), GlbOptions::default()).expect("a head");
+    assert!(matches!(bake.to_glb(), Err(AvatarError::NoFrames)));
+    let frames = moving_frames();
+    bake.push(0.0, &frames[0]).expect("first");
+    assert!(matches!(
+        bake.push(0.0, &frames[1]),
+        Err(AvatarError::TimeNotIncreasing { frame: 1, .. })
+    ));
+    assert!(bake.push(f64::NAN, &frames[1]).is_err());
+    assert!(bake.warnings().is_empty(), "rest is a rotation of nothing");
+    bake.push(0.04, &frames[2]).expect("second");
+    assert_eq!(bake.len(), 2);
+    let said: Vec<&String> = bake
+        .warnings()
+        .iter()
+        .filter(|w| w.contains("unevenly"))
+        .collect();
+    assert_eq!(said.len(), 1, "{:?}", bake.warnings());
+    assert!(said[0].starts_with("nodes[3]"), "{said:?}");
+    // Not a head at all.
+    assert!(HeadBake::new(b"glTF", GlbOptions::default()).is_err());
+}
+
+fn json_of(glb: &[u8]) -> serde_json::Value {
+    let g = gltf_crate::Gltf::from_slice(glb).expect("valid");
+    serde_json::to_value(g.document.into_json()).expect("JSON")
+}
+
+/// Standard base64 with padding.
+fn base64(bytes: &[u8]) -> String {
+    const ABC: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::new();
+    for chunk in bytes.chunks(3) {
+        let b = [
+            chunk[0],
+            *chunk.get(1).unwrap_or(&0),
+            *chunk.get(2).unwrap_or(&0),
+        ];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for i in 0..4 {
+            if i <= chunk.len() {
+                out.push(ABC[((n >> (18 - 6 * i)) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
 }

@@ -7,6 +7,9 @@
 //! - [`Bake`]: a stream's frames as keyframes of that avatar: the FAP targets' weights,
 //!   the head's turn (FAPs 48-50) and the eyes' (23-26).
 //! - [`Avatar::to_glb`]: the GLB, with the animation when a bake is given.
+//! - [`HeadBake`]: a stream baked onto a user's own glTF head, as the weights of its
+//!   ARKit, Oculus or VRM targets and the turns of its head and eye nodes, written back as
+//!   the same file with one animation more.
 //!
 //! The node layout: a `head` node at the head's pivot (the point [`Deformer`] turns the
 //! head about) holds one node per mesh, and the eyes' nodes `LeftEye` and `RightEye` at
@@ -31,10 +34,12 @@
 mod bake;
 mod error;
 mod glb;
+mod head_bake;
 mod targets;
 
 pub use bake::Bake;
 pub use error::Error;
+pub use head_bake::HeadBake;
 pub use targets::{
     FAP_VALUE_PER_WEIGHT, MorphSet, NEGLIGIBLE_SHARE, TH_STAND_IN, Target, TargetKind,
 };

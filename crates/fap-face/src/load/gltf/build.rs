@@ -10,7 +10,7 @@ use super::accessor::{self, Buffers};
 use super::error::{GlbError, Kind};
 use super::names::Shape;
 use super::vrm::Binds;
-use super::{GlbOptions, Head, Target};
+use super::{GlbOptions, Head, Source, Target};
 use crate::mesh::Mesh;
 use crate::texture::Texture;
 
@@ -68,6 +68,9 @@ pub(crate) fn head(
             eyes: [Vec::new(), Vec::new()],
             eye_pivots: [None, None],
             head_pivot: [0.0; 3],
+            sources: Vec::new(),
+            head_node: None,
+            eye_nodes: [Vec::new(), Vec::new()],
             warnings: Vec::new(),
         },
         images: BTreeMap::new(),
@@ -120,13 +123,17 @@ pub(crate) fn head(
         }
         let world = parent * local;
         let name = node.name().unwrap_or("");
-        let eye = eye.or_else(|| eye_side(name));
         let origin = world.transform_point3(Vec3::ZERO).to_array();
         if let Some(side) = eye_side(name) {
             g.eye_nodes[side].get_or_insert(origin);
+            if eye.is_none() {
+                g.head.eye_nodes[side].push(node.index());
+            }
         }
-        if name.eq_ignore_ascii_case("head") {
-            g.head_node.get_or_insert(origin);
+        let eye = eye.or_else(|| eye_side(name));
+        if name.eq_ignore_ascii_case("head") && g.head_node.is_none() {
+            g.head_node = Some(origin);
+            g.head.head_node = Some(node.index());
         }
         if let Some(mesh) = node.mesh() {
             // A skinned mesh's own node transform does not apply (glTF §3.7.3.3); without
@@ -387,6 +394,11 @@ fn read_mesh(
             g.head.eyes[side].push(g.head.meshes.len());
         }
         g.head.meshes.push(m);
+        g.head.sources.push(Source {
+            node: node.index(),
+            mesh: mesh.index(),
+            primitive: prim.index(),
+        });
         g.head.textures.push(texture);
         g.head.targets.push(targets);
     }

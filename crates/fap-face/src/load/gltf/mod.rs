@@ -21,7 +21,7 @@
 
 mod accessor;
 mod build;
-mod container;
+pub(crate) mod container;
 mod error;
 mod names;
 mod rig;
@@ -104,6 +104,17 @@ pub struct Target {
     pub deltas: Vec<[f32; 3]>,
 }
 
+/// Where a mesh of a [`Head`] comes from in the file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Source {
+    /// The node that draws it (`nodes[node]`).
+    pub node: usize,
+    /// Its glTF mesh (`meshes[mesh]`).
+    pub mesh: usize,
+    /// Its primitive in that mesh.
+    pub primitive: usize,
+}
+
 /// A loaded glTF head.
 #[derive(Clone, Debug)]
 pub struct Head {
@@ -121,6 +132,13 @@ pub struct Head {
     /// Where the head turns about (FAPs 48-50): the origin of a node named `Head`, else
     /// the middle of the bottom of the head's bounds.
     pub head_pivot: [f32; 3],
+    /// Where each mesh comes from in the file, one per mesh.
+    pub sources: Vec<Source>,
+    /// The first node named `Head` (any case), in the order the scene is walked.
+    pub head_node: Option<usize>,
+    /// For each eye, the nodes whose name first says it on their path from the scene's
+    /// roots (the meshes under them are that eye's).
+    pub eye_nodes: [Vec<usize>; 2],
     /// What was skipped or approximated (a line each).
     pub warnings: Vec<String>,
 }
@@ -136,7 +154,7 @@ pub fn open(path: &Path, opts: GlbOptions) -> Result<Head, crate::Error> {
 }
 
 /// Reads a file whole, at most `max` bytes, counting them as they come.
-fn read_bounded(path: &Path, max: usize) -> Result<Vec<u8>, crate::Error> {
+pub(crate) fn read_bounded(path: &Path, max: usize) -> Result<Vec<u8>, crate::Error> {
     use std::io::Read as _;
     let file = std::fs::File::open(path)?;
     let mut bytes = Vec::new();

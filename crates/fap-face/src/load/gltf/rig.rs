@@ -9,7 +9,7 @@ use fap_format::rig::{
     ArkitMap, ArkitReader, ArkitShape, Emotions, OculusViseme, VisemeTable, VrmExpression, VrmFrame,
 };
 use fap_format::tables::fapu::ANGLE_UNIT_RAD;
-use glam::{Mat3, Vec3};
+use glam::{Mat3, Mat4, Vec3};
 
 use super::Head;
 use super::names::{SHAPES, Shape};
@@ -283,6 +283,27 @@ impl MorphRig {
     /// The weight of a rig shape in the last frame read (0 for shapes that drive nothing).
     pub fn weight(&self, shape: Shape) -> f32 {
         self.weights[shape.slot()]
+    }
+
+    /// True if `shape` moves some target of the head (false for shapes the head lacks and
+    /// for those another rig stands in for, as the `eyeLook*` shapes when the eyes turn).
+    pub fn drives(&self, shape: Shape) -> bool {
+        self.driven[shape.slot()]
+    }
+
+    /// The turns of the frame last [`MorphRig::read`] as world transforms: the head's
+    /// about its pivot, and each eye's about its own (applied before the head's).
+    pub(crate) fn turns(&self) -> (Mat4, [Mat4; 2]) {
+        let about = |m: Option<Mat3>, pivot: [f32; 3]| {
+            m.map_or(Mat4::IDENTITY, |m| {
+                let p = Vec3::from(pivot);
+                Mat4::from_translation(p) * Mat4::from_mat3(m) * Mat4::from_translation(-p)
+            })
+        };
+        (
+            about(self.head_turn, self.head_pivot),
+            [0, 1].map(|k| about(self.eye_turns[k], self.eye_pivots[k])),
+        )
     }
 
     /// Reads a frame: the rig weights and the turns that [`MorphRig::apply`] then uses for

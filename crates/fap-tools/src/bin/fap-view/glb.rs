@@ -1,5 +1,5 @@
 //! glTF output: `--export-face OUT.glb` (the face as an avatar) and `-o OUT.glb` (the
-//! stream baked into the avatar's animation).
+//! stream baked into the avatar's animation, or into a glTF head's own file).
 
 use super::*;
 use fap_face::avatar::{Avatar, AvatarOptions, MorphSet};
@@ -66,6 +66,15 @@ pub(crate) fn bake(
         )));
     }
     check_fps(name, fps)?;
+    if let Some(head) = cli.face.as_deref().filter(|p| glb_face::is_gltf(p)) {
+        if cli.morphs.is_some() {
+            return Err(Failure::usage(format!(
+                "{}: a glTF head keeps its own morph targets: --morphs does not apply",
+                head.display()
+            )));
+        }
+        return glb_face::bake(head, !cli.no_fill, name, fps, first, frames, out);
+    }
     let avatar = avatar(cli, MorphSet::Faps)?;
     let mut bake = avatar.bake().map_err(failed)?;
     for (k, frame) in frames.iter().enumerate() {

@@ -43,7 +43,8 @@ use watch::{watch, watch_live};
 /// OUT by extension: .png (one frame, or a sheet with --sheet), .gif and .apng (animation
 /// at the stream's frame rate), .y4m, .mp4 (through ffmpeg, with --audio muxed in), .obj
 /// (the frame's deformed meshes), .glb (the face as a glTF avatar with the stream baked
-/// into its animation), or a folder (numbered PNGs). With --plot, OUT is a PNG of
+/// into its animation; with --face HEAD.glb, that head's own file with the stream as one
+/// animation more), or a folder (numbered PNGs). With --plot, OUT is a PNG of
 /// the chosen FAPs over time; with --plot-dominance, the paper's Fig. 6.
 #[derive(Parser, Debug)]
 #[command(name = "fap-view", version, after_help = exit::HELP)]
@@ -260,7 +261,7 @@ const MAX_SHEET_AREA: u64 = 8192 * 8192;
 fn load_face(cli: &Cli) -> Result<Face, Failure> {
     if let Some(p) = cli.face.as_deref().filter(|p| glb_face::is_gltf(p)) {
         return Err(Failure::usage(format!(
-            "{}: a glTF head is rendered through its morph targets; --export-face and -o OUT.glb take a face definition (.fdp) or the built-in face",
+            "{}: a glTF head is its own avatar: --export-face takes a face definition (.fdp) or the built-in face",
             p.display()
         )));
     }
