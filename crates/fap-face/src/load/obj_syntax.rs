@@ -54,14 +54,16 @@ pub(super) enum Statement<'a> {
     UseMaterial(&'a str),
 }
 
-/// The text's tokens of one line (comment removed), with their 1-based columns.
+/// The text's tokens of one line (comment removed), with their 1-based columns. Each
+/// character is counted once, so a long line costs time in proportion to its length.
 fn tokens(content: &str) -> Vec<(usize, &str)> {
     let mut tokens = Vec::new();
     let mut col = 1;
     let mut rest = content;
     while !rest.is_empty() {
         let trimmed = rest.trim_start_matches([' ', '\t']);
-        col += rest.chars().count() - trimmed.chars().count();
+        // What was skipped is spaces and tabs, one byte and one column each.
+        col += rest.len() - trimmed.len();
         if trimmed.is_empty() {
             break;
         }
@@ -380,5 +382,35 @@ mod tests {
         bin.extend([0xff, 0xfe]);
         let e = parse(&bin, |_| Ok(())).expect_err("binary");
         assert_eq!(e.pos().map(|p| (p.line, p.column)), Some((2, 3)));
+    }
+
+    #[test]
+    fn a_long_line_is_read_in_one_pass_with_its_columns() {
+        // Tabs, spaces and characters of several bytes: each token's column is the count
+        // of the characters before it.
+        let line = " f\t1 \u{3b1}\u{3b2}  2/1\t \u{4f60}x";
+        let cols: Vec<_> = tokens(line).into_iter().map(|(c, _)| c).collect();
+        assert_eq!(cols, [2, 4, 6, 10, 15]);
+        // 1,000,000 corners on one face line, the last of them out of range: counting the
+        // rest of the line again for each token would take hours, one pass takes well
+        // under a second; the error's column shows every character was counted once.
+        let n = 1_000_000;
+        let mut text = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\nf");
+        for _ in 0..n {
+            text.push_str(" 1");
+        }
+        text.push_str("\t\u{3b1}9\n");
+        let (l, c, m) = err(&text);
+        assert_eq!((l, c), (4, 2 + 2 * n as u32 + 1));
+        assert!(m.contains("`\u{3b1}9` is not an index"), "{m}");
+        let mut corners = 0;
+        parse(text.replace("\u{3b1}9", "3").as_bytes(), |s| {
+            if let Statement::Face(c) = s {
+                corners += c.len();
+            }
+            Ok(())
+        })
+        .expect("valid");
+        assert_eq!(corners, n + 1);
     }
 }
