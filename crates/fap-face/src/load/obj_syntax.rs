@@ -85,7 +85,8 @@ fn rest_after<'a>(content: &'a str, keyword: &str) -> &'a str {
 ///
 /// # Errors
 /// [`Error::Syntax`] for binary data or a malformed number or index, [`Error::Invalid`] for
-/// an out-of-range value, a `w` of 0, a face of fewer than 3 corners or an index that
+/// an out-of-range value, a `w` of 0 or one that scales a vertex out of range, a face of
+/// fewer than 3 corners or an index that
 /// points nowhere; and what `each` returns.
 pub(super) fn parse(
     bytes: &[u8],
@@ -182,7 +183,19 @@ pub(super) fn parse(
                             message: "a `w` of 0 scales the vertex to infinity".to_owned(),
                         });
                     }
-                    [w] => Statement::Vertex([x[0] / w, x[1] / w, x[2] / w]),
+                    [w] => {
+                        let p = [x[0] / w, x[1] / w, x[2] / w];
+                        if !p.iter().all(|c| c.is_finite()) {
+                            return Err(Error::Invalid {
+                                pos: pos(tokens[4].0),
+                                message: format!(
+                                    "dividing by the `w` {} scales the vertex out of range: coordinates must be finite and within ±3.4e38",
+                                    tokens[4].1
+                                ),
+                            });
+                        }
+                        Statement::Vertex(p)
+                    }
                     _ => {
                         return Err(Error::Syntax {
                             pos: pos(keyword_col),
@@ -366,6 +379,17 @@ mod tests {
         let (l, c, m) = err("v 1 2 3 0\n");
         assert_eq!((l, c), (1, 9));
         assert!(m.contains("`w` of 0"), "{m}");
+        let (l, c, m) = err("v 1 2 3 -0\n");
+        assert_eq!((l, c), (1, 9));
+        assert!(m.contains("`w` of 0"), "{m}");
+        // Each number is in range, their quotient is not.
+        let (l, c, m) = err("v 0 0 0\nv 1 0 0 1e-45\n");
+        assert_eq!((l, c), (2, 9));
+        assert!(m.contains("the `w` 1e-45 scales the vertex out of range"), "{m}");
+        let (l, c, _) = err("v 0 -3e38 0 0.5\n");
+        assert_eq!((l, c), (1, 13));
+        let s = statements("v 3e38 0 0 1e-30\n").expect_err("infinite").to_string();
+        assert!(s.contains("out of range"), "{s}");
         let (l, c, m) = err("v 1 2 3 4 5\n");
         assert_eq!((l, c), (1, 1));
         assert!(m.contains("a w or 3 colour values"), "{m}");
