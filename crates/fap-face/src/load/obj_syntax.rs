@@ -1,5 +1,6 @@
 //! The statements of an OBJ file, read line by line, each checked where it stands, so that
-//! every error has a line and a column: binary data, numbers that are not finite 32-bit
+//! every error has a line and a column: binary data (a control character anywhere in the
+//! file, [`fap_format::pos::find_binary`], or a carriage return inside a line), numbers that are not finite 32-bit
 //! floats, faces of fewer than three corners, and indices (positions, texture coordinates,
 //! normals) that point nowhere. [`super::obj`] builds the meshes from the statements.
 //!
@@ -86,8 +87,7 @@ fn rest_after<'a>(content: &'a str, keyword: &str) -> &'a str {
 /// # Errors
 /// [`Error::Syntax`] for binary data or a malformed number or index, [`Error::Invalid`] for
 /// an out-of-range value, a `w` of 0 or one that scales a vertex out of range, a face of
-/// fewer than 3 corners or an index that
-/// points nowhere; and what `each` returns.
+/// fewer than 3 corners or an index that points nowhere; and what `each` returns.
 pub(super) fn parse(
     bytes: &[u8],
     mut each: impl FnMut(Statement<'_>) -> Result<(), Error>,
@@ -100,6 +100,15 @@ pub(super) fn parse(
             message: "binary data (not UTF-8 text): not an OBJ file".to_owned(),
         }
     })?;
+    if let Some((pos, c)) = fap_format::pos::find_binary(text) {
+        return Err(Error::Syntax {
+            pos,
+            message: format!(
+                "{}: not an OBJ file",
+                fap_format::pos::binary_message(c)
+            ),
+        });
+    }
     let (mut v, mut vt, mut vn) = (0usize, 0usize, 0usize);
     let mut offset = 0;
     for (k, raw) in text.split('\n').enumerate() {
@@ -107,17 +116,13 @@ pub(super) fn parse(
         let line_start = offset;
         offset += raw.len() + 1;
         let line = raw.strip_suffix('\r').unwrap_or(raw);
-        if let Some((col, c)) = line
-            .chars()
-            .enumerate()
-            .find(|(_, c)| c.is_control() && *c != '\t')
-        {
+        // A carriage return ends a line only before its line feed: one inside the line
+        // (a file with the old Mac line ends) would end up inside a token.
+        if let Some(k) = line.find('\r') {
             return Err(Error::Syntax {
-                pos: at(line_no, col + 1, line_start),
-                message: format!(
-                    "binary data (the control character {:?}): not an OBJ file",
-                    c
-                ),
+                pos: at(line_no, line[..k].chars().count() + 1, line_start + k),
+                message: "a carriage return inside a line: OBJ lines end with a line feed"
+                    .to_owned(),
             });
         }
         let content = line.split('#').next().unwrap_or("");
@@ -402,6 +407,17 @@ mod tests {
         let (l, _, m) = err("v 0 0 0\n\u{1}\u{2}junk\n");
         assert_eq!(l, 2);
         assert!(m.contains("binary"), "{m}");
+        assert!(m.contains("U+0001"), "{m}");
+        let (l, c, m) = err("v 0 0 0\r\nv 1\t\u{3b1} \u{7f}\n");
+        assert_eq!((l, c), (2, 7));
+        assert!(m.contains("U+007F (DEL)"), "{m}");
+        // Found anywhere in the file, before the statements are read.
+        let (l, c, m) = err("f 1 2 3\n\u{1b}\n");
+        assert_eq!((l, c), (2, 1));
+        assert!(m.contains("binary"), "{m}");
+        let (l, c, m) = err("v 0 0 0\r\nv 1 0 0\rv 0 1 0\r\n");
+        assert_eq!((l, c), (2, 8));
+        assert!(m.contains("carriage return inside a line"), "{m}");
         let mut bin = b"v 0 0 0\nv ".to_vec();
         bin.extend([0xff, 0xfe]);
         let e = parse(&bin, |_| Ok(())).expect_err("binary");
