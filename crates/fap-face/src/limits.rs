@@ -12,6 +12,9 @@ pub struct MeshLimits {
     pub max_depth: usize,
     /// The most vertices (or texture coordinates) in one mesh. Default: 16,777,216.
     pub max_vertices: usize,
+    /// The most triangles in one OBJ mesh, counted as its faces arrive (a VRML file's are
+    /// bounded by `max_tokens`). Default: 33,554,432, two for each vertex allowed.
+    pub max_triangles: usize,
     /// The largest texture side, in pixels. Default: 16,384.
     pub max_texture_side: u32,
 }
@@ -23,6 +26,7 @@ impl Default for MeshLimits {
             max_tokens: 50_000_000,
             max_depth: 64,
             max_vertices: 1 << 24,
+            max_triangles: 1 << 25,
             max_texture_side: 16_384,
         }
     }

@@ -12,7 +12,7 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use super::mtl::{self, Material};
-use super::obj_syntax::{self, Corner, Statement};
+use super::obj_syntax::{self, Corner, Corners, Statement};
 use crate::error::Error;
 use crate::limits::MeshLimits;
 use crate::mesh::Mesh;
@@ -22,7 +22,9 @@ use crate::mesh::Mesh;
 /// # Errors
 /// I/O errors, a file over the size limit, and text that is not valid OBJ (with its line
 /// and column: binary data, numbers out of range, faces of fewer than 3 corners, indices
-/// that point nowhere); a mesh over the vertex limit.
+/// that point nowhere); a mesh over the vertex, texture-coordinate or triangle limit, at
+/// the corner that passes it (faces are triangulated as they are read, so no more is held
+/// than the limits allow).
 pub fn load(path: &Path, limits: MeshLimits) -> Result<Vec<Mesh>, Error> {
     let bytes = super::read_bounded(path, limits)?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
@@ -52,7 +54,8 @@ pub fn from_bytes(
         object: Object {
             name: "unnamed_object".to_owned(),
             material: None,
-            faces: Vec::new(),
+            has_entries: false,
+            built: Built::default(),
         },
     };
     obj_syntax::parse(bytes, |statement| reader.statement(statement, &materials))?;
@@ -61,20 +64,15 @@ pub fn from_bytes(
     Ok(reader.meshes)
 }
 
-/// What an object holds until it ends.
-enum Entry {
-    /// A face's corners.
-    Face(Vec<Corner>),
-    /// A polyline: no triangles.
-    Line,
-}
-
-/// The object being read.
+/// The object being read: its faces are triangulated as they arrive, so what it holds is
+/// what its mesh will, within the limits.
 struct Object {
     name: String,
     /// Its material, an index into [`Reader::materials`].
     material: Option<usize>,
-    faces: Vec<Entry>,
+    /// Whether it has a face or a polyline (which ends it at the next name or material).
+    has_entries: bool,
+    built: Built,
 }
 
 /// The state of one file's reading.
@@ -98,10 +96,13 @@ impl Reader {
             Statement::Vertex(p) => self.positions.push(p),
             Statement::TexCoord(t) => self.texcoords.push(t),
             Statement::Normal => {}
-            Statement::Face(corners) => self.object.faces.push(Entry::Face(corners)),
-            Statement::Line => self.object.faces.push(Entry::Line),
+            Statement::Face(corners) => {
+                self.object.has_entries = true;
+                self.face(corners)?;
+            }
+            Statement::Line => self.object.has_entries = true,
             Statement::Object(name) => {
-                if !self.object.faces.is_empty() {
+                if self.object.has_entries {
                     self.end_object()?;
                 }
                 self.object.name = if name.is_empty() {
@@ -119,7 +120,7 @@ impl Reader {
                 // The last material of that name wins; a material change within an
                 // object starts a mesh of the same name.
                 let material = self.materials.iter().rposition(|m| m.name == name);
-                if material != self.object.material && !self.object.faces.is_empty() {
+                if material != self.object.material && self.object.has_entries {
                     self.end_object()?;
                 }
                 self.object.material = material;
@@ -128,49 +129,73 @@ impl Reader {
         Ok(())
     }
 
-    /// Makes the current object's faces a mesh; the object's name and material stay.
-    fn end_object(&mut self) -> Result<(), Error> {
-        let faces = std::mem::take(&mut self.object.faces);
-        let name = self.object.name.clone();
-        let mut built = Built::default();
-        let with_texcoords = !self.texcoords.is_empty();
-        for entry in &faces {
-            let Entry::Face(corners) = entry else {
+    /// Adds a face to the current object as a fan about its first corner, refusing the
+    /// corner at which the mesh would pass a limit.
+    fn face(&mut self, corners: Corners<'_>) -> Result<(), Error> {
+        let limits = self.limits;
+        let object = &mut self.object;
+        let built = &mut object.built;
+        let (mut first, mut previous) = (None, None);
+        for corner in corners {
+            let (pos, corner) = corner?;
+            let (Some(first), Some(last)) = (first, previous) else {
+                // The first two corners make no triangle yet.
+                if first.is_none() {
+                    first = Some(corner);
+                } else {
+                    previous = Some(corner);
+                }
                 continue;
             };
-            // A fan about the first corner.
-            let (first, mut previous) = (corners[0], corners[1]);
-            for &corner in &corners[2..] {
-                for c in [first, previous, corner] {
-                    built.corner(
-                        c,
-                        &self.positions,
-                        with_texcoords.then_some(&self.texcoords),
-                    );
-                }
-                previous = corner;
+            previous = Some(corner);
+            let over = |message: String| Error::Limit { pos, message };
+            if built.indices.len() / 3 >= limits.max_triangles {
+                return Err(over(format!(
+                    "more than {} triangles in `{}` (limit max_triangles)",
+                    limits.max_triangles, object.name
+                )));
+            }
+            for c in [first, last, corner] {
+                built.corner(c, &self.positions);
+            }
+            if built.positions.len() > limits.max_vertices {
+                return Err(over(format!(
+                    "more than {} vertices in `{}` (limit max_vertices)",
+                    limits.max_vertices, object.name
+                )));
+            }
+            if built.texcoord_sources.len() > limits.max_vertices {
+                return Err(over(format!(
+                    "more than {} texture coordinates in `{}` (limit max_vertices)",
+                    limits.max_vertices, object.name
+                )));
             }
         }
-        if built.positions.len() > self.limits.max_vertices {
-            return Err(Error::Limit {
-                pos: fap_format::Pos::new(1, 1, 0),
-                message: format!(
-                    "more than {} vertices in `{name}` (limit max_vertices)",
-                    self.limits.max_vertices
-                ),
-            });
-        }
+        Ok(())
+    }
+
+    /// Makes the current object's faces a mesh; the object's name and material stay.
+    fn end_object(&mut self) -> Result<(), Error> {
+        let built = std::mem::take(&mut self.object.built);
+        self.object.has_entries = false;
+        let name = self.object.name.clone();
         let triangles = triples(&built.indices);
-        let tex_triangles = if built.texcoord_indices.len() == built.indices.len() {
-            triples(&built.texcoord_indices)
+        // Texture coordinates when the file has some (by its end, or by the object's).
+        let (texcoords, tex_triangles) = if self.texcoords.is_empty() {
+            (Vec::new(), Vec::new())
         } else {
-            Vec::new()
+            let texcoords = built
+                .texcoord_sources
+                .iter()
+                .map(|&vt| self.texcoords.get(vt).copied().unwrap_or_default())
+                .collect();
+            (texcoords, triples(&built.texcoord_indices))
         };
         let mut mesh = Mesh::new(
             name.clone(),
             built.positions,
             triangles,
-            built.texcoords,
+            texcoords,
             tex_triangles,
         )
         .map_err(|e| Error::obj_caused(&format!("`{name}`: "), e))?;
@@ -203,14 +228,17 @@ struct Built {
     indices: Vec<u32>,
     /// The file's texture-coordinate index to the mesh's.
     texcoord_map: HashMap<usize, u32>,
-    texcoords: Vec<[f32; 2]>,
+    /// The file's index of each of the mesh's texture coordinates: a corner without one
+    /// may name one the file has not reached yet (the file's first), so they are looked
+    /// up when the mesh ends.
+    texcoord_sources: Vec<usize>,
     texcoord_indices: Vec<u32>,
 }
 
 impl Built {
-    /// Adds one triangle corner; `texcoords` are the file's, when it has any. Corner
-    /// indices were checked when read, and the arrays only grow since.
-    fn corner(&mut self, c: Corner, positions: &[[f32; 3]], texcoords: Option<&Vec<[f32; 2]>>) {
+    /// Adds one triangle corner. Its indices were checked when read, and the file's
+    /// positions only grow since.
+    fn corner(&mut self, c: Corner, positions: &[[f32; 3]]) {
         let index = match self.position_map.get(&c.v) {
             Some(&i) => i,
             None => {
@@ -222,9 +250,6 @@ impl Built {
             }
         };
         self.indices.push(index);
-        let Some(texcoords) = texcoords else {
-            return;
-        };
         let tex = match (c.vt, self.texcoord_indices.last()) {
             // No texture coordinate: the previous corner's, or the file's first.
             (None, Some(&last)) => last,
@@ -233,9 +258,8 @@ impl Built {
                 match self.texcoord_map.get(&vt) {
                     Some(&i) => i,
                     None => {
-                        let next = self.texcoords.len() as u32;
-                        self.texcoords
-                            .push(texcoords.get(vt).copied().unwrap_or_default());
+                        let next = self.texcoord_sources.len() as u32;
+                        self.texcoord_sources.push(vt);
                         self.texcoord_map.insert(vt, next);
                         next
                     }
@@ -325,5 +349,73 @@ mod tests {
                 .contains("more than 2 vertices in `unnamed_object`"),
             "{e}"
         );
+        // At the corner that passes the limit.
+        assert_eq!(e.pos().map(|p| (p.line, p.column)), Some((4, 7)));
+    }
+
+    fn refused(text: &str, limits: MeshLimits) -> ((u32, u32), String) {
+        let e = from_bytes(text.as_bytes(), limits, |_| None).expect_err(text);
+        let pos = e.pos().map(|p| (p.line, p.column)).expect("a position");
+        (pos, e.to_string())
+    }
+
+    #[test]
+    fn texture_coordinates_and_triangles_are_limited_as_they_arrive() {
+        let quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+        let limits = MeshLimits {
+            max_vertices: 4,
+            ..MeshLimits::default()
+        };
+        let texcoords = "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.5\n";
+        let text = format!("{quad}{texcoords}o a\nf 1/1 2/2 3/3\nf 1/4 3/3 4/5\n");
+        let (at, m) = refused(&text, limits);
+        assert_eq!(at, (12, 11));
+        assert!(
+            m.contains("more than 4 texture coordinates in `a` (limit max_vertices)"),
+            "{m}"
+        );
+        // Another object is another mesh, with limits of its own.
+        let text = format!("{quad}{texcoords}o a\nf 1/1 2/2 3/3\no b\nf 1/4 3/3 4/5\n");
+        assert_eq!(
+            from_bytes(text.as_bytes(), limits, |_| None)
+                .expect("valid")
+                .len(),
+            2
+        );
+        let mut limits = MeshLimits {
+            max_triangles: 2,
+            ..MeshLimits::default()
+        };
+        let (at, m) = refused(&format!("{quad}f 1 2 3\nf 1 2 3 4 1\n"), limits);
+        assert_eq!(at, (6, 9));
+        assert!(
+            m.contains("more than 2 triangles in `unnamed_object` (limit max_triangles)"),
+            "{m}"
+        );
+        // A face of a million corners is refused at the corner that passes the limit,
+        // having held no more than the limit allows.
+        limits.max_triangles = 1000;
+        let mut text = format!("{quad}f");
+        for _ in 0..1_000_000 {
+            text.push_str(" 1");
+        }
+        let (at, _) = refused(&text, limits);
+        // Corner 1,003 would make triangle 1,001.
+        assert_eq!(at, (5, 1 + 2 * 1003));
+    }
+
+    #[test]
+    fn a_face_before_the_first_texture_coordinate_takes_it() {
+        // As when the faces were kept until their object ended: the corners without
+        // texture coordinates take the file's first, read after them.
+        let meshes = read(
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nvt 0.5 0.25\nf 3/1 2/1 1/1\n",
+            "",
+        );
+        assert_eq!(meshes.len(), 1);
+        assert_eq!(meshes[0].texcoords(), [[0.5, 0.25]]);
+        assert_eq!(meshes[0].tex_triangles(), [[0, 0, 0], [0, 0, 0]]);
+        let meshes = read("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "");
+        assert_eq!(meshes[0].texcoords(), [] as [[f32; 2]; 0]);
     }
 }

@@ -35,7 +35,7 @@ pub(super) struct Corner {
 }
 
 /// One statement of an OBJ file.
-#[derive(Debug, PartialEq)]
+#[derive(Debug)]
 pub(super) enum Statement<'a> {
     /// A position (`v`), divided by its `w` when it has one.
     Vertex([f32; 3]),
@@ -43,8 +43,8 @@ pub(super) enum Statement<'a> {
     TexCoord([f32; 2]),
     /// A normal (`vn`): counted for the corners that name one, not kept.
     Normal,
-    /// A face (`f`) of at least three corners.
-    Face(Vec<Corner>),
+    /// A face (`f`) of at least three corners, each checked as it is taken.
+    Face(Corners<'a>),
     /// A polyline (`l`): no triangles, but it belongs to the current object.
     Line,
     /// An object or group name (`o`, `g`), empty when none is given.
@@ -55,25 +55,71 @@ pub(super) enum Statement<'a> {
     UseMaterial(&'a str),
 }
 
-/// The text's tokens of one line (comment removed), with their 1-based columns. Each
-/// character is counted once, so a long line costs time in proportion to its length.
-fn tokens(content: &str) -> Vec<(usize, &str)> {
-    let mut tokens = Vec::new();
-    let mut col = 1;
-    let mut rest = content;
-    while !rest.is_empty() {
-        let trimmed = rest.trim_start_matches([' ', '\t']);
-        // What was skipped is spaces and tabs, one byte and one column each.
-        col += rest.len() - trimmed.len();
-        if trimmed.is_empty() {
-            break;
-        }
-        let end = trimmed.find([' ', '\t']).unwrap_or(trimmed.len());
-        tokens.push((col, &trimmed[..end]));
-        col += trimmed[..end].chars().count();
-        rest = &trimmed[end..];
+/// The tokens of one line (comment removed), with their 1-based columns, as they are
+/// taken: nothing is held for a line, and each character is counted once, so a long line
+/// costs time in proportion to its length and no memory.
+#[derive(Clone, Debug)]
+struct Tokens<'a> {
+    rest: &'a str,
+    /// The column of `rest`'s first character.
+    col: usize,
+}
+
+/// The tokens of `content`.
+fn tokens(content: &str) -> Tokens<'_> {
+    Tokens {
+        rest: content,
+        col: 1,
     }
-    tokens
+}
+
+impl<'a> Iterator for Tokens<'a> {
+    type Item = (usize, &'a str);
+
+    fn next(&mut self) -> Option<(usize, &'a str)> {
+        let trimmed = self.rest.trim_start_matches([' ', '\t']);
+        // What was skipped is spaces and tabs, one byte and one column each.
+        self.col += self.rest.len() - trimmed.len();
+        let end = trimmed.find([' ', '\t']).unwrap_or(trimmed.len());
+        let (token, rest) = trimmed.split_at(end);
+        self.rest = rest;
+        if token.is_empty() {
+            return None;
+        }
+        let col = self.col;
+        self.col += token.chars().count();
+        Some((col, token))
+    }
+}
+
+/// The corners of a face or polyline, read and checked as they are taken (each with its
+/// position), so that a face of any length is never held whole.
+#[derive(Clone)]
+pub(super) struct Corners<'a> {
+    tokens: Tokens<'a>,
+    /// How many positions, texture coordinates and normals there are so far.
+    counts: [usize; 3],
+    line: usize,
+    line_start: usize,
+}
+
+impl Iterator for Corners<'_> {
+    type Item = Result<(Pos, Corner), Error>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        let (col, corner) = self.tokens.next()?;
+        let pos = at(self.line, col, self.line_start);
+        Some(read_corner(corner, self.counts, pos).map(|c| (pos, c)))
+    }
+}
+
+impl std::fmt::Debug for Corners<'_> {
+    /// The corners that read, as a list.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list()
+            .entries(self.clone().filter_map(Result::ok).map(|(_, c)| c))
+            .finish()
+    }
 }
 
 /// What follows the statement's keyword on its line, trimmed.
@@ -82,12 +128,14 @@ fn rest_after<'a>(content: &'a str, keyword: &str) -> &'a str {
     start[keyword.len()..].trim_matches([' ', '\t'])
 }
 
-/// Reads `bytes` as OBJ text and hands each statement to `each`, in order.
+/// Reads `bytes` as OBJ text and hands each statement to `each`, in order. A face's
+/// corners are read as `each` takes them: their errors come from the [`Corners`].
 ///
 /// # Errors
 /// [`Error::Syntax`] for binary data or a malformed number or index, [`Error::Invalid`] for
 /// an out-of-range value, a `w` of 0 or one that scales a vertex out of range, a face of
-/// fewer than 3 corners or an index that points nowhere; and what `each` returns.
+/// fewer than 3 corners or an index of a polyline that points nowhere; and what `each`
+/// returns.
 pub(super) fn parse(
     bytes: &[u8],
     mut each: impl FnMut(Statement<'_>) -> Result<(), Error>,
@@ -103,10 +151,7 @@ pub(super) fn parse(
     if let Some((pos, c)) = fap_format::pos::find_binary(text) {
         return Err(Error::Syntax {
             pos,
-            message: format!(
-                "{}: not an OBJ file",
-                fap_format::pos::binary_message(c)
-            ),
+            message: format!("{}: not an OBJ file", fap_format::pos::binary_message(c)),
         });
     }
     let (mut v, mut vt, mut vn) = (0usize, 0usize, 0usize);
@@ -126,24 +171,25 @@ pub(super) fn parse(
             });
         }
         let content = line.split('#').next().unwrap_or("");
-        let tokens = tokens(content);
-        let Some(&(keyword_col, keyword)) = tokens.first() else {
+        let mut args = tokens(content);
+        let Some((keyword_col, keyword)) = args.next() else {
             continue;
         };
         let pos = |c: usize| at(line_no, c, line_start);
+        // At most `max` numbers (6).
         let numbers = |min: usize, max: usize, what: &str| -> Result<Vec<f32>, Error> {
-            let args = &tokens[1..];
-            if args.len() < min || args.len() > max {
+            let list: Vec<_> = args.clone().take(max + 1).collect();
+            if list.len() < min || list.len() > max {
                 return Err(Error::Syntax {
                     pos: pos(keyword_col),
                     message: format!(
                         "`{what}` takes {min} to {max} numbers, found {}",
-                        args.len()
+                        args.clone().count()
                     ),
                 });
             }
-            args.iter()
-                .map(|&(c, t)| {
+            list.into_iter()
+                .map(|(c, t)| {
                     let x: f64 = t.parse().map_err(|_| Error::Syntax {
                         pos: pos(c),
                         message: format!("`{t}` is not a number"),
@@ -161,30 +207,32 @@ pub(super) fn parse(
                 })
                 .collect()
         };
-        let corners = |min: usize, what: &str| -> Result<Vec<Corner>, Error> {
-            let args = &tokens[1..];
-            if args.len() < min {
+        let corners = |min: usize, what: &str| -> Result<Corners<'_>, Error> {
+            let found = args.clone().take(min).count();
+            if found < min {
                 return Err(Error::Invalid {
                     pos: pos(keyword_col),
-                    message: format!(
-                        "{what} needs at least {min} corners, this one has {}",
-                        args.len()
-                    ),
+                    message: format!("{what} needs at least {min} corners, this one has {found}"),
                 });
             }
-            args.iter()
-                .map(|&(c, corner)| read_corner(corner, [v, vt, vn], pos(c)))
-                .collect()
+            Ok(Corners {
+                tokens: args.clone(),
+                counts: [v, vt, vn],
+                line: line_no,
+                line_start,
+            })
         };
         let statement = match keyword {
             "v" => {
                 let x = numbers(3, 6, "v")?;
                 v += 1;
+                // The `w`, when there is one.
+                let (w_col, w_text) = args.clone().nth(3).unwrap_or((keyword_col, ""));
                 match x[3..] {
                     [] | [_, _, _] => Statement::Vertex([x[0], x[1], x[2]]),
                     [0.0] => {
                         return Err(Error::Invalid {
-                            pos: pos(tokens[4].0),
+                            pos: pos(w_col),
                             message: "a `w` of 0 scales the vertex to infinity".to_owned(),
                         });
                     }
@@ -192,10 +240,10 @@ pub(super) fn parse(
                         let p = [x[0] / w, x[1] / w, x[2] / w];
                         if !p.iter().all(|c| c.is_finite()) {
                             return Err(Error::Invalid {
-                                pos: pos(tokens[4].0),
+                                pos: pos(w_col),
                                 message: format!(
                                     "dividing by the `w` {} scales the vertex out of range: coordinates must be finite and within ±3.4e38",
-                                    tokens[4].1
+                                    w_text
                                 ),
                             });
                         }
@@ -224,7 +272,9 @@ pub(super) fn parse(
             }
             "f" => Statement::Face(corners(3, "a face")?),
             "l" => {
-                corners(2, "a line")?;
+                for corner in corners(2, "a line")? {
+                    corner?;
+                }
                 Statement::Line
             }
             "o" | "g" => Statement::Object(rest_after(content, keyword)),
@@ -301,6 +351,12 @@ mod tests {
     fn statements(text: &str) -> Result<Vec<String>, Error> {
         let mut out = Vec::new();
         parse(text.as_bytes(), |s| {
+            // A face's corners are checked as they are taken.
+            if let Statement::Face(corners) = &s {
+                for corner in corners.clone() {
+                    corner?;
+                }
+            }
             out.push(format!("{s:?}"));
             Ok(())
         })?;
@@ -321,16 +377,14 @@ mod tests {
         assert_eq!(
             s[6],
             format!(
-                "{:?}",
-                Statement::Face(
-                    (0..4)
-                        .map(|v| Corner { v, vt: Some(0) })
-                        .collect::<Vec<_>>()
-                )
+                "Face({:?})",
+                (0..4)
+                    .map(|v| Corner { v, vt: Some(0) })
+                    .collect::<Vec<_>>()
             )
         );
         let back = [3, 2, 1].map(|v| Corner { v, vt: None }).to_vec();
-        assert_eq!(s[7], format!("{:?}", Statement::Face(back)));
+        assert_eq!(s[7], format!("Face({back:?})"));
     }
 
     #[test]
@@ -390,10 +444,15 @@ mod tests {
         // Each number is in range, their quotient is not.
         let (l, c, m) = err("v 0 0 0\nv 1 0 0 1e-45\n");
         assert_eq!((l, c), (2, 9));
-        assert!(m.contains("the `w` 1e-45 scales the vertex out of range"), "{m}");
+        assert!(
+            m.contains("the `w` 1e-45 scales the vertex out of range"),
+            "{m}"
+        );
         let (l, c, _) = err("v 0 -3e38 0 0.5\n");
         assert_eq!((l, c), (1, 13));
-        let s = statements("v 3e38 0 0 1e-30\n").expect_err("infinite").to_string();
+        let s = statements("v 3e38 0 0 1e-30\n")
+            .expect_err("infinite")
+            .to_string();
         assert!(s.contains("out of range"), "{s}");
         let (l, c, m) = err("v 1 2 3 4 5\n");
         assert_eq!((l, c), (1, 1));
@@ -429,7 +488,7 @@ mod tests {
         // Tabs, spaces and characters of several bytes: each token's column is the count
         // of the characters before it.
         let line = " f\t1 \u{3b1}\u{3b2}  2/1\t \u{4f60}x";
-        let cols: Vec<_> = tokens(line).into_iter().map(|(c, _)| c).collect();
+        let cols: Vec<_> = tokens(line).map(|(c, _)| c).collect();
         assert_eq!(cols, [2, 4, 6, 10, 15]);
         // 1,000,000 corners on one face line, the last of them out of range: counting the
         // rest of the line again for each token would take hours, one pass takes well
@@ -446,7 +505,10 @@ mod tests {
         let mut corners = 0;
         parse(text.replace("\u{3b1}9", "3").as_bytes(), |s| {
             if let Statement::Face(c) = s {
-                corners += c.len();
+                for corner in c {
+                    corner?;
+                    corners += 1;
+                }
             }
             Ok(())
         })
