@@ -8,7 +8,7 @@
 //! that has some, takes the previous corner's (the first one's, the file's first). These
 //! are the rules of tobj, which read OBJ here before, so meshes keep their vertex numbers.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
 use super::mtl::{self, Material};
@@ -28,15 +28,38 @@ use crate::mesh::Mesh;
 pub fn load(path: &Path, limits: MeshLimits) -> Result<Vec<Mesh>, Error> {
     let bytes = super::read_bounded(path, limits)?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    // A material library is bounded as the mesh is.
     from_bytes(&bytes, limits, |mtl| {
-        super::read_bounded(&dir.join(mtl), limits).ok()
+        let path = dir.join(mtl);
+        // Only a regular file (after links): a FIFO or a device such as `/dev/stdin` would
+        // block the load or never end. A material library is bounded as the mesh is.
+        let regular = std::fs::metadata(&path).is_ok_and(|m| m.is_file());
+        regular
+            .then(|| super::read_bounded(&path, limits).ok())
+            .flatten()
+    })
+}
+
+/// Whether a material library's name stays in the OBJ's folder: a relative path whose
+/// `..` never climbs above it.
+fn stays_inside(name: &Path) -> bool {
+    use std::path::Component;
+    let mut depth = 0usize;
+    name.components().all(|c| match c {
+        Component::Normal(_) => {
+            depth += 1;
+            true
+        }
+        Component::CurDir => true,
+        Component::ParentDir => depth.checked_sub(1).map(|d| depth = d).is_some(),
+        Component::RootDir | Component::Prefix(_) => false,
     })
 }
 
 /// Reads the meshes of OBJ text held in memory; the bytes of each `mtllib` file come from
-/// `materials` (given the name the OBJ uses), `None` when it cannot be read. A missing or
-/// broken library only loses textures and colours.
+/// `materials` (given the name the OBJ uses), `None` when it cannot be read. Each library
+/// is asked for once, however many lines name it, and only when its name is a relative
+/// path that stays in the OBJ's folder (no absolute path, no `..` above it). A missing,
+/// refused or broken library only loses textures and colours.
 ///
 /// # Errors
 /// As [`load`], without the I/O.
@@ -50,6 +73,8 @@ pub fn from_bytes(
         positions: Vec::new(),
         texcoords: Vec::new(),
         materials: Vec::new(),
+        material_names: HashMap::new(),
+        libraries: HashSet::new(),
         meshes: Vec::new(),
         object: Object {
             name: "unnamed_object".to_owned(),
@@ -82,6 +107,10 @@ struct Reader {
     texcoords: Vec<[f32; 2]>,
     /// Every library's materials, in the order read.
     materials: Vec<Material>,
+    /// Each material name's last material in [`Reader::materials`].
+    material_names: HashMap<String, usize>,
+    /// The libraries named so far, read or not.
+    libraries: HashSet<String>,
     meshes: Vec<Mesh>,
     object: Object,
 }
@@ -112,14 +141,20 @@ impl Reader {
                 };
             }
             Statement::MaterialLibrary(file) => {
-                if let Some(library) = libraries(Path::new(file)).and_then(|b| mtl::parse(&b)) {
-                    self.materials.extend(library);
+                // Each library once; a later one's material of the same name wins.
+                if self.libraries.insert(file.to_owned()) && stays_inside(Path::new(file)) {
+                    let library = libraries(Path::new(file)).and_then(|b| mtl::parse(&b));
+                    for material in library.into_iter().flatten() {
+                        self.material_names
+                            .insert(material.name.clone(), self.materials.len());
+                        self.materials.push(material);
+                    }
                 }
             }
             Statement::UseMaterial(name) => {
                 // The last material of that name wins; a material change within an
                 // object starts a mesh of the same name.
-                let material = self.materials.iter().rposition(|m| m.name == name);
+                let material = self.material_names.get(name).copied();
                 if material != self.object.material && self.object.has_entries {
                     self.end_object()?;
                 }
@@ -351,6 +386,56 @@ mod tests {
         );
         // At the corner that passes the limit.
         assert_eq!(e.pos().map(|p| (p.line, p.column)), Some((4, 7)));
+    }
+
+    #[test]
+    fn each_library_is_read_once_and_only_from_the_obj_folder() {
+        let asked = std::cell::RefCell::new(Vec::new());
+        let text = "mtllib m.mtl\nmtllib m.mtl\nmtllib /dev/stdin\nmtllib ../up.mtl\n\
+                    mtllib a/../b/../../up.mtl\nmtllib ./a/../n.mtl\nmtllib m.mtl\n\
+                    v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n";
+        let meshes = from_bytes(text.as_bytes(), MeshLimits::default(), |name| {
+            asked.borrow_mut().push(name.to_owned());
+            Some(b"newmtl red\nKd 1 0 0\nnewmtl red\nKd 0 1 0\n".to_vec())
+        })
+        .expect("valid");
+        assert_eq!(
+            *asked.borrow(),
+            [Path::new("m.mtl"), Path::new("./a/../n.mtl")]
+        );
+        // The last material of the name, from the last library that has it.
+        assert_eq!(meshes[0].diffuse, [0.0, 1.0, 0.0]);
+        assert!(stays_inside(Path::new("lib/skin.mtl")));
+        assert!(!stays_inside(Path::new("/etc/passwd")));
+        assert!(!stays_inside(Path::new("..")));
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_library_that_is_not_a_regular_file_is_not_read() {
+        let dir = tempfile::tempdir().expect("temp");
+        let obj = dir.path().join("f.obj");
+        std::fs::write(
+            &obj,
+            "mtllib pipe.mtl\nmtllib dev.mtl\nmtllib good.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n",
+        )
+        .expect("write");
+        // A FIFO nobody writes to: opening it would wait for ever.
+        let made = std::process::Command::new("mkfifo")
+            .arg(dir.path().join("pipe.mtl"))
+            .status()
+            .expect("mkfifo");
+        assert!(made.success());
+        std::os::unix::fs::symlink("/dev/stdin", dir.path().join("dev.mtl")).expect("link");
+        std::fs::write(dir.path().join("good.mtl"), "newmtl red\nKd 1 0 0\n").expect("write");
+        // Were it opened, the load would never return: wait for it, but not for ever.
+        let (send, receive) = std::sync::mpsc::channel();
+        std::thread::spawn(move || send.send(load(&obj, MeshLimits::default())));
+        let meshes = receive
+            .recv_timeout(std::time::Duration::from_secs(60))
+            .expect("the load returns")
+            .expect("valid");
+        assert_eq!(meshes[0].diffuse, [1.0, 0.0, 0.0]);
     }
 
     fn refused(text: &str, limits: MeshLimits) -> ((u32, u32), String) {
