@@ -7,6 +7,7 @@ use fap_face::MeshLimits;
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let mut limits = MeshLimits::default();
     limits.max_vertices = 100_000;
+    limits.max_triangles = 200_000;
     let no_materials = |_: &std::path::Path| None;
     match fap_face::load::obj::from_bytes(data, limits, no_materials) {
         Ok(meshes) => {
