@@ -443,6 +443,11 @@ fn invalid_meshes_are_refused_with_positions() {
             "v 0 0 1e39\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".into(),
             "1:7:",
         ),
+        (
+            "w.obj",
+            "v 0 0 0\nv 1 0 0 1e-45\nv 0 1 0\nf 1 2 3\n".into(),
+            "2:9:",
+        ),
         ("junk.obj", "v 0 0 0\n\u{1}\u{7f}ELF\n".into(), "2:1:"),
         (
             "inf.wrl",
