@@ -1,8 +1,9 @@
 //! The statements of an OBJ file, read line by line, each checked where it stands, so that
 //! every error has a line and a column: binary data (a control character anywhere in the
-//! file, [`fap_format::pos::find_binary`], or a carriage return inside a line), numbers that are not finite 32-bit
-//! floats, faces of fewer than three corners, and indices (positions, texture coordinates,
-//! normals) that point nowhere. [`super::obj`] builds the meshes from the statements.
+//! file, [`fap_format::pos::find_binary`], or a carriage return inside a line), numbers
+//! that are not finite 32-bit floats, faces of fewer than three corners, and indices
+//! (positions, texture coordinates, normals) that point nowhere. [`super::obj`] builds the
+//! meshes from the statements, taking a face's corners one at a time.
 //!
 //! Read: `v` (3 coordinates, then an optional `w` that divides them or 3 colour values,
 //! which are ignored), `vt` (u and v, and an ignored w), `vn`, `f` (corners `v`, `v/vt`,
