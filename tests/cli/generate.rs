@@ -219,6 +219,47 @@ fn model_encoding_timing_format_and_csv_flags_do_what_they_say() {
 }
 
 #[test]
+fn a_model_whose_blinks_come_faster_than_one_blink_is_refused_at_its_place() {
+    // Once the generator's blink schedule stood still at this interval (1e-300 s added to a
+    // time of seconds changes nothing) and grew without end.
+    let dir = tempfile::tempdir().expect("temp");
+    let model = run("fap-gen", &["--print-model"], None).stdout;
+    let tiny = model
+        .replacen("interval_min_s = 2.0", "interval_min_s = 1e-300", 1)
+        .replacen("interval_max_s = 5.0", "interval_max_s = 1e-300", 1);
+    assert_ne!(model, tiny, "the edit applies");
+    let line = tiny[..tiny.find("interval_min_s = 1e-300").expect("edited")]
+        .matches('\n')
+        .count()
+        + 1;
+    let m = dir.path().join("m.toml");
+    std::fs::write(&m, &tiny).expect("write");
+    let out = dir.path().join("out.fap");
+    let r = run(
+        "fap-gen",
+        &[
+            "--text",
+            "爸爸妈妈",
+            "--model",
+            m.to_str().expect("utf-8"),
+            "-o",
+            out.to_str().expect("utf-8"),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(
+        r.stderr.starts_with(&format!(
+            "fap-gen: {}:{line}:18: blink.interval_min_s: 1e-300 s is shorter than one blink",
+            m.display()
+        )),
+        "{}",
+        r.stderr
+    );
+    assert!(!out.exists(), "nothing is written");
+}
+
+#[test]
 fn one_file_named_twice_is_refused_before_anything_is_written() {
     let dir = tempfile::tempdir().expect("temp");
     let text = dir.path().join("t.ssml");

@@ -173,6 +173,11 @@ impl Category {
     }
 }
 
+/// The shortest interval between blink starts a model may give, seconds (and no shorter
+/// than one blink, close + hold + open: [`Model::parse`] refuses less). A person blinks
+/// every few seconds; this floor keeps the blink schedule finite for a blink of length 0.
+pub const MIN_BLINK_INTERVAL_S: f64 = 0.1;
+
 /// Blink settings (see `data/model.toml`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Blink {
@@ -182,7 +187,9 @@ pub struct Blink {
     pub hold_s: f64,
     /// Opening time, s.
     pub open_s: f64,
-    /// Shortest interval between blinks, s.
+    /// Shortest interval between blink starts, s: at least one blink (close + hold + open)
+    /// and [`MIN_BLINK_INTERVAL_S`] ([`Model::parse`] refuses less; the generator takes a
+    /// shorter one as that floor).
     pub interval_min_s: f64,
     /// Longest interval, s.
     pub interval_max_s: f64,
@@ -405,7 +412,8 @@ impl Model {
     ///
     /// # Errors
     /// Not TOML, an unknown or missing key, a viseme or expression missing or unknown, a
-    /// FAP that is not low-level, a rate that is not positive and finite.
+    /// FAP that is not low-level, a rate that is not positive and finite, blink times out of
+    /// range or a blink interval shorter than one blink ([`MIN_BLINK_INTERVAL_S`]).
     pub fn parse(text: &str) -> Result<Model, ModelError> {
         Model::parse_unplaced(text).map_err(|mut e| {
             if e.line.is_none()
@@ -567,6 +575,16 @@ impl Model {
             return Err(ModelError::at(
                 "blink",
                 "blink: times must be 0..60 s with 0 < interval_min_s <= interval_max_s",
+            ));
+        }
+        let blink_s = b.close_s + b.hold_s + b.open_s;
+        if b.interval_min_s < blink_s.max(MIN_BLINK_INTERVAL_S) {
+            return Err(ModelError::at(
+                "blink.interval_min_s",
+                format!(
+                    "blink.interval_min_s: {:?} s is shorter than one blink (close_s + hold_s + open_s = {blink_s:?} s) or {MIN_BLINK_INTERVAL_S:?} s; blinks must not overlap",
+                    b.interval_min_s
+                ),
             ));
         }
         let h = &file.head;
@@ -802,5 +820,37 @@ mod tests {
         let e = Model::parse(&DEFAULT_MODEL.replacen("3 = 170, 4 = -20", "1 = 170, 4 = -20", 1))
             .expect_err("high-level FAP");
         assert!(e.message.contains("not a low-level FAP"), "{e}");
+    }
+
+    #[test]
+    fn a_blink_interval_shorter_than_a_blink_is_refused_at_its_place() {
+        let tiny = DEFAULT_MODEL
+            .replacen("interval_min_s = 2.0", "interval_min_s = 1e-300", 1)
+            .replacen("interval_max_s = 5.0", "interval_max_s = 1e-300", 1);
+        let e = Model::parse(&tiny).expect_err("an interval of 1e-300 s");
+        assert!(
+            e.message
+                .starts_with("blink.interval_min_s: 1e-300 s is shorter than one blink"),
+            "{e}"
+        );
+        assert!(e.message.contains("0.28"), "{e}");
+        let k = tiny.find("interval_min_s = 1e-300").expect("edited") + 17;
+        let line = tiny[..k].matches('\n').count() as u32 + 1;
+        assert_eq!((e.line, e.column), (Some(line), Some(18)), "{e:?}");
+        // Shorter than close + hold + open (0.28 s), though above the floor.
+        let short = DEFAULT_MODEL.replacen("interval_min_s = 2.0", "interval_min_s = 0.2", 1);
+        let e = Model::parse(&short).expect_err("overlapping blinks");
+        assert!(e.message.contains("shorter than one blink"), "{e}");
+        // A blink of length 0 still needs the floor.
+        let zero = DEFAULT_MODEL
+            .replacen("close_s = 0.08", "close_s = 0", 1)
+            .replacen("hold_s = 0.04", "hold_s = 0", 1)
+            .replacen("open_s = 0.16", "open_s = 0", 1)
+            .replacen("interval_min_s = 2.0", "interval_min_s = 0.05", 1);
+        let e = Model::parse(&zero).expect_err("below the floor");
+        assert!(e.message.contains("or 0.1 s"), "{e}");
+        // Exactly one blink is allowed: blinks back to back.
+        let exact = DEFAULT_MODEL.replacen("interval_min_s = 2.0", "interval_min_s = 0.28", 1);
+        assert!(Model::parse(&exact).is_ok());
     }
 }
