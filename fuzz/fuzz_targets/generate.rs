@@ -2,7 +2,8 @@
 //! no panic; every value finite; incremental generation (polling after every unit) gives
 //! the batch frames; every frame is Eq. 3 over its trace, up to rounding.
 #![no_main]
-use fap_blend::generate::{GenOptions, Generator, BlendMode, generate};
+use fap_blend::BlendMode;
+use fap_blend::generate::{GenOptions, Generator, generate};
 use fap_blend::model::Model;
 use fap_blend::ssml::{self, TextOptions};
 

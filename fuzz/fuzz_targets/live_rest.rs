@@ -5,7 +5,8 @@
 //! `commit_frames` at every fifth frame must never panic and keep the frames numbered in
 //! order.
 #![no_main]
-use fap_blend::generate::{GenOptions, Generator, BlendMode};
+use fap_blend::BlendMode;
+use fap_blend::generate::{GenOptions, Generator};
 use fap_blend::model::Model;
 use fap_blend::ssml::{FragmentReader, PauseKind, TextOptions, Unit};
 

@@ -1,5 +1,7 @@
-//! Dominance blending: the paper's Eq. 2 and Eq. 3 (after Cohen and Massaro, 1993), with
-//! two extensions defined exactly so that a stream can be recomputed from its trace.
+//! The dominance function: the paper's Eq. 2 (after Cohen and Massaro, 1993), with two
+//! extensions defined exactly so that a stream can be recomputed from its trace. The blend
+//! of Eq. 3 that weighs the targets by it, and the combination of its layers, are
+//! [`crate::blend`]'s.
 //!
 //! For segment i and FAP p, with times in seconds:
 //!
@@ -7,21 +9,16 @@
 //! D_ip(t) = α_ip · exp(−θ_ip(−) · (t_on − t))   for t < t_on
 //! D_ip(t) = α_ip                                for t_on ≤ t ≤ t_off
 //! D_ip(t) = α_ip · exp(−θ_ip(+) · (t − t_off))  for t > t_off
-//!
-//! F_p(t) = Σ_i D_ip(t) · T_ip / Σ_i D_ip(t)     over the segments that define p
 //! ```
-//!
-//! This module holds Eq. 2; Eq. 3 and the combination of its layers are [`crate::blend`]'s.
 //!
 //! The paper's form is α = 1 and t_on = t_off = t_c. The magnitude α (Cohen and Massaro's
 //! original) lets b/p/m dominate their neighbours so that the lips close; the plateau lets
 //! an expression hold its target between attainment and release.
 //!
-//! [`Dominance::at`] is that function exactly. The generator uses [`Dominance::cut_at`],
-//! the same function set to exactly 0 where θ·Δt exceeds [`LN_INV_EPSILON`] (where it has
-//! fallen below [`EPSILON`] of its magnitude), so that every segment has a bounded support
-//! ([`Dominance::support`]): that bounds the lookahead of incremental generation and the
-//! cost of a frame.
+//! The generator and the trace use [`Dominance::cut_at`]: that function set to exactly 0
+//! where θ·Δt exceeds [`LN_INV_EPSILON`] (where it has fallen below [`EPSILON`] of its
+//! magnitude), so that every segment has a bounded support ([`Dominance::support`]): that
+//! bounds the lookahead of incremental generation and the cost of a frame.
 
 use fap_format::FapId;
 
@@ -47,18 +44,8 @@ pub struct Dominance {
 }
 
 impl Dominance {
-    /// The dominance at time `t` of a segment whose plateau is `[t_on, t_off]`.
-    pub fn at(&self, t_on: f64, t_off: f64, t: f64) -> f64 {
-        if t < t_on {
-            self.alpha * (-self.theta_minus * (t_on - t)).exp()
-        } else if t <= t_off {
-            self.alpha
-        } else {
-            self.alpha * (-self.theta_plus * (t - t_off)).exp()
-        }
-    }
-
-    /// [`Dominance::at`] with the cut-off: exactly 0 where θ·Δt > [`LN_INV_EPSILON`].
+    /// The dominance at time `t` of a segment whose plateau is `[t_on, t_off]` (the module's
+    /// D_ip(t)), with the cut-off: exactly 0 where θ·Δt > [`LN_INV_EPSILON`].
     pub fn cut_at(&self, t_on: f64, t_off: f64, t: f64) -> f64 {
         let x = if t < t_on {
             self.theta_minus * (t_on - t)
@@ -85,23 +72,6 @@ impl Dominance {
             LN_INV_EPSILON / self.theta_plus + SUPPORT_MARGIN_S,
         )
     }
-
-    /// How long before t_on and after t_off the dominance stays above `epsilon` (in
-    /// seconds; infinite for a rate of 0). Beyond that a segment cannot change a blend by
-    /// more than `epsilon` relative to its neighbours, which bounds the lookahead of
-    /// incremental generation.
-    pub fn reach(&self, epsilon: f64) -> (f64, f64) {
-        let span = |theta: f64| {
-            if self.alpha <= epsilon {
-                0.0
-            } else if theta > 0.0 {
-                (self.alpha / epsilon).ln() / theta
-            } else {
-                f64::INFINITY
-            }
-        };
-        (span(self.theta_minus), span(self.theta_plus))
-    }
 }
 
 /// A target and its dominance for one FAP.
@@ -119,6 +89,17 @@ pub struct FapTarget {
 mod tests {
     use super::*;
 
+    /// Eq. 2 without the cut-off, written from the module documentation.
+    fn eq2(d: &Dominance, t_on: f64, t_off: f64, t: f64) -> f64 {
+        if t < t_on {
+            d.alpha * (-d.theta_minus * (t_on - t)).exp()
+        } else if t <= t_off {
+            d.alpha
+        } else {
+            d.alpha * (-d.theta_plus * (t - t_off)).exp()
+        }
+    }
+
     #[test]
     fn dominance_has_a_plateau_and_exponential_flanks() {
         let d = Dominance {
@@ -126,13 +107,16 @@ mod tests {
             theta_minus: 10.0,
             theta_plus: 5.0,
         };
-        assert_eq!(d.at(1.0, 2.0, 1.5), 2.0);
-        assert_eq!(d.at(1.0, 2.0, 1.0), 2.0);
-        assert!((d.at(1.0, 2.0, 0.9) - 2.0 * (-1.0f64).exp()).abs() < 1e-12);
-        assert!((d.at(1.0, 2.0, 2.2) - 2.0 * (-1.0f64).exp()).abs() < 1e-12);
-        let (before, after) = d.reach(1e-6);
-        assert!((d.at(1.0, 2.0, 1.0 - before) - 1e-6).abs() < 1e-12);
-        assert!((d.at(1.0, 2.0, 2.0 + after) - 1e-6).abs() < 1e-12);
+        assert_eq!(d.cut_at(1.0, 2.0, 1.5), 2.0);
+        assert_eq!(d.cut_at(1.0, 2.0, 1.0), 2.0);
+        assert_eq!(d.cut_at(1.0, 2.0, 2.0), 2.0);
+        assert!((d.cut_at(1.0, 2.0, 0.9) - 2.0 * (-1.0f64).exp()).abs() < 1e-12);
+        assert!((d.cut_at(1.0, 2.0, 2.2) - 2.0 * (-1.0f64).exp()).abs() < 1e-12);
+        // The support without its margin ends where the dominance falls to EPSILON of α.
+        let (before, after) = d.support();
+        let edge = |t: f64| eq2(&d, 1.0, 2.0, t);
+        assert!((edge(1.0 - (before - SUPPORT_MARGIN_S)) - 2.0 * EPSILON).abs() < 1e-12);
+        assert!((edge(2.0 + (after - SUPPORT_MARGIN_S)) - 2.0 * EPSILON).abs() < 1e-12);
     }
 
     #[test]
@@ -145,7 +129,7 @@ mod tests {
         };
         let (before, after) = d.support();
         // Inside the support the cut function is Eq. 2; just outside it is 0.
-        assert_eq!(d.cut_at(1.0, 1.0, 0.95), d.at(1.0, 1.0, 0.95));
+        assert_eq!(d.cut_at(1.0, 1.0, 0.95), eq2(&d, 1.0, 1.0, 0.95));
         assert!(d.cut_at(1.0, 1.0, 1.0 - before + 2e-6) > 0.0);
         assert_eq!(d.cut_at(1.0, 1.0, 1.0 - before - 1e-9), 0.0);
         assert_eq!(d.cut_at(1.0, 1.0, 1.0 + after + 1e-9), 0.0);

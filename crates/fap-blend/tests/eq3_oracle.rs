@@ -9,7 +9,8 @@
 
 use std::collections::BTreeMap;
 
-use fap_blend::generate::{BlendMode, GenOptions, generate};
+use fap_blend::BlendMode;
+use fap_blend::generate::{GenOptions, generate};
 use fap_blend::model::Model;
 use fap_blend::ssml::{self, TextOptions};
 use serde_json::Value;

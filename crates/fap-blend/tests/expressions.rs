@@ -5,7 +5,8 @@
 
 use std::path::Path;
 
-use fap_blend::generate::{BlendMode, GenOptions, Generated, SegmentKind, generate};
+use fap_blend::BlendMode;
+use fap_blend::generate::{GenOptions, Generated, SegmentKind, generate};
 use fap_blend::model::Model;
 use fap_blend::ssml::{self, TextOptions};
 use fap_format::FapId;

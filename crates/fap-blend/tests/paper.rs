@@ -5,7 +5,8 @@
 
 use std::path::{Path, PathBuf};
 
-use fap_blend::generate::{BlendMode, GenOptions, Generated, Generator, SegmentKind, generate};
+use fap_blend::BlendMode;
+use fap_blend::generate::{GenOptions, Generated, Generator, SegmentKind, generate};
 use fap_blend::model::Model;
 use fap_blend::ssml::{self, Script, TextOptions};
 use fap_format::FapId;

@@ -1,9 +1,10 @@
 //! Live input: `Generator::rest_until` makes frames final while no text comes, and a
 //! stream fed with rests equals one fed the same units with pauses of the same lengths.
 
+use fap_blend::BlendMode;
 use fap_blend::FrameBatch;
 use fap_blend::duration;
-use fap_blend::generate::{BlendMode, GenOptions, Generator};
+use fap_blend::generate::{GenOptions, Generator};
 use fap_blend::model::Model;
 use fap_blend::ssml::{self, PauseKind, Style, TextOptions, Unit};
 use fap_format::Pos;

@@ -21,7 +21,7 @@
 //! magnitude. That bounds how far a segment reaches, hence the lookahead of incremental
 //! generation, and keeps the cost per frame independent of the utterance length.
 //!
-//! The segments are blended by Eq. 3 in the [`BlendMode`] of [`GenOptions::mode`]: one sum
+//! The segments are blended by Eq. 3 in the [`BlendMode`](crate::BlendMode) of [`GenOptions::mode`]: one sum
 //! over all of them (paper), or speech and face apart and then added (layered, the
 //! default); [`crate::blend`] defines both.
 //!
@@ -41,7 +41,6 @@ mod trace;
 
 use fap_format::fap::Stream;
 
-pub use crate::blend::{BlendMode, CLOSURE_FAPS};
 pub use crate::dominance::EPSILON;
 pub use error::GenError;
 pub use generator::Generator;

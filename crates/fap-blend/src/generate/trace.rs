@@ -6,8 +6,7 @@ use std::collections::BTreeMap;
 use fap_format::FapId;
 use serde::{Deserialize, Serialize};
 
-use super::BlendMode;
-use crate::blend::Sums;
+use crate::blend::{BlendMode, Sums};
 use crate::dominance::Dominance;
 
 /// What a segment is.
@@ -110,8 +109,10 @@ pub struct Trace {
 
 impl Trace {
     /// Recomputes the blended (pre-rounding) value of every FAP at frame `n` from the trace
-    /// alone, by the formulas of the module documentation: every segment is visited (no
-    /// windows), so this checks the generator's bookkeeping as well as its arithmetic.
+    /// alone: each segment's dominance by Eq. 2 with its cut-off ([`Dominance::cut_at`]),
+    /// blended by Eq. 3 in the trace's mode ([`crate::blend`]), plus the additions. Every
+    /// segment is visited (no windows), so this checks the generator's bookkeeping as well
+    /// as its arithmetic.
     pub fn recompute(&self, n: u32) -> BTreeMap<FapId, f64> {
         let t = f64::from(n) / self.fps;
         let mut sums: BTreeMap<FapId, Sums> = BTreeMap::new();

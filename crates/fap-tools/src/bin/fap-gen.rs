@@ -6,8 +6,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{CommandFactory as _, Parser, ValueEnum};
+use fap_blend::BlendMode;
 use fap_blend::feed::{Feed, FeedError};
-use fap_blend::generate::{BlendMode, GenOptions, Generator, STREAM_NAME};
+use fap_blend::generate::{GenOptions, Generator, STREAM_NAME};
 use fap_blend::model::Model;
 use fap_blend::ssml::{self, Script, TextOptions};
 use fap_blend::text_encoding::{self, TextEncoding};
