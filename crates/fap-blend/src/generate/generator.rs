@@ -219,7 +219,7 @@ impl<'m> Generator<'m> {
             t_off,
             intensity,
             targets,
-            bpm: kind == SegmentKind::Viseme && label == "b",
+            bpm: kind.closes_lips(label),
             reach_plus: after,
             done: false,
             number: 0,

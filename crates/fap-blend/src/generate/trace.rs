@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::blend::{BlendMode, Sums};
 use crate::dominance::Dominance;
+use crate::viseme::Viseme;
 
 /// What a segment is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -118,7 +119,7 @@ impl Trace {
         let mut sums: BTreeMap<FapId, Sums> = BTreeMap::new();
         for s in &self.segments {
             let speech = s.kind.is_speech();
-            let bpm = s.kind == SegmentKind::Viseme && s.label == "b";
+            let bpm = s.kind.closes_lips(&s.label);
             for (&fap, p) in &s.fap {
                 let d = Dominance {
                     alpha: p.alpha,
@@ -152,5 +153,36 @@ impl SegmentKind {
     /// Visemes and silences (the speech layer), as opposed to the face layer.
     pub fn is_speech(self) -> bool {
         matches!(self, SegmentKind::Viseme | SegmentKind::Silence)
+    }
+
+    /// Whether a segment of this kind labelled `label` is a b/p/m viseme, the one that
+    /// closes the lips: in layered mode the face layer yields to it on the closure FAPs
+    /// ([`crate::blend::CLOSURE_FAPS`]). The generator's segments and the trace's
+    /// recomputation both ask this.
+    pub(crate) fn closes_lips(self, label: &str) -> bool {
+        self == SegmentKind::Viseme && label == Viseme::B.label()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_the_b_p_m_viseme_closes_the_lips() {
+        for v in Viseme::ALL {
+            assert_eq!(
+                SegmentKind::Viseme.closes_lips(v.label()),
+                v == Viseme::B,
+                "{v:?}"
+            );
+        }
+        for kind in [
+            SegmentKind::Silence,
+            SegmentKind::Neutral,
+            SegmentKind::Expression,
+        ] {
+            assert!(!kind.closes_lips("b"), "{kind:?}");
+        }
     }
 }
