@@ -714,3 +714,44 @@ fn align_flags_and_missing_programs_are_reported() {
         assert!(stderr.contains("apt-get install ffmpeg"), "{stderr}");
     }
 }
+
+#[test]
+fn marks_are_where_they_fall_in_the_recording() {
+    if !have("espeak-ng", "espeak-ng") {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp");
+    let d = dir.path();
+    let v = Voice {
+        variant: "f2",
+        speed: 150,
+        pitch: 50,
+    };
+    // The recording's speech starts before 0.3 s (the duration model's lead), and pauses
+    // from 0.5 s to 0.6 s after the comma.
+    let (wav, truth) = record_pausing(d, "marked", "ni3 hao3, shi4 jie4.", v, 3, (0.5, 0.6));
+    assert!(truth[0].onset < 0.3, "{truth:?}");
+    let text = "<speak><mark name=\"start\"/>ni3 hao3, <mark name=\"pause\"/>shi4 jie4.</speak>";
+    align(d, text, &wav).unwrap_or_else(|(c, e)| panic!("exit {c}: {e}"));
+    let t: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("trace.json")).expect("trace"))
+            .expect("json");
+    let at = |name: &str| -> f64 {
+        t["marks"]
+            .as_array()
+            .expect("marks")
+            .iter()
+            .find(|m| m["name"] == name)
+            .and_then(|m| m["t"].as_f64())
+            .unwrap_or_else(|| panic!("no mark {name}: {t}"))
+    };
+    let syl = |k: usize, end: &str| t["syllables"][k][end].as_f64().expect("syllable");
+    assert!(at("start") <= syl(0, "start"), "{}", t["marks"]);
+    // In the pause: after hao3 has ended, not at its end, and by shi4's start.
+    assert!(
+        at("pause") >= syl(1, "end") + 0.1 && at("pause") <= syl(2, "start") + 1e-6,
+        "{} {}",
+        t["marks"],
+        t["syllables"]
+    );
+}

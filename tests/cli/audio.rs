@@ -612,3 +612,38 @@ fn timing_out_feeds_timing_back_exactly() {
         );
     }
 }
+
+#[test]
+fn a_mark_is_where_it_falls_in_the_audio() {
+    if !have_espeak() {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp");
+    let g = generate(
+        dir.path(),
+        "<speak><mark name=\"start\"/>你好<break time=\"800ms\"/><mark name=\"pause\"/>世界</speak>",
+        "25",
+    );
+    let syl = syllables(&g.trace);
+    assert_eq!(syl.len(), 4, "{syl:?}");
+    let marks: Vec<(String, f64)> = g.trace["marks"]
+        .as_array()
+        .expect("marks")
+        .iter()
+        .map(|m| {
+            (
+                m["name"].as_str().expect("name").to_owned(),
+                m["t"].as_f64().expect("t"),
+            )
+        })
+        .collect();
+    let names: Vec<&str> = marks.iter().map(|m| m.0.as_str()).collect();
+    assert_eq!(names, ["start", "pause"]);
+    // The first mark is before the first syllable sounds; the second after the pause, not
+    // at the end of the syllable before it.
+    assert!(marks[0].1 <= syl[0].1, "{marks:?} {syl:?}");
+    assert!(
+        marks[1].1 >= syl[1].2 + 0.75 && marks[1].1 <= syl[2].1 + 1e-6,
+        "{marks:?} {syl:?}"
+    );
+}

@@ -27,7 +27,7 @@ use fap_format::Pos;
 
 use crate::generate::{GenError, Generator};
 use crate::pinyin::Syllable;
-use crate::ssml::{Script, Style, Unit};
+use crate::ssml::{Script, Style};
 use crate::timing::{Sounded, TimedSyllable};
 
 /// One item of speech whose sound is known, in order: a syllable where it sounds, or a
@@ -43,7 +43,8 @@ pub enum SoundedItem {
         /// Its times in the audio.
         times: Sounded,
     },
-    /// An SSML `<mark>` at `t` seconds.
+    /// An SSML `<mark>` at `t` seconds, where it falls in the audio
+    /// ([`Generator::push_mark`]): the trace lists it there.
     Mark {
         /// Its name.
         name: String,
@@ -65,7 +66,8 @@ pub enum Feed<'a> {
         /// Their styles, one each.
         styles: Vec<Style>,
     },
-    /// Syllables where they sound in audio, and marks ([`Generator::push_sounded`]).
+    /// Syllables where they sound in audio ([`Generator::push_sounded`]), and marks at
+    /// their own times ([`Generator::push_mark`]).
     Sounded(&'a [SoundedItem]),
     /// [`Feed::Sounded`] from a recording, then a rest to its end
     /// ([`Generator::rest_until`]), so that the stream lasts at least as long, the face
@@ -189,12 +191,8 @@ impl<'a> Feed<'a> {
                                 .map_err(refused(None))?;
                             n += 1;
                         }
-                        SoundedItem::Mark { name, t: _ } => {
-                            g.push(&Unit::Mark {
-                                name: name.clone(),
-                                pos: Pos::default(),
-                            })
-                            .map_err(refused(None))?;
+                        SoundedItem::Mark { name, t } => {
+                            g.push_mark(name, *t).map_err(refused(None))?;
                         }
                     }
                     each(g).map_err(FeedError::Stopped)?;
@@ -258,6 +256,65 @@ mod tests {
         );
         let feed = Feed::timed(timed, None).expect("no text");
         assert_eq!(frames_of(&feed).0, 2);
+    }
+
+    #[test]
+    fn a_sounded_feeds_marks_are_at_their_own_times() {
+        let sounded = |p: &str, start_s: f64, end_s: f64| SoundedItem::Syllable {
+            syllable: crate::pinyin::parse(p).expect("pinyin"),
+            style: Style::default(),
+            times: Sounded {
+                start_s,
+                release_s: start_s + 0.05,
+                end_s,
+                closure_s: 0.0,
+            },
+        };
+        let mark = |name: &str, t: f64| SoundedItem::Mark {
+            name: name.to_owned(),
+            t,
+        };
+        // A recording whose speech starts at 0.1 s, a mark before it and one in the pause
+        // after the first syllable, and one in the silence after the last.
+        let items = [
+            mark("start", 0.05),
+            sounded("ni3", 0.1, 0.4),
+            mark("pause", 0.7),
+            sounded("hao3", 0.9, 1.2),
+            mark("end", 1.5),
+        ];
+        let mut g = Generator::new(Model::builtin(), GenOptions::default()).expect("options");
+        let feed = Feed::Recorded {
+            items: &items,
+            recording_s: 2.0,
+        };
+        let n = feed
+            .push_all(&mut g, &mut |_| Ok::<(), Never>(()))
+            .expect("a mark before the first syllable is no obstacle");
+        assert_eq!(n, 2);
+        let marks: Vec<(String, f64)> = g
+            .into_trace()
+            .marks
+            .into_iter()
+            .map(|m| (m.name, m.t))
+            .collect();
+        assert_eq!(
+            marks,
+            [
+                ("start".to_owned(), 0.05),
+                ("pause".to_owned(), 0.7),
+                ("end".to_owned(), 1.5)
+            ]
+        );
+        // The frames are those of the same feed without marks: a mark places no segment.
+        let unmarked: Vec<SoundedItem> = items
+            .iter()
+            .filter(|i| matches!(i, SoundedItem::Syllable { .. }))
+            .cloned()
+            .collect();
+        let with = frames_of(&Feed::Sounded(&items));
+        let without = frames_of(&Feed::Sounded(&unmarked));
+        assert_eq!(with, without);
     }
 
     #[test]

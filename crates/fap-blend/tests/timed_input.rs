@@ -170,6 +170,39 @@ fn sounded_times_that_go_backwards_or_are_not_numbers_are_refused() {
     ));
 }
 
+#[test]
+fn a_mark_with_its_own_time_is_kept_at_it_and_a_time_outside_a_stream_is_refused() {
+    let model = Model::default_model();
+    let mut g = Generator::new(&model, GenOptions::default()).expect("generator");
+    let style = Style::default();
+    // Before any syllable, and earlier than the duration model's lead: the first syllable
+    // may still start at 0.1 s.
+    g.push_mark("start", 0.05).expect("a mark at 0.05 s");
+    let ba = Sounded {
+        start_s: 0.1,
+        release_s: 0.15,
+        end_s: 0.4,
+        closure_s: 0.0,
+    };
+    g.push_sounded(&syllable("ba1"), ba, style).expect("ba1");
+    g.push_mark("after", 0.6)
+        .expect("a mark in the silence after it");
+    for bad in [f64::NAN, f64::INFINITY, -0.5, 1e9] {
+        match g.push_mark("bad", bad) {
+            Err(e @ GenError::MarkTime { .. }) => {
+                assert!(e.to_string().starts_with("the mark `bad` at "), "{e}");
+            }
+            other => panic!("{bad}: {other:?}"),
+        }
+    }
+    g.end_input();
+    assert_eq!(g.push_mark("late", 1.0), Err(GenError::Ended));
+    let trace = g.into_trace();
+    let marks: Vec<(&str, f64)> = trace.marks.iter().map(|m| (m.name.as_str(), m.t)).collect();
+    assert_eq!(marks, [("start", 0.05), ("after", 0.6)]);
+    assert_eq!(trace.syllables[0].start, 0.1);
+}
+
 fn text_units(text: &str) -> Vec<ssml::Unit> {
     ssml::parse(text, TextOptions::default())
         .expect("test text")

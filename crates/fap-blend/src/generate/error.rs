@@ -22,6 +22,15 @@ pub enum GenError {
         /// Where the previous input ended.
         cursor_s: f64,
     },
+    /// A mark's own time ([`Generator::push_mark`](super::Generator::push_mark)) is not a time
+    /// in a stream: not finite, negative, or past [`MAX_DURATION_S`](super::MAX_DURATION_S).
+    #[error("the mark `{name}` at {t_s} s is not a time from 0 to {MAX_DURATION_S} s")]
+    MarkTime {
+        /// The mark's name.
+        name: String,
+        /// Its time, seconds.
+        t_s: f64,
+    },
     /// The stream would be longer than [`MAX_DURATION_S`](super::MAX_DURATION_S).
     #[error("the stream would last more than {MAX_DURATION_S} s")]
     TooLong,

@@ -488,6 +488,31 @@ impl<'m> Generator<'m> {
         Ok(())
     }
 
+    /// Adds a mark at `t_s` seconds, for input whose marks have times of their own (a
+    /// `<mark>` where it falls in audio, [`crate::feed::SoundedItem::Mark`]). The trace lists
+    /// it at that time. It places no segment and moves nothing: the frames, and where the
+    /// next syllable may start, are as without it. (A [`Unit::Mark`] given to
+    /// [`Generator::push`] is at the end of the input before it, timed by the duration model.)
+    ///
+    /// # Errors
+    /// `t_s` is not a time from 0 to [`MAX_DURATION_S`], or the input was ended.
+    pub fn push_mark(&mut self, name: &str, t_s: f64) -> Result<(), GenError> {
+        if self.total.is_some() {
+            return Err(GenError::Ended);
+        }
+        if !(0.0..=MAX_DURATION_S).contains(&t_s) {
+            return Err(GenError::MarkTime {
+                name: name.to_owned(),
+                t_s,
+            });
+        }
+        self.marks.push(TraceMark {
+            name: name.to_owned(),
+            t: t_s,
+        });
+        Ok(())
+    }
+
     /// Declares that no text comes before `t_s` (seconds): the input rests until then in
     /// `style`, as if a pause lasting to `t_s` had been pushed (the held syllable ends a
     /// phrase), and the frames that no later input can reach become final, so that a live
