@@ -621,7 +621,8 @@ fn a_mark_is_where_it_falls_in_the_audio() {
     let dir = tempfile::tempdir().expect("temp");
     let g = generate(
         dir.path(),
-        "<speak><mark name=\"start\"/>你好<break time=\"800ms\"/><mark name=\"pause\"/>世界</speak>",
+        "<speak><mark name=\"start\"/>你好<break time=\"800ms\"/><mark name=\"pause\"/>世界\
+         <break time=\"1s\"/><mark name=\"end\"/></speak>",
         "25",
     );
     let syl = syllables(&g.trace);
@@ -638,7 +639,7 @@ fn a_mark_is_where_it_falls_in_the_audio() {
         })
         .collect();
     let names: Vec<&str> = marks.iter().map(|m| m.0.as_str()).collect();
-    assert_eq!(names, ["start", "pause"]);
+    assert_eq!(names, ["start", "pause", "end"]);
     // The first mark is before the first syllable sounds; the second after the pause, not
     // at the end of the syllable before it.
     assert!(marks[0].1 <= syl[0].1, "{marks:?} {syl:?}");
@@ -646,4 +647,11 @@ fn a_mark_is_where_it_falls_in_the_audio() {
         marks[1].1 >= syl[1].2 + 0.75 && marks[1].1 <= syl[2].1 + 1e-6,
         "{marks:?} {syl:?}"
     );
+    // The last one after the break at the end, which the stream (its frames of 1/25 s
+    // each) and the WAV reach.
+    let end = marks[2].1;
+    assert!(end >= syl[3].2 + 0.95, "{marks:?} {syl:?}");
+    let stream_s = g.fap.frames.len() as f64 / 25.0;
+    let wav_s = g.wav.samples.len() as f64 / g.wav.rate;
+    assert!(stream_s >= end && wav_s >= end, "{end} {stream_s} {wav_s}");
 }

@@ -203,6 +203,40 @@ fn a_mark_with_its_own_time_is_kept_at_it_and_a_time_outside_a_stream_is_refused
     assert_eq!(trace.syllables[0].start, 0.1);
 }
 
+#[test]
+fn a_mark_after_the_last_sound_is_still_in_the_stream() {
+    let model = Model::default_model();
+    let ba = Sounded {
+        start_s: 0.1,
+        release_s: 0.15,
+        end_s: 0.4,
+        closure_s: 0.0,
+    };
+    let run = |mark: Option<f64>| -> (Vec<Frame>, Vec<f64>) {
+        let mut g = Generator::new(&model, GenOptions::default()).expect("generator");
+        g.push_sounded(&syllable("ba1"), ba, Style::default())
+            .expect("ba1");
+        if let Some(t) = mark {
+            g.push_mark("end", t).expect("a mark after the tail");
+        }
+        let mut frames = Vec::new();
+        g.end_input();
+        g.poll(&mut frames);
+        let trace = g.into_trace();
+        assert_eq!(trace.frames as usize, frames.len());
+        (frames, trace.marks.iter().map(|m| m.t).collect())
+    };
+    let (without, _) = run(None);
+    // 0.4 s of tail after ba1: 0.8 s, 21 frames at 25 fps.
+    assert_eq!(without.len(), 21);
+    let (with, marks) = run(Some(3.0));
+    assert_eq!(marks, [3.0]);
+    // The stream lasts to the mark (frame 75 is at 3.0 s), and is the same up to where it
+    // ended without it.
+    assert_eq!(with.len(), 76);
+    assert_eq!(with[..without.len()], without[..]);
+}
+
 fn text_units(text: &str) -> Vec<ssml::Unit> {
     ssml::parse(text, TextOptions::default())
         .expect("test text")

@@ -490,9 +490,11 @@ impl<'m> Generator<'m> {
 
     /// Adds a mark at `t_s` seconds, for input whose marks have times of their own (a
     /// `<mark>` where it falls in audio, [`crate::feed::SoundedItem::Mark`]). The trace lists
-    /// it at that time. It places no segment and moves nothing: the frames, and where the
-    /// next syllable may start, are as without it. (A [`Unit::Mark`] given to
-    /// [`Generator::push`] is at the end of the input before it, timed by the duration model.)
+    /// it at that time. It places no segment and moves nothing: where the next syllable may
+    /// start, and the frames, are as without it, except that a mark after the end of the
+    /// input and its tail is still in the stream: the rest at the end lasts to it. (A
+    /// [`Unit::Mark`] given to [`Generator::push`] is at the end of the input before it,
+    /// timed by the duration model.)
     ///
     /// # Errors
     /// `t_s` is not a time from 0 to [`MAX_DURATION_S`], or the input was ended.
@@ -819,6 +821,9 @@ impl<'m> Generator<'m> {
         let end = self
             .last_end
             .map_or(self.cursor, |e| (e + TAIL_S).max(self.cursor));
+        // A mark with a time of its own (`push_mark`) after that is in the stream too: the
+        // rest lasts to it. (A mark from `push` is never after the cursor.)
+        let end = self.marks.iter().fold(end, |end, m| end.max(m.t));
         let frames = (end * self.opts.fps + 1e-9).floor() as u32 + 1;
         let end_t = self.frame_time(frames - 1);
         if self.span.is_none() {
