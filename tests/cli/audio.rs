@@ -612,3 +612,46 @@ fn timing_out_feeds_timing_back_exactly() {
         );
     }
 }
+
+#[test]
+fn a_mark_is_where_it_falls_in_the_audio() {
+    if !have_espeak() {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp");
+    let g = generate(
+        dir.path(),
+        "<speak><mark name=\"start\"/>你好<break time=\"800ms\"/><mark name=\"pause\"/>世界\
+         <break time=\"1s\"/><mark name=\"end\"/></speak>",
+        "25",
+    );
+    let syl = syllables(&g.trace);
+    assert_eq!(syl.len(), 4, "{syl:?}");
+    let marks: Vec<(String, f64)> = g.trace["marks"]
+        .as_array()
+        .expect("marks")
+        .iter()
+        .map(|m| {
+            (
+                m["name"].as_str().expect("name").to_owned(),
+                m["t"].as_f64().expect("t"),
+            )
+        })
+        .collect();
+    let names: Vec<&str> = marks.iter().map(|m| m.0.as_str()).collect();
+    assert_eq!(names, ["start", "pause", "end"]);
+    // The first mark is before the first syllable sounds; the second after the pause, not
+    // at the end of the syllable before it.
+    assert!(marks[0].1 <= syl[0].1, "{marks:?} {syl:?}");
+    assert!(
+        marks[1].1 >= syl[1].2 + 0.75 && marks[1].1 <= syl[2].1 + 1e-6,
+        "{marks:?} {syl:?}"
+    );
+    // The last one after the break at the end, which the stream (its frames of 1/25 s
+    // each) and the WAV reach.
+    let end = marks[2].1;
+    assert!(end >= syl[3].2 + 0.95, "{marks:?} {syl:?}");
+    let stream_s = g.fap.frames.len() as f64 / 25.0;
+    let wav_s = g.wav.samples.len() as f64 / g.wav.rate;
+    assert!(stream_s >= end && wav_s >= end, "{end} {stream_s} {wav_s}");
+}

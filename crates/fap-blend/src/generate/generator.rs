@@ -219,7 +219,7 @@ impl<'m> Generator<'m> {
             t_off,
             intensity,
             targets,
-            bpm: kind == SegmentKind::Viseme && label == "b",
+            bpm: kind.closes_lips(label),
             reach_plus: after,
             done: false,
             number: 0,
@@ -485,6 +485,33 @@ impl<'m> Generator<'m> {
         let mut events: Vec<VisemeEvent> = Vec::new();
         timing::sounded_events(syllable, times, None, &mut events);
         self.place_events(syllable, start_s, end_s, style, events);
+        Ok(())
+    }
+
+    /// Adds a mark at `t_s` seconds, for input whose marks have times of their own (a
+    /// `<mark>` where it falls in audio, [`crate::feed::SoundedItem::Mark`]). The trace lists
+    /// it at that time. It places no segment and moves nothing: where the next syllable may
+    /// start, and the frames, are as without it, except that a mark after the end of the
+    /// input and its tail is still in the stream: the rest at the end lasts to it. (A
+    /// [`Unit::Mark`] given to [`Generator::push`] is at the end of the input before it,
+    /// timed by the duration model.)
+    ///
+    /// # Errors
+    /// `t_s` is not a time from 0 to [`MAX_DURATION_S`], or the input was ended.
+    pub fn push_mark(&mut self, name: &str, t_s: f64) -> Result<(), GenError> {
+        if self.total.is_some() {
+            return Err(GenError::Ended);
+        }
+        if !(0.0..=MAX_DURATION_S).contains(&t_s) {
+            return Err(GenError::MarkTime {
+                name: name.to_owned(),
+                t_s,
+            });
+        }
+        self.marks.push(TraceMark {
+            name: name.to_owned(),
+            t: t_s,
+        });
         Ok(())
     }
 
@@ -794,6 +821,9 @@ impl<'m> Generator<'m> {
         let end = self
             .last_end
             .map_or(self.cursor, |e| (e + TAIL_S).max(self.cursor));
+        // A mark with a time of its own (`push_mark`) after that is in the stream too: the
+        // rest lasts to it. (A mark from `push` is never after the cursor.)
+        let end = self.marks.iter().fold(end, |end, m| end.max(m.t));
         let frames = (end * self.opts.fps + 1e-9).floor() as u32 + 1;
         let end_t = self.frame_time(frames - 1);
         if self.span.is_none() {

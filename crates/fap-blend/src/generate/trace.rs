@@ -6,9 +6,9 @@ use std::collections::BTreeMap;
 use fap_format::FapId;
 use serde::{Deserialize, Serialize};
 
-use super::BlendMode;
-use crate::blend::Sums;
+use crate::blend::{BlendMode, Sums};
 use crate::dominance::Dominance;
+use crate::viseme::Viseme;
 
 /// What a segment is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -110,14 +110,16 @@ pub struct Trace {
 
 impl Trace {
     /// Recomputes the blended (pre-rounding) value of every FAP at frame `n` from the trace
-    /// alone, by the formulas of the module documentation: every segment is visited (no
-    /// windows), so this checks the generator's bookkeeping as well as its arithmetic.
+    /// alone: each segment's dominance by Eq. 2 with its cut-off ([`Dominance::cut_at`]),
+    /// blended by Eq. 3 in the trace's mode ([`crate::blend`]), plus the additions. Every
+    /// segment is visited (no windows), so this checks the generator's bookkeeping as well
+    /// as its arithmetic.
     pub fn recompute(&self, n: u32) -> BTreeMap<FapId, f64> {
         let t = f64::from(n) / self.fps;
         let mut sums: BTreeMap<FapId, Sums> = BTreeMap::new();
         for s in &self.segments {
             let speech = s.kind.is_speech();
-            let bpm = s.kind == SegmentKind::Viseme && s.label == "b";
+            let bpm = s.kind.closes_lips(&s.label);
             for (&fap, p) in &s.fap {
                 let d = Dominance {
                     alpha: p.alpha,
@@ -151,5 +153,36 @@ impl SegmentKind {
     /// Visemes and silences (the speech layer), as opposed to the face layer.
     pub fn is_speech(self) -> bool {
         matches!(self, SegmentKind::Viseme | SegmentKind::Silence)
+    }
+
+    /// Whether a segment of this kind labelled `label` is a b/p/m viseme, the one that
+    /// closes the lips: in layered mode the face layer yields to it on the closure FAPs
+    /// ([`crate::blend::CLOSURE_FAPS`]). The generator's segments and the trace's
+    /// recomputation both ask this.
+    pub(crate) fn closes_lips(self, label: &str) -> bool {
+        self == SegmentKind::Viseme && label == Viseme::B.label()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_the_b_p_m_viseme_closes_the_lips() {
+        for v in Viseme::ALL {
+            assert_eq!(
+                SegmentKind::Viseme.closes_lips(v.label()),
+                v == Viseme::B,
+                "{v:?}"
+            );
+        }
+        for kind in [
+            SegmentKind::Silence,
+            SegmentKind::Neutral,
+            SegmentKind::Expression,
+        ] {
+            assert!(!kind.closes_lips("b"), "{kind:?}");
+        }
     }
 }
