@@ -1,5 +1,8 @@
 //! Numbers formatted like C++ streams do by default (`%g` with 6 significant digits), as
-//! Xface's writers print them: `0.3`, `-0.0154467`, `69`, `1e-05`.
+//! Xface's writers print them: `0.3`, `-0.0154467`, `69`, `1e-05`; and the fixed-point
+//! numbers with trailing zeros trimmed that the rig JSON forms write ([`push_trimmed`]).
+
+use std::fmt::Write as _;
 
 /// Formats `v` like C's `%g` with 6 significant digits.
 pub fn format_g6(v: f32) -> String {
@@ -51,6 +54,21 @@ pub fn format_g(v: f64, precision: usize) -> String {
     }
 }
 
+/// Appends `v` with at most `decimals` decimals and no trailing zeros to `out`, without
+/// allocating: `0.25`, `1`, `0` for `-0` (and for anything that rounds to it), `0` for a
+/// value that is not finite.
+pub fn push_trimmed(out: &mut String, v: f64, decimals: usize) {
+    let v = if v.is_finite() { v + 0.0 } else { 0.0 };
+    let start = out.len();
+    let _ = write!(out, "{v:.decimals$}");
+    let kept = trim_zeros(&out[start..]).len();
+    out.truncate(start + kept);
+    if &out[start..] == "-0" {
+        out.truncate(start);
+        out.push('0');
+    }
+}
+
 fn trim_zeros(s: &str) -> &str {
     if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.')
@@ -91,5 +109,25 @@ mod tests {
         assert_eq!(format_exact_g6(1e-5), "1e-05");
         let awkward = 0.12345679f32;
         assert_eq!(format_exact_g6(awkward).parse::<f32>(), Ok(awkward));
+    }
+
+    #[test]
+    fn trimmed_numbers_drop_trailing_zeros_and_negative_zero() {
+        for (v, decimals, want) in [
+            (0.25, 6, "0.25"),
+            (1.0, 6, "1"),
+            (25.0, 6, "25"),
+            (100.0, 0, "100"),
+            (-0.0, 6, "0"),
+            (-0.000_000_1, 6, "0"),
+            (-0.5, 6, "-0.5"),
+            (1.234_567_89, 6, "1.234568"),
+            (f64::NAN, 6, "0"),
+            (f64::INFINITY, 6, "0"),
+        ] {
+            let mut out = String::from("x");
+            push_trimmed(&mut out, v, decimals);
+            assert_eq!(out, format!("x{want}"), "{v}");
+        }
     }
 }

@@ -372,7 +372,9 @@ impl<'de> Visitor<'de> for FramesSeed<'_, '_> {
     }
 }
 
-pub(super) fn strip_position(e: &serde_json::Error) -> String {
+/// A serde_json error's message without the ` at line L column C` it ends with (callers
+/// report the position in their own fields).
+pub(crate) fn strip_position(e: &serde_json::Error) -> String {
     let text = e.to_string();
     match text.rfind(" at line ") {
         Some(i) => text[..i].to_owned(),

@@ -14,8 +14,9 @@
 //!   "mouthCues":[{"start":0.00,"end":0.12,"value":"X"},…]}`: cues contiguous from 0 to the
 //!   duration, times with 2 decimals as Rhubarb writes them.
 
-use std::fmt;
+use std::fmt::{self, Write as _};
 use std::io::{self, Read, Write};
+use std::marker::PhantomData;
 
 use serde::Deserializer;
 use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
@@ -27,107 +28,163 @@ use super::vrm::{VrmExpression, VrmFrame};
 
 /// Writes a number with at most 6 decimals and no trailing zeros (`-0` as `0`).
 fn number(out: &mut String, v: f64) {
-    use std::fmt::Write as _;
-    let v = if v.is_finite() { v } else { 0.0 };
-    let text = format!("{:.6}", v + 0.0);
-    let text = text.trim_end_matches('0').trim_end_matches('.');
-    let _ = write!(out, "{}", if text == "-0" { "0" } else { text });
+    crate::cfloat::push_trimmed(out, v, 6);
 }
 
-/// A frame's time, seconds, with 6 decimals.
-fn time(out: &mut String, t: f64) {
-    number(out, t);
+/// Writes `s` as a JSON string, escaped as serde_json escapes it.
+fn string(out: &mut String, s: &str) {
+    if s.bytes().all(|b| b >= 0x20 && b != b'"' && b != b'\\') {
+        out.push('"');
+        out.push_str(s);
+        out.push('"');
+    } else {
+        out.push_str(&serde_json::to_string(s).unwrap_or_else(|_| "\"\"".into()));
+    }
 }
 
-/// A document whose last member is an array of frames, written a frame at a time:
-/// `…,"frames":[` + `{"frame":N,"t":T,…}` per frame + `]}`.
+/// Writes each item with `each`, a comma between two.
+fn comma_separated<T>(
+    out: &mut String,
+    items: impl IntoIterator<Item = T>,
+    mut each: impl FnMut(&mut String, T),
+) {
+    for (i, item) in items.into_iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        each(out, item);
+    }
+}
+
+/// `[a,b,…]`, each item written with `each`.
+fn array<T>(
+    out: &mut String,
+    items: impl IntoIterator<Item = T>,
+    each: impl FnMut(&mut String, T),
+) {
+    out.push('[');
+    comma_separated(out, items, each);
+    out.push(']');
+}
+
+/// A frame that a JSON rig stream carries: [`ArkitFrame`] in `arkit-json`, [`VrmFrame`] in
+/// `vrm-json`.
+pub trait JsonFrame: sealed::Sealed {
+    /// The document's `format`.
+    const FORMAT: &'static str;
+
+    /// Writes the members of the document that come after `fps`, each after a comma.
+    fn head_members(out: &mut String);
+
+    /// Writes the frame's members that come after `t`, each after a comma.
+    fn members(&self, out: &mut String);
+}
+
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for super::ArkitFrame {}
+    impl Sealed for super::VrmFrame {}
+}
+
+impl JsonFrame for ArkitFrame {
+    const FORMAT: &'static str = "arkit-json";
+
+    fn head_members(out: &mut String) {
+        out.push_str(",\"shapes\":");
+        array(out, ArkitShape::ALL.iter().map(|s| s.name()), string);
+    }
+
+    fn members(&self, out: &mut String) {
+        out.push(',');
+        arkit_members(out, self);
+    }
+}
+
+impl JsonFrame for VrmFrame {
+    const FORMAT: &'static str = "vrm-json";
+
+    fn head_members(out: &mut String) {
+        let names = |custom: bool| {
+            VrmExpression::ALL
+                .iter()
+                .filter(move |e| e.is_custom() == custom)
+                .map(|e| e.name())
+        };
+        out.push_str(",\"expressions\":");
+        array(out, names(false), string);
+        out.push_str(",\"custom\":");
+        array(out, names(true), string);
+    }
+
+    fn members(&self, out: &mut String) {
+        out.push_str(",\"weights\":");
+        vrm_weights(out, self);
+    }
+}
+
+/// Writes a JSON rig stream a frame at a time: `{"format":…,"fps":…,` + the head members of
+/// `F` + `"frames":[` + `{"frame":N,"t":T,…}` per frame + `]}`.
 #[derive(Debug)]
-struct FrameArray<W: Write> {
+pub struct JsonFrameWriter<W: Write, F: JsonFrame> {
     out: W,
     first: bool,
     line: String,
-}
-
-impl<W: Write> FrameArray<W> {
-    /// Writes `head`, which ends with `"frames":[`.
-    fn new(mut out: W, head: &str) -> io::Result<FrameArray<W>> {
-        out.write_all(head.as_bytes())?;
-        Ok(FrameArray {
-            out,
-            first: true,
-            line: String::new(),
-        })
-    }
-
-    /// Writes frame `number` at `t` seconds; `members` adds the rest of its members, each
-    /// after a comma.
-    fn frame(&mut self, number: u32, t: f64, members: impl FnOnce(&mut String)) -> io::Result<()> {
-        let l = &mut self.line;
-        l.clear();
-        if !self.first {
-            l.push(',');
-        }
-        self.first = false;
-        l.push_str("\n{\"frame\":");
-        l.push_str(&number.to_string());
-        l.push_str(",\"t\":");
-        time(l, t);
-        members(l);
-        l.push('}');
-        self.out.write_all(l.as_bytes())
-    }
-
-    fn finish(mut self) -> io::Result<W> {
-        self.out.write_all(b"\n]}\n")?;
-        self.out.flush()?;
-        Ok(self.out)
-    }
-}
-
-/// `"a","b",…`.
-fn quoted_list<'a>(names: impl Iterator<Item = &'a str>) -> String {
-    names
-        .map(|n| format!("\"{n}\""))
-        .collect::<Vec<_>>()
-        .join(",")
+    frames: PhantomData<fn(&F)>,
 }
 
 /// Writes `arkit-json` a frame at a time.
-#[derive(Debug)]
-pub struct ArkitJsonWriter<W: Write>(FrameArray<W>);
+pub type ArkitJsonWriter<W> = JsonFrameWriter<W, ArkitFrame>;
 
-impl<W: Write> ArkitJsonWriter<W> {
+/// Writes `vrm-json` a frame at a time.
+pub type VrmJsonWriter<W> = JsonFrameWriter<W, VrmFrame>;
+
+impl<W: Write, F: JsonFrame> JsonFrameWriter<W, F> {
     /// Starts the document.
     ///
     /// # Errors
     /// I/O errors.
-    pub fn new(out: W, fps: f64) -> io::Result<ArkitJsonWriter<W>> {
-        let mut head = String::from("{\"format\":\"arkit-json\",\"fps\":");
+    pub fn new(mut out: W, fps: f64) -> io::Result<JsonFrameWriter<W, F>> {
+        let mut head = String::from("{\"format\":");
+        string(&mut head, F::FORMAT);
+        head.push_str(",\"fps\":");
         number(&mut head, fps);
-        head.push_str(&format!(
-            ",\"shapes\":[{}],\"frames\":[",
-            quoted_list(ArkitShape::ALL.iter().map(|s| s.name()))
-        ));
-        FrameArray::new(out, &head).map(ArkitJsonWriter)
+        F::head_members(&mut head);
+        head.push_str(",\"frames\":[");
+        out.write_all(head.as_bytes())?;
+        Ok(JsonFrameWriter {
+            out,
+            first: true,
+            line: String::new(),
+            frames: PhantomData,
+        })
     }
 
     /// Writes frame `number` at `t` seconds.
     ///
     /// # Errors
     /// I/O errors.
-    pub fn write_frame(&mut self, number: u32, t: f64, frame: &ArkitFrame) -> io::Result<()> {
-        self.0.frame(number, t, |l| {
+    pub fn write_frame(&mut self, number: u32, t: f64, frame: &F) -> io::Result<()> {
+        let l = &mut self.line;
+        l.clear();
+        if !self.first {
             l.push(',');
-            arkit_members(l, frame);
-        })
+        }
+        self.first = false;
+        let _ = write!(l, "\n{{\"frame\":{number},\"t\":");
+        self::number(l, t);
+        frame.members(l);
+        l.push('}');
+        self.out.write_all(l.as_bytes())
     }
 
     /// Ends the document, flushes and gives the output back.
     ///
     /// # Errors
     /// I/O errors.
-    pub fn finish(self) -> io::Result<W> {
-        self.0.finish()
+    pub fn finish(mut self) -> io::Result<W> {
+        self.out.write_all(b"\n]}\n")?;
+        self.out.flush()?;
+        Ok(self.out)
     }
 }
 
@@ -141,9 +198,9 @@ pub fn arkit_members(out: &mut String, frame: &ArkitFrame) {
         ("leftEye", &frame.left_eye),
         ("rightEye", &frame.right_eye),
     ] {
-        out.push_str(",\"");
-        out.push_str(key);
-        out.push_str("\":");
+        out.push(',');
+        string(out, key);
+        out.push(':');
         rotation(out, r);
     }
 }
@@ -151,15 +208,11 @@ pub fn arkit_members(out: &mut String, frame: &ArkitFrame) {
 /// `{"name":weight,…}`.
 fn weight_map<'a>(out: &mut String, entries: impl Iterator<Item = (&'a str, f32)>) {
     out.push('{');
-    for (i, (name, w)) in entries.enumerate() {
-        if i > 0 {
-            out.push(',');
-        }
-        out.push('"');
-        out.push_str(name);
-        out.push_str("\":");
+    comma_separated(out, entries, |out, (name, w)| {
+        string(out, name);
+        out.push(':');
         number(out, f64::from(w));
-    }
+    });
     out.push('}');
 }
 
@@ -171,15 +224,9 @@ pub fn arkit_weights(out: &mut String, frame: &ArkitFrame) {
     );
 }
 
+/// `[yaw,pitch,roll]`.
 fn rotation(out: &mut String, r: &Rotation) {
-    out.push('[');
-    for (i, v) in r.iter().enumerate() {
-        if i > 0 {
-            out.push(',');
-        }
-        number(out, f64::from(*v));
-    }
-    out.push(']');
+    array(out, r, |out, v| number(out, f64::from(*v)));
 }
 
 /// `{"viseme_sil":0.9,…}` with the 15 Oculus visemes under their morph-target names.
@@ -203,57 +250,14 @@ pub fn vrm_weights(out: &mut String, frame: &VrmFrame) {
     );
 }
 
-/// Writes `vrm-json` a frame at a time.
-#[derive(Debug)]
-pub struct VrmJsonWriter<W: Write>(FrameArray<W>);
-
-impl<W: Write> VrmJsonWriter<W> {
-    /// Starts the document.
-    ///
-    /// # Errors
-    /// I/O errors.
-    pub fn new(out: W, fps: f64) -> io::Result<VrmJsonWriter<W>> {
-        let mut head = String::from("{\"format\":\"vrm-json\",\"fps\":");
-        number(&mut head, fps);
-        let list = |custom: bool| {
-            quoted_list(
-                VrmExpression::ALL
-                    .iter()
-                    .filter(|e| e.is_custom() == custom)
-                    .map(|e| e.name()),
-            )
-        };
-        head.push_str(&format!(
-            ",\"expressions\":[{}],\"custom\":[{}],\"frames\":[",
-            list(false),
-            list(true)
-        ));
-        FrameArray::new(out, &head).map(VrmJsonWriter)
-    }
-
-    /// Writes frame `number` at `t` seconds.
-    ///
-    /// # Errors
-    /// I/O errors.
-    pub fn write_frame(&mut self, number: u32, t: f64, frame: &VrmFrame) -> io::Result<()> {
-        self.0.frame(number, t, |l| {
-            l.push_str(",\"weights\":");
-            vrm_weights(l, frame);
-        })
-    }
-
-    /// Ends the document, flushes and gives the output back.
-    ///
-    /// # Errors
-    /// I/O errors.
-    pub fn finish(self) -> io::Result<W> {
-        self.0.finish()
-    }
-}
-
 /// Milliseconds, rounded.
 fn ms(t: f64) -> i64 {
     (t * 1000.0).round() as i64
+}
+
+/// Writes a whole number.
+fn integer(out: &mut String, v: i64) {
+    let _ = write!(out, "{v}");
 }
 
 /// Writes `talkinghead-json`: the visemes (silence left out) and the words.
@@ -269,27 +273,21 @@ pub fn write_talkinghead<W: Write>(
         .iter()
         .filter(|c| c.value != OculusViseme::Sil && ms(c.end) > ms(c.start))
         .collect();
-    let strings = |items: Vec<String>| format!("[{}]", items.join(","));
-    let quoted = |s: &str| serde_json::to_string(s).unwrap_or_else(|_| "\"\"".into());
-    let doc = format!(
-        "{{\"words\":{},\"wtimes\":{},\"wdurations\":{},\"visemes\":{},\"vtimes\":{},\"vdurations\":{}}}\n",
-        strings(words.iter().map(|w| quoted(&w.value)).collect()),
-        strings(words.iter().map(|w| ms(w.start).to_string()).collect()),
-        strings(
-            words
-                .iter()
-                .map(|w| (ms(w.end) - ms(w.start)).to_string())
-                .collect()
-        ),
-        strings(spoken.iter().map(|c| quoted(c.value.name())).collect()),
-        strings(spoken.iter().map(|c| ms(c.start).to_string()).collect()),
-        strings(
-            spoken
-                .iter()
-                .map(|c| (ms(c.end) - ms(c.start)).to_string())
-                .collect()
-        ),
-    );
+    let mut doc = String::from("{\"words\":");
+    array(&mut doc, words, |o, w| string(o, &w.value));
+    doc.push_str(",\"wtimes\":");
+    array(&mut doc, words, |o, w| integer(o, ms(w.start)));
+    doc.push_str(",\"wdurations\":");
+    array(&mut doc, words, |o, w| integer(o, ms(w.end) - ms(w.start)));
+    doc.push_str(",\"visemes\":");
+    array(&mut doc, &spoken, |o, c| string(o, c.value.name()));
+    doc.push_str(",\"vtimes\":");
+    array(&mut doc, &spoken, |o, c| integer(o, ms(c.start)));
+    doc.push_str(",\"vdurations\":");
+    array(&mut doc, &spoken, |o, c| {
+        integer(o, ms(c.end) - ms(c.start))
+    });
+    doc.push_str("}\n");
     out.write_all(doc.as_bytes())?;
     out.flush()?;
     Ok(out)
@@ -308,6 +306,8 @@ pub fn write_rhubarb<W: Write>(
 ) -> io::Result<W> {
     let cs = |t: f64| (t.max(0.0) * 100.0).round() as i64;
     let end = cs(duration);
+    // Each row starts where the one before ends: a gap before a cue is held by the row
+    // before it.
     let mut rows: Vec<(i64, i64, RhubarbShape)> = Vec::new();
     let mut push = |start: i64, stop: i64, value: RhubarbShape| {
         let start = rows.last().map_or(0, |r| r.1).max(start.min(end));
@@ -317,12 +317,11 @@ pub fn write_rhubarb<W: Write>(
         }
         match rows.last_mut() {
             Some(last) if last.2 == value => last.1 = stop,
-            Some(last) if last.1 < start => {
-                let gap_to = start;
-                last.1 = gap_to;
+            Some(last) => {
+                last.1 = start;
                 rows.push((start, stop, value));
             }
-            _ => rows.push((start, stop, value)),
+            None => rows.push((start, stop, value)),
         }
     };
     for c in cues {
@@ -332,9 +331,6 @@ pub fn write_rhubarb<W: Write>(
     if rows.first().is_none_or(|r| r.0 > 0) {
         let until = rows.first().map_or(end, |r| r.0);
         rows.insert(0, (0, until, RhubarbShape::X));
-    }
-    for i in 1..rows.len() {
-        rows[i].0 = rows[i - 1].1;
     }
     if let Some(last) = rows.last().copied()
         && last.1 < end
@@ -349,19 +345,22 @@ pub fn write_rhubarb<W: Write>(
     }
     rows.retain(|r| r.1 > r.0);
     let seconds = |c: i64| format!("{}.{:02}", c / 100, c % 100);
-    let mut doc = format!(
-        "{{\n  \"metadata\": {{\n    \"soundFile\": {},\n    \"duration\": {}\n  }},\n  \"mouthCues\": [\n",
-        serde_json::to_string(sound_file).unwrap_or_else(|_| "\"\"".into()),
+    let mut doc = String::from("{\n  \"metadata\": {\n    \"soundFile\": ");
+    string(&mut doc, sound_file);
+    let _ = write!(
+        doc,
+        ",\n    \"duration\": {}\n  }},\n  \"mouthCues\": [\n",
         seconds(end)
     );
     for (i, (start, stop, value)) in rows.iter().enumerate() {
-        doc.push_str(&format!(
-            "    {{ \"start\": {}, \"end\": {}, \"value\": \"{}\" }}{}\n",
+        let _ = writeln!(
+            doc,
+            "    {{ \"start\": {}, \"end\": {}, \"value\": \"{}\" }}{}",
             seconds(*start),
             seconds(*stop),
             value.name(),
             if i + 1 < rows.len() { "," } else { "" }
-        ));
+        );
     }
     doc.push_str("  ]\n}\n");
     out.write_all(doc.as_bytes())?;
@@ -415,13 +414,7 @@ pub fn read_arkit_json<R: Read>(
         Err(e) => Err(ArkitJsonError {
             line: e.line().max(1),
             column: e.column().max(1),
-            message: {
-                let full = e.to_string();
-                match full.rfind(" at line ") {
-                    Some(i) => full[..i].to_owned(),
-                    None => full,
-                }
-            },
+            message: crate::fap::json::strip_position(&e),
         }),
     }
 }
@@ -482,9 +475,6 @@ impl<'de> Visitor<'de> for Doc<'_, '_> {
                     }
                     frames_seen = true;
                     map.next_value_seed(Frames(&mut *self.0))?;
-                    if self.0.stopped {
-                        return Err(de::Error::custom("stopped"));
-                    }
                 }
                 other => {
                     return Err(de::Error::custom(format!(
@@ -710,5 +700,63 @@ mod tests {
         assert_eq!(doc["vdurations"], serde_json::json!([50, 250]));
         assert_eq!(doc["words"], serde_json::json!(["ba1"]));
         assert_eq!(doc["wdurations"], serde_json::json!([300]));
+    }
+
+    /// Every writer's bytes, pinned: numbers trimmed (`-0`, NaN and rounding to `0`),
+    /// strings escaped, cues made contiguous.
+    #[test]
+    fn writers_write_these_bytes() {
+        let mut doc = String::new();
+        let mut a = ArkitJsonWriter::new(Vec::new(), 29.97).expect("start");
+        let mut f = ArkitFrame::default();
+        f.weights[0] = 0.123_456_78;
+        f.weights[1] = -0.0;
+        f.weights[2] = f32::NAN;
+        f.weights[3] = 1.0;
+        f.weights[51] = 0.000_000_4;
+        f.head = [0.1, -0.000_000_1, -0.05];
+        f.left_eye = [0.5, 0.25, 0.0];
+        a.write_frame(0, 0.0, &f).expect("frame");
+        a.write_frame(7, 0.233_566_9, &ArkitFrame::default())
+            .expect("frame");
+        doc.push_str(&String::from_utf8(a.finish().expect("end")).expect("utf-8"));
+        let mut v = VrmJsonWriter::new(Vec::new(), 25.0).expect("start");
+        let mut vf = VrmFrame::default();
+        vf.weights[0] = 0.75;
+        vf.weights[18] = 0.015_625;
+        v.write_frame(3, 0.12, &vf).expect("frame");
+        v.write_frame(4, 0.16, &VrmFrame::default()).expect("frame");
+        doc.push_str(&String::from_utf8(v.finish().expect("end")).expect("utf-8"));
+        fn cue<T>(start: f64, end: f64, value: T) -> Cue<T> {
+            Cue { start, end, value }
+        }
+        let visemes = [
+            cue(0.0, 0.1, OculusViseme::Sil),
+            cue(0.1, 0.2004, OculusViseme::Pp),
+            cue(0.2004, 0.2006, OculusViseme::Aa),
+            cue(0.2006, 0.45, OculusViseme::Nn),
+        ];
+        let words = [
+            cue(0.1, 0.45, "ba\"\\\n\u{1}你".to_owned()),
+            cue(0.45, 0.5, "x".to_owned()),
+        ];
+        let th = write_talkinghead(Vec::new(), &visemes, &words).expect("written");
+        doc.push_str(&String::from_utf8(th).expect("utf-8"));
+        let shapes = [
+            cue(0.0, 0.004, RhubarbShape::A),
+            cue(0.12, 0.3, RhubarbShape::B),
+            cue(0.3, 0.31, RhubarbShape::B),
+            cue(0.35, 0.5, RhubarbShape::C),
+            cue(0.5, 0.501, RhubarbShape::D),
+            cue(0.6, 0.9, RhubarbShape::X),
+            cue(0.9, 1.0, RhubarbShape::E),
+        ];
+        for duration in [1.26, 0.95, 0.0] {
+            let r = write_rhubarb(Vec::new(), &shapes, duration, "dir/\"a\".wav").expect("written");
+            doc.push_str(&String::from_utf8(r).expect("utf-8"));
+        }
+        let r = write_rhubarb(Vec::new(), &[], 0.5, "b.wav").expect("written");
+        doc.push_str(&String::from_utf8(r).expect("utf-8"));
+        insta::assert_snapshot!(doc);
     }
 }
