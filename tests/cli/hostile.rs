@@ -178,7 +178,9 @@ fn options_either_work_or_say_why_not() {
     let r = run("fap-convert", &[&d("slow.fap"), "--fps", "25"], None);
     assert_eq!(r.code, 1, "{}", r.stderr);
     assert!(
-        r.stderr.contains("--fps 25") && r.stdout.is_empty(),
+        r.stderr
+            .contains("--fps 25: 2 frames at 0.000004 fps would become more than 10000000 frames")
+            && r.stdout.is_empty(),
         "{}",
         r.stderr
     );

@@ -255,22 +255,11 @@ impl Plan {
                 numbers.check_selection(Some(range))?;
             }
         }
-        if let Some(fps) = self.fps.map(fap_format::FrameRate::get)
+        if let Some(fps) = self.fps
             && !stream.frames.is_empty()
         {
-            let in_fps = stream.header.fps;
-            if !(in_fps.is_finite() && in_fps > 0.0) {
-                anyhow::bail!(
-                    "--fps {fps}: the stream's own frame rate {in_fps} is not a positive number"
-                );
-            }
-            *stream = fap::resample::resample(stream, fps).ok_or_else(|| {
-                anyhow::anyhow!(
-                    "--fps {fps}: {} frames at {in_fps} fps would become more than {} frames",
-                    stream.frames.len(),
-                    fap::resample::MAX_FRAMES
-                )
-            })?;
+            *stream = fap::resample::resample(stream, fps)
+                .map_err(|e| anyhow::anyhow!("--fps {fps}: {e}"))?;
         }
         for frame in &mut stream.frames {
             self.edit_frame(frame, &mut report);

@@ -2,6 +2,7 @@
 
 use super::frame::Frame;
 use super::stream::Stream;
+use crate::FrameRate;
 
 /// The most frames [`resample`] produces (the reader's default `max_frames`).
 pub const MAX_FRAMES: u64 = 10_000_000;
@@ -16,21 +17,32 @@ pub const MAX_FRAMES: u64 = 10_000_000;
 /// frame has it, and is absent otherwise. FAP 1 and FAP 2 come from the nearer frame
 /// (they are selections, not quantities). Comments are not carried over.
 ///
-/// Returns `None` if `fps` is not a positive finite number, the stream has no frames, or
-/// the result would have more than [`MAX_FRAMES`] frames.
-pub fn resample(stream: &Stream, fps: f64) -> Option<Stream> {
-    if !(fps.is_finite() && fps > 0.0) || stream.frames.is_empty() {
-        return None;
+/// The stream's own rate may be any positive rate (a `.fap` header may hold one out of
+/// [`FrameRate`]'s range, and resampling is how it is brought into range).
+///
+/// # Errors
+/// The stream has no frames, its own rate is not a positive finite number, or the result
+/// would have more than [`MAX_FRAMES`] frames.
+pub fn resample(stream: &Stream, fps: FrameRate) -> Result<Stream, ResampleError> {
+    let in_fps = stream.header.fps;
+    if !(in_fps.is_finite() && in_fps > 0.0) {
+        return Err(ResampleError::StreamRate(in_fps));
     }
     let mut frames: Vec<&Frame> = stream.frames.iter().collect();
     frames.sort_by_key(|f| f.number);
-    let in_fps = stream.header.fps;
-    let first = f64::from(frames[0].number);
-    let last = f64::from(frames[frames.len() - 1].number);
+    let (Some(first), Some(last)) = (frames.first(), frames.last()) else {
+        return Err(ResampleError::NoFrames);
+    };
+    let first = f64::from(first.number);
+    let last = f64::from(last.number);
+    let fps = fps.get();
     let duration_s = (last - first + 1.0) / in_fps;
     let count = (duration_s * fps).round().max(1.0);
     if !count.is_finite() || count > MAX_FRAMES as f64 {
-        return None;
+        return Err(ResampleError::TooManyFrames {
+            frames: stream.frames.len(),
+            fps: in_fps,
+        });
     }
     let count = count as u64;
     let mut out = Vec::new();
@@ -45,7 +57,7 @@ pub fn resample(stream: &Stream, fps: f64) -> Option<Stream> {
             (Some(a), Some(b)) => (a, b),
             (Some(a), None) => (a, a),
             (None, Some(b)) => (b, b),
-            (None, None) => return None,
+            (None, None) => return Err(ResampleError::NoFrames),
         };
         let span = f64::from(b.number) - f64::from(a.number);
         let w = if span > 0.0 {
@@ -71,11 +83,31 @@ pub fn resample(stream: &Stream, fps: f64) -> Option<Stream> {
     let mut header = stream.header.clone();
     header.fps = fps;
     header.declared_frames = out.len() as u64;
-    Some(Stream {
+    Ok(Stream {
         header,
         frames: out,
         trailing_comments: Vec::new(),
     })
+}
+
+/// Why [`resample`] cannot resample a stream.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ResampleError {
+    /// The stream has no frames to resample.
+    #[error("the stream has no frames")]
+    NoFrames,
+    /// The stream's own rate is not a positive finite number.
+    #[error("the stream's own frame rate {0} is not a positive number")]
+    StreamRate(f64),
+    /// The result would have more than [`MAX_FRAMES`] frames.
+    #[error("{frames} frames at {fps} fps would become more than {MAX_FRAMES} frames")]
+    TooManyFrames {
+        /// The stream's frames.
+        frames: usize,
+        /// The stream's own rate.
+        fps: f64,
+    },
 }
 
 #[cfg(test)]
@@ -83,6 +115,10 @@ mod tests {
     use super::*;
     use crate::fap::Header;
     use crate::tables::faps::FapId;
+
+    fn rate(fps: f64) -> FrameRate {
+        FrameRate::new(fps).expect("in range")
+    }
 
     fn ramp(n: u32, fps: f64) -> Stream {
         let jaw = FapId::OPEN_JAW;
@@ -102,7 +138,7 @@ mod tests {
 
     #[test]
     fn doubling_the_rate_interpolates_between_frames() {
-        let out = resample(&ramp(5, 25.0), 50.0).expect("valid");
+        let out = resample(&ramp(5, 25.0), rate(50.0)).expect("valid");
         assert_eq!(out.frames.len(), 10);
         assert_eq!(out.header.declared_frames, 10);
         let jaw = FapId::OPEN_JAW;
@@ -117,7 +153,7 @@ mod tests {
     fn a_stream_that_does_not_start_at_frame_zero_starts_at_its_first_frame() {
         let mut s = ramp(6, 25.0);
         s.frames.drain(..2); // frames 2..=5, values 20..=50
-        let out = resample(&s, 50.0).expect("valid");
+        let out = resample(&s, rate(50.0)).expect("valid");
         let jaw = FapId::OPEN_JAW;
         let values: Vec<f32> = out.frames.iter().filter_map(|f| f.get(jaw)).collect();
         assert_eq!(values, [20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0, 50.0]);
@@ -125,14 +161,48 @@ mod tests {
 
     #[test]
     fn halving_the_rate_keeps_every_other_frame() {
-        let out = resample(&ramp(10, 50.0), 25.0).expect("valid");
+        let out = resample(&ramp(10, 50.0), rate(25.0)).expect("valid");
         let jaw = FapId::OPEN_JAW;
         let values: Vec<f32> = out.frames.iter().filter_map(|f| f.get(jaw)).collect();
         assert_eq!(values, [0.0, 20.0, 40.0, 60.0, 80.0]);
-        assert!(resample(&ramp(3, 25.0), 0.0).is_none());
-        assert!(
-            resample(&ramp(3, 25.0), 1e12).is_none(),
+    }
+
+    #[test]
+    fn what_cannot_be_resampled_says_why() {
+        assert_eq!(
+            resample(&ramp(20, 0.001), rate(1000.0)).map(|_| ()),
+            Err(ResampleError::TooManyFrames {
+                frames: 20,
+                fps: 0.001
+            }),
             "no unbounded output"
+        );
+        for bad in [0.0, -25.0, f64::NAN, f64::INFINITY] {
+            assert_eq!(
+                resample(&ramp(3, bad), rate(25.0))
+                    .map(|_| ())
+                    .map_err(|e| e.to_string()),
+                Err(format!(
+                    "the stream's own frame rate {bad} is not a positive number"
+                )),
+            );
+        }
+        let tiny = resample(&ramp(3, 1e-300), rate(25.0)).map(|_| ());
+        assert!(
+            matches!(tiny, Err(ResampleError::TooManyFrames { .. })),
+            "{tiny:?}"
+        );
+        assert_eq!(
+            resample(&ramp(0, 25.0), rate(50.0)).map(|_| ()),
+            Err(ResampleError::NoFrames)
+        );
+        assert_eq!(
+            ResampleError::TooManyFrames {
+                frames: 2,
+                fps: 0.000004
+            }
+            .to_string(),
+            "2 frames at 0.000004 fps would become more than 10000000 frames"
         );
     }
 }
