@@ -214,8 +214,10 @@ fn invalid_input_exits_1_and_writes_nothing() {
     assert_eq!(r.code, 1);
     assert!(r.stdout.is_empty(), "{}", r.stdout);
     assert!(
-        r.stderr.contains("greta dialect cannot write"),
-        "{}",
+        r.stderr.contains("greta dialect cannot write")
+            && r.stderr
+                .contains("fap-convert: fixtures/fap/xface_002.fap: cannot convert: "),
+        "the input is named: {}",
         r.stderr
     );
     let r = run(

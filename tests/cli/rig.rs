@@ -303,6 +303,67 @@ fn bad_live_link_csvs_are_named_by_line_and_column() {
     );
 }
 
+/// A rig form times its frames by the stream's rate, so a rate out of range is refused
+/// (it used to be written as `"fps":0`, which the arkit-json reader refuses) until
+/// `--fps` brings it into range.
+#[test]
+fn a_rate_out_of_range_is_no_rig_stream() {
+    let dir = temp();
+    let mask = "0 0 1".to_owned() + &" 0".repeat(65);
+    let slow = |fps: &str| format!("2.1 slow {fps} 2\n{mask}\n0 10\n{mask}\n1 20\n");
+    let input = dir.path().join("slow.fap");
+    std::fs::write(&input, slow("0.0000004")).expect("written");
+    for form in [
+        "arkit-csv",
+        "arkit-json",
+        "talkinghead-json",
+        "rhubarb-json",
+        "vrm-json",
+    ] {
+        let out = dir.path().join("out.json");
+        let r = run(
+            "fap-convert",
+            &[
+                &input.to_string_lossy(),
+                "--to",
+                form,
+                "-o",
+                &out.to_string_lossy(),
+            ],
+            None,
+        );
+        assert_eq!(r.code, 1, "{form}: {}", r.stderr);
+        assert!(
+            r.stderr.contains(&format!(
+                "{}: cannot convert: the frame rate 0.0000004 is not from 0.001 to 1000 frames a second",
+                input.display()
+            )),
+            "{form}: {}",
+            r.stderr
+        );
+        assert!(!out.exists(), "{form}: no output left behind");
+    }
+    std::fs::write(&input, slow("0.0005")).expect("written");
+    let out = dir.path().join("out.arkit.json");
+    let r = run(
+        "fap-convert",
+        &[
+            &input.to_string_lossy(),
+            "--fps",
+            "0.01",
+            "--to",
+            "arkit-json",
+            "-o",
+            &out.to_string_lossy(),
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let doc = json(&std::fs::read(&out).expect("written"));
+    assert_eq!(doc["fps"], 0.01);
+    assert_eq!(doc["frames"].as_array().map(Vec::len), Some(40));
+}
+
 #[test]
 fn live_lines_carry_the_chosen_rigs() {
     let r = run(

@@ -569,7 +569,8 @@ impl<W: Write> FrameSink<W> {
     /// Starts writing a stream with `header` in `target` form; `opts` apply to .fap targets.
     ///
     /// # Errors
-    /// The header cannot be written.
+    /// The header cannot be written, or a rig form is asked for a stream whose rate is not a
+    /// [`fap_format::FrameRate`] (the rig forms time each frame by it).
     pub fn new(
         target: Target,
         out: W,
@@ -578,8 +579,11 @@ impl<W: Write> FrameSink<W> {
     ) -> anyhow::Result<Self> {
         if let Some(form) = target.rig() {
             let model = fap_blend::model::Model::builtin();
+            let fps = fap_format::FrameRate::new(header.fps).map_err(|e| {
+                anyhow::anyhow!("{e} (a rig form's times need one; fap-convert --fps changes it)")
+            })?;
             return Ok(FrameSink::Rig(crate::rig_out::RigSink::new(
-                form, out, header.fps, model,
+                form, out, fps, model,
             )?));
         }
         Ok(match target {

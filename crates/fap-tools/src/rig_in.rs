@@ -138,7 +138,7 @@ pub fn read_arkit<R: std::io::Read>(
         return Err(e);
     }
     Ok(RigInput {
-        header: Header::new(ARKIT_JSON_NAME, fps, count),
+        header: Header::new(ARKIT_JSON_NAME, fps.get(), count),
         notes: Vec::new(),
     })
 }

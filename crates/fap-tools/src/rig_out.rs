@@ -6,6 +6,7 @@ use std::io::Write;
 use fap_blend::cues::{PlacedSyllable, rig_row, viseme_cues, word_cues};
 use fap_blend::emotion::ExpressionReader;
 use fap_blend::model::Model;
+use fap_format::FrameRate;
 use fap_format::fap::Frame;
 use fap_format::rig::cues::{Cue, CueBuilder};
 use fap_format::rig::json::{self as rig_json, ArkitJsonWriter, VrmJsonWriter};
@@ -48,7 +49,7 @@ pub struct RigSink<W: Write> {
     writer: Writer<W>,
     reader: fap_format::rig::ArkitReader<'static>,
     expressions: ExpressionReader,
-    fps: f64,
+    fps: FrameRate,
     frames: u64,
     track: Option<Track>,
     sound_file: String,
@@ -59,7 +60,7 @@ impl<W: Write> RigSink<W> {
     ///
     /// # Errors
     /// The start cannot be written, or the model's expressions cannot be told apart.
-    pub fn new(form: RigForm, out: W, fps: f64, model: &Model) -> anyhow::Result<RigSink<W>> {
+    pub fn new(form: RigForm, out: W, fps: FrameRate, model: &Model) -> anyhow::Result<RigSink<W>> {
         let writer = match form {
             RigForm::ArkitCsv => Writer::Csv(LiveLinkWriter::new(out)?),
             RigForm::ArkitJson => Writer::ArkitJson(ArkitJsonWriter::new(out, fps)?),
@@ -103,7 +104,7 @@ impl<W: Write> RigSink<W> {
     /// # Errors
     /// I/O errors.
     pub fn write_frame(&mut self, frame: &Frame) -> anyhow::Result<()> {
-        let t = f64::from(frame.number) / self.fps;
+        let t = f64::from(frame.number) / self.fps.get();
         self.frames = self.frames.max(u64::from(frame.number) + 1);
         let table = VisemeTable::standard();
         match &mut self.writer {
@@ -139,7 +140,7 @@ impl<W: Write> RigSink<W> {
     /// # Errors
     /// I/O errors.
     pub fn finish(self) -> anyhow::Result<W> {
-        let duration = self.frames as f64 / self.fps;
+        let duration = self.frames as f64 / self.fps.get();
         let track = self.track;
         let sound_file = self.sound_file;
         Ok(match self.writer {

@@ -25,6 +25,7 @@ use super::arkit::{ArkitFrame, ArkitShape, Rotation};
 use super::cues::Cue;
 use super::visemes::{OculusViseme, RhubarbShape};
 use super::vrm::{VrmExpression, VrmFrame};
+use crate::FrameRate;
 
 /// Writes a number with at most 6 decimals and no trailing zeros (`-0` as `0`).
 fn number(out: &mut String, v: f64) {
@@ -143,11 +144,11 @@ impl<W: Write, F: JsonFrame> JsonFrameWriter<W, F> {
     ///
     /// # Errors
     /// I/O errors.
-    pub fn new(mut out: W, fps: f64) -> io::Result<JsonFrameWriter<W, F>> {
+    pub fn new(mut out: W, fps: FrameRate) -> io::Result<JsonFrameWriter<W, F>> {
         let mut head = String::from("{\"format\":");
         string(&mut head, F::FORMAT);
         head.push_str(",\"fps\":");
-        number(&mut head, fps);
+        number(&mut head, fps.get());
         F::head_members(&mut head);
         head.push_str(",\"frames\":[");
         out.write_all(head.as_bytes())?;
@@ -397,7 +398,7 @@ pub fn looks_like_arkit_json(bytes: &[u8]) -> bool {
 pub fn read_arkit_json<R: Read>(
     input: R,
     each: &mut dyn FnMut(u32, ArkitFrame) -> bool,
-) -> Result<f64, ArkitJsonError> {
+) -> Result<FrameRate, ArkitJsonError> {
     let mut de = serde_json::Deserializer::from_reader(input);
     let mut state = State {
         each,
@@ -405,13 +406,13 @@ pub fn read_arkit_json<R: Read>(
         stopped: false,
         last: None,
     };
-    let result = DeserializeSeed::deserialize(Doc(&mut state), &mut de).and_then(|()| de.end());
-    let stopped = state.stopped;
-    let fps = state.fps;
-    match result {
-        Ok(()) => Ok(fps.unwrap_or_default()),
-        Err(_) if stopped => Ok(fps.unwrap_or_default()),
-        Err(e) => Err(ArkitJsonError {
+    let result = DeserializeSeed::deserialize(Doc(&mut state), &mut de)
+        .and_then(|fps| de.end().map(|()| fps));
+    match (result, state.fps) {
+        (Ok(fps), _) => Ok(fps),
+        // `each` stopped the reading, within the frames (so after `fps`).
+        (Err(_), Some(fps)) if state.stopped => Ok(fps),
+        (Err(e), _) => Err(ArkitJsonError {
             line: e.line().max(1),
             column: e.column().max(1),
             message: crate::fap::json::strip_position(&e),
@@ -421,7 +422,7 @@ pub fn read_arkit_json<R: Read>(
 
 struct State<'a> {
     each: &'a mut dyn FnMut(u32, ArkitFrame) -> bool,
-    fps: Option<f64>,
+    fps: Option<FrameRate>,
     stopped: bool,
     last: Option<u32>,
 }
@@ -429,18 +430,18 @@ struct State<'a> {
 struct Doc<'s, 'a>(&'s mut State<'a>);
 
 impl<'de> DeserializeSeed<'de> for Doc<'_, '_> {
-    type Value = ();
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+    type Value = FrameRate;
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<FrameRate, D::Error> {
         d.deserialize_map(self)
     }
 }
 
 impl<'de> Visitor<'de> for Doc<'_, '_> {
-    type Value = ();
+    type Value = FrameRate;
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str("an arkit-json object {\"format\":\"arkit-json\",\"fps\":…,\"frames\":[…]}")
     }
-    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<FrameRate, A::Error> {
         let mut format_seen = false;
         let mut frames_seen = false;
         while let Some(key) = map.next_key::<String>()? {
@@ -457,8 +458,8 @@ impl<'de> Visitor<'de> for Doc<'_, '_> {
                 }
                 "fps" => {
                     let fps: f64 = map.next_value()?;
-                    let fps = crate::FrameRate::new(fps).map_err(de::Error::custom)?;
-                    self.0.fps = Some(fps.get());
+                    let fps = FrameRate::new(fps).map_err(de::Error::custom)?;
+                    self.0.fps = Some(fps);
                 }
                 "shapes" => {
                     let names: Vec<String> = map.next_value()?;
@@ -487,10 +488,11 @@ impl<'de> Visitor<'de> for Doc<'_, '_> {
         if !format_seen {
             return Err(de::Error::custom("no `\"format\":\"arkit-json\"`"));
         }
-        if !frames_seen {
-            return Err(de::Error::custom("no `frames`"));
-        }
-        Ok(())
+        // `frames` is read only after `fps`.
+        self.0
+            .fps
+            .filter(|_| frames_seen)
+            .ok_or_else(|| de::Error::custom("no `frames`"))
     }
 }
 
@@ -575,9 +577,13 @@ struct FrameDoc {
 mod tests {
     use super::*;
 
+    fn rate(fps: f64) -> FrameRate {
+        FrameRate::new(fps).expect("in range")
+    }
+
     #[test]
     fn arkit_json_round_trips() {
-        let mut w = ArkitJsonWriter::new(Vec::new(), 25.0).expect("start");
+        let mut w = ArkitJsonWriter::new(Vec::new(), rate(25.0)).expect("start");
         let mut f = ArkitFrame::default();
         f.set_weight(ArkitShape::JawOpen, 0.25);
         f.head = [0.1, 0.0, -0.05];
@@ -594,7 +600,7 @@ mod tests {
             true
         })
         .expect("reads");
-        assert_eq!(fps, 25.0);
+        assert_eq!(fps.get(), 25.0);
         assert_eq!(got.len(), 2);
         assert_eq!(got[0].1, f);
     }
@@ -707,7 +713,7 @@ mod tests {
     #[test]
     fn writers_write_these_bytes() {
         let mut doc = String::new();
-        let mut a = ArkitJsonWriter::new(Vec::new(), 29.97).expect("start");
+        let mut a = ArkitJsonWriter::new(Vec::new(), rate(29.97)).expect("start");
         let mut f = ArkitFrame::default();
         f.weights[0] = 0.123_456_78;
         f.weights[1] = -0.0;
@@ -720,7 +726,7 @@ mod tests {
         a.write_frame(7, 0.233_566_9, &ArkitFrame::default())
             .expect("frame");
         doc.push_str(&String::from_utf8(a.finish().expect("end")).expect("utf-8"));
-        let mut v = VrmJsonWriter::new(Vec::new(), 25.0).expect("start");
+        let mut v = VrmJsonWriter::new(Vec::new(), rate(25.0)).expect("start");
         let mut vf = VrmFrame::default();
         vf.weights[0] = 0.75;
         vf.weights[18] = 0.015_625;

@@ -337,11 +337,11 @@ fn convert_one(
     if output.is_none_or(|o| o.as_os_str() == "-") {
         // Standard output cannot be taken back: find what the form cannot hold first.
         plan.write(&stream, &mut std::io::sink(), &mut Report::default())
-            .map_err(write_failure)?;
+            .map_err(|e| write_failure(&name, e))?;
     }
     let mut out = OutputSink::create(output).map_err(Failure::Io)?;
     plan.write(&stream, &mut out, &mut report)
-        .map_err(write_failure)?;
+        .map_err(|e| write_failure(&name, e))?;
     out.commit().map_err(Failure::Io)?;
     notes(&name, &report, Some(stream.header.fps))
 }
@@ -355,8 +355,9 @@ fn warn_renamed(name: &str, plan: &Plan, report: &Report) {
     }
 }
 
-/// A failure while writing: I/O (exit 2), or content the form cannot hold (exit 1).
-fn write_failure(e: anyhow::Error) -> Failure {
+/// A failure while writing `name`'s stream: I/O (exit 2), or content the form cannot hold
+/// (exit 1, named by the input it came from).
+fn write_failure(name: &str, e: anyhow::Error) -> Failure {
     if e.chain()
         .any(|c| c.downcast_ref::<std::io::Error>().is_some())
         || e.downcast_ref::<fap_format::fap::Error>()
@@ -364,7 +365,7 @@ fn write_failure(e: anyhow::Error) -> Failure {
     {
         Failure::Io(e.context("cannot write the output"))
     } else {
-        Failure::Invalid(e.context("cannot convert"))
+        Failure::Invalid(e.context(format!("{name}: cannot convert")))
     }
 }
 
@@ -474,7 +475,7 @@ impl Pass<'_> {
         let keep = |f: &Frame| plan.frames.as_ref().is_none_or(|r| r.contains(&f.number));
         let mut sink = plan
             .sink(out, self.header, self.integral, report)
-            .map_err(write_failure)?;
+            .map_err(|e| write_failure(name, e))?;
         let mut renumber = convert::Renumber::default();
         let mut write_error: Option<anyhow::Error> = None;
         let mut written = 0usize;
@@ -505,7 +506,7 @@ impl Pass<'_> {
                 Ok(true)
             });
         if let Some(e) = write_error {
-            return Err(write_failure(e));
+            return Err(write_failure(name, e));
         }
         let read = read.map_err(|e| read_failure(name, e))?;
         if written != self.count {
@@ -515,7 +516,7 @@ impl Pass<'_> {
             )));
         }
         sink.finish(&read.trailing_comments)
-            .map_err(write_failure)?;
+            .map_err(|e| write_failure(name, e))?;
         report.filled += filled;
         report.gap_frames = renumber.inserted;
         report.closed_gaps = renumber.closed_gaps;
