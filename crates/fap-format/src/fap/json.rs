@@ -375,11 +375,11 @@ impl<'de> Visitor<'de> for FramesSeed<'_, '_> {
 /// A serde_json error's message without the ` at line L column C` it ends with (callers
 /// report the position in their own fields).
 pub(crate) fn strip_position(e: &serde_json::Error) -> String {
-    let text = e.to_string();
-    match text.rfind(" at line ") {
-        Some(i) => text[..i].to_owned(),
-        None => text,
+    let mut text = e.to_string();
+    if let Some(i) = text.rfind(" at line ") {
+        text.truncate(i);
     }
+    text
 }
 
 #[derive(Deserialize)]
@@ -580,6 +580,16 @@ impl<'de> Deserialize<'de> for ExpressionDoc {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn strip_position_drops_only_the_trailing_position() {
+        let e = serde_json::from_str::<u32>("\"x\"").expect_err("not a number");
+        assert!(e.to_string().ends_with(" at line 1 column 3"), "{e}");
+        assert_eq!(
+            strip_position(&e),
+            "invalid type: string \"x\", expected u32"
+        );
+    }
 
     fn sample() -> Stream {
         let mut a = Frame::new(0);
