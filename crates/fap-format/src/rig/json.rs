@@ -520,21 +520,10 @@ impl<'de> Visitor<'de> for Frames<'_, '_> {
                 )));
             }
             self.0.last = Some(number);
-            let mut rig = ArkitFrame::default();
-            for (name, w) in frame.weights {
-                let Some(s) = ArkitShape::from_name(&name) else {
-                    return Err(de::Error::custom(format!(
-                        "`{}` is not an ARKit shape",
-                        name.escape_debug()
-                    )));
-                };
-                if !w.is_finite() {
-                    return Err(de::Error::custom(format!(
-                        "the weight of {name} is not finite"
-                    )));
-                }
-                rig.weights[s.index()] = w.clamp(0.0, 1.0);
-            }
+            let mut rig = ArkitFrame {
+                weights: frame.weights.0,
+                ..ArkitFrame::default()
+            };
             for (slot, given) in [
                 (&mut rig.head, frame.head),
                 (&mut rig.left_eye, frame.left_eye),
@@ -564,13 +553,74 @@ struct FrameDoc {
     #[allow(dead_code)]
     t: Option<f64>,
     #[serde(default)]
-    weights: std::collections::BTreeMap<String, f32>,
+    weights: Weights,
     #[serde(default)]
     head: Option<[f32; 3]>,
     #[serde(default, rename = "leftEye")]
     left_eye: Option<[f32; 3]>,
     #[serde(default, rename = "rightEye")]
     right_eye: Option<[f32; 3]>,
+}
+
+/// A frame's `weights`, read straight into the 52 weights: each key is matched to its shape
+/// as it is read (no map and no string a key), each weight checked and clamped to [0, 1].
+/// A shape the frame does not name keeps [`ArkitFrame::default`]'s weight.
+struct Weights([f32; ArkitShape::COUNT]);
+
+impl Default for Weights {
+    fn default() -> Self {
+        Weights(ArkitFrame::default().weights)
+    }
+}
+
+impl<'de> de::Deserialize<'de> for Weights {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Weights, D::Error> {
+        d.deserialize_map(WeightsVisitor)
+    }
+}
+
+struct WeightsVisitor;
+
+impl<'de> Visitor<'de> for WeightsVisitor {
+    type Value = Weights;
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("an object of ARKit shape weights")
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Weights, A::Error> {
+        let mut weights = Weights::default();
+        while let Some(shape) = map.next_key_seed(ShapeName)? {
+            let w: f32 = map.next_value()?;
+            if !w.is_finite() {
+                return Err(de::Error::custom(format!(
+                    "the weight of {} is not finite",
+                    shape.name()
+                )));
+            }
+            weights.0[shape.index()] = w.clamp(0.0, 1.0);
+        }
+        Ok(weights)
+    }
+}
+
+/// A weight's key, as the [`ArkitShape`] it names ([`ArkitShape::from_name`]).
+struct ShapeName;
+
+impl<'de> DeserializeSeed<'de> for ShapeName {
+    type Value = ArkitShape;
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<ArkitShape, D::Error> {
+        d.deserialize_str(self)
+    }
+}
+
+impl<'de> Visitor<'de> for ShapeName {
+    type Value = ArkitShape;
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("an ARKit shape's name")
+    }
+    fn visit_str<E: de::Error>(self, name: &str) -> Result<ArkitShape, E> {
+        ArkitShape::from_name(name)
+            .ok_or_else(|| E::custom(format!("`{}` is not an ARKit shape", name.escape_debug())))
+    }
 }
 
 #[cfg(test)]
@@ -629,6 +679,37 @@ mod tests {
             assert!(e.contains(want), "{e} (wanted {want})");
             assert!(e.starts_with("1:"), "{e}");
         }
+    }
+
+    #[test]
+    fn weights_are_read_by_their_shape_names_and_refused_at_the_key() {
+        let doc = |weights: &str| {
+            format!(
+                "{{\"format\":\"arkit-json\",\"fps\":25,\"frames\":[{{\"frame\":0,\"weights\":{{{weights}}}}}]}}"
+            )
+        };
+        let mut got = Vec::new();
+        read_arkit_json(
+            doc("\"JawOpen\":0.5,\"tongueout\":2,\"eyeBlinkLeft\":-1,\"jawOpen\":0.25").as_bytes(),
+            &mut |_, rig| {
+                got.push(rig);
+                true
+            },
+        )
+        .expect("reads");
+        let mut want = ArkitFrame::default();
+        want.set_weight(ArkitShape::JawOpen, 0.25); // the last of two spellings
+        want.set_weight(ArkitShape::TongueOut, 1.0); // clamped
+        assert_eq!(got, [want]);
+        let text = doc("\"jawOpen\":0,\"jawOpne\":1");
+        let e = read_arkit_json(text.as_bytes(), &mut |_, _| true).expect_err("bad key");
+        // At the key's closing quote (1-based), not at the end of its frame.
+        let quote = text.find("jawOpne").expect("there") + "jawOpne\"".len() + 1;
+        assert_eq!((e.line, e.column), (1, quote), "{e}");
+        assert_eq!(e.message, "`jawOpne` is not an ARKit shape");
+        let e = read_arkit_json(doc("\"jawopen\":1e39").as_bytes(), &mut |_, _| true)
+            .expect_err("past f32");
+        assert_eq!(e.message, "number out of range");
     }
 
     #[test]
