@@ -255,22 +255,11 @@ impl Plan {
                 numbers.check_selection(Some(range))?;
             }
         }
-        if let Some(fps) = self.fps.map(fap_format::FrameRate::get)
+        if let Some(fps) = self.fps
             && !stream.frames.is_empty()
         {
-            let in_fps = stream.header.fps;
-            if !(in_fps.is_finite() && in_fps > 0.0) {
-                anyhow::bail!(
-                    "--fps {fps}: the stream's own frame rate {in_fps} is not a positive number"
-                );
-            }
-            *stream = fap::resample::resample(stream, fps).ok_or_else(|| {
-                anyhow::anyhow!(
-                    "--fps {fps}: {} frames at {in_fps} fps would become more than {} frames",
-                    stream.frames.len(),
-                    fap::resample::MAX_FRAMES
-                )
-            })?;
+            *stream = fap::resample::resample(stream, fps)
+                .map_err(|e| anyhow::anyhow!("--fps {fps}: {e}"))?;
         }
         for frame in &mut stream.frames {
             self.edit_frame(frame, &mut report);
@@ -580,7 +569,8 @@ impl<W: Write> FrameSink<W> {
     /// Starts writing a stream with `header` in `target` form; `opts` apply to .fap targets.
     ///
     /// # Errors
-    /// The header cannot be written.
+    /// The header cannot be written, or a rig form is asked for a stream whose rate is not a
+    /// [`fap_format::FrameRate`] (the rig forms time each frame by it).
     pub fn new(
         target: Target,
         out: W,
@@ -589,8 +579,11 @@ impl<W: Write> FrameSink<W> {
     ) -> anyhow::Result<Self> {
         if let Some(form) = target.rig() {
             let model = fap_blend::model::Model::builtin();
+            let fps = fap_format::FrameRate::new(header.fps).map_err(|e| {
+                anyhow::anyhow!("{e} (a rig form's times need one; fap-convert --fps changes it)")
+            })?;
             return Ok(FrameSink::Rig(crate::rig_out::RigSink::new(
-                form, out, header.fps, model,
+                form, out, fps, model,
             )?));
         }
         Ok(match target {

@@ -14,8 +14,9 @@
 //!   "mouthCues":[{"start":0.00,"end":0.12,"value":"X"},…]}`: cues contiguous from 0 to the
 //!   duration, times with 2 decimals as Rhubarb writes them.
 
-use std::fmt;
+use std::fmt::{self, Write as _};
 use std::io::{self, Read, Write};
+use std::marker::PhantomData;
 
 use serde::Deserializer;
 use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
@@ -24,110 +25,167 @@ use super::arkit::{ArkitFrame, ArkitShape, Rotation};
 use super::cues::Cue;
 use super::visemes::{OculusViseme, RhubarbShape};
 use super::vrm::{VrmExpression, VrmFrame};
+use crate::FrameRate;
 
 /// Writes a number with at most 6 decimals and no trailing zeros (`-0` as `0`).
 fn number(out: &mut String, v: f64) {
-    use std::fmt::Write as _;
-    let v = if v.is_finite() { v } else { 0.0 };
-    let text = format!("{:.6}", v + 0.0);
-    let text = text.trim_end_matches('0').trim_end_matches('.');
-    let _ = write!(out, "{}", if text == "-0" { "0" } else { text });
+    crate::cfloat::push_trimmed(out, v, 6);
 }
 
-/// A frame's time, seconds, with 6 decimals.
-fn time(out: &mut String, t: f64) {
-    number(out, t);
+/// Writes `s` as a JSON string, escaped as serde_json escapes it.
+fn string(out: &mut String, s: &str) {
+    if s.bytes().all(|b| b >= 0x20 && b != b'"' && b != b'\\') {
+        out.push('"');
+        out.push_str(s);
+        out.push('"');
+    } else {
+        out.push_str(&serde_json::to_string(s).unwrap_or_else(|_| "\"\"".into()));
+    }
 }
 
-/// A document whose last member is an array of frames, written a frame at a time:
-/// `…,"frames":[` + `{"frame":N,"t":T,…}` per frame + `]}`.
+/// Writes each item with `each`, a comma between two.
+fn comma_separated<T>(
+    out: &mut String,
+    items: impl IntoIterator<Item = T>,
+    mut each: impl FnMut(&mut String, T),
+) {
+    for (i, item) in items.into_iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        each(out, item);
+    }
+}
+
+/// `[a,b,…]`, each item written with `each`.
+fn array<T>(
+    out: &mut String,
+    items: impl IntoIterator<Item = T>,
+    each: impl FnMut(&mut String, T),
+) {
+    out.push('[');
+    comma_separated(out, items, each);
+    out.push(']');
+}
+
+/// A frame that a JSON rig stream carries: [`ArkitFrame`] in `arkit-json`, [`VrmFrame`] in
+/// `vrm-json`.
+pub trait JsonFrame: sealed::Sealed {
+    /// The document's `format`.
+    const FORMAT: &'static str;
+
+    /// Writes the members of the document that come after `fps`, each after a comma.
+    fn head_members(out: &mut String);
+
+    /// Writes the frame's members that come after `t`, each after a comma.
+    fn members(&self, out: &mut String);
+}
+
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for super::ArkitFrame {}
+    impl Sealed for super::VrmFrame {}
+}
+
+impl JsonFrame for ArkitFrame {
+    const FORMAT: &'static str = "arkit-json";
+
+    fn head_members(out: &mut String) {
+        out.push_str(",\"shapes\":");
+        array(out, ArkitShape::ALL.iter().map(|s| s.name()), string);
+    }
+
+    fn members(&self, out: &mut String) {
+        out.push(',');
+        arkit_members(out, self);
+    }
+}
+
+impl JsonFrame for VrmFrame {
+    const FORMAT: &'static str = "vrm-json";
+
+    fn head_members(out: &mut String) {
+        let names = |custom: bool| {
+            VrmExpression::ALL
+                .iter()
+                .filter(move |e| e.is_custom() == custom)
+                .map(|e| e.name())
+        };
+        out.push_str(",\"expressions\":");
+        array(out, names(false), string);
+        out.push_str(",\"custom\":");
+        array(out, names(true), string);
+    }
+
+    fn members(&self, out: &mut String) {
+        out.push_str(",\"weights\":");
+        vrm_weights(out, self);
+    }
+}
+
+/// Writes a JSON rig stream a frame at a time: `{"format":…,"fps":…,` + the head members of
+/// `F` + `"frames":[` + `{"frame":N,"t":T,…}` per frame + `]}`.
 #[derive(Debug)]
-struct FrameArray<W: Write> {
+pub struct JsonFrameWriter<W: Write, F: JsonFrame> {
     out: W,
     first: bool,
     line: String,
-}
-
-impl<W: Write> FrameArray<W> {
-    /// Writes `head`, which ends with `"frames":[`.
-    fn new(mut out: W, head: &str) -> io::Result<FrameArray<W>> {
-        out.write_all(head.as_bytes())?;
-        Ok(FrameArray {
-            out,
-            first: true,
-            line: String::new(),
-        })
-    }
-
-    /// Writes frame `number` at `t` seconds; `members` adds the rest of its members, each
-    /// after a comma.
-    fn frame(&mut self, number: u32, t: f64, members: impl FnOnce(&mut String)) -> io::Result<()> {
-        let l = &mut self.line;
-        l.clear();
-        if !self.first {
-            l.push(',');
-        }
-        self.first = false;
-        l.push_str("\n{\"frame\":");
-        l.push_str(&number.to_string());
-        l.push_str(",\"t\":");
-        time(l, t);
-        members(l);
-        l.push('}');
-        self.out.write_all(l.as_bytes())
-    }
-
-    fn finish(mut self) -> io::Result<W> {
-        self.out.write_all(b"\n]}\n")?;
-        self.out.flush()?;
-        Ok(self.out)
-    }
-}
-
-/// `"a","b",…`.
-fn quoted_list<'a>(names: impl Iterator<Item = &'a str>) -> String {
-    names
-        .map(|n| format!("\"{n}\""))
-        .collect::<Vec<_>>()
-        .join(",")
+    frames: PhantomData<fn(&F)>,
 }
 
 /// Writes `arkit-json` a frame at a time.
-#[derive(Debug)]
-pub struct ArkitJsonWriter<W: Write>(FrameArray<W>);
+pub type ArkitJsonWriter<W> = JsonFrameWriter<W, ArkitFrame>;
 
-impl<W: Write> ArkitJsonWriter<W> {
+/// Writes `vrm-json` a frame at a time.
+pub type VrmJsonWriter<W> = JsonFrameWriter<W, VrmFrame>;
+
+impl<W: Write, F: JsonFrame> JsonFrameWriter<W, F> {
     /// Starts the document.
     ///
     /// # Errors
     /// I/O errors.
-    pub fn new(out: W, fps: f64) -> io::Result<ArkitJsonWriter<W>> {
-        let mut head = String::from("{\"format\":\"arkit-json\",\"fps\":");
-        number(&mut head, fps);
-        head.push_str(&format!(
-            ",\"shapes\":[{}],\"frames\":[",
-            quoted_list(ArkitShape::ALL.iter().map(|s| s.name()))
-        ));
-        FrameArray::new(out, &head).map(ArkitJsonWriter)
+    pub fn new(mut out: W, fps: FrameRate) -> io::Result<JsonFrameWriter<W, F>> {
+        let mut head = String::from("{\"format\":");
+        string(&mut head, F::FORMAT);
+        head.push_str(",\"fps\":");
+        number(&mut head, fps.get());
+        F::head_members(&mut head);
+        head.push_str(",\"frames\":[");
+        out.write_all(head.as_bytes())?;
+        Ok(JsonFrameWriter {
+            out,
+            first: true,
+            line: String::new(),
+            frames: PhantomData,
+        })
     }
 
     /// Writes frame `number` at `t` seconds.
     ///
     /// # Errors
     /// I/O errors.
-    pub fn write_frame(&mut self, number: u32, t: f64, frame: &ArkitFrame) -> io::Result<()> {
-        self.0.frame(number, t, |l| {
+    pub fn write_frame(&mut self, number: u32, t: f64, frame: &F) -> io::Result<()> {
+        let l = &mut self.line;
+        l.clear();
+        if !self.first {
             l.push(',');
-            arkit_members(l, frame);
-        })
+        }
+        self.first = false;
+        let _ = write!(l, "\n{{\"frame\":{number},\"t\":");
+        self::number(l, t);
+        frame.members(l);
+        l.push('}');
+        self.out.write_all(l.as_bytes())
     }
 
     /// Ends the document, flushes and gives the output back.
     ///
     /// # Errors
     /// I/O errors.
-    pub fn finish(self) -> io::Result<W> {
-        self.0.finish()
+    pub fn finish(mut self) -> io::Result<W> {
+        self.out.write_all(b"\n]}\n")?;
+        self.out.flush()?;
+        Ok(self.out)
     }
 }
 
@@ -141,9 +199,9 @@ pub fn arkit_members(out: &mut String, frame: &ArkitFrame) {
         ("leftEye", &frame.left_eye),
         ("rightEye", &frame.right_eye),
     ] {
-        out.push_str(",\"");
-        out.push_str(key);
-        out.push_str("\":");
+        out.push(',');
+        string(out, key);
+        out.push(':');
         rotation(out, r);
     }
 }
@@ -151,15 +209,11 @@ pub fn arkit_members(out: &mut String, frame: &ArkitFrame) {
 /// `{"name":weight,…}`.
 fn weight_map<'a>(out: &mut String, entries: impl Iterator<Item = (&'a str, f32)>) {
     out.push('{');
-    for (i, (name, w)) in entries.enumerate() {
-        if i > 0 {
-            out.push(',');
-        }
-        out.push('"');
-        out.push_str(name);
-        out.push_str("\":");
+    comma_separated(out, entries, |out, (name, w)| {
+        string(out, name);
+        out.push(':');
         number(out, f64::from(w));
-    }
+    });
     out.push('}');
 }
 
@@ -171,15 +225,9 @@ pub fn arkit_weights(out: &mut String, frame: &ArkitFrame) {
     );
 }
 
+/// `[yaw,pitch,roll]`.
 fn rotation(out: &mut String, r: &Rotation) {
-    out.push('[');
-    for (i, v) in r.iter().enumerate() {
-        if i > 0 {
-            out.push(',');
-        }
-        number(out, f64::from(*v));
-    }
-    out.push(']');
+    array(out, r, |out, v| number(out, f64::from(*v)));
 }
 
 /// `{"viseme_sil":0.9,…}` with the 15 Oculus visemes under their morph-target names.
@@ -203,57 +251,14 @@ pub fn vrm_weights(out: &mut String, frame: &VrmFrame) {
     );
 }
 
-/// Writes `vrm-json` a frame at a time.
-#[derive(Debug)]
-pub struct VrmJsonWriter<W: Write>(FrameArray<W>);
-
-impl<W: Write> VrmJsonWriter<W> {
-    /// Starts the document.
-    ///
-    /// # Errors
-    /// I/O errors.
-    pub fn new(out: W, fps: f64) -> io::Result<VrmJsonWriter<W>> {
-        let mut head = String::from("{\"format\":\"vrm-json\",\"fps\":");
-        number(&mut head, fps);
-        let list = |custom: bool| {
-            quoted_list(
-                VrmExpression::ALL
-                    .iter()
-                    .filter(|e| e.is_custom() == custom)
-                    .map(|e| e.name()),
-            )
-        };
-        head.push_str(&format!(
-            ",\"expressions\":[{}],\"custom\":[{}],\"frames\":[",
-            list(false),
-            list(true)
-        ));
-        FrameArray::new(out, &head).map(VrmJsonWriter)
-    }
-
-    /// Writes frame `number` at `t` seconds.
-    ///
-    /// # Errors
-    /// I/O errors.
-    pub fn write_frame(&mut self, number: u32, t: f64, frame: &VrmFrame) -> io::Result<()> {
-        self.0.frame(number, t, |l| {
-            l.push_str(",\"weights\":");
-            vrm_weights(l, frame);
-        })
-    }
-
-    /// Ends the document, flushes and gives the output back.
-    ///
-    /// # Errors
-    /// I/O errors.
-    pub fn finish(self) -> io::Result<W> {
-        self.0.finish()
-    }
-}
-
 /// Milliseconds, rounded.
 fn ms(t: f64) -> i64 {
     (t * 1000.0).round() as i64
+}
+
+/// Writes a whole number.
+fn integer(out: &mut String, v: i64) {
+    let _ = write!(out, "{v}");
 }
 
 /// Writes `talkinghead-json`: the visemes (silence left out) and the words.
@@ -269,27 +274,21 @@ pub fn write_talkinghead<W: Write>(
         .iter()
         .filter(|c| c.value != OculusViseme::Sil && ms(c.end) > ms(c.start))
         .collect();
-    let strings = |items: Vec<String>| format!("[{}]", items.join(","));
-    let quoted = |s: &str| serde_json::to_string(s).unwrap_or_else(|_| "\"\"".into());
-    let doc = format!(
-        "{{\"words\":{},\"wtimes\":{},\"wdurations\":{},\"visemes\":{},\"vtimes\":{},\"vdurations\":{}}}\n",
-        strings(words.iter().map(|w| quoted(&w.value)).collect()),
-        strings(words.iter().map(|w| ms(w.start).to_string()).collect()),
-        strings(
-            words
-                .iter()
-                .map(|w| (ms(w.end) - ms(w.start)).to_string())
-                .collect()
-        ),
-        strings(spoken.iter().map(|c| quoted(c.value.name())).collect()),
-        strings(spoken.iter().map(|c| ms(c.start).to_string()).collect()),
-        strings(
-            spoken
-                .iter()
-                .map(|c| (ms(c.end) - ms(c.start)).to_string())
-                .collect()
-        ),
-    );
+    let mut doc = String::from("{\"words\":");
+    array(&mut doc, words, |o, w| string(o, &w.value));
+    doc.push_str(",\"wtimes\":");
+    array(&mut doc, words, |o, w| integer(o, ms(w.start)));
+    doc.push_str(",\"wdurations\":");
+    array(&mut doc, words, |o, w| integer(o, ms(w.end) - ms(w.start)));
+    doc.push_str(",\"visemes\":");
+    array(&mut doc, &spoken, |o, c| string(o, c.value.name()));
+    doc.push_str(",\"vtimes\":");
+    array(&mut doc, &spoken, |o, c| integer(o, ms(c.start)));
+    doc.push_str(",\"vdurations\":");
+    array(&mut doc, &spoken, |o, c| {
+        integer(o, ms(c.end) - ms(c.start))
+    });
+    doc.push_str("}\n");
     out.write_all(doc.as_bytes())?;
     out.flush()?;
     Ok(out)
@@ -308,6 +307,8 @@ pub fn write_rhubarb<W: Write>(
 ) -> io::Result<W> {
     let cs = |t: f64| (t.max(0.0) * 100.0).round() as i64;
     let end = cs(duration);
+    // Each row starts where the one before ends: a gap before a cue is held by the row
+    // before it.
     let mut rows: Vec<(i64, i64, RhubarbShape)> = Vec::new();
     let mut push = |start: i64, stop: i64, value: RhubarbShape| {
         let start = rows.last().map_or(0, |r| r.1).max(start.min(end));
@@ -317,12 +318,11 @@ pub fn write_rhubarb<W: Write>(
         }
         match rows.last_mut() {
             Some(last) if last.2 == value => last.1 = stop,
-            Some(last) if last.1 < start => {
-                let gap_to = start;
-                last.1 = gap_to;
+            Some(last) => {
+                last.1 = start;
                 rows.push((start, stop, value));
             }
-            _ => rows.push((start, stop, value)),
+            None => rows.push((start, stop, value)),
         }
     };
     for c in cues {
@@ -332,9 +332,6 @@ pub fn write_rhubarb<W: Write>(
     if rows.first().is_none_or(|r| r.0 > 0) {
         let until = rows.first().map_or(end, |r| r.0);
         rows.insert(0, (0, until, RhubarbShape::X));
-    }
-    for i in 1..rows.len() {
-        rows[i].0 = rows[i - 1].1;
     }
     if let Some(last) = rows.last().copied()
         && last.1 < end
@@ -349,19 +346,22 @@ pub fn write_rhubarb<W: Write>(
     }
     rows.retain(|r| r.1 > r.0);
     let seconds = |c: i64| format!("{}.{:02}", c / 100, c % 100);
-    let mut doc = format!(
-        "{{\n  \"metadata\": {{\n    \"soundFile\": {},\n    \"duration\": {}\n  }},\n  \"mouthCues\": [\n",
-        serde_json::to_string(sound_file).unwrap_or_else(|_| "\"\"".into()),
+    let mut doc = String::from("{\n  \"metadata\": {\n    \"soundFile\": ");
+    string(&mut doc, sound_file);
+    let _ = write!(
+        doc,
+        ",\n    \"duration\": {}\n  }},\n  \"mouthCues\": [\n",
         seconds(end)
     );
     for (i, (start, stop, value)) in rows.iter().enumerate() {
-        doc.push_str(&format!(
-            "    {{ \"start\": {}, \"end\": {}, \"value\": \"{}\" }}{}\n",
+        let _ = writeln!(
+            doc,
+            "    {{ \"start\": {}, \"end\": {}, \"value\": \"{}\" }}{}",
             seconds(*start),
             seconds(*stop),
             value.name(),
             if i + 1 < rows.len() { "," } else { "" }
-        ));
+        );
     }
     doc.push_str("  ]\n}\n");
     out.write_all(doc.as_bytes())?;
@@ -398,7 +398,7 @@ pub fn looks_like_arkit_json(bytes: &[u8]) -> bool {
 pub fn read_arkit_json<R: Read>(
     input: R,
     each: &mut dyn FnMut(u32, ArkitFrame) -> bool,
-) -> Result<f64, ArkitJsonError> {
+) -> Result<FrameRate, ArkitJsonError> {
     let mut de = serde_json::Deserializer::from_reader(input);
     let mut state = State {
         each,
@@ -406,29 +406,23 @@ pub fn read_arkit_json<R: Read>(
         stopped: false,
         last: None,
     };
-    let result = DeserializeSeed::deserialize(Doc(&mut state), &mut de).and_then(|()| de.end());
-    let stopped = state.stopped;
-    let fps = state.fps;
-    match result {
-        Ok(()) => Ok(fps.unwrap_or_default()),
-        Err(_) if stopped => Ok(fps.unwrap_or_default()),
-        Err(e) => Err(ArkitJsonError {
+    let result = DeserializeSeed::deserialize(Doc(&mut state), &mut de)
+        .and_then(|fps| de.end().map(|()| fps));
+    match (result, state.fps) {
+        (Ok(fps), _) => Ok(fps),
+        // `each` stopped the reading, within the frames (so after `fps`).
+        (Err(_), Some(fps)) if state.stopped => Ok(fps),
+        (Err(e), _) => Err(ArkitJsonError {
             line: e.line().max(1),
             column: e.column().max(1),
-            message: {
-                let full = e.to_string();
-                match full.rfind(" at line ") {
-                    Some(i) => full[..i].to_owned(),
-                    None => full,
-                }
-            },
+            message: crate::fap::json::strip_position(&e),
         }),
     }
 }
 
 struct State<'a> {
     each: &'a mut dyn FnMut(u32, ArkitFrame) -> bool,
-    fps: Option<f64>,
+    fps: Option<FrameRate>,
     stopped: bool,
     last: Option<u32>,
 }
@@ -436,18 +430,18 @@ struct State<'a> {
 struct Doc<'s, 'a>(&'s mut State<'a>);
 
 impl<'de> DeserializeSeed<'de> for Doc<'_, '_> {
-    type Value = ();
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+    type Value = FrameRate;
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<FrameRate, D::Error> {
         d.deserialize_map(self)
     }
 }
 
 impl<'de> Visitor<'de> for Doc<'_, '_> {
-    type Value = ();
+    type Value = FrameRate;
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str("an arkit-json object {\"format\":\"arkit-json\",\"fps\":…,\"frames\":[…]}")
     }
-    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<FrameRate, A::Error> {
         let mut format_seen = false;
         let mut frames_seen = false;
         while let Some(key) = map.next_key::<String>()? {
@@ -464,8 +458,8 @@ impl<'de> Visitor<'de> for Doc<'_, '_> {
                 }
                 "fps" => {
                     let fps: f64 = map.next_value()?;
-                    let fps = crate::FrameRate::new(fps).map_err(de::Error::custom)?;
-                    self.0.fps = Some(fps.get());
+                    let fps = FrameRate::new(fps).map_err(de::Error::custom)?;
+                    self.0.fps = Some(fps);
                 }
                 "shapes" => {
                     let names: Vec<String> = map.next_value()?;
@@ -482,9 +476,6 @@ impl<'de> Visitor<'de> for Doc<'_, '_> {
                     }
                     frames_seen = true;
                     map.next_value_seed(Frames(&mut *self.0))?;
-                    if self.0.stopped {
-                        return Err(de::Error::custom("stopped"));
-                    }
                 }
                 other => {
                     return Err(de::Error::custom(format!(
@@ -497,10 +488,11 @@ impl<'de> Visitor<'de> for Doc<'_, '_> {
         if !format_seen {
             return Err(de::Error::custom("no `\"format\":\"arkit-json\"`"));
         }
-        if !frames_seen {
-            return Err(de::Error::custom("no `frames`"));
-        }
-        Ok(())
+        // `frames` is read only after `fps`.
+        self.0
+            .fps
+            .filter(|_| frames_seen)
+            .ok_or_else(|| de::Error::custom("no `frames`"))
     }
 }
 
@@ -528,21 +520,10 @@ impl<'de> Visitor<'de> for Frames<'_, '_> {
                 )));
             }
             self.0.last = Some(number);
-            let mut rig = ArkitFrame::default();
-            for (name, w) in frame.weights {
-                let Some(s) = ArkitShape::from_name(&name) else {
-                    return Err(de::Error::custom(format!(
-                        "`{}` is not an ARKit shape",
-                        name.escape_debug()
-                    )));
-                };
-                if !w.is_finite() {
-                    return Err(de::Error::custom(format!(
-                        "the weight of {name} is not finite"
-                    )));
-                }
-                rig.weights[s.index()] = w.clamp(0.0, 1.0);
-            }
+            let mut rig = ArkitFrame {
+                weights: frame.weights.0,
+                ..ArkitFrame::default()
+            };
             for (slot, given) in [
                 (&mut rig.head, frame.head),
                 (&mut rig.left_eye, frame.left_eye),
@@ -572,7 +553,7 @@ struct FrameDoc {
     #[allow(dead_code)]
     t: Option<f64>,
     #[serde(default)]
-    weights: std::collections::BTreeMap<String, f32>,
+    weights: Weights,
     #[serde(default)]
     head: Option<[f32; 3]>,
     #[serde(default, rename = "leftEye")]
@@ -581,13 +562,78 @@ struct FrameDoc {
     right_eye: Option<[f32; 3]>,
 }
 
+/// A frame's `weights`, read straight into the 52 weights: each key is matched to its shape
+/// as it is read (no map and no string a key), each weight checked and clamped to [0, 1].
+/// A shape the frame does not name keeps [`ArkitFrame::default`]'s weight.
+struct Weights([f32; ArkitShape::COUNT]);
+
+impl Default for Weights {
+    fn default() -> Self {
+        Weights(ArkitFrame::default().weights)
+    }
+}
+
+impl<'de> de::Deserialize<'de> for Weights {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Weights, D::Error> {
+        d.deserialize_map(WeightsVisitor)
+    }
+}
+
+struct WeightsVisitor;
+
+impl<'de> Visitor<'de> for WeightsVisitor {
+    type Value = Weights;
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("an object of ARKit shape weights")
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Weights, A::Error> {
+        let mut weights = Weights::default();
+        while let Some(shape) = map.next_key_seed(ShapeName)? {
+            let w: f32 = map.next_value()?;
+            if !w.is_finite() {
+                return Err(de::Error::custom(format!(
+                    "the weight of {} is not finite",
+                    shape.name()
+                )));
+            }
+            weights.0[shape.index()] = w.clamp(0.0, 1.0);
+        }
+        Ok(weights)
+    }
+}
+
+/// A weight's key, as the [`ArkitShape`] it names ([`ArkitShape::from_name`]).
+struct ShapeName;
+
+impl<'de> DeserializeSeed<'de> for ShapeName {
+    type Value = ArkitShape;
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<ArkitShape, D::Error> {
+        d.deserialize_str(self)
+    }
+}
+
+impl<'de> Visitor<'de> for ShapeName {
+    type Value = ArkitShape;
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("an ARKit shape's name")
+    }
+    fn visit_str<E: de::Error>(self, name: &str) -> Result<ArkitShape, E> {
+        ArkitShape::from_name(name)
+            .ok_or_else(|| E::custom(format!("`{}` is not an ARKit shape", name.escape_debug())))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn rate(fps: f64) -> FrameRate {
+        FrameRate::new(fps).expect("in range")
+    }
+
     #[test]
     fn arkit_json_round_trips() {
-        let mut w = ArkitJsonWriter::new(Vec::new(), 25.0).expect("start");
+        let mut w = ArkitJsonWriter::new(Vec::new(), rate(25.0)).expect("start");
         let mut f = ArkitFrame::default();
         f.set_weight(ArkitShape::JawOpen, 0.25);
         f.head = [0.1, 0.0, -0.05];
@@ -604,7 +650,7 @@ mod tests {
             true
         })
         .expect("reads");
-        assert_eq!(fps, 25.0);
+        assert_eq!(fps.get(), 25.0);
         assert_eq!(got.len(), 2);
         assert_eq!(got[0].1, f);
     }
@@ -633,6 +679,37 @@ mod tests {
             assert!(e.contains(want), "{e} (wanted {want})");
             assert!(e.starts_with("1:"), "{e}");
         }
+    }
+
+    #[test]
+    fn weights_are_read_by_their_shape_names_and_refused_at_the_key() {
+        let doc = |weights: &str| {
+            format!(
+                "{{\"format\":\"arkit-json\",\"fps\":25,\"frames\":[{{\"frame\":0,\"weights\":{{{weights}}}}}]}}"
+            )
+        };
+        let mut got = Vec::new();
+        read_arkit_json(
+            doc("\"JawOpen\":0.5,\"tongueout\":2,\"eyeBlinkLeft\":-1,\"jawOpen\":0.25").as_bytes(),
+            &mut |_, rig| {
+                got.push(rig);
+                true
+            },
+        )
+        .expect("reads");
+        let mut want = ArkitFrame::default();
+        want.set_weight(ArkitShape::JawOpen, 0.25); // the last of two spellings
+        want.set_weight(ArkitShape::TongueOut, 1.0); // clamped
+        assert_eq!(got, [want]);
+        let text = doc("\"jawOpen\":0,\"jawOpne\":1");
+        let e = read_arkit_json(text.as_bytes(), &mut |_, _| true).expect_err("bad key");
+        // At the key's closing quote (1-based), not at the end of its frame.
+        let quote = text.find("jawOpne").expect("there") + "jawOpne\"".len() + 1;
+        assert_eq!((e.line, e.column), (1, quote), "{e}");
+        assert_eq!(e.message, "`jawOpne` is not an ARKit shape");
+        let e = read_arkit_json(doc("\"jawopen\":1e39").as_bytes(), &mut |_, _| true)
+            .expect_err("past f32");
+        assert_eq!(e.message, "number out of range");
     }
 
     #[test]
@@ -710,5 +787,63 @@ mod tests {
         assert_eq!(doc["vdurations"], serde_json::json!([50, 250]));
         assert_eq!(doc["words"], serde_json::json!(["ba1"]));
         assert_eq!(doc["wdurations"], serde_json::json!([300]));
+    }
+
+    /// Every writer's bytes, pinned: numbers trimmed (`-0`, NaN and rounding to `0`),
+    /// strings escaped, cues made contiguous.
+    #[test]
+    fn writers_write_these_bytes() {
+        let mut doc = String::new();
+        let mut a = ArkitJsonWriter::new(Vec::new(), rate(29.97)).expect("start");
+        let mut f = ArkitFrame::default();
+        f.weights[0] = 0.123_456_78;
+        f.weights[1] = -0.0;
+        f.weights[2] = f32::NAN;
+        f.weights[3] = 1.0;
+        f.weights[51] = 0.000_000_4;
+        f.head = [0.1, -0.000_000_1, -0.05];
+        f.left_eye = [0.5, 0.25, 0.0];
+        a.write_frame(0, 0.0, &f).expect("frame");
+        a.write_frame(7, 0.233_566_9, &ArkitFrame::default())
+            .expect("frame");
+        doc.push_str(&String::from_utf8(a.finish().expect("end")).expect("utf-8"));
+        let mut v = VrmJsonWriter::new(Vec::new(), rate(25.0)).expect("start");
+        let mut vf = VrmFrame::default();
+        vf.weights[0] = 0.75;
+        vf.weights[18] = 0.015_625;
+        v.write_frame(3, 0.12, &vf).expect("frame");
+        v.write_frame(4, 0.16, &VrmFrame::default()).expect("frame");
+        doc.push_str(&String::from_utf8(v.finish().expect("end")).expect("utf-8"));
+        fn cue<T>(start: f64, end: f64, value: T) -> Cue<T> {
+            Cue { start, end, value }
+        }
+        let visemes = [
+            cue(0.0, 0.1, OculusViseme::Sil),
+            cue(0.1, 0.2004, OculusViseme::Pp),
+            cue(0.2004, 0.2006, OculusViseme::Aa),
+            cue(0.2006, 0.45, OculusViseme::Nn),
+        ];
+        let words = [
+            cue(0.1, 0.45, "ba\"\\\n\u{1}你".to_owned()),
+            cue(0.45, 0.5, "x".to_owned()),
+        ];
+        let th = write_talkinghead(Vec::new(), &visemes, &words).expect("written");
+        doc.push_str(&String::from_utf8(th).expect("utf-8"));
+        let shapes = [
+            cue(0.0, 0.004, RhubarbShape::A),
+            cue(0.12, 0.3, RhubarbShape::B),
+            cue(0.3, 0.31, RhubarbShape::B),
+            cue(0.35, 0.5, RhubarbShape::C),
+            cue(0.5, 0.501, RhubarbShape::D),
+            cue(0.6, 0.9, RhubarbShape::X),
+            cue(0.9, 1.0, RhubarbShape::E),
+        ];
+        for duration in [1.26, 0.95, 0.0] {
+            let r = write_rhubarb(Vec::new(), &shapes, duration, "dir/\"a\".wav").expect("written");
+            doc.push_str(&String::from_utf8(r).expect("utf-8"));
+        }
+        let r = write_rhubarb(Vec::new(), &[], 0.5, "b.wav").expect("written");
+        doc.push_str(&String::from_utf8(r).expect("utf-8"));
+        insta::assert_snapshot!(doc);
     }
 }
