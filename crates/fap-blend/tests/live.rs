@@ -75,27 +75,50 @@ fn realtime(fragments: &[&str], gap: Duration, lead_s: f64) -> Vec<Event> {
         .events(true);
     let start = std::time::Instant::now();
     let (tx, rx) = live::spawn(Model::default_model(), opts).expect("spawn");
-    // Each viseme placed is told to the sender, so that the gap after a fragment runs from
-    // when the generator took it, not from when it was sent: on a loaded machine the
-    // generator's thread may start late, and a fixed gap from the send then shrank the
-    // pause between the fragments to nothing.
-    let (placed_tx, placed) = std::sync::mpsc::channel::<()>();
+    // The sender hears of each viseme placed and each frame sent, so that the gap after a
+    // fragment runs from when its last viseme has been shown, not from when it was sent:
+    // on a loaded machine the generator's thread may start or take a fragment late, and a
+    // gap timed from the send (or from the first viseme) then shrank the pause between the
+    // fragments to nothing.
+    enum Heard {
+        Viseme(f64),
+        Frame(f64),
+    }
+    let (heard_tx, heard) = std::sync::mpsc::channel::<Heard>();
     let worker = std::thread::spawn(move || {
         rx.map(|e| {
-            if matches!(e, Event::Viseme { .. }) {
-                // The sender may be gone (after the last fragment): nothing to tell.
-                let _ = placed_tx.send(());
+            // The sender may be gone (after the last fragment): nothing to tell.
+            match &e {
+                Event::Viseme { t_off, .. } => {
+                    let _ = heard_tx.send(Heard::Viseme(*t_off));
+                }
+                Event::Frame(f) => {
+                    let _ = heard_tx.send(Heard::Frame(f64::from(f.number) / 50.0));
+                }
+                _ => {}
             }
             (e, start.elapsed().as_secs_f64())
         })
         .collect::<Vec<_>>()
     });
-    for f in fragments {
-        while placed.try_recv().is_ok() {}
-        tx.send((*f).to_owned()).expect("send");
-        placed
+    let next = || {
+        heard
             .recv_timeout(Duration::from_secs(30))
-            .expect("the fragment's first viseme is placed");
+            .expect("the generator goes on")
+    };
+    for f in fragments {
+        tx.send((*f).to_owned()).expect("send");
+        let (mut visemes, mut last) = (0, 0.0f64);
+        let mut shown = 0.0f64;
+        while visemes < viseme_count(f) || shown < last {
+            match next() {
+                Heard::Viseme(t) => {
+                    visemes += 1;
+                    last = last.max(t);
+                }
+                Heard::Frame(t) => shown = t,
+            }
+        }
         std::thread::sleep(gap);
     }
     drop(tx);
