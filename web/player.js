@@ -127,7 +127,9 @@ async function loadAvatar(url, label) {
   let duration = 0;
   if (gltf.animations.length > 0) {
     mixer = new THREE.AnimationMixer(model);
-    const clip = gltf.animations[0];
+    // fap-view names its bake `fap`; a user's head baked with fap-view keeps its own
+    // animations before it.
+    const clip = gltf.animations.find((a) => a.name === 'fap') ?? gltf.animations[0];
     action = mixer.clipAction(clip);
     action.setLoop(THREE.LoopOnce, 1);
     action.clampWhenFinished = true;

@@ -498,10 +498,39 @@ fn page_plays_files_given_to_it_in_step_with_their_audio() {
         None,
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
-    let r = run("fap-view", &[&p("s.fap"), "-o", &p("s.glb")], None);
+    // A user's head that has an animation of its own (`idl`, five frames: fap-view's bake of
+    // them, renamed in place), with the sentence baked onto it as `fap`: the page plays
+    // `fap`, not the first.
+    let r = run(
+        "fap-view",
+        &[&p("s.fap"), "--frames", "0..4", "-o", &p("own.glb")],
+        None,
+    );
     assert_eq!(r.code, 0, "{}", r.stderr);
-    // Eight seconds of a quiet tone (longer than the animation, so that the audio still plays
-    // when the test pauses it on a slow machine): any sound the browser can play.
+    let mut own = std::fs::read(p("own.glb")).expect("glb");
+    let named = b"\"name\":\"fap\"";
+    let at = own
+        .windows(named.len())
+        .position(|w| w == named)
+        .expect("the bake's name");
+    own[at..at + named.len()].copy_from_slice(b"\"name\":\"idl\"");
+    std::fs::write(p("own.glb"), &own).expect("write");
+    let r = run(
+        "fap-view",
+        &[&p("s.fap"), "--face", &p("own.glb"), "-o", &p("s.glb")],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let frames = std::fs::read_to_string(p("s.fap"))
+        .expect("fap")
+        .lines()
+        .next()
+        .and_then(|h| h.split_whitespace().nth(3)?.parse::<u32>().ok())
+        .expect("the header's frame count");
+    let clip_s = f64::from(frames - 1) / 25.0;
+    // Thirty seconds of a quiet tone (far longer than the animation, so that the audio still
+    // plays when the test pauses it on a machine so loaded that a click takes seconds): any
+    // sound the browser can play.
     let spec = hound::WavSpec {
         channels: 1,
         sample_rate: 16_000,
@@ -509,7 +538,7 @@ fn page_plays_files_given_to_it_in_step_with_their_audio() {
         sample_format: hound::SampleFormat::Int,
     };
     // And half a second of it, shorter than the animation (1.8 s).
-    for (name, samples) in [("s.wav", 128_000), ("short.wav", 8_000)] {
+    for (name, samples) in [("s.wav", 480_000), ("short.wav", 8_000)] {
         let mut wav = hound::WavWriter::create(p(name), spec).expect("wav");
         for i in 0..samples {
             let s = (f64::from(i) * 440.0 * std::f64::consts::TAU / 16_000.0).sin() * 3000.0;
@@ -521,7 +550,13 @@ fn page_plays_files_given_to_it_in_step_with_their_audio() {
     let server = serve(&[]);
     let (code, out, err) = node(
         "web/tests/player.mjs",
-        &[&server.url, &p("s.glb"), &p("s.wav"), &p("short.wav")],
+        &[
+            &server.url,
+            &p("s.glb"),
+            &p("s.wav"),
+            &p("short.wav"),
+            &format!("{clip_s}"),
+        ],
     );
     eprintln!("what the page showed: {out}");
     assert_eq!(code, 0, "{out}\n{err}");

@@ -8,6 +8,10 @@ use std::time::{Duration, Instant};
 
 use crate::util::{bin, root, run};
 
+/// How long an event is waited for before the test fails: long, because a wait ends as soon
+/// as the event comes, and a machine busy with other builds can be slow.
+const PATIENCE: Duration = Duration::from_secs(60);
+
 /// A whole stream from the fixtures.
 const FIXTURE: &str = "fixtures/fap/xface_001.fap";
 
@@ -192,7 +196,7 @@ fn viewer(x: &Xvfb, args: &[&std::ffi::OsStr], stdin: Stdio) -> Child {
 /// Waits until a fap-view window is mapped and shows a frame number in its title;
 /// returns its id.
 fn wait_window(display: &str, viewer: &mut Child) -> String {
-    wait_for("a mapped fap-view window", Duration::from_secs(20), || {
+    wait_for("a mapped fap-view window", PATIENCE, || {
         if let Ok(Some(status)) = viewer.try_wait() {
             let mut said = String::new();
             if let Some(mut err) = viewer.stderr.take() {
@@ -209,30 +213,26 @@ fn wait_window(display: &str, viewer: &mut Child) -> String {
 
 /// Gives the window the keyboard focus and waits until X reports it focused.
 fn focus(display: &str, id: &str) {
-    wait_for(
-        "the window to take the focus",
-        Duration::from_secs(5),
-        || {
-            xdotool(display, &["windowfocus", id]);
-            (xdotool(display, &["getwindowfocus"]).trim() == id).then_some(())
-        },
-    );
+    wait_for("the window to take the focus", PATIENCE, || {
+        xdotool(display, &["windowfocus", id]);
+        (xdotool(display, &["getwindowfocus"]).trim() == id).then_some(())
+    });
 }
 
 /// Sends `q` to the window and waits for fap-view to end; returns its exit code.
 fn quit(display: &str, id: &str, viewer: &mut Child) -> i32 {
     focus(display, id);
     xdotool(display, &["key", "q"]);
-    wait_for("fap-view to quit on q", Duration::from_secs(10), || {
+    wait_for("fap-view to quit on q", PATIENCE, || {
         let status = viewer.try_wait().expect("wait")?;
         Some(status.code().unwrap_or(-1))
     })
 }
 
 /// A screenshot once the window shows the face, and one once the picture has moved
-/// (each waited for, up to 10 s): the face pixels of both and how many pixels changed.
+/// (each waited for, up to PATIENCE): the face pixels of both and how many pixels changed.
 fn two_moments(display: &str) -> (usize, usize, usize) {
-    let limit = Duration::from_secs(10);
+    let limit = PATIENCE;
     let first = wait_for("the face to be drawn", limit, || {
         let (_, _, shot) = screenshot(display);
         (face_pixels(&shot) > 20_000).then_some(shot)
@@ -266,18 +266,14 @@ fn a_stream_plays_in_a_window_and_q_quits() {
     assert!(changed > 200, "the picture moves: {changed} pixels changed");
 
     // Keys: space pauses, → steps, Home restarts, l loops. Each key's effect is waited
-    // for (up to 5 s: the machine may be busy), then checked.
+    // for (up to PATIENCE: the machine may be busy), then checked.
     let key = |k: &str, done: &dyn Fn(&str) -> bool| {
         focus(&x.display, &id);
         xdotool(&x.display, &["key", k]);
-        wait_for(
-            &format!("the effect of key {k}"),
-            Duration::from_secs(5),
-            || {
-                let title = xdotool(&x.display, &["getwindowname", &id]);
-                done(&title).then_some(title)
-            },
-        )
+        wait_for(&format!("the effect of key {k}"), PATIENCE, || {
+            let title = xdotool(&x.display, &["getwindowname", &id]);
+            done(&title).then_some(title)
+        })
     };
     let frame_of = |title: &str| frame_of(title).expect("a frame number in the title");
     let paused = key("space", &|t| t.contains("paused"));
@@ -297,7 +293,7 @@ fn a_stream_plays_in_a_window_and_q_quits() {
     // A smaller window is drawn at its new size.
     xdotool(&x.display, &["windowsize", &id, "200", "200"]);
     let mut small = 0;
-    let redrawn = wait_for_or_timeout(Duration::from_secs(10), || {
+    let redrawn = wait_for_or_timeout(PATIENCE, || {
         small = face_pixels(&screenshot(&x.display).2);
         small < face1 / 2 && small > 2_000
     });
@@ -453,7 +449,7 @@ fn with_audio_the_window_plays_it_or_warns_and_plays_silent() {
     let id = wait_window(&x.display, &mut viewer);
     // --loop starts with loop on, and the stream plays (with its audio, or silent).
     let mut title = String::new();
-    let playing = wait_for_or_timeout(Duration::from_secs(10), || {
+    let playing = wait_for_or_timeout(PATIENCE, || {
         title = xdotool(&x.display, &["getwindowname", &id]);
         title.contains(" - loop") && frame_of(&title).is_some_and(|f| f > 0)
     });
@@ -488,7 +484,7 @@ fn a_live_window_says_when_frame_numbers_jump_or_run_backwards() {
     input.write_all(lines.as_bytes()).expect("write");
     drop(input);
     let id = wait_window(&x.display, &mut viewer);
-    wait_for("the stream to end", Duration::from_secs(10), || {
+    wait_for("the stream to end", PATIENCE, || {
         xdotool(&x.display, &["getwindowname", &id])
             .contains(" - ended")
             .then_some(())

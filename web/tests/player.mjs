@@ -5,12 +5,14 @@
 // fails, 2 on a usage error.
 // With SHORT_WAV (sound shorter than the animation), also checks that the animation plays on
 // to its end after the sound stops.
-// Usage: node web/tests/player.mjs URL GLB WAV [SHORT_WAV]
+// With CLIP_S, also checks that the animation played is that many seconds long (a GLB with
+// several animations plays the one named `fap`).
+// Usage: node web/tests/player.mjs URL GLB WAV [SHORT_WAV [CLIP_S]]
 import { launch } from '../tools/browser.mjs';
 
-const [url, glb, wav, shortWav] = process.argv.slice(2);
+const [url, glb, wav, shortWav, clipS] = process.argv.slice(2);
 if (!url || !glb || !wav) {
-  console.error('usage: node player.mjs URL GLB WAV [SHORT_WAV]');
+  console.error('usage: node player.mjs URL GLB WAV [SHORT_WAV [CLIP_S]]');
   process.exit(2);
 }
 const browser = await launch();
@@ -31,6 +33,9 @@ try {
     return document.documentElement.dataset.state === 'ready' && s.audio > 0 && s.animations === 1;
   }, null, { timeout: 20000 });
   seen.loaded = await page.evaluate(() => window.fapPlayer.state());
+  if (clipS) {
+    check(Math.abs(seen.loaded.clip - Number(clipS)) < 1e-3, `the animation played lasts ${clipS} s`);
+  }
 
   await page.click('#play');
   await page.waitForFunction(() => window.fapPlayer.state().time > 0.5, null, { timeout: 20000 });
