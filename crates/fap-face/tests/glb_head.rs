@@ -841,3 +841,113 @@ fn base64(bytes: &[u8]) -> String {
     }
     out
 }
+
+// ------------------------------------------------------------ VRM 1.0, skins, depth
+
+/// A VRM 1.0 head: one mesh on node 0 with two unnamed targets, bound by node to the `aa`
+/// expression (target 0, weight 1) and to `happy` (target 1, weight 0.5).
+fn vrm1_glb() -> Vec<u8> {
+    let (positions, indices) = grid(3);
+    let n = positions.len();
+    let mesh = MeshSpec {
+        prims: vec![Prim {
+            positions,
+            indices,
+            targets: vec![vec![[0.0, -0.3, 0.0]; n], vec![[0.2, 0.0, 0.0]; n]],
+            uv: None,
+        }],
+        target_names: Vec::new(),
+    };
+    let mut node = NodeSpec::new("Face");
+    node.mesh = Some(0);
+    let mut glb = build(&[mesh], &[node], &[0], None);
+    glb.json = glb.json.replacen(
+        "{\"asset\"",
+        "{\"extensionsUsed\":[\"VRMC_vrm\"],\"extensions\":{\"VRMC_vrm\":{\"specVersion\":\"1.0\",\"expressions\":{\"preset\":{\"aa\":{\"morphTargetBinds\":[{\"node\":0,\"index\":0,\"weight\":1.0}]},\"happy\":{\"morphTargetBinds\":[{\"node\":0,\"index\":1,\"weight\":0.5}]}}}}},\"asset\"",
+        1,
+    );
+    glb.to_bytes()
+}
+
+#[test]
+fn a_vrm1_head_is_driven_through_its_expressions_bound_by_node() {
+    let head = gltf::from_slice(&vrm1_glb(), GlbOptions::default()).expect("a head");
+    let drivers: Vec<Vec<(Shape, f32)>> =
+        head.targets[0].iter().map(|t| t.drivers.clone()).collect();
+    assert_eq!(drivers.len(), 2);
+    assert_eq!(drivers[0].len(), 1);
+    assert_eq!(drivers[0][0].0.name(), "aa");
+    assert_eq!(drivers[1][0].0.name(), "happy");
+    assert!((drivers[1][0].1 - 0.5).abs() < 1e-6, "{drivers:?}");
+    let (face, rig) = head.into_face().expect("a face");
+    assert_eq!(rig.family(), Family::Vrm);
+    let rest = face.meshes[0].positions()[0];
+    let mut scene = Scene::with_rig(face, rig).expect("vertices");
+    let mut open = Frame::new(0);
+    open.set(fap(3), 700.0).expect("open_jaw");
+    let y = scene.pose(&open)[0][0][1];
+    assert!(
+        y < rest[1] - 0.05,
+        "the aa expression opens: {y} vs {}",
+        rest[1]
+    );
+    // Baked, the target's weight is the rig's `aa`.
+    let mut bake = HeadBake::new(&vrm1_glb(), GlbOptions::default()).expect("a head");
+    bake.push(0.0, &open).expect("first");
+    let aa = bake
+        .rig()
+        .weight(Shape::from_target_name("aa").expect("a VRM name"));
+    assert!(aa > 0.1, "{aa}");
+    let glb = bake.to_glb().expect("written");
+    let k = baked_pose(&glb, 0, None);
+    assert!((k[0][0].y - y).abs() < 1e-4, "{} vs {y}", k[0][0].y);
+}
+
+/// [`even_head_glb`] with the left eye's mesh skinned to an `EyeJoint` node (node 6): its
+/// own node's transform is ignored by players.
+fn skinned_eye_glb() -> Vec<u8> {
+    let mut glb = even_head_glb("Head", false);
+    // The joint: a seventh node, in no scene (a skin's joints need not be drawn).
+    let at = glb.json.find("\"meshes\":").expect("meshes");
+    let nodes_end = glb.json[..at].rfind("],").expect("end of nodes");
+    glb.json.insert_str(nodes_end, ",{\"name\":\"EyeJoint\"}");
+    glb.json = glb
+        .json
+        .replacen("\"name\":\"EyeLeft\"", "\"name\":\"EyeLeft\",\"skin\":0", 1)
+        .replacen("\"meshes\":", "\"skins\":[{\"joints\":[6]}],\"meshes\":", 1);
+    glb.to_bytes()
+}
+
+#[test]
+fn a_skinned_mesh_is_drawn_in_its_bind_pose_and_its_node_is_not_turned() {
+    let bytes = skinned_eye_glb();
+    let head = gltf::from_slice(&bytes, GlbOptions::default()).expect("a head");
+    assert!(
+        head.warnings
+            .iter()
+            .any(|w| w.contains("skinned") && w.contains("bind pose")),
+        "{:?}",
+        head.warnings
+    );
+    let bake = HeadBake::new(&bytes, GlbOptions::default()).expect("a head");
+    assert!(
+        bake.warnings()
+            .iter()
+            .any(|w| w.contains("left eye's turns are not baked")),
+        "{:?}",
+        bake.warnings()
+    );
+}
+
+#[test]
+fn a_hierarchy_deeper_than_max_depth_is_refused() {
+    // Armature > Neck > Head > EyeLeft: four levels.
+    let bytes = head_glb();
+    let mut limits = fap_face::MeshLimits::default();
+    limits.max_depth = 3;
+    let err = gltf::from_slice(&bytes, GlbOptions::default().limits(limits)).expect_err("too deep");
+    assert_eq!(err.kind(), Kind::Limit);
+    assert!(err.to_string().contains("max_depth"), "{err}");
+    limits.max_depth = 4;
+    assert!(gltf::from_slice(&bytes, GlbOptions::default().limits(limits)).is_ok());
+}
