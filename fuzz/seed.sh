@@ -55,3 +55,5 @@ cp ../fixtures/rig/*.csv corpus/rig_live_link/
 cp ../fixtures/rig/*.json corpus/rig_arkit_json/
 mkdir -p corpus/glb_load
 cp ../fixtures/glb/*.glb corpus/glb_load/
+mkdir -p corpus/glb_bake
+cp ../fixtures/glb/*.glb corpus/glb_bake/

@@ -241,8 +241,12 @@ impl HeadBake {
         for (i, n) in self.turned.iter_mut().enumerate() {
             let above = n.ancestor.map_or(Mat4::IDENTITY, |a| moves[a].inverse());
             let local = n.parent_inverse * above * moves[i] * n.world;
-            let (_, mut r, t) = local.to_scale_rotation_translation();
+            let (_, mut r, mut t) = local.to_scale_rotation_translation();
             r = r.normalize();
+            if !(r.is_finite() && t.is_finite()) {
+                // A transform too near to nothing to take apart: the node stays at rest.
+                (t, r) = (n.rest.0, n.rest.1);
+            }
             // Under a parent scaled unevenly a turn is no rotation of the node's own: the
             // nearest one is written, and said once.
             let written = Mat4::from_scale_rotation_translation(n.rest.2, r, t);
@@ -504,6 +508,12 @@ fn turned_nodes(doc: &gltf::Document, head: &Head, warnings: &mut Vec<String>) -
             continue;
         }
         let parent_world = parent[n].and_then(|p| world[p]).unwrap_or(Mat4::IDENTITY);
+        if !(parent_world.determinant().is_normal() && w.determinant().is_normal()) {
+            warnings.push(format!(
+                "nodes[{n}]: it or a parent is scaled to nothing, so it cannot be turned; its turns are not baked"
+            ));
+            continue;
+        }
         turned.push(Turned {
             node: n,
             motion,
