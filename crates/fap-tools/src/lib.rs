@@ -16,6 +16,7 @@ pub mod frames;
 pub mod input;
 pub mod live_input;
 pub mod manual;
+pub mod ordered_parallel;
 pub mod output;
 pub mod plot;
 pub mod plot_alignment;

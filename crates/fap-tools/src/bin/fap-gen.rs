@@ -18,6 +18,7 @@ use fap_tools::convert::{FrameSink, Target, fap_write_options};
 use fap_tools::exit::Failure;
 use fap_tools::frame_pipeline::{self, RunError};
 use fap_tools::manual::DocArgs;
+use fap_tools::ordered_parallel;
 use fap_tools::output::{OutputSink, write_atomic};
 use fap_tools::{exit, input, speech};
 
@@ -667,7 +668,7 @@ fn generate_one(
     // Frames are planned in order on this thread, computed and formatted on `--jobs`
     // threads, and written in order by another: memory stays bounded, and the bytes are
     // the same for any number of threads.
-    let planned = frame_pipeline::run(sink, jobs(cli), |planner| {
+    let planned = frame_pipeline::run(sink, ordered_parallel::threads(cli.jobs), |planner| {
         let mut g = Generator::new(model, opts).map_err(Failure::io)?;
         push_all(&mut g, &feed, &mut |g| plan_final(g, planner))?;
         g.end_input();
@@ -732,24 +733,18 @@ fn generate_one(
 /// Plans every frame that is final into the planner's batches.
 fn plan_final<'m>(
     g: &mut Generator<'m>,
-    planner: &mut frame_pipeline::Planner,
+    planner: &mut frame_pipeline::Planner<'_>,
 ) -> Result<(), Failure> {
     loop {
         let room = frame_pipeline::BATCH_FRAMES - planner.batch().len();
         let planned = g.plan_frames(planner.batch(), room);
-        planner.send_if_full().map_err(Failure::Io)?;
+        planner
+            .send_if_full()
+            .map_err(|stopped| Failure::Io(stopped.into()))?;
         if planned < room {
             return Ok(());
         }
     }
-}
-
-/// The number of frame threads: `--jobs`, or every core.
-fn jobs(cli: &Cli) -> usize {
-    cli.jobs.map_or_else(
-        || std::thread::available_parallelism().map_or(1, std::num::NonZero::get),
-        usize::from,
-    )
 }
 
 /// Says the script with eSpeak NG.

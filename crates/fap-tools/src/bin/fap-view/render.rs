@@ -1,6 +1,7 @@
 //! Rendering a whole stream, or the frames chosen from it, into a file or standard output.
 
 use super::*;
+use fap_tools::ordered_parallel;
 use fap_tools::output::FileSet;
 
 /// The kind of output `out` is: `--to`, or its extension.
@@ -416,7 +417,7 @@ pub(crate) fn animate(
     )
     .map_err(Failure::Io)?;
     let bar = progress_bar(frames.len(), cli.quiet);
-    let jobs = jobs(cli).min(frames.len().max(1));
+    let jobs = ordered_parallel::threads(cli.jobs).min(frames.len().max(1));
     let result = if jobs <= 1 {
         frames.iter().enumerate().try_for_each(|(k, f)| {
             view::render(scene, f, time(k), look).and_then(|pm| anim.push(&pm))?;
@@ -442,17 +443,9 @@ pub(crate) fn animate(
     }
 }
 
-/// The number of rendering threads: `--jobs`, or every core.
-fn jobs(cli: &Cli) -> usize {
-    cli.jobs.map_or_else(
-        || std::thread::available_parallelism().map_or(1, std::num::NonZero::get),
-        |n| n as usize,
-    )
-}
-
-/// Renders `frames` on `jobs` threads (rayon), each with its own copy of the scene, and
-/// hands the pictures to `push` in order on this thread. At most a few frames a thread
-/// are in flight, so memory does not grow with the stream.
+/// Renders `frames` on `jobs` threads, each with its own copy of the scene, and hands the
+/// pictures to `push` in order on this thread ([`ordered_parallel`]: at most a few frames a
+/// thread are in flight, so memory does not grow with the stream).
 fn render_parallel(
     scene: &mut Scene,
     look: &Look,
@@ -461,48 +454,22 @@ fn render_parallel(
     jobs: usize,
     push: &mut dyn FnMut(&tiny_skia::Pixmap) -> anyhow::Result<()>,
 ) -> anyhow::Result<()> {
-    use std::collections::BTreeMap;
-    use std::sync::Mutex;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .thread_name(|i| format!("fap-view-render-{i}"))
-        .build()?;
-    let scenes: Vec<Mutex<Scene>> = (0..jobs).map(|_| Mutex::new(scene.worker())).collect();
-    let window = 3 * jobs;
-    let (tx, rx) = std::sync::mpsc::channel::<(usize, anyhow::Result<tiny_skia::Pixmap>)>();
-    let result = pool.in_place_scope(|s| -> anyhow::Result<()> {
-        let (mut next, mut written) = (0usize, 0usize);
-        let mut done: BTreeMap<usize, tiny_skia::Pixmap> = BTreeMap::new();
-        while written < frames.len() {
-            while next < frames.len() && next - written < window {
-                let (k, tx, scenes) = (next, tx.clone(), &scenes);
-                s.spawn(move |_| {
-                    let slot = rayon::current_thread_index().unwrap_or(0) % scenes.len();
-                    let picture = match scenes[slot].lock() {
-                        Ok(mut scene) => view::render(&mut scene, &frames[k], time(k), look),
-                        Err(_) => Err(anyhow::anyhow!("a rendering thread failed")),
-                    };
-                    let _ = tx.send((k, picture));
-                });
-                next += 1;
-            }
-            let (k, picture) = rx
-                .recv()
-                .map_err(|_| anyhow::anyhow!("the rendering threads stopped"))?;
-            done.insert(k, picture?);
-            while let Some(p) = done.remove(&written) {
-                push(&p)?;
-                written += 1;
-            }
-        }
-        Ok(())
-    });
+    let mut scenes: Vec<Scene> = (0..jobs).map(|_| scene.worker()).collect();
+    let result = ordered_parallel::run(
+        "fap-view-render",
+        &mut scenes,
+        |scene, k: usize| view::render(scene, &frames[k], time(k), look),
+        |picture| push(&picture),
+        |mut submitter| (0..frames.len()).try_for_each(|k| submitter.submit(k)),
+    );
     for s in scenes {
-        if let Ok(s) = s.into_inner() {
-            scene.bad_vertices += s.bad_vertices;
-        }
+        scene.bad_vertices += s.bad_vertices;
     }
-    result
+    match result {
+        Ok(()) => Ok(()),
+        Err(ordered_parallel::RunError::Work(e)) => Err(e),
+        Err(ordered_parallel::RunError::Produce(stopped)) => Err(stopped.into()),
+    }
 }
 
 /// Renders a whole stream into `out`.
