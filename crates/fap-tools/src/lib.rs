@@ -10,7 +10,6 @@ pub mod convert;
 pub mod diag;
 pub mod encode;
 pub mod exit;
-pub(crate) mod font;
 pub mod frame_pipeline;
 pub mod frames;
 pub mod input;
@@ -27,6 +26,7 @@ pub mod serve;
 pub mod signals;
 pub mod speech;
 pub mod stream;
+pub(crate) mod text;
 pub mod validate;
 pub mod view;
 #[cfg(feature = "window")]

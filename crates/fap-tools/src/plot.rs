@@ -1,5 +1,6 @@
 //! Plots for `fap-view --plot` and `--plot-dominance`, drawn with plotters on a bitmap and
-//! labelled with an embedded font (DejaVu Sans, so no system font library is needed):
+//! labelled with the embedded font of [`crate::text`] (DejaVu Sans, so no system font
+//! library is needed):
 //!
 //! - [`fap_curves`]: FAP values over time, with axes in seconds and FAP units (FAPU), grid,
 //!   ticks, a legend that names each FAP, and a title;
@@ -12,7 +13,6 @@
 //! drawing time does not grow with the stream past a few points per pixel.
 
 use std::ops::Range;
-use std::sync::Once;
 
 use fap_blend::Trace;
 use fap_blend::dominance::Dominance;
@@ -22,11 +22,10 @@ use fap_format::fap::Frame;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
-use plotters::style::{FontStyle, register_font};
 use tiny_skia::Pixmap;
 
-/// The family name the embedded font is registered under.
-pub(crate) const FONT: &str = "sans-serif";
+pub(crate) use crate::text::FONT;
+use crate::text::register_embedded_font;
 
 /// At most this many dominance curves are drawn (the segments nearest the plotted range
 /// first); a longer trace is better cut with `--frames`.
@@ -50,15 +49,6 @@ pub(crate) const COLOURS: [RGBColor; 8] = [
 
 fn colour(k: usize) -> RGBColor {
     COLOURS[k % COLOURS.len()]
-}
-
-fn register_embedded_font() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        // DejaVu Sans is a valid TrueType font; should it ever fail to load, text is
-        // simply not drawn (plotters skips text with no font).
-        let _ = register_font(FONT, FontStyle::Normal, dejavu::sans::regular());
-    });
 }
 
 /// What a plot is drawn from: frames in stream order, and the stream's rate.

@@ -5,7 +5,8 @@
 use plotters::prelude::*;
 use tiny_skia::Pixmap;
 
-use crate::plot::{COLOURS, FONT, draw_bitmap, failed, font_sizes};
+use crate::plot::{COLOURS, draw_bitmap, failed, font_sizes};
+use crate::text::FONT;
 
 /// What the figure shows.
 #[derive(Clone, Copy, Debug)]

@@ -6,7 +6,7 @@ use fap_face::render::{Camera, Projection, Scene, View};
 use fap_format::fap::Frame;
 use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, PixmapPaint, Transform};
 
-use crate::font;
+use crate::text;
 
 /// Which camera.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -69,7 +69,7 @@ impl Look {
 /// `look` asks for.
 ///
 /// # Errors
-/// The size is not drawable (0 or too large).
+/// The size is not drawable (0 or too large), or an overlay's text could not be drawn.
 pub fn render(scene: &mut Scene, frame: &Frame, t: f64, look: &Look) -> anyhow::Result<Pixmap> {
     let camera = look.camera(t);
     let mut pixmap = scene.render(frame, &camera)?.clone();
@@ -77,11 +77,15 @@ pub fn render(scene: &mut Scene, frame: &Frame, t: f64, look: &Look) -> anyhow::
     for o in &look.overlays {
         match o {
             OverlayArg::Zones => draw_zones(&mut pixmap, scene, &proj),
-            OverlayArg::Points => draw_points(&mut pixmap, scene, &proj),
+            OverlayArg::Points => draw_points(&mut pixmap, scene, &proj)?,
             OverlayArg::Counter => {
-                let text = format!("{:05} {}", frame.number, time_code(t));
-                let scale = (look.width / 160).clamp(1, 4);
-                font::draw(&mut pixmap, &text, 4, 4, scale, [255, 255, 255]);
+                let counter = format!("{:05} {}", frame.number, time_code(t));
+                // A 12th of the width up to 10 px (legible from 128 px wide, and it
+                // fits in 64 px at 8), or a 24th once that is more (21 px at 512).
+                let size = (look.width / 24)
+                    .max((look.width / 12).min(10))
+                    .clamp(8, 32);
+                text::draw_outlined(&mut pixmap, &[(counter, (4, 4))], size, [255, 255, 255])?;
             }
         }
     }
@@ -89,24 +93,19 @@ pub fn render(scene: &mut Scene, frame: &Frame, t: f64, look: &Look) -> anyhow::
 }
 
 /// The bound feature points where the last frame put them, with their names.
-fn draw_points(pixmap: &mut Pixmap, scene: &Scene, proj: &Projection) {
-    let scale = (pixmap.width() / 320).clamp(1, 3);
+fn draw_points(pixmap: &mut Pixmap, scene: &Scene, proj: &Projection) -> anyhow::Result<()> {
+    let size = (pixmap.width() / 40).clamp(8, 16);
     let drawn = scene.positions();
+    let mut names = Vec::new();
     for p in &scene.face().points {
         let Some(v) = drawn.get(p.mesh).and_then(|m| m.get(p.vertex as usize)) else {
             continue;
         };
         let s = proj.project(*v);
         dot(pixmap, s[0], s[1], 2.5, [255, 220, 40]);
-        font::draw(
-            pixmap,
-            &p.name,
-            (s[0] + 3.0) as i32,
-            (s[1] - 3.0) as i32,
-            scale,
-            [255, 240, 120],
-        );
+        names.push((p.name.clone(), ((s[0] + 3.0) as i32, (s[1] - 3.0) as i32)));
     }
+    text::draw_outlined(pixmap, &names, size, [255, 240, 120])
 }
 
 /// Each feature point's influence zone, a colour a point, where the last frame put it.
