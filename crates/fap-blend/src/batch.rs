@@ -106,9 +106,10 @@ impl std::ops::Deref for Targets<'_> {
     }
 }
 
-/// One segment as a batch holds it: its plateau, its layer and where its terms are.
+/// A placed segment as a batch holds it: only what blending needs, its plateau, its layer
+/// and where its terms are in the batch's [`Terms`].
 #[derive(Clone, Debug)]
-struct BatchSeg {
+struct BatchedSegment {
     t_on: f64,
     t_off: f64,
     /// Its layer ([`BlendMode::layer`]).
@@ -138,9 +139,9 @@ pub struct FrameBatch {
     defined_mask: FapMask,
     /// The segments that reach some frame of the batch, in the generator's order, and
     /// their terms.
-    segs: Vec<BatchSeg>,
+    segments: Vec<BatchedSegment>,
     terms: Terms,
-    /// The segments of frame `k` (positions in `segs`, in summation order) are
+    /// The segments of frame `k` (positions in `segments`, in summation order) are
     /// `active[active_ends[k - 1]..active_ends[k]]`.
     active: Vec<u32>,
     active_ends: Vec<u32>,
@@ -170,7 +171,7 @@ impl FrameBatch {
             mode: BlendMode::default(),
             defined: Arc::from([]),
             defined_mask: FapMask::EMPTY,
-            segs: Vec::new(),
+            segments: Vec::new(),
             terms: Terms::default(),
             active: Vec::new(),
             active_ends: Vec::new(),
@@ -182,7 +183,7 @@ impl FrameBatch {
     /// Empties the batch, keeping its memory for the next frames planned into it.
     pub fn clear(&mut self) {
         self.id = 0;
-        self.segs.clear();
+        self.segments.clear();
         self.terms.clear();
         self.active.clear();
         self.active_ends.clear();
@@ -193,9 +194,9 @@ impl FrameBatch {
     /// Empties the batch and starts it again at frame `first`, under a new id.
     pub(crate) fn restart(&mut self, first: u32, fps: f64, mode: BlendMode, defined: Arc<[FapId]>) {
         self.clear();
-        if self.segs.capacity() == 0 {
+        if self.segments.capacity() == 0 {
             // Room for a typical first batch, so that it grows by few steps.
-            self.segs.reserve(32);
+            self.segments.reserve(32);
             self.terms.reserve(32 * 12);
             self.active.reserve(32 * 16);
             self.active_ends.reserve(32);
@@ -236,7 +237,7 @@ impl FrameBatch {
 
     /// Adds a segment with plateau `[t_on, t_off]` in `layer` (`bpm` for a b/p/m viseme);
     /// returns its position for [`FrameBatch::push_active`].
-    pub(crate) fn push_seg(
+    pub(crate) fn push_segment(
         &mut self,
         (t_on, t_off): (f64, f64),
         layer: Layer,
@@ -244,7 +245,7 @@ impl FrameBatch {
         targets: &[FapTarget],
     ) -> u32 {
         let (terms, runs_minus, runs_plus) = self.terms.push(targets);
-        self.segs.push(BatchSeg {
+        self.segments.push(BatchedSegment {
             t_on,
             t_off,
             layer,
@@ -253,7 +254,7 @@ impl FrameBatch {
             runs_minus,
             runs_plus,
         });
-        (self.segs.len() - 1) as u32
+        (self.segments.len() - 1) as u32
     }
 
     /// Adds segment `pos` to the frame being planned.
@@ -319,7 +320,7 @@ impl FrameBatch {
 
     /// The number of segments held.
     pub(crate) fn segment_count(&self) -> usize {
-        self.segs.len()
+        self.segments.len()
     }
 
     /// Appends every frame of the batch to `out`.
@@ -337,7 +338,7 @@ impl FrameBatch {
         let t = f64::from(n) / self.fps;
         let terms = &self.terms;
         for &pos in &self.active[Self::span(&self.active_ends, k)] {
-            let s = &self.segs[pos as usize];
+            let s = &self.segments[pos as usize];
             let add = |sums: &mut SumsByFap, run: Range<usize>, e: Option<f64>| {
                 let (slot, alpha, target) = (
                     &terms.slot[run.clone()],

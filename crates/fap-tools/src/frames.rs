@@ -33,7 +33,7 @@ pub enum Form {
 /// The form of the file at `path` if it can be read frame by frame: a regular file of
 /// `.fap` text, JSON or `.fba`. `None` for `-`, a FIFO or device, a file that cannot be
 /// opened (the whole-input path reports that), and `.fdp`.
-pub fn streamable(path: &Path) -> Option<Form> {
+pub fn frame_by_frame_form(path: &Path) -> Option<Form> {
     if path.as_os_str() == "-" {
         return None;
     }

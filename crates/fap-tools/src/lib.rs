@@ -14,6 +14,7 @@ pub(crate) mod font;
 pub mod frame_pipeline;
 pub mod frames;
 pub mod input;
+pub mod live_generation;
 pub mod live_input;
 pub mod manual;
 pub mod output;
@@ -25,7 +26,6 @@ pub mod rig_out;
 pub mod serve;
 pub mod signals;
 pub mod speech;
-pub mod stream;
 pub mod validate;
 pub mod view;
 #[cfg(feature = "window")]

@@ -173,7 +173,7 @@ fn relay_lines(mut input: impl BufRead, clients: &Clients) -> LiveCounts {
         if n > MAX_LIVE_LINE && line.last() != Some(&b'\n') {
             // The rest of an overlong line, up to its end, is skipped too.
             counts.skipped += 1;
-            if crate::stream::skip_line(&mut input).is_err() {
+            if crate::live_generation::skip_line(&mut input).is_err() {
                 break;
             }
             continue;

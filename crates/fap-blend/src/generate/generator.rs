@@ -9,7 +9,7 @@ use fap_format::fap::{Frame, Header, Stream};
 use fap_format::tables::expressions::ExpressionId;
 
 use super::blink::{Blinks, SplitMix};
-use super::segments::{Seg, Segments};
+use super::segments::{PlacedSegment, Segments};
 use super::trace::{SegmentKind, Trace, TraceMark, TraceSegment, TraceSyllable};
 use super::{EPSILON, GenError, GenOptions, Generated, MAX_DURATION_S};
 use crate::batch::{BlendScratch, FrameBatch, Targets};
@@ -58,14 +58,14 @@ pub struct Generator<'m> {
     held_marks: Vec<String>,
     /// The open expression span: (expression, intensity, segment index).
     span: Option<(ExpressionId, f64, usize)>,
-    segs: Segments<'m>,
+    segments: Segments<'m>,
     /// The syllable being placed (its visemes name it).
     current_syllable: Option<Arc<str>>,
     /// Segments not yet reaching the next frame, by activation time.
     pending: BinaryHeap<Reverse<(OrdF64, usize)>>,
     /// Segments that may reach the next frame, in push order.
     active: Vec<usize>,
-    /// The earliest time after which one of `active` is done ([`Seg::retire_at`]).
+    /// The earliest time after which one of `active` is done ([`PlacedSegment::retire_at`]).
     retire_at: f64,
     next_frame: u32,
     /// The number of frames, once the input has ended.
@@ -125,7 +125,7 @@ impl<'m> Generator<'m> {
             held: None,
             held_marks: Vec::new(),
             span: None,
-            segs: Segments::default(),
+            segments: Segments::default(),
             current_syllable: None,
             pending: BinaryHeap::new(),
             active: Vec::new(),
@@ -189,7 +189,7 @@ impl<'m> Generator<'m> {
         self.total.map(|n| self.frame_time(n.saturating_sub(1)))
     }
 
-    fn add_seg(
+    fn add_segment(
         &mut self,
         kind: SegmentKind,
         label: &'static str,
@@ -198,7 +198,7 @@ impl<'m> Generator<'m> {
         intensity: Option<f64>,
     ) -> usize {
         if self.timing_only {
-            return self.segs.skip();
+            return self.segments.skip();
         }
         let (mut before, mut after) = (0.0f64, 0.0f64);
         for t in targets.iter() {
@@ -206,7 +206,7 @@ impl<'m> Generator<'m> {
             before = before.max(b);
             after = after.max(a);
         }
-        let idx = self.segs.push(Seg {
+        let idx = self.segments.push(PlacedSegment {
             kind,
             label,
             syllable: if kind == SegmentKind::Viseme {
@@ -235,7 +235,7 @@ impl<'m> Generator<'m> {
         } else {
             &self.model.right_silence
         };
-        self.add_seg(
+        self.add_segment(
             SegmentKind::Silence,
             label,
             span,
@@ -246,7 +246,7 @@ impl<'m> Generator<'m> {
 
     /// Sets the target time and plateau end of the open silence, closing it.
     fn close_open_silence(&mut self, idx: usize, (t_on, t_c, t_off): timing::SilenceSpan) {
-        let Some(seg) = self.segs.at_mut(idx) else {
+        let Some(seg) = self.segments.at_mut(idx) else {
             return; // timing only
         };
         debug_assert!(
@@ -263,7 +263,7 @@ impl<'m> Generator<'m> {
         let start = match self.span {
             Some((e, i, _)) if (e, i) == key => return,
             Some((_, _, idx)) => {
-                if let Some(seg) = self.segs.at_mut(idx) {
+                if let Some(seg) = self.segments.at_mut(idx) {
                     seg.t_off = t;
                 }
                 t
@@ -279,7 +279,7 @@ impl<'m> Generator<'m> {
             None => Targets::Model(category.targets.as_slice()),
             Some(k) => Targets::Scaled(category.scaled(k).into()),
         };
-        let idx = self.add_seg(
+        let idx = self.add_segment(
             kind,
             label,
             (start, start, f64::INFINITY),
@@ -337,7 +337,7 @@ impl<'m> Generator<'m> {
         self.current_syllable = Some(name);
         for ev in events {
             let targets = Targets::Model(self.model.viseme(ev.viseme).targets.as_slice());
-            self.add_seg(
+            self.add_segment(
                 SegmentKind::Viseme,
                 ev.viseme.label(),
                 (ev.t_c, ev.t_c, ev.t_c),
@@ -371,7 +371,7 @@ impl<'m> Generator<'m> {
         if self.total.is_some() {
             return Err(GenError::Ended);
         }
-        if self.segs.is_empty() && !self.timed_input && self.cursor == 0.0 {
+        if self.segments.is_empty() && !self.timed_input && self.cursor == 0.0 {
             self.cursor = LEAD_S;
         }
         match unit {
@@ -538,7 +538,7 @@ impl<'m> Generator<'m> {
         if !t_s.is_finite() || t_s + 1.0 > MAX_DURATION_S {
             return Err(GenError::TooLong);
         }
-        if self.segs.is_empty() && !self.timed_input && self.cursor == 0.0 {
+        if self.segments.is_empty() && !self.timed_input && self.cursor == 0.0 {
             self.cursor = LEAD_S;
         }
         self.release_held(true);
@@ -605,13 +605,13 @@ impl<'m> Generator<'m> {
 
     /// The number of segments placed so far (see [`Generator::segment`]).
     pub fn segment_count(&self) -> usize {
-        self.segs.len()
+        self.segments.len()
     }
 
     /// Segment `k` as placed so far, in the trace's form (a silence or span may still
     /// lengthen: its `t_off` is infinite while it is open).
     pub fn segment(&self, k: usize) -> Option<TraceSegment> {
-        self.segs.get(k).map(Seg::trace)
+        self.segments.get(k).map(PlacedSegment::trace)
     }
 
     fn frame_time(&self, n: u32) -> f64 {
@@ -622,7 +622,7 @@ impl<'m> Generator<'m> {
     /// positions that point at the others. The order of the active ones, hence the order
     /// of every sum, is kept: the frames do not change.
     fn compact(&mut self) {
-        let Some(map) = self.segs.compact() else {
+        let Some(map) = self.segments.compact() else {
             return;
         };
         for i in &mut self.active {
@@ -651,25 +651,25 @@ impl<'m> Generator<'m> {
             self.pending.pop();
             let pos = self.active.partition_point(|&i| i < idx);
             self.active.insert(pos, idx);
-            self.retire_at = self.retire_at.min(self.segs[idx].retire_at());
+            self.retire_at = self.retire_at.min(self.segments[idx].retire_at());
         }
         // Only when some active segment may be done (its reach ended before `t`, or one
         // was changed since) are they all looked at.
-        if !(self.segs.changed || t > self.retire_at) {
+        if !(self.segments.changed || t > self.retire_at) {
             return;
         }
-        let segs = &mut self.segs;
+        let segments = &mut self.segments;
         let mut retire_at = f64::INFINITY;
         self.active.retain(|&i| {
-            let s = &mut segs.held[i];
+            let s = &mut segments.held[i];
             s.done = s.t_off.is_finite() && t > s.t_off + s.reach_plus;
-            segs.done += usize::from(s.done);
+            segments.done += usize::from(s.done);
             if !s.done {
                 retire_at = retire_at.min(s.retire_at());
             }
             !s.done
         });
-        segs.changed = false;
+        segments.changed = false;
         self.retire_at = retire_at;
     }
 
@@ -735,10 +735,10 @@ impl<'m> Generator<'m> {
             let t = self.frame_time(n);
             self.activate(t);
             for &i in &self.active {
-                let s = &mut self.segs.held[i];
+                let s = &mut self.segments.held[i];
                 if s.batch.0 != id {
                     let layer = mode.layer(s.kind.is_speech());
-                    let pos = batch.push_seg((s.t_on, s.t_off), layer, s.bpm, &s.targets);
+                    let pos = batch.push_segment((s.t_on, s.t_off), layer, s.bpm, &s.targets);
                     s.batch = (id, pos);
                 }
                 batch.push_active(s.batch.1);
@@ -842,7 +842,7 @@ impl<'m> Generator<'m> {
             }
         }
         if let Some((_, _, idx)) = self.span
-            && let Some(seg) = self.segs.at_mut(idx)
+            && let Some(seg) = self.segments.at_mut(idx)
         {
             seg.t_off = end_t.max(seg.t_on);
         }
@@ -865,7 +865,7 @@ impl<'m> Generator<'m> {
             duration_s: self.frame_time(frames.saturating_sub(1)),
             // Without keep_trace the segments are partly forgotten: none is given.
             segments: if self.opts.keep_trace {
-                self.segs.iter().map(Seg::trace).collect()
+                self.segments.iter().map(PlacedSegment::trace).collect()
             } else {
                 Vec::new()
             },

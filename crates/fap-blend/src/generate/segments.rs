@@ -1,13 +1,22 @@
-//! The segments a generator has placed ([`Seg`]), held by position ([`Segments`]).
+//! The segments a generator has placed ([`PlacedSegment`]), held by position ([`Segments`]).
+//!
+//! A segment is one viseme, silence, neutral span or expression span on the time line: its
+//! plateau (`t_on`..`t_off`, target time `t_c`) and, for each FAP it drives, a target and a
+//! dominance function (Eq. 2). The generator holds it as a [`PlacedSegment`]; a
+//! [`FrameBatch`](crate::batch::FrameBatch) holds only what blending needs of it (a
+//! `BatchedSegment`); a [`Trace`](super::Trace) records it as a [`TraceSegment`].
 
 use std::sync::Arc;
 
 use super::trace::{SegmentKind, TraceSegment, TraceTarget};
 use crate::batch::Targets;
 
-/// One segment while generating; its trace entry is made from it at the end.
+/// A segment the generator has placed on the time line (a viseme, silence, neutral span or
+/// expression span with its targets and their dominance), with the generator's bookkeeping:
+/// whether a frame can still reach it and which batch holds a copy. Its trace entry
+/// ([`TraceSegment`]) is made from it at the end.
 #[derive(Clone, Debug)]
-pub(super) struct Seg<'m> {
+pub(super) struct PlacedSegment<'m> {
     pub(super) kind: SegmentKind,
     pub(super) label: &'static str,
     /// The syllable of a viseme, tone-numbered.
@@ -37,7 +46,7 @@ pub(super) struct Seg<'m> {
 pub(super) struct Segments<'m> {
     /// How many were placed (dropped ones and uncounted timing-only ones included).
     pub(super) placed: usize,
-    pub(super) held: Vec<Seg<'m>>,
+    pub(super) held: Vec<PlacedSegment<'m>>,
     /// How many of `held` are done.
     pub(super) done: usize,
     /// A segment was changed ([`Segments::at_mut`]) since the active ones were last
@@ -56,7 +65,7 @@ impl<'m> Segments<'m> {
     }
 
     /// Holds `seg`; returns its position.
-    pub(super) fn push(&mut self, mut seg: Seg<'m>) -> usize {
+    pub(super) fn push(&mut self, mut seg: PlacedSegment<'m>) -> usize {
         seg.number = self.placed;
         self.placed += 1;
         self.held.push(seg);
@@ -71,15 +80,15 @@ impl<'m> Segments<'m> {
     }
 
     /// Segment number `k`, if it is held.
-    pub(super) fn get(&self, k: usize) -> Option<&Seg<'m>> {
+    pub(super) fn get(&self, k: usize) -> Option<&PlacedSegment<'m>> {
         let i = self.held.binary_search_by_key(&k, |s| s.number).ok()?;
         self.held.get(i)
     }
 
     /// The segment at position `pos`, to change it. It leaves the batch it is in (see
-    /// [`Seg::batch`]): frames planned from now on take a fresh copy, while those planned
+    /// [`PlacedSegment::batch`]): frames planned from now on take a fresh copy, while those planned
     /// before keep the one they had.
-    pub(super) fn at_mut(&mut self, pos: usize) -> Option<&mut Seg<'m>> {
+    pub(super) fn at_mut(&mut self, pos: usize) -> Option<&mut PlacedSegment<'m>> {
         let seg = self.held.get_mut(pos)?;
         seg.batch = (0, 0);
         self.changed = true;
@@ -105,14 +114,14 @@ impl<'m> Segments<'m> {
         Some(map)
     }
 
-    pub(super) fn iter(&self) -> impl Iterator<Item = &Seg<'m>> {
+    pub(super) fn iter(&self) -> impl Iterator<Item = &PlacedSegment<'m>> {
         self.held.iter()
     }
 }
 
 impl<'m> std::ops::Index<usize> for Segments<'m> {
-    type Output = Seg<'m>;
-    fn index(&self, pos: usize) -> &Seg<'m> {
+    type Output = PlacedSegment<'m>;
+    fn index(&self, pos: usize) -> &PlacedSegment<'m> {
         &self.held[pos]
     }
 }
@@ -123,7 +132,7 @@ impl std::ops::IndexMut<usize> for Segments<'_> {
     }
 }
 
-impl Seg<'_> {
+impl PlacedSegment<'_> {
     /// The time after which no frame can reach it (infinite while its plateau is open).
     pub(super) fn retire_at(&self) -> f64 {
         if self.t_off.is_finite() {

@@ -37,7 +37,7 @@ pub struct TraceTarget {
     pub theta_plus: f64,
 }
 
-/// One segment in a trace.
+/// A placed segment as a trace records it: one entry of `segments` in `fap-gen --trace`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TraceSegment {
     /// Its kind.

@@ -294,8 +294,8 @@ fn convert_one(
     let plan = Plan { retarget, ..plan };
     if plan.is_per_frame()
         && !cli.canonical
-        && let Some(form) = fap_tools::frames::streamable(input)
-        && let Some((report, in_fps)) = convert_streamed(&plan, input, form, output)?
+        && let Some(form) = fap_tools::frames::frame_by_frame_form(input)
+        && let Some((report, in_fps)) = convert_frame_by_frame(&plan, input, form, output)?
     {
         return notes(&input.display().to_string(), &report, Some(in_fps));
     }
@@ -385,7 +385,7 @@ fn read_failure(name: &str, e: anyhow::Error) -> Failure {
 /// Converts a file a frame at a time, in two passes (the first finds the frame count and
 /// whether every value is whole, which the header and the value format need), in constant
 /// memory. `None` when the frames are out of order and must be sorted whole.
-fn convert_streamed(
+fn convert_frame_by_frame(
     plan: &Plan,
     input: &Path,
     form: fap_tools::frames::Form,
@@ -456,7 +456,7 @@ fn convert_streamed(
     Ok(Some((report, header.fps)))
 }
 
-/// The writing pass of [`convert_streamed`].
+/// The writing pass of [`convert_frame_by_frame`].
 struct Pass<'a> {
     plan: &'a Plan,
     input: &'a Path,

@@ -401,7 +401,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
     }
     let model = load_model(cli.model.as_deref())?;
     if cli.stream {
-        return run_stream(cli, model);
+        return run_live(cli, model);
     }
     if matches!(cli.format, Some(FormatArg::Jsonl | FormatArg::XfaceFrames)) {
         return Err(Failure::usage(
@@ -456,7 +456,7 @@ fn gen_options(cli: &Cli) -> GenOptions {
 }
 
 /// `--stream`: standard input to standard output, live.
-fn run_stream(cli: &Cli, model: Model) -> Result<u8, Failure> {
+fn run_live(cli: &Cli, model: Model) -> Result<u8, Failure> {
     match cli.inputs.as_slice() {
         [] => {}
         [one] if one.as_os_str() == "-" => {}
@@ -499,7 +499,7 @@ fn run_stream(cli: &Cli, model: Model) -> Result<u8, Failure> {
             cli.lead
         )));
     }
-    let args = fap_tools::stream::StreamArgs {
+    let args = fap_tools::live_generation::LiveArgs {
         live: fap_blend::live::LiveOptions::default()
             .generation(gen_options(cli))
             .read(TextOptions::pinyin(cli.pinyin))
@@ -518,7 +518,7 @@ fn run_stream(cli: &Cli, model: Model) -> Result<u8, Failure> {
     })?;
     let input = Box::new(std::io::BufReader::new(std::io::stdin()));
     let mut stdout = std::io::stdout().lock();
-    fap_tools::stream::run(model, args, input, &mut stdout)
+    fap_tools::live_generation::run(model, args, input, &mut stdout)
 }
 
 /// Generates the stream of `input` (or `--text`, or `--timing` alone) into `output`

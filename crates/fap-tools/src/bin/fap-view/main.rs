@@ -413,7 +413,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     if let Some(out) = &cli.output
         && (cli.frame.is_some() || cli.frames.is_some())
         && cli.live.is_none()
-        && let Some(form) = fap_tools::frames::streamable(input_path)
+        && let Some(form) = fap_tools::frames::frame_by_frame_form(input_path)
         && !fap_tools::live_input::is_live_file(input_path)
     {
         let name = input_path.display().to_string();

@@ -1,5 +1,5 @@
-//! `fap-gen --stream`: text from standard input as it arrives, frames to standard output
-//! as soon as they are final (see `docs/streaming.md`).
+//! Live generation, `fap-gen --stream`: text from standard input as it arrives, frames to
+//! standard output as soon as they are final (see `docs/streaming.md`).
 //!
 //! The input is cut into fragments by [`Splitter`]: every line is a fragment, except that
 //! a line that ends inside a tag goes on to the next line, and a blank line ends such a
@@ -108,7 +108,7 @@ enum TraceEvent<'a> {
 
 /// What `fap-gen --stream` was asked to do.
 #[derive(Clone, Copy, Debug)]
-pub struct StreamArgs {
+pub struct LiveArgs {
     /// The live session.
     pub live: LiveOptions,
     /// The output form.
@@ -121,7 +121,7 @@ pub struct StreamArgs {
     pub rig: crate::rig_out::RigChoice,
 }
 
-/// Runs a stream from `input` to `output`; returns the exit status (1 when a fragment was
+/// Runs live generation from `input` to `output`; returns the exit status (1 when a fragment was
 /// rejected, after the whole input).
 ///
 /// # Errors
@@ -129,7 +129,7 @@ pub struct StreamArgs {
 /// generation failed.
 pub fn run(
     model: Model,
-    args: StreamArgs,
+    args: LiveArgs,
     input: Box<dyn BufRead + Send>,
     output: &mut dyn Write,
 ) -> Result<u8, Failure> {
