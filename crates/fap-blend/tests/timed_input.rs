@@ -2,7 +2,9 @@
 //! (`Generator::push_sounded`) and frames made final at a wall-clock time
 //! (`Generator::commit_frames`).
 
-use fap_blend::generate::{GenError, GenOptions, Generator, SegmentKind, TraceSegment};
+use fap_blend::generate::{
+    GenError, GenOptions, Generator, MAX_DURATION_S, SegmentKind, TraceSegment,
+};
 use fap_blend::model::Model;
 use fap_blend::pinyin::{self, Syllable};
 use fap_blend::ssml::{self, Style, TextOptions};
@@ -335,4 +337,92 @@ fn a_commit_with_the_full_lookahead_gives_the_frames_of_a_rest() {
     let (committed, rested) = (run(true), run(false));
     assert_eq!(committed.len(), rested.len());
     assert!(committed == rested, "the frames differ");
+}
+
+#[test]
+fn a_sounded_syllable_past_the_longest_stream_is_refused_and_changes_nothing() {
+    let model = Model::default_model();
+    let style = Style::default();
+    let mut g = Generator::new(&model, GenOptions::default()).expect("generator");
+    // The stream may last MAX_DURATION_S, and a syllable needs a second of tail after it.
+    let late = Sounded {
+        start_s: MAX_DURATION_S - 0.9,
+        release_s: MAX_DURATION_S - 0.85,
+        end_s: MAX_DURATION_S - 0.5,
+        closure_s: 0.0,
+    };
+    assert_eq!(
+        g.push_sounded(&syllable("ba1"), late, style),
+        Err(GenError::TooLong)
+    );
+    // A refused syllable is not in the stream, and the next one may start where it would.
+    let ba = Sounded {
+        start_s: 0.2,
+        release_s: 0.25,
+        end_s: 0.5,
+        closure_s: 0.05,
+    };
+    g.push_sounded(&syllable("ba1"), ba, style).expect("ba1");
+    let trace = g.into_trace();
+    let spans: Vec<_> = trace
+        .syllables
+        .iter()
+        .map(|s| (s.syllable.as_str(), s.start, s.end))
+        .collect();
+    assert_eq!(spans, [("ba1", 0.2, 0.5)]);
+}
+
+#[test]
+fn commits_while_no_text_comes_chain_their_rests() {
+    let model = Model::default_model();
+    let style = Style::default();
+    let fps = GenOptions::default().fps;
+    let shortest = EDGE_SILENCE_S + 1.0 / fps;
+    let mut g = Generator::new(&model, GenOptions::default()).expect("generator");
+    for u in text_units("你好") {
+        g.push(&u).expect("push");
+    }
+    // A second past the text's end, beyond its held last syllable.
+    let n1 = (g.input_end_s() * fps).ceil() as u32 + 25;
+    let (_, to1) = g
+        .commit_frames(n1, 0.0, style)
+        .expect("commit")
+        .expect("a first rest");
+    assert!(close(to1, f64::from(n1) / fps + shortest), "{to1}");
+    // An earlier frame is final already: nothing to add.
+    assert_eq!(g.commit_frames(n1 - 1, 0.0, style).expect("commit"), None);
+    // The wall clock goes on with no text: the next rest starts where the first ended,
+    // and a longer lead than the shortest is kept as given.
+    let n2 = (to1 * fps).ceil() as u32 + 3;
+    let (from2, to2) = g
+        .commit_frames(n2, 0.5, style)
+        .expect("commit")
+        .expect("a second rest");
+    assert!(close(from2, to1), "{from2} {to1}");
+    assert!(close(to2, f64::from(n2) / fps + 0.5), "{to2}");
+    let mut frames = Vec::new();
+    g.poll(&mut frames);
+    assert!(frames.len() as u32 >= n2, "{} < {n2}", frames.len());
+}
+
+#[test]
+fn a_commit_past_the_longest_stream_is_refused() {
+    let model = Model::default_model();
+    let style = Style::default();
+    let mut g = Generator::new(&model, GenOptions::default()).expect("generator");
+    let fps = GenOptions::default().fps;
+    // Frame n is at n / fps seconds; the rest would reach past MAX_DURATION_S.
+    let n = (MAX_DURATION_S * fps) as u32;
+    assert_eq!(g.commit_frames(n, 0.0, style), Err(GenError::TooLong));
+    assert_eq!(
+        g.commit_frames(10, MAX_DURATION_S, style),
+        Err(GenError::TooLong)
+    );
+    // Nothing was committed: the generator still takes text from the start.
+    for u in text_units("好") {
+        g.push(&u).expect("push");
+    }
+    g.end_input();
+    let trace = g.into_trace();
+    assert!(trace.syllables[0].start < 1.0, "{:?}", trace.syllables);
 }

@@ -346,4 +346,71 @@ mod tests {
         let findings = crate::fdp::validate(&doc);
         assert!(findings.is_empty(), "{findings:?}");
     }
+
+    #[test]
+    fn a_later_setting_replaces_an_earlier_one_and_parts_share_one_rest_entity() {
+        let first = Fapu {
+            irisd0: 1.0,
+            es0: 1.0,
+            ens0: 1.0,
+            mns0: 1.0,
+            mw0: 1.0,
+        };
+        let second = Fapu { mw0: 7.5, ..first };
+        let fdp = FdpBuilder::new()
+            .fapu(&first)
+            .fapu(&second)
+            .translation([1.0, 1.0, 1.0])
+            .translation([0.0, 2.0, 0.0])
+            .rotation([1.0, 0.0, 0.0], 1.0)
+            .rotation([0.0, 0.0, 1.0], -0.5)
+            // A binding before any mesh makes the `Rest` entity; the mesh joins it.
+            .bind("RightEye", "eye_r", Some([-1.0, 0.5, 0.0]))
+            .rest_mesh("face.wrl", "wrl")
+            // A point that moves nothing: no zone, no influence.
+            .point(&PointSpec {
+                name: "11.1",
+                mesh: "face",
+                vertex: 0,
+                zone: &[],
+                influences: &[],
+            })
+            .build();
+        assert_eq!(fdp.fapu(), second);
+        assert_eq!(fdp.translation(), [0.0, 2.0, 0.0]);
+        assert_eq!(fdp.rotation(), ([0.0, 0.0, 1.0], -0.5));
+        assert_eq!(fdp.entities.len(), 1);
+        let rest = fdp.rest().expect("a Rest entity");
+        assert_eq!(rest.binds.len(), 1);
+        assert_eq!(rest.binds[0].pivot(), Some([-1.0, 0.5, 0.0]));
+        assert_eq!(rest.meshes.len(), 1);
+        assert!(fdp.items[0].zone().is_empty() && fdp.items[0].influences.is_empty());
+        // The written file says the same.
+        let doc = Document::parse(&write_canonical(&fdp)).expect("parses");
+        assert_eq!(doc.fdp().fapu(), second);
+        assert_eq!(doc.fdp().items[0].name(), Some("11.1"));
+        assert!(doc.fdp().items[0].zone().is_empty());
+    }
+
+    #[test]
+    fn an_unset_builder_writes_what_the_validator_refuses() {
+        // The five FAPU are written as 0: the <fapu> is there, but unusable; and with no
+        // mesh there is no `Rest` entity.
+        let codes = |b: FdpBuilder| -> Vec<&'static str> {
+            let doc = Document::parse(&write_canonical(&b.build())).expect("parses");
+            crate::fdp::validate(&doc).iter().map(|d| d.code).collect()
+        };
+        let mut empty = codes(FdpBuilder::new());
+        empty.sort_unstable();
+        assert_eq!(
+            empty,
+            ["bad-fapu"; 5]
+                .iter()
+                .chain(&["no-rest"])
+                .copied()
+                .collect::<Vec<_>>()
+        );
+        let with_mesh = codes(FdpBuilder::new().rest_mesh("face.obj", "obj"));
+        assert_eq!(with_mesh, ["bad-fapu"; 5]);
+    }
 }

@@ -446,4 +446,30 @@ mod tests {
         assert_eq!(validate_with_meshes(&doc, &meshes()), validate(&doc));
         assert!(validate(&doc).is_empty());
     }
+
+    #[test]
+    fn items_and_bindings_that_name_no_mesh_are_not_checked_against_one() {
+        // A point with no `affects` and a <bind> with no submesh: nothing to look up. With
+        // no meshes at all, a named one is unknown and the list of meshes is empty.
+        let text = "<xfdp><head><fapu ENS0=\"1\" ES0=\"1\" IRISD0=\"1\" MNS0=\"1\" MW0=\"1\"/></head>\n\
+<source><entity alias=\"Rest\"><bind item=\"Hair\"/></entity></source>\n\
+<fdp name=\"2.1\" index=\"99\"><indices>99</indices></fdp>\n\
+<fdp name=\"2.2\" index=\"0\" affects=\"face\"><indices>0</indices></fdp>\n</xfdp>\n";
+        let doc = Document::parse(text).expect("parses");
+        assert_eq!(validate_with_meshes(&doc, &meshes()), validate(&doc));
+        let diags = validate_with_meshes(&doc, &[]);
+        let added: Vec<_> = diags
+            .iter()
+            .filter(|d| !validate(&doc).contains(d))
+            .collect();
+        assert_eq!(added.len(), 1, "{diags:#?}");
+        assert_eq!(added[0].code, "unknown-mesh");
+        assert_eq!(added[0].severity, Severity::Error);
+        assert_eq!(added[0].pos.line, 4);
+        assert!(
+            added[0].message.ends_with("(meshes: )"),
+            "{}",
+            added[0].message
+        );
+    }
 }
