@@ -148,6 +148,7 @@ fn every_syllable_starts_at_an_energy_onset_of_the_audio() {
     let g = generate(dir.path(), BPM, "25");
     let found = onsets(&envelope(&g.wav));
     let syl = syllables(&g.trace);
+    // 爸爸买面包，妈妈怕跑步。: two phrases of five syllables.
     assert_eq!(syl.len(), 10);
     for (name, start, _) in &syl {
         let nearest = found
@@ -583,6 +584,7 @@ fn timing_out_feeds_timing_back_exactly() {
     assert_eq!(r.code, 0, "{}", r.stderr);
     let tsv = std::fs::read_to_string(d("a.tsv")).expect("tsv");
     assert!(tsv.starts_with("# start_s\tend_s\tsyllable"), "{tsv}");
+    // The header line and one line for each of BPM's ten syllables.
     assert_eq!(tsv.lines().count(), 11, "{tsv}");
     let r = run(
         "fap-gen",

@@ -382,6 +382,8 @@ fn gnu_parallel_recipe_generates_the_corpus_on_every_core() {
     let mut with_bad = inputs.clone();
     with_bad.push(bad);
     let failed = xargs(&with_bad, "y");
+    // GNU xargs exits 123 when a command it ran exited with 1 to 125 (its manual, "Exit
+    // status"): here fap-gen's 1 for the file with an unknown expression.
     assert_eq!(
         failed.status.code(),
         Some(123),

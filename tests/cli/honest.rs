@@ -419,6 +419,8 @@ fn live_diagnostics_come_out_in_input_order() {
         .filter_map(|l| l.strip_prefix("fap-gen: <stdin>:"))
         .filter_map(|l| l.split(':').next()?.parse().ok())
         .collect();
+    // Every one of the 20 lines is reported: the ten that are not UTF-8 as such, and the
+    // ten others with a warning for `hello`, which is not Chinese and is not read.
     assert_eq!(lines.len(), 20, "{}", r.stderr);
     assert!(
         lines.windows(2).all(|w| w[0] < w[1]),

@@ -16,6 +16,24 @@ fn json(bytes: &[u8]) -> serde_json::Value {
 fn every_rig_form_is_written_from_a_generated_sentence() {
     let dir = temp();
     let out = |ext: &str| dir.path().join(format!("joy.{ext}"));
+    // The sentence's frames, counted in its own `.fap`: every rig form has one entry each.
+    let fap = out("fap");
+    let r = run(
+        "fap-gen",
+        &[
+            "fixtures/paper/joy.ssml",
+            "-o",
+            &fap.to_string_lossy(),
+            "-q",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let joy_frames = fap_format::fap::Stream::open(&fap)
+        .expect("the .fap reads back")
+        .frames
+        .len();
+    assert_eq!(joy_frames, 127);
     for (format, ext) in [
         ("arkit-csv", "csv"),
         ("arkit-json", "arkit.json"),
@@ -43,6 +61,8 @@ fn every_rig_form_is_written_from_a_generated_sentence() {
                 let text = String::from_utf8(bytes).expect("text");
                 let mut lines = text.lines();
                 let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+                // Live Link Face's columns: the timecode, the shape count, the 52 ARKit
+                // shapes and 9 head and eye turns (52 + 9 = 61 shapes).
                 assert_eq!(header.len(), 63);
                 assert_eq!(
                     &header[..3],
@@ -51,6 +71,9 @@ fn every_rig_form_is_written_from_a_generated_sentence() {
                 assert_eq!(header[62], "RightEyeRoll");
                 let rows: Vec<&str> = lines.collect();
                 assert_eq!(rows.len(), 127, "one row per frame");
+                assert_eq!(rows.len(), joy_frames);
+                // Frame 1 is at 1/25 s = 0.04 s; Live Link Face's timecode counts 60 frames a
+                // second, so that is its frame 2.4.
                 assert!(rows[1].starts_with("00:00:00:02.400,61,"), "{}", rows[1]);
             }
             "arkit-json" => {
@@ -58,6 +81,7 @@ fn every_rig_form_is_written_from_a_generated_sentence() {
                 assert_eq!(doc["shapes"].as_array().map(Vec::len), Some(52));
                 let frames = doc["frames"].as_array().expect("frames");
                 assert_eq!(frames.len(), 127);
+                assert_eq!(frames.len(), joy_frames);
                 let smile = frames
                     .iter()
                     .map(|f| f["weights"]["mouthSmileLeft"].as_f64().unwrap_or(0.0))

@@ -197,6 +197,7 @@ fn third_party_files_are_valid() {
             }
         }
     }
+    // `ls xface/faps crystal-ttvs/Expression crystal-ttvs/Fap | grep -c '\.fap$'`.
     assert_eq!(files.len(), 12);
     let args: Vec<&str> = files.iter().map(String::as_str).collect();
     let r = run("fap-validate", &args, None);

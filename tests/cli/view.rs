@@ -171,6 +171,7 @@ fn a_generated_stream_in_every_output_kind() {
         &out("sheet.png"),
         &["--sheet", "3x2", "--view", "three-quarter"],
     );
+    // Three 64-pixel cells a row.
     assert_eq!(decode(&out("sheet.png")).0, 192);
     go(&out("a.gif"), &[]);
     let gif_bytes = std::fs::read(out("a.gif")).expect("gif");
@@ -949,6 +950,7 @@ fn standard_output_takes_the_forms_that_can_stream() {
         .windows(6)
         .filter(|w| w == b"FRAME\n")
         .count();
+    // xface_001.fap's header declares 10 frames (`2.1 jaw_open_close 25 10`).
     assert_eq!(frames, 10);
     let r = run(
         "fap-view",

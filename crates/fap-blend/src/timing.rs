@@ -506,8 +506,9 @@ mod tests {
         };
         let e = sounded("ba1", t);
         assert_eq!(e[0].0, "b");
+        // The middle of the closure, 1.0 - 0.06 = 0.94 to 1.0.
         assert!((e[0].1 - 0.97).abs() < 1e-9, "{e:?}");
-        // The final takes all of the sound.
+        // The final takes all of the sound: the middle of 1.0..1.2.
         assert!((e[1].1 - 1.1).abs() < 1e-9, "{e:?}");
         // Without a closure, the stop is placed like any initial.
         let e = sounded(
@@ -517,6 +518,7 @@ mod tests {
                 ..t
             },
         );
+        // In the middle of its sound up to the release, 1.0..1.05.
         assert!((e[0].1 - 1.025).abs() < 1e-9, "{e:?}");
     }
 
@@ -529,6 +531,8 @@ mod tests {
             closure_s: 0.06,
         };
         let e = sounded("ma1", t);
+        // m in the middle of its murmur (2.0..2.08; a nasal takes no closure), a over the
+        // rest (2.08..2.3, middle 2.19).
         assert!((e[0].1 - 2.04).abs() < 1e-9, "{e:?}");
         assert!((e[1].1 - 2.19).abs() < 1e-9, "{e:?}");
         // A release too near the onset (or outside the sound) falls back to the share.
@@ -543,6 +547,7 @@ mod tests {
         // A syllable without an initial is all final.
         let e = sounded("a1", t);
         assert_eq!(e.len(), 1);
+        // The middle of 2.0..2.3.
         assert!((e[0].1 - 2.15).abs() < 1e-9, "{e:?}");
     }
 
@@ -556,6 +561,7 @@ mod tests {
         assert_eq!(s.len(), 2);
         assert_eq!(s[0].syllable.to_string(), "er4");
         assert_eq!((s[0].start_s, s[0].end_s), (0.0, 0.25));
+        // ba starts after er (0.25 s) and its own pause (0.3 s), and lasts 0.2 s.
         assert!((s[1].start_s - 0.55).abs() < 1e-12 && (s[1].end_s - 0.75).abs() < 1e-12);
         assert_eq!(s[1].line, 4);
     }

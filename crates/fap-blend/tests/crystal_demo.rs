@@ -25,6 +25,9 @@ fn the_crystal_demo_timing_places_every_viseme_inside_its_syllable() {
         ]
     );
     let end = syllables.last().map(|s| s.end_s).unwrap_or(0.0);
+    // The file's columns 2 and 3 (pause before, duration): eight pauses of 0.3 s before
+    // syllables 2-9 (2.4 s) and the nine durations, 0.291 + 0.232 + 0.391 + 0.328 + 0.347
+    // + 0.311 + 0.232 + 0.313 + 0.347 = 2.792 s: 5.192 s.
     assert!(
         (end - 5.192).abs() < 1e-9,
         "{end}: pauses and durations add up"

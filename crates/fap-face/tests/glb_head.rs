@@ -191,6 +191,7 @@ fn a_built_head_is_placed_by_its_whole_hierarchy() {
     let (face, rig) = head.into_face().expect("a face");
     assert_eq!(rig.family(), Family::Arkit);
     let missing = rig.missing();
+    // ARKit's 52 shapes but the three the skin has (jawOpen, mouthSmileLeft, eyeBlinkLeft).
     assert_eq!(missing.len(), 49);
     assert!(missing.contains(&Shape::Arkit(ArkitShape::CheekPuff)));
     assert!(!missing.contains(&Shape::Arkit(ArkitShape::JawOpen)));

@@ -30,6 +30,8 @@ fn the_song_head_loads_and_binds() {
     for d in &face.diagnostics {
         println!("  {}: {}: {} [{}]", d.pos, d.severity, d.message, d.code);
     }
+    // song.WRL has 10 `IndexedFaceSet`s (`grep -c IndexedFaceSet song.WRL`), each with
+    // an `ImageTexture`, and song.fdp 53 `<fdp>` points (`grep -c '<fdp ' song.fdp`).
     assert_eq!(face.meshes.len(), 10);
     let names: Vec<&str> = face.meshes.iter().map(|m| m.name()).collect();
     assert!(
@@ -49,6 +51,7 @@ fn the_song_head_loads_and_binds() {
         assert!(p.zone.iter().all(|&v| (v as usize) < n), "{}", p.name);
     }
     assert_eq!(face.fapu_source, FapuSource::File);
+    // song.fdp's own `<fapu MNS0="13.9485">`, read as written.
     assert_eq!(face.fapu.mns0, 13.9485);
     assert!(
         face.textures.iter().all(Option::is_some),

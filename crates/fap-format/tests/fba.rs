@@ -549,6 +549,7 @@ fn sample() -> Vec<u8> {
 #[test]
 fn hostile_streams_get_clear_errors() {
     let good = sample();
+    // `sample` encodes frames 0 to 29.
     assert_eq!(decode(&good).expect("valid").len(), 30);
     // Truncated anywhere: an error, never a panic; cut before the end code: truncation.
     for n in 0..good.len() {

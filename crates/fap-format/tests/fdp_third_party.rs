@@ -29,6 +29,10 @@ fn alice_round_trips_and_has_the_documented_content() {
     let doc = Document::parse(&text).expect("valid");
     assert_eq!(doc.to_string(), text, "unedited output is the input");
     let f = doc.fdp();
+    // The counts and values below are the file's own, read outside this parser:
+    // `grep -o '<entity ' alice.fdp | wc -l` (29), `grep -c '<fdp ' alice.fdp` (35),
+    // `grep -o 'type="[^"]*"' alice.fdp | sort | uniq -c` (36 Sph, 3 WaveX, 4 WaveY), and
+    // the `<fapu>`, `<translation>` and `<bind>` tags' attributes as written.
     assert_eq!(f.entities.len(), 29);
     assert_eq!(f.items.len(), 35);
     assert_eq!(kinds(&doc), [36, 3, 4, 0], "Sph, WaveX, WaveY, WaveZ");
@@ -69,6 +73,11 @@ fn song_round_trips_in_the_tinyxml_style() {
     let doc = Document::parse(&text).expect("valid");
     assert_eq!(doc.to_string(), text);
     let f = doc.fdp();
+    // The file's own counts and values, read outside this parser: `grep -c '<fdp '
+    // song.fdp` (53 points), `grep -o 'type="[^"]*"' song.fdp | sort | uniq -c` (54 Sph,
+    // 9 WaveX, 12 WaveY, 1 WaveZ), its `<fapu MNS0="13.9485">`, its `fdpcount="51"` (the
+    // file's own header undercounts its 53 points, and we keep what it says), and
+    // `grep -o 'affects="song_head-FACES"' song.fdp | wc -l` (39).
     assert_eq!(f.items.len(), 53);
     assert_eq!(kinds(&doc), [54, 9, 12, 1]);
     assert_eq!(f.fapu().mns0, 13.9485);

@@ -532,10 +532,13 @@ mod tests {
         let c = at_25_fps(&frames, &faps);
         let runs = c.runs(fap(3), 500);
         let points: usize = runs.iter().map(Vec::len).sum();
+        // Four points (first, lowest, highest, last) a column: 500 columns, and one more for
+        // the last frame, which falls on the span's end.
         assert!(points <= 4 * 501, "{points}");
         // The extremes survive the reduction.
         let all: Vec<f64> = runs.iter().flatten().map(|p| p.1).collect();
         assert_eq!(all.iter().copied().fold(f64::MAX, f64::min), 0.0);
+        // The ramp's last frame, 99 999, holds 10 × 99 999.
         assert_eq!(all.iter().copied().fold(f64::MIN, f64::max), 999_990.0);
     }
 }

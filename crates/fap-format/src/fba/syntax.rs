@@ -172,6 +172,9 @@ mod tests {
 
     #[test]
     fn range_fields() {
+        // A 5-bit field v bounds v × RANGE_DELTA (60) steps at fap_quant 1, and
+        // (v × 60 + q / 2) / q at fap_quant q: the largest, 31, bounds 1860. The blend range
+        // is 63 steps, (63 + 1) / 2 = 32 at fap_quant 2.
         assert_eq!(field_for(0, 1), Some(0));
         assert_eq!(field_for(60, 1), Some(1));
         assert_eq!(field_for(61, 1), Some(2));

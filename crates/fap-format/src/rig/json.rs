@@ -783,6 +783,7 @@ mod tests {
         let out = write_talkinghead(Vec::new(), &visemes, &words).expect("written");
         let doc: serde_json::Value = serde_json::from_slice(&out).expect("JSON");
         assert_eq!(doc["visemes"], serde_json::json!(["PP", "aa"]));
+        // TalkingHead's times and durations are in milliseconds.
         assert_eq!(doc["vtimes"], serde_json::json!([300, 350]));
         assert_eq!(doc["vdurations"], serde_json::json!([50, 250]));
         assert_eq!(doc["words"], serde_json::json!(["ba1"]));

@@ -301,6 +301,7 @@ mod tests {
         let costs = Costs { silence: 0.1 };
         let path = align(&seq(&rec), &seq(&refs), costs);
         assert_eq!(path.first(), Some(&(0, 0)));
+        // From the first sample of each to the last: 4286 recorded, 3000 reference.
         assert_eq!(path.last(), Some(&(4285, 2999)));
         for w in path.windows(2) {
             let (di, dj) = (w[1].0 - w[0].0, w[1].1 - w[0].1);

@@ -232,6 +232,7 @@ mod tests {
             .fold(0.0f32, f32::max);
         assert!(step < 0.2, "{step}");
         t.set_length(1.0);
+        // One second at 22 050 samples a second.
         assert_eq!(t.samples().len(), 22050);
     }
 
@@ -247,6 +248,7 @@ mod tests {
         let wav = t.to_wav().expect("wav");
         let r = hound::WavReader::new(&wav[..]).expect("reads back");
         assert_eq!(r.spec().bits_per_sample, 16);
+        // Every sample of the 800 of the clip, none added or dropped.
         assert_eq!(r.len(), 800);
     }
 }

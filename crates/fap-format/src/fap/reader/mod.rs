@@ -457,6 +457,7 @@ mod tests {
     fn quoted_tokens_show_control_characters_escaped() {
         assert_eq!(lossy(b"1\x002"), "1\\u{0}2");
         assert_eq!(lossy(b"abc"), "abc");
+        // A long token is cut to its first 40 characters and an ellipsis.
         assert_eq!(lossy(&[b'x'; 50]).chars().count(), 41);
     }
 }
