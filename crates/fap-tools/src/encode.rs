@@ -143,7 +143,7 @@ pub struct Ffmpeg {
 
 /// How long ffmpeg may take to read one frame, or to end after its last frame (unless
 /// [`crate::program::TIME_LIMIT_ENV`] says otherwise).
-pub const FFMPEG_TIME_LIMIT: std::time::Duration = std::time::Duration::from_secs(120);
+pub(crate) const FFMPEG_TIME_LIMIT: std::time::Duration = std::time::Duration::from_secs(120);
 
 impl Ffmpeg {
     fn limit() -> std::time::Duration {

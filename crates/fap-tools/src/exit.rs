@@ -20,7 +20,7 @@ pub fn code(c: u8) -> ExitCode {
 
 /// True if `err` (or its cause) is a broken pipe: the reader of our output went away,
 /// which is not a failure of ours (`fap-convert x.fap | head`).
-pub fn is_broken_pipe(err: &anyhow::Error) -> bool {
+pub(crate) fn is_broken_pipe(err: &anyhow::Error) -> bool {
     err.chain().any(|cause| {
         cause.downcast_ref::<std::io::Error>().is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
             || cause

@@ -51,7 +51,7 @@ pub fn stdin_is_open() -> io::Result<()> {
 }
 
 /// `EBADF`, "Bad file descriptor": what reading or writing a closed descriptor gives.
-pub const EBADF: i32 = 9;
+pub(crate) const EBADF: i32 = 9;
 
 /// Whether standard descriptor `fd` (0, 1 or 2) was closed when the program started.
 ///
@@ -59,7 +59,7 @@ pub const EBADF: i32 = 9;
 /// read-write; a shell's `</dev/null` or `>/dev/null` opens it read-only or write-only. So
 /// `/dev/null` opened read-write there is a closed descriptor (Linux, through `/proc`;
 /// elsewhere this says `false`).
-pub fn closed_at_start(fd: u32) -> bool {
+pub(crate) fn closed_at_start(fd: u32) -> bool {
     if !cfg!(target_os = "linux") {
         return false;
     }

@@ -33,7 +33,7 @@ pub enum Opened {
 
 /// The live form a stream's first line shows, if it is one: a whole JSON object with a
 /// `frame` or `event` key (jsonl), or 68 tokens that are each 0 or 1 (xface-frames).
-pub fn live_format_of(first_line: &[u8]) -> Option<LiveFormat> {
+pub(crate) fn live_format_of(first_line: &[u8]) -> Option<LiveFormat> {
     let text = std::str::from_utf8(first_line).ok()?.trim();
     if text.starts_with('{') {
         // A whole object on the line, a frame or an event (a JSON export starts with its

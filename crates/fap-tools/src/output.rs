@@ -17,7 +17,7 @@ use anyhow::Context;
 
 /// Where an output really goes.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub enum Destination {
+pub(crate) enum Destination {
     /// A regular file (or none yet): written beside it and renamed onto this path, which
     /// has every symbolic link resolved.
     File(PathBuf),
@@ -322,7 +322,7 @@ fn file_key(p: &Path) -> Option<FileKey> {
 /// Whether `a` and `b` are the same file: compared by device and inode where both exist
 /// (through symbolic links and hard links alike), otherwise by where writing them would
 /// put the file (links followed, folders resolved). Path strings are never compared.
-pub fn same_file(a: &Path, b: &Path) -> bool {
+pub(crate) fn same_file(a: &Path, b: &Path) -> bool {
     match (file_key(a), file_key(b)) {
         (Some(x), Some(y)) => x == y,
         _ => a == b,

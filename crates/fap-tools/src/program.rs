@@ -11,14 +11,14 @@ use std::sync::mpsc::{self, Receiver, RecvTimeoutError, SyncSender};
 use std::time::{Duration, Instant};
 
 /// The environment variable that overrides every program's time limit, in seconds.
-pub const TIME_LIMIT_ENV: &str = "FAP_PROGRAM_TIMEOUT";
+pub(crate) const TIME_LIMIT_ENV: &str = "FAP_PROGRAM_TIMEOUT";
 
 /// The most bytes of a program's standard error that are kept (the rest is read and
 /// dropped, so the program never blocks on a full pipe).
-pub const MAX_STDERR_BYTES: usize = 16 * 1024;
+pub(crate) const MAX_STDERR_BYTES: usize = 16 * 1024;
 
 /// `default`, or the limit [`TIME_LIMIT_ENV`] gives (a positive number of seconds).
-pub fn time_limit(default: Duration) -> Duration {
+pub(crate) fn time_limit(default: Duration) -> Duration {
     std::env::var(TIME_LIMIT_ENV)
         .ok()
         .and_then(|v| v.trim().parse::<f64>().ok())
@@ -52,7 +52,7 @@ pub fn wait_for(child: &mut Child, limit: Duration) -> std::io::Result<Option<Ex
 /// A program's standard error, read on a thread as it comes: the first
 /// [`MAX_STDERR_BYTES`] kept.
 #[derive(Debug)]
-pub struct Stderr {
+pub(crate) struct Stderr {
     rx: Receiver<Vec<u8>>,
 }
 
@@ -99,7 +99,7 @@ pub enum FeedError {
 /// is found out after a time limit instead of blocking the writer for ever. One write is
 /// in flight while the caller makes the next.
 #[derive(Debug)]
-pub struct Feeder {
+pub(crate) struct Feeder {
     tx: Option<SyncSender<Vec<u8>>>,
     acks: Receiver<std::io::Result<()>>,
     in_flight: bool,
@@ -181,12 +181,12 @@ impl Feeder {
 }
 
 /// How long [`Stderr::take`] waits for the pipe to close after the program ended.
-pub const STDERR_GRACE: Duration = Duration::from_secs(2);
+pub(crate) const STDERR_GRACE: Duration = Duration::from_secs(2);
 
 /// `text` with every control character other than a line end or tab escaped (`\u{1b}`),
 /// so that a program's message cannot move the cursor, change colours or retitle the
 /// terminal when it is quoted.
-pub fn escape_controls(text: &str) -> String {
+pub(crate) fn escape_controls(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         if c.is_control() && c != '\n' && c != '\t' {
@@ -200,7 +200,7 @@ pub fn escape_controls(text: &str) -> String {
 
 /// The first line of `stderr` that is not blank, escaped ([`escape_controls`]) and cut to
 /// 300 characters: what a message quotes of a program.
-pub fn first_line(stderr: &[u8]) -> String {
+pub(crate) fn first_line(stderr: &[u8]) -> String {
     let text = String::from_utf8_lossy(stderr);
     let line = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("");
     let mut line = escape_controls(line.trim_end());

@@ -27,7 +27,7 @@ pub const MAX_LIVE_LINE: usize = MAX_LINE_BYTES;
 const CLIENT_QUEUE: usize = 256;
 
 /// The most pages following the live session at once; more are turned away (503).
-pub const MAX_LIVE_PAGES: usize = 32;
+pub(crate) const MAX_LIVE_PAGES: usize = 32;
 
 /// Threads answering requests.
 const WORKERS: usize = 4;
@@ -240,7 +240,7 @@ fn content_type(path: &Path) -> &'static str {
 }
 
 /// The file under `web_dir` that `url_path` names, if it is a plain relative path.
-pub fn resolve(web_dir: &Path, url_path: &str) -> Option<PathBuf> {
+pub(crate) fn resolve(web_dir: &Path, url_path: &str) -> Option<PathBuf> {
     let path = url_path.split(['?', '#']).next().unwrap_or("");
     let path = path.strip_prefix('/')?;
     let path = if path.is_empty() || path.ends_with('/') {

@@ -28,7 +28,7 @@ const MAX_BLANK_BYTES: usize = 64 * 1024;
 
 /// Cuts lines into fragments.
 #[derive(Debug, Default)]
-pub struct Splitter {
+pub(crate) struct Splitter {
     pending: String,
     /// `pending` is white space only (so no line has to look at it again).
     blank: bool,

@@ -218,7 +218,7 @@ fn weight_map<'a>(out: &mut String, entries: impl Iterator<Item = (&'a str, f32)
 }
 
 /// `{"eyeBlinkLeft":0.1,…}` with all 52 shapes.
-pub fn arkit_weights(out: &mut String, frame: &ArkitFrame) {
+fn arkit_weights(out: &mut String, frame: &ArkitFrame) {
     weight_map(
         out,
         ArkitShape::ALL.iter().map(|s| (s.name(), frame.weight(*s))),

@@ -14,14 +14,14 @@
 use super::features::{COEFFS, Frame};
 
 /// How far each finer level may leave the coarser path, frames of that level.
-pub const RADIUS: usize = 12;
+pub(crate) const RADIUS: usize = 12;
 
 /// Sequences this short or shorter are aligned whole (4 M cells at most).
 const WHOLE_LEN: usize = 2000;
 
 /// One sequence: frames, which are silent, and (for the reference) where a pause may sit.
 #[derive(Clone, Debug, Default)]
-pub struct Sequence {
+pub(crate) struct Sequence {
     /// Normalised features.
     pub frames: Vec<Frame>,
     /// Silent frames.
@@ -32,7 +32,7 @@ pub struct Sequence {
 
 /// The step costs.
 #[derive(Clone, Copy, Debug)]
-pub struct Costs {
+pub(crate) struct Costs {
     /// Cost of a frame of silence against silence, or of a pause.
     pub silence: f32,
 }

@@ -12,21 +12,21 @@ use std::sync::Arc;
 use realfft::{RealFftPlanner, RealToComplex};
 
 /// Frame step, seconds.
-pub const HOP_S: f64 = 0.010;
+pub(crate) const HOP_S: f64 = 0.010;
 /// Frame length, seconds.
-pub const WINDOW_S: f64 = 0.025;
+pub(crate) const WINDOW_S: f64 = 0.025;
 /// Cepstral coefficients per frame: c0 to c3, the broad shape of the spectrum. Measured on
 /// eSpeak NG voices, pitch-shifted speech and Crystal TTVS's recording, the higher
 /// coefficients (which carry more of the speaker) made matched and mismatched recordings
 /// harder to tell apart: with 13, a true recording's path was 0.60 to 0.97 of the
 /// backwards reference's; with 4, 0.50 to 0.77, against 0.97 or more for a wrong one.
-pub const COEFFS: usize = 4;
+pub(crate) const COEFFS: usize = 4;
 /// Mel bands.
-pub const MEL_BANDS: usize = 26;
+pub(crate) const MEL_BANDS: usize = 26;
 /// Lowest frequency of the mel bands, Hz.
-pub const MIN_HZ: f64 = 80.0;
+pub(crate) const MIN_HZ: f64 = 80.0;
 /// Highest frequency of the mel bands when both signals allow it, Hz.
-pub const MAX_HZ: f64 = 7600.0;
+pub(crate) const MAX_HZ: f64 = 7600.0;
 
 /// One frame's coefficients.
 pub type Frame = [f32; COEFFS];
@@ -41,7 +41,7 @@ pub struct Features {
 }
 
 /// Computes [`Features`] from samples pushed in pieces of any size.
-pub struct Extractor {
+pub(crate) struct Extractor {
     /// Samples a frame, fractional: frame k starts at round(k × hop) samples, so frames
     /// stay exactly [`HOP_S`] apart at any rate.
     hop: f64,

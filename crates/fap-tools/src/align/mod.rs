@@ -17,7 +17,7 @@
 //! 5. **Confidence** ([`Confidence`]): how much closer the path's frames are than chance,
 //!    and whether the recording's speech is as long as the text's could be.
 
-pub mod dtw;
+pub(crate) mod dtw;
 pub mod features;
 pub mod recording;
 
@@ -33,25 +33,25 @@ use features::{Features, HOP_S};
 /// Pieces the reference is said in, syllables (each ends at the first pause after this many):
 /// about 16 minutes of speech, a track of 85 MB; eSpeak NG says each distinct syllable once a
 /// piece.
-pub const PIECE_SYLLABLES: usize = 3000;
+pub(crate) const PIECE_SYLLABLES: usize = 3000;
 
 /// How far a mapped onset or end moves to an edge of sound in the recording, seconds.
-pub const SNAP_S: f64 = 0.06;
+pub(crate) const SNAP_S: f64 = 0.06;
 
 /// The longest silence before a stop's burst taken as its closure, seconds: stop closures in
 /// running speech last about 50 to 150 ms, and the lips' target sits in the middle of it, so
 /// that an onset found a little late still leaves it inside the true closure.
-pub const MAX_CLOSURE_S: f64 = 0.1;
+pub(crate) const MAX_CLOSURE_S: f64 = 0.1;
 
 /// How far an onset between two sounds (no silence between them) moves to the energy's
 /// dip, seconds.
-pub const DIP_S: f64 = 0.08;
+pub(crate) const DIP_S: f64 = 0.08;
 
 /// What each frame (10 ms) away from the mapped onset costs a dip, dB.
-pub const DIP_SLOPE_DB: f64 = 0.3;
+pub(crate) const DIP_SLOPE_DB: f64 = 0.3;
 
 /// The shortest silence inside a mapped syllable that is taken for a pause after it, seconds.
-pub const PAUSE_S: f64 = 0.08;
+pub(crate) const PAUSE_S: f64 = 0.08;
 
 /// The confidence below which an alignment is refused, by default.
 pub const DEFAULT_MIN_CONFIDENCE: f64 = 0.5;
@@ -134,10 +134,10 @@ pub struct Confidence {
 
 /// A path this much closer than the backwards reference's counts as a full match
 /// (measured: 0.23 to 0.50 for true recordings, 0.03 or less for wrong ones).
-pub const SPECTRAL_FULL: f64 = 0.25;
+pub(crate) const SPECTRAL_FULL: f64 = 0.25;
 
 /// A syllable with less sound than this after alignment counts as squeezed out.
-pub const MIN_SOUND_S: f64 = 0.03;
+pub(crate) const MIN_SOUND_S: f64 = 0.03;
 
 /// A finished alignment.
 #[derive(Clone, Debug)]
@@ -251,14 +251,14 @@ fn quantile(v: &[f32], q: f64) -> f32 {
 /// The level below which a frame of a signal is silent: [`FLOOR_MARGIN_DB`] above its
 /// floor (10th percentile: the noise between words), but no more than half the way from
 /// there to its loud level (95th percentile), and no lower than 40 dB below the loud level.
-pub fn silence_threshold_db(energy_db: &[f32]) -> f32 {
+pub(crate) fn silence_threshold_db(energy_db: &[f32]) -> f32 {
     let floor = quantile(energy_db, 0.10);
     let loud = quantile(energy_db, 0.95);
     (floor + FLOOR_MARGIN_DB.min(0.5 * (loud - floor))).max(loud - 40.0)
 }
 
 /// How far above a recording's noise floor sound starts, dB.
-pub const FLOOR_MARGIN_DB: f32 = 3.0;
+pub(crate) const FLOOR_MARGIN_DB: f32 = 3.0;
 
 /// Normalises each coefficient to mean 0 and variance 1 over the frames that sound.
 fn normalise(f: &mut [features::Frame], silent: &[bool]) {

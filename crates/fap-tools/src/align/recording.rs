@@ -10,10 +10,10 @@ use super::AlignError;
 use super::features::{Extractor, Features};
 
 /// The Debian package that provides ffmpeg, for messages.
-pub const FFMPEG_PACKAGE: &str = "ffmpeg";
+pub(crate) const FFMPEG_PACKAGE: &str = "ffmpeg";
 
 /// The longest recording read, seconds (ten hours: 3.6 M frames, about 200 MB of features).
-pub const MAX_SECONDS: f64 = 36_000.0;
+pub(crate) const MAX_SECONDS: f64 = 36_000.0;
 
 /// Samples handed to the feature extractor at a time, per channel.
 const BLOCK: usize = 4096;

@@ -225,11 +225,11 @@ impl Espeak {
 
 /// How long eSpeak NG may take to say one syllable (unless
 /// [`crate::program::TIME_LIMIT_ENV`] says otherwise): it takes milliseconds.
-pub const ESPEAK_TIME_LIMIT: std::time::Duration = std::time::Duration::from_secs(30);
+pub(crate) const ESPEAK_TIME_LIMIT: std::time::Duration = std::time::Duration::from_secs(30);
 
 /// The sample rates a clip may have (eSpeak NG writes 22,050 a second); a rate outside
 /// them would make a syllable last minutes, or nothing.
-pub const SAMPLE_RATES: std::ops::RangeInclusive<u32> = 8_000..=192_000;
+pub(crate) const SAMPLE_RATES: std::ops::RangeInclusive<u32> = 8_000..=192_000;
 
 /// The program found on PATH as `name`, if it is an executable file there.
 fn on_path(name: &std::ffi::OsStr) -> Option<Espeak> {

@@ -31,7 +31,7 @@ pub use espeak::{Espeak, EspeakError};
 pub use track::Track;
 
 /// The silence left for a stop's closure between two syllables, seconds (at rate 1).
-pub const CLOSURE_S: f64 = 0.06;
+pub(crate) const CLOSURE_S: f64 = 0.06;
 
 /// One item of the speech, in order: what the face generator is fed
 /// ([`fap_blend::feed::Feed::Sounded`]).

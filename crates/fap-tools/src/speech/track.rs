@@ -14,13 +14,13 @@ pub(crate) const SOUND_THRESHOLD: f64 = 0.05;
 pub(crate) const VOWEL_THRESHOLD: f64 = 0.5;
 
 /// Length of the raised-cosine fade at each edge of a clip, seconds.
-pub const FADE_S: f64 = 0.005;
+pub(crate) const FADE_S: f64 = 0.005;
 
 /// The RMS level the whole track is brought to, full scale = 1 (−20 dBFS) ...
-pub const TARGET_RMS: f64 = 0.1;
+pub(crate) const TARGET_RMS: f64 = 0.1;
 
 /// ... unless its peak would then pass this (−1 dBFS).
-pub const PEAK_LIMIT: f64 = 0.891;
+pub(crate) const PEAK_LIMIT: f64 = 0.891;
 
 /// Where the sound is in a clip, in samples.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
