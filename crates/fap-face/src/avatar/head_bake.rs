@@ -132,7 +132,7 @@ impl HeadBake {
     /// The file cannot be read ([`crate::Error::Io`]), or it is not a head the rig can
     /// drive ([`crate::Error::Gltf`]), as [`crate::load::gltf::open`] says.
     pub fn open(path: &Path, opts: GlbOptions) -> Result<HeadBake, crate::Error> {
-        let bytes = crate::load::gltf::read_bounded(path, opts.limits.max_bytes)?;
+        let bytes = crate::load::gltf::read_file(path, opts.limits.max_bytes)?;
         Ok(HeadBake::new(&bytes, opts)?)
     }
 

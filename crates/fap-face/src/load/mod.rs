@@ -50,19 +50,35 @@ pub struct Loaded {
     pub warnings: Vec<Diagnostic>,
 }
 
-/// Reads the file at `path` whole, up to `limits.max_bytes`: the bytes are counted as
-/// they come, so a file whose size says nothing (a device such as `/dev/zero`, a FIFO, a
-/// file that grows) is bounded too. A NUL byte ends the reading at once: no mesh text has
-/// one, and binary data (or a link to `/dev/zero`) is refused without being held.
+/// Why [`read_bounded`] stopped before the end of the file.
+#[derive(Debug)]
+pub(crate) enum BoundedReadError {
+    /// The file could not be opened or read.
+    Io(std::io::Error),
+    /// The file has more bytes than the bound.
+    TooLarge,
+    /// A NUL byte (only when they are refused), after these bytes.
+    Nul(Vec<u8>),
+}
+
+/// Reads the file at `path` whole, up to `max` bytes: the bytes are counted as they come,
+/// so a file whose size says nothing (a device such as `/dev/zero`, a FIFO, a file that
+/// grows) is bounded too. With `refuse_nul`, a NUL byte ends the reading at once, so binary
+/// data (or a link to `/dev/zero`) is refused without being held.
+///
+/// The one reader of whole files under a size bound: the text meshes ([`read_mesh_text`])
+/// and the glTF heads map its errors to their own.
 ///
 /// # Errors
-/// I/O errors, more than `limits.max_bytes` bytes ([`Error::Limit`]), or a NUL byte
-/// ([`Error::Syntax`], at its line and column).
-pub(crate) fn read_bounded(path: &Path, limits: MeshLimits) -> Result<Vec<u8>, Error> {
+/// I/O errors, more than `max` bytes, or (with `refuse_nul`) a NUL byte.
+pub(crate) fn read_bounded(
+    path: &Path,
+    max: usize,
+    refuse_nul: bool,
+) -> Result<Vec<u8>, BoundedReadError> {
     use std::io::Read as _;
     const CHUNK: usize = 64 * 1024;
-    let max = limits.max_bytes;
-    let mut file = std::fs::File::open(path)?;
+    let mut file = std::fs::File::open(path).map_err(BoundedReadError::Io)?;
     let mut bytes = Vec::new();
     let mut chunk = vec![0u8; CHUNK];
     loop {
@@ -70,24 +86,41 @@ pub(crate) fn read_bounded(path: &Path, limits: MeshLimits) -> Result<Vec<u8>, E
             Ok(0) => return Ok(bytes),
             Ok(n) => n,
             Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
-            Err(e) => return Err(e.into()),
+            Err(e) => return Err(BoundedReadError::Io(e)),
         };
-        if let Some(k) = chunk[..n].iter().position(|&b| b == 0) {
+        if refuse_nul && let Some(k) = chunk[..n].iter().position(|&b| b == 0) {
             bytes.extend_from_slice(&chunk[..k]);
-            let text = String::from_utf8_lossy(&bytes);
-            return Err(Error::Syntax {
-                pos: fap_format::pos::position_of(&text, text.len()),
-                message: "binary data (a NUL byte): not a mesh file".to_owned(),
-            });
+            return Err(BoundedReadError::Nul(bytes));
         }
         if bytes.len() + n > max {
-            return Err(Error::Limit {
-                pos: fap_format::Pos::new(1, 1, 0),
-                message: format!("the file is larger than {max} bytes (limit max_bytes)"),
-            });
+            return Err(BoundedReadError::TooLarge);
         }
         bytes.extend_from_slice(&chunk[..n]);
     }
+}
+
+/// Reads the mesh text file at `path` whole, up to `limits.max_bytes` ([`read_bounded`]). A
+/// NUL byte ends the reading at once: no mesh text has one.
+///
+/// # Errors
+/// I/O errors, more than `limits.max_bytes` bytes ([`Error::Limit`]), or a NUL byte
+/// ([`Error::Syntax`], at its line and column).
+pub(crate) fn read_mesh_text(path: &Path, limits: MeshLimits) -> Result<Vec<u8>, Error> {
+    let max = limits.max_bytes;
+    read_bounded(path, max, true).map_err(|e| match e {
+        BoundedReadError::Io(e) => e.into(),
+        BoundedReadError::TooLarge => Error::Limit {
+            pos: fap_format::Pos::new(1, 1, 0),
+            message: format!("the file is larger than {max} bytes (limit max_bytes)"),
+        },
+        BoundedReadError::Nul(before) => {
+            let text = String::from_utf8_lossy(&before);
+            Error::Syntax {
+                pos: fap_format::pos::position_of(&text, text.len()),
+                message: "binary data (a NUL byte): not a mesh file".to_owned(),
+            }
+        }
+    })
 }
 
 /// Reads the meshes of a file by its extension.
@@ -102,7 +135,7 @@ pub fn load(path: &Path, limits: MeshLimits) -> Result<Loaded, Error> {
         .to_owned();
     match Format::from_path(path) {
         Some(Format::Vrml) => {
-            let bytes = read_bounded(path, limits)?;
+            let bytes = read_mesh_text(path, limits)?;
             let text = String::from_utf8_lossy(&bytes);
             let scene = vrml::parse(&text, &name, limits)?;
             Ok(Loaded {

@@ -26,7 +26,7 @@ use crate::mesh::Mesh;
 /// the corner that passes it (faces are triangulated as they are read, so no more is held
 /// than the limits allow).
 pub fn load(path: &Path, limits: MeshLimits) -> Result<Vec<Mesh>, Error> {
-    let bytes = super::read_bounded(path, limits)?;
+    let bytes = super::read_mesh_text(path, limits)?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     from_bytes(&bytes, limits, |mtl| {
         let path = dir.join(mtl);
@@ -34,7 +34,7 @@ pub fn load(path: &Path, limits: MeshLimits) -> Result<Vec<Mesh>, Error> {
         // block the load or never end. A material library is bounded as the mesh is.
         let regular = std::fs::metadata(&path).is_ok_and(|m| m.is_file());
         regular
-            .then(|| super::read_bounded(&path, limits).ok())
+            .then(|| super::read_mesh_text(&path, limits).ok())
             .flatten()
     })
 }

@@ -149,25 +149,23 @@ pub struct Head {
 /// The file cannot be read ([`crate::Error::Io`]), is larger than `opts.limits.max_bytes`,
 /// or is not a head this reader can drive ([`crate::Error::Gltf`]).
 pub fn open(path: &Path, opts: GlbOptions) -> Result<Head, crate::Error> {
-    let bytes = read_bounded(path, opts.limits.max_bytes)?;
+    let bytes = read_file(path, opts.limits.max_bytes)?;
     Ok(from_slice(&bytes, opts)?)
 }
 
-/// Reads a file whole, at most `max` bytes, counting them as they come.
-pub(crate) fn read_bounded(path: &Path, max: usize) -> Result<Vec<u8>, crate::Error> {
-    use std::io::Read as _;
-    let file = std::fs::File::open(path)?;
-    let mut bytes = Vec::new();
-    let limit = u64::try_from(max).unwrap_or(u64::MAX).saturating_add(1);
-    file.take(limit).read_to_end(&mut bytes)?;
-    if bytes.len() > max {
-        return Err(GlbError::new(
+/// Reads a glTF file whole, at most `max` bytes, counting them as they come
+/// ([`crate::load::read_bounded`], NUL bytes kept: a GLB has them).
+pub(crate) fn read_file(path: &Path, max: usize) -> Result<Vec<u8>, crate::Error> {
+    use crate::load::BoundedReadError;
+    crate::load::read_bounded(path, max, false).map_err(|e| match e {
+        BoundedReadError::Io(e) => e.into(),
+        // `Nul` comes only when NUL bytes are refused, and here they are kept.
+        BoundedReadError::TooLarge | BoundedReadError::Nul(_) => GlbError::new(
             Kind::Limit,
             format!("the file is larger than {max} bytes (limit max_bytes)"),
         )
-        .into());
-    }
-    Ok(bytes)
+        .into(),
+    })
 }
 
 /// Loads a glTF head from its bytes: a GLB file, or glTF JSON whose buffers are `data:`
