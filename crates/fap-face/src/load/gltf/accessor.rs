@@ -257,25 +257,82 @@ fn vec3(b: &[u8]) -> [f32; 3] {
     [f32_at(b, 0), f32_at(b, 1), f32_at(b, 2)]
 }
 
-fn expect(
+/// The element types an accessor may have: `ok(type, dimensions, normalized)`, and
+/// `expected` names them in the error.
+struct Types {
+    ok: fn(DataType, Dimensions, bool) -> bool,
+    expected: &'static str,
+}
+
+/// `FLOAT VEC3`: positions and their displacements.
+const FLOAT_VEC3: Types = Types {
+    ok: |t, d, _| t == DataType::F32 && d == Dimensions::Vec3,
+    expected: "FLOAT VEC3",
+};
+
+/// How many elements an accessor may have.
+enum Count {
+    /// Any number.
+    Any,
+    /// At most `max` vertices (a [`Kind::Limit`]).
+    AtMostVertices(usize),
+    /// One per vertex of a primitive of this many vertices (else [`Kind::Invalid`], with
+    /// `message(count, vertices)`).
+    PerVertex(usize, fn(usize, usize) -> String),
+}
+
+/// Checks an accessor's element type, then its count; `what` names it in the type error.
+fn check(
     acc: &gltf::Accessor,
     path: &str,
     what: &str,
-    ok: impl Fn(DataType, Dimensions, bool) -> bool,
-    expected: &str,
+    types: &Types,
+    count: Count,
 ) -> Result<(), GlbError> {
-    if ok(acc.data_type(), acc.dimensions(), acc.normalized()) {
-        return Ok(());
+    if !(types.ok)(acc.data_type(), acc.dimensions(), acc.normalized()) {
+        return Err(GlbError::at(
+            Kind::Unsupported,
+            path,
+            format!(
+                "{what} is {}{}: expected {}",
+                kind_name(acc.data_type(), acc.dimensions()),
+                if acc.normalized() { " normalized" } else { "" },
+                types.expected
+            ),
+        ));
     }
-    Err(GlbError::at(
-        Kind::Unsupported,
-        path,
-        format!(
-            "{what} is {}{}: expected {expected}",
-            kind_name(acc.data_type(), acc.dimensions()),
-            if acc.normalized() { " normalized" } else { "" }
-        ),
-    ))
+    let n = acc.count();
+    match count {
+        Count::AtMostVertices(max) if n > max => Err(GlbError::at(
+            Kind::Limit,
+            path,
+            format!("{n} vertices in one primitive; the limit is {max}"),
+        )),
+        Count::PerVertex(vertices, message) if n != vertices => {
+            Err(GlbError::at(Kind::Invalid, path, message(n, vertices)))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// An accessor's elements, each read with `read`: the dense ones with the sparse
+/// substitutions applied, or `None` when it has no buffer view (its sparse part unread).
+fn elements<T>(
+    acc: &gltf::Accessor,
+    buffers: &Buffers,
+    path: &str,
+    read: impl Fn(&[u8]) -> T,
+) -> Result<Option<Vec<T>>, GlbError> {
+    let Some(d) = dense(acc, buffers, path)? else {
+        return Ok(None);
+    };
+    let mut out: Vec<T> = (0..d.count).map(|i| read(d.element(i))).collect();
+    for (i, b) in sparse(acc, buffers, path)? {
+        // In range: `sparse` checked every index against the accessor's count, which is
+        // `d.count`.
+        out[i as usize] = read(b);
+    }
+    Ok(Some(out))
 }
 
 /// Reads a `FLOAT VEC3` accessor (positions) densely, sparse substitutions applied; at
@@ -290,34 +347,20 @@ pub(crate) fn positions(
     path: &str,
     max: usize,
 ) -> Result<Vec<[f32; 3]>, GlbError> {
-    expect(
+    check(
         acc,
         path,
         "POSITION",
-        |t, d, _| t == DataType::F32 && d == Dimensions::Vec3,
-        "FLOAT VEC3",
+        &FLOAT_VEC3,
+        Count::AtMostVertices(max),
     )?;
-    if acc.count() > max {
-        return Err(GlbError::at(
-            Kind::Limit,
-            path,
-            format!(
-                "{} vertices in one primitive; the limit is {max}",
-                acc.count()
-            ),
-        ));
-    }
-    let Some(d) = dense(acc, buffers, path)? else {
+    let Some(out) = elements(acc, buffers, path, vec3)? else {
         return Err(GlbError::at(
             Kind::Unsupported,
             path,
             "POSITION has no buffer view: the vertices are not stored".to_owned(),
         ));
     };
-    let mut out: Vec<[f32; 3]> = (0..d.count).map(|i| vec3(d.element(i))).collect();
-    for (i, b) in sparse(acc, buffers, path)? {
-        out[i as usize] = vec3(b);
-    }
     if let Some(i) = out.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
         return Err(GlbError::at(
             Kind::NonFinite,
@@ -370,23 +413,15 @@ pub(crate) fn displacements(
     vertices: usize,
     budget: &mut usize,
 ) -> Result<Displacements, GlbError> {
-    expect(
+    check(
         acc,
         path,
         "the morph target's POSITION",
-        |t, d, _| t == DataType::F32 && d == Dimensions::Vec3,
-        "FLOAT VEC3",
+        &FLOAT_VEC3,
+        Count::PerVertex(vertices, |n, vertices| {
+            format!("the morph target has {n} displacements for {vertices} vertices")
+        }),
     )?;
-    if acc.count() != vertices {
-        return Err(GlbError::at(
-            Kind::Invalid,
-            path,
-            format!(
-                "the morph target has {} displacements for {vertices} vertices",
-                acc.count()
-            ),
-        ));
-    }
     let base = dense(acc, buffers, path)?;
     let subs = sparse(acc, buffers, path)?;
     let read = base.as_ref().map_or(0, |d| d.count) + subs.len();
@@ -444,28 +479,21 @@ pub(crate) fn indices(
     path: &str,
     vertices: usize,
 ) -> Result<Vec<u32>, GlbError> {
-    expect(
-        acc,
-        path,
-        "the indices",
-        |t, d, n| {
+    const INDEX_TYPES: Types = Types {
+        ok: |t, d, n| {
             !n && d == Dimensions::Scalar
                 && matches!(t, DataType::U8 | DataType::U16 | DataType::U32)
         },
-        "UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT SCALAR",
-    )?;
-    let read = index_at;
-    let Some(d) = dense(acc, buffers, path)? else {
+        expected: "UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT SCALAR",
+    };
+    check(acc, path, "the indices", &INDEX_TYPES, Count::Any)?;
+    let Some(out) = elements(acc, buffers, path, index_at)? else {
         return Err(GlbError::at(
             Kind::Unsupported,
             path,
             "the indices have no buffer view".to_owned(),
         ));
     };
-    let mut out: Vec<u32> = (0..d.count).map(|i| read(d.element(i))).collect();
-    for (i, b) in sparse(acc, buffers, path)? {
-        out[i as usize] = read(b);
-    }
     if let Some(&bad) = out.iter().find(|&&i| i as usize >= vertices) {
         return Err(GlbError::at(
             Kind::Range,
@@ -487,26 +515,22 @@ pub(crate) fn texcoords(
     path: &str,
     vertices: usize,
 ) -> Result<Vec<[f32; 2]>, GlbError> {
-    expect(
-        acc,
-        path,
-        "TEXCOORD",
-        |t, d, n| {
+    const TEXCOORD_TYPES: Types = Types {
+        ok: |t, d, n| {
             d == Dimensions::Vec2
                 && (t == DataType::F32 || (n && matches!(t, DataType::U8 | DataType::U16)))
         },
-        "FLOAT VEC2, or normalized UNSIGNED_BYTE or UNSIGNED_SHORT VEC2",
+        expected: "FLOAT VEC2, or normalized UNSIGNED_BYTE or UNSIGNED_SHORT VEC2",
+    };
+    check(
+        acc,
+        path,
+        "TEXCOORD",
+        &TEXCOORD_TYPES,
+        Count::PerVertex(vertices, |n, vertices| {
+            format!("{n} texture coordinates for {vertices} vertices")
+        }),
     )?;
-    if acc.count() != vertices {
-        return Err(GlbError::at(
-            Kind::Invalid,
-            path,
-            format!(
-                "{} texture coordinates for {vertices} vertices",
-                acc.count()
-            ),
-        ));
-    }
     let t = acc.data_type();
     let read = |b: &[u8]| -> [f32; 2] {
         match t {
@@ -518,13 +542,9 @@ pub(crate) fn texcoords(
             _ => [f32_at(b, 0), f32_at(b, 1)],
         }
     };
-    let Some(d) = dense(acc, buffers, path)? else {
-        return Ok(vec![[0.0; 2]; 0]);
+    let Some(out) = elements(acc, buffers, path, read)? else {
+        return Ok(Vec::new());
     };
-    let mut out: Vec<[f32; 2]> = (0..d.count).map(|i| read(d.element(i))).collect();
-    for (i, b) in sparse(acc, buffers, path)? {
-        out[i as usize] = read(b);
-    }
     if out.iter().flatten().any(|v| !v.is_finite()) {
         return Err(GlbError::at(
             Kind::NonFinite,
