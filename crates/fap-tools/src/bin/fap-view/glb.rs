@@ -4,10 +4,21 @@
 use super::*;
 use fap_face::avatar::{Avatar, AvatarOptions, MorphSet};
 
-/// True if `path` names a GLB.
+/// True if `path` names a GLB (`.glb`, any case): what `--export-face` and `-o` write as
+/// glTF.
 pub(crate) fn is_glb(path: &Path) -> bool {
+    has_extension(path, "glb")
+}
+
+/// True if `path` names a glTF file (`.glb` or `.gltf`, any case): what `--face` reads as
+/// a glTF head.
+pub(crate) fn is_gltf(path: &Path) -> bool {
+    is_glb(path) || has_extension(path, "gltf")
+}
+
+fn has_extension(path: &Path, extension: &str) -> bool {
     path.extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("glb"))
+        .is_some_and(|e| e.eq_ignore_ascii_case(extension))
 }
 
 fn avatar(cli: &Cli, morphs: MorphSet) -> Result<Avatar, Failure> {
@@ -66,7 +77,7 @@ pub(crate) fn bake(
         )));
     }
     check_fps(name, fps)?;
-    if let Some(head) = cli.face.as_deref().filter(|p| glb_face::is_gltf(p)) {
+    if let Some(head) = cli.face.as_deref().filter(|p| is_gltf(p)) {
         if cli.morphs.is_some() {
             return Err(Failure::usage(format!(
                 "{}: a glTF head keeps its own morph targets: --morphs does not apply",

@@ -12,13 +12,6 @@ use fap_format::fap::Frame;
 use fap_tools::exit::Failure;
 use fap_tools::output::write_atomic;
 
-/// True if `path` names a glTF file (`.glb` or `.gltf`, any case).
-pub fn is_gltf(path: &Path) -> bool {
-    path.extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("glb") || e.eq_ignore_ascii_case("gltf"))
-}
-
 /// Loads the head at `path` into a scene, and says on standard error (once) what it lacks
 /// and what was approximated.
 ///

@@ -259,7 +259,7 @@ const MAX_SHEET_PIXELS: u32 = 16_384;
 const MAX_SHEET_AREA: u64 = 8192 * 8192;
 
 fn load_face(cli: &Cli) -> Result<Face, Failure> {
-    if let Some(p) = cli.face.as_deref().filter(|p| glb_face::is_gltf(p)) {
+    if let Some(p) = cli.face.as_deref().filter(|p| glb::is_gltf(p)) {
         return Err(Failure::usage(format!(
             "{}: a glTF head is its own avatar: --export-face takes a face definition (.fdp) or the built-in face",
             p.display()
@@ -349,7 +349,7 @@ fn deform_options(cli: &Cli) -> DeformOptions {
 /// The face with the deformation `--deform` and `--xface-falloff` choose, or a glTF head
 /// driven by its morph targets.
 fn make_scene(cli: &Cli) -> Result<Scene, Failure> {
-    if let Some(p) = cli.face.as_deref().filter(|p| glb_face::is_gltf(p)) {
+    if let Some(p) = cli.face.as_deref().filter(|p| glb::is_gltf(p)) {
         return glb_face::scene(p).map(|s| s.with_fill(!cli.no_fill));
     }
     Scene::new(load_face(cli)?, deform_options(cli))
