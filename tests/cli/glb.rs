@@ -9,6 +9,7 @@ use std::process::Command;
 
 use serde_json::Value;
 
+use crate::poses::{max_paired_distance, obj_objects, partners};
 use crate::util::{root, run, third_party};
 
 // ---------------------------------------------------------------- the test's glTF player
@@ -316,23 +317,6 @@ fn evaluate(
 
 // ---------------------------------------------------------------- fap-view's own poses
 
-/// An OBJ's objects: `(name, vertices)`, in order.
-fn obj_objects(path: &Path) -> Vec<(String, Vec<[f32; 3]>)> {
-    let mut out: Vec<(String, Vec<[f32; 3]>)> = Vec::new();
-    for line in std::fs::read_to_string(path).expect("obj").lines() {
-        if let Some(name) = line.strip_prefix("o ") {
-            out.push((name.to_owned(), Vec::new()));
-        } else if let Some(v) = line.strip_prefix("v ") {
-            let v: Vec<f32> = v.split(' ').map(|x| x.parse().expect("number")).collect();
-            out.last_mut()
-                .expect("an object")
-                .1
-                .push([v[0], v[1], v[2]]);
-        }
-    }
-    out
-}
-
 fn pose(stream: &Path, frame: usize, face: &[String], dir: &Path) -> Vec<(String, Vec<[f32; 3]>)> {
     let out = dir.join(format!("pose{frame}.obj"));
     let n = frame.to_string();
@@ -351,17 +335,15 @@ fn pose(stream: &Path, frame: usize, face: &[String], dir: &Path) -> Vec<(String
 
 /// The largest distance between the GLB's vertices and the OBJ's, over every vertex of
 /// every mesh. GLB vertices are matched to OBJ vertices by their rest positions (to float
-/// rounding): the GLB leaves out the vertices no drawn triangle uses, and adds copies of a
-/// vertex for texture seams; among OBJ vertices at one rest position, the nearest counts.
+/// rounding, [`partners`]): the GLB leaves out the vertices no drawn triangle uses, and adds
+/// copies of a vertex for texture seams; among OBJ vertices at one rest position, the
+/// nearest counts.
 fn max_error(
     glb: &[(String, Vec<[f32; 3]>)],
     rest: &[(String, Vec<[f32; 3]>)],
     obj: &[(String, Vec<[f32; 3]>)],
     obj_rest: &[(String, Vec<[f32; 3]>)],
 ) -> f32 {
-    let dist = |a: [f32; 3], b: [f32; 3]| {
-        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
-    };
     let find = |list: &'_ [(String, Vec<[f32; 3]>)], name: &str| -> Vec<[f32; 3]> {
         list.iter()
             .find(|(n, _)| n == name)
@@ -369,42 +351,11 @@ fn max_error(
             .1
             .clone()
     };
-    const CELL: f32 = 1e-2;
-    let cell = |p: [f32; 3]| p.map(|c| (c / CELL).floor() as i64);
     let mut worst = 0.0f32;
     for (name, verts) in glb {
         let posed = find(obj, name);
-        let at_rest = find(obj_rest, name);
-        let rest_glb = find(rest, name);
-        let mut grid: HashMap<[i64; 3], Vec<usize>> = HashMap::new();
-        for (i, p) in at_rest.iter().enumerate() {
-            grid.entry(cell(*p)).or_default().push(i);
-        }
-        for (j, v) in verts.iter().enumerate() {
-            let r = rest_glb[j];
-            let c = cell(r);
-            let mut near: Vec<(f32, usize)> = Vec::new();
-            for dx in -1..=1 {
-                for dy in -1..=1 {
-                    for dz in -1..=1 {
-                        if let Some(list) = grid.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) {
-                            near.extend(list.iter().map(|&i| (dist(r, at_rest[i]), i)));
-                        }
-                    }
-                }
-            }
-            let best = near.iter().map(|n| n.0).fold(f32::INFINITY, f32::min);
-            assert!(
-                best < 1e-3,
-                "{name}: GLB vertex {j} is at no OBJ vertex's rest position"
-            );
-            let e = near
-                .iter()
-                .filter(|n| n.0 <= best + 1e-4)
-                .map(|&(_, i)| dist(*v, posed[i]))
-                .fold(f32::INFINITY, f32::min);
-            worst = worst.max(e);
-        }
+        let pairs = partners(&find(rest, name), &find(obj_rest, name), name);
+        worst = worst.max(max_paired_distance(verts, &posed, &pairs));
     }
     worst
 }

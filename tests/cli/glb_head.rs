@@ -8,6 +8,7 @@ use std::path::Path;
 
 use glb_builder::{small, two_primitives};
 
+use crate::poses::{max_paired_distance, obj_vertices, partners};
 use crate::util::{root, run};
 
 const HEAD: &str = "fixtures/glb/head_001.glb";
@@ -180,22 +181,6 @@ fn bad_heads_exit_1_with_the_file_and_what_was_expected() {
     assert!(root().join(HEAD).exists());
 }
 
-/// The vertex positions of an OBJ, in file order.
-fn obj_vertices(path: &Path) -> Vec<[f64; 3]> {
-    std::fs::read_to_string(path)
-        .expect("obj")
-        .lines()
-        .filter_map(|l| l.strip_prefix("v "))
-        .map(|l| {
-            let v: Vec<f64> = l
-                .split_whitespace()
-                .map(|x| x.parse().expect("a number"))
-                .collect();
-            [v[0], v[1], v[2]]
-        })
-        .collect()
-}
-
 #[test]
 fn the_glb_fap_view_writes_is_driven_as_fap_view_draws_its_face() {
     let dir = tempfile::tempdir().expect("temp");
@@ -224,38 +209,11 @@ fn the_glb_fap_view_writes_is_driven_as_fap_view_draws_its_face() {
         obj_vertices(Path::new(&rest_glb)),
         obj_vertices(Path::new(&rest_fdp)),
     );
-    let (lo, hi) = rest_glb.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| {
+    let (lo, hi) = rest_glb.iter().fold((f32::MAX, f32::MIN), |(lo, hi), p| {
         (lo.min(p[1]), hi.max(p[1]))
     });
     let height = hi - lo;
-    let dist = |p: [f64; 3], q: [f64; 3]| {
-        ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
-    };
-    let cell = |p: [f64; 3]| p.map(|c| (c / 0.01).floor() as i64);
-    let mut grid: std::collections::HashMap<[i64; 3], Vec<usize>> = Default::default();
-    for (i, p) in rest_fdp.iter().enumerate() {
-        grid.entry(cell(*p)).or_default().push(i);
-    }
-    let partners: Vec<Vec<usize>> = rest_glb
-        .iter()
-        .map(|r| {
-            let c = cell(*r);
-            let mut near = Vec::new();
-            for d in 0..27 {
-                let key = [c[0] + d % 3 - 1, c[1] + d / 3 % 3 - 1, c[2] + d / 9 - 1];
-                for &i in grid.get(&key).map_or(&[][..], Vec::as_slice) {
-                    if dist(*r, rest_fdp[i]) < 1e-3 {
-                        near.push(i);
-                    }
-                }
-            }
-            assert!(
-                !near.is_empty(),
-                "a GLB vertex at {r:?} is at no vertex of the face"
-            );
-            near
-        })
-        .collect();
+    let partners = partners(&rest_glb, &rest_fdp, "the GLB");
     for frame in ["20", "40", "60", "90"] {
         let (a, b) = (
             path(&format!("glb{frame}.obj")),
@@ -268,15 +226,7 @@ fn the_glb_fap_view_writes_is_driven_as_fap_view_draws_its_face() {
         assert_eq!(view(&[&fap, "--frame", frame, "-o", &b]).code, 0);
         let (a, b) = (obj_vertices(Path::new(&a)), obj_vertices(Path::new(&b)));
         assert_eq!(a.len(), rest_glb.len());
-        let worst = a
-            .iter()
-            .zip(&partners)
-            .map(|(p, near)| {
-                near.iter()
-                    .map(|&i| dist(*p, b[i]))
-                    .fold(f64::MAX, f64::min)
-            })
-            .fold(0.0, f64::max);
+        let worst = max_paired_distance(&a, &b, &partners);
         // Within 1 % of the head's height at every vertex.
         eprintln!(
             "frame {frame}: worst vertex {:.3} % of the head's height",

@@ -15,6 +15,7 @@ mod hostile;
 mod inputs_kept;
 mod manual;
 mod outputs;
+mod poses;
 mod rig;
 mod stream;
 mod tts_timing;

@@ -7,6 +7,9 @@ use std::process::{Command, Stdio};
 #[path = "../support/third_party.rs"]
 mod shared;
 pub use shared::third_party;
+#[path = "../support/fnv.rs"]
+mod fnv;
+pub use fnv::fnv1a64;
 
 /// What a run of a program gave.
 pub struct Run {

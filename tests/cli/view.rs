@@ -4,7 +4,8 @@
 
 use std::path::Path;
 
-use crate::util::{rel, root, run, third_party};
+use crate::poses::obj_vertices;
+use crate::util::{fnv1a64, rel, root, run, third_party};
 
 fn decode(png: &Path) -> (u32, u32, Vec<u8>) {
     let dec = png::Decoder::new(std::io::BufReader::new(
@@ -252,9 +253,7 @@ fn the_export_validates_and_the_snapshots_hold() {
             panic!("a line of builtin_export.txt: {line}");
         };
         let bytes = std::fs::read(face.join(name)).expect("an exported file");
-        let fnv = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
-            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-        });
+        let fnv = fnv1a64(&bytes);
         assert_eq!(
             (bytes.len().to_string(), format!("{fnv:016x}")),
             (size.to_owned(), hash.to_owned()),
@@ -804,19 +803,6 @@ fn the_song_head_at_a_neutral_and_an_expressive_frame_front_and_side() {
             "{view}: surprise changes the face"
         );
     }
-}
-
-/// The vertices of an OBJ file, in order.
-fn obj_vertices(path: &Path) -> Vec<[f32; 3]> {
-    std::fs::read_to_string(path)
-        .expect("obj")
-        .lines()
-        .filter_map(|l| l.strip_prefix("v "))
-        .map(|l| {
-            let v: Vec<f32> = l.split(' ').map(|x| x.parse().expect("number")).collect();
-            [v[0], v[1], v[2]]
-        })
-        .collect()
 }
 
 #[test]

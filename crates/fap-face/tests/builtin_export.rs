@@ -8,12 +8,10 @@ use std::path::PathBuf;
 
 use fap_face::builtin;
 
-/// FNV-1a, 64 bits: enough to tell two outputs apart, no dependency.
-fn fnv1a64(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-    })
-}
+#[path = "../../../tests/support/fnv.rs"]
+mod fnv;
+
+use fnv::fnv1a64;
 
 fn manifest_path() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/snapshots/builtin_export.txt")

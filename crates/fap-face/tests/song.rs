@@ -2,6 +2,8 @@
 //! absent): VRML97 mesh, TinyXML-style .fdp, TGA textures.
 
 mod common;
+#[path = "../../../tests/support/fnv.rs"]
+mod fnv;
 
 use common::song;
 
@@ -176,14 +178,12 @@ fn xface_mode_deforms_bit_for_bit_as_before() {
         .falloff(Falloff::Xface);
     let d = Deformer::new(&face, opts);
     // FNV-1a over the bits of every coordinate.
-    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut hash = fnv::EMPTY;
     let mut out = Vec::new();
     for (k, m) in face.meshes.iter().enumerate() {
         d.apply(&frame, k, m.positions(), &mut out);
         for c in out.iter().flatten() {
-            for b in c.to_bits().to_le_bytes() {
-                hash = (hash ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
-            }
+            hash = fnv::extend(hash, &c.to_bits().to_le_bytes());
         }
     }
     assert_eq!(hash, 0x3044_7cbc_b044_b10f, "got {hash:#018x}");
