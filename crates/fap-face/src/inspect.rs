@@ -7,8 +7,13 @@
 //! mesh is drawn that much longer there, and a smear is a stretch of several times. (Edges,
 //! not the map's singular values: a sliver triangle's thin direction would make those huge
 //! for motions no one sees.)
+//!
+//! [`contacts`] measures how a pose brings the face's parts into each other: lids into the
+//! eyeballs, brows down to the lids, lips behind the teeth.
 
 use glam::Vec3;
+
+pub mod contacts;
 
 /// Rest triangles smaller than this (in the mesh's squared units) have no direction to
 /// compare and are left out.
