@@ -52,27 +52,37 @@ fn xvfb() -> Option<Xvfb> {
         );
         return None;
     }
-    // Xvfb picks a free display and writes its number on standard output.
-    let mut child = Command::new("Xvfb")
-        .args([
-            "-displayfd",
-            "1",
-            "-screen",
-            "0",
-            "800x600x24",
-            "-nolisten",
-            "tcp",
-        ])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("Xvfb starts");
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().expect("stdout"))
-        .read_line(&mut line)
-        .expect("Xvfb names its display");
-    let display = format!(":{}", line.trim());
-    Some(Xvfb { child, display })
+    // Xvfb picks a free display and writes its number on standard output once it takes
+    // connections. Servers started side by side (the tests run in parallel) can race for a
+    // display or for /tmp/.X11-unix on a fresh machine; the loser exits without a number,
+    // and another is started.
+    let mut failures = Vec::new();
+    for _ in 0..5 {
+        let mut child = Command::new("Xvfb")
+            .args([
+                "-displayfd",
+                "1",
+                "-screen",
+                "0",
+                "800x600x24",
+                "-nolisten",
+                "tcp",
+            ])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("Xvfb starts");
+        let mut line = String::new();
+        let _ = BufReader::new(child.stdout.take().expect("stdout")).read_line(&mut line);
+        let number = line.trim();
+        if !number.is_empty() && number.bytes().all(|b| b.is_ascii_digit()) {
+            let display = format!(":{number}");
+            return Some(Xvfb { child, display });
+        }
+        let _ = child.kill();
+        failures.push(format!("{:?} then {:?}", line, child.wait()));
+    }
+    panic!("Xvfb named no display in 5 starts: {failures:?}");
 }
 
 /// The root window as RGB pixels (an XWD dump, 32 bits a pixel, as Xvfb at depth 24 gives).
