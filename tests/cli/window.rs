@@ -22,7 +22,19 @@ struct Xvfb {
 }
 
 impl Drop for Xvfb {
+    /// Stops the server with SIGTERM, so that it removes its lock file and socket before the
+    /// next server is given its display number; SIGKILL if it has not gone in 5 s.
     fn drop(&mut self) {
+        let _ = Command::new("kill")
+            .args(["-TERM", &self.child.id().to_string()])
+            .status();
+        let deadline = Instant::now() + Duration::from_secs(5);
+        while Instant::now() < deadline {
+            if let Ok(Some(_)) = self.child.try_wait() {
+                return;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
