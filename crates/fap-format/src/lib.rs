@@ -9,6 +9,7 @@
 //!   functions ([`fap::scale`], [`fap::fill`], [`fap::resample`]).
 //! - [`fdp`]: `.fdp` documents ([`fdp::Document`]): lossless reading and value editing,
 //!   a canonical writer, and validation.
+//! - [`StreamFormat`]: every stream form, told from a file's name or first bytes.
 //! - [`FrameRate`]: the frame rates the programs take, play and encode (0.001 to 1000 a
 //!   second), one validated type.
 //! - [`Diagnostic`]: findings with severity, position ([`Pos`]) and a stable code, shared by
@@ -44,11 +45,13 @@ pub mod fdp;
 pub mod frame_rate;
 pub mod pos;
 pub mod rig;
+pub mod stream_format;
 pub mod tables;
 
 pub use diagnostic::{Diagnostic, Severity};
 pub use frame_rate::{FrameRate, FrameRateError};
 pub use pos::Pos;
+pub use stream_format::StreamFormat;
 pub use tables::faps::FapId;
 pub use tables::fapu::{Fapu, FapuKind};
 pub use tables::feature_points::FeaturePointId;

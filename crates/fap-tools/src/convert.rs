@@ -6,6 +6,7 @@ use std::ops::RangeInclusive;
 use std::path::Path;
 
 use clap::ValueEnum;
+use fap_format::StreamFormat;
 use fap_format::fap::{self, Dialect, Frame, ReadOptions, Stream, ValueFormat, WriteOptions};
 
 /// The output form.
@@ -41,29 +42,41 @@ pub enum Target {
 }
 
 impl Target {
-    /// The target implied by an output file name, if its extension names one.
+    /// The target implied by an output file name, if its extension names one of the forms
+    /// written by extension alone ([`StreamFormat::from_path`]): `.fap` (as Xface 1.0),
+    /// `.json`, `.csv` or `.fba`.
     pub fn from_extension(path: &Path) -> Option<Target> {
-        match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
-            "json" => Some(Target::Json),
-            "csv" => Some(Target::Csv),
-            "fap" => Some(Target::Xface),
-            "fba" => Some(Target::Fba),
+        match StreamFormat::from_path(path)? {
+            StreamFormat::Fap => Some(Target::Xface),
+            StreamFormat::Json => Some(Target::Json),
+            StreamFormat::Csv => Some(Target::Csv),
+            StreamFormat::Fba => Some(Target::Fba),
             _ => None,
+        }
+    }
+
+    /// The stream form this target writes.
+    pub fn format(self) -> StreamFormat {
+        match self {
+            Target::Xface
+            | Target::XfaceExact
+            | Target::XfaceOld
+            | Target::Greta
+            | Target::Vreng => StreamFormat::Fap,
+            Target::Json => StreamFormat::Json,
+            Target::Csv => StreamFormat::Csv,
+            Target::Fba => StreamFormat::Fba,
+            Target::ArkitCsv => StreamFormat::ArkitCsv,
+            Target::ArkitJson => StreamFormat::ArkitJson,
+            Target::TalkingheadJson => StreamFormat::TalkingHeadJson,
+            Target::RhubarbJson => StreamFormat::RhubarbJson,
+            Target::VrmJson => StreamFormat::VrmJson,
         }
     }
 
     /// The extension of a file in this form: `json`, `csv`, `fba` or `fap`.
     pub fn extension(self) -> &'static str {
-        match self {
-            Target::Json
-            | Target::ArkitJson
-            | Target::TalkingheadJson
-            | Target::RhubarbJson
-            | Target::VrmJson => "json",
-            Target::Csv | Target::ArkitCsv => "csv",
-            Target::Fba => "fba",
-            _ => "fap",
-        }
+        self.format().extension()
     }
 
     /// The rig form, for the rig targets.
@@ -174,11 +187,6 @@ pub(crate) const MAX_FBA_FRAMES: usize = 10_000_000;
 /// The largest gap between frame numbers that normalisation fills with empty frames.
 pub const MAX_GAP_FILL: u32 = 100_000;
 
-/// True if `bytes` look like JSON rather than .fap text.
-pub(crate) fn looks_like_json(bytes: &[u8]) -> bool {
-    bytes.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{')
-}
-
 /// An `.fba` decoding error, displayed as ` bit N (byte M): …` so that it reads well after
 /// the input's name and a colon.
 #[derive(Debug)]
@@ -203,17 +211,18 @@ impl FbaInputError {
     }
 }
 
-/// True if the input is an `.fba` stream: it starts with the FBA start code, or its name
-/// ends in `.fba`.
-pub(crate) fn is_fba(path: &Path, bytes: &[u8]) -> bool {
-    fap_format::fba::looks_like_fba(bytes)
-        || path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("fba"))
+/// The form of an input named `path` that starts with `bytes`: `.fba` if its name ends in
+/// `.fba` (an `.fba` stream is told by its name as well as by its start code), otherwise
+/// as [`StreamFormat::from_bytes`] tells it (`None` for an `.fdp` document).
+pub fn input_format(path: &Path, bytes: &[u8]) -> Option<StreamFormat> {
+    if StreamFormat::from_path(path) == Some(StreamFormat::Fba) {
+        return Some(StreamFormat::Fba);
+    }
+    StreamFormat::from_bytes(bytes)
 }
 
-/// Reads the input by its content (an `.fba` stream, JSON, or .fap, strict), taking a
-/// `.fba` extension of `path` into account.
+/// Reads the input by its form ([`input_format`]): an `.fba` stream, a rig recording,
+/// JSON, or .fap, strict.
 ///
 /// # Errors
 /// The input is not a valid stream; the message starts with `line:col:` (or ` bit N` for
@@ -223,18 +232,15 @@ pub fn read_input_at(
     bytes: &[u8],
     dialect: Option<Dialect>,
 ) -> anyhow::Result<Stream> {
-    if is_fba(path, bytes) {
-        return fap_format::fba::decode_all(bytes, "fba", MAX_FBA_FRAMES)
-            .map_err(|e| anyhow::Error::new(FbaInputError(e)));
-    }
-    if crate::rig_in::is_rig_input(bytes) {
+    match input_format(path, bytes) {
+        Some(StreamFormat::Fba) => fap_format::fba::decode_all(bytes, "fba", MAX_FBA_FRAMES)
+            .map_err(|e| anyhow::Error::new(FbaInputError(e))),
         // A face capture (Live Link Face CSV or arkit-json); its notes are fap-convert's.
-        return crate::rig_in::read_stream(bytes).map(|(stream, _)| stream);
-    }
-    if looks_like_json(bytes) {
-        Ok(fap::json::from_reader(bytes)?)
-    } else {
-        Ok(fap::read_with(bytes, ReadOptions::default().dialect(dialect))?.stream)
+        Some(StreamFormat::ArkitCsv | StreamFormat::ArkitJson) => {
+            crate::rig_in::read_stream(bytes).map(|(stream, _)| stream)
+        }
+        Some(StreamFormat::Json | StreamFormat::JsonLines) => Ok(fap::json::from_reader(bytes)?),
+        _ => Ok(fap::read_with(bytes, ReadOptions::default().dialect(dialect))?.stream),
     }
 }
 
@@ -664,15 +670,6 @@ impl<W: Write> FrameSink<W> {
             FrameSink::Rig(w) => w.finish()?,
         })
     }
-}
-
-/// True if `bytes` look like an `.fdp` (XML) document.
-pub fn looks_like_xml(bytes: &[u8]) -> bool {
-    if fap_format::fdp::utf16(bytes).is_some() {
-        return true;
-    }
-    let start = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
-    start.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'<')
 }
 
 /// Rewrites an `.fdp` document: unchanged (byte for byte) or in the canonical layout.

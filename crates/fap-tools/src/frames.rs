@@ -8,32 +8,21 @@ use std::fs::File;
 use std::io::{BufReader, Read};
 use std::path::Path;
 
+use fap_format::StreamFormat;
 use fap_format::fap::{self, Dialect, Frame, Header, ReadOptions};
 
-use crate::convert::{FbaInputError, MAX_FBA_FRAMES, is_fba, looks_like_json, looks_like_xml};
+use crate::convert::{FbaInputError, MAX_FBA_FRAMES};
 
 /// How much of a file is looked at to tell its form.
 const PEEK_BYTES: u64 = 64 * 1024;
 
-/// A form that can be read frame by frame.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Form {
-    /// `.fap` text.
-    Fap,
-    /// The JSON export.
-    Json,
-    /// The binary MPEG-4 FBA stream.
-    Fba,
-    /// Live Link Face CSV (ARKit weights).
-    LiveLink,
-    /// `arkit-json`.
-    ArkitJson,
-}
-
 /// The form of the file at `path` if it can be read frame by frame: a regular file of
-/// `.fap` text, JSON or `.fba`. `None` for `-`, a FIFO or device, a file that cannot be
-/// opened (the whole-input path reports that), and `.fdp`.
-pub fn frame_by_frame_form(path: &Path) -> Option<Form> {
+/// `.fap` text, JSON, `.fba` or a rig recording ([`StreamFormat::ArkitCsv`],
+/// [`StreamFormat::ArkitJson`]). `None` for `-`, a FIFO or device, a file that cannot be
+/// opened (the whole-input path reports that), and `.fdp`. A name ending in `.fba` is
+/// `.fba` whatever it holds; a live stream's lines are read as what they look like to the
+/// whole-stream readers (JSON lines as JSON, `xface-frames` as `.fap` text).
+pub fn frame_by_frame_form(path: &Path) -> Option<StreamFormat> {
     if path.as_os_str() == "-" {
         return None;
     }
@@ -43,20 +32,13 @@ pub fn frame_by_frame_form(path: &Path) -> Option<Form> {
     }
     let mut head = Vec::new();
     file.take(PEEK_BYTES).read_to_end(&mut head).ok()?;
-    if is_fba(path, &head) {
-        return Some(Form::Fba);
-    }
-    if looks_like_xml(&head) {
-        return None;
-    }
-    Some(if fap_format::rig::live_link::looks_like_live_link(&head) {
-        Form::LiveLink
-    } else if fap_format::rig::json::looks_like_arkit_json(&head) {
-        Form::ArkitJson
-    } else if looks_like_json(&head) {
-        Form::Json
-    } else {
-        Form::Fap
+    Some(match crate::convert::input_format(path, &head)? {
+        StreamFormat::JsonLines => StreamFormat::Json,
+        f @ (StreamFormat::Fba
+        | StreamFormat::ArkitCsv
+        | StreamFormat::ArkitJson
+        | StreamFormat::Json) => f,
+        _ => StreamFormat::Fap,
     })
 }
 
@@ -71,8 +53,9 @@ pub struct Outline {
     pub notes: Vec<String>,
 }
 
-/// Reads `path` in `form`, giving `each` every frame in order until it returns `Ok(false)`
-/// (stop) or an error (returned).
+/// Reads `path` in `form` (one [`frame_by_frame_form`] gives; any other form is read as
+/// `.fap` text), giving `each` every frame in order until it returns `Ok(false)` (stop) or
+/// an error (returned).
 ///
 /// # Errors
 /// The file cannot be read or is not a valid stream (a [`fap::Error`],
@@ -80,7 +63,7 @@ pub struct Outline {
 /// an `.fba` of more than [`MAX_FBA_FRAMES`] frames too), or `each` failed.
 pub fn for_each_frame(
     path: &Path,
-    form: Form,
+    form: StreamFormat,
     dialect: Option<Dialect>,
     each: &mut dyn FnMut(Frame) -> anyhow::Result<bool>,
 ) -> anyhow::Result<Outline> {
@@ -88,22 +71,7 @@ pub fn for_each_frame(
     crate::output::protect_input(path);
     let input = BufReader::with_capacity(256 * 1024, file);
     match form {
-        Form::Fap => {
-            let mut reader =
-                fap::Reader::with_options(input, ReadOptions::default().dialect(dialect))?;
-            let mut frame = Frame::new(0);
-            while reader.read_frame_into(&mut frame)? {
-                if !each(std::mem::take(&mut frame))? {
-                    break;
-                }
-            }
-            Ok(Outline {
-                header: reader.header().clone(),
-                trailing_comments: reader.trailing_comments().to_vec(),
-                notes: Vec::new(),
-            })
-        }
-        Form::Fba => {
+        StreamFormat::Fba => {
             let fba = |e| anyhow::Error::new(FbaInputError(e));
             let mut decoder = fap_format::fba::Decoder::new(input).map_err(fba)?;
             let mut count = 0usize;
@@ -127,7 +95,7 @@ pub fn for_each_frame(
                 notes: Vec::new(),
             })
         }
-        Form::Json => {
+        StreamFormat::Json => {
             let mut failed: Option<anyhow::Error> = None;
             let outline = fap::json::for_each_frame(input, &mut |f| match each(f) {
                 Ok(go_on) => go_on,
@@ -148,8 +116,8 @@ pub fn for_each_frame(
                 notes: Vec::new(),
             })
         }
-        Form::LiveLink | Form::ArkitJson => {
-            let read = if form == Form::LiveLink {
+        StreamFormat::ArkitCsv | StreamFormat::ArkitJson => {
+            let read = if form == StreamFormat::ArkitCsv {
                 crate::rig_in::read_live_link(input, each)?
             } else {
                 crate::rig_in::read_arkit(input, each)?
@@ -158,6 +126,21 @@ pub fn for_each_frame(
                 header: read.header,
                 trailing_comments: Vec::new(),
                 notes: read.notes,
+            })
+        }
+        _ => {
+            let mut reader =
+                fap::Reader::with_options(input, ReadOptions::default().dialect(dialect))?;
+            let mut frame = Frame::new(0);
+            while reader.read_frame_into(&mut frame)? {
+                if !each(std::mem::take(&mut frame))? {
+                    break;
+                }
+            }
+            Ok(Outline {
+                header: reader.header().clone(),
+                trailing_comments: reader.trailing_comments().to_vec(),
+                notes: Vec::new(),
             })
         }
     }

@@ -34,18 +34,7 @@ pub enum Opened {
 /// The live form a stream's first line shows, if it is one: a whole JSON object with a
 /// `frame` or `event` key (jsonl), or 68 tokens that are each 0 or 1 (xface-frames).
 pub(crate) fn live_format_of(first_line: &[u8]) -> Option<LiveFormat> {
-    let text = std::str::from_utf8(first_line).ok()?.trim();
-    if text.starts_with('{') {
-        // A whole object on the line, a frame or an event (a JSON export starts with its
-        // header, or with `{` alone when pretty-printed).
-        let value: serde_json::Value = serde_json::from_str(text).ok()?;
-        let object = value.as_object()?;
-        return (object.contains_key("frame") || object.contains_key("event"))
-            .then_some(LiveFormat::Jsonl);
-    }
-    let tokens: Vec<&str> = text.split_whitespace().collect();
-    (tokens.len() == fap_format::FapId::COUNT && tokens.iter().all(|t| *t == "0" || *t == "1"))
-        .then_some(LiveFormat::XfaceFrames)
+    LiveFormat::from_first_line(first_line)
 }
 
 /// Whether the file at `path` starts like a live stream (see [`live_format_of`]).

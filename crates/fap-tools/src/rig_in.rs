@@ -153,7 +153,9 @@ pub fn read_stream(bytes: &[u8]) -> anyhow::Result<(fap::Stream, Vec<String>)> {
         frames.push(f);
         Ok(true)
     };
-    let input = if fap_format::rig::live_link::looks_like_live_link(bytes) {
+    let input = if fap_format::StreamFormat::from_bytes(bytes)
+        == Some(fap_format::StreamFormat::ArkitCsv)
+    {
         read_live_link(bytes, &mut push)?
     } else {
         read_arkit(bytes, &mut push)?
@@ -168,10 +170,4 @@ pub fn read_stream(bytes: &[u8]) -> anyhow::Result<(fap::Stream, Vec<String>)> {
         },
         input.notes,
     ))
-}
-
-/// True if `bytes` start a rig recording this module reads.
-pub fn is_rig_input(bytes: &[u8]) -> bool {
-    fap_format::rig::live_link::looks_like_live_link(bytes)
-        || fap_format::rig::json::looks_like_arkit_json(bytes)
 }

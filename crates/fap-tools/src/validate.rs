@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use fap_format::fap::{self, Dialect, ReadMode, ReadOptions};
 use fap_format::fdp::{self, Document};
-use fap_format::{Diagnostic, Pos, Severity};
+use fap_format::{Diagnostic, Pos, Severity, StreamFormat};
 
 use crate::input;
 
@@ -24,8 +24,12 @@ pub enum Kind {
 }
 
 impl Kind {
-    /// The kind by extension (`.fdp`, `.xml`, `.wrl`, `.obj`; anything else is a stream).
+    /// The kind by extension (`.fdp`, `.xml`, `.wrl`, `.obj`, `.fba`; anything else is a
+    /// `.fap` stream).
     pub fn of(path: &Path) -> Kind {
+        if StreamFormat::from_path(path) == Some(StreamFormat::Fba) {
+            return Kind::Fba;
+        }
         match path
             .extension()
             .and_then(|e| e.to_str())
@@ -34,7 +38,6 @@ impl Kind {
         {
             Some("fdp" | "xml") => Kind::Fdp,
             Some("wrl" | "vrml" | "obj") => Kind::Mesh,
-            Some("fba") => Kind::Fba,
             _ => Kind::Fap,
         }
     }
@@ -156,7 +159,7 @@ fn check_stream(
     let starts_fba = opened
         .reader
         .fill_buf()
-        .is_ok_and(|b| b.starts_with(&fap_format::fba::MAGIC));
+        .is_ok_and(|b| StreamFormat::from_bytes(b) == Some(StreamFormat::Fba));
     if kind == Kind::Fba || starts_fba {
         report.kind = Kind::Fba.name();
         return check_fba(opened, report);
@@ -173,7 +176,10 @@ fn check_stream(
         report.kind = "live";
         return check_live(opened, form, report);
     }
-    if crate::convert::looks_like_json(&first_line) {
+    if matches!(
+        StreamFormat::from_bytes(&first_line),
+        Some(StreamFormat::Json | StreamFormat::ArkitJson)
+    ) {
         report.kind = "json";
         return check_json(opened, report);
     }

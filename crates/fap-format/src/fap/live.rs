@@ -25,6 +25,7 @@ use serde::ser::{SerializeMap, Serializer};
 
 use super::frame::Frame;
 use super::json::{ExpressionDoc, FapKey, Faps, Finite, VisemeDoc, high_level_entries};
+use crate::StreamFormat;
 use crate::tables::faps::FapId;
 
 /// The longest line read, bytes.
@@ -48,6 +49,29 @@ impl LiveFormat {
         match self {
             LiveFormat::Jsonl => "jsonl",
             LiveFormat::XfaceFrames => "xface-frames",
+        }
+    }
+    /// The live form of a [`StreamFormat`], for the two live ones
+    /// ([`StreamFormat::is_live`]).
+    pub fn from_format(format: StreamFormat) -> Option<LiveFormat> {
+        match format {
+            StreamFormat::JsonLines => Some(LiveFormat::Jsonl),
+            StreamFormat::XfaceFrames => Some(LiveFormat::XfaceFrames),
+            _ => None,
+        }
+    }
+
+    /// The live form a stream's first line shows, if it is one
+    /// ([`StreamFormat::from_first_line`]).
+    pub fn from_first_line(first_line: &[u8]) -> Option<LiveFormat> {
+        LiveFormat::from_format(StreamFormat::from_first_line(first_line)?)
+    }
+
+    /// This form as a [`StreamFormat`].
+    pub fn format(self) -> StreamFormat {
+        match self {
+            LiveFormat::Jsonl => StreamFormat::JsonLines,
+            LiveFormat::XfaceFrames => StreamFormat::XfaceFrames,
         }
     }
 }

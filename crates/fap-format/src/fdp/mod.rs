@@ -55,6 +55,16 @@ pub fn utf16(bytes: &[u8]) -> Option<&'static str> {
     }
 }
 
+/// True if `bytes` look like an `.fdp` (XML) document: UTF-16 text ([`utf16`]), or a `<`
+/// as the first byte that is not white space after an optional UTF-8 byte-order mark.
+pub fn looks_like_fdp(bytes: &[u8]) -> bool {
+    if utf16(bytes).is_some() {
+        return true;
+    }
+    let start = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
+    start.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'<')
+}
+
 impl Document {
     /// Parses a document with the default limits.
     ///

@@ -383,9 +383,7 @@ pub struct ArkitJsonError {
 
 /// True if `bytes` look like `arkit-json` (its `format` key near the start).
 pub fn looks_like_arkit_json(bytes: &[u8]) -> bool {
-    let head = &bytes[..bytes.len().min(256)];
-    memchr::memmem::find(head, b"\"format\":\"arkit-json\"").is_some()
-        || memchr::memmem::find(head, b"\"format\": \"arkit-json\"").is_some()
+    crate::stream_format::looks_like_arkit_json(bytes)
 }
 
 /// Reads `arkit-json` a frame at a time: `each` gets every frame's number and weights, and

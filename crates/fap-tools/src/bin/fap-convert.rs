@@ -300,7 +300,7 @@ fn convert_one(
         return notes(&input.display().to_string(), &report, Some(in_fps));
     }
     let (name, bytes) = input::read_all(input, MAX_INPUT_BYTES).map_err(Failure::Io)?;
-    if convert::looks_like_xml(&bytes) {
+    if fap_format::fdp::looks_like_fdp(&bytes) {
         if let [first, ..] = stream_flags(cli).as_slice() {
             return Err(Failure::Usage(anyhow::anyhow!(
                 "{first} applies to FAP streams, but {} is a face definition (.fdp)",
@@ -320,16 +320,17 @@ fn convert_one(
             name
         )));
     }
-    let mut stream = if fap_tools::rig_in::is_rig_input(&bytes) {
-        let (stream, notes) =
-            fap_tools::rig_in::read_stream(&bytes).map_err(|e| read_failure(&name, e))?;
-        for n in notes {
-            eprintln!("fap-convert: {name}: note: {n}");
-        }
-        stream
-    } else {
-        read_input_at(input, &bytes, plan.dialect).map_err(|e| read_failure(&name, e))?
-    };
+    let mut stream =
+        if convert::input_format(input, &bytes).is_some_and(fap_format::StreamFormat::is_rig) {
+            let (stream, notes) =
+                fap_tools::rig_in::read_stream(&bytes).map_err(|e| read_failure(&name, e))?;
+            for n in notes {
+                eprintln!("fap-convert: {name}: note: {n}");
+            }
+            stream
+        } else {
+            read_input_at(input, &bytes, plan.dialect).map_err(|e| read_failure(&name, e))?
+        };
     let mut report = plan
         .edit(&mut stream)
         .map_err(|e| Failure::Invalid(anyhow::anyhow!("{name}: {e}")))?;
@@ -388,7 +389,7 @@ fn read_failure(name: &str, e: anyhow::Error) -> Failure {
 fn convert_frame_by_frame(
     plan: &Plan,
     input: &Path,
-    form: fap_tools::frames::Form,
+    form: fap_format::StreamFormat,
     output: Option<&Path>,
 ) -> Result<Option<(Report, f64)>, Failure> {
     use fap_tools::frames::for_each_frame;
@@ -460,7 +461,7 @@ fn convert_frame_by_frame(
 struct Pass<'a> {
     plan: &'a Plan,
     input: &'a Path,
-    form: fap_tools::frames::Form,
+    form: fap_format::StreamFormat,
     header: &'a fap_format::fap::Header,
     integral: bool,
     count: usize,

@@ -14,6 +14,7 @@ use fap_blend::ssml::{self, Script, TextOptions};
 use fap_blend::text_encoding::{self, TextEncoding};
 use fap_blend::timing;
 use fap_format::FrameRate;
+use fap_format::StreamFormat;
 use fap_tools::convert::{FrameSink, Target, fap_write_options};
 use fap_tools::exit::Failure;
 use fap_tools::frame_pipeline::{self, RunError};
@@ -425,10 +426,12 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         return Err(Failure::usage("--out-dir needs input files"));
     }
     let extension = match cli.format {
-        Some(FormatArg::Json) => "json",
-        Some(FormatArg::Csv) => "csv",
-        Some(f) => f.rig_target().map_or("fap", Target::extension),
-        None => "fap",
+        Some(FormatArg::Json) => StreamFormat::Json.extension(),
+        Some(FormatArg::Csv) => StreamFormat::Csv.extension(),
+        Some(f) => f
+            .rig_target()
+            .map_or(StreamFormat::Fap.extension(), Target::extension),
+        None => StreamFormat::Fap.extension(),
     };
     let jobs = fap_tools::batch::plan(&cli.inputs, dir, |_| extension)?;
     let mut tally = fap_tools::batch::Tally::default();

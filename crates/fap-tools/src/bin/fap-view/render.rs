@@ -485,7 +485,7 @@ pub(crate) fn render_to(cli: &Cli, name: &str, stream: &Stream, out: &Path) -> R
 pub(crate) fn read_chosen(
     cli: &Cli,
     path: &Path,
-    form: fap_tools::frames::Form,
+    form: fap_format::StreamFormat,
     name: &str,
 ) -> Result<(fap_format::fap::Header, u32, Vec<Frame>), Failure> {
     let range = match (&cli.frame, &cli.frames) {
