@@ -4,6 +4,7 @@
 //! `fap_format::rig`.
 
 use fap_format::rig::cues::{Cue, CueBuilder};
+use fap_format::rig::{OculusViseme, RhubarbShape};
 
 use crate::viseme::Viseme;
 
@@ -57,6 +58,45 @@ pub fn word_cues(placed: &[PlacedSyllable]) -> Vec<Cue<String>> {
             value: s.syllable.clone(),
         })
         .collect()
+}
+
+/// The syllables of a generated stream as a rig writer's cue track
+/// ([`fap_format::rig::CueTrack`]): its visemes as Oculus visemes or Rhubarb shapes, and
+/// its syllables as words.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SyllableTrack {
+    /// The syllables as placed.
+    pub placed: Vec<PlacedSyllable>,
+}
+
+impl fap_format::rig::CueTrack for SyllableTrack {
+    fn oculus(&self, duration_s: f64) -> Vec<Cue<OculusViseme>> {
+        map_cues(&viseme_cues(&self.placed, duration_s), |r| r.oculus)
+    }
+
+    fn rhubarb(&self, duration_s: f64) -> Vec<Cue<RhubarbShape>> {
+        map_cues(&viseme_cues(&self.placed, duration_s), |r| r.rhubarb)
+    }
+
+    fn words(&self) -> Vec<Cue<String>> {
+        word_cues(&self.placed)
+    }
+}
+
+/// The paper-viseme cues as another rig's shapes, runs merged.
+fn map_cues<T: PartialEq + Copy>(
+    cues: &[Cue<Viseme>],
+    shape: impl Fn(&fap_format::rig::VisemeRow) -> T,
+) -> Vec<Cue<T>> {
+    let mut b = CueBuilder::new();
+    let mut end = 0.0;
+    for c in cues {
+        if let Some(row) = rig_row(c.value) {
+            b.push(c.start, shape(row));
+        }
+        end = c.end;
+    }
+    b.finish(end)
 }
 
 #[cfg(test)]

@@ -107,6 +107,18 @@ impl ExpressionReader {
     }
 }
 
+/// What a rig writer reads as the expression layer: [`ExpressionReader::read`] and
+/// [`ExpressionReader::speech_part`].
+impl fap_format::rig::ExpressionLayer for ExpressionReader {
+    fn emotions(&self, frame: &Frame) -> Emotions {
+        self.read(frame)
+    }
+
+    fn speech_part(&self, frame: &Frame) -> Frame {
+        ExpressionReader::speech_part(self, frame)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

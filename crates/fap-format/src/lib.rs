@@ -9,7 +9,8 @@
 //!   functions ([`fap::scale`], [`fap::fill`], [`fap::resample`]).
 //! - [`fdp`]: `.fdp` documents ([`fdp::Document`]): lossless reading and value editing,
 //!   a canonical writer, and validation.
-//! - [`StreamFormat`]: every stream form, told from a file's name or first bytes.
+//! - [`StreamFormat`]: every stream form, told from a file's name or first bytes, and
+//!   [`FrameSink`] (feature `serde`), which writes any of them a frame at a time.
 //! - [`FrameRate`]: the frame rates the programs take, play and encode (0.001 to 1000 a
 //!   second), one validated type.
 //! - [`Diagnostic`]: findings with severity, position ([`Pos`]) and a stable code, shared by
@@ -43,6 +44,8 @@ pub mod fap;
 pub mod fba;
 pub mod fdp;
 pub mod frame_rate;
+#[cfg(feature = "serde")]
+pub mod frame_sink;
 pub mod pos;
 pub mod rig;
 pub mod stream_format;
@@ -50,6 +53,8 @@ pub mod tables;
 
 pub use diagnostic::{Diagnostic, Severity};
 pub use frame_rate::{FrameRate, FrameRateError};
+#[cfg(feature = "serde")]
+pub use frame_sink::{FrameSink, SinkError};
 pub use pos::Pos;
 pub use stream_format::StreamFormat;
 pub use tables::faps::FapId;

@@ -6,8 +6,8 @@ use std::ops::RangeInclusive;
 use std::path::Path;
 
 use clap::ValueEnum;
-use fap_format::StreamFormat;
 use fap_format::fap::{self, Dialect, Frame, ReadOptions, Stream, ValueFormat, WriteOptions};
+use fap_format::{FrameSink, SinkError, StreamFormat};
 
 /// The output form.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -77,19 +77,6 @@ impl Target {
     /// The extension of a file in this form: `json`, `csv`, `fba` or `fap`.
     pub fn extension(self) -> &'static str {
         self.format().extension()
-    }
-
-    /// The rig form, for the rig targets.
-    pub fn rig(self) -> Option<crate::rig_out::RigForm> {
-        use crate::rig_out::RigForm;
-        Some(match self {
-            Target::ArkitCsv => RigForm::ArkitCsv,
-            Target::ArkitJson => RigForm::ArkitJson,
-            Target::TalkingheadJson => RigForm::TalkingHeadJson,
-            Target::RhubarbJson => RigForm::RhubarbJson,
-            Target::VrmJson => RigForm::VrmJson,
-            _ => return None,
-        })
     }
 
     /// The .fap dialect written, for .fap targets.
@@ -327,7 +314,7 @@ impl Plan {
         !(matches!(
             self.target,
             Target::XfaceExact | Target::Json | Target::Csv | Target::Fba
-        ) || self.target.rig().is_some())
+        ) || self.target.format().is_rig())
             || self.frames.is_some()
             || self.fps.is_some()
     }
@@ -379,7 +366,7 @@ impl Plan {
             .values(self.value_format(integral, report))
             .comments(self.comments)
             .drop_high_level(self.drop_high_level);
-        FrameSink::new(self.target, out, header, opts)
+        start_sink(self.target, out, header, opts)
     }
 
     /// Writes `stream` in the target form.
@@ -556,120 +543,30 @@ pub fn fap_write_options(target: Target) -> WriteOptions {
     }
 }
 
-/// Writes frames one at a time in any target form, so that a stream never has to be held
-/// whole in memory.
-pub enum FrameSink<W: Write> {
-    /// A .fap dialect; `bool`: write trailing comments.
-    Fap(fap::Writer<W>, bool),
-    /// JSON.
-    Json(fap::json::JsonWriter<W>),
-    /// CSV.
-    Csv(fap::csv::CsvWriter<W>),
-    /// The binary `.fba` stream, a group of pictures held at a time.
-    Fba(Box<fap_format::fba::Encoder<W>>),
-    /// A rig form.
-    Rig(crate::rig_out::RigSink<W>),
-}
-
-impl<W: Write> FrameSink<W> {
-    /// Starts writing a stream with `header` in `target` form; `opts` apply to .fap targets.
-    ///
-    /// # Errors
-    /// The header cannot be written, or a rig form is asked for a stream whose rate is not a
-    /// [`fap_format::FrameRate`] (the rig forms time each frame by it).
-    pub fn new(
-        target: Target,
-        out: W,
-        header: &fap::Header,
-        opts: WriteOptions,
-    ) -> anyhow::Result<Self> {
-        if let Some(form) = target.rig() {
-            let model = fap_blend::model::Model::builtin();
-            let fps = fap_format::FrameRate::new(header.fps).map_err(|e| {
-                anyhow::anyhow!("{e} (a rig form's times need one; fap-convert --fps changes it)")
-            })?;
-            return Ok(FrameSink::Rig(crate::rig_out::RigSink::new(
-                form, out, fps, model,
-            )?));
+/// Starts writing a stream with `header` in `target` form ([`FrameSink::new`]); `opts`
+/// apply to .fap targets. The rig forms read expressions by the built-in model's (see
+/// [`fap_format::rig::RigWriter::set_expressions`] for another).
+///
+/// # Errors
+/// The header cannot be written, or a rig form is asked for a stream whose rate is not a
+/// [`fap_format::FrameRate`] (the rig forms time each frame by it).
+pub fn start_sink<W: Write>(
+    target: Target,
+    out: W,
+    header: &fap::Header,
+    opts: WriteOptions,
+) -> anyhow::Result<FrameSink<W>> {
+    let mut sink = FrameSink::new(target.format(), out, header, opts).map_err(|e| match e {
+        SinkError::RigRate(e) => {
+            anyhow::anyhow!("{e} (a rig form's times need one; fap-convert --fps changes it)")
         }
-        Ok(match target {
-            Target::Fba => {
-                anyhow::bail!("an .fba stream needs its encoding options (FrameSink::fba)")
-            }
-            Target::Json => FrameSink::Json(fap::json::JsonWriter::new(out, header)?),
-            Target::Csv => FrameSink::Csv(fap::csv::CsvWriter::new(out, header.fps)?),
-            _ => FrameSink::Fap(fap::Writer::new(out, header, opts)?, opts.comments),
-        })
+        other => anyhow::Error::new(other),
+    })?;
+    if let FrameSink::Rig(rig) = &mut sink {
+        let model = fap_blend::model::Model::builtin();
+        rig.set_expressions(Box::new(fap_blend::emotion::ExpressionReader::new(model)?));
     }
-
-    /// Starts an `.fba` stream at `fps` with `opts`.
-    ///
-    /// # Errors
-    /// The options or the rate cannot be coded, or writing fails.
-    pub fn fba(out: W, fps: f64, opts: &fap_format::fba::EncodeOptions) -> anyhow::Result<Self> {
-        let encoder = fap_format::fba::Encoder::new(out, fps, opts)?;
-        Ok(FrameSink::Fba(Box::new(encoder)))
-    }
-
-    /// Writes one frame.
-    ///
-    /// # Errors
-    /// The frame cannot be written in this form, or writing fails.
-    pub fn write_frame(&mut self, frame: &fap::Frame) -> anyhow::Result<()> {
-        match self {
-            FrameSink::Fap(w, _) => w.write_frame(frame)?,
-            FrameSink::Json(w) => w.write_frame(frame)?,
-            FrameSink::Csv(w) => w.write_frame(frame)?,
-            FrameSink::Fba(e) => e.write_frame(frame)?,
-            FrameSink::Rig(w) => w.write_frame(frame)?,
-        }
-        Ok(())
-    }
-
-    /// For a `.fap` form, a formatter of the lines this sink writes for each frame, to run
-    /// on another thread (see [`FrameSink::write_lines`]).
-    pub(crate) fn frame_lines(&self) -> Option<fap::FrameLines> {
-        match self {
-            FrameSink::Fap(w, _) => Some(w.frame_lines()),
-            FrameSink::Json(_) | FrameSink::Csv(_) | FrameSink::Fba(_) | FrameSink::Rig(_) => None,
-        }
-    }
-
-    /// Writes `.fap` lines made by [`FrameSink::frame_lines`]'s formatter, holding `frames`
-    /// frames.
-    ///
-    /// # Errors
-    /// The sink is not a `.fap` form, or writing fails.
-    pub(crate) fn write_lines(&mut self, lines: &[u8], frames: u64) -> anyhow::Result<()> {
-        match self {
-            FrameSink::Fap(w, _) => w.write_lines(lines, frames)?,
-            FrameSink::Json(_) | FrameSink::Csv(_) | FrameSink::Fba(_) | FrameSink::Rig(_) => {
-                anyhow::bail!("only a .fap stream takes formatted lines")
-            }
-        }
-        Ok(())
-    }
-
-    /// Ends the stream (with `trailing_comments` where the form keeps them).
-    ///
-    /// # Errors
-    /// Writing fails.
-    pub fn finish(self, trailing_comments: &[String]) -> anyhow::Result<W> {
-        Ok(match self {
-            FrameSink::Fap(mut w, comments) => {
-                if comments {
-                    for c in trailing_comments {
-                        w.comment(c)?;
-                    }
-                }
-                w.finish()?
-            }
-            FrameSink::Json(w) => w.finish(trailing_comments)?,
-            FrameSink::Csv(w) => w.finish()?,
-            FrameSink::Fba(e) => (*e).finish()?.0,
-            FrameSink::Rig(w) => w.finish()?,
-        })
-    }
+    Ok(sink)
 }
 
 /// Rewrites an `.fdp` document: unchanged (byte for byte) or in the canonical layout.

@@ -26,6 +26,10 @@ pub(crate) fn is_broken_pipe(err: &anyhow::Error) -> bool {
             || cause
                 .downcast_ref::<fap_format::fap::Error>()
                 .is_some_and(|e| matches!(e, fap_format::fap::Error::Io(io) if io.kind() == std::io::ErrorKind::BrokenPipe))
+            || cause
+                .downcast_ref::<fap_format::SinkError>()
+                .and_then(fap_format::SinkError::io_error)
+                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
     })
 }
 

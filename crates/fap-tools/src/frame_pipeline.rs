@@ -14,9 +14,9 @@ use std::io::Write;
 
 use anyhow::Context as _;
 use fap_blend::FrameBatch;
+use fap_format::FrameSink;
 use fap_format::fap::{Frame, FrameLines};
 
-use crate::convert::FrameSink;
 use crate::ordered_parallel::{self, Stopped, Submitter};
 
 /// Frames planned into one batch before it goes to a worker.

@@ -16,6 +16,8 @@
 //! - [`live_link`]: Live Link Face's CSV, written and read a row at a time.
 //! - [`json`] (feature `serde`): the `arkit-json`, `vrm-json`, `talkinghead-json` and
 //!   `rhubarb-json` forms.
+//! - [`RigWriter`] (feature `serde`): any rig form a frame at a time, reading expressions
+//!   through an [`ExpressionLayer`] and taking cues from a [`CueTrack`] where given.
 //!
 //! ```
 //! use fap_format::{fap::Frame, rig::{ArkitMap, ArkitShape}, FapId};
@@ -32,6 +34,8 @@ mod arkit;
 mod recipe;
 mod visemes;
 mod vrm;
+#[cfg(feature = "serde")]
+mod writer;
 
 pub mod cues;
 #[cfg(feature = "serde")]
@@ -47,3 +51,5 @@ pub use visemes::{
     VrmVowel, mouth_features, mouth_frame,
 };
 pub use vrm::{Emotions, VrmExpression, VrmFrame};
+#[cfg(feature = "serde")]
+pub use writer::{CueTrack, ExpressionLayer, RigWriter};

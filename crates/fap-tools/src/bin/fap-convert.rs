@@ -205,7 +205,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         ("--comments", cli.comments),
         ("--name", cli.name.is_some()),
     ];
-    if target.rig().is_some() {
+    if target.format().is_rig() {
         let fap_only = [
             ("--values", cli.values != ValuesArg::Auto),
             ("--comments", cli.comments),
@@ -363,6 +363,8 @@ fn write_failure(name: &str, e: anyhow::Error) -> Failure {
         .any(|c| c.downcast_ref::<std::io::Error>().is_some())
         || e.downcast_ref::<fap_format::fap::Error>()
             .is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_)))
+        || e.downcast_ref::<fap_format::SinkError>()
+            .is_some_and(fap_format::SinkError::is_io)
     {
         Failure::Io(e.context("cannot write the output"))
     } else {
@@ -500,7 +502,7 @@ impl Pass<'_> {
                     }
                 };
                 if let Err(e) = frames.for_each(&mut |f| sink.write_frame(f)) {
-                    write_error = Some(e);
+                    write_error = Some(anyhow::Error::new(e));
                     return Ok(false);
                 }
                 written += frames.len();
@@ -517,7 +519,7 @@ impl Pass<'_> {
             )));
         }
         sink.finish(&read.trailing_comments)
-            .map_err(|e| write_failure(name, e))?;
+            .map_err(|e| write_failure(name, e.into()))?;
         report.filled += filled;
         report.gap_frames = renumber.inserted;
         report.closed_gaps = renumber.closed_gaps;

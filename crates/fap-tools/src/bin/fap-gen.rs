@@ -14,8 +14,8 @@ use fap_blend::ssml::{self, Script, TextOptions};
 use fap_blend::text_encoding::{self, TextEncoding};
 use fap_blend::timing;
 use fap_format::FrameRate;
-use fap_format::StreamFormat;
-use fap_tools::convert::{FrameSink, Target, fap_write_options};
+use fap_format::{FrameSink, StreamFormat};
+use fap_tools::convert::{Target, fap_write_options, start_sink};
 use fap_tools::exit::Failure;
 use fap_tools::frame_pipeline::{self, RunError};
 use fap_tools::manual::DocArgs;
@@ -652,20 +652,21 @@ fn generate_one(
         None => Target::Xface,
     };
     let mut out = OutputSink::create(output).map_err(Failure::Io)?;
-    let mut sink = FrameSink::new(target, &mut out, &header, fap_write_options(target))
+    let mut sink = start_sink(target, &mut out, &header, fap_write_options(target))
         .map_err(|e| Failure::Io(e.context("cannot write the stream")))?;
     if let FrameSink::Rig(rig) = &mut sink {
         if keeps_cues {
-            rig.set_track(fap_tools::rig_out::Track {
+            rig.set_track(Box::new(fap_blend::cues::SyllableTrack {
                 placed: timer.placed_syllables().to_vec(),
-            });
+            }));
         }
         if let Some(audio) = &cli.audio {
             rig.set_sound_file(&audio.to_string_lossy());
         }
         if let Some(m) = cli.model.as_ref().map(|_| model) {
-            rig.set_model(m)
+            let reader = fap_blend::emotion::ExpressionReader::new(m)
                 .map_err(|e| Failure::invalid(format!("--model: {e}")))?;
+            rig.set_expressions(Box::new(reader));
         }
     }
     // Frames are planned in order on this thread, computed and formatted on `--jobs`
