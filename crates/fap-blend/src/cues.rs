@@ -134,6 +134,51 @@ mod tests {
         );
         assert_eq!(word_cues(&placed)[0].value, "ba1");
     }
+
+    #[test]
+    fn a_syllable_track_gives_the_rigs_shapes_of_its_visemes_and_its_words() {
+        use fap_format::rig::CueTrack as _;
+        let track = SyllableTrack {
+            placed: vec![PlacedSyllable {
+                syllable: "ba1".into(),
+                start: 0.3,
+                end: 0.5,
+                visemes: vec![(Viseme::B, 0.33), (Viseme::A, 0.43)],
+            }],
+        };
+        fn spans<T>(cues: &[Cue<T>]) -> Vec<(f64, f64)> {
+            cues.iter()
+                .map(|c| ((c.start * 1e6).round() / 1e6, (c.end * 1e6).round() / 1e6))
+                .collect()
+        }
+        let a = rig_row(Viseme::A).expect("a row");
+        let rhubarb = track.rhubarb(0.9);
+        assert_eq!(
+            rhubarb.iter().map(|c| c.value).collect::<Vec<_>>(),
+            [RhubarbShape::X, RhubarbShape::A, a.rhubarb, RhubarbShape::X]
+        );
+        assert_eq!(
+            spans(&rhubarb),
+            [(0.0, 0.3), (0.3, 0.36), (0.36, 0.5), (0.5, 0.9)]
+        );
+        let oculus = track.oculus(0.9);
+        assert_eq!(
+            oculus.iter().map(|c| c.value).collect::<Vec<_>>(),
+            [
+                OculusViseme::Sil,
+                OculusViseme::Pp,
+                a.oculus,
+                OculusViseme::Sil
+            ]
+        );
+        assert_eq!(spans(&oculus), spans(&rhubarb));
+        let words = track.words();
+        assert_eq!(words.len(), 1);
+        assert_eq!(
+            (words[0].start, words[0].end, words[0].value.as_str()),
+            (0.3, 0.5, "ba1")
+        );
+    }
 }
 
 /// The row of `fap_format::rig`'s viseme table for a paper viseme: its Oculus viseme,

@@ -143,4 +143,25 @@ mod tests {
         }
         assert_eq!(reader.read(&Frame::new(0)), [0.0; 6]);
     }
+
+    #[test]
+    fn as_a_rig_writers_expression_layer_it_reads_and_strips_the_expressions() {
+        let model = Model::default_model();
+        let reader = ExpressionReader::new(&model).expect("the default model's expressions differ");
+        let joy = &model.expressions[0];
+        let mut f = Frame::new(3);
+        for t in &joy.targets {
+            f.set(t.fap, t.target as f32).expect("low level");
+        }
+        f.set(fap_format::FapId::OPEN_JAW, 200.0)
+            .expect("low level");
+        let layer: &dyn fap_format::rig::ExpressionLayer = &reader;
+        let emotions = layer.emotions(&f);
+        assert_eq!(emotions, reader.read(&f));
+        assert!(emotions[0] > 0.9, "{emotions:?}");
+        let speech = layer.speech_part(&f);
+        assert_eq!(speech, reader.speech_part(&f));
+        assert_eq!(speech.number, 3);
+        assert_ne!(speech, f, "the expression is taken off");
+    }
 }
