@@ -4,6 +4,7 @@
 //! `fap_format::rig`.
 
 use fap_format::rig::cues::{Cue, CueBuilder};
+use fap_format::rig::{OculusViseme, RhubarbShape};
 
 use crate::viseme::Viseme;
 
@@ -59,6 +60,45 @@ pub fn word_cues(placed: &[PlacedSyllable]) -> Vec<Cue<String>> {
         .collect()
 }
 
+/// The syllables of a generated stream as a rig writer's cue track
+/// ([`fap_format::rig::CueTrack`]): its visemes as Oculus visemes or Rhubarb shapes, and
+/// its syllables as words.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SyllableTrack {
+    /// The syllables as placed.
+    pub placed: Vec<PlacedSyllable>,
+}
+
+impl fap_format::rig::CueTrack for SyllableTrack {
+    fn oculus(&self, duration_s: f64) -> Vec<Cue<OculusViseme>> {
+        map_cues(&viseme_cues(&self.placed, duration_s), |r| r.oculus)
+    }
+
+    fn rhubarb(&self, duration_s: f64) -> Vec<Cue<RhubarbShape>> {
+        map_cues(&viseme_cues(&self.placed, duration_s), |r| r.rhubarb)
+    }
+
+    fn words(&self) -> Vec<Cue<String>> {
+        word_cues(&self.placed)
+    }
+}
+
+/// The paper-viseme cues as another rig's shapes, runs merged.
+fn map_cues<T: PartialEq + Copy>(
+    cues: &[Cue<Viseme>],
+    shape: impl Fn(&fap_format::rig::VisemeRow) -> T,
+) -> Vec<Cue<T>> {
+    let mut b = CueBuilder::new();
+    let mut end = 0.0;
+    for c in cues {
+        if let Some(row) = rig_row(c.value) {
+            b.push(c.start, shape(row));
+        }
+        end = c.end;
+    }
+    b.finish(end)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -93,6 +133,51 @@ mod tests {
             ]
         );
         assert_eq!(word_cues(&placed)[0].value, "ba1");
+    }
+
+    #[test]
+    fn a_syllable_track_gives_the_rigs_shapes_of_its_visemes_and_its_words() {
+        use fap_format::rig::CueTrack as _;
+        let track = SyllableTrack {
+            placed: vec![PlacedSyllable {
+                syllable: "ba1".into(),
+                start: 0.3,
+                end: 0.5,
+                visemes: vec![(Viseme::B, 0.33), (Viseme::A, 0.43)],
+            }],
+        };
+        fn spans<T>(cues: &[Cue<T>]) -> Vec<(f64, f64)> {
+            cues.iter()
+                .map(|c| ((c.start * 1e6).round() / 1e6, (c.end * 1e6).round() / 1e6))
+                .collect()
+        }
+        let a = rig_row(Viseme::A).expect("a row");
+        let rhubarb = track.rhubarb(0.9);
+        assert_eq!(
+            rhubarb.iter().map(|c| c.value).collect::<Vec<_>>(),
+            [RhubarbShape::X, RhubarbShape::A, a.rhubarb, RhubarbShape::X]
+        );
+        assert_eq!(
+            spans(&rhubarb),
+            [(0.0, 0.3), (0.3, 0.36), (0.36, 0.5), (0.5, 0.9)]
+        );
+        let oculus = track.oculus(0.9);
+        assert_eq!(
+            oculus.iter().map(|c| c.value).collect::<Vec<_>>(),
+            [
+                OculusViseme::Sil,
+                OculusViseme::Pp,
+                a.oculus,
+                OculusViseme::Sil
+            ]
+        );
+        assert_eq!(spans(&oculus), spans(&rhubarb));
+        let words = track.words();
+        assert_eq!(words.len(), 1);
+        assert_eq!(
+            (words[0].start, words[0].end, words[0].value.as_str()),
+            (0.3, 0.5, "ba1")
+        );
     }
 }
 

@@ -7,6 +7,7 @@ use std::path::Path;
 
 use clap::ValueEnum;
 use fap_format::fap::{self, Dialect, Frame, ReadOptions, Stream, ValueFormat, WriteOptions};
+use fap_format::{FrameSink, SinkError, StreamFormat};
 
 /// The output form.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -41,42 +42,41 @@ pub enum Target {
 }
 
 impl Target {
-    /// The target implied by an output file name, if its extension names one.
+    /// The target implied by an output file name, if its extension names one of the forms
+    /// written by extension alone ([`StreamFormat::from_path`]): `.fap` (as Xface 1.0),
+    /// `.json`, `.csv` or `.fba`.
     pub fn from_extension(path: &Path) -> Option<Target> {
-        match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
-            "json" => Some(Target::Json),
-            "csv" => Some(Target::Csv),
-            "fap" => Some(Target::Xface),
-            "fba" => Some(Target::Fba),
+        match StreamFormat::from_path(path)? {
+            StreamFormat::Fap => Some(Target::Xface),
+            StreamFormat::Json => Some(Target::Json),
+            StreamFormat::Csv => Some(Target::Csv),
+            StreamFormat::Fba => Some(Target::Fba),
             _ => None,
+        }
+    }
+
+    /// The stream form this target writes.
+    pub fn format(self) -> StreamFormat {
+        match self {
+            Target::Xface
+            | Target::XfaceExact
+            | Target::XfaceOld
+            | Target::Greta
+            | Target::Vreng => StreamFormat::Fap,
+            Target::Json => StreamFormat::Json,
+            Target::Csv => StreamFormat::Csv,
+            Target::Fba => StreamFormat::Fba,
+            Target::ArkitCsv => StreamFormat::ArkitCsv,
+            Target::ArkitJson => StreamFormat::ArkitJson,
+            Target::TalkingheadJson => StreamFormat::TalkingHeadJson,
+            Target::RhubarbJson => StreamFormat::RhubarbJson,
+            Target::VrmJson => StreamFormat::VrmJson,
         }
     }
 
     /// The extension of a file in this form: `json`, `csv`, `fba` or `fap`.
     pub fn extension(self) -> &'static str {
-        match self {
-            Target::Json
-            | Target::ArkitJson
-            | Target::TalkingheadJson
-            | Target::RhubarbJson
-            | Target::VrmJson => "json",
-            Target::Csv | Target::ArkitCsv => "csv",
-            Target::Fba => "fba",
-            _ => "fap",
-        }
-    }
-
-    /// The rig form, for the rig targets.
-    pub fn rig(self) -> Option<crate::rig_out::RigForm> {
-        use crate::rig_out::RigForm;
-        Some(match self {
-            Target::ArkitCsv => RigForm::ArkitCsv,
-            Target::ArkitJson => RigForm::ArkitJson,
-            Target::TalkingheadJson => RigForm::TalkingHeadJson,
-            Target::RhubarbJson => RigForm::RhubarbJson,
-            Target::VrmJson => RigForm::VrmJson,
-            _ => return None,
-        })
+        self.format().extension()
     }
 
     /// The .fap dialect written, for .fap targets.
@@ -174,11 +174,6 @@ pub(crate) const MAX_FBA_FRAMES: usize = 10_000_000;
 /// The largest gap between frame numbers that normalisation fills with empty frames.
 pub const MAX_GAP_FILL: u32 = 100_000;
 
-/// True if `bytes` look like JSON rather than .fap text.
-pub(crate) fn looks_like_json(bytes: &[u8]) -> bool {
-    bytes.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{')
-}
-
 /// An `.fba` decoding error, displayed as ` bit N (byte M): …` so that it reads well after
 /// the input's name and a colon.
 #[derive(Debug)]
@@ -203,17 +198,18 @@ impl FbaInputError {
     }
 }
 
-/// True if the input is an `.fba` stream: it starts with the FBA start code, or its name
-/// ends in `.fba`.
-pub(crate) fn is_fba(path: &Path, bytes: &[u8]) -> bool {
-    fap_format::fba::looks_like_fba(bytes)
-        || path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("fba"))
+/// The form of an input named `path` that starts with `bytes`: `.fba` if its name ends in
+/// `.fba` (an `.fba` stream is told by its name as well as by its start code), otherwise
+/// as [`StreamFormat::from_bytes`] tells it (`None` for an `.fdp` document).
+pub fn input_format(path: &Path, bytes: &[u8]) -> Option<StreamFormat> {
+    if StreamFormat::from_path(path) == Some(StreamFormat::Fba) {
+        return Some(StreamFormat::Fba);
+    }
+    StreamFormat::from_bytes(bytes)
 }
 
-/// Reads the input by its content (an `.fba` stream, JSON, or .fap, strict), taking a
-/// `.fba` extension of `path` into account.
+/// Reads the input by its form ([`input_format`]): an `.fba` stream, a rig recording,
+/// JSON, or .fap, strict.
 ///
 /// # Errors
 /// The input is not a valid stream; the message starts with `line:col:` (or ` bit N` for
@@ -223,18 +219,15 @@ pub fn read_input_at(
     bytes: &[u8],
     dialect: Option<Dialect>,
 ) -> anyhow::Result<Stream> {
-    if is_fba(path, bytes) {
-        return fap_format::fba::decode_all(bytes, "fba", MAX_FBA_FRAMES)
-            .map_err(|e| anyhow::Error::new(FbaInputError(e)));
-    }
-    if crate::rig_in::is_rig_input(bytes) {
+    match input_format(path, bytes) {
+        Some(StreamFormat::Fba) => fap_format::fba::decode_all(bytes, "fba", MAX_FBA_FRAMES)
+            .map_err(|e| anyhow::Error::new(FbaInputError(e))),
         // A face capture (Live Link Face CSV or arkit-json); its notes are fap-convert's.
-        return crate::rig_in::read_stream(bytes).map(|(stream, _)| stream);
-    }
-    if looks_like_json(bytes) {
-        Ok(fap::json::from_reader(bytes)?)
-    } else {
-        Ok(fap::read_with(bytes, ReadOptions::default().dialect(dialect))?.stream)
+        Some(StreamFormat::ArkitCsv | StreamFormat::ArkitJson) => {
+            crate::rig_in::read_stream(bytes).map(|(stream, _)| stream)
+        }
+        Some(StreamFormat::Json | StreamFormat::JsonLines) => Ok(fap::json::from_reader(bytes)?),
+        _ => Ok(fap::read_with(bytes, ReadOptions::default().dialect(dialect))?.stream),
     }
 }
 
@@ -321,7 +314,7 @@ impl Plan {
         !(matches!(
             self.target,
             Target::XfaceExact | Target::Json | Target::Csv | Target::Fba
-        ) || self.target.rig().is_some())
+        ) || self.target.format().is_rig())
             || self.frames.is_some()
             || self.fps.is_some()
     }
@@ -373,7 +366,7 @@ impl Plan {
             .values(self.value_format(integral, report))
             .comments(self.comments)
             .drop_high_level(self.drop_high_level);
-        FrameSink::new(self.target, out, header, opts)
+        start_sink(self.target, out, header, opts)
     }
 
     /// Writes `stream` in the target form.
@@ -550,129 +543,30 @@ pub fn fap_write_options(target: Target) -> WriteOptions {
     }
 }
 
-/// Writes frames one at a time in any target form, so that a stream never has to be held
-/// whole in memory.
-pub enum FrameSink<W: Write> {
-    /// A .fap dialect; `bool`: write trailing comments.
-    Fap(fap::Writer<W>, bool),
-    /// JSON.
-    Json(fap::json::JsonWriter<W>),
-    /// CSV.
-    Csv(fap::csv::CsvWriter<W>),
-    /// The binary `.fba` stream, a group of pictures held at a time.
-    Fba(Box<fap_format::fba::Encoder<W>>),
-    /// A rig form.
-    Rig(crate::rig_out::RigSink<W>),
-}
-
-impl<W: Write> FrameSink<W> {
-    /// Starts writing a stream with `header` in `target` form; `opts` apply to .fap targets.
-    ///
-    /// # Errors
-    /// The header cannot be written, or a rig form is asked for a stream whose rate is not a
-    /// [`fap_format::FrameRate`] (the rig forms time each frame by it).
-    pub fn new(
-        target: Target,
-        out: W,
-        header: &fap::Header,
-        opts: WriteOptions,
-    ) -> anyhow::Result<Self> {
-        if let Some(form) = target.rig() {
-            let model = fap_blend::model::Model::builtin();
-            let fps = fap_format::FrameRate::new(header.fps).map_err(|e| {
-                anyhow::anyhow!("{e} (a rig form's times need one; fap-convert --fps changes it)")
-            })?;
-            return Ok(FrameSink::Rig(crate::rig_out::RigSink::new(
-                form, out, fps, model,
-            )?));
+/// Starts writing a stream with `header` in `target` form ([`FrameSink::new`]); `opts`
+/// apply to .fap targets. The rig forms read expressions by the built-in model's (see
+/// [`fap_format::rig::RigWriter::set_expressions`] for another).
+///
+/// # Errors
+/// The header cannot be written, or a rig form is asked for a stream whose rate is not a
+/// [`fap_format::FrameRate`] (the rig forms time each frame by it).
+pub fn start_sink<W: Write>(
+    target: Target,
+    out: W,
+    header: &fap::Header,
+    opts: WriteOptions,
+) -> anyhow::Result<FrameSink<W>> {
+    let mut sink = FrameSink::new(target.format(), out, header, opts).map_err(|e| match e {
+        SinkError::RigRate(e) => {
+            anyhow::anyhow!("{e} (a rig form's times need one; fap-convert --fps changes it)")
         }
-        Ok(match target {
-            Target::Fba => {
-                anyhow::bail!("an .fba stream needs its encoding options (FrameSink::fba)")
-            }
-            Target::Json => FrameSink::Json(fap::json::JsonWriter::new(out, header)?),
-            Target::Csv => FrameSink::Csv(fap::csv::CsvWriter::new(out, header.fps)?),
-            _ => FrameSink::Fap(fap::Writer::new(out, header, opts)?, opts.comments),
-        })
+        other => anyhow::Error::new(other),
+    })?;
+    if let FrameSink::Rig(rig) = &mut sink {
+        let model = fap_blend::model::Model::builtin();
+        rig.set_expressions(Box::new(fap_blend::emotion::ExpressionReader::new(model)?));
     }
-
-    /// Starts an `.fba` stream at `fps` with `opts`.
-    ///
-    /// # Errors
-    /// The options or the rate cannot be coded, or writing fails.
-    pub fn fba(out: W, fps: f64, opts: &fap_format::fba::EncodeOptions) -> anyhow::Result<Self> {
-        let encoder = fap_format::fba::Encoder::new(out, fps, opts)?;
-        Ok(FrameSink::Fba(Box::new(encoder)))
-    }
-
-    /// Writes one frame.
-    ///
-    /// # Errors
-    /// The frame cannot be written in this form, or writing fails.
-    pub fn write_frame(&mut self, frame: &fap::Frame) -> anyhow::Result<()> {
-        match self {
-            FrameSink::Fap(w, _) => w.write_frame(frame)?,
-            FrameSink::Json(w) => w.write_frame(frame)?,
-            FrameSink::Csv(w) => w.write_frame(frame)?,
-            FrameSink::Fba(e) => e.write_frame(frame)?,
-            FrameSink::Rig(w) => w.write_frame(frame)?,
-        }
-        Ok(())
-    }
-
-    /// For a `.fap` form, a formatter of the lines this sink writes for each frame, to run
-    /// on another thread (see [`FrameSink::write_lines`]).
-    pub(crate) fn frame_lines(&self) -> Option<fap::FrameLines> {
-        match self {
-            FrameSink::Fap(w, _) => Some(w.frame_lines()),
-            FrameSink::Json(_) | FrameSink::Csv(_) | FrameSink::Fba(_) | FrameSink::Rig(_) => None,
-        }
-    }
-
-    /// Writes `.fap` lines made by [`FrameSink::frame_lines`]'s formatter, holding `frames`
-    /// frames.
-    ///
-    /// # Errors
-    /// The sink is not a `.fap` form, or writing fails.
-    pub(crate) fn write_lines(&mut self, lines: &[u8], frames: u64) -> anyhow::Result<()> {
-        match self {
-            FrameSink::Fap(w, _) => w.write_lines(lines, frames)?,
-            FrameSink::Json(_) | FrameSink::Csv(_) | FrameSink::Fba(_) | FrameSink::Rig(_) => {
-                anyhow::bail!("only a .fap stream takes formatted lines")
-            }
-        }
-        Ok(())
-    }
-
-    /// Ends the stream (with `trailing_comments` where the form keeps them).
-    ///
-    /// # Errors
-    /// Writing fails.
-    pub fn finish(self, trailing_comments: &[String]) -> anyhow::Result<W> {
-        Ok(match self {
-            FrameSink::Fap(mut w, comments) => {
-                if comments {
-                    for c in trailing_comments {
-                        w.comment(c)?;
-                    }
-                }
-                w.finish()?
-            }
-            FrameSink::Json(w) => w.finish(trailing_comments)?,
-            FrameSink::Csv(w) => w.finish()?,
-            FrameSink::Fba(e) => (*e).finish()?.0,
-            FrameSink::Rig(w) => w.finish()?,
-        })
-    }
-}
-
-/// True if `bytes` look like an `.fdp` (XML) document.
-pub fn looks_like_xml(bytes: &[u8]) -> bool {
-    if fap_format::fdp::utf16(bytes).is_some() {
-        return true;
-    }
-    let start = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
-    start.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'<')
+    Ok(sink)
 }
 
 /// Rewrites an `.fdp` document: unchanged (byte for byte) or in the canonical layout.

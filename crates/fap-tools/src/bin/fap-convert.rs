@@ -205,7 +205,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         ("--comments", cli.comments),
         ("--name", cli.name.is_some()),
     ];
-    if target.rig().is_some() {
+    if target.format().is_rig() {
         let fap_only = [
             ("--values", cli.values != ValuesArg::Auto),
             ("--comments", cli.comments),
@@ -300,7 +300,7 @@ fn convert_one(
         return notes(&input.display().to_string(), &report, Some(in_fps));
     }
     let (name, bytes) = input::read_all(input, MAX_INPUT_BYTES).map_err(Failure::Io)?;
-    if convert::looks_like_xml(&bytes) {
+    if fap_format::fdp::looks_like_fdp(&bytes) {
         if let [first, ..] = stream_flags(cli).as_slice() {
             return Err(Failure::Usage(anyhow::anyhow!(
                 "{first} applies to FAP streams, but {} is a face definition (.fdp)",
@@ -320,16 +320,17 @@ fn convert_one(
             name
         )));
     }
-    let mut stream = if fap_tools::rig_in::is_rig_input(&bytes) {
-        let (stream, notes) =
-            fap_tools::rig_in::read_stream(&bytes).map_err(|e| read_failure(&name, e))?;
-        for n in notes {
-            eprintln!("fap-convert: {name}: note: {n}");
-        }
-        stream
-    } else {
-        read_input_at(input, &bytes, plan.dialect).map_err(|e| read_failure(&name, e))?
-    };
+    let mut stream =
+        if convert::input_format(input, &bytes).is_some_and(fap_format::StreamFormat::is_rig) {
+            let (stream, notes) =
+                fap_tools::rig_in::read_stream(&bytes).map_err(|e| read_failure(&name, e))?;
+            for n in notes {
+                eprintln!("fap-convert: {name}: note: {n}");
+            }
+            stream
+        } else {
+            read_input_at(input, &bytes, plan.dialect).map_err(|e| read_failure(&name, e))?
+        };
     let mut report = plan
         .edit(&mut stream)
         .map_err(|e| Failure::Invalid(anyhow::anyhow!("{name}: {e}")))?;
@@ -362,6 +363,8 @@ fn write_failure(name: &str, e: anyhow::Error) -> Failure {
         .any(|c| c.downcast_ref::<std::io::Error>().is_some())
         || e.downcast_ref::<fap_format::fap::Error>()
             .is_some_and(|e| matches!(e, fap_format::fap::Error::Io(_)))
+        || e.downcast_ref::<fap_format::SinkError>()
+            .is_some_and(fap_format::SinkError::is_io)
     {
         Failure::Io(e.context("cannot write the output"))
     } else {
@@ -388,7 +391,7 @@ fn read_failure(name: &str, e: anyhow::Error) -> Failure {
 fn convert_frame_by_frame(
     plan: &Plan,
     input: &Path,
-    form: fap_tools::frames::Form,
+    form: fap_format::StreamFormat,
     output: Option<&Path>,
 ) -> Result<Option<(Report, f64)>, Failure> {
     use fap_tools::frames::for_each_frame;
@@ -460,7 +463,7 @@ fn convert_frame_by_frame(
 struct Pass<'a> {
     plan: &'a Plan,
     input: &'a Path,
-    form: fap_tools::frames::Form,
+    form: fap_format::StreamFormat,
     header: &'a fap_format::fap::Header,
     integral: bool,
     count: usize,
@@ -499,7 +502,7 @@ impl Pass<'_> {
                     }
                 };
                 if let Err(e) = frames.for_each(&mut |f| sink.write_frame(f)) {
-                    write_error = Some(e);
+                    write_error = Some(anyhow::Error::new(e));
                     return Ok(false);
                 }
                 written += frames.len();
@@ -516,7 +519,7 @@ impl Pass<'_> {
             )));
         }
         sink.finish(&read.trailing_comments)
-            .map_err(|e| write_failure(name, e))?;
+            .map_err(|e| write_failure(name, e.into()))?;
         report.filled += filled;
         report.gap_frames = renumber.inserted;
         report.closed_gaps = renumber.closed_gaps;
