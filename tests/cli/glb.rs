@@ -832,3 +832,48 @@ fn glb_outputs_are_all_or_nothing_and_flags_that_do_not_apply_are_refused() {
         .collect();
     assert!(left.is_empty());
 }
+
+/// The sizes `docs/gltf.md` gives for the exported faces are those of the files fap-view
+/// writes now (the exports are deterministic: the same bytes on every run).
+#[test]
+fn the_sizes_docs_gltf_md_gives_are_the_sizes_written() {
+    let doc = std::fs::read_to_string(root().join("docs/gltf.md")).expect("docs/gltf.md");
+    let sizes = &doc[doc.find("## Sizes").expect("a Sizes section")..];
+    // `| built-in face, `--export-face` | 67 | 1,413,968 B | 30,816 B |`
+    let documented = |face: &str, morphs: &str| -> u64 {
+        let face = if face == "built-in" {
+            "built-in face"
+        } else {
+            face
+        };
+        let row = sizes
+            .lines()
+            .find(|l| l.starts_with(&format!("| {face}, `{morphs}`")))
+            .unwrap_or_else(|| panic!("docs/gltf.md has no size for {face}, {morphs}"));
+        let cell = row.split('|').nth(3).expect("a size column");
+        cell.trim()
+            .trim_end_matches(" B")
+            .replace(',', "")
+            .parse()
+            .unwrap_or_else(|e| panic!("{cell:?}: {e}"))
+    };
+    let dir = tempfile::tempdir().expect("temp");
+    for (label, face) in faces() {
+        for (args, morphs) in [
+            (vec!["--export-face"], "--export-face"),
+            (vec!["--morphs", "fap", "--export-face"], "--morphs fap"),
+        ] {
+            let out = dir.path().join("face.glb");
+            let mut args = args.clone();
+            args.push(out.to_str().expect("utf-8"));
+            let r = view(&args, &face);
+            assert_eq!(r.code, 0, "{args:?}: {}", r.stderr);
+            let written = std::fs::metadata(&out).expect("written").len();
+            assert_eq!(
+                written,
+                documented(label, morphs),
+                "{label} {morphs}: docs/gltf.md's Sizes table is not what is written now"
+            );
+        }
+    }
+}
