@@ -89,6 +89,12 @@ fn xvfb() -> Option<Xvfb> {
         let number = line.trim();
         if !number.is_empty() && number.bytes().all(|b| b.is_ascii_digit()) {
             let display = format!(":{number}");
+            // A client of its own connects before any test's viewer does.
+            wait_for(
+                &format!("Xvfb {display} to take a connection"),
+                PATIENCE,
+                || display_answers(&display).ok(),
+            );
             return Some(Xvfb { child, display });
         }
         let _ = child.kill();
@@ -174,6 +180,22 @@ fn frame_of(title: &str) -> Option<u32> {
     after[..digits].parse().ok()
 }
 
+/// Whether a client can connect to `display` now: xdotool's answer (the screen's size), or
+/// what it said when it could not.
+fn display_answers(display: &str) -> Result<String, String> {
+    let out = Command::new("xdotool")
+        .arg("getdisplaygeometry")
+        .env("DISPLAY", display)
+        .output()
+        .expect("xdotool runs");
+    let said = |b: &[u8]| String::from_utf8_lossy(b).trim().to_owned();
+    if out.status.success() {
+        Ok(said(&out.stdout))
+    } else {
+        Err(format!("{}: {}", out.status, said(&out.stderr)))
+    }
+}
+
 fn xdotool(display: &str, args: &[&str]) -> String {
     let out = Command::new("xdotool")
         .args(args)
@@ -224,7 +246,11 @@ fn wait_window(display: &str, viewer: &mut Child) -> String {
             if let Some(mut err) = viewer.stderr.take() {
                 let _ = std::io::Read::read_to_string(&mut err, &mut said);
             }
-            panic!("fap-view ended before its window opened: {status}: {said}");
+            panic!(
+                "fap-view ended before its window opened: {status}: {said} \
+                 (another client on {display} now: {:?})",
+                display_answers(display)
+            );
         }
         let ids = xdotool(display, &["search", "--onlyvisible", "--name", "fap-view"]);
         let id = ids.lines().next()?.to_owned();
