@@ -64,10 +64,9 @@ fn xvfb() -> Option<Xvfb> {
         );
         return None;
     }
-    // Xvfb picks a free display and writes its number on standard output once it takes
-    // connections. Servers started side by side (the tests run in parallel) can race for a
-    // display or for /tmp/.X11-unix on a fresh machine; the loser exits without a number,
-    // and another is started.
+    // Xvfb picks a free display and writes its number on standard output once it is ready.
+    // The tests start servers side by side; one that exits without a number (a display
+    // taken between its check and its claim) is replaced by another.
     let mut failures = Vec::new();
     for _ in 0..5 {
         let mut child = Command::new("Xvfb")
