@@ -66,13 +66,16 @@ fn xvfb() -> Option<Xvfb> {
     }
     // Xvfb picks a free display and writes its number on standard output once it is ready.
     // The tests start servers side by side; one that exits without a number (a display
-    // taken between its check and its claim) is replaced by another.
+    // taken between its check and its claim) is replaced by another. `-noreset`: an X server
+    // resets when its last client goes, and a client that connects during the reset can be
+    // refused, while a test's clients come and go (xdotool, one viewer after another).
     let mut failures = Vec::new();
     for _ in 0..5 {
         let mut child = Command::new("Xvfb")
             .args([
                 "-displayfd",
                 "1",
+                "-noreset",
                 "-screen",
                 "0",
                 "800x600x24",
