@@ -191,25 +191,3 @@ fn xface_mode_deforms_bit_for_bit_as_before() {
     }
     assert_eq!(hash, 0x3044_7cbc_b044_b10f, "got {hash:#018x}");
 }
-
-/// `fap_face::inspect::contacts` finds Song's parts from its mesh names and feature points
-/// (its lids are part of the skin, found around the eyeballs by the eyelid points), and its
-/// rest pose, measured against itself, loses no contact.
-#[test]
-fn the_contacts_of_song_are_found_and_hold_at_rest() {
-    use fap_face::inspect::contacts::Contacts;
-    let Some(path) = song() else { return };
-    let face = Face::load(&path, LoadOptions::default()).expect("loads");
-    let contacts = Contacts::new(&face);
-    // song.WRL defines song_eyeball_left and _right and song_teeth_upper and _lower
-    // (`grep -o 'DEF song_[a-z_]*' song.WRL`).
-    assert_eq!(contacts.eyeballs(), 2);
-    assert_eq!(contacts.teeth_meshes(), 2);
-    assert!(contacts.lid_vertices() > 0);
-    assert!(contacts.lip_points() >= 8, "{}", contacts.lip_points());
-    let rest: Vec<Vec<[f32; 3]>> = face.meshes.iter().map(|m| m.positions().to_vec()).collect();
-    let r = contacts.measure(&rest);
-    assert_eq!((r.lids.inside, r.lips.behind), (0, 0), "{r:?}");
-    assert_eq!(r.brow_gap, [Some(1.0), Some(1.0)]);
-    assert!(r.lids.vertices > 0 && r.lips.points > 0, "{r:?}");
-}

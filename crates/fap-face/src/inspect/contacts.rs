@@ -547,24 +547,20 @@ mod tests {
     }
 
     #[test]
-    fn the_builtin_face_has_every_part_and_nothing_at_rest() {
+    fn lids_of_the_builtin_face_pushed_back_into_its_eyeballs_are_counted() {
+        // That the parts are found and the rest pose loses nothing, on both faces:
+        // tests/contacts.rs.
         let face = crate::builtin::face().expect("the built-in face");
         let contacts = Contacts::new(&face);
-        assert_eq!(contacts.eyeballs(), 2);
-        assert_eq!(contacts.teeth_meshes(), 2);
-        assert!(contacts.lid_vertices() > 0);
-        assert!(contacts.lip_points() >= 8, "{}", contacts.lip_points());
         let rest: Vec<Vec<[f32; 3]>> = face.meshes.iter().map(|m| m.positions().to_vec()).collect();
-        let r = contacts.measure(&rest);
-        assert_eq!((r.lids.inside, r.lips.behind), (0, 0), "{r:?}");
-        assert_eq!(r.brow_gap, [Some(1.0), Some(1.0)]);
-        assert!(r.lips.points > 0, "{r:?}");
-        // Every lid vertex 1 further back (into the eyeballs, which are behind the lids):
-        // some go in.
+        assert_eq!(contacts.measure(&rest).lids.inside, 0);
+        // Every lid vertex half an eyeball radius further back (into the eyeballs, which
+        // are behind the lids): some go in.
         let mut sunk = rest.clone();
         for eye in &contacts.eyes {
+            let radius = Sphere::fit(&rest[eye.mesh]).expect("fit").radius;
             for &(m, v) in &eye.lids {
-                sunk[m][v as usize][2] -= 0.5 * Sphere::fit(&rest[eye.mesh]).expect("fit").radius;
+                sunk[m][v as usize][2] -= 0.5 * radius;
             }
         }
         assert!(contacts.measure(&sunk).lids.inside > 0);
