@@ -306,6 +306,19 @@ mod tests {
         (out, states.iter().sum())
     }
 
+    /// Submits `0..n` until refused, counting the items taken in `submitted`.
+    fn submit_counting(
+        s: &mut Submitter<'_, u64>,
+        n: u64,
+        submitted: &mut u64,
+    ) -> Result<(), Stopped> {
+        for k in 0..n {
+            s.submit(k)?;
+            *submitted += 1;
+        }
+        Ok(())
+    }
+
     #[test]
     fn results_come_in_submission_order_on_any_number_of_threads() {
         let want: Vec<u64> = (0..500).map(|k| k * k).collect();
@@ -336,13 +349,7 @@ mod tests {
                     out.push(r);
                     Ok(())
                 },
-                |mut s| {
-                    for k in 0..10_000 {
-                        s.submit(k)?;
-                        submitted += 1;
-                    }
-                    Ok::<_, Stopped>(())
-                },
+                |mut s| submit_counting(&mut s, 10_000, &mut submitted),
             );
             let Err(RunError::Work(e)) = r else {
                 panic!("no failure")
@@ -371,13 +378,7 @@ mod tests {
                 anyhow::ensure!(r < 5, "full at {r}");
                 Ok(())
             },
-            |mut s| {
-                for k in 0..10_000 {
-                    s.submit(k)?;
-                    submitted += 1;
-                }
-                Ok::<_, Stopped>(())
-            },
+            |mut s| submit_counting(&mut s, 10_000, &mut submitted),
         );
         let Err(RunError::Work(e)) = r else {
             panic!("no failure")
