@@ -1,13 +1,15 @@
 // Browser check of the player's own controls, driven by crates/fap-tools/tests/cli/web.rs:
-// opens URL (a page with nothing loaded), gives it GLB and WAV through its file input (the
-// drop zone's path), plays, pauses and scrubs, and checks that the animation keeps to the
-// audio's clock. Prints what it measured as JSON; exit 0 when every check holds, 1 when one
+// opens URL (a page with nothing loaded), gives it GLB and WAV through its file input, plays,
+// pauses and scrubs, checks that the animation keeps to the audio's clock, then drags the
+// GLB onto the page and drops it (the drop zone shows, and the dropped file is opened) and
+// drops a file it cannot play (it says so). Prints what it measured as JSON; exit 0 when every check holds, 1 when one
 // fails, 2 on a usage error.
 // With SHORT_WAV (sound shorter than the animation), also checks that the animation plays on
 // to its end after the sound stops.
 // With CLIP_S, also checks that the animation played is that many seconds long (a GLB with
 // several animations plays the one named `fap`).
 // Usage: node web/tests/player.mjs URL GLB WAV [SHORT_WAV [CLIP_S]]
+import { readFileSync } from 'node:fs';
 import { launch } from '../tools/browser.mjs';
 
 const [url, glb, wav, shortWav, clipS] = process.argv.slice(2);
@@ -94,6 +96,40 @@ try {
     'at half the sound\'s speed the face moves at about half the wall clock\'s');
   check(Math.abs(seen.halfSpeed.s.animationTime - Math.min(seen.halfSpeed.s.drawnClock, seen.halfSpeed.s.clip)) < 1e-3,
     'the drawn animation is at the sound\'s time');
+
+  // The drop zone: dragging files over the page shows it, and dropping them opens them (the
+  // same GLB, under another name); a file that is neither a glTF nor a sound is said to be
+  // nothing to play, and the face already open stays.
+  const dragged = await page.evaluateHandle((b64) => {
+    const raw = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+    const dt = new DataTransfer();
+    dt.items.add(new File([raw], 'dropped.glb', { type: 'model/gltf-binary' }));
+    return dt;
+  }, readFileSync(glb).toString('base64'));
+  await page.dispatchEvent('body', 'dragenter', { dataTransfer: dragged });
+  seen.dragging = await page.evaluate(() => !document.getElementById('drop').hidden);
+  check(seen.dragging, 'a drag over the page shows the drop zone');
+  await page.dispatchEvent('body', 'drop', { dataTransfer: dragged });
+  await page.waitForFunction(() => document.getElementById('status').textContent.startsWith('dropped.glb:')
+    && document.documentElement.dataset.state === 'ready', null, { timeout: 20000 });
+  seen.dropped = await page.evaluate(() => ({
+    zoneHidden: document.getElementById('drop').hidden,
+    status: document.getElementById('status').textContent,
+    ...window.fapPlayer.state(),
+  }));
+  check(seen.dropped.zoneHidden, 'the drop zone hides once the files are dropped');
+  check(Math.abs(seen.dropped.clip - seen.loaded.clip) < 1e-6 && seen.dropped.time === 0,
+    'the dropped GLB is open, at its start');
+  const junk = await page.evaluateHandle(() => {
+    const dt = new DataTransfer();
+    dt.items.add(new File(['not a face'], 'notes.txt', { type: 'text/plain' }));
+    return dt;
+  });
+  await page.dispatchEvent('body', 'drop', { dataTransfer: junk });
+  await page.waitForFunction(() => document.getElementById('status').textContent.startsWith('Nothing to play'),
+    null, { timeout: 20000 });
+  seen.junk = await page.evaluate(() => document.documentElement.dataset.state);
+  check(seen.junk === 'ready', 'a file it cannot play leaves the open face as it was');
 
   if (shortWav) {
     // Sound shorter than the animation: the clock goes on from the sound's end to the
