@@ -68,14 +68,7 @@ impl<'a> Bake<'a> {
     /// The time is not finite or, as a 32-bit float, not after the last keyframe's
     /// ([`Error::TimeNotIncreasing`]); nothing is added then.
     pub fn push(&mut self, time_s: f64, frame: &Frame) -> Result<(), Error> {
-        let t = time_s as f32;
-        let after = self.times_s.last().is_none_or(|&last| t > last);
-        if !t.is_finite() || !after {
-            return Err(Error::TimeNotIncreasing {
-                frame: self.times_s.len(),
-                time_s,
-            });
-        }
+        let t = next_keyframe_time(&self.times_s, time_s)?;
         let frame = if self.avatar.fill {
             self.filled.clone_from(frame);
             fap_format::fap::fill::standard(&mut self.filled);
@@ -101,5 +94,22 @@ impl<'a> Bake<'a> {
         }
         self.times_s.push(t);
         Ok(())
+    }
+}
+
+/// `time_s` as the next keyframe's time after `times_s`: as a 32-bit float, finite and
+/// after the last one.
+///
+/// # Errors
+/// [`Error::TimeNotIncreasing`] otherwise.
+pub(crate) fn next_keyframe_time(times_s: &[f32], time_s: f64) -> Result<f32, Error> {
+    let t = time_s as f32;
+    if t.is_finite() && times_s.last().is_none_or(|&last| t > last) {
+        Ok(t)
+    } else {
+        Err(Error::TimeNotIncreasing {
+            frame: times_s.len(),
+            time_s,
+        })
     }
 }

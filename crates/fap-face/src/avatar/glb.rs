@@ -445,9 +445,15 @@ pub(super) fn write(avatar: &Avatar, bake: Option<&Bake<'_>>) -> Result<Vec<u8>,
         extensions: None,
         extras: None,
     });
-    let json_bytes = json::serialize::to_vec(&root)?;
-    let total =
-        12 + 8 + json_bytes.len().next_multiple_of(4) + 8 + bin.data.len().next_multiple_of(4);
+    container(json::serialize::to_vec(&root)?, bin.data)
+}
+
+/// A GLB file of `json` and the binary chunk `bin` (each padded to 4 bytes by the writer).
+///
+/// # Errors
+/// [`Error::TooLarge`] when the file would pass 4 GiB, the most a GLB header can count.
+pub(crate) fn container(json: Vec<u8>, bin: Vec<u8>) -> Result<Vec<u8>, Error> {
+    let total = 12 + 8 + json.len().next_multiple_of(4) + 8 + bin.len().next_multiple_of(4);
     let length = u32::try_from(total).map_err(|_| Error::TooLarge {
         bytes: total as u64,
     })?;
@@ -457,8 +463,8 @@ pub(super) fn write(avatar: &Avatar, bake: Option<&Bake<'_>>) -> Result<Vec<u8>,
             version: 2,
             length,
         },
-        json: Cow::Owned(json_bytes),
-        bin: Some(Cow::Owned(bin.data)),
+        json: Cow::Owned(json),
+        bin: Some(Cow::Owned(bin)),
     };
     Ok(glb.to_vec()?)
 }

@@ -19,7 +19,6 @@
 //! the order of an object's keys may change), its binary chunk, byte for byte, with the
 //! animation's data after it, and its other animations.
 
-use std::borrow::Cow;
 use std::path::Path;
 
 use fap_format::fap::Frame;
@@ -141,18 +140,17 @@ impl HeadBake {
     /// # Errors
     /// It is not a head the rig can drive, as [`crate::load::gltf::from_slice`] says.
     pub fn new(bytes: &[u8], opts: GlbOptions) -> Result<HeadBake, GlbError> {
-        let mut head = crate::load::gltf::from_slice(bytes, opts.textures(false))?;
+        let (mut head, doc) =
+            crate::load::gltf::from_slice_with_document(bytes, opts.textures(false))?;
         let (json_bytes, bin) = if container::is_glb(bytes) {
             let c = container::split(bytes)?;
             (c.json, c.bin.map(<[u8]>::to_vec))
         } else {
             (bytes, None)
         };
-        // Both parses succeeded in from_slice; they cannot fail here.
-        let invalid = |e: String| GlbError::new(crate::load::gltf::Kind::Json, e);
-        let json: Value = serde_json::from_slice(json_bytes).map_err(|e| invalid(e.to_string()))?;
-        let root = gltf::json::Root::from_slice(json_bytes).map_err(|e| invalid(e.to_string()))?;
-        let doc = gltf::Document::from_json(root).map_err(|e| invalid(e.to_string()))?;
+        // The loader parsed this JSON already; it cannot fail here.
+        let json: Value = serde_json::from_slice(json_bytes)
+            .map_err(|e| GlbError::new(crate::load::gltf::Kind::Json, e.to_string()))?;
         let rig = MorphRig::take(&mut head);
         let mut warnings = head.warnings.clone();
         let driven = driven_meshes(&doc, &head, &rig);
@@ -212,13 +210,7 @@ impl HeadBake {
     /// The time is not finite or, as a 32-bit float, not after the last keyframe's
     /// ([`Error::TimeNotIncreasing`]); nothing is added then.
     pub fn push(&mut self, time_s: f64, frame: &Frame) -> Result<(), Error> {
-        let t = time_s as f32;
-        if !t.is_finite() || self.times_s.last().is_some_and(|&last| t <= last) {
-            return Err(Error::TimeNotIncreasing {
-                frame: self.times_s.len(),
-                time_s,
-            });
-        }
+        let t = super::bake::next_keyframe_time(&self.times_s, time_s)?;
         self.filled.clone_from(frame);
         if self.fill {
             fap_format::fap::fill::standard(&mut self.filled);
@@ -381,22 +373,7 @@ impl HeadBake {
                 obj.insert("animations".to_owned(), Value::Array(vec![animation]));
             }
         }
-        let json_bytes = serde_json::to_vec(&json)?;
-        let total =
-            12 + 8 + json_bytes.len().next_multiple_of(4) + 8 + data.len().next_multiple_of(4);
-        let length = u32::try_from(total).map_err(|_| Error::TooLarge {
-            bytes: total as u64,
-        })?;
-        let glb = gltf::binary::Glb {
-            header: gltf::binary::Header {
-                magic: *b"glTF",
-                version: 2,
-                length,
-            },
-            json: Cow::Owned(json_bytes),
-            bin: Some(Cow::Owned(data)),
-        };
-        Ok(glb.to_vec()?)
+        super::glb::container(serde_json::to_vec(&json)?, data)
     }
 }
 

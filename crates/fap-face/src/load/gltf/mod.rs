@@ -176,6 +176,15 @@ pub(crate) fn read_file(path: &Path, max: usize) -> Result<Vec<u8>, crate::Error
 /// the data, primitives of one mesh with different numbers of morph targets, a value that
 /// is not finite, a limit, or no morph target that a rig shape could drive.
 pub fn from_slice(bytes: &[u8], opts: GlbOptions) -> Result<Head, GlbError> {
+    from_slice_with_document(bytes, opts).map(|(head, _)| head)
+}
+
+/// [`from_slice`], and the validated document the head was read from (for a bake onto the
+/// head, which reads the same nodes, so that the file is parsed once).
+pub(crate) fn from_slice_with_document(
+    bytes: &[u8],
+    opts: GlbOptions,
+) -> Result<(Head, gltf::Document), GlbError> {
     let (json, bin) = if container::is_glb(bytes) {
         let c = container::split(bytes)?;
         (c.json, c.bin)
@@ -226,7 +235,8 @@ pub fn from_slice(bytes: &[u8], opts: GlbOptions) -> Result<Head, GlbError> {
     })?;
     let buffers = accessor::Buffers::resolve(&doc, bin)?;
     let binds = vrm::binds(json, &doc);
-    build::head(&doc, &buffers, &binds, opts)
+    let head = build::head(&doc, &buffers, &binds, opts)?;
+    Ok((head, doc))
 }
 
 /// Checks what the gltf crate (1.4.1) takes for granted and panics on, before it validates
