@@ -301,14 +301,16 @@ fn a_viseme_head_is_driven_by_its_oculus_targets() {
     );
 }
 
-fn vrm0_glb() -> Vec<u8> {
+/// A 3×3 grid mesh on a node named Face, one morph target a displacement of every vertex
+/// by `targets[k]`, with `extension` (JSON members ending in a comma) at the top of its JSON.
+fn face_grid_with_extension(targets: &[[f32; 3]], extension: &str) -> Vec<u8> {
     let (positions, indices) = grid(3);
     let n = positions.len();
     let mesh = MeshSpec {
         prims: vec![Prim {
             positions,
             indices,
-            targets: vec![vec![[0.0, -0.3, 0.0]; n]],
+            targets: targets.iter().map(|d| vec![*d; n]).collect(),
             uv: None,
         }],
         target_names: Vec::new(),
@@ -316,12 +318,17 @@ fn vrm0_glb() -> Vec<u8> {
     let mut node = NodeSpec::new("Face");
     node.mesh = Some(0);
     let mut glb = build(&[mesh], &[node], &[0], None);
-    glb.json = glb.json.replacen(
-        "{\"asset\"",
-        "{\"extensionsUsed\":[\"VRM\"],\"extensions\":{\"VRM\":{\"blendShapeMaster\":{\"blendShapeGroups\":[{\"name\":\"A\",\"presetName\":\"a\",\"binds\":[{\"mesh\":0,\"index\":0,\"weight\":100}]}]}}},\"asset\"",
-        1,
-    );
+    glb.json = glb
+        .json
+        .replacen("{\"asset\"", &format!("{{{extension}\"asset\""), 1);
     glb.to_bytes()
+}
+
+fn vrm0_glb() -> Vec<u8> {
+    face_grid_with_extension(
+        &[[0.0, -0.3, 0.0]],
+        "\"extensionsUsed\":[\"VRM\"],\"extensions\":{\"VRM\":{\"blendShapeMaster\":{\"blendShapeGroups\":[{\"name\":\"A\",\"presetName\":\"a\",\"binds\":[{\"mesh\":0,\"index\":0,\"weight\":100}]}]}}},",
+    )
 }
 
 #[test]
@@ -848,26 +855,10 @@ fn base64(bytes: &[u8]) -> String {
 /// A VRM 1.0 head: one mesh on node 0 with two unnamed targets, bound by node to the `aa`
 /// expression (target 0, weight 1) and to `happy` (target 1, weight 0.5).
 fn vrm1_glb() -> Vec<u8> {
-    let (positions, indices) = grid(3);
-    let n = positions.len();
-    let mesh = MeshSpec {
-        prims: vec![Prim {
-            positions,
-            indices,
-            targets: vec![vec![[0.0, -0.3, 0.0]; n], vec![[0.2, 0.0, 0.0]; n]],
-            uv: None,
-        }],
-        target_names: Vec::new(),
-    };
-    let mut node = NodeSpec::new("Face");
-    node.mesh = Some(0);
-    let mut glb = build(&[mesh], &[node], &[0], None);
-    glb.json = glb.json.replacen(
-        "{\"asset\"",
-        "{\"extensionsUsed\":[\"VRMC_vrm\"],\"extensions\":{\"VRMC_vrm\":{\"specVersion\":\"1.0\",\"expressions\":{\"preset\":{\"aa\":{\"morphTargetBinds\":[{\"node\":0,\"index\":0,\"weight\":1.0}]},\"happy\":{\"morphTargetBinds\":[{\"node\":0,\"index\":1,\"weight\":0.5}]}}}}},\"asset\"",
-        1,
-    );
-    glb.to_bytes()
+    face_grid_with_extension(
+        &[[0.0, -0.3, 0.0], [0.2, 0.0, 0.0]],
+        "\"extensionsUsed\":[\"VRMC_vrm\"],\"extensions\":{\"VRMC_vrm\":{\"specVersion\":\"1.0\",\"expressions\":{\"preset\":{\"aa\":{\"morphTargetBinds\":[{\"node\":0,\"index\":0,\"weight\":1.0}]},\"happy\":{\"morphTargetBinds\":[{\"node\":0,\"index\":1,\"weight\":0.5}]}}}}},",
+    )
 }
 
 #[test]
