@@ -3,27 +3,97 @@
 //! carved behind the eyes. Everything here is a function of the head's shape alone, so
 //! another head can replace this module.
 
+use super::hair;
 use super::part::Part;
 use super::{MOUTH_HALF_WIDTH, MOUTH_Y};
 use crate::smoothstep::smoothstep;
 
 /// The brows' middle line at their inner end, y.
-pub(super) const BROW_Y: f32 = 32.0;
+pub(super) const BROW_Y: f32 = 42.0;
 /// How much higher the brows' middle is than their ends.
 pub(super) const BROW_ARCH: f32 = 2.5;
 
-/// The centre height of the head's ellipsoid.
-const YC: f32 = 8.0;
-/// Its half width (x).
-const RX: f32 = 76.0;
-/// Its half height above `YC`.
-const RY_UP: f32 = 120.0;
-/// Its half height below `YC`.
-const RY_LOW: f32 = 138.0;
-/// Its half depth (z).
-const RZ: f32 = 90.0;
+/// The top of the head (the crown, before the hair), y.
+const Y_TOP: f32 = 130.0;
+/// The bottom of the mesh (where the neck meets the shoulders and is cut), y.
+const Y_BOTTOM: f32 = -190.0;
 /// Quads around the head.
 const COLUMNS: usize = 80;
+
+/// The height from which the cranium closes over the top: a superellipse dome.
+const CAP_FROM: f32 = 50.0;
+
+/// The head's half width at each height (y, half width) below the dome, top to bottom:
+/// the cranium widest above the ears, the temples, the cheekbones, the jaw narrowing from its angle
+/// (below the mouth) to the chin. Adult proportions in millimetres.
+const HALF_WIDTH: [(f32, f32); 10] = [
+    (50.0, 76.0),
+    (35.0, 74.5),
+    (20.0, 71.0),
+    (5.0, 71.5),
+    (-15.0, 68.0),
+    (-35.0, 63.0),
+    (-55.0, 57.0),
+    (-70.0, 48.0),
+    (-84.0, 33.0),
+    (-96.0, 19.0),
+];
+/// The depth of the face's middle in front of the head's axis at each height (before the
+/// nose, brows, lips and chin are shaped on): the forehead leaning back, the face flat.
+const FRONT_DEPTH: [(f32, f32); 8] = [
+    (50.0, 89.0),
+    (30.0, 90.0),
+    (10.0, 90.0),
+    (-30.0, 88.0),
+    (-50.0, 86.0),
+    (-70.0, 83.0),
+    (-86.0, 78.0),
+    (-96.0, 66.0),
+];
+/// The depth of the back of the head behind its axis at each height: the occiput, then
+/// the skull's base curving in to the neck.
+const BACK_DEPTH: [(f32, f32); 6] = [
+    (50.0, 104.0),
+    (30.0, 101.0),
+    (0.0, 93.0),
+    (-25.0, 80.0),
+    (-45.0, 64.0),
+    (-70.0, 50.0),
+];
+
+/// The value of a profile given as (y, value) keys from top to bottom at height `y`: a
+/// Catmull-Rom spline through them, held at the end values beyond them.
+fn profile(keys: &[(f32, f32)], y: f32) -> f32 {
+    let n = keys.len();
+    let Some(i) = (0..n.saturating_sub(1)).find(|&i| y >= keys[i + 1].0) else {
+        return keys.last().map_or(0.0, |k| k.1);
+    };
+    if y >= keys[0].0 {
+        return keys[0].1;
+    }
+    let at = |j: isize| keys[j.clamp(0, n as isize - 1) as usize].1;
+    let i = i as isize;
+    let (y0, y1) = (keys[i as usize].0, keys[i as usize + 1].0);
+    let t = (y0 - y) / (y0 - y1);
+    let (p0, p1, p2, p3) = (at(i - 1), at(i), at(i + 1), at(i + 2));
+    let t2 = t * t;
+    0.5 * (2.0 * p1
+        + (p2 - p0) * t
+        + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t2
+        + (3.0 * p1 - p0 - 3.0 * p2 + p3) * t2 * t)
+}
+
+/// The distance from the axis, at the angle whose sine and cosine are `s` and `c`, to a
+/// cross-section `half_width` wide on each side, `front` deep in front and `back` behind:
+/// a superellipse of exponent `n` (2 an ellipse; more is squarer) in each half.
+fn section(s: f32, c: f32, half_width: f32, front: f32, back: f32, n: f32) -> f32 {
+    let depth = if c >= 0.0 { front } else { back };
+    if half_width <= 0.0 || depth <= 0.0 {
+        return 0.0;
+    }
+    let sum = (s.abs() / half_width).powf(n) + (c.abs() / depth).powf(n);
+    if sum <= 0.0 { 0.0 } else { sum.powf(-1.0 / n) }
+}
 
 /// A Gaussian bump of width `sigma` at distance `d`.
 pub(super) fn gauss(d: f32, sigma: f32) -> f32 {
@@ -42,22 +112,28 @@ pub(super) fn phi(u: f32) -> f32 {
     std::f32::consts::PI * (0.5 * s + 0.5 * s * s * s)
 }
 
-/// The rows of the head grid, top to bottom: finer around the mouth.
+/// The rows of the head grid, top to bottom: finer around the eyes and the mouth, and
+/// under the jaw, where the surface turns.
 pub(super) fn rows() -> Vec<f32> {
-    let mut out = vec![YC + RY_UP];
+    let mut out = vec![Y_TOP];
     let mut y = 125.0;
     while y > -29.0 {
         out.push(y);
         // Twice as fine around the eyes, where the skin is carved behind the lids.
-        y -= if (2.0..=42.0).contains(&y) { 2.5 } else { 5.0 };
+        y -= if (2.0..=52.0).contains(&y) { 2.5 } else { 5.0 };
     }
     let mut y = -30.0;
     while y > -71.0 {
         out.push(y);
         y -= 2.0;
     }
-    let mut y = -75.0;
-    while y > -171.0 {
+    let mut y = -74.0;
+    while y > -111.0 {
+        out.push(y);
+        y -= 4.0;
+    }
+    let mut y = -115.0;
+    while y >= Y_BOTTOM - 0.1 {
         out.push(y);
         y -= 5.0;
     }
@@ -80,31 +156,80 @@ fn relief(x: f32, y: f32) -> f32 {
     let sockets = -9.0 * gauss(ax - 30.0, 11.0) * gauss(y - 22.0, 8.0);
     let brow = 4.0 * gauss(y - BROW_Y, 5.0) * smoothstep(55.0, 40.0, ax);
     let cheeks = 5.0 * gauss(ax - 38.0, 12.0) * gauss(y + 12.0, 12.0);
+    // The cheekbones, below and outside the eyes, and the hollow under them.
+    let cheekbones = 4.0 * gauss(ax - 50.0, 9.0) * gauss(y - 4.0, 7.0)
+        - 2.5 * gauss(ax - 48.0, 9.0) * gauss(y + 38.0, 10.0);
     // Lips: upper and lower bulges meeting on the mouth line; the philtrum above.
     let upper = 4.0 * gauss(y - (MOUTH_Y + 3.0), 3.0) * (-(x / 24.0).powi(4)).exp();
     let lower = 3.5 * gauss(y - (MOUTH_Y - 3.5), 3.5) * (-(x / 22.0).powi(4)).exp();
-    let chin = 8.0 * gauss(x, 16.0) * gauss(y + 92.0, 9.0);
-    nose + wings + sockets + brow + cheeks + upper + lower + chin
+    // The fold under the lower lip, and the chin's pad.
+    let fold = -2.0 * gauss(y - (MOUTH_Y - 12.0), 3.5) * gauss(x, 14.0);
+    let chin = 4.5 * gauss(x, 14.0) * gauss(y + 86.0, 7.0);
+    nose + wings + sockets + brow + cheeks + cheekbones + upper + lower + fold + chin
 }
 
-/// The head surface at column parameter u and height y.
+/// The skull's distance from the axis at height `y`, at the angle whose sine and cosine
+/// are `s` and `c`: the dome above [`CAP_FROM`], the profiles below it, closing under the
+/// jaw (at the chin lowest, highest at the back, where the skull's base meets the neck).
+fn skull_radius(s: f32, c: f32, y: f32) -> f32 {
+    let dome = if y > CAP_FROM {
+        let t = ((y - CAP_FROM) / (Y_TOP - CAP_FROM)).min(1.0);
+        (1.0 - t.powf(2.4)).max(0.0).powf(1.0 / 2.4)
+    } else {
+        1.0
+    };
+    let jaw_end = -76.0 - 24.0 * c.max(0.0).powi(2) + 28.0 * (-c).max(0.0);
+    let close = 18.0;
+    let under = if y < jaw_end + close {
+        let t = ((jaw_end + close - y) / close).min(1.0);
+        (1.0 - t * t).max(0.0).sqrt()
+    } else {
+        1.0
+    };
+    let n = if c >= 0.0 { 2.5 } else { 2.1 };
+    dome * under
+        * section(
+            s,
+            c,
+            profile(&HALF_WIDTH, y),
+            profile(&FRONT_DEPTH, y),
+            profile(&BACK_DEPTH, y),
+            n,
+        )
+}
+
+/// The neck's distance from the axis, widening at the bottom into the slope of the
+/// shoulders; 0 above the jaw, where the skull alone is the surface.
+fn neck_radius(s: f32, c: f32, y: f32) -> f32 {
+    let on = smoothstep(-50.0, -100.0, y);
+    let shoulders = smoothstep(-140.0, -190.0, y);
+    on * section(
+        s,
+        c,
+        54.0 + 66.0 * shoulders,
+        44.0 + 16.0 * shoulders,
+        72.0 + 4.0 * shoulders,
+        2.3,
+    )
+}
+
+/// The head surface at column parameter u and height y: the skull and the neck, the
+/// face's relief on the front, the hair's volume over them.
 pub(super) fn head_point(u: f32, y: f32) -> [f32; 3] {
     let a = phi(u);
     let (s, c) = a.sin_cos();
-    let ry = if y >= YC { RY_UP } else { RY_LOW };
-    let k = (1.0 - ((y - YC) / ry).powi(2)).max(0.0).sqrt();
-    let rh = k / ((s / RX).powi(2) + (c / RZ).powi(2)).sqrt();
-    // The neck: a column, narrower at the front.
-    let rn = 44.0 - 6.0 * c;
-    let neck = smoothstep(-60.0, -120.0, y);
-    let r = if rh > 0.0 {
-        (rh.powi(6) + (rn * neck).powi(6)).powf(1.0 / 6.0)
-    } else {
-        rn * neck
-    };
+    let (rh, rn) = (skull_radius(s, c, y), neck_radius(s, c, y));
+    let r = (rh.powi(4) + rn.powi(4)).powf(0.25);
     let mut p = [r * s, y, r * c];
     let front = c.max(0.0).powi(2);
     p[2] += relief(p[0], y) * front;
+    let t = hair::depth(c, p[0].abs(), y);
+    if t > 0.0 {
+        let up = smoothstep(CAP_FROM, Y_TOP, y);
+        p[0] += s * t * (1.0 - up);
+        p[2] += c * t * (1.0 - up);
+        p[1] += t * up;
+    }
     p
 }
 
@@ -159,13 +284,13 @@ pub(super) fn front_at(x: f32, y: f32) -> (f32, [f32; 3]) {
 
 /// The face's band of heights (from above the brows to below the chin), which gets most
 /// of the skin texture's rows: `FACE_BAND_V` of them.
-const FACE_BAND: (f32, f32) = (50.0, -110.0);
-const FACE_BAND_V: (f32, f32) = (0.12, 0.88);
+const FACE_BAND: (f32, f32) = (96.0, -105.0);
+const FACE_BAND_V: (f32, f32) = (0.14, 0.9);
 
 /// The skin texture's v at height y (0 at the top of the head `y_top`, 1 at the bottom of
 /// the neck `y_bot`): piecewise linear, with the face's band three times as dense as the
 /// hair and neck, so that brows, lashes and lips stay sharp.
-fn skin_v(y: f32, y_top: f32, y_bot: f32) -> f32 {
+pub(super) fn skin_v(y: f32, y_top: f32, y_bot: f32) -> f32 {
     let (hi, lo) = FACE_BAND;
     let (v_hi, v_lo) = FACE_BAND_V;
     if y >= hi {

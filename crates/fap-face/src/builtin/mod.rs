@@ -14,7 +14,9 @@
 //! This module puts them together: meshes renumbered as an OBJ reader would, FAPU
 //! measured on the points, and the `.fdp` [`Document`] built from the definition.
 
+mod ears;
 mod eyes;
+mod hair;
 mod head;
 mod lids;
 mod mouth;
@@ -87,7 +89,8 @@ pub fn parts() -> Result<BuiltinParts, Error> {
         texture: Some(paint::TextureId::Skin),
         diffuse: [1.0, 1.0, 1.0],
     }];
-    for (more_pieces, more_points) in [eyes::eyes(&centres), mouth::mouth(lip_front)] {
+    for (more_pieces, more_points) in [eyes::eyes(&centres), ears::ears(), mouth::mouth(lip_front)]
+    {
         pieces.extend(more_pieces);
         points.extend(more_points);
     }

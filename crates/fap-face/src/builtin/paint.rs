@@ -2,6 +2,7 @@
 //! the head's surface), the eye (sclera, iris, pupil) and the two lid textures (the skin
 //! they lie on, with the lash line).
 
+use super::hair;
 use super::head::{brow_line_y, front_at, gauss, head_point, phi, skin_heights, skin_y};
 use super::lids::{LID_HALF_WIDTH, lid_rows, lid_texel_place};
 use super::{EYE_CENTRES, EYE_RADIUS, IRIS_RADIUS, MOUTH_HALF_WIDTH, MOUTH_Y};
@@ -46,7 +47,9 @@ impl Textures {
     pub(super) fn paint() -> Textures {
         let (y_top, y_bot) = skin_heights();
         Textures {
-            skin: paint(512, 384, |s, t| skin_colour(s, skin_y(t, y_top, y_bot))),
+            skin: paint(SKIN_WIDTH, SKIN_HEIGHT, |s, t| {
+                skin_colour(s, skin_y(t, y_top, y_bot))
+            }),
             eye: eye(),
             lid_upper: lid(true, [45, 30, 28], 0.6, 1.6),
             lid_lower: lid(false, [170, 120, 105], 0.3, 0.9),
@@ -64,6 +67,10 @@ impl Textures {
     }
 }
 
+/// The skin texture's size.
+const SKIN_WIDTH: u32 = 512;
+const SKIN_HEIGHT: u32 = 512;
+
 fn rgb(r: u8, g: u8, b: u8) -> [u8; 4] {
     [r, g, b, 255]
 }
@@ -74,14 +81,11 @@ fn skin_colour(u: f32, y: f32) -> [u8; 4] {
     let (x, z) = (p[0], p[2]);
     let ax = x.abs();
     let front = phi(u).cos();
-    // Hair: above a hairline that is high on the forehead and drops toward the nape.
-    let hairline = if front > 0.3 {
-        66.0 - 26.0 * smoothstep(1.0, 0.3, front) - 10.0 * smoothstep(20.0, 50.0, ax)
-    } else {
-        30.0 - 75.0 * smoothstep(0.3, -1.0, front)
-    };
-    if y > hairline {
-        return rgb(58, 40, 30);
+    // One texel around the head, as a change of `front`.
+    let step = phi(u).sin().abs() * (phi(u + 1.0 / SKIN_WIDTH as f32) - phi(u)).abs();
+    let hair = hair::cover(front, ax, y, step);
+    if hair >= 1.0 {
+        return to_rgb(hair::colour(u, y));
     }
     // Brows.
     let brow_y = brow_line_y(ax);
@@ -110,21 +114,62 @@ fn skin_colour(u: f32, y: f32) -> [u8; 4] {
         0.0
     };
     let nostril = [110.0, 62.0, 56.0];
-    let c = |i: usize| (f32::from(skin[i]) + (nostril[i] - f32::from(skin[i])) * k) as u8;
+    let hair_colour = hair::colour(u, y);
+    let c = |i: usize| {
+        let bare = f32::from(skin[i]) + (nostril[i] - f32::from(skin[i])) * k;
+        (bare + (hair_colour[i] - bare) * hair) as u8
+    };
     rgb(c(0), c(1), c(2))
 }
 
-/// The skin's own colour (blush and shading, no hair, brows, lips or nostrils) at (x, y, z)
-/// with `front` the cosine of the angle from the front.
+fn to_rgb(c: [f32; 3]) -> [u8; 4] {
+    let c = |i: usize| c[i].clamp(0.0, 255.0) as u8;
+    rgb(c(0), c(1), c(2))
+}
+
+/// The skin's own colour (no hair, brows, lips or nostrils) at (x, y, z) with `front` the
+/// cosine of the angle from the front: a base tone warmer on the cheeks, the nose's tip
+/// and the ears' height, a little lighter and yellower on the forehead, darker under the
+/// eyes and greyer where a beard would grow, with a faint low mottle, and darker toward
+/// the back (where the light falls less).
 fn bare_skin(x: f32, y: f32, z: f32, front: f32) -> [u8; 4] {
     let ax = x.abs();
-    let base = [232.0, 188.0, 160.0];
-    let blush = 0.35 * gauss(ax - 40.0, 12.0) * gauss(y + 10.0, 10.0) * front.max(0.0);
-    let shade = 1.0 - 0.08 * smoothstep(0.0, -1.0, z / 90.0);
-    let c = |i: usize, target: f32| {
-        ((base[i] * (1.0 - blush) + target * blush) * shade).clamp(0.0, 255.0) as u8
-    };
-    rgb(c(0, 225.0), c(1, 120.0), c(2, 120.0))
+    let base = [228.0, 184.0, 158.0];
+    let f = front.max(0.0);
+    // Each tint: a target colour and how much of it.
+    let tints = [
+        (
+            [222.0, 122.0, 118.0],
+            0.33 * gauss(ax - 40.0, 12.0) * gauss(y + 10.0, 10.0) * f,
+        ),
+        (
+            [220.0, 130.0, 120.0],
+            0.22 * gauss(x, 6.0) * gauss(y + 16.0, 6.0) * f,
+        ),
+        ([236.0, 200.0, 168.0], 0.35 * smoothstep(48.0, 75.0, y) * f),
+        (
+            [170.0, 128.0, 122.0],
+            0.22 * gauss(ax - 30.0, 8.0) * gauss(y - 11.0, 3.5) * f,
+        ),
+        (
+            [184.0, 156.0, 146.0],
+            0.22 * smoothstep(-55.0, -75.0, y) * smoothstep(-115.0, -95.0, y),
+        ),
+        (
+            [214.0, 150.0, 136.0],
+            0.25 * gauss(y - 2.0, 25.0) * smoothstep(0.35, 0.0, front.abs()),
+        ),
+    ];
+    let mut c = base;
+    for (target, k) in tints {
+        for i in 0..3 {
+            c[i] += (target[i] - c[i]) * k;
+        }
+    }
+    let mottle = 1.0 + 0.012 * ((x * 0.061 + y * 0.043).sin() * (y * 0.052 - z * 0.037).cos());
+    let shade = mottle * (1.0 - 0.08 * smoothstep(0.0, -1.0, z / 90.0));
+    let c = |i: usize| (c[i] * shade).clamp(0.0, 255.0) as u8;
+    rgb(c(0), c(1), c(2))
 }
 
 fn paint(width: u32, height: u32, f: impl Fn(f32, f32) -> [u8; 4] + Sync) -> Texture {
@@ -138,7 +183,7 @@ fn paint(width: u32, height: u32, f: impl Fn(f32, f32) -> [u8; 4] + Sync) -> Tex
             out.copy_from_slice(&f(s, t));
         }
     };
-    // The skin (512×256, a few exponentials a texel) is painted in bands on every core:
+    // The skin (512×512, a few exponentials a texel) is painted in bands on every core:
     // it is the largest serial step of starting on the built-in face. Each texel is a
     // pure function of its position, so the picture does not depend on the split.
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());

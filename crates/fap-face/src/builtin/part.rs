@@ -34,6 +34,20 @@ impl Part {
         self.triangles.push([a, c, d]);
     }
 
+    /// A triangle a-b-c, counter-clockwise seen from outside.
+    pub(super) fn triangle(&mut self, a: u32, b: u32, c: u32) {
+        self.triangles.push([a, b, c]);
+    }
+
+    /// The vertex with the largest `key` of its position.
+    pub(super) fn extreme(&self, key: impl Fn([f32; 3]) -> f32) -> u32 {
+        (0..self.len())
+            .max_by(|&a, &b| {
+                key(self.positions[a as usize]).total_cmp(&key(self.positions[b as usize]))
+            })
+            .unwrap_or(0)
+    }
+
     /// An extra vertex far from the part, in a degenerate triangle (never drawn): in a
     /// zone it makes the raised-cosine falloff nearly flat, so the zone moves rigidly.
     pub(super) fn anchor(&mut self, p: [f32; 3]) -> u32 {

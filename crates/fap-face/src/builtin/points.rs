@@ -240,12 +240,13 @@ pub(super) fn skin_points(skin: &Skin) -> (Vec<Point>, f32) {
             });
         }
     }
-    // Cheeks, nose.
+    // Cheeks (the lift's zone wide, so that the recipes' large lifts bulge the cheek
+    // instead of folding it under the lower lids), nose.
     for (name, x, y, r, fap) in [
         ("5.1", 52.0f32, -30.0f32, 16.0f32, FapId::PUFF_L_CHEEK),
         ("5.2", -52.0, -30.0, 16.0, FapId::PUFF_R_CHEEK),
-        ("5.3", 38.0, -8.0, 18.0, FapId::LIFT_L_CHEEK),
-        ("5.4", -38.0, -8.0, 18.0, FapId::LIFT_R_CHEEK),
+        ("5.3", 40.0, -14.0, 34.0, FapId::LIFT_L_CHEEK),
+        ("5.4", -40.0, -14.0, 34.0, FapId::LIFT_R_CHEEK),
         ("9.1", 10.0, -22.0, 7.0, FapId::STRETCH_L_NOSE),
         ("9.2", -10.0, -22.0, 7.0, FapId::STRETCH_R_NOSE),
     ] {
