@@ -395,7 +395,7 @@ impl FrameBatch {
 /// ([`fap_format::fap::round_half_away`]), clamped first (the same, since every bound is
 /// whole; a zero keeps the sign of `x`, and NaN gives `f32::NAN`).
 #[inline]
-fn round_clamped(x: f64) -> f32 {
+pub(crate) fn round_clamped(x: f64) -> f32 {
     let c = x.clamp(-1e6, 1e6);
     if c.is_nan() {
         return f32::NAN;

@@ -19,6 +19,8 @@
 //! - [`feed`]: a generator fed a script, a timing file's syllables, or syllables where
 //!   they sound in audio.
 //! - [`live`]: text pushed as it arrives, frames out as they are final or in real time.
+//! - [`pose`]: still poses (an expression held, a viseme at its peak, a blink), each the
+//!   frame the generator would give, for checking a face at every combination.
 //!
 //! ```
 //! use fap_blend::{generate, model::Model, ssml};
@@ -43,6 +45,7 @@ pub mod live;
 pub mod markup;
 pub mod model;
 pub mod pinyin;
+pub mod pose;
 pub mod reading;
 pub mod ssml;
 pub mod text_encoding;

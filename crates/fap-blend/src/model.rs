@@ -199,6 +199,21 @@ pub struct Blink {
     pub lower: f64,
 }
 
+impl Blink {
+    /// What a blink at `closure` (0 open, 1 fully closed) adds to the lid FAPs after
+    /// blending: [`Blink::upper`] × `closure` to FAP 19 and 20 (the upper lids) and
+    /// [`Blink::lower`] × `closure` to FAP 21 and 22 (the lower lids). The generator's blinks
+    /// and [`crate::pose::Pose`] add these.
+    pub fn additions(&self, closure: f64) -> [(FapId, f64); 4] {
+        [
+            (FapId::CLOSE_T_L_EYELID, self.upper * closure),
+            (FapId::CLOSE_T_R_EYELID, self.upper * closure),
+            (FapId::CLOSE_B_L_EYELID, self.lower * closure),
+            (FapId::CLOSE_B_R_EYELID, self.lower * closure),
+        ]
+    }
+}
+
 /// Head-motion amplitudes, AU.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Head {

@@ -690,9 +690,8 @@ impl<'m> Generator<'m> {
         };
         if self.opts.blinks {
             let c = self.blinks.closure(self.model, t);
-            let b = self.model.blink;
-            for (fap, amp) in [(19, b.upper), (20, b.upper), (21, b.lower), (22, b.lower)] {
-                add(fap, amp * c);
+            for (fap, v) in self.model.blink.additions(c) {
+                add(fap.number(), v);
             }
         }
         if self.opts.head_motion {
