@@ -15,7 +15,8 @@
 //! use fap_blend::{BlendMode, model::Model, pose::Pose, viseme::Viseme};
 //! use fap_format::{FapId, tables::expressions::ExpressionId};
 //!
-//! let smile_a = Pose::new(ExpressionId::Joy, Viseme::A).frame(Model::builtin(), BlendMode::Layered, 0);
+//! let pose = Pose::new(ExpressionId::Joy, Viseme::A);
+//! let smile_a = pose.frame(Model::builtin(), BlendMode::Layered, 0);
 //! assert!(smile_a.get(FapId::OPEN_JAW).is_some_and(|jaw| jaw > 0.0));
 //! ```
 
