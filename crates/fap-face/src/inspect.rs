@@ -9,11 +9,14 @@
 //! for motions no one sees.)
 //!
 //! [`contacts`] measures how a pose brings the face's parts into each other: lids into the
-//! eyeballs, brows down to the lids, lips behind the teeth.
+//! eyeballs, brows down to the lids, lips behind the teeth. [`pose`] takes both on a face
+//! deformed pose by pose, on its skin, lids and lips apart, and keeps each check's worst
+//! pose.
 
 use glam::Vec3;
 
 pub mod contacts;
+pub mod pose;
 
 /// Rest triangles smaller than this (in the mesh's squared units) have no direction to
 /// compare and are left out.

@@ -258,7 +258,7 @@ fn named(name: &str, part: &str) -> bool {
 }
 
 /// A mesh that is not skin: feature points on it are not the skin's.
-fn inner_part(name: &str) -> bool {
+pub(crate) fn inner_part(name: &str) -> bool {
     named(name, "eyeball") || named(name, "teeth") || named(name, "tongue")
 }
 
@@ -375,6 +375,16 @@ impl Contacts {
     /// The number of lip points found.
     pub fn lip_points(&self) -> usize {
         self.lips.len()
+    }
+
+    /// The lid vertices found around the eyeballs, `(mesh, vertex)` each, eye by eye.
+    pub fn lids(&self) -> impl Iterator<Item = (usize, u32)> + '_ {
+        self.eyes.iter().flat_map(|e| e.lids.iter().copied())
+    }
+
+    /// The lip points found, `(mesh, vertex)` each.
+    pub fn lips(&self) -> &[(usize, u32)] {
+        &self.lips
     }
 
     /// The number of teeth meshes found.
