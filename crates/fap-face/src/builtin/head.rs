@@ -178,8 +178,8 @@ fn skull_radius(s: f32, c: f32, y: f32) -> f32 {
     } else {
         1.0
     };
-    let jaw_end = -76.0 - 24.0 * c.max(0.0).powi(2) + 28.0 * (-c).max(0.0);
-    let close = 18.0;
+    let jaw_end = -80.0 - 28.0 * c.max(0.0).powi(2) + 30.0 * (-c).max(0.0);
+    let close = 30.0;
     let under = if y < jaw_end + close {
         let t = ((jaw_end + close - y) / close).min(1.0);
         (1.0 - t * t).max(0.0).sqrt()

@@ -54,6 +54,13 @@ impl Point {
     }
 }
 
+/// How far a brow point's zone reaches.
+const BROW_REACH: f32 = 22.0;
+/// The lowest point of the jaw's zone: down the front of the neck, so that the zone fades
+/// out on the throat (a steep surface that stretches as the jaw opens) rather than under
+/// the chin (where it would fold).
+const JAW_ZONE_BOTTOM: f32 = -125.0;
+
 /// The raised cosine over the 3-D distance, with weight 0.5: how most points move.
 const fn sph(fap: FapId) -> Influence {
     Influence::new(fap, InfluenceType::Sph, 0.5)
@@ -162,7 +169,7 @@ pub(super) fn skin_points(skin: &Skin) -> (Vec<Point>, f32) {
     let chin = skin.nearest([0.0, -100.0, 80.0]);
     let zone = skin.select(|v, p| {
         (is_lower(v) || p[1] < ym - 0.1 || (p[1] <= ym + 0.1 && p[0].abs() >= w - 0.5))
-            && p[1] >= -125.0
+            && p[1] >= JAW_ZONE_BOTTOM
             && p[0].abs() <= 60.0
             && p[2] > 0.0
     });
@@ -226,7 +233,9 @@ pub(super) fn skin_points(skin: &Skin) -> (Vec<Point>, f32) {
         for (j, (bx, (name, fap))) in [14.0f32, 29.0, 44.0].into_iter().zip(points).enumerate() {
             let v = skin.nearest([sx * bx, brow_line_y(bx), 90.0]);
             let vp = sp(v);
-            let zone = skin.select(|_, p| front(p) && dist(p, vp) <= 22.0);
+            // Wide enough that a brow raised as far as surprise raises it stretches the
+            // forehead instead of folding it at the zone's top.
+            let zone = skin.select(|_, p| front(p) && dist(p, vp) <= BROW_REACH);
             let mut influences = vec![sph(fap)];
             if j == 0 {
                 influences.push(sph(squeeze));

@@ -9,20 +9,45 @@ use super::points::{Influence, Point};
 
 /// How far the teeth's ends lie behind their middle.
 const TEETH_BEND: f32 = 6.0;
+/// How far each tooth's front bulges out of the row.
+const TOOTH_BULGE: f32 = 0.6;
+/// How far the biting edge draws back at the gaps between teeth.
+const TOOTH_NOTCH: f32 = 0.7;
 
 /// A row of teeth: a box `lo`..`hi` bent back into an arch (its ends `bend` units behind
 /// its middle, on a parabola), so that toward the mouth's corners the teeth recede into the
 /// dark of the mouth instead of ending in a flat white face. Faces outward.
-fn teeth_arch(part: &mut Part, lo: [f32; 3], hi: [f32; 3], bend: f32) {
-    const COLUMNS: usize = 8;
+fn teeth_arch(part: &mut Part, lo: [f32; 3], hi: [f32; 3], bend: f32, teeth: usize, up: bool) {
+    // Four columns a tooth: each tooth's front bulges and its biting edge rounds off
+    // toward its sides, so that the row shows separate teeth rather than one block.
+    let columns = 4 * teeth;
     let half = 0.5 * (hi[0] - lo[0]);
     let mid = 0.5 * (hi[0] + lo[0]);
     let back = |x: f32| bend * ((x - mid) / half).powi(2);
-    let xs: Vec<f32> = (0..=COLUMNS)
-        .map(|i| lo[0] + (hi[0] - lo[0]) * i as f32 / COLUMNS as f32)
+    let xs: Vec<f32> = (0..=columns)
+        .map(|i| lo[0] + (hi[0] - lo[0]) * i as f32 / columns as f32)
         .collect();
-    // Each side has its own vertices (flat shading at the edges), as in `cuboid`.
-    let point = |x: f32, y: f32, z: f32| [x, y, z - back(x)];
+    let width = (hi[0] - lo[0]) / teeth as f32;
+    // How far into its tooth x is: 0 at the gaps, 1 in the middle.
+    let within = |x: f32| (std::f32::consts::PI * (x - lo[0]) / width).sin().abs();
+    // Each side has its own vertices (flat shading at the edges), as in `cuboid`; the
+    // front bulges by tooth, and the biting edge (the bottom of the upper row, the top
+    // of the lower) draws back at the gaps.
+    let point = |x: f32, y: f32, z: f32| {
+        let edge = if up { lo[1] } else { hi[1] };
+        let bulge = if z == hi[2] {
+            TOOTH_BULGE * within(x).sqrt()
+        } else {
+            0.0
+        };
+        let y = if (y - edge).abs() < 1e-6 {
+            let notch = TOOTH_NOTCH * (1.0 - within(x));
+            if up { y + notch } else { y - notch }
+        } else {
+            y
+        };
+        [x, y, z - back(x) + bulge]
+    };
     for w in xs.windows(2) {
         let (x0, x1) = (w[0], w[1]);
         // Front (+z), back (−z), top (+y), bottom (−y): counter-clockwise from outside.
@@ -87,6 +112,8 @@ pub(super) fn teeth(ym: f32, z0: f32) -> (Vec<Piece>, Vec<Point>) {
         [-15.0, ym - 1.5, z0 - 8.0],
         [15.0, ym + 6.0, z0 - 2.0],
         TEETH_BEND,
+        8,
+        true,
     );
     let ut = upper.nearest([0.0, ym - 1.5, z0 - 2.0]);
     let mut lower = Part::default();
@@ -95,6 +122,8 @@ pub(super) fn teeth(ym: f32, z0: f32) -> (Vec<Piece>, Vec<Point>) {
         [-14.0, ym - 8.0, z0 - 9.0],
         [14.0, ym - 1.5, z0 - 3.0],
         TEETH_BEND,
+        8,
+        false,
     );
     let lt = lower.nearest([0.0, ym - 1.5, z0 - 3.0]);
     lower.anchor([0.0, ym - 1.5 - 4000.0, z0]);
