@@ -1,7 +1,8 @@
-//! The head: a lathed profile (an ellipsoid with a neck) with nose, brows, eye sockets,
-//! cheeks, lips and chin shaped on its front, and its skin mesh, slit at the mouth and
-//! carved behind the eyes. Everything here is a function of the head's shape alone, so
-//! another head can replace this module.
+//! The head: a lathed profile (a skull and jaw of adult proportions, a neck widening into
+//! the shoulders, the hair's volume over the skull) with nose, brows, eye sockets,
+//! cheekbones, cheeks, lips and chin shaped on its front, and its skin mesh, slit at the
+//! mouth and carved behind the eyes. Everything here is a function of the head's shape
+//! alone, so another head can replace this module.
 
 use super::hair;
 use super::part::Part;

@@ -1,16 +1,19 @@
-//! The built-in face, made by code at run time: a head (lathed profile with nose, brows,
-//! eye sockets, cheeks, lips and chin shaped on), eyeballs with iris and pupil, four eyelid
-//! sheets, upper and lower teeth, tongue and a dark mouth cavity; colours per region come
-//! from textures painted by code. Every feature point a FAP moves (except the ears and the
+//! The built-in face, made by code at run time: a head (a skull, jaw and neck of adult
+//! proportions with nose, brows, eye sockets, cheekbones, lips and chin shaped on, hair
+//! with volume, the neck widening into the shoulders), ears, eyeballs with iris and pupil,
+//! four eyelid sheets, upper and lower teeth, tongue and a dark mouth cavity; colours per
+//! region come from textures painted by code. Every feature point a FAP moves (except the
 //! pupils, which it does not have) is placed by construction, with its zone of influence,
 //! and the FAPU are measured on it. See `docs/builtin-face.md`.
 //!
-//! Units are millimetre-like: the head is about 250 units tall, y up, the gaze along +z,
+//! Units are millimetres: the head is about 240 units from chin to crown (330 with the neck
+//! and shoulders), y up, the gaze along +z,
 //! the face's left at +x.
 //!
 //! The face is built as data, one module a part, each giving its meshes (`part::Piece`)
-//! and its feature points (`points::Point`): `head` (the skin), `points` (the skin's
-//! feature points), `eyes` and `lids`, `mouth` and `teeth`; `paint` paints the textures.
+//! and its feature points (`points::Point`): `head` (the skin) and `hair`, `points` (the skin's
+//! feature points), `ears`, `eyes` and `lids`, `mouth` and `teeth`; `paint` paints the
+//! textures.
 //! This module puts them together: meshes renumbered as an OBJ reader would, FAPU
 //! measured on the points, and the `.fdp` [`Document`] built from the definition.
 
