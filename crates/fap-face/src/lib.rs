@@ -31,6 +31,7 @@ pub mod mesh;
 #[cfg(feature = "render")]
 pub mod render;
 mod smoothstep;
+mod sphere;
 pub mod texture;
 
 pub use error::Error;

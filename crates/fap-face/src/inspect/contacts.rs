@@ -44,29 +44,19 @@ pub const LIP_TOLERANCE: f32 = 0.01;
 /// A sphere fitted to a mesh's vertices.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sphere {
-    /// The mean of the vertices.
+    /// The centre of the sphere that best passes through the vertices (least squares; an
+    /// eyeball mesh is often only its visible cap, whose mean lies in front of the centre).
     pub centre: [f32; 3],
     /// The mean distance of the vertices from the centre.
     pub radius: f32,
 }
 
 impl Sphere {
-    /// Fits a sphere to `points`: `None` when there are none or they are all at one place.
+    /// Fits a sphere to `points` (least squares; points that fix no sphere, all on one
+    /// plane, get their mean as centre): `None` when there are none or they are all at one
+    /// place.
     pub fn fit(points: &[[f32; 3]]) -> Option<Sphere> {
-        if points.is_empty() {
-            return None;
-        }
-        let n = points.len() as f32;
-        let centre = points.iter().map(|p| Vec3::from(*p)).sum::<Vec3>() / n;
-        let radius = points
-            .iter()
-            .map(|p| Vec3::from(*p).distance(centre))
-            .sum::<f32>()
-            / n;
-        (radius.is_finite() && radius > 1e-6).then_some(Sphere {
-            centre: centre.into(),
-            radius,
-        })
+        crate::sphere::fit(points).map(|(centre, radius)| Sphere { centre, radius })
     }
 
     /// How deep `p` is inside the sphere, in radii (negative outside).
@@ -450,7 +440,7 @@ mod tests {
     }
 
     #[test]
-    fn a_sphere_is_fitted_by_mean_and_mean_distance() {
+    fn a_sphere_is_fitted_through_the_points() {
         let s = Sphere::fit(&ball([1.0, 2.0, 3.0])).expect("a sphere");
         assert_eq!(s.centre, [1.0, 2.0, 3.0]);
         assert!((s.radius - 1.0).abs() < 1e-6);
