@@ -28,7 +28,11 @@
 //!   a whole, or the outer lip filled from the inner) still move each point by exactly that
 //!   value instead of adding up the overlapping zones;
 //! - every zone fades to 0 at its edge, so that large values do not tear the surface where
-//!   a zone's edge is nearer than its farthest vertex (`docs/deformation.md` has the rules).
+//!   a zone's edge is nearer than its farthest vertex (`docs/deformation.md` has the rules);
+//! - the eyelid FAPs (19-22) slide the lids over the eyeballs: each of their vertices near an
+//!   eyeball moves along the eyeball's surface (the FAP's direction projected along z onto
+//!   the sphere's tangent plane at the vertex, so its motion across the face is unchanged and
+//!   only its depth follows the eyeball) instead of straight into it.
 //!
 //! So the same stream makes the same motion, in FAPU, on every face. [`DeformMode::Xface`]
 //! keeps Xface 1.0's raw weights, bit for bit, for streams authored against them.
@@ -38,7 +42,9 @@
 //! slot of a vertex however many of its fields reach it: their weights add. A frame moves
 //! each vertex by `Σ_slots dir(fap) · (F(fap) · w)`, with F the FAP value times its FAPU and
 //! dir Xface's direction vector (the standard's direction; for the upper lids Xface adds a
-//! forward half so that the lid follows the eyeball). Eyeball (FAP 23-26) and head (FAP 48-50)
+//! forward half so that the lid follows the eyeball), or in the standard mode a lid vertex's
+//! own direction along its eyeball (a constant, so the motion stays linear in the value: a
+//! FAP's morph target is its motion at one value). Eyeball (FAP 23-26) and head (FAP 48-50)
 //! rotations are applied after, about the eye-mesh centres and the head pivot, in the
 //! standard's angle unit (1e-5 rad).
 //!
@@ -49,6 +55,7 @@
 
 mod adjacency;
 mod fields;
+mod lids;
 mod lip_fill;
 mod taper;
 
@@ -117,6 +124,9 @@ struct Slot {
     weight: f32,
     /// 0-based FAP slot (Xface's idx); 0 means empty.
     fap: u8,
+    /// The direction the FAP moves this vertex: the FAP's own (Xface's direction vector),
+    /// or in the standard mode a lid vertex's own (see [`lids`]).
+    dir: Vec3,
 }
 
 /// The weights of one mesh.
@@ -189,7 +199,13 @@ impl Deformer {
                     .flatten();
                 match (same, row.iter().position(|s| s.weight == 0.0)) {
                     (Some(i), _) => row[i].weight += w,
-                    (None, Some(i)) => row[i] = Slot { weight: w, fap },
+                    (None, Some(i)) => {
+                        row[i] = Slot {
+                            weight: w,
+                            fap,
+                            dir: Vec3::from(field.fap.info().xface_direction),
+                        }
+                    }
                     (None, None) => dropped += 1,
                 }
             }
@@ -217,6 +233,9 @@ impl Deformer {
             eye("LeftEye").or_else(|| named("eyeball_left")),
             eye("RightEye").or_else(|| named("eyeball_right")),
         ];
+        if standard {
+            slide_lids(face, &eyes, &mut weights);
+        }
         let head_pivot = FeaturePointId::new(7, 1)
             .and_then(|id| face.feature_point_position(id))
             .or_else(|| {
@@ -288,20 +307,15 @@ impl Deformer {
         out.clear();
         out.extend_from_slice(rest);
         if let Some(w) = self.weights.get(mesh) {
-            // Once a frame, not once a slot: the values in model units and their directions.
-            let moves: [(f32, Vec3); FapId::COUNT] = std::array::from_fn(|i| {
-                let fap = FapId::from_index(i);
-                (
-                    self.motion(frame, fap),
-                    Vec3::from(fap.info().xface_direction),
-                )
-            });
+            // Once a frame, not once a slot: the values in model units.
+            let moves: [f32; FapId::COUNT] =
+                std::array::from_fn(|i| self.motion(frame, FapId::from_index(i)));
             for (p, slots) in out.iter_mut().zip(&w.slots) {
                 let mut q = Vec3::from(*p);
                 for s in slots.iter().filter(|s| s.fap != 0) {
-                    let (f, dir) = moves[usize::from(s.fap)];
+                    let f = moves[usize::from(s.fap)];
                     if f != 0.0 {
-                        q += dir * (f * s.weight);
+                        q += s.dir * (f * s.weight);
                     }
                 }
                 *p = q.to_array();
@@ -346,6 +360,33 @@ impl Deformer {
         glam::Quat::from_euler(EulerRot::YXZ, yaw, pitch, roll)
             .normalize()
             .to_array()
+    }
+}
+
+/// Gives every vertex of the eyelid FAPs' fields near an eyeball its own direction, along the
+/// eyeball's surface ([`lids`]): the spheres are fitted to the rest positions of the meshes
+/// that turn as the eyes, whose own vertices keep their directions.
+fn slide_lids(face: &Face, eyes: &[Option<(usize, [f32; 3])>; 2], weights: &mut [MeshWeights]) {
+    let eye_meshes: Vec<usize> = eyes.iter().flatten().map(|(m, _)| *m).collect();
+    let eyeballs: Vec<lids::Eyeball> = eye_meshes
+        .iter()
+        .filter_map(|&m| lids::Eyeball::fit(face.meshes[m].positions()))
+        .collect();
+    if eyeballs.is_empty() {
+        return;
+    }
+    for (m, (mesh, w)) in face.meshes.iter().zip(weights).enumerate() {
+        if eye_meshes.contains(&m) {
+            continue;
+        }
+        for (rest, row) in mesh.positions().iter().zip(&mut w.slots) {
+            for s in row.iter_mut().filter(|s| s.fap != 0) {
+                let fap = FapId::from_index(usize::from(s.fap));
+                if lids::slides(fap) {
+                    s.dir = lids::direction(fap, s.dir, Vec3::from(*rest), &eyeballs);
+                }
+            }
+        }
     }
 }
 
@@ -406,6 +447,54 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn lid_vertices_near_an_eyeball_slide_over_it_in_the_standard_mode_only() {
+        let face = crate::builtin::face().expect("the built-in face");
+        let standard = Deformer::new(&face, DeformOptions::default());
+        let xface = Deformer::new(&face, DeformOptions::default().mode(DeformMode::Xface));
+        let (_, ball) = face.mesh("eyeball_left").expect("an eyeball");
+        let eye = lids::Eyeball::fit(ball.positions()).expect("a sphere");
+        let fap = FapId::CLOSE_T_L_EYELID;
+        let table = Vec3::from(fap.info().xface_direction);
+        let (m, lid) = face.mesh("lid_upper_left").expect("a lid");
+        let slot = |d: &Deformer, v: usize| {
+            d.weights[m].slots[v]
+                .iter()
+                .find(|s| s.weight != 0.0 && usize::from(s.fap) == fap.index())
+                .copied()
+        };
+        let mut slid = 0;
+        for (v, rest) in lid.positions().iter().enumerate() {
+            let rest = Vec3::from(*rest);
+            if let Some(s) = slot(&xface, v) {
+                assert_eq!(s.dir, table, "Xface's direction, bit for bit");
+            }
+            let Some(s) = slot(&standard, v) else {
+                continue;
+            };
+            // The same vertical motion everywhere, none sideways.
+            assert_eq!(
+                (s.dir.x, s.dir.y),
+                (table.x, table.y),
+                "vertex {v}: {}",
+                s.dir
+            );
+            let normal = rest - eye.centre;
+            let r = normal.length() / eye.radius;
+            if r < lids::NEAR && normal.z >= lids::FRONT * normal.length() {
+                assert!(
+                    s.dir.dot(normal).abs() < 1e-4 * normal.length(),
+                    "vertex {v}: {}",
+                    s.dir
+                );
+                slid += 1;
+            } else if r >= lids::FAR {
+                assert_eq!(s.dir, table, "vertex {v}, {r} radii out");
+            }
+        }
+        assert!(slid > 10, "{slid} vertices slide");
     }
 
     #[test]
