@@ -839,7 +839,7 @@ fn glb_outputs_are_all_or_nothing_and_flags_that_do_not_apply_are_refused() {
 fn the_sizes_docs_gltf_md_gives_are_the_sizes_written() {
     let doc = std::fs::read_to_string(root().join("docs/gltf.md")).expect("docs/gltf.md");
     let sizes = &doc[doc.find("## Sizes").expect("a Sizes section")..];
-    // `| built-in face, `--export-face` | 67 | 1,413,968 B | 30,816 B |`
+    // `| built-in face, `--export-face` | 67 | 1,414,084 B | 30,816 B |`
     let documented = |face: &str, morphs: &str| -> u64 {
         let face = if face == "built-in" {
             "built-in face"
