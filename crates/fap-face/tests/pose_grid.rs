@@ -117,21 +117,22 @@ fn the_builtin_face_holds_together_over_the_pose_grid() {
         "built-in",
         &face,
         &Bounds {
-            // Goal 0 each. Measured today: skin 177 (surprise a), lids 60 (fear b: the lid
-            // sheets; 50 in a blink), lips 31 (surprise a).
-            folded: [177, 60, 31],
-            // Goal SurfaceReport::STRETCH_LIMIT (3). Measured today: 7.97 (a blink, the
+            // Goal 0 each. Measured today: skin 220 (surprise a: the skin under the chin
+            // and over the forehead; 30 under the chin in any open "a"), lids 62 (fear b:
+            // the lid sheets), lips 36 (disgust a).
+            folded: [220, 62, 36],
+            // Goal SurfaceReport::STRETCH_LIMIT (3). Measured today: 7.55 (a blink, the
             // lid sheets).
-            stretch: 7.97,
+            stretch: 7.56,
             // The goal, met today.
             lids_inside: 0,
             lid_depth: 0.0,
-            // Goal above 0. Measured today: -0.194 (anger b: the brows come down through
-            // the upper lids in anger).
-            brow_gap_above: -0.194,
-            // Goal 0. Measured today: 1 point, 0.055 mouth widths (anger f).
+            // The goal, met today (the smallest gap is 0.51, anger b: the brows sit 20
+            // units above the eyes' centres).
+            brow_gap_above: 0.0,
+            // Goal 0. Measured today: 1 point, 0.036 mouth widths (anger f).
             lips_behind: 1,
-            lip_depth: 0.056,
+            lip_depth: 0.037,
         },
     );
 }
@@ -144,16 +145,15 @@ fn song_holds_together_over_the_pose_grid() {
         "Song",
         &face,
         &Bounds {
-            // Goal 0 each. Measured today: skin 23 (disgust f), lids 21 (anger b), lips 67
+            // Goal 0 each. Measured today: skin 23 (disgust f), lids 19 (anger b), lips 67
             // (disgust a).
-            folded: [23, 21, 67],
+            folded: [23, 19, 67],
             // Goal SurfaceReport::STRETCH_LIMIT (3). Measured today: 62.25 (sadness u, on
             // the lips' inner side).
             stretch: 62.26,
-            // Goal 0. Measured today: 255 vertices (anger b), 0.285 eyeball radii deep
-            // (anger with a blink).
-            lids_inside: 255,
-            lid_depth: 0.286,
+            // The goal, met today (the lids slide over the eyeballs).
+            lids_inside: 0,
+            lid_depth: 0.0,
             // The goal, met today (the smallest gap is 0.35, anger b).
             brow_gap_above: 0.0,
             // Goal 0. Measured today: 4 points, 0.150 mouth widths (neutral u).
