@@ -36,6 +36,13 @@ pub(super) fn depth(front: f32, ax: f32, y: f32) -> f32 {
     full * smoothstep(line, line + RISE, y)
 }
 
+/// How much thicker (or thinner, below 0) the hair stands at angle `a` around the head
+/// (0 the front) and height `y`: clumps along the strands, which run down from the crown,
+/// so that the hair's outline and shading are not one smooth shell. Within ±0.22.
+pub(super) fn clumps(a: f32, y: f32) -> f32 {
+    0.13 * (14.0 * a + 0.045 * y).sin() + 0.09 * (23.0 * a - 0.03 * y + 1.0).sin()
+}
+
 /// How much of the colour at height `y` there is hair: 0 below the hairline, 1 above it,
 /// with a soft edge (no stairs where the texture's rows cross the line).
 ///

@@ -34,10 +34,10 @@ const HALF_WIDTH: [(f32, f32); 10] = [
     (5.0, 71.5),
     (-15.0, 68.0),
     (-35.0, 63.0),
-    (-55.0, 57.0),
-    (-70.0, 48.0),
-    (-84.0, 33.0),
-    (-96.0, 19.0),
+    (-55.0, 58.0),
+    (-70.0, 52.0),
+    (-84.0, 38.0),
+    (-96.0, 22.0),
 ];
 /// The depth of the face's middle in front of the head's axis at each height (before the
 /// nose, brows, lips and chin are shaped on): the forehead leaning back, the face flat.
@@ -129,11 +129,11 @@ pub(super) fn rows() -> Vec<f32> {
         y -= 2.0;
     }
     let mut y = -74.0;
-    while y > -111.0 {
+    while y > -151.0 {
         out.push(y);
         y -= 4.0;
     }
-    let mut y = -115.0;
+    let mut y = -155.0;
     while y >= Y_BOTTOM - 0.1 {
         out.push(y);
         y -= 5.0;
@@ -160,13 +160,46 @@ fn relief(x: f32, y: f32) -> f32 {
     // The cheekbones, below and outside the eyes, and the hollow under them.
     let cheekbones = 4.0 * gauss(ax - 50.0, 9.0) * gauss(y - 4.0, 7.0)
         - 2.5 * gauss(ax - 48.0, 9.0) * gauss(y + 38.0, 10.0);
+    // The fold from each nose wing to beside the mouth's corner (a groove with the cheek
+    // rounding above it) and the philtrum's two ridges.
+    let (a, b) = ([13.0, -20.0], [29.0, -58.0]);
+    let (fold_d, fold_along) = segment_distance([ax, y], a, b);
+    let cheek_side = (b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (ax - a[0]) > 0.0;
+    let along_fade = (std::f32::consts::PI * fold_along).sin().max(0.0);
+    let rounding = if cheek_side {
+        0.9 * gauss(fold_d - 4.5, 3.0)
+    } else {
+        0.0
+    };
+    let nasolabial = (-1.4 * gauss(fold_d, 2.2) + rounding) * along_fade;
+    let philtrum =
+        0.7 * gauss(ax - 4.0, 1.4) * smoothstep(-30.0, -34.0, y) * smoothstep(-47.0, -43.0, y);
     // Lips: upper and lower bulges meeting on the mouth line; the philtrum above.
     let upper = 4.0 * gauss(y - (MOUTH_Y + 3.0), 3.0) * (-(x / 24.0).powi(4)).exp();
     let lower = 3.5 * gauss(y - (MOUTH_Y - 3.5), 3.5) * (-(x / 22.0).powi(4)).exp();
     // The fold under the lower lip, and the chin's pad.
     let fold = -2.0 * gauss(y - (MOUTH_Y - 12.0), 3.5) * gauss(x, 14.0);
     let chin = 4.5 * gauss(x, 14.0) * gauss(y + 86.0, 7.0);
-    nose + wings + sockets + brow + cheeks + cheekbones + upper + lower + fold + chin
+    nose + wings
+        + sockets
+        + brow
+        + cheeks
+        + cheekbones
+        + nasolabial
+        + philtrum
+        + upper
+        + lower
+        + fold
+        + chin
+}
+
+/// The distance from `p` to the segment `a`-`b`, and how far along it (0 at `a`, 1 at
+/// `b`) the nearest point lies.
+fn segment_distance(p: [f32; 2], a: [f32; 2], b: [f32; 2]) -> (f32, f32) {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let t = (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+    let (ex, ey) = (p[0] - a[0] - t * dx, p[1] - a[1] - t * dy);
+    ((ex * ex + ey * ey).sqrt(), t)
 }
 
 /// The skull's distance from the axis at height `y`, at the angle whose sine and cosine
@@ -179,8 +212,8 @@ fn skull_radius(s: f32, c: f32, y: f32) -> f32 {
     } else {
         1.0
     };
-    let jaw_end = -80.0 - 28.0 * c.max(0.0).powi(2) + 30.0 * (-c).max(0.0);
-    let close = 30.0;
+    let jaw_end = -80.0 - 20.0 * c.max(0.0).powi(2) + 30.0 * (-c).max(0.0);
+    let close = 24.0;
     let under = if y < jaw_end + close {
         let t = ((jaw_end + close - y) / close).min(1.0);
         (1.0 - t * t).max(0.0).sqrt()
@@ -203,13 +236,13 @@ fn skull_radius(s: f32, c: f32, y: f32) -> f32 {
 /// shoulders; 0 above the jaw, where the skull alone is the surface.
 fn neck_radius(s: f32, c: f32, y: f32) -> f32 {
     let on = smoothstep(-50.0, -100.0, y);
-    let shoulders = smoothstep(-140.0, -190.0, y);
+    let shoulders = smoothstep(-128.0, -190.0, y).powf(1.3);
     on * section(
         s,
         c,
-        54.0 + 66.0 * shoulders,
-        44.0 + 16.0 * shoulders,
-        72.0 + 4.0 * shoulders,
+        47.0 + 73.0 * shoulders,
+        40.0 + 20.0 * shoulders,
+        66.0 + 10.0 * shoulders,
         2.3,
     )
 }
@@ -224,7 +257,7 @@ pub(super) fn head_point(u: f32, y: f32) -> [f32; 3] {
     let mut p = [r * s, y, r * c];
     let front = c.max(0.0).powi(2);
     p[2] += relief(p[0], y) * front;
-    let t = hair::depth(c, p[0].abs(), y);
+    let t = hair::depth(c, p[0].abs(), y) * (1.0 + hair::clumps(a, y));
     if t > 0.0 {
         let up = smoothstep(CAP_FROM, Y_TOP, y);
         p[0] += s * t * (1.0 - up);
@@ -323,6 +356,16 @@ pub(super) struct Skin {
     pub(super) slit: Vec<(usize, u32, u32)>,
     /// The head's pivot (feature point 7.1): an anchor vertex in the neck.
     pub(super) pivot: u32,
+    /// For each vertex, whether it lies on the neck (where the neck's column, not the
+    /// skull, makes the surface): the jaw does not move the neck.
+    pub(super) on_neck: Vec<bool>,
+}
+
+/// Whether the surface at column parameter u and height y is the neck's (its column
+/// stands out of the skull there).
+fn neck_at(u: f32, y: f32) -> bool {
+    let (s, c) = phi(u).sin_cos();
+    neck_radius(s, c, y) > skull_radius(s, c, y)
 }
 
 /// The head's skin, with the mouth slit open and, where `socket(x, y)` gives a depth, the
@@ -331,6 +374,7 @@ pub(super) fn skin(socket: impl Fn(f32, f32) -> Option<f32>) -> Skin {
     let ys = rows();
     let (y_top, y_bot) = (ys[0], ys[ys.len() - 1]);
     let mut part = Part::default();
+    let mut on_neck = Vec::new();
     let cols = COLUMNS + 1;
     // The eye sockets: under the lids and behind the opening, the skin lies behind the
     // eye, so that no skin shows in front of the eyeball (the head's curve would otherwise
@@ -345,6 +389,7 @@ pub(super) fn skin(socket: impl Fn(f32, f32) -> Option<f32>) -> Skin {
                 p[2] = p[2].min(limit);
             }
             part.vertex(p, [u, skin_v(y, y_top, y_bot)]);
+            on_neck.push(neck_at(u, y));
         }
     }
     let at = |r: usize, i: usize| (r * cols + i) as u32;
@@ -359,6 +404,7 @@ pub(super) fn skin(socket: impl Fn(f32, f32) -> Option<f32>) -> Skin {
         if p[2] > 0.0 && p[0].abs() < MOUTH_HALF_WIDTH - 0.5 {
             let uv = part.uv[v as usize];
             let d = part.vertex(p, uv);
+            on_neck.push(false);
             slit.push((i, v, d));
         }
     }
@@ -379,7 +425,13 @@ pub(super) fn skin(socket: impl Fn(f32, f32) -> Option<f32>) -> Skin {
         }
     }
     let pivot = part.anchor([0.0, -125.0, -12.0]);
-    Skin { part, slit, pivot }
+    on_neck.resize(part.positions.len(), false);
+    Skin {
+        part,
+        slit,
+        pivot,
+        on_neck,
+    }
 }
 
 /// The heights of the skin texture's top (v = 0) and bottom (v = 1) rows.

@@ -109,11 +109,13 @@ fn skin_colour(u: f32, y: f32) -> [u8; 4] {
     // Nostrils: shadows that fade into the skin, darkest in the middle.
     let skin = bare_skin(x, y, z, front);
     let k = if front > 0.8 {
-        smoothstep(0.2, 0.9, gauss(ax - 6.0, 2.4) * gauss(y + 26.0, 1.6))
+        // An oval on each side of the nose's base, with a short soft edge.
+        let e = ((ax - 5.8) / 2.7).powi(2) + ((y + 26.3) / 1.4).powi(2);
+        0.85 * smoothstep(1.3, 0.6, e)
     } else {
         0.0
     };
-    let nostril = [110.0, 62.0, 56.0];
+    let nostril = [74.0, 42.0, 40.0];
     let hair_colour = hair::colour(u, y);
     let c = |i: usize| {
         let bare = f32::from(skin[i]) + (nostril[i] - f32::from(skin[i])) * k;
@@ -139,8 +141,8 @@ fn bare_skin(x: f32, y: f32, z: f32, front: f32) -> [u8; 4] {
     // Each tint: a target colour and how much of it.
     let tints = [
         (
-            [222.0, 122.0, 118.0],
-            0.33 * gauss(ax - 40.0, 12.0) * gauss(y + 10.0, 10.0) * f,
+            [222.0, 132.0, 122.0],
+            0.2 * gauss(ax - 40.0, 15.0) * gauss(y + 10.0, 13.0) * f,
         ),
         (
             [220.0, 130.0, 120.0],

@@ -56,9 +56,9 @@ impl Point {
 
 /// How far a brow point's zone reaches.
 const BROW_REACH: f32 = 22.0;
-/// The lowest point of the jaw's zone: down the front of the neck, so that the zone fades
-/// out on the throat (a steep surface that stretches as the jaw opens) rather than under
-/// the chin (where it would fold).
+/// The lowest point of the jaw's zone. The zone leaves the neck out: it fades across the
+/// skin under the jaw, which lies nearly flat and shears as the jaw opens; faded down the
+/// neck's front, a steep surface, an open jaw folds it.
 const JAW_ZONE_BOTTOM: f32 = -125.0;
 
 /// The raised cosine over the 3-D distance, with weight 0.5: how most points move.
@@ -73,6 +73,7 @@ pub(super) fn skin_points(skin: &Skin) -> (Vec<Point>, f32) {
         part: skin,
         slit,
         pivot,
+        on_neck,
     } = skin;
     let mut items: Vec<Point> = Vec::new();
     let sp = |v: u32| skin.positions[v as usize];
@@ -169,6 +170,7 @@ pub(super) fn skin_points(skin: &Skin) -> (Vec<Point>, f32) {
     let chin = skin.nearest([0.0, -100.0, 80.0]);
     let zone = skin.select(|v, p| {
         (is_lower(v) || p[1] < ym - 0.1 || (p[1] <= ym + 0.1 && p[0].abs() >= w - 0.5))
+            && !on_neck[v as usize]
             && p[1] >= JAW_ZONE_BOTTOM
             && p[0].abs() <= 60.0
             && p[2] > 0.0
