@@ -106,6 +106,12 @@ pub(super) fn brow_line_y(ax: f32) -> f32 {
     BROW_Y + BROW_ARCH * (std::f32::consts::PI * ((ax - 12.0) / 34.0).clamp(0.0, 1.0)).sin()
 }
 
+/// Half the brows' thickness at `ax` from the face's middle: 2.6 at their inner end,
+/// tapering to 1.2 at their outer end.
+pub(super) fn brow_half_width(ax: f32) -> f32 {
+    2.6 - 1.4 * ((ax - 12.0) / 34.0).clamp(0.0, 1.0)
+}
+
 /// Column parameter u in 0..1 to the angle about the vertical axis (0 = front), denser at
 /// the front where the features are.
 pub(super) fn phi(u: f32) -> f32 {

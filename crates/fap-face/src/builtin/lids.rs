@@ -236,7 +236,7 @@ mod tests {
     use super::*;
     use crate::builtin::EYE_CENTRES;
     use crate::builtin::eyes::eye_centre;
-    use crate::builtin::head::brow_line_y;
+    use crate::builtin::head::{brow_half_width, brow_line_y};
 
     /// From row `LID_MEETS_SKIN` out, and past the sheets, the lids lie on the skin and the
     /// skin is not carved: the skin around the sheets keeps its shape and its shading.
@@ -278,7 +278,7 @@ mod tests {
                 let top = ey + edge + span + LID_FAR_BAND[0];
                 let ax = (ex + dx).abs();
                 let brow_y = brow_line_y(ax);
-                let brow_bottom = brow_y - (2.4 - 0.035 * (ax - 12.0));
+                let brow_bottom = brow_y - brow_half_width(ax) - 0.5;
                 assert!(
                     top < brow_bottom,
                     "at x {}: sheet top {top}, brow {brow_bottom}",

@@ -64,7 +64,8 @@ pub struct BuiltinParts {
     pub fdp: String,
     /// The meshes, in the order of the `.fdp`'s Rest entity.
     pub meshes: Vec<Mesh>,
-    /// Their textures (`skin.png`, `eye.png`, `lid_upper.png`, `lid_lower.png`), by mesh.
+    /// Their textures (`skin.png`, `eye.png`, `lid_upper.png`, `lid_lower.png`, `teeth.png`),
+    /// by mesh.
     pub textures: Vec<Option<Texture>>,
 }
 

@@ -9,60 +9,41 @@ use super::part::{Part, Piece};
 use super::points::{Influence, Point};
 use super::teeth::teeth;
 
-/// A box with corners `lo`..`hi`, faces outward.
-fn cuboid(part: &mut Part, lo: [f32; 3], hi: [f32; 3]) {
-    let c = |x: bool, y: bool, z: bool| {
+/// The upper half of an ellipsoid centred at `centre` with half axes `radii`, closed by a
+/// flat floor, faces outward: the tongue, rounded at its tip and sides.
+fn dome(part: &mut Part, centre: [f32; 3], radii: [f32; 3]) {
+    const STACKS: usize = 6;
+    const SLICES: usize = 16;
+    let at = |i: usize, j: usize| -> [f32; 3] {
+        let theta = std::f32::consts::FRAC_PI_2 * i as f32 / STACKS as f32;
+        let phi = std::f32::consts::TAU * j as f32 / SLICES as f32;
         [
-            if x { hi[0] } else { lo[0] },
-            if y { hi[1] } else { lo[1] },
-            if z { hi[2] } else { lo[2] },
+            centre[0] + radii[0] * theta.sin() * phi.cos(),
+            centre[1] + radii[1] * theta.cos(),
+            centre[2] + radii[2] * theta.sin() * phi.sin(),
         ]
     };
-    // Each face has its own vertices (flat shading at the edges).
-    let faces: [[(bool, bool, bool); 4]; 6] = [
-        [
-            (false, false, true),
-            (true, false, true),
-            (true, true, true),
-            (false, true, true),
-        ],
-        [
-            (true, false, false),
-            (false, false, false),
-            (false, true, false),
-            (true, true, false),
-        ],
-        [
-            (false, true, true),
-            (true, true, true),
-            (true, true, false),
-            (false, true, false),
-        ],
-        [
-            (false, false, false),
-            (true, false, false),
-            (true, false, true),
-            (false, false, true),
-        ],
-        [
-            (true, false, true),
-            (true, false, false),
-            (true, true, false),
-            (true, true, true),
-        ],
-        [
-            (false, false, false),
-            (false, false, true),
-            (false, true, true),
-            (false, true, false),
-        ],
-    ];
-    for f in faces {
-        let v: Vec<u32> = f
-            .iter()
-            .map(|&(x, y, z)| part.vertex(c(x, y, z), [0.0, 0.0]))
-            .collect();
-        part.quad(v[0], v[1], v[2], v[3]);
+    let top = part.vertex(at(0, 0), [0.0, 0.0]);
+    let rings: Vec<Vec<u32>> = (1..=STACKS)
+        .map(|i| {
+            (0..SLICES)
+                .map(|j| part.vertex(at(i, j), [0.0, 0.0]))
+                .collect()
+        })
+        .collect();
+    // Seen from above, phi turns from +x toward +z: clockwise, so the fan and the quads
+    // go the other way round to face out.
+    for j in 0..SLICES {
+        let k = (j + 1) % SLICES;
+        part.triangle(top, rings[0][k], rings[0][j]);
+        for r in 0..STACKS - 1 {
+            part.quad(rings[r][j], rings[r][k], rings[r + 1][k], rings[r + 1][j]);
+        }
+    }
+    let floor = part.vertex([centre[0], centre[1], centre[2]], [0.0, 0.0]);
+    for j in 0..SLICES {
+        let k = (j + 1) % SLICES;
+        part.triangle(floor, rings[STACKS - 1][j], rings[STACKS - 1][k]);
     }
 }
 
@@ -76,25 +57,38 @@ pub(super) fn mouth(lip_front: f32) -> (Vec<Piece>, Vec<Point>) {
     let z0 = lip_front - 5.0;
     let mut cavity = Part::default();
     let cavity_floor = {
-        let z = z0 - 16.0;
-        // Narrower below, as the open mouth is, so that the lowered corners stay behind
-        // the chin.
-        let a = cavity.vertex([-16.0, ym - 22.0, z], [0.0, 0.0]);
-        let b = cavity.vertex([16.0, ym - 22.0, z], [0.0, 0.0]);
-        let c = cavity.vertex([24.0, ym + 9.0, z], [0.0, 0.0]);
-        let d = cavity.vertex([-24.0, ym + 9.0, z], [0.0, 0.0]);
-        cavity.quad(a, b, c, d);
-        let anchor = cavity.anchor([0.0, ym - 22.0 - 4000.0, z]);
-        vec![a, b, anchor]
+        // A bowl: wide at the top, narrower below, as the open mouth is, so that the
+        // lowered corners stay behind the chin; deepest in its middle, so that it shades
+        // from its rim inward instead of showing one flat dark face. Its bottom row (with
+        // a far anchor) goes down with the jaw.
+        const N: usize = 6;
+        let (top, bottom) = (ym + 9.0, ym - 22.0);
+        let mut grid = Vec::with_capacity((N + 1) * (N + 1));
+        for r in 0..=N {
+            let t = r as f32 / N as f32;
+            let half = 24.0 + (16.0 - 24.0) * t;
+            for c in 0..=N {
+                let xn = 2.0 * c as f32 / N as f32 - 1.0;
+                let depth = 7.0 * (1.0 - xn * xn) * (std::f32::consts::PI * t).sin();
+                let p = [half * xn, top + (bottom - top) * t, z0 - 14.0 - depth];
+                grid.push(cavity.vertex(p, [0.0, 0.0]));
+            }
+        }
+        let at = |r: usize, c: usize| grid[r * (N + 1) + c];
+        for r in 0..N {
+            for c in 0..N {
+                cavity.quad(at(r + 1, c), at(r + 1, c + 1), at(r, c + 1), at(r, c));
+            }
+        }
+        let anchor = cavity.anchor([0.0, bottom - 4000.0, z0 - 14.0]);
+        let mut floor: Vec<u32> = (0..=N).map(|c| at(N, c)).collect();
+        floor.push(anchor);
+        floor
     };
     let (teeth_pieces, mut points) = teeth(ym, z0);
     let mut tongue = Part::default();
-    cuboid(
-        &mut tongue,
-        [-11.0, ym - 10.0, z0 - 18.0],
-        [11.0, ym - 5.0, z0 - 6.0],
-    );
-    let tip = tongue.nearest([0.0, ym - 5.0, z0 - 6.0]);
+    dome(&mut tongue, [0.0, ym - 10.0, z0 - 12.0], [11.0, 5.0, 7.0]);
+    let tip = tongue.nearest([0.0, ym - 7.0, z0 - 5.0]);
     let body = tongue.nearest([0.0, ym - 5.0, z0 - 18.0]);
     tongue.anchor([0.0, ym - 4000.0, z0]);
     let sph = |fap| Influence::new(fap, InfluenceType::Sph, 0.5);

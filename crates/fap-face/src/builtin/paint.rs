@@ -3,8 +3,11 @@
 //! they lie on, with the lash line).
 
 use super::hair;
-use super::head::{brow_line_y, front_at, gauss, head_point, phi, skin_heights, skin_y};
+use super::head::{
+    brow_half_width, brow_line_y, front_at, gauss, head_point, phi, skin_heights, skin_y,
+};
 use super::lids::{LID_HALF_WIDTH, lid_rows, lid_texel_place};
+use super::teeth::TEETH_PER_ROW;
 use super::{EYE_CENTRES, EYE_RADIUS, IRIS_RADIUS, MOUTH_HALF_WIDTH, MOUTH_Y};
 use crate::smoothstep::smoothstep;
 use crate::texture::Texture;
@@ -20,6 +23,8 @@ pub(super) enum TextureId {
     LidUpper,
     /// A lower lid.
     LidLower,
+    /// The teeth (both rows share it): enamel, the gaps between teeth, the gums.
+    Teeth,
 }
 
 impl TextureId {
@@ -30,16 +35,18 @@ impl TextureId {
             TextureId::Eye => "eye.png",
             TextureId::LidUpper => "lid_upper.png",
             TextureId::LidLower => "lid_lower.png",
+            TextureId::Teeth => "teeth.png",
         }
     }
 }
 
-/// The four textures, painted.
+/// The five textures, painted.
 pub(super) struct Textures {
     skin: Texture,
     eye: Texture,
     lid_upper: Texture,
     lid_lower: Texture,
+    teeth: Texture,
 }
 
 impl Textures {
@@ -53,6 +60,7 @@ impl Textures {
             eye: eye(),
             lid_upper: lid(true, [45, 30, 28], 0.6, 1.6),
             lid_lower: lid(false, [170, 120, 105], 0.3, 0.9),
+            teeth: teeth(),
         }
     }
 
@@ -63,6 +71,7 @@ impl Textures {
             TextureId::Eye => &self.eye,
             TextureId::LidUpper => &self.lid_upper,
             TextureId::LidLower => &self.lid_lower,
+            TextureId::Teeth => &self.teeth,
         }
     }
 }
@@ -87,12 +96,18 @@ fn skin_colour(u: f32, y: f32) -> [u8; 4] {
     if hair >= 1.0 {
         return to_rgb(hair::colour(u, y));
     }
-    // Brows.
-    let brow_y = brow_line_y(ax);
-    if front > 0.5 && (12.0..=47.0).contains(&ax) && (y - brow_y).abs() < 2.4 - 0.035 * (ax - 12.0)
-    {
-        return rgb(62, 44, 36);
-    }
+    // Brows: a soft-edged band, thick at the inner end and tapering outward, its colour
+    // broken by hair strokes slanting out and up.
+    let dy = y - brow_line_y(ax);
+    let half = brow_half_width(ax);
+    let brow = if front > 0.5 {
+        smoothstep(half + 0.5, half - 0.4, dy.abs())
+            * smoothstep(11.0, 13.5, ax)
+            * smoothstep(48.0, 44.5, ax)
+            * (0.9 + 0.1 * (ax * 4.7 - dy * 2.9 + 2.0 * (ax * 0.61).sin()).sin())
+    } else {
+        0.0
+    };
     // Lips: upper 5 and lower 6 units thick in the middle, thinning to the corners, with a
     // dark line where they meet.
     let lw = MOUTH_HALF_WIDTH + 1.0;
@@ -117,9 +132,11 @@ fn skin_colour(u: f32, y: f32) -> [u8; 4] {
     };
     let nostril = [74.0, 42.0, 40.0];
     let hair_colour = hair::colour(u, y);
+    let brow_colour = [58.0, 40.0, 32.0];
     let c = |i: usize| {
         let bare = f32::from(skin[i]) + (nostril[i] - f32::from(skin[i])) * k;
-        (bare + (hair_colour[i] - bare) * hair) as u8
+        let haired = bare + (hair_colour[i] - bare) * hair;
+        (haired + (brow_colour[i] - haired) * brow) as u8
     };
     rgb(c(0), c(1), c(2))
 }
@@ -220,6 +237,33 @@ fn eye() -> Texture {
         } else {
             rgb(232, 228, 222)
         }
+    })
+}
+
+/// The teeth: `s` across a row (`TEETH_PER_ROW` teeth), `t` from the biting edge (0) to
+/// the gums (1). Enamel, a little greyer and bluer toward the thin biting edge and warmer
+/// toward the root, a shadow in the gap between teeth, and the gums over the roots, their
+/// line arched over each tooth.
+fn teeth() -> Texture {
+    paint(256, 64, |s, t| {
+        let k = TEETH_PER_ROW as f32 * s;
+        let within = (std::f32::consts::PI * k).sin().abs();
+        let gum_line = 0.72 + 0.16 * (1.0 - within);
+        let gum = smoothstep(gum_line - 0.03, gum_line + 0.03, t);
+        let gap = smoothstep(0.22, 0.0, within) * 0.55;
+        let edge = smoothstep(0.18, 0.0, t);
+        let enamel = [
+            243.0 - 18.0 * edge + 4.0 * t,
+            238.0 - 12.0 * edge - 4.0 * t,
+            226.0 + 4.0 * edge - 16.0 * t,
+        ];
+        let gap_colour = [150.0, 120.0, 110.0];
+        let gums = [196.0, 108.0, 108.0];
+        let c = |i: usize| {
+            let tooth = enamel[i] + (gap_colour[i] - enamel[i]) * gap;
+            (tooth + (gums[i] - tooth) * gum).clamp(0.0, 255.0) as u8
+        };
+        rgb(c(0), c(1), c(2))
     })
 }
 

@@ -4,6 +4,7 @@
 use fap_format::FapId;
 use fap_format::fdp::InfluenceType;
 
+use super::paint::TextureId;
 use super::part::{Part, Piece};
 use super::points::{Influence, Point};
 
@@ -12,15 +13,18 @@ const TEETH_BEND: f32 = 6.0;
 /// How far each tooth's front bulges out of the row.
 const TOOTH_BULGE: f32 = 0.6;
 /// How far the biting edge draws back at the gaps between teeth.
-const TOOTH_NOTCH: f32 = 0.7;
+const TOOTH_NOTCH: f32 = 0.35;
+/// Teeth in each row, painted by `paint::teeth`.
+pub(super) const TEETH_PER_ROW: usize = 8;
 
 /// A row of teeth: a box `lo`..`hi` bent back into an arch (its ends `bend` units behind
 /// its middle, on a parabola), so that toward the mouth's corners the teeth recede into the
 /// dark of the mouth instead of ending in a flat white face. Faces outward.
-fn teeth_arch(part: &mut Part, lo: [f32; 3], hi: [f32; 3], bend: f32, teeth: usize, up: bool) {
-    // Four columns a tooth: each tooth's front bulges and its biting edge rounds off
+fn teeth_arch(part: &mut Part, lo: [f32; 3], hi: [f32; 3], bend: f32, up: bool) {
+    let teeth = TEETH_PER_ROW;
+    // Six columns a tooth: each tooth's front bulges and its biting edge rounds off
     // toward its sides, so that the row shows separate teeth rather than one block.
-    let columns = 4 * teeth;
+    let columns = 6 * teeth;
     let half = 0.5 * (hi[0] - lo[0]);
     let mid = 0.5 * (hi[0] + lo[0]);
     let back = |x: f32| bend * ((x - mid) / half).powi(2);
@@ -47,6 +51,11 @@ fn teeth_arch(part: &mut Part, lo: [f32; 3], hi: [f32; 3], bend: f32, teeth: usi
             y
         };
         [x, y, z - back(x) + bulge]
+    };
+    // The texture across the row and from the biting edge (0) to the gums (1).
+    let uv = |x: f32, y: f32| {
+        let from_edge = if up { y - lo[1] } else { hi[1] - y } / (hi[1] - lo[1]);
+        [(x - lo[0]) / (hi[0] - lo[0]), from_edge.clamp(0.0, 1.0)]
     };
     for w in xs.windows(2) {
         let (x0, x1) = (w[0], w[1]);
@@ -78,7 +87,7 @@ fn teeth_arch(part: &mut Part, lo: [f32; 3], hi: [f32; 3], bend: f32, teeth: usi
             ],
         ];
         for side in sides {
-            let v = side.map(|(x, y, z)| part.vertex(point(x, y, z), [0.0, 0.0]));
+            let v = side.map(|(x, y, z)| part.vertex(point(x, y, z), uv(x, y)));
             part.quad(v[0], v[1], v[2], v[3]);
         }
     }
@@ -90,7 +99,7 @@ fn teeth_arch(part: &mut Part, lo: [f32; 3], hi: [f32; 3], bend: f32, teeth: usi
             (hi[1], hi[2]),
             (hi[1], lo[2]),
         ];
-        let v = corners.map(|(y, z)| part.vertex(point(x, y, z), [0.0, 0.0]));
+        let v = corners.map(|(y, z)| part.vertex(point(x, y, z), uv(x, y)));
         if sign > 0.0 {
             part.quad(v[1], v[0], v[3], v[2]);
         } else {
@@ -98,9 +107,6 @@ fn teeth_arch(part: &mut Part, lo: [f32; 3], hi: [f32; 3], bend: f32, teeth: usi
         }
     }
 }
-
-/// The teeth's colour.
-const ENAMEL: [f32; 3] = [0.96, 0.95, 0.90];
 
 /// The upper and lower teeth behind lips whose contact line is at `ym` and whose mouth
 /// cavity's front is at `z0`, with feature points 9.10 (upper) and 9.11 (lower, moved
@@ -112,7 +118,6 @@ pub(super) fn teeth(ym: f32, z0: f32) -> (Vec<Piece>, Vec<Point>) {
         [-15.0, ym - 1.5, z0 - 8.0],
         [15.0, ym + 6.0, z0 - 2.0],
         TEETH_BEND,
-        8,
         true,
     );
     let ut = upper.nearest([0.0, ym - 1.5, z0 - 2.0]);
@@ -122,7 +127,6 @@ pub(super) fn teeth(ym: f32, z0: f32) -> (Vec<Piece>, Vec<Point>) {
         [-14.0, ym - 8.0, z0 - 9.0],
         [14.0, ym - 1.5, z0 - 3.0],
         TEETH_BEND,
-        8,
         false,
     );
     let lt = lower.nearest([0.0, ym - 1.5, z0 - 3.0]);
@@ -141,14 +145,14 @@ pub(super) fn teeth(ym: f32, z0: f32) -> (Vec<Piece>, Vec<Point>) {
         Piece {
             name: "teeth_upper",
             part: upper,
-            texture: None,
-            diffuse: ENAMEL,
+            texture: Some(TextureId::Teeth),
+            diffuse: [1.0, 1.0, 1.0],
         },
         Piece {
             name: "teeth_lower",
             part: lower,
-            texture: None,
-            diffuse: ENAMEL,
+            texture: Some(TextureId::Teeth),
+            diffuse: [1.0, 1.0, 1.0],
         },
     ];
     (pieces, points)
