@@ -81,8 +81,19 @@ pub struct BoundPoint {
     pub feature_point: Option<FeaturePointId>,
     /// The mesh (index in [`Face::meshes`]).
     pub mesh: usize,
-    /// The control vertex.
+    /// The control vertex: where the feature point is. It is the vertex the file names,
+    /// except for a point the file puts on another point's vertex while leaving that vertex
+    /// out of its own zone (see [`BoundPoint::file_vertex`]).
     pub vertex: u32,
+    /// The control vertex as the file names it. It differs from [`BoundPoint::vertex`] only
+    /// where the point's zone leaves this vertex out and the vertex is another point's
+    /// control vertex, inside that point's zone: two feature points on one vertex whose
+    /// surroundings the author split between them (Song's inner and outer lip corners, 2.4
+    /// and 8.3, 2.5 and 8.4). Such a point is read at the vertex of its own zone nearest to
+    /// this one (when that is within a tenth of the zone's reach), so that each point moves
+    /// its own side and the shared vertex is not moved by both. Xface's raw weights
+    /// ([`crate::deform::DeformMode::Xface`]) are measured from this vertex, as Xface does.
+    pub file_vertex: u32,
     /// The zone of influence: sorted, distinct, all inside the mesh.
     pub zone: Vec<u32>,
     /// The influences that are usable (known type, low-level FAP, finite weight).
@@ -372,9 +383,56 @@ fn bind(fdp: &fdp::Fdp, meshes: &[Mesh]) -> Vec<BoundPoint> {
             feature_point: item.feature_point(),
             mesh,
             vertex,
+            file_vertex: vertex,
             zone,
             influences,
         });
     }
+    read_shared_vertices(&mut out, meshes);
     out
+}
+
+/// Reads a point that the file puts on another point's control vertex, inside that point's
+/// zone but outside its own, at the vertex of its own zone nearest to it (see
+/// [`BoundPoint::file_vertex`]), when that vertex is within a tenth of the zone's reach (the
+/// largest distance from the named vertex to a vertex of the zone).
+fn read_shared_vertices(points: &mut [BoundPoint], meshes: &[Mesh]) {
+    let moved: Vec<(usize, u32)> = points
+        .iter()
+        .enumerate()
+        .filter_map(|(k, p)| {
+            let c = p.vertex;
+            if p.zone.is_empty() || p.zone.binary_search(&c).is_ok() {
+                return None;
+            }
+            let shared = points.iter().any(|q| {
+                q.name != p.name
+                    && q.mesh == p.mesh
+                    && q.vertex == c
+                    && q.zone.binary_search(&c).is_ok()
+            });
+            if !shared {
+                return None;
+            }
+            let positions = meshes.get(p.mesh)?.positions();
+            let at = |v: u32| positions.get(v as usize).copied().map(glam::Vec3::from);
+            let centre = at(c)?;
+            let (reach, nearest) = p
+                .zone
+                .iter()
+                .filter_map(|&v| Some((v, at(v)?.distance(centre))))
+                .fold((0.0f32, None::<(u32, f32)>), |(reach, best), (v, d)| {
+                    let best = match best {
+                        Some(b) if b.1 <= d => Some(b),
+                        _ => Some((v, d)),
+                    };
+                    (reach.max(d), best)
+                });
+            let (v, d) = nearest?;
+            (d <= 0.1 * reach).then_some((k, v))
+        })
+        .collect();
+    for (k, v) in moved {
+        points[k].vertex = v;
+    }
 }

@@ -145,20 +145,20 @@ fn song_holds_together_over_the_pose_grid() {
         "Song",
         &face,
         &Bounds {
-            // Goal 0 each. Measured today: skin 23 (disgust f), lids 19 (anger b), lips 67
+            // Goal 0 each. Measured today: skin 23 (disgust f), lids 19 (anger b), lips 61
             // (disgust a).
-            folded: [23, 19, 67],
-            // Goal SurfaceReport::STRETCH_LIMIT (3). Measured today: 62.25 (sadness u, on
-            // the lips' inner side).
-            stretch: 62.26,
+            folded: [23, 19, 61],
+            // Goal SurfaceReport::STRETCH_LIMIT (3). Measured today: 17.96 (sadness i, at the
+            // lip corners, where the stream moves the inner and outer corners apart).
+            stretch: 17.97,
             // The goal, met today (the lids slide over the eyeballs).
             lids_inside: 0,
             lid_depth: 0.0,
             // The goal, met today (the smallest gap is 0.35, anger b).
             brow_gap_above: 0.0,
-            // Goal 0. Measured today: 4 points, 0.150 mouth widths (neutral u).
-            lips_behind: 4,
-            lip_depth: 0.150,
+            // Goal 0. Measured today: 6 points, 0.085 mouth widths (neutral u).
+            lips_behind: 6,
+            lip_depth: 0.085,
         },
     );
 }

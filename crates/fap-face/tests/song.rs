@@ -191,3 +191,48 @@ fn xface_mode_deforms_bit_for_bit_as_before() {
     }
     assert_eq!(hash, 0x3044_7cbc_b044_b10f, "got {hash:#018x}");
 }
+
+/// Song puts its inner and outer lip corners on one vertex (2.4 and 8.3 on 159, 2.5 and 8.4 on
+/// 504), inside the inner corner's zone and outside the outer corner's: the outer corner is
+/// read at the nearest vertex of its own zone, so that with the outer lip filled from the
+/// inner the corner moves by the value, as the skin beside it does, instead of twice that.
+#[test]
+fn points_on_one_vertex_keep_their_own_sides() {
+    use fap_face::deform::{DeformOptions, Deformer};
+    use fap_format::FapId;
+    use fap_format::fap::Frame;
+    use fap_format::fap::fill::{self, FillRules};
+    let Some(path) = song() else { return };
+    let face = Face::load(&path, LoadOptions::default().textures(false)).expect("loads");
+    let point = |name: &str| {
+        face.points
+            .iter()
+            .find(|p| p.name == name)
+            .unwrap_or_else(|| panic!("{name}"))
+    };
+    let (inner, outer) = (point("2.4"), point("8.3"));
+    assert_eq!((inner.vertex, inner.file_vertex), (159, 159));
+    assert_eq!(outer.file_vertex, 159);
+    assert_ne!(outer.vertex, 159);
+    let rest = face.meshes[outer.mesh].positions();
+    let at = |v: u32| glam::Vec3::from(rest[v as usize]);
+    assert!(at(outer.vertex).distance(at(159)) < 0.2);
+    // FAP 6 (inner corner, sideways) with the outer corner filled from it.
+    let d = Deformer::new(&face, DeformOptions::default());
+    let mut frame = Frame::new(0);
+    frame
+        .set(FapId::new(6).expect("fap"), 200.0)
+        .expect("low level");
+    fill::inner_outer(&mut frame, FillRules::Standard);
+    let mut out = Vec::new();
+    d.apply(&frame, inner.mesh, rest, &mut out);
+    let moved = |v: u32| out[v as usize][0] - rest[v as usize][0];
+    let want = moved(inner.vertex);
+    for v in [159, outer.vertex] {
+        assert!(
+            (moved(v) - want).abs() < 0.02 * want.abs(),
+            "vertex {v} moves {}, the corner {want}",
+            moved(v)
+        );
+    }
+}

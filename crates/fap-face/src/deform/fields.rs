@@ -69,16 +69,25 @@ fn lip_point(id: Option<FeaturePointId>) -> bool {
 }
 
 /// The fields of every usable influence of `face`, in Xface's order (points in file order,
-/// influences in file order). With `with_control`, a control vertex that its own zone
-/// leaves out is added to it (weight of distance 0), so that the feature point itself moves.
+/// influences in file order). With `with_control` (the standard mode), distances are measured
+/// from where the feature point is read ([`crate::face::BoundPoint::vertex`]) and a control
+/// vertex that its own zone leaves out is added to it (weight of distance 0), so that the
+/// feature point itself moves; without it, from the vertex the file names, as Xface does.
 pub(super) fn raw(face: &Face, falloff: Falloff, with_control: bool) -> Vec<Field> {
     let mut out = Vec::new();
     for (k, point) in face.points.iter().enumerate() {
         let positions = face.meshes[point.mesh].positions();
-        let p = positions[point.vertex as usize];
+        // Xface measures from the vertex the file names; the standard mode from where the
+        // feature point is read (they differ only for a point on another's vertex).
+        let control = if with_control {
+            point.vertex
+        } else {
+            point.file_vertex
+        };
+        let p = positions[control as usize];
         let mut zone = point.zone.clone();
-        if with_control && let Err(i) = zone.binary_search(&point.vertex) {
-            zone.insert(i, point.vertex);
+        if with_control && let Err(i) = zone.binary_search(&control) {
+            zone.insert(i, control);
         }
         for inf in &point.influences {
             let rbf = falloff == Falloff::Paper && lip_point(point.feature_point);
