@@ -145,9 +145,9 @@ fn song_holds_together_over_the_pose_grid() {
         "Song",
         &face,
         &Bounds {
-            // Goal 0 each. Measured today: skin 23 (disgust f), lids 19 (anger b), lips 61
-            // (disgust a).
-            folded: [23, 19, 61],
+            // Goal 0 each. Measured today: skin 19 (surprise a), lids 17 (anger b), lips 56
+            // (disgust ai).
+            folded: [19, 17, 56],
             // Goal SurfaceReport::STRETCH_LIMIT (3). Measured today: 17.96 (sadness i, at the
             // lip corners, where the stream moves the inner and outer corners apart).
             stretch: 17.97,

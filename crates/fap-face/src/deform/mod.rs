@@ -29,10 +29,19 @@
 //!   value instead of adding up the overlapping zones;
 //! - every zone fades to 0 at its edge, so that large values do not tear the surface where
 //!   a zone's edge is nearer than its farthest vertex (`docs/deformation.md` has the rules);
-//! - the eyelid FAPs (19-22) slide the lids over the eyeballs: each of their vertices near an
-//!   eyeball moves along the eyeball's surface (the FAP's direction projected along z onto
-//!   the sphere's tangent plane at the vertex, so its motion across the face is unchanged and
-//!   only its depth follows the eyeball) instead of straight into it.
+//! - the fields of the ENS FAPs (brows, cheeks, nose, ears) get skirts where their zones are
+//!   too narrow for their motion: no field falls faster along the mesh than a motion of 512
+//!   units can follow without folding (see `slope`; the brow points, shaped together with
+//!   their neighbours, and the lips keep their zones);
+//! - the eyelid FAPs (19-22), and the skirts above, slide the lids over the eyeballs: each of
+//!   their vertices near an eyeball moves along the eyeball's surface (the FAP's direction
+//!   projected along z onto the sphere's tangent plane at the vertex, so its motion across
+//!   the face is unchanged and only its depth follows the eyeball) instead of straight into
+//!   it.
+//!
+//! A point that the file puts on another point's control vertex, leaving that vertex out of
+//! its own zone (Song's outer lip corners), is read beside it (see
+//! [`crate::face::BoundPoint::file_vertex`]), so that the shared vertex is not moved twice.
 //!
 //! So the same stream makes the same motion, in FAPU, on every face. [`DeformMode::Xface`]
 //! keeps Xface 1.0's raw weights, bit for bit, for streams authored against them.
@@ -57,6 +66,7 @@ mod adjacency;
 mod fields;
 mod lids;
 mod lip_fill;
+mod slope;
 mod taper;
 
 use fap_format::fap::Frame;
@@ -174,10 +184,33 @@ impl Deformer {
                 slots: vec![[Slot::default(); SLOTS]; m.vertex_count()],
             })
             .collect();
+        let centre = |mesh: usize| {
+            face.meshes[mesh]
+                .bounds()
+                .map(|(lo, hi)| Vec3::from(lo).midpoint(Vec3::from(hi)).to_array())
+        };
+        let eye = |item: &str| {
+            face.bindings
+                .iter()
+                .find(|(_, i)| i == item)
+                .and_then(|(m, _)| centre(*m).map(|c| (*m, c)))
+        };
+        // Eyes bound by name, or meshes whose names say so (the Song head has no binds).
+        let named = |word: &str| {
+            face.meshes
+                .iter()
+                .position(|m| m.name().to_ascii_lowercase().contains(word))
+                .and_then(|m| centre(m).map(|c| (m, c)))
+        };
+        let eyes = [
+            eye("LeftEye").or_else(|| named("eyeball_left")),
+            eye("RightEye").or_else(|| named("eyeball_right")),
+        ];
         let standard = opts.mode == DeformMode::Standard;
         let mut all = fields::raw(face, opts.falloff, standard);
         if standard {
             taper::taper(face, &mut all);
+            slope::limit(face, &mut all, |f| factor(f, &face.fapu, opts.units).abs());
             fields::normalise(face, &mut all);
         }
         let mut dropped = 0;
@@ -211,28 +244,6 @@ impl Deformer {
             }
         }
         let factors = std::array::from_fn(|i| factor(FapId::from_index(i), &face.fapu, opts.units));
-        let centre = |mesh: usize| {
-            face.meshes[mesh]
-                .bounds()
-                .map(|(lo, hi)| Vec3::from(lo).midpoint(Vec3::from(hi)).to_array())
-        };
-        let eye = |item: &str| {
-            face.bindings
-                .iter()
-                .find(|(_, i)| i == item)
-                .and_then(|(m, _)| centre(*m).map(|c| (*m, c)))
-        };
-        // Eyes bound by name, or meshes whose names say so (the Song head has no binds).
-        let named = |word: &str| {
-            face.meshes
-                .iter()
-                .position(|m| m.name().to_ascii_lowercase().contains(word))
-                .and_then(|m| centre(m).map(|c| (m, c)))
-        };
-        let eyes = [
-            eye("LeftEye").or_else(|| named("eyeball_left")),
-            eye("RightEye").or_else(|| named("eyeball_right")),
-        ];
         if standard {
             slide_lids(face, &eyes, &mut weights);
         }
@@ -368,10 +379,7 @@ impl Deformer {
 /// that turn as the eyes, whose own vertices keep their directions.
 fn slide_lids(face: &Face, eyes: &[Option<(usize, [f32; 3])>; 2], weights: &mut [MeshWeights]) {
     let eye_meshes: Vec<usize> = eyes.iter().flatten().map(|(m, _)| *m).collect();
-    let eyeballs: Vec<lids::Eyeball> = eye_meshes
-        .iter()
-        .filter_map(|&m| lids::Eyeball::fit(face.meshes[m].positions()))
-        .collect();
+    let eyeballs = eyeballs(face, eyes);
     if eyeballs.is_empty() {
         return;
     }
@@ -382,12 +390,20 @@ fn slide_lids(face: &Face, eyes: &[Option<(usize, [f32; 3])>; 2], weights: &mut 
         for (rest, row) in mesh.positions().iter().zip(&mut w.slots) {
             for s in row.iter_mut().filter(|s| s.fap != 0) {
                 let fap = FapId::from_index(usize::from(s.fap));
-                if lids::slides(fap) {
+                if lids::slides(fap) || slope::spreads(fap) {
                     s.dir = lids::direction(fap, s.dir, Vec3::from(*rest), &eyeballs);
                 }
             }
         }
     }
+}
+
+/// The spheres of the meshes that turn as the eyes, fitted to their rest positions.
+fn eyeballs(face: &Face, eyes: &[Option<(usize, [f32; 3])>; 2]) -> Vec<lids::Eyeball> {
+    eyes.iter()
+        .flatten()
+        .filter_map(|&(m, _)| lids::Eyeball::fit(face.meshes[m].positions()))
+        .collect()
 }
 
 /// Eye `k`'s (yaw, pitch), radians, from `angle` (a FAP's turn): FAPs 23 and 25 for the left
