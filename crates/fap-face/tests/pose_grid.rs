@@ -117,10 +117,10 @@ fn the_builtin_face_holds_together_over_the_pose_grid() {
         "built-in",
         &face,
         &Bounds {
-            // Goal 0 each. Measured today: skin 220 (surprise a: the skin under the chin
-            // and over the forehead; 30 under the chin in any open "a"), lids 62 (fear b:
-            // the lid sheets), lips 36 (disgust a).
-            folded: [220, 62, 36],
+            // Goal 0 each. Measured today: skin 59 (surprise a: the forehead over the
+            // raised brows and the chin), lids 62 (fear b: the lid sheets), lips 30
+            // (disgust a).
+            folded: [59, 62, 30],
             // Goal SurfaceReport::STRETCH_LIMIT (3). Measured today: 7.55 (a blink, the
             // lid sheets).
             stretch: 7.56,
