@@ -19,7 +19,7 @@ const EDGE: f32 = 1.6;
 /// distance from the face's middle plane is `ax`: a high forehead with the temples a
 /// little higher, sideburns in front of the ears, above the ears, and the nape at the back.
 pub(super) fn hairline(front: f32, ax: f32) -> f32 {
-    let forehead = 90.0 + 4.0 * gauss(ax - 40.0, 8.0);
+    let forehead = 90.0 + 4.0 * gauss(ax - 40.0, 8.0) + 1.6 * (noise(ax * 0.45, 7.3) - 0.5);
     let above_ears = 40.0;
     let sideburn = -10.0 * gauss(front - 0.38, 0.07);
     let nape = -50.0;
@@ -57,15 +57,35 @@ pub(super) fn cover(front: f32, ax: f32, y: f32, step: f32) -> f32 {
 }
 
 /// The hair's colour at column parameter `u` (around the head) and height `y`: dark
-/// brown, streaked along the strands (which run down from the crown), lighter where the
-/// light catches the top.
+/// brown, streaked irregularly along the strands (which run down from the crown), with a
+/// sheen where the light catches the top.
 pub(super) fn colour(u: f32, y: f32) -> [f32; 3] {
-    let a = u * std::f32::consts::TAU;
-    let streak = 0.5 * (a * 37.0 + 0.8 * (y * 0.05).sin()).sin()
-        + 0.3 * (a * 91.0 + 1.7 * (y * 0.031).cos()).sin()
-        + 0.2 * (a * 163.0 + y * 0.02).sin();
-    let k = 1.0 + 0.13 * streak + 0.12 * smoothstep(60.0, 125.0, y);
+    // Strands: noise stretched along them (down from the crown), at two scales.
+    let strands = 0.65 * noise(u * 260.0, y * 0.09) + 0.35 * noise(u * 610.0 + 17.0, y * 0.21);
+    // A sheen where the light catches the top of the head.
+    let sheen = 0.16 * gauss(y - 108.0, 9.0) * (u * std::f32::consts::TAU).cos().max(0.0);
+    let k = 0.8 + 0.4 * strands + sheen;
     [58.0 * k, 40.0 * k, 30.0 * k]
+}
+
+/// Value noise in 0..1 at (x, y): smooth between hashed values on the integer lattice.
+fn noise(x: f32, y: f32) -> f32 {
+    let (x0, y0) = (x.floor(), y.floor());
+    let (fx, fy) = (x - x0, y - y0);
+    let (sx, sy) = (fx * fx * (3.0 - 2.0 * fx), fy * fy * (3.0 - 2.0 * fy));
+    let h = |i: f32, j: f32| lattice(x0 as i32 + i as i32, y0 as i32 + j as i32);
+    let top = h(0.0, 0.0) + (h(1.0, 0.0) - h(0.0, 0.0)) * sx;
+    let bottom = h(0.0, 1.0) + (h(1.0, 1.0) - h(0.0, 1.0)) * sx;
+    top + (bottom - top) * sy
+}
+
+/// A value in 0..1 hashed from a lattice point (the same on every run).
+fn lattice(i: i32, j: i32) -> f32 {
+    let mut h = (i as u32).wrapping_mul(0x9E37_79B1) ^ (j as u32).wrapping_mul(0x85EB_CA77);
+    h ^= h >> 15;
+    h = h.wrapping_mul(0x2C1B_3C6D);
+    h ^= h >> 12;
+    (h & 0xFFFF) as f32 / 65535.0
 }
 
 #[cfg(test)]
@@ -78,6 +98,16 @@ mod tests {
         assert!((80.0..95.0).contains(&forehead), "{forehead}");
         assert!((35.0..45.0).contains(&hairline(0.0, 70.0)));
         assert!(hairline(-1.0, 0.0) < -40.0);
+    }
+
+    #[test]
+    fn the_noise_stays_in_range_and_is_smooth() {
+        for i in 0..200 {
+            let (x, y) = (i as f32 * 0.37, i as f32 * 0.11);
+            let n = noise(x, y);
+            assert!((0.0..=1.0).contains(&n), "{n}");
+            assert!((noise(x + 1e-3, y) - n).abs() < 0.01);
+        }
     }
 
     #[test]

@@ -187,6 +187,7 @@ fn relief(x: f32, y: f32) -> f32 {
     let fold = -2.0 * gauss(y - (MOUTH_Y - 12.0), 3.5) * gauss(x, 14.0);
     let chin = 4.5 * gauss(x, 14.0) * gauss(y + 86.0, 7.0);
     nose + wings
+        + neck_relief(ax, y)
         + sockets
         + brow
         + cheeks
@@ -197,6 +198,22 @@ fn relief(x: f32, y: f32) -> f32 {
         + lower
         + fold
         + chin
+}
+
+/// The shape on the front of the neck at (|x|, y): the two muscles running from behind the
+/// ears down to the breastbone (a V), the larynx between them, the notch above the
+/// breastbone and the collarbones out to the shoulders.
+fn neck_relief(ax: f32, y: f32) -> f32 {
+    if y > -95.0 {
+        return 0.0;
+    }
+    let t = ((-100.0 - y) / 85.0).clamp(0.0, 1.0);
+    let muscle_x = 42.0 + (11.0 - 42.0) * t;
+    let muscles = 3.0 * gauss(ax - muscle_x, 5.5) * smoothstep(-98.0, -115.0, y);
+    let larynx = 2.2 * gauss(ax, 5.0) * gauss(y + 122.0, 6.0);
+    let notch = -3.0 * gauss(ax, 7.0) * gauss(y + 178.0, 6.0);
+    let collarbones = 2.5 * gauss(y - (-181.0 + 0.08 * ax), 3.0) * smoothstep(8.0, 16.0, ax);
+    muscles + larynx + notch + collarbones
 }
 
 /// The distance from `p` to the segment `a`-`b`, and how far along it (0 at `a`, 1 at
