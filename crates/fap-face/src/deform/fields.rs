@@ -167,7 +167,9 @@ pub(super) fn normalise(face: &Face, fields: &mut Vec<Field>) {
         let m = members(mesh, fap);
         scale_points(face, fields, &m);
     }
+    let before: Vec<Field> = fields.clone();
     separate_neighbours(face, fields, &primary);
+    share_overlaps(face, fields, &before, &primary);
     let sources = fields.len();
     let mut lip_shares = LipShares::default();
     for &(mesh, fap) in &groups {
@@ -273,6 +275,103 @@ fn separate_neighbours(face: &Face, fields: &mut [Field], primary: &[usize]) {
             // the point's own motion and the far side of its zone are left as they were.
             for w in &mut field.weights {
                 w.1 *= ((1.0 - strength(n, w.0).powi(4)) / (1.0 - own)).clamp(0.0, 1.0);
+            }
+        }
+    }
+}
+
+/// Makes overlapping fields share their union instead of adding up: where the fields of
+/// several points of different FAPs along one axis (the three brow points of one side)
+/// reach a vertex, their weights there are scaled together so that they sum to the union
+/// `1 − Π (1 − F)` of the fields `F` before [`separate_neighbours`] faded them (each
+/// normalised, clamped to 0..1), and keep the shares [`separate_neighbours`] gave them.
+/// With neighbouring FAPs at one value the zones then move as one zone reaching as far as
+/// the farthest of them and falling off as fast as the slowest, never faster than one
+/// field: summed, three overlapping raised cosines of the brows rose above the brow line by
+/// more than any brow point and fell to 0 together, three times as steeply as one, and
+/// folded the forehead in surprise; and between the points, where the fades of
+/// [`separate_neighbours`] leave a dip, the union fills it (the brow line rises as a
+/// whole instead of waving). At a control vertex the neighbours' shares are 0 and its own
+/// field is 1, so every feature point keeps its exact motion. The jaw and the lips are
+/// left out (the lips ride the jaw, [`ride`], and are filled between their points by the
+/// lip fill, which needs their fields as they are), and so are the eyelid FAPs, whose
+/// fields must close each column of the lids as far as the opening there asks.
+fn share_overlaps(face: &Face, fields: &mut [Field], before: &[Field], primary: &[usize]) {
+    let axis = |f: &Field| -> Option<usize> {
+        let info = f.fap.info();
+        let p = &face.points[f.point];
+        let lip = p
+            .feature_point
+            .is_some_and(|id| matches!(id.group(), 2 | 8));
+        if primary[f.point] != f.point
+            || lip
+            || info.motion != MotionKind::Translation
+            || JAW.contains(&f.fap.number())
+            || super::lids::slides(f.fap)
+        {
+            return None;
+        }
+        info.unit_vector()?.iter().position(|c| c.abs() > 0.5)
+    };
+    // The fields of each (mesh, direction), by owner (point, FAP): their indices.
+    let mut groups: std::collections::BTreeMap<(usize, usize), Vec<((usize, usize), Vec<usize>)>> =
+        std::collections::BTreeMap::new();
+    for (i, f) in fields.iter().enumerate() {
+        let Some(a) = axis(f) else { continue };
+        let owners = groups.entry((f.mesh, a)).or_default();
+        let key = (f.point, f.fap.index());
+        match owners.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, list)) => list.push(i),
+            None => owners.push((key, vec![i])),
+        }
+    }
+    for owners in groups.values() {
+        if owners.len() < 2 || owners.len() > MAX_NEIGHBOURS {
+            continue;
+        }
+        // (vertex, owner, weight before the fades, weight now), every owner's fields summed.
+        let mut at: Vec<(u32, usize, f32, f32)> = Vec::new();
+        for (k, (_, list)) in owners.iter().enumerate() {
+            for &i in list {
+                for (&(v, now), &(_, was)) in fields[i].weights.iter().zip(&before[i].weights) {
+                    at.push((v, k, was, now));
+                }
+            }
+        }
+        at.sort_by_key(|e| (e.0, e.1));
+        let mut factor: Vec<(u32, f32)> = Vec::new();
+        for run in at.chunk_by(|a, b| a.0 == b.0) {
+            // Each owner's sums at this vertex.
+            let mut per: Vec<(usize, f32, f32)> = Vec::new();
+            for &(_, k, was, now) in run {
+                match per.last_mut() {
+                    Some(last) if last.0 == k => {
+                        last.1 += was;
+                        last.2 += now;
+                    }
+                    _ => per.push((k, was, now)),
+                }
+            }
+            if per.len() < 2 || per.iter().any(|e| e.2 < 0.0) {
+                continue;
+            }
+            let sum: f32 = per.iter().map(|e| e.2).sum();
+            let union = 1.0
+                - per
+                    .iter()
+                    .map(|e| 1.0 - e.1.clamp(0.0, 1.0))
+                    .product::<f32>();
+            if sum > 0.0 {
+                factor.push((run[0].0, union / sum));
+            }
+        }
+        for (_, list) in owners {
+            for &i in list {
+                for w in &mut fields[i].weights {
+                    if let Ok(j) = factor.binary_search_by_key(&w.0, |f| f.0) {
+                        w.1 *= factor[j].1;
+                    }
+                }
             }
         }
     }

@@ -26,7 +26,9 @@
 //! - each feature point's field fades out where a neighbour's field of another FAP along
 //!   the same axis takes over, so that neighbouring FAPs at one value (a lip that moves as
 //!   a whole, or the outer lip filled from the inner) still move each point by exactly that
-//!   value instead of adding up the overlapping zones;
+//!   value instead of adding up the overlapping zones; and where several such fields
+//!   overlap (the brow points of one side), they share the union of their zones instead
+//!   of adding up, so that together they fall off as one zone does;
 //! - every zone fades to 0 at its edge, so that large values do not tear the surface where
 //!   a zone's edge is nearer than its farthest vertex (`docs/deformation.md` has the rules);
 //! - the eyelid FAPs (19-22) slide the lids over the eyeballs: each of their vertices near an
