@@ -16,8 +16,17 @@ use crate::smoothstep::smoothstep;
 pub(super) const LID_HALF_WIDTH: f32 = 13.0;
 /// Radius of the cylinder (about the eye's vertical axis) the lids' free edges lie on.
 const LID_RADIUS: f32 = 13.2;
-/// How far the upper lid sheet reaches above its free edge (it stays below the brow).
-const UPPER_LID_HEIGHT: f32 = 3.2;
+/// How far the upper lid sheet reaches above its free edge (it stays below the brow): over
+/// twice as far as the recipes open the lid (fear and surprise, 450 IRISD, 4.3 units), so
+/// that a lid opened wide retracts into the sheet instead of folding over a short one
+/// whose far row stays, and a blink (1150 IRISD, 11 units) spreads over it (the sheet's
+/// texture stretched less than 3 times; over 3.2 units it was 7.5).
+const UPPER_LID_HEIGHT: f32 = 9.0;
+/// How far above its free edge the upper lid folds from the eyeball into the skin.
+const LID_FOLD_HEIGHT: f32 = 5.5;
+/// The rows of a lid sheet between its free edge and its far row (the far band has two
+/// more).
+const LID_ROWS: usize = 9;
 /// How far the lower lid sheet reaches below its free edge.
 const LOWER_LID_HEIGHT: f32 = 7.0;
 /// How far the lids' outer rows stand in front of the skin they blend into.
@@ -52,6 +61,7 @@ pub(super) fn lid_rows(dx: f32, up: bool) -> (f32, f32) {
 /// [`LID_MEETS_SKIN`] out. (Toward the nose the head stands in front of the eyeball, so
 /// there the lid rises to the skin in a crease.)
 pub(super) fn lid_z(eye: [f32; 3], dx: f32, flat: f32, y: f32) -> f32 {
+    let flat = fold_row(dx, flat, y > eye[1]);
     let hug = eye[2] + (LID_RADIUS * LID_RADIUS - dx * dx).max(0.0).sqrt();
     let skin = surface_z(eye[0] + dx, y) + LID_LIFT;
     // Toward the far row and toward the corners, the lid meets the skin it lies on.
@@ -61,6 +71,16 @@ pub(super) fn lid_z(eye: [f32; 3], dx: f32, flat: f32, y: f32) -> f32 {
     // `LID_MEETS_SKIN` (it never moves back, toward the eyeball).
     let floor = skin - 20.0 * (1.0 - smoothstep(SOCKET_EDGE, LID_MEETS_SKIN, flat));
     fold.max(floor)
+}
+
+/// Row `flat` of a lid sheet at `dx` (0 the free edge, 1 the far row) as a row of the
+/// lid's fold from the eyeball into the skin: the fold spans [`LID_FOLD_HEIGHT`] from the
+/// free edge (the whole lower sheet), and the upper sheet lies on the skin above it, so
+/// that its height only adds skin for the lid to retract into.
+fn fold_row(dx: f32, flat: f32, up: bool) -> f32 {
+    let (_, span) = lid_rows(dx, up);
+    let fold = if up { LID_FOLD_HEIGHT } else { span };
+    (flat * span / fold).min(1.0)
 }
 
 /// How far toward an eye's corner `dx` is, 0 in the middle part of the opening, 1 at the
@@ -96,6 +116,7 @@ pub(super) fn socket_limit(eyes: &[[f32; 3]; 2], x: f32, y: f32) -> Option<f32> 
             return None;
         }
         let lid = lid_z(eye, dx, flat, y);
+        let flat = fold_row(dx, flat, dy > 0.0);
         let front = if flat < SOCKET_EDGE {
             lid.min(dome)
         } else {
@@ -137,16 +158,16 @@ fn sheet(part: &mut Part, eye: [f32; 3], up: bool, mirror: bool) -> Vec<u32> {
     columns.sort_by(f32::total_cmp);
     let band = LID_FAR_BAND[usize::from(!up)];
     let first = part.len();
-    let (nx, ny) = (columns.len(), 9);
+    let (nx, ny) = (columns.len(), LID_ROWS + 3);
     for j in 0..ny {
         for &dx in &columns {
             let (edge, span) = lid_rows(dx, up);
-            // Rows 0..=6 spread over the lid, 7 and 8 over the far band.
-            let (flat, from_edge) = if j <= 6 {
-                let f = j as f32 / 6.0;
+            // Rows 0..=LID_ROWS spread over the lid, the last two over the far band.
+            let (flat, from_edge) = if j <= LID_ROWS {
+                let f = j as f32 / LID_ROWS as f32;
                 (f, span * f)
             } else {
-                (1.0, span + band * (j - 6) as f32 / 2.0)
+                (1.0, span + band * (j - LID_ROWS) as f32 / 2.0)
             };
             let dy = edge + from_edge;
             let y = eye[1] + if up { dy } else { -dy };
@@ -167,7 +188,7 @@ fn sheet(part: &mut Part, eye: [f32; 3], up: bool, mirror: bool) -> Vec<u32> {
         }
     }
     // The zone: the lid itself; the bands stay on the skin while the lid moves.
-    (0..=6)
+    (0..=LID_ROWS)
         .flat_map(|j| {
             columns
                 .iter()
@@ -207,15 +228,17 @@ pub(super) fn lids(eye: [f32; 3], k: usize) -> (Vec<Piece>, Vec<Point>) {
             mesh,
             vertex: edge,
             zone,
-            // Mostly flat across (WaveY), with a fifth that falls off toward the
+            // A little over half flat across (WaveY), the rest falling off toward the
             // corners (Sph): a blink then brings each column of the free edge down
             // about as far as the opening there asks, instead of the middle's amount
             // everywhere, which slid the lid 2 units past the lower one toward the
             // corners and sheared it against the fixed side bands (a rectangle around
-            // each closed eye). More of the falloff leaves the corners open.
+            // each closed eye). The WaveY part reaches as far as the sheet's far row,
+            // so it stays high at the corners' edge; with less of the falloff the
+            // corners close too far, with more they stay open.
             influences: vec![
-                Influence::new(fap, InfluenceType::WaveY, 0.4),
-                Influence::new(fap, InfluenceType::Sph, 0.1),
+                Influence::new(fap, InfluenceType::WaveY, 0.275),
+                Influence::new(fap, InfluenceType::Sph, 0.225),
             ],
         });
         pieces.push(Piece {

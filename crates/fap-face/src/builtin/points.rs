@@ -54,8 +54,12 @@ impl Point {
     }
 }
 
-/// How far a brow point's zone reaches.
-const BROW_REACH: f32 = 22.0;
+/// How far a brow point's zone reaches: twice the largest raise the recipes ask (surprise,
+/// 370 ENS, about 15 units), so that the forehead above a raised brow falls off over the
+/// zone without turning over (the three points' zones share their union, see
+/// `deform::fields`, so a wide zone no longer adds up over its neighbours; at 22 the
+/// forehead folded above the brows in surprise and fear).
+const BROW_REACH: f32 = 30.0;
 /// The lowest point of the jaw's zone: down the front of the neck, so that the zone fades
 /// out on the throat (a steep surface that stretches as the jaw opens) rather than under
 /// the chin (where it would fold).
@@ -233,8 +237,6 @@ pub(super) fn skin_points(skin: &Skin) -> (Vec<Point>, f32) {
         for (j, (bx, (name, fap))) in [14.0f32, 29.0, 44.0].into_iter().zip(points).enumerate() {
             let v = skin.nearest([sx * bx, brow_line_y(bx), 90.0]);
             let vp = sp(v);
-            // Wide enough that a brow raised as far as surprise raises it stretches the
-            // forehead instead of folding it at the zone's top.
             let zone = skin.select(|_, p| front(p) && dist(p, vp) <= BROW_REACH);
             let mut influences = vec![sph(fap)];
             if j == 0 {
