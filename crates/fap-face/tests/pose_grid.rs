@@ -117,13 +117,13 @@ fn the_builtin_face_holds_together_over_the_pose_grid() {
         "built-in",
         &face,
         &Bounds {
-            // Goal 0 each. Measured today: skin 220 (surprise a: the skin under the chin
-            // and over the forehead; 30 under the chin in any open "a"), lids 62 (fear b:
-            // the lid sheets), lips 36 (disgust a).
-            folded: [220, 62, 36],
-            // Goal SurfaceReport::STRETCH_LIMIT (3). Measured today: 7.55 (a blink, the
-            // lid sheets).
-            stretch: 7.56,
+            // Goal 0 each. Measured today: skin 162 (surprise a: the skin under the chin
+            // and around the mouth; 30 under the chin in any open "a"; none in silence),
+            // lids 2 (a blink, at the upper sheets' inner corners), lips 36 (disgust a).
+            folded: [162, 2, 36],
+            // Goal SurfaceReport::STRETCH_LIMIT (3). Measured today: 6.23 (surprise a, at
+            // the mouth's corners; a blink stretches the lid sheets 2.85).
+            stretch: 6.24,
             // The goal, met today.
             lids_inside: 0,
             lid_depth: 0.0,
@@ -145,9 +145,10 @@ fn song_holds_together_over_the_pose_grid() {
         "Song",
         &face,
         &Bounds {
-            // Goal 0 each. Measured today: skin 23 (disgust f), lids 19 (anger b), lips 67
-            // (disgust a).
-            folded: [23, 19, 67],
+            // Goal 0 each. Measured today: skin 23 (disgust f), lids 25 (anger b: the
+            // lowered brows over the upper lids; 19 while the brow zones added up), lips
+            // 67 (disgust a).
+            folded: [23, 25, 67],
             // Goal SurfaceReport::STRETCH_LIMIT (3). Measured today: 62.25 (sadness u, on
             // the lips' inner side).
             stretch: 62.26,
