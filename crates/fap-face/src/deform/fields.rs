@@ -280,6 +280,9 @@ fn separate_neighbours(face: &Face, fields: &mut [Field], primary: &[usize]) {
     }
 }
 
+/// Fields by owner: ((point, FAP index), the indices of that owner's fields).
+type Owners = Vec<((usize, usize), Vec<usize>)>;
+
 /// Makes overlapping fields share their union instead of adding up: where the fields of
 /// several points of different FAPs along one axis (the three brow points of one side)
 /// reach a vertex, their weights there are scaled together so that they sum to the union
@@ -314,7 +317,7 @@ fn share_overlaps(face: &Face, fields: &mut [Field], before: &[Field], primary: 
         info.unit_vector()?.iter().position(|c| c.abs() > 0.5)
     };
     // The fields of each (mesh, direction), by owner (point, FAP): their indices.
-    let mut groups: std::collections::BTreeMap<(usize, usize), Vec<((usize, usize), Vec<usize>)>> =
+    let mut groups: std::collections::BTreeMap<(usize, usize), Owners> =
         std::collections::BTreeMap::new();
     for (i, f) in fields.iter().enumerate() {
         let Some(a) = axis(f) else { continue };
