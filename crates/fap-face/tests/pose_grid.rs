@@ -117,13 +117,13 @@ fn the_builtin_face_holds_together_over_the_pose_grid() {
         "built-in",
         &face,
         &Bounds {
-            // Goal 0 each. Measured today: skin 162 (surprise a: the skin under the chin
-            // and around the mouth; 30 under the chin in any open "a"; none in silence),
-            // lids 2 (a blink, at the upper sheets' inner corners), lips 36 (disgust a).
-            folded: [162, 2, 36],
-            // Goal SurfaceReport::STRETCH_LIMIT (3). Measured today: 6.23 (surprise a, at
-            // the mouth's corners; a blink stretches the lid sheets 2.85).
-            stretch: 6.24,
+            // Goal 0 each. Measured today: skin 6 (joy i: under the outer corners of the
+            // eyes; none in silence), lids 28 (a blink, the upper sheets; 4 in fear), lips
+            // 30 (disgust a).
+            folded: [6, 28, 30],
+            // Goal SurfaceReport::STRETCH_LIMIT (3). Measured today: 7.12 (surprise a, at
+            // the mouth's corners).
+            stretch: 7.13,
             // The goal, met today.
             lids_inside: 0,
             lid_depth: 0.0,
@@ -145,13 +145,12 @@ fn song_holds_together_over_the_pose_grid() {
         "Song",
         &face,
         &Bounds {
-            // Goal 0 each. Measured today: skin 23 (disgust f), lids 25 (anger b: the
-            // lowered brows over the upper lids; 19 while the brow zones added up), lips
-            // 67 (disgust a).
-            folded: [23, 25, 67],
-            // Goal SurfaceReport::STRETCH_LIMIT (3). Measured today: 62.25 (sadness u, on
-            // the lips' inner side).
-            stretch: 62.26,
+            // Goal 0 each. Measured today: skin 15 (surprise a), lids 17 (anger b: the
+            // lowered brows over the upper lids), lips 56 (disgust ai).
+            folded: [15, 17, 56],
+            // Goal SurfaceReport::STRETCH_LIMIT (3). Measured today: 17.96 (sadness i, the
+            // mouth's corners, which Song's lower corners lower apart).
+            stretch: 17.97,
             // The goal, met today (the lids slide over the eyeballs).
             lids_inside: 0,
             lid_depth: 0.0,

@@ -19,7 +19,7 @@ const EDGE: f32 = 1.6;
 /// distance from the face's middle plane is `ax`: a high forehead with the temples a
 /// little higher, sideburns in front of the ears, above the ears, and the nape at the back.
 pub(super) fn hairline(front: f32, ax: f32) -> f32 {
-    let forehead = 90.0 + 4.0 * gauss(ax - 40.0, 8.0) + 1.6 * (noise(ax * 0.45, 7.3) - 0.5);
+    let forehead = 90.0 + 4.0 * gauss(ax - 40.0, 8.0);
     let above_ears = 40.0;
     let sideburn = -10.0 * gauss(front - 0.38, 0.07);
     let nape = -50.0;

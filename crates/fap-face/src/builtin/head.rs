@@ -259,6 +259,9 @@ fn skull_radius(s: f32, c: f32, y: f32) -> f32 {
 /// shoulders; 0 above the jaw, where the skull alone is the surface.
 fn neck_radius(s: f32, c: f32, y: f32) -> f32 {
     let on = smoothstep(-50.0, -100.0, y);
+    if on <= 0.0 {
+        return 0.0;
+    }
     let shoulders = smoothstep(-128.0, -190.0, y).powf(1.3);
     on * section(
         s,
@@ -276,10 +279,16 @@ pub(super) fn head_point(u: f32, y: f32) -> [f32; 3] {
     let a = phi(u);
     let (s, c) = a.sin_cos();
     let (rh, rn) = (skull_radius(s, c, y), neck_radius(s, c, y));
-    let r = (rh.powi(4) + rn.powi(4)).powf(0.25);
+    let r = if rn > 0.0 {
+        (rh.powi(4) + rn.powi(4)).powf(0.25)
+    } else {
+        rh
+    };
     let mut p = [r * s, y, r * c];
     let front = c.max(0.0).powi(2);
-    p[2] += relief(p[0], y) * front;
+    if front > 0.0 {
+        p[2] += relief(p[0], y) * front;
+    }
     let t = hair::depth(c, p[0].abs(), y) * (1.0 + hair::clumps(a, y));
     if t > 0.0 {
         let up = smoothstep(CAP_FROM, Y_TOP, y);

@@ -16,14 +16,15 @@ use crate::smoothstep::smoothstep;
 pub(super) const LID_HALF_WIDTH: f32 = 13.0;
 /// Radius of the cylinder (about the eye's vertical axis) the lids' free edges lie on.
 const LID_RADIUS: f32 = 13.2;
-/// How far the upper lid sheet reaches above its free edge (it stays below the brow): over
-/// twice as far as the recipes open the lid (fear and surprise, 450 IRISD, 4.3 units), so
-/// that a lid opened wide retracts into the sheet instead of folding over a short one
-/// whose far row stays, and a blink (1150 IRISD, 11 units) spreads over it (the sheet's
-/// texture stretched less than 3 times; over 3.2 units it was 7.5).
-const UPPER_LID_HEIGHT: f32 = 9.0;
+/// How far the upper lid sheet reaches above its free edge (it stays below the brow):
+/// more than the recipes open the lid (fear and surprise, 450 IRISD, 4.3 units), so that a
+/// lid opened wide retracts into the sheet instead of folding over a short one whose far
+/// row stays, and a blink (1150 IRISD, 11 units) spreads over it. Taller (9 units), the
+/// sheet folds still less but covers skin the brows move, and shows as a box around each
+/// eye in surprise; at 3.2 a wide-open lid folded it.
+const UPPER_LID_HEIGHT: f32 = 5.5;
 /// How far above its free edge the upper lid folds from the eyeball into the skin.
-const LID_FOLD_HEIGHT: f32 = 5.5;
+const LID_FOLD_HEIGHT: f32 = 4.5;
 /// The rows of a lid sheet between its free edge and its far row (the far band has two
 /// more).
 const LID_ROWS: usize = 9;
@@ -228,7 +229,7 @@ pub(super) fn lids(eye: [f32; 3], k: usize) -> (Vec<Piece>, Vec<Point>) {
             mesh,
             vertex: edge,
             zone,
-            // A little over half flat across (WaveY), the rest falling off toward the
+            // Two thirds flat across (WaveY), the rest falling off toward the
             // corners (Sph): a blink then brings each column of the free edge down
             // about as far as the opening there asks, instead of the middle's amount
             // everywhere, which slid the lid 2 units past the lower one toward the
@@ -237,8 +238,8 @@ pub(super) fn lids(eye: [f32; 3], k: usize) -> (Vec<Piece>, Vec<Point>) {
             // so it stays high at the corners' edge; with less of the falloff the
             // corners close too far, with more they stay open.
             influences: vec![
-                Influence::new(fap, InfluenceType::WaveY, 0.275),
-                Influence::new(fap, InfluenceType::Sph, 0.225),
+                Influence::new(fap, InfluenceType::WaveY, 0.32),
+                Influence::new(fap, InfluenceType::Sph, 0.18),
             ],
         });
         pieces.push(Piece {

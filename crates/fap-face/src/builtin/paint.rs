@@ -131,7 +131,11 @@ fn skin_colour(u: f32, y: f32) -> [u8; 4] {
         0.0
     };
     let nostril = [74.0, 42.0, 40.0];
-    let hair_colour = hair::colour(u, y);
+    let hair_colour = if hair > 0.0 {
+        hair::colour(u, y)
+    } else {
+        [0.0; 3]
+    };
     let brow_colour = [58.0, 40.0, 32.0];
     let c = |i: usize| {
         let bare = f32::from(skin[i]) + (nostril[i] - f32::from(skin[i])) * k;
