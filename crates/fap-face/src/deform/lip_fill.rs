@@ -12,10 +12,11 @@
 //! thickness and one thickness from the nearest lower-lip point. It only adds, and never
 //! carries a vertex further than the jaw itself.
 
-use std::cmp::Ordering;
+use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use super::adjacency::Adjacency;
+use super::total::Total;
 use crate::smoothstep::smoothstep;
 
 /// The most vertices a fill is computed over; a larger lip (a hostile face) is left as the
@@ -83,8 +84,9 @@ pub(super) fn shares(
             return dist;
         };
         dist[s] = 0.0;
-        let mut heap = BinaryHeap::from([Step(0.0, s)]);
-        while let Some(Step(d, i)) = heap.pop() {
+        // The nearest first; among equal distances the lowest region.
+        let mut heap = BinaryHeap::from([Reverse((Total(0.0), s))]);
+        while let Some(Reverse((Total(d), i))) = heap.pop() {
             if d > dist[i] {
                 continue;
             }
@@ -97,7 +99,7 @@ pub(super) fn shares(
                 let nd = d + p.distance(glam::Vec3::from(positions[region[j] as usize]));
                 if nd < dist[j] {
                     dist[j] = nd;
-                    heap.push(Step(nd, j));
+                    heap.push(Reverse((Total(nd), j)));
                 }
             }
         }
@@ -180,48 +182,10 @@ pub(super) fn fill(
         .collect()
 }
 
-/// A Dijkstra step: distance, then region index; ordered so that the heap pops the nearest.
-struct Step(f32, usize);
-
-impl PartialEq for Step {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == Ordering::Equal
-    }
-}
-
-impl Eq for Step {}
-
-impl PartialOrd for Step {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-impl Ord for Step {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A strip of quads along x: columns 0..n, rows 0 (y = 0) and 1 (y = 1).
-    fn strip(n: u32) -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
-        let mut p = Vec::new();
-        for i in 0..n {
-            p.push([i as f32, 0.0, 0.0]);
-            p.push([i as f32, 1.0, 0.0]);
-        }
-        let mut t = Vec::new();
-        for i in 0..n - 1 {
-            let (a, b, c, d) = (2 * i, 2 * i + 2, 2 * i + 3, 2 * i + 1);
-            t.push([a, b, c]);
-            t.push([a, c, d]);
-        }
-        (p, t)
-    }
+    use crate::deform::total::strip;
 
     #[test]
     fn the_fill_tops_up_between_the_points_and_stops_at_the_still_ones() {

@@ -70,6 +70,7 @@ mod lids;
 mod lip_fill;
 mod slope;
 mod taper;
+mod total;
 
 use fap_format::fap::Frame;
 use fap_format::fap::scale::{UnitTable, factor};

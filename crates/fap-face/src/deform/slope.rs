@@ -23,7 +23,7 @@
 //! middle of both lips, and skirts on Song's brows crowded the skin above the lids. Where a
 //! skirt reaches the skin over an eyeball, it slides over it as the lids do ([`super::lids`]).
 
-use std::cmp::Ordering;
+use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use fap_format::FapuKind;
@@ -32,6 +32,7 @@ use glam::Vec3;
 
 use super::adjacency::Adjacency;
 use super::fields::Field;
+use super::total::Total;
 use crate::face::Face;
 
 /// The FAP value, in its FAPU, that every field should carry without folding: half the
@@ -127,8 +128,12 @@ fn envelope(
     k: f32,
 ) -> Vec<(u32, f32)> {
     let mut height: std::collections::HashMap<u32, f32> = weights.iter().copied().collect();
-    let mut heap: BinaryHeap<Step> = weights.iter().map(|&(v, w)| Step(w, v)).collect();
-    while let Some(Step(h, v)) = heap.pop() {
+    // The highest first; among equal heights the lowest vertex.
+    let mut heap: BinaryHeap<(Total, Reverse<u32>)> = weights
+        .iter()
+        .map(|&(v, w)| (Total(w), Reverse(v)))
+        .collect();
+    while let Some((Total(h), Reverse(v))) = heap.pop() {
         if height.get(&v).is_some_and(|&held| held > h) {
             continue;
         }
@@ -142,7 +147,7 @@ fn envelope(
             let nh = h - k * p.distance(Vec3::from(*q));
             if nh > 1e-6 * h.max(0.0) && nh > height.get(&n).copied().unwrap_or(0.0) {
                 height.insert(n, nh);
-                heap.push(Step(nh, n));
+                heap.push((Total(nh), Reverse(n)));
             }
         }
     }
@@ -151,48 +156,10 @@ fn envelope(
     out
 }
 
-/// A step of the envelope's walk: height, then vertex; the heap pops the highest.
-struct Step(f32, u32);
-
-impl PartialEq for Step {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == Ordering::Equal
-    }
-}
-
-impl Eq for Step {}
-
-impl PartialOrd for Step {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-impl Ord for Step {
-    fn cmp(&self, other: &Self) -> Ordering {
-        self.0.total_cmp(&other.0).then(other.1.cmp(&self.1))
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A strip of quads along x, one unit apart: columns 0..n, rows y = 0 and y = 1.
-    fn strip(n: u32) -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
-        let mut p = Vec::new();
-        for i in 0..n {
-            p.push([i as f32, 0.0, 0.0]);
-            p.push([i as f32, 1.0, 0.0]);
-        }
-        let mut t = Vec::new();
-        for i in 0..n - 1 {
-            let (a, b, c, d) = (2 * i, 2 * i + 2, 2 * i + 3, 2 * i + 1);
-            t.push([a, b, c]);
-            t.push([a, c, d]);
-        }
-        (p, t)
-    }
+    use crate::deform::total::strip;
 
     #[test]
     fn a_steep_field_gets_a_skirt_and_keeps_its_peak() {
