@@ -34,6 +34,7 @@ use super::adjacency::Adjacency;
 use super::fields::Field;
 use super::total::Total;
 use crate::face::Face;
+use crate::mesh::Mesh;
 
 /// The FAP value, in its FAPU, that every field should carry without folding: half the
 /// unit's reference length (a FAPU is a 1024th of it), about what the generator's strongest
@@ -69,6 +70,11 @@ pub(super) fn limit(face: &Face, fields: &mut [Field], factor: impl Fn(fap_forma
                 .then(|| Adjacency::new(mesh.vertex_count(), mesh.triangles()))
         })
         .collect();
+    // The skirts may add at most as many weights as the zones and meshes hold, however
+    // many fields a face declares: a skirt is not in the file, so it must not let a small
+    // file make the deformer's memory grow with its count of fields times its meshes.
+    let mut budget: usize = fields.iter().map(|f| f.weights.len()).sum::<usize>()
+        + face.meshes.iter().map(Mesh::vertex_count).sum::<usize>();
     for field in fields.iter_mut() {
         if !spreads(field.fap) {
             continue;
@@ -89,7 +95,9 @@ pub(super) fn limit(face: &Face, fields: &mut [Field], factor: impl Fn(fap_forma
         }
         let k = MAX_STRAIN * top / motion;
         let positions = face.meshes[field.mesh].positions();
-        field.weights = envelope(&field.weights, positions, adjacency, k);
+        let before = field.weights.len();
+        field.weights = envelope(&field.weights, positions, adjacency, k, budget);
+        budget = budget.saturating_sub(field.weights.len().saturating_sub(before));
     }
 }
 
@@ -120,13 +128,16 @@ fn shares_its_skin(face: &Face, field: &Field) -> bool {
 /// The smallest field above `weights` (sorted by vertex) whose fall along any edge path is at
 /// most `k` per unit of length: each vertex's weight is the largest of `w(u) − k · d(u, v)`
 /// over the field's vertices u, d the shortest path along the edges (a Dijkstra from the
-/// highest weights down). Sorted by vertex.
+/// highest weights down). Sorted by vertex. At most `allowance` vertices are added; past
+/// that, only the field's own vertices are raised.
 fn envelope(
     weights: &[(u32, f32)],
     positions: &[[f32; 3]],
     adjacency: &Adjacency,
     k: f32,
+    allowance: usize,
 ) -> Vec<(u32, f32)> {
+    let limit = weights.len().saturating_add(allowance);
     let mut height: std::collections::HashMap<u32, f32> = weights.iter().copied().collect();
     // The highest first; among equal heights the lowest vertex.
     let mut heap: BinaryHeap<(Total, Reverse<u32>)> = weights
@@ -145,7 +156,11 @@ fn envelope(
                 continue;
             };
             let nh = h - k * p.distance(Vec3::from(*q));
-            if nh > 1e-6 * h.max(0.0) && nh > height.get(&n).copied().unwrap_or(0.0) {
+            let held = height.get(&n).copied();
+            if held.is_none() && height.len() >= limit {
+                continue;
+            }
+            if nh > 1e-6 * h.max(0.0) && nh > held.unwrap_or(0.0) {
                 height.insert(n, nh);
                 heap.push((Total(nh), Reverse(n)));
             }
@@ -168,7 +183,7 @@ mod tests {
         // Weight 1 on column 0, nothing beyond: a cliff. With k = 0.25 the envelope falls by
         // a quarter per unit and reaches to column 3.
         let field = [(0, 1.0), (1, 1.0)];
-        let out = envelope(&field, &p, &a, 0.25);
+        let out = envelope(&field, &p, &a, 0.25, usize::MAX);
         let at = |v: u32| out.iter().find(|w| w.0 == v).map_or(0.0, |w| w.1);
         assert_eq!(at(0), 1.0);
         assert!((at(2) - 0.75).abs() < 1e-6, "{}", at(2));
@@ -189,6 +204,18 @@ mod tests {
         let (p, t) = strip(6);
         let a = Adjacency::new(p.len(), &t);
         let field: Vec<(u32, f32)> = (0..12).map(|v| (v, 1.0 - 0.1 * (v / 2) as f32)).collect();
-        assert_eq!(envelope(&field, &p, &a, 0.25), field);
+        assert_eq!(envelope(&field, &p, &a, 0.25, usize::MAX), field);
+    }
+
+    #[test]
+    fn a_skirt_adds_no_more_vertices_than_its_allowance() {
+        let (p, t) = strip(40);
+        let a = Adjacency::new(p.len(), &t);
+        let field = [(0, 1.0), (1, 1.0)];
+        // A gentle fall would reach every column; an allowance of 3 adds 3 vertices.
+        let out = envelope(&field, &p, &a, 0.01, 3);
+        assert_eq!(out.len(), 5, "{out:?}");
+        assert!(out.iter().any(|w| w == &(0, 1.0)));
+        assert_eq!(envelope(&field, &p, &a, 0.01, 0), field);
     }
 }
