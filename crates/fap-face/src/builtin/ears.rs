@@ -8,7 +8,7 @@ use fap_format::FapId;
 use fap_format::fdp::InfluenceType;
 use glam::Vec3;
 
-use super::head::{gauss, head_point, skin_heights, skin_v};
+use super::head::{gauss, head_point, phi, skin_heights, skin_v};
 use super::paint::TextureId;
 use super::part::{Part, Piece};
 use super::points::{Influence, Point};
@@ -80,10 +80,7 @@ fn ear(sign: f32) -> Part {
         let (y, z) = (CENTRE_Y + up, FRONT_Z - back);
         let u = side_u(y, z);
         let p = head_point(u, y);
-        let a = std::f32::consts::PI * {
-            let s = 2.0 * u - 1.0;
-            0.5 * s + 0.5 * s * s * s
-        };
+        let a = phi(u);
         let normal = Vec3::new(a.sin(), 0.0, a.cos());
         let lift = -SET_IN + FLARE * back + out;
         let q = Vec3::new(p[0], y, p[2]) + lift * normal;

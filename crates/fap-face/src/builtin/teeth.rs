@@ -1,4 +1,5 @@
-//! The teeth: upper and lower rows, each a box bent back into an arch, the lower row
+//! The teeth: upper and lower rows of eight teeth, each row a box bent back into an arch,
+//! shaped and painted tooth by tooth (`paint::teeth`), the lower row
 //! moving with the jaw.
 
 use fap_format::FapId;
@@ -34,7 +35,7 @@ fn teeth_arch(part: &mut Part, lo: [f32; 3], hi: [f32; 3], bend: f32, up: bool) 
     let width = (hi[0] - lo[0]) / teeth as f32;
     // How far into its tooth x is: 0 at the gaps, 1 in the middle.
     let within = |x: f32| (std::f32::consts::PI * (x - lo[0]) / width).sin().abs();
-    // Each side has its own vertices (flat shading at the edges), as in `cuboid`; the
+    // Each side has its own vertices (flat shading at the edges); the
     // front bulges by tooth, and the biting edge (the bottom of the upper row, the top
     // of the lower) draws back at the gaps.
     let point = |x: f32, y: f32, z: f32| {
