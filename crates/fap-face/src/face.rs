@@ -397,6 +397,15 @@ fn bind(fdp: &fdp::Fdp, meshes: &[Mesh]) -> Vec<BoundPoint> {
 /// [`BoundPoint::file_vertex`]), when that vertex is within a tenth of the zone's reach (the
 /// largest distance from the named vertex to a vertex of the zone).
 fn read_shared_vertices(points: &mut [BoundPoint], meshes: &[Mesh]) {
+    // The points whose own zone holds their control vertex, by (mesh, vertex): one pass,
+    // so that a file with many points is not compared point by point with every other.
+    let mut holders: std::collections::HashMap<(usize, u32), Vec<&str>> =
+        std::collections::HashMap::new();
+    for q in points.iter() {
+        if q.zone.binary_search(&q.vertex).is_ok() {
+            holders.entry((q.mesh, q.vertex)).or_default().push(&q.name);
+        }
+    }
     let moved: Vec<(usize, u32)> = points
         .iter()
         .enumerate()
@@ -405,12 +414,9 @@ fn read_shared_vertices(points: &mut [BoundPoint], meshes: &[Mesh]) {
             if p.zone.is_empty() || p.zone.binary_search(&c).is_ok() {
                 return None;
             }
-            let shared = points.iter().any(|q| {
-                q.name != p.name
-                    && q.mesh == p.mesh
-                    && q.vertex == c
-                    && q.zone.binary_search(&c).is_ok()
-            });
+            let shared = holders
+                .get(&(p.mesh, c))
+                .is_some_and(|names| names.iter().any(|n| *n != p.name));
             if !shared {
                 return None;
             }
