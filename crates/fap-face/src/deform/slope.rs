@@ -75,6 +75,13 @@ pub(super) fn limit(face: &Face, fields: &mut [Field], factor: impl Fn(fap_forma
     // file make the deformer's memory grow with its count of fields times its meshes.
     let mut budget: usize = fields.iter().map(|f| f.weights.len()).sum::<usize>()
         + face.meshes.iter().map(Mesh::vertex_count).sum::<usize>();
+    // The points by (mesh, control vertex), so that each field looks up only the points
+    // its own weights reach.
+    let mut by_vertex: std::collections::HashMap<(usize, u32), Vec<usize>> =
+        std::collections::HashMap::new();
+    for (k, p) in face.points.iter().enumerate() {
+        by_vertex.entry((p.mesh, p.vertex)).or_default().push(k);
+    }
     for field in fields.iter_mut() {
         if !spreads(field.fap) {
             continue;
@@ -83,7 +90,7 @@ pub(super) fn limit(face: &Face, fields: &mut [Field], factor: impl Fn(fap_forma
             continue;
         };
         let control = face.points[field.point].vertex;
-        if shares_its_skin(face, field) {
+        if shares_its_skin(face, field, &by_vertex) {
             continue;
         }
         let top = field.at(control);
@@ -105,7 +112,11 @@ pub(super) fn limit(face: &Face, fields: &mut [Field], factor: impl Fn(fap_forma
 /// along the same axis (the brow points 4.1, 4.3, 4.5): such neighbours share their skin,
 /// their fields are shaped together (each fades out at the other's control vertex), and a
 /// skirt would only add to their overlap.
-fn shares_its_skin(face: &Face, field: &Field) -> bool {
+fn shares_its_skin(
+    face: &Face,
+    field: &Field,
+    by_vertex: &std::collections::HashMap<(usize, u32), Vec<usize>>,
+) -> bool {
     let axis = |f: fap_format::FapId| {
         f.info()
             .unit_vector()
@@ -114,15 +125,21 @@ fn shares_its_skin(face: &Face, field: &Field) -> bool {
     let Some(own) = axis(field.fap) else {
         return false;
     };
-    face.points.iter().enumerate().any(|(k, p)| {
-        k != field.point
-            && p.mesh == field.mesh
-            && p.name != face.points[field.point].name
-            && field.at(p.vertex) != 0.0
-            && p.influences
-                .iter()
-                .any(|i| i.fap != field.fap && axis(i.fap) == Some(own))
-    })
+    let name = &face.points[field.point].name;
+    field
+        .weights
+        .iter()
+        .filter(|w| w.1 != 0.0)
+        .filter_map(|w| by_vertex.get(&(field.mesh, w.0)))
+        .flatten()
+        .any(|&k| {
+            let p = &face.points[k];
+            k != field.point
+                && p.name != *name
+                && p.influences
+                    .iter()
+                    .any(|i| i.fap != field.fap && axis(i.fap) == Some(own))
+        })
 }
 
 /// The smallest field above `weights` (sorted by vertex) whose fall along any edge path is at
