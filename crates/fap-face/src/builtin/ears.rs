@@ -8,7 +8,7 @@ use fap_format::FapId;
 use fap_format::fdp::InfluenceType;
 use glam::Vec3;
 
-use super::head::{gauss, head_point, phi, skin_heights, skin_v};
+use super::head::{Angle, Level, gauss, head_point, phi, skin_heights, skin_v};
 use super::paint::TextureId;
 use super::part::{Part, Piece};
 use super::points::{Influence, Point};
@@ -31,10 +31,11 @@ const STEPS: usize = 28;
 /// The column parameter u (0.5 the front, 1 the back, on the face's left) of the head's
 /// side at depth `z` and height `y`: bisection, the side's depth falling as u grows.
 fn side_u(y: f32, z: f32) -> f32 {
+    let level = Level::at(y);
     let (mut lo, mut hi) = (0.5f32, 1.0f32);
     for _ in 0..30 {
         let mid = 0.5 * (lo + hi);
-        if head_point(mid, y)[2] > z {
+        if level.point(&Angle::at(mid))[2] > z {
             lo = mid;
         } else {
             hi = mid;

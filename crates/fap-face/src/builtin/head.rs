@@ -147,25 +147,69 @@ pub(super) fn rows() -> Vec<f32> {
     out
 }
 
-/// The shape on the front of the face: a depth offset at (x, y).
-fn relief(x: f32, y: f32) -> f32 {
+/// The parts of the face's relief ([`relief`]) that depend on the height alone: each
+/// term's factor along y, computed once a row.
+#[derive(Clone, Copy, Debug)]
+struct ReliefRow {
+    y: f32,
+    nose_along: f32,
+    nose_width: f32,
+    wings: f32,
+    sockets: f32,
+    brow: f32,
+    cheeks: f32,
+    cheekbones: f32,
+    hollows: f32,
+    philtrum: f32,
+    upper_lip: f32,
+    lower_lip: f32,
+    fold: f32,
+    chin: f32,
+}
+
+impl ReliefRow {
+    fn at(y: f32) -> ReliefRow {
+        // Nose: a ridge growing toward the tip, wings beside it, ending at the base
+        // (y = -28).
+        let nose_along = if y > -16.0 {
+            smoothstep(32.0, -16.0, y)
+        } else {
+            gauss(y + 16.0, 5.0)
+        };
+        ReliefRow {
+            y,
+            nose_along,
+            nose_width: 4.0 + 6.0 * smoothstep(30.0, -18.0, y),
+            wings: gauss(y + 21.0, 4.0),
+            // Eye sockets and the brow ridge above them.
+            sockets: gauss(y - 22.0, 8.0),
+            brow: gauss(y - BROW_Y, 5.0),
+            cheeks: gauss(y + 12.0, 12.0),
+            // The cheekbones, below and outside the eyes, and the hollow under them.
+            cheekbones: gauss(y - 4.0, 7.0),
+            hollows: gauss(y + 38.0, 10.0),
+            philtrum: smoothstep(-30.0, -34.0, y) * smoothstep(-47.0, -43.0, y),
+            // Lips: upper and lower bulges meeting on the mouth line.
+            upper_lip: gauss(y - (MOUTH_Y + 3.0), 3.0),
+            lower_lip: gauss(y - (MOUTH_Y - 3.5), 3.5),
+            // The fold under the lower lip, and the chin's pad.
+            fold: gauss(y - (MOUTH_Y - 12.0), 3.5),
+            chin: gauss(y + 86.0, 7.0),
+        }
+    }
+}
+
+/// The shape on the front of the face: a depth offset at x on the row `row`.
+fn relief(x: f32, row: &ReliefRow) -> f32 {
+    let y = row.y;
     let ax = x.abs();
-    // Nose: a ridge growing toward the tip, wings beside it, ending at the base (y = -28).
-    let along = if y > -16.0 {
-        smoothstep(32.0, -16.0, y)
-    } else {
-        gauss(y + 16.0, 5.0)
-    };
-    let width = 4.0 + 6.0 * smoothstep(30.0, -18.0, y);
-    let nose = 22.0 * along * gauss(x, width);
-    let wings = 6.0 * gauss(ax - 9.0, 3.5) * gauss(y + 21.0, 4.0);
-    // Eye sockets and the brow ridge above them.
-    let sockets = -9.0 * gauss(ax - 30.0, 11.0) * gauss(y - 22.0, 8.0);
-    let brow = 4.0 * gauss(y - BROW_Y, 5.0) * smoothstep(55.0, 40.0, ax);
-    let cheeks = 5.0 * gauss(ax - 38.0, 12.0) * gauss(y + 12.0, 12.0);
-    // The cheekbones, below and outside the eyes, and the hollow under them.
-    let cheekbones = 4.0 * gauss(ax - 50.0, 9.0) * gauss(y - 4.0, 7.0)
-        - 2.5 * gauss(ax - 48.0, 9.0) * gauss(y + 38.0, 10.0);
+    let nose = 22.0 * row.nose_along * gauss(x, row.nose_width);
+    let wings = 6.0 * gauss(ax - 9.0, 3.5) * row.wings;
+    let sockets = -9.0 * gauss(ax - 30.0, 11.0) * row.sockets;
+    let brow = 4.0 * row.brow * smoothstep(55.0, 40.0, ax);
+    let cheeks = 5.0 * gauss(ax - 38.0, 12.0) * row.cheeks;
+    let cheekbones =
+        4.0 * gauss(ax - 50.0, 9.0) * row.cheekbones - 2.5 * gauss(ax - 48.0, 9.0) * row.hollows;
     // The fold from each nose wing to beside the mouth's corner (a groove with the cheek
     // rounding above it) and the philtrum's two ridges.
     let (a, b) = ([13.0, -20.0], [29.0, -58.0]);
@@ -178,14 +222,11 @@ fn relief(x: f32, y: f32) -> f32 {
         0.0
     };
     let nasolabial = (-1.4 * gauss(fold_d, 2.2) + rounding) * along_fade;
-    let philtrum =
-        0.7 * gauss(ax - 4.0, 1.4) * smoothstep(-30.0, -34.0, y) * smoothstep(-47.0, -43.0, y);
-    // Lips: upper and lower bulges meeting on the mouth line; the philtrum above.
-    let upper = 4.0 * gauss(y - (MOUTH_Y + 3.0), 3.0) * (-(x / 24.0).powi(4)).exp();
-    let lower = 3.5 * gauss(y - (MOUTH_Y - 3.5), 3.5) * (-(x / 22.0).powi(4)).exp();
-    // The fold under the lower lip, and the chin's pad.
-    let fold = -2.0 * gauss(y - (MOUTH_Y - 12.0), 3.5) * gauss(x, 14.0);
-    let chin = 4.5 * gauss(x, 14.0) * gauss(y + 86.0, 7.0);
+    let philtrum = 0.7 * gauss(ax - 4.0, 1.4) * row.philtrum;
+    let upper = 4.0 * row.upper_lip * (-(x / 24.0).powi(4)).exp();
+    let lower = 3.5 * row.lower_lip * (-(x / 22.0).powi(4)).exp();
+    let fold = -2.0 * row.fold * gauss(x, 14.0);
+    let chin = 4.5 * gauss(x, 14.0) * row.chin;
     nose + wings
         + neck_relief(ax, y)
         + sockets
@@ -225,78 +266,140 @@ fn segment_distance(p: [f32; 2], a: [f32; 2], b: [f32; 2]) -> (f32, f32) {
     ((ex * ex + ey * ey).sqrt(), t)
 }
 
-/// The skull's distance from the axis at height `y`, at the angle whose sine and cosine
-/// are `s` and `c`: the dome above [`CAP_FROM`], the profiles below it, closing under the
-/// jaw (at the chin lowest, highest at the back, where the skull's base meets the neck).
-fn skull_radius(s: f32, c: f32, y: f32) -> f32 {
-    let dome = if y > CAP_FROM {
-        let t = ((y - CAP_FROM) / (Y_TOP - CAP_FROM)).min(1.0);
-        (1.0 - t.powf(2.4)).max(0.0).powf(1.0 / 2.4)
-    } else {
-        1.0
-    };
-    let jaw_end = -80.0 - 20.0 * c.max(0.0).powi(2) + 30.0 * (-c).max(0.0);
-    let close = 24.0;
-    let under = if y < jaw_end + close {
-        let t = ((jaw_end + close - y) / close).min(1.0);
-        (1.0 - t * t).max(0.0).sqrt()
-    } else {
-        1.0
-    };
-    let n = if c >= 0.0 { 2.5 } else { 2.1 };
-    dome * under
-        * section(
-            s,
-            c,
-            profile(&HALF_WIDTH, y),
-            profile(&FRONT_DEPTH, y),
-            profile(&BACK_DEPTH, y),
-            n,
-        )
+/// An angle about the head's vertical axis (0 = front), with its sine and cosine: what
+/// every point of one column of the head shares.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Angle {
+    /// The angle, radians.
+    pub(super) a: f32,
+    /// Its sine (toward +x).
+    pub(super) s: f32,
+    /// Its cosine (toward +z, the front).
+    pub(super) c: f32,
 }
 
-/// The neck's distance from the axis, widening at the bottom into the slope of the
-/// shoulders; 0 above the jaw, where the skull alone is the surface.
-fn neck_radius(s: f32, c: f32, y: f32) -> f32 {
-    let on = smoothstep(-50.0, -100.0, y);
-    if on <= 0.0 {
-        return 0.0;
+impl Angle {
+    /// The angle of column parameter u (see [`phi`]).
+    pub(super) fn at(u: f32) -> Angle {
+        let a = phi(u);
+        let (s, c) = a.sin_cos();
+        Angle { a, s, c }
     }
-    let shoulders = smoothstep(-128.0, -190.0, y).powf(1.3);
-    on * section(
-        s,
-        c,
-        47.0 + 73.0 * shoulders,
-        40.0 + 20.0 * shoulders,
-        66.0 + 10.0 * shoulders,
-        2.3,
-    )
 }
 
-/// The head surface at column parameter u and height y: the skull and the neck, the
-/// face's relief on the front, the hair's volume over them.
+/// The head's profiles at one height: what every point of one row of the head shares, so
+/// that a row of points (or of skin texels) computes them once.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Level {
+    y: f32,
+    /// How much of the skull's section is left by the dome over the top (1 below it).
+    dome: f32,
+    half_width: f32,
+    front_depth: f32,
+    back_depth: f32,
+    /// How much the neck's column is there (0 above the jaw).
+    neck: f32,
+    /// How far the neck has widened into the shoulders (0 to 1).
+    shoulders: f32,
+    relief: ReliefRow,
+}
+
+impl Level {
+    /// The profiles at height `y`.
+    pub(super) fn at(y: f32) -> Level {
+        let dome = if y > CAP_FROM {
+            let t = ((y - CAP_FROM) / (Y_TOP - CAP_FROM)).min(1.0);
+            (1.0 - t.powf(2.4)).max(0.0).powf(1.0 / 2.4)
+        } else {
+            1.0
+        };
+        let neck = smoothstep(-50.0, -100.0, y);
+        Level {
+            y,
+            dome,
+            half_width: profile(&HALF_WIDTH, y),
+            front_depth: profile(&FRONT_DEPTH, y),
+            back_depth: profile(&BACK_DEPTH, y),
+            neck,
+            shoulders: if neck > 0.0 {
+                smoothstep(-128.0, -190.0, y).powf(1.3)
+            } else {
+                0.0
+            },
+            relief: ReliefRow::at(y),
+        }
+    }
+
+    /// The skull's distance from the axis at angle `a`: the dome above [`CAP_FROM`], the
+    /// profiles below it, closing under the jaw (at the chin lowest, highest at the back,
+    /// where the skull's base meets the neck).
+    fn skull_radius(&self, a: &Angle) -> f32 {
+        let (s, c, y) = (a.s, a.c, self.y);
+        let jaw_end = -80.0 - 20.0 * c.max(0.0).powi(2) + 30.0 * (-c).max(0.0);
+        let close = 24.0;
+        let under = if y < jaw_end + close {
+            let t = ((jaw_end + close - y) / close).min(1.0);
+            (1.0 - t * t).max(0.0).sqrt()
+        } else {
+            1.0
+        };
+        let n = if c >= 0.0 { 2.5 } else { 2.1 };
+        self.dome * under * section(s, c, self.half_width, self.front_depth, self.back_depth, n)
+    }
+
+    /// The neck's distance from the axis at angle `a`, widening at the bottom into the
+    /// slope of the shoulders; 0 above the jaw, where the skull alone is the surface.
+    fn neck_radius(&self, a: &Angle) -> f32 {
+        if self.neck <= 0.0 {
+            return 0.0;
+        }
+        let k = self.shoulders;
+        self.neck
+            * section(
+                a.s,
+                a.c,
+                47.0 + 73.0 * k,
+                40.0 + 20.0 * k,
+                66.0 + 10.0 * k,
+                2.3,
+            )
+    }
+
+    /// Whether the surface at angle `a` is the neck's (its column stands out of the skull
+    /// there).
+    fn on_neck(&self, a: &Angle) -> bool {
+        self.neck_radius(a) > self.skull_radius(a)
+    }
+
+    /// The head surface at angle `a` on this level: the skull and the neck, the face's
+    /// relief on the front, the hair's volume over them.
+    pub(super) fn point(&self, a: &Angle) -> [f32; 3] {
+        let (s, c, y) = (a.s, a.c, self.y);
+        let (rh, rn) = (self.skull_radius(a), self.neck_radius(a));
+        let r = if rn > 0.0 {
+            (rh.powi(4) + rn.powi(4)).powf(0.25)
+        } else {
+            rh
+        };
+        let mut p = [r * s, y, r * c];
+        let front = c.max(0.0).powi(2);
+        if front > 0.0 {
+            p[2] += relief(p[0], &self.relief) * front;
+        }
+        let t = hair::depth(c, p[0].abs(), y) * (1.0 + hair::clumps(a.a, y));
+        if t > 0.0 {
+            let up = smoothstep(CAP_FROM, Y_TOP, y);
+            p[0] += s * t * (1.0 - up);
+            p[2] += c * t * (1.0 - up);
+            p[1] += t * up;
+        }
+        p
+    }
+}
+
+/// The head surface at column parameter u and height y (see [`Level::point`]).
 pub(super) fn head_point(u: f32, y: f32) -> [f32; 3] {
-    let a = phi(u);
-    let (s, c) = a.sin_cos();
-    let (rh, rn) = (skull_radius(s, c, y), neck_radius(s, c, y));
-    let r = if rn > 0.0 {
-        (rh.powi(4) + rn.powi(4)).powf(0.25)
-    } else {
-        rh
-    };
-    let mut p = [r * s, y, r * c];
-    let front = c.max(0.0).powi(2);
-    if front > 0.0 {
-        p[2] += relief(p[0], y) * front;
-    }
-    let t = hair::depth(c, p[0].abs(), y) * (1.0 + hair::clumps(a, y));
-    if t > 0.0 {
-        let up = smoothstep(CAP_FROM, Y_TOP, y);
-        p[0] += s * t * (1.0 - up);
-        p[2] += c * t * (1.0 - up);
-        p[1] += t * up;
-    }
-    p
+    Level::at(y).point(&Angle::at(u))
 }
 
 /// The front of the head (before the eye sockets are carved) at (x, y): the z of the
@@ -314,7 +417,9 @@ pub(super) fn front_at(x: f32, y: f32) -> (f32, [f32; 3]) {
     } else {
         (0.25, 0.5)
     };
-    let (p_lo, p_hi) = (head_point(lo, y), head_point(hi, y));
+    let level = Level::at(y);
+    let at = |u: f32| level.point(&Angle::at(u));
+    let (p_lo, p_hi) = (at(lo), at(hi));
     let (mut f_lo, mut f_hi) = (p_lo[0] - x, p_hi[0] - x);
     if f_lo >= 0.0 {
         return (lo, p_lo);
@@ -325,7 +430,7 @@ pub(super) fn front_at(x: f32, y: f32) -> (f32, [f32; 3]) {
     let mut side = 0i8;
     for _ in 0..24 {
         let u = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-        let p = head_point(u, y);
+        let p = at(u);
         let fu = p[0] - x;
         if fu.abs() < 1e-3 {
             return (u, p);
@@ -345,7 +450,7 @@ pub(super) fn front_at(x: f32, y: f32) -> (f32, [f32; 3]) {
         }
     }
     let u = 0.5 * (lo + hi);
-    (u, head_point(u, y))
+    (u, at(u))
 }
 
 /// The face's band of heights (from above the brows to below the chin), which gets most
@@ -393,13 +498,6 @@ pub(super) struct Skin {
     pub(super) on_neck: Vec<bool>,
 }
 
-/// Whether the surface at column parameter u and height y is the neck's (its column
-/// stands out of the skull there).
-fn neck_at(u: f32, y: f32) -> bool {
-    let (s, c) = phi(u).sin_cos();
-    neck_radius(s, c, y) > skull_radius(s, c, y)
-}
-
 /// The head's skin, with the mouth slit open and, where `socket(x, y)` gives a depth, the
 /// skin kept behind it (the eye sockets, behind the eyeballs and lids).
 pub(super) fn skin(socket: impl Fn(f32, f32) -> Option<f32>) -> Skin {
@@ -411,17 +509,21 @@ pub(super) fn skin(socket: impl Fn(f32, f32) -> Option<f32>) -> Skin {
     // The eye sockets: under the lids and behind the opening, the skin lies behind the
     // eye, so that no skin shows in front of the eyeball (the head's curve would otherwise
     // hide its inner side, and the iris would look crossed).
+    let angles: Vec<Angle> = (0..cols)
+        .map(|i| Angle::at(i as f32 / COLUMNS as f32))
+        .collect();
     for &y in &ys {
-        for i in 0..cols {
+        let level = Level::at(y);
+        for (i, angle) in angles.iter().enumerate() {
             let u = i as f32 / COLUMNS as f32;
-            let mut p = head_point(u, y);
+            let mut p = level.point(angle);
             if p[2] > 0.0
                 && let Some(limit) = socket(p[0], y)
             {
                 p[2] = p[2].min(limit);
             }
             part.vertex(p, [u, skin_v(y, y_top, y_bot)]);
-            on_neck.push(neck_at(u, y));
+            on_neck.push(level.on_neck(angle));
         }
     }
     let at = |r: usize, i: usize| (r * cols + i) as u32;

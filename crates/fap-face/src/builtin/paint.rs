@@ -4,7 +4,7 @@
 
 use super::hair;
 use super::head::{
-    brow_half_width, brow_line_y, front_at, gauss, head_point, phi, skin_heights, skin_y,
+    Angle, Level, brow_half_width, brow_line_y, front_at, gauss, phi, skin_heights, skin_y,
 };
 use super::lids::{LID_HALF_WIDTH, lid_rows, lid_texel_place};
 use super::teeth::TEETH_PER_ROW;
@@ -54,9 +54,7 @@ impl Textures {
     pub(super) fn paint() -> Textures {
         let (y_top, y_bot) = skin_heights();
         Textures {
-            skin: paint(SKIN_WIDTH, SKIN_HEIGHT, |s, t| {
-                skin_colour(s, skin_y(t, y_top, y_bot))
-            }),
+            skin: skin(y_top, y_bot),
             eye: eye(),
             lid_upper: lid(true, [45, 30, 28], 0.6, 1.6),
             lid_lower: lid(false, [170, 120, 105], 0.3, 0.9),
@@ -84,17 +82,51 @@ fn rgb(r: u8, g: u8, b: u8) -> [u8; 4] {
     [r, g, b, 255]
 }
 
-/// The colour of the skin at a surface point (u, y).
-fn skin_colour(u: f32, y: f32) -> [u8; 4] {
-    let p = head_point(u, y);
+/// The skin texture, from the head's top (`y_top`, v = 0) to the neck's cut (`y_bot`),
+/// painted row by row: each row's profiles ([`Level`]) and each column's angle once.
+fn skin(y_top: f32, y_bot: f32) -> Texture {
+    let columns: Vec<SkinColumn> = (0..SKIN_WIDTH)
+        .map(|px| SkinColumn::at((px as f32 + 0.5) / SKIN_WIDTH as f32))
+        .collect();
+    paint_rows(
+        SKIN_WIDTH,
+        SKIN_HEIGHT,
+        |t| {
+            let y = skin_y(t, y_top, y_bot);
+            (Level::at(y), SkinRow::at(y))
+        },
+        |(level, row), px, _| skin_colour(&columns[px], level, row),
+    )
+}
+
+/// What the skin's colour depends on about one column of the texture.
+struct SkinColumn {
+    /// Its column parameter u.
+    u: f32,
+    angle: Angle,
+    /// One texel around the head, as a change of the angle's cosine.
+    step: f32,
+}
+
+impl SkinColumn {
+    fn at(u: f32) -> SkinColumn {
+        let angle = Angle::at(u);
+        let step = angle.s.abs() * (phi(u + 1.0 / SKIN_WIDTH as f32) - angle.a).abs();
+        SkinColumn { u, angle, step }
+    }
+}
+
+/// The colour of the skin at the surface point of column `column` on `level`, whose
+/// tints' factors are `skin_row`.
+fn skin_colour(column: &SkinColumn, level: &Level, skin_row: &SkinRow) -> [u8; 4] {
+    let y = skin_row.y;
+    let p = level.point(&column.angle);
     let (x, z) = (p[0], p[2]);
     let ax = x.abs();
-    let front = phi(u).cos();
-    // One texel around the head, as a change of `front`.
-    let step = phi(u).sin().abs() * (phi(u + 1.0 / SKIN_WIDTH as f32) - phi(u)).abs();
-    let hair = hair::cover(front, ax, y, step);
+    let front = column.angle.c;
+    let hair = hair::cover(front, ax, y, column.step);
     if hair >= 1.0 {
-        return to_rgb(hair::colour(u, y));
+        return to_rgb(hair::colour(column.u, y));
     }
     // Brows: a soft-edged band, thick at the inner end and tapering outward, its colour
     // broken by hair strokes slanting out and up.
@@ -122,7 +154,7 @@ fn skin_colour(u: f32, y: f32) -> [u8; 4] {
         }
     }
     // Nostrils: shadows that fade into the skin, darkest in the middle.
-    let skin = bare_skin(x, y, z, front);
+    let skin = bare_skin(x, z, front, skin_row);
     let k = if front > 0.8 {
         // An oval on each side of the nose's base, with a short soft edge.
         let e = ((ax - 5.8) / 2.7).powi(2) + ((y + 26.3) / 1.4).powi(2);
@@ -132,7 +164,7 @@ fn skin_colour(u: f32, y: f32) -> [u8; 4] {
     };
     let nostril = [74.0, 42.0, 40.0];
     let hair_colour = if hair > 0.0 {
-        hair::colour(u, y)
+        hair::colour(column.u, y)
     } else {
         [0.0; 3]
     };
@@ -150,12 +182,39 @@ fn to_rgb(c: [f32; 3]) -> [u8; 4] {
     rgb(c(0), c(1), c(2))
 }
 
-/// The skin's own colour (no hair, brows, lips or nostrils) at (x, y, z) with `front` the
-/// cosine of the angle from the front: a base tone warmer on the cheeks, the nose's tip
-/// and the ears' height, a little lighter and yellower on the forehead, darker under the
-/// eyes and greyer where a beard would grow, with a faint low mottle, and darker toward
-/// the back (where the light falls less).
-fn bare_skin(x: f32, y: f32, z: f32, front: f32) -> [u8; 4] {
+/// The factors of the skin's tints ([`bare_skin`]) that depend on the height alone,
+/// computed once a row.
+struct SkinRow {
+    y: f32,
+    cheeks: f32,
+    nose: f32,
+    forehead: f32,
+    under_eyes: f32,
+    beard: f32,
+    ears: f32,
+}
+
+impl SkinRow {
+    fn at(y: f32) -> SkinRow {
+        SkinRow {
+            y,
+            cheeks: gauss(y + 10.0, 13.0),
+            nose: gauss(y + 16.0, 6.0),
+            forehead: smoothstep(48.0, 75.0, y),
+            under_eyes: gauss(y - 11.0, 3.5),
+            beard: smoothstep(-55.0, -75.0, y) * smoothstep(-115.0, -95.0, y),
+            ears: gauss(y - 2.0, 25.0),
+        }
+    }
+}
+
+/// The skin's own colour (no hair, brows, lips or nostrils) at (x, y, z) with y the height
+/// of `row` and `front` the cosine of the angle from the front: a base tone warmer on the
+/// cheeks, the nose's tip and the ears' height, a little lighter and yellower on the
+/// forehead, darker under the eyes and greyer where a beard would grow, with a faint low
+/// mottle, and darker toward the back (where the light falls less).
+fn bare_skin(x: f32, z: f32, front: f32, row: &SkinRow) -> [u8; 4] {
+    let y = row.y;
     let ax = x.abs();
     let base = [228.0, 184.0, 158.0];
     let f = front.max(0.0);
@@ -163,24 +222,18 @@ fn bare_skin(x: f32, y: f32, z: f32, front: f32) -> [u8; 4] {
     let tints = [
         (
             [222.0, 132.0, 122.0],
-            0.2 * gauss(ax - 40.0, 15.0) * gauss(y + 10.0, 13.0) * f,
+            0.2 * gauss(ax - 40.0, 15.0) * row.cheeks * f,
         ),
-        (
-            [220.0, 130.0, 120.0],
-            0.22 * gauss(x, 6.0) * gauss(y + 16.0, 6.0) * f,
-        ),
-        ([236.0, 200.0, 168.0], 0.35 * smoothstep(48.0, 75.0, y) * f),
+        ([220.0, 130.0, 120.0], 0.22 * gauss(x, 6.0) * row.nose * f),
+        ([236.0, 200.0, 168.0], 0.35 * row.forehead * f),
         (
             [170.0, 128.0, 122.0],
-            0.22 * gauss(ax - 30.0, 8.0) * gauss(y - 11.0, 3.5) * f,
+            0.22 * gauss(ax - 30.0, 8.0) * row.under_eyes * f,
         ),
-        (
-            [184.0, 156.0, 146.0],
-            0.22 * smoothstep(-55.0, -75.0, y) * smoothstep(-115.0, -95.0, y),
-        ),
+        ([184.0, 156.0, 146.0], 0.22 * row.beard),
         (
             [214.0, 150.0, 136.0],
-            0.25 * gauss(y - 2.0, 25.0) * smoothstep(0.35, 0.0, front.abs()),
+            0.25 * row.ears * smoothstep(0.35, 0.0, front.abs()),
         ),
     ];
     let mut c = base;
@@ -195,15 +248,30 @@ fn bare_skin(x: f32, y: f32, z: f32, front: f32) -> [u8; 4] {
     rgb(c(0), c(1), c(2))
 }
 
+/// A texture `width` × `height` whose texel at (s, t) (texel centres, 0 to 1) is
+/// `f(s, t)`.
 fn paint(width: u32, height: u32, f: impl Fn(f32, f32) -> [u8; 4] + Sync) -> Texture {
+    paint_rows(width, height, |t| t, |&t, _, s| f(s, t))
+}
+
+/// A texture painted row by row: `row(t)` once for each row, then `texel(row, column, s)`
+/// for each of its texels (`column` the texel's index, `s` its centre).
+fn paint_rows<R>(
+    width: u32,
+    height: u32,
+    row: impl Fn(f32) -> R + Sync,
+    texel: impl Fn(&R, usize, f32) -> [u8; 4] + Sync,
+) -> Texture {
     let (w, h) = (width as usize, height as usize);
     let mut rgba = vec![0u8; w * h * 4];
     let fill = |first_row: usize, band: &mut [u8]| {
-        for (k, out) in band.chunks_exact_mut(4).enumerate() {
-            let (px, py) = (k % w, first_row + k / w);
-            let s = (px as f32 + 0.5) / width as f32;
-            let t = (py as f32 + 0.5) / height as f32;
-            out.copy_from_slice(&f(s, t));
+        for (k, line) in band.chunks_exact_mut(4 * w).enumerate() {
+            let t = ((first_row + k) as f32 + 0.5) / height as f32;
+            let r = row(t);
+            for (px, out) in line.chunks_exact_mut(4).enumerate() {
+                let s = (px as f32 + 0.5) / width as f32;
+                out.copy_from_slice(&texel(&r, px, s));
+            }
         }
     };
     // The skin (512×512, a few exponentials a texel) is painted in bands on every core:
@@ -282,7 +350,7 @@ fn lid(up: bool, edge: [u8; 3], core: f32, fade: f32) -> Texture {
         let [ex, ey] = EYE_CENTRES[0];
         let y = ey + if up { 1.0 } else { -1.0 } * (free_edge + from_edge);
         let (u, p) = front_at(ex + dx, y);
-        let skin = bare_skin(p[0], y, p[2], phi(u).cos());
+        let skin = bare_skin(p[0], p[2], phi(u).cos(), &SkinRow::at(y));
         let k = smoothstep(fade, core, from_edge)
             * smoothstep(LID_HALF_WIDTH + 0.5, LID_HALF_WIDTH - 1.0, dx.abs());
         let c = |i: usize| {

@@ -1,10 +1,28 @@
 //! Which vertices of a mesh share an edge.
 
+use super::fields::Field;
+use crate::Face;
+
 /// The neighbours of every vertex of a mesh (from its triangles), compressed: the
 /// neighbours of `v` are `list[start[v]..start[v + 1]]`.
 pub(super) struct Adjacency {
     start: Vec<usize>,
     list: Vec<u32>,
+}
+
+/// The adjacency of every mesh of `face` that one of `fields` lies on (None for the
+/// others), built once for every step of the deformer that walks the meshes' edges.
+pub(super) fn of_meshes(face: &Face, fields: &[Field]) -> Vec<Option<Adjacency>> {
+    face.meshes
+        .iter()
+        .enumerate()
+        .map(|(m, mesh)| {
+            fields
+                .iter()
+                .any(|f| f.mesh == m)
+                .then(|| Adjacency::new(mesh.vertex_count(), mesh.triangles()))
+        })
+        .collect()
 }
 
 impl Adjacency {

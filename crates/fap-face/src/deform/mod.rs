@@ -212,8 +212,11 @@ impl Deformer {
         let standard = opts.mode == DeformMode::Standard;
         let mut all = fields::raw(face, opts.falloff, standard);
         if standard {
-            taper::taper(face, &mut all);
-            slope::limit(face, &mut all, |f| factor(f, &face.fapu, opts.units).abs());
+            let adjacency = adjacency::of_meshes(face, &all);
+            taper::taper(face, &mut all, &adjacency);
+            slope::limit(face, &mut all, &adjacency, |f| {
+                factor(f, &face.fapu, opts.units).abs()
+            });
             fields::normalise(face, &mut all);
         }
         let mut dropped = 0;

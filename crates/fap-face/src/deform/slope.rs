@@ -59,17 +59,14 @@ pub(super) fn spreads(fap: fap_format::FapId) -> bool {
 }
 
 /// Limits the slope of the fields that [`spreads`] names (see the module's docs).
-/// `factor(fap)` is the model units of one unit of the FAP's value.
-pub(super) fn limit(face: &Face, fields: &mut [Field], factor: impl Fn(fap_format::FapId) -> f32) {
-    let adjacency: Vec<Option<Adjacency>> = face
-        .meshes
-        .iter()
-        .enumerate()
-        .map(|(m, mesh)| {
-            (mesh.vertex_count() <= MAX_VERTICES && fields.iter().any(|f| f.mesh == m))
-                .then(|| Adjacency::new(mesh.vertex_count(), mesh.triangles()))
-        })
-        .collect();
+/// `factor(fap)` is the model units of one unit of the FAP's value; `adjacency` is each
+/// mesh's ([`super::adjacency::of_meshes`]).
+pub(super) fn limit(
+    face: &Face,
+    fields: &mut [Field],
+    adjacency: &[Option<Adjacency>],
+    factor: impl Fn(fap_format::FapId) -> f32,
+) {
     // The skirts may add at most as many weights as the zones and meshes hold, however
     // many fields a face declares: a skirt is not in the file, so it must not let a small
     // file make the deformer's memory grow with its count of fields times its meshes.
@@ -89,6 +86,9 @@ pub(super) fn limit(face: &Face, fields: &mut [Field], factor: impl Fn(fap_forma
         let Some(Some(adjacency)) = adjacency.get(field.mesh) else {
             continue;
         };
+        if face.meshes[field.mesh].vertex_count() > MAX_VERTICES {
+            continue;
+        }
         let control = face.points[field.point].vertex;
         if shares_its_skin(face, field, &by_vertex) {
             continue;

@@ -66,19 +66,9 @@ fn point_tapers(face: &Face, adjacency: &[Option<Adjacency>]) -> Vec<Option<Vec<
 }
 
 /// Fades every field to 0 at its zone's edge (see the module docs).
-pub(super) fn taper(face: &Face, fields: &mut [Field]) {
-    let adjacency: Vec<Option<Adjacency>> = face
-        .meshes
-        .iter()
-        .enumerate()
-        .map(|(m, mesh)| {
-            fields
-                .iter()
-                .any(|f| f.mesh == m)
-                .then(|| Adjacency::new(mesh.vertex_count(), mesh.triangles()))
-        })
-        .collect();
-    let tapers = point_tapers(face, &adjacency);
+/// `adjacency` is each mesh's ([`super::adjacency::of_meshes`]).
+pub(super) fn taper(face: &Face, fields: &mut [Field], adjacency: &[Option<Adjacency>]) {
+    let tapers = point_tapers(face, adjacency);
     for field in fields {
         let Some(Some(t)) = tapers.get(field.point) else {
             continue;
