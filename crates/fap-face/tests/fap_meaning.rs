@@ -29,10 +29,11 @@ fn moved(face: &Face, d: &Deformer, frame: &Frame, mesh: usize, v: u32) -> [f32;
 
 /// For every feature point (its first item) and every translation FAP among its influences: one frame with
 /// only that FAP at `value`; the control vertex's displacement along the FAP's direction,
-/// against value × FAPU (times the sign of the author's weights).
-fn check_every_bound_fap(face: &Face, label: &str) {
+/// against value × FAPU (times the sign of the author's weights). Returns the FAPs checked.
+fn check_every_bound_fap(face: &Face, label: &str) -> Vec<FapId> {
     let d = Deformer::new(face, DeformOptions::default());
     let mut checked = 0;
+    let mut faps_checked = Vec::new();
     let mut worst: f32 = 0.0;
     for (k, p) in face.points.iter().enumerate() {
         // A feature point's first item is the point; its other items (teeth, throat) move
@@ -79,6 +80,7 @@ fn check_every_bound_fap(face: &Face, label: &str) {
                 info.name
             );
             checked += 1;
+            faps_checked.push(fap);
         }
     }
     println!(
@@ -86,12 +88,18 @@ fn check_every_bound_fap(face: &Face, label: &str) {
         worst * 100.0
     );
     assert!(checked > 20, "{label}: only {checked} pairs checked");
+    faps_checked
 }
 
 #[test]
 fn every_bound_fap_moves_its_feature_point_by_value_times_fapu_on_the_builtin_face() {
     let face = builtin::face().expect("the built-in face");
-    check_every_bound_fap(&face, "built-in");
+    let checked = check_every_bound_fap(&face, "built-in");
+    // The ears (10.1-10.6) are among them: FAP 65-68 raise them and pull them back.
+    for number in 65..=68 {
+        let fap = FapId::new(number).expect("a FAP number");
+        assert!(checked.contains(&fap), "FAP {number} not checked");
+    }
 }
 
 #[test]

@@ -134,10 +134,13 @@ pub(super) fn rows() -> Vec<f32> {
         out.push(y);
         y -= 2.0;
     }
+    // Under the jaw the surface turns from the chin's front to its underside, nearly
+    // flat: rows 1.5 apart there, so that the underside is more than a few long quads
+    // (its outline and its edge at the neck stay smooth as the jaw drops).
     let mut y = -74.0;
     while y > -151.0 {
         out.push(y);
-        y -= 4.0;
+        y -= if (-92.0..=-78.0).contains(&y) { 1.5 } else { 4.0 };
     }
     let mut y = -155.0;
     while y >= Y_BOTTOM - 0.1 {

@@ -211,7 +211,8 @@ impl SkinRow {
 /// The skin's own colour (no hair, brows, lips or nostrils) at (x, y, z) with y the height
 /// of `row` and `front` the cosine of the angle from the front: a base tone warmer on the
 /// cheeks, the nose's tip and the ears' height, a little lighter and yellower on the
-/// forehead, darker under the eyes and greyer where a beard would grow, with a faint low
+/// forehead, darker under the eyes and greyer where a beard would grow (the jaw and chin, not
+/// the nape), with a faint low
 /// mottle, and darker toward the back (where the light falls less).
 fn bare_skin(x: f32, z: f32, front: f32, row: &SkinRow) -> [u8; 4] {
     let y = row.y;
@@ -230,7 +231,10 @@ fn bare_skin(x: f32, z: f32, front: f32, row: &SkinRow) -> [u8; 4] {
             [170.0, 128.0, 122.0],
             0.22 * gauss(ax - 30.0, 8.0) * row.under_eyes * f,
         ),
-        ([184.0, 156.0, 146.0], 0.22 * row.beard),
+        (
+            [184.0, 156.0, 146.0],
+            0.22 * row.beard * smoothstep(-0.2, 0.4, front),
+        ),
         (
             [214.0, 150.0, 136.0],
             0.25 * row.ears * smoothstep(0.35, 0.0, front.abs()),
