@@ -140,7 +140,11 @@ pub(super) fn rows() -> Vec<f32> {
     let mut y = -74.0;
     while y > -151.0 {
         out.push(y);
-        y -= if (-92.0..=-78.0).contains(&y) { 1.5 } else { 4.0 };
+        y -= if (-92.0..=-78.0).contains(&y) {
+            1.5
+        } else {
+            4.0
+        };
     }
     let mut y = -155.0;
     while y >= Y_BOTTOM - 0.1 {
@@ -515,16 +519,21 @@ pub(super) fn skin(socket: impl Fn(f32, f32) -> Option<f32>) -> Skin {
     let angles: Vec<Angle> = (0..cols)
         .map(|i| Angle::at(i as f32 / COLUMNS as f32))
         .collect();
+    let mut carved = Vec::new();
     for &y in &ys {
         let level = Level::at(y);
         for (i, angle) in angles.iter().enumerate() {
             let u = i as f32 / COLUMNS as f32;
             let mut p = level.point(angle);
+            let mut deep = false;
             if p[2] > 0.0
                 && let Some(limit) = socket(p[0], y)
+                && limit < p[2]
             {
-                p[2] = p[2].min(limit);
+                p[2] = limit;
+                deep = true;
             }
+            carved.push(deep);
             part.vertex(p, [u, skin_v(y, y_top, y_bot)]);
             on_neck.push(level.on_neck(angle));
         }
@@ -553,13 +562,40 @@ pub(super) fn skin(socket: impl Fn(f32, f32) -> Option<f32>) -> Skin {
         }
         at(r, i)
     };
-    for r in 0..ys.len() - 1 {
-        for i in 0..COLUMNS {
-            // Rows go down, columns go from the back through the left... to the back:
-            // (r, i) -> (r+1, i) -> (r+1, i+1) -> (r, i+1) is counter-clockwise outside.
-            let (a, b) = (below(r, i), below(r, i + 1));
-            part.quad(a, at(r + 1, i), at(r + 1, i + 1), b);
+    carved.resize(part.positions.len(), false);
+    // Rows go down, columns go from the back through the left... to the back:
+    // (r, i) -> (r+1, i) -> (r+1, i+1) -> (r, i+1) is counter-clockwise outside.
+    let quads: Vec<[u32; 4]> = (0..ys.len() - 1)
+        .flat_map(|r| (0..COLUMNS).map(move |i| (r, i)))
+        .map(|(r, i)| [below(r, i), at(r + 1, i), at(r + 1, i + 1), below(r, i + 1)])
+        .collect();
+    let is_wall = |q: &[u32; 4]| q.iter().any(|&v| carved[v as usize]);
+    // The vertices of the skin a viewer sees (corners of quads with no carved corner).
+    let mut seen = vec![false; part.positions.len()];
+    for q in quads.iter().filter(|q| !is_wall(q)) {
+        for &v in q {
+            seen[v as usize] = true;
         }
+    }
+    let mut wall_copy: std::collections::HashMap<u32, u32> = std::collections::HashMap::new();
+    for q in &quads {
+        let [a, b, c, d] = if is_wall(q) {
+            // A quad of the socket's wall: its corners that visible skin shares are copies,
+            // so that the wall's steep triangles do not bend the normals of the visible skin
+            // around the lids (they showed as boxes around the eyes).
+            q.map(|v| {
+                if !seen[v as usize] {
+                    return v;
+                }
+                *wall_copy.entry(v).or_insert_with(|| {
+                    let (p, uv) = (part.positions[v as usize], part.uv[v as usize]);
+                    part.vertex(p, uv)
+                })
+            })
+        } else {
+            *q
+        };
+        part.quad(a, b, c, d);
     }
     let pivot = part.anchor([0.0, -125.0, -12.0]);
     on_neck.resize(part.positions.len(), false);

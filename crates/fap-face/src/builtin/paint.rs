@@ -136,7 +136,7 @@ fn skin_colour(column: &SkinColumn, level: &Level, skin_row: &SkinRow) -> [u8; 4
         smoothstep(half + 0.5, half - 0.4, dy.abs())
             * smoothstep(11.0, 13.5, ax)
             * smoothstep(48.0, 44.5, ax)
-            * (0.9 + 0.1 * (ax * 4.7 - dy * 2.9 + 2.0 * (ax * 0.61).sin()).sin())
+            * (0.92 + 0.08 * (ax * 2.2 - dy * 1.4 + 2.0 * (ax * 0.61).sin()).sin())
     } else {
         0.0
     };
