@@ -59,18 +59,25 @@ pub(super) fn mouth(lip_front: f32) -> (Vec<Piece>, Vec<Point>) {
     let cavity_floor = {
         // A bowl: wide at the top, narrower below, as the open mouth is, so that the
         // lowered corners stay behind the chin; deepest in its middle, so that it shades
-        // from its rim inward instead of showing one flat dark face. Its bottom row (with
-        // a far anchor) goes down with the jaw.
+        // from its rim inward instead of showing one flat dark face. At the mouth's line
+        // it is 31 units wide on each side (the mouth 22), and its sides curve back behind
+        // the cheeks: lip corners stretched outward (fear) still have it behind them
+        // (at 22 the background showed through them). Its bottom row (with a far anchor)
+        // goes down with the jaw.
         const N: usize = 6;
         let (top, bottom) = (ym + 9.0, ym - 22.0);
         let mut grid = Vec::with_capacity((N + 1) * (N + 1));
         for r in 0..=N {
             let t = r as f32 / N as f32;
-            let half = 24.0 + (16.0 - 24.0) * t;
+            let half = 36.0 + (20.0 - 36.0) * t;
             for c in 0..=N {
                 let xn = 2.0 * c as f32 / N as f32 - 1.0;
                 let depth = 7.0 * (1.0 - xn * xn) * (std::f32::consts::PI * t).sin();
-                let p = [half * xn, top + (bottom - top) * t, z0 - 14.0 - depth];
+                let p = [
+                    half * xn,
+                    top + (bottom - top) * t,
+                    z0 - 14.0 - depth - 6.0 * xn * xn,
+                ];
                 grid.push(cavity.vertex(p, [0.0, 0.0]));
             }
         }
