@@ -1104,3 +1104,73 @@ fn plot_dominance_draws_fig6() {
     );
     assert_eq!(r.code, 2, "{}", r.stderr);
 }
+
+/// A PNG picture is anti-aliased by default (rendered at twice its size and averaged
+/// down): along the head's outline against the background it has pixels between the two,
+/// which `--supersample 1` does not; elsewhere the two pictures agree closely. Factors
+/// outside 1-4 are usage errors.
+#[test]
+fn pictures_are_anti_aliased_unless_asked_not_to_be() {
+    let dir = tempfile::tempdir().expect("temp");
+    let fap = dir.path().join("g.fap");
+    let r = run(
+        "fap-gen",
+        &["--text", "你好", "-q", "-o", fap.to_str().expect("utf-8")],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let f = fap.to_str().expect("utf-8");
+    let picture = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name);
+        let mut args = vec![
+            f,
+            "-o",
+            out.to_str().expect("utf-8"),
+            "--frame",
+            "10",
+            "--size",
+            "160x160",
+            "--background",
+            "000000",
+        ];
+        args.extend_from_slice(extra);
+        let r = run("fap-view", &args, None);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        decode(&out)
+    };
+    let (w, h, smooth) = picture("smooth.png", &[]);
+    let (_, _, sharp) = picture("sharp.png", &["--supersample", "1"]);
+    let (_, _, four) = picture("four.png", &["--supersample", "4"]);
+    // Pixels of the outline: next to the background (black) on one side and to a lit pixel on
+    // the other, in the sharp picture; there the smooth one blends.
+    let lum = |px: &[u8], i: usize| u32::from(px[i]) + u32::from(px[i + 1]) + u32::from(px[i + 2]);
+    let (mut edge, mut blended, mut differ) = (0, 0, 0u64);
+    for y in 1..h - 1 {
+        for x in 1..w - 1 {
+            let i = ((y * w + x) * 3) as usize;
+            differ += u64::from(lum(&smooth, i).abs_diff(lum(&sharp, i)));
+            let left = i - 3;
+            if lum(&sharp, left) == 0 && lum(&sharp, i) > 150 {
+                edge += 1;
+                if lum(&smooth, left) > 0 && lum(&smooth, left) < lum(&sharp, i) {
+                    blended += 1;
+                }
+            }
+        }
+    }
+    assert!(edge > 20, "{edge} outline pixels");
+    assert!(
+        blended * 2 > edge,
+        "{blended} of {edge} outline pixels blended"
+    );
+    // On average the pictures differ by little (the same face, only its edges softened).
+    let mean = differ as f64 / f64::from((w - 2) * (h - 2)) / 3.0;
+    assert!(mean < 6.0, "mean difference {mean}");
+    assert_ne!(smooth, four, "4× differs from 2×");
+    for bad in ["0", "5", "x"] {
+        let out = dir.path().join("bad.png");
+        let code = view_code(&[f, "-o", out.to_str().expect("utf-8"), "--supersample", bad]);
+        assert_eq!(code, 2, "--supersample {bad}");
+        assert!(!out.exists());
+    }
+}

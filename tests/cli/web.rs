@@ -379,7 +379,8 @@ fn lip_row(image: &Rgb) -> usize {
 /// The mouth's opening seen in a front view, in pixels: in each of the five middle columns,
 /// the longest run of pixels darker than half the face's median brightness (the inside of the
 /// mouth, between the teeth or the lips) in the rows from 4 % of the height above the lips at
-/// rest (`lips`) to 12 % below; the median of the five. Closed lips give 0.
+/// rest (`lips`) to 8 % below (not as far as the shadow under the chin); the median of the
+/// five. Closed lips give 0.
 fn mouth_opening(image: &Rgb, lips: usize) -> f64 {
     let background = image.pixels[0];
     let at = |x: usize, y: usize| image.pixels[y * image.width + x];
@@ -393,7 +394,7 @@ fn mouth_opening(image: &Rgb, lips: usize) -> f64 {
     face.sort_by(f64::total_cmp);
     let dark = face[face.len() / 2] * 0.5;
     let rows = lips.saturating_sub(image.height * 4 / 100)
-        ..(lips + image.height * 12 / 100).min(image.height);
+        ..(lips + image.height * 8 / 100).min(image.height);
     let mut runs: Vec<f64> = (cx - 2..=cx + 2)
         .map(|x| {
             let (mut best, mut run) = (0, 0);
@@ -443,6 +444,10 @@ fn page_shows_a_baked_frame_as_fap_view_renders_it() {
                 &frame.to_string(),
                 "--size",
                 "512x512",
+                // At the page's own size, not anti-aliased: the measure counts the
+                // pixels of the seam between the lips.
+                "--supersample",
+                "1",
                 "-o",
                 &view,
             ],

@@ -45,11 +45,30 @@ pub struct Look {
     pub overlays: Vec<OverlayArg>,
     /// Background colour.
     pub background: [u8; 3],
+    /// Anti-aliasing: the face is rendered at this many times the image's size and
+    /// averaged down (1: rendered at the size itself). Lowered where the rendered size
+    /// would pass [`MAX_RENDERED_SIDE`].
+    pub supersample: u32,
 }
 
+/// The largest side [`render`] renders at before averaging down.
+pub const MAX_RENDERED_SIDE: u32 = 8192;
+
 impl Look {
+    /// The anti-aliasing factor used: [`Look::supersample`], at least 1, lowered so that the
+    /// rendered size stays within [`MAX_RENDERED_SIDE`].
+    fn supersample_factor(&self) -> u32 {
+        let side = self.width.max(self.height).max(1);
+        self.supersample.clamp(1, (MAX_RENDERED_SIDE / side).max(1))
+    }
+
     /// The camera for a frame at time `t` seconds (the orbit turns with time).
     pub(crate) fn camera(&self, t: f64) -> Camera {
+        self.camera_sized(t, self.width, self.height)
+    }
+
+    /// [`Look::camera`] for an image `width` × `height`.
+    fn camera_sized(&self, t: f64, width: u32, height: u32) -> Camera {
         let view = match self.view {
             ViewArg::Front => View::FRONT,
             ViewArg::Side => View::SIDE,
@@ -59,7 +78,7 @@ impl Look {
                 pitch_deg: 5.0,
             },
         };
-        Camera::new(self.width, self.height)
+        Camera::new(width, height)
             .with_view(view)
             .with_background(self.background)
     }
@@ -72,7 +91,13 @@ impl Look {
 /// The size is not drawable (0 or too large), or an overlay's text could not be drawn.
 pub fn render(scene: &mut Scene, frame: &Frame, t: f64, look: &Look) -> anyhow::Result<Pixmap> {
     let camera = look.camera(t);
-    let mut pixmap = scene.render(frame, &camera)?.clone();
+    let n = look.supersample_factor();
+    let mut pixmap = if n > 1 {
+        let big = look.camera_sized(t, look.width * n, look.height * n);
+        average_down(scene.render(frame, &big)?, n, look.width, look.height)?
+    } else {
+        scene.render(frame, &camera)?.clone()
+    };
     let proj = scene.projection(&camera);
     for o in &look.overlays {
         match o {
@@ -90,6 +115,37 @@ pub fn render(scene: &mut Scene, frame: &Frame, t: f64, look: &Look) -> anyhow::
         }
     }
     Ok(pixmap)
+}
+
+/// `big`, `n` times `width` × `height`, averaged down: each pixel the mean of its `n` × `n`
+/// block (premultiplied colour, so edges against the background blend as they should).
+fn average_down(big: &Pixmap, n: u32, width: u32, height: u32) -> anyhow::Result<Pixmap> {
+    let mut out = Pixmap::new(width, height)
+        .ok_or_else(|| anyhow::anyhow!("a {width}x{height} image cannot be made"))?;
+    let (n, w, big_w) = (n as usize, width as usize, big.width() as usize);
+    anyhow::ensure!(
+        big_w >= w * n && big.height() as usize >= height as usize * n,
+        "the rendered picture is smaller than {n} times the image"
+    );
+    let area = (n * n) as u32;
+    let src = big.data();
+    for (y, row) in out.data_mut().chunks_exact_mut(4 * w).enumerate() {
+        for (x, px) in row.chunks_exact_mut(4).enumerate() {
+            let mut sum = [0u32; 4];
+            for dy in 0..n {
+                let start = ((y * n + dy) * big_w + x * n) * 4;
+                for texel in src[start..start + 4 * n].chunks_exact(4) {
+                    for c in 0..4 {
+                        sum[c] += u32::from(texel[c]);
+                    }
+                }
+            }
+            for c in 0..4 {
+                px[c] = ((sum[c] + area / 2) / area) as u8;
+            }
+        }
+    }
+    Ok(out)
 }
 
 /// The bound feature points where the last frame put them, with their names.
@@ -188,4 +244,52 @@ pub fn sheet(
         );
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A pixmap `w` × `h` whose pixel (x, y) is `f(x, y)` (opaque colours).
+    fn pixmap(w: u32, h: u32, f: impl Fn(u32, u32) -> [u8; 3]) -> Pixmap {
+        let mut p = Pixmap::new(w, h).expect("size");
+        for (i, px) in p.data_mut().chunks_exact_mut(4).enumerate() {
+            let c = f(i as u32 % w, i as u32 / w);
+            px.copy_from_slice(&[c[0], c[1], c[2], 255]);
+        }
+        p
+    }
+
+    #[test]
+    fn averaging_down_takes_each_block_s_mean() {
+        // 4×2 averaged down 2×: the left block is black and white (half grey), the right
+        // one a single colour.
+        let big = pixmap(4, 2, |x, y| {
+            if x < 2 {
+                if (x + y) % 2 == 0 { [0; 3] } else { [255; 3] }
+            } else {
+                [10, 20, 30]
+            }
+        });
+        let small = average_down(&big, 2, 2, 1).expect("averages");
+        assert_eq!(small.data(), &[128, 128, 128, 255, 10, 20, 30, 255]);
+        // Too small a source is an error, not a panic.
+        assert!(average_down(&big, 3, 2, 1).is_err());
+    }
+
+    #[test]
+    fn the_factor_keeps_the_rendered_size_within_the_limit() {
+        let look = |side: u32, supersample: u32| Look {
+            width: side,
+            height: side / 2,
+            view: ViewArg::Front,
+            overlays: Vec::new(),
+            background: [0; 3],
+            supersample,
+        };
+        assert_eq!(look(512, 2).supersample_factor(), 2);
+        assert_eq!(look(512, 0).supersample_factor(), 1);
+        assert_eq!(look(3000, 4).supersample_factor(), 2);
+        assert_eq!(look(MAX_RENDERED_SIDE, 4).supersample_factor(), 1);
+    }
 }

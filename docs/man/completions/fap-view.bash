@@ -23,7 +23,7 @@ _fap__view() {
 
     case "${cmd}" in
         fap__view)
-            opts="-o -q -h -V --output --to --live --jobs --loop --face --export-face --morphs --frame --frames --size --view --sheet --overlay --plot --plot-dominance --audio --background --no-fill --xface-falloff --deform --quiet --print-man --print-completions --help --version"
+            opts="-o -q -h -V --output --to --live --jobs --loop --face --export-face --morphs --frame --frames --size --view --supersample --sheet --overlay --plot --plot-dominance --audio --background --no-fill --xface-falloff --deform --quiet --print-man --print-completions --help --version"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 1 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
@@ -75,6 +75,10 @@ _fap__view() {
                     ;;
                 --view)
                     COMPREPLY=($(compgen -W "front side three-quarter orbit" -- "${cur}"))
+                    return 0
+                    ;;
+                --supersample)
+                    COMPREPLY=($(compgen -f "${cur}"))
                     return 0
                     ;;
                 --sheet)

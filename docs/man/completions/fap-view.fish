@@ -17,6 +17,7 @@ complete -c fap-view -l view -d 'Camera' -r -f -a "front\t'Straight in front'
 side\t'From the face\'s left'
 three-quarter\t'Three-quarter'
 orbit\t'Turning around the head over the animation (one turn per 8 s)'"
+complete -c fap-view -l supersample -d 'Anti-aliasing: render each picture at N times its size and average it down (1 to 4; 1 is none). Default 2 for a PNG picture or sheet, 1 for animations, frame folders and the window, where speed counts. Lowered where the rendered size would pass 8192' -r
 complete -c fap-view -l sheet -d 'A sheet of COLSxROWS frames (each at most 20) spread evenly over the chosen range, in one PNG' -r
 complete -c fap-view -l overlay -d 'Draw over the face (repeatable, or comma-separated)' -r -f -a "points\t'Bound feature points, with their names'
 zones\t'Influence zones (the vertices each feature point moves)'

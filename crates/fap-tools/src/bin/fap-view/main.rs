@@ -113,6 +113,13 @@ struct Cli {
     #[arg(long, value_enum, default_value = "front")]
     view: ViewArg,
 
+    /// Anti-aliasing: render each picture at N times its size and average it down (1 to
+    /// 4; 1 is none). Default 2 for a PNG picture or sheet, 1 for animations, frame
+    /// folders and the window, where speed counts. Lowered where the rendered size would
+    /// pass 8192
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=4))]
+    supersample: Option<u32>,
+
     /// A sheet of COLSxROWS frames (each at most 20) spread evenly over the chosen range,
     /// in one PNG.
     #[arg(long, value_parser = parse_grid, value_name = "COLSxROWS")]
@@ -364,6 +371,7 @@ fn make_look(cli: &Cli, (width, height): (u32, u32)) -> Look {
         view: cli.view,
         overlays: cli.overlay.clone(),
         background: cli.background,
+        supersample: cli.supersample.unwrap_or(1),
     }
 }
 

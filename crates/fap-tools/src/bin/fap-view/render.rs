@@ -558,8 +558,9 @@ pub(crate) fn render_frames(
         None => None,
     };
     let mut scene = make_scene(cli)?;
-    let look = make_look(cli, (width, height));
+    let mut look = make_look(cli, (width, height));
     if kind == Kind::Png {
+        look.supersample = cli.supersample.unwrap_or(2);
         still(cli, &mut scene, &look, frames, time, out)?;
     } else if kind == Kind::Obj {
         pose(&mut scene, &frames[0], out)?;
