@@ -3,7 +3,7 @@
 //! Measures the Crystal TTVS "Song" head from ../shared/third_party when it is there, and
 //! the project's small grid face and the built-in face always; and making the built-in face
 //! (`builtin_parts`: geometry, textures and its `.fdp` document) and reading its exported
-//! OBJ (`builtin_obj`: 830 KB, 11 meshes, from memory).
+//! OBJ (`builtin_obj`: 1.2 MB, 11 meshes, from memory).
 
 use std::path::Path;
 

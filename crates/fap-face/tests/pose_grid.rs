@@ -121,9 +121,8 @@ fn the_builtin_face_holds_together_over_the_pose_grid() {
             // eyes; none in silence), lids 28 (a blink, the upper sheets; 4 in fear), lips
             // 30 (disgust a).
             folded: [6, 28, 30],
-            // Goal SurfaceReport::STRETCH_LIMIT (3). Measured today: 7.12 (surprise a, at
-            // the mouth's corners).
-            stretch: 7.13,
+            // Goal SurfaceReport::STRETCH_LIMIT (3). Measured today: 6.56 (surprise a).
+            stretch: 6.57,
             // The goal, met today.
             lids_inside: 0,
             lid_depth: 0.0,

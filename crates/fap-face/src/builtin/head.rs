@@ -393,8 +393,9 @@ impl Level {
         if front > 0.0 {
             p[2] += relief(p[0], &self.relief) * front;
         }
-        let t = hair::depth(c, p[0].abs(), y) * (1.0 + hair::clumps(a.a, y));
-        if t > 0.0 {
+        let depth = hair::depth(c, p[0].abs(), y);
+        if depth > 0.0 {
+            let t = depth * (1.0 + hair::clumps(a.a, y));
             let up = smoothstep(CAP_FROM, Y_TOP, y);
             p[0] += s * t * (1.0 - up);
             p[2] += c * t * (1.0 - up);
