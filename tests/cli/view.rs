@@ -141,16 +141,22 @@ fn the_xface_samples_render_on_the_built_in_face() {
     }
 }
 
-#[test]
-fn a_generated_stream_in_every_output_kind() {
-    let dir = tempfile::tempdir().expect("temp");
-    let fap = dir.path().join("g.fap");
+/// `fap-gen --text 你好` written to `g.fap` in `dir`.
+fn generated_stream(dir: &Path) -> std::path::PathBuf {
+    let fap = dir.join("g.fap");
     let r = run(
         "fap-gen",
         &["--text", "你好", "-q", "-o", fap.to_str().expect("utf-8")],
         None,
     );
-    assert_eq!(r.code, 0);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    fap
+}
+
+#[test]
+fn a_generated_stream_in_every_output_kind() {
+    let dir = tempfile::tempdir().expect("temp");
+    let fap = generated_stream(dir.path());
     let frames = fap_format::fap::Stream::open(&fap)
         .expect("reads")
         .frames
@@ -1112,13 +1118,7 @@ fn plot_dominance_draws_fig6() {
 #[test]
 fn pictures_are_anti_aliased_unless_asked_not_to_be() {
     let dir = tempfile::tempdir().expect("temp");
-    let fap = dir.path().join("g.fap");
-    let r = run(
-        "fap-gen",
-        &["--text", "你好", "-q", "-o", fap.to_str().expect("utf-8")],
-        None,
-    );
-    assert_eq!(r.code, 0, "{}", r.stderr);
+    let fap = generated_stream(dir.path());
     let f = fap.to_str().expect("utf-8");
     let picture = |name: &str, extra: &[&str]| {
         let out = dir.path().join(name);
