@@ -211,9 +211,9 @@ impl SkinRow {
 /// The skin's own colour (no hair, brows, lips or nostrils) at (x, y, z) with y the height
 /// of `row` and `front` the cosine of the angle from the front: a base tone warmer on the
 /// cheeks, the nose's tip and the ears' height, a little lighter and yellower on the
-/// forehead, darker under the eyes and greyer where a beard would grow (the jaw and chin, not
-/// the nape), with a faint low
-/// mottle, and darker toward the back (where the light falls less).
+/// forehead, darker under the eyes and greyer where a beard would grow (the jaw and chin,
+/// not the nape), with a faint low mottle, and darker toward the back (where the light
+/// falls less).
 fn bare_skin(x: f32, z: f32, front: f32, row: &SkinRow) -> [u8; 4] {
     let y = row.y;
     let ax = x.abs();
