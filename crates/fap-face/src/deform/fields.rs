@@ -228,11 +228,10 @@ pub(super) fn primaries(face: &Face) -> Vec<usize> {
 /// such as Song's inner and outer lip corners).
 fn separate_neighbours(face: &Face, fields: &mut [Field], primary: &[usize]) {
     let axis = |f: FapId| -> Option<usize> {
-        let info = f.info();
-        if info.motion != MotionKind::Translation || JAW.contains(&f.number()) {
+        if f.info().motion != MotionKind::Translation || JAW.contains(&f.number()) {
             return None;
         }
-        info.unit_vector()?.iter().position(|c| c.abs() > 0.5)
+        main_axis(f)
     };
     // Every primary point's fields of one FAP, summed: ((mesh, point, fap), field), from one
     // sort of the fields by owner.
@@ -289,8 +288,14 @@ fn separate_neighbours(face: &Face, fields: &mut [Field], primary: &[usize]) {
     }
 }
 
-/// Fields by owner: ((point, FAP index), the indices of that owner's fields).
-type Owners = Vec<((usize, usize), Vec<usize>)>;
+/// The axis (0 x, 1 y, 2 z) that `fap` moves along, if it moves along one (a translation
+/// with a direction): what makes two FAPs' fields neighbours that share their skin.
+pub(super) fn main_axis(fap: FapId) -> Option<usize> {
+    fap.info().unit_vector()?.iter().position(|c| c.abs() > 0.5)
+}
+
+/// Fields by owner: (point, FAP index) to the indices of that owner's fields.
+type Owners = std::collections::BTreeMap<(usize, usize), Vec<usize>>;
 
 /// Makes overlapping fields share their union instead of adding up: where the fields of
 /// several points of different FAPs along one axis (the three brow points of one side)
@@ -323,19 +328,19 @@ fn share_overlaps(face: &Face, fields: &mut [Field], before: &[Field], primary: 
         {
             return None;
         }
-        info.unit_vector()?.iter().position(|c| c.abs() > 0.5)
+        main_axis(f.fap)
     };
     // The fields of each (mesh, direction), by owner (point, FAP): their indices.
     let mut groups: std::collections::BTreeMap<(usize, usize), Owners> =
         std::collections::BTreeMap::new();
     for (i, f) in fields.iter().enumerate() {
         let Some(a) = axis(f) else { continue };
-        let owners = groups.entry((f.mesh, a)).or_default();
-        let key = (f.point, f.fap.index());
-        match owners.iter_mut().find(|(k, _)| *k == key) {
-            Some((_, list)) => list.push(i),
-            None => owners.push((key, vec![i])),
-        }
+        groups
+            .entry((f.mesh, a))
+            .or_default()
+            .entry((f.point, f.fap.index()))
+            .or_default()
+            .push(i);
     }
     for owners in groups.values() {
         if owners.len() < 2 || owners.len() > MAX_NEIGHBOURS {
@@ -343,7 +348,7 @@ fn share_overlaps(face: &Face, fields: &mut [Field], before: &[Field], primary: 
         }
         // (vertex, owner, weight before the fades, weight now), every owner's fields summed.
         let mut at: Vec<(u32, usize, f32, f32)> = Vec::new();
-        for (k, (_, list)) in owners.iter().enumerate() {
+        for (k, list) in owners.values().enumerate() {
             for &i in list {
                 for (&(v, now), &(_, was)) in fields[i].weights.iter().zip(&before[i].weights) {
                     at.push((v, k, was, now));
@@ -377,7 +382,7 @@ fn share_overlaps(face: &Face, fields: &mut [Field], before: &[Field], primary: 
                 factor.push((run[0].0, union / sum));
             }
         }
-        for (_, list) in owners {
+        for list in owners.values() {
             for &i in list {
                 for w in &mut fields[i].weights {
                     if let Ok(j) = factor.binary_search_by_key(&w.0, |f| f.0) {

@@ -31,7 +31,7 @@ use fap_format::tables::faps::MotionKind;
 use glam::Vec3;
 
 use super::adjacency::Adjacency;
-use super::fields::Field;
+use super::fields::{Field, main_axis};
 use super::total::Total;
 use crate::face::Face;
 use crate::mesh::Mesh;
@@ -117,12 +117,7 @@ fn shares_its_skin(
     field: &Field,
     by_vertex: &std::collections::HashMap<(usize, u32), Vec<usize>>,
 ) -> bool {
-    let axis = |f: fap_format::FapId| {
-        f.info()
-            .unit_vector()
-            .and_then(|u| u.iter().position(|c| c.abs() > 0.5))
-    };
-    let Some(own) = axis(field.fap) else {
+    let Some(own) = main_axis(field.fap) else {
         return false;
     };
     let name = &face.points[field.point].name;
@@ -138,7 +133,7 @@ fn shares_its_skin(
                 && p.name != *name
                 && p.influences
                     .iter()
-                    .any(|i| i.fap != field.fap && axis(i.fap) == Some(own))
+                    .any(|i| i.fap != field.fap && main_axis(i.fap) == Some(own))
         })
 }
 
