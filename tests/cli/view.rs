@@ -1167,6 +1167,36 @@ fn pictures_are_anti_aliased_unless_asked_not_to_be() {
     let mean = differ as f64 / f64::from((w - 2) * (h - 2)) / 3.0;
     assert!(mean < 6.0, "mean difference {mean}");
     assert_ne!(smooth, four, "4× differs from 2×");
+    // Animations and frame folders render at their own size by default: a folder's frame
+    // is the picture asked not to be anti-aliased.
+    let folder = dir.path().join("frames");
+    let r = run(
+        "fap-view",
+        &[
+            f,
+            "-o",
+            folder.to_str().expect("utf-8"),
+            "--frames",
+            "10..11",
+            "--size",
+            "160x160",
+            "--background",
+            "000000",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let mut frames: Vec<_> = std::fs::read_dir(&folder)
+        .expect("the folder")
+        .map(|e| e.expect("an entry").path())
+        .collect();
+    frames.sort();
+    let frame = &frames[0];
+    assert_eq!(
+        decode(frame).2,
+        sharp,
+        "a folder's frame is not anti-aliased"
+    );
     for bad in ["0", "5", "x"] {
         let out = dir.path().join("bad.png");
         let code = view_code(&[f, "-o", out.to_str().expect("utf-8"), "--supersample", bad]);

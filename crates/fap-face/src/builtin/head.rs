@@ -372,15 +372,15 @@ impl Level {
             )
     }
 
-    /// Whether the surface at angle `a` is the neck's (its column stands out of the skull
-    /// there).
-    fn on_neck(&self, a: &Angle) -> bool {
-        self.neck_radius(a) > self.skull_radius(a)
-    }
-
     /// The head surface at angle `a` on this level: the skull and the neck, the face's
     /// relief on the front, the hair's volume over them.
     pub(super) fn point(&self, a: &Angle) -> [f32; 3] {
+        self.surface(a).0
+    }
+
+    /// [`Level::point`], and whether the surface there is the neck's (its column stands out
+    /// of the skull there).
+    fn surface(&self, a: &Angle) -> ([f32; 3], bool) {
         let (s, c, y) = (a.s, a.c, self.y);
         let (rh, rn) = (self.skull_radius(a), self.neck_radius(a));
         let r = if rn > 0.0 {
@@ -401,7 +401,7 @@ impl Level {
             p[2] += c * t * (1.0 - up);
             p[1] += t * up;
         }
-        p
+        (p, rn > rh)
     }
 }
 
@@ -514,9 +514,6 @@ pub(super) fn skin(socket: impl Fn(f32, f32) -> Option<f32>) -> Skin {
     let mut part = Part::default();
     let mut on_neck = Vec::new();
     let cols = COLUMNS + 1;
-    // The eye sockets: under the lids and behind the opening, the skin lies behind the
-    // eye, so that no skin shows in front of the eyeball (the head's curve would otherwise
-    // hide its inner side, and the iris would look crossed).
     let angles: Vec<Angle> = (0..cols)
         .map(|i| Angle::at(i as f32 / COLUMNS as f32))
         .collect();
@@ -525,7 +522,10 @@ pub(super) fn skin(socket: impl Fn(f32, f32) -> Option<f32>) -> Skin {
         let level = Level::at(y);
         for (i, angle) in angles.iter().enumerate() {
             let u = i as f32 / COLUMNS as f32;
-            let mut p = level.point(angle);
+            let (mut p, neck) = level.surface(angle);
+            // The eye sockets: under the lids and behind the opening, the skin lies behind
+            // the eye, so that no skin shows in front of the eyeball (the head's curve would
+            // otherwise hide its inner side, and the iris would look crossed).
             let mut deep = false;
             if p[2] > 0.0
                 && let Some(limit) = socket(p[0], y)
@@ -536,7 +536,7 @@ pub(super) fn skin(socket: impl Fn(f32, f32) -> Option<f32>) -> Skin {
             }
             carved.push(deep);
             part.vertex(p, [u, skin_v(y, y_top, y_bot)]);
-            on_neck.push(level.on_neck(angle));
+            on_neck.push(neck);
         }
     }
     let at = |r: usize, i: usize| (r * cols + i) as u32;
